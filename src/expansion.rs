@@ -1,0 +1,385 @@
+//! Stage 4: the nondimensional scaling and the series in 1/μ.
+//!
+//! With τ = κt and Qᵢ = cᵢ qᵢ (+ const), d/dt = κ d/dτ, so
+//! qᵢ'' = Q̈ᵢ / (cᵢ κ²). Parameter substitutions are applied until none is
+//! left; μ → 1/ε and the accelerations are expanded in ε:
+//! qᵢ'' = Σₖ μ⁻ᵏ aᵢₖ(q, q', τ) with exact rational coefficients.
+
+use crate::euler_lagrange::{Accelerations, sample_point};
+use crate::lagrangian::velocity;
+use crate::model::{Model, ModelError};
+use crate::symbolic::{atom, diff, eval, subs, symbols, var};
+use std::collections::BTreeSet;
+use symbolica::atom::{Atom, AtomCore};
+
+/// Errors of the scaling and expansion stage.
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum ExpansionError {
+    /// The scaling is not affine, has a cycle, or leaves a physical symbol behind.
+    #[error("{0}")]
+    Scaling(ModelError),
+    /// Symbolica could not expand an acceleration.
+    #[error("{file}: cannot expand the acceleration of '{coordinate}' in 1/{mu}: {message}")]
+    Series {
+        /// Model file.
+        file: String,
+        /// Coordinate.
+        coordinate: String,
+        /// Large parameter.
+        mu: String,
+        /// Symbolica's message.
+        message: String,
+    },
+    /// The requested order is out of range.
+    #[error("order {order} is out of range (0..={max})")]
+    Order {
+        /// Requested.
+        order: i64,
+        /// Largest supported.
+        max: i64,
+    },
+}
+
+/// Largest order accepted by [`expand`].
+pub const MAX_ORDER: i64 = 30;
+
+/// The equations in scaled variables.
+#[derive(Clone, Debug)]
+pub struct ScaledSystem {
+    /// New time τ.
+    pub time: String,
+    /// Scaled coordinates.
+    pub coordinates: Vec<String>,
+    /// Parameters of the scaled equations.
+    pub parameters: Vec<String>,
+    /// The large parameter μ.
+    pub large_parameter: String,
+    /// qᵢ'' exactly, in the scaled variables.
+    pub accelerations: Vec<Atom>,
+}
+
+/// The series qᵢ'' = Σₖ μ⁻ᵏ aᵢₖ.
+#[derive(Clone, Debug)]
+pub struct SeriesSystem {
+    /// The scaled system it expands.
+    pub system: ScaledSystem,
+    /// Highest order kept.
+    pub order: i64,
+    /// Per coordinate: (k, aᵢₖ) for increasing k, zero coefficients omitted.
+    pub series: Vec<Vec<(i64, Atom)>>,
+}
+
+/// Internal symbol for ε = 1/μ.
+pub const EPS: &str = "pendula_eps";
+
+fn scaling_err(
+    model: &Model,
+    l: Option<&crate::model::Located>,
+    field: &str,
+    msg: String,
+) -> ExpansionError {
+    ExpansionError::Scaling(model.error_at(l, field, msg))
+}
+
+/// Apply the model's scaling to the physical accelerations.
+pub fn scale(acc: &Accelerations, model: &Model) -> Result<ScaledSystem, ExpansionError> {
+    let s = &model.scaling;
+    let kappa = atom(&s.time_factor.expr);
+    let tau = var(&s.time);
+    let mut exprs = acc.exprs.clone();
+    let mut factors = Vec::new();
+    for (old, new, by) in &s.coordinates {
+        let e = atom(&by.expr);
+        let c = diff(&e, new).expand();
+        if symbols(&c).contains(new) {
+            return Err(scaling_err(
+                model,
+                Some(by),
+                "",
+                format!("the scaling of '{old}' must be affine in '{new}'"),
+            ));
+        }
+        if c.is_zero() {
+            return Err(scaling_err(
+                model,
+                Some(by),
+                "",
+                format!("the scaling of '{old}' does not depend on '{new}'"),
+            ));
+        }
+        let v_new = &c * &kappa * var(&velocity(new));
+        for x in exprs.iter_mut() {
+            *x = subs(x, &velocity(old), &v_new);
+            *x = subs(x, old, &e);
+        }
+        factors.push(c);
+    }
+    let t_old = tau.clone() / &kappa;
+    for (x, c) in exprs.iter_mut().zip(&factors) {
+        *x = subs(x, &acc.time, &t_old);
+        *x = (x.clone() / (c * &kappa * &kappa)).expand();
+    }
+    // a substitution that leads back to its own symbol never terminates
+    for start in s.substitute.keys() {
+        let mut stack: Vec<String> = vec![start.clone()];
+        let mut seen = BTreeSet::new();
+        while let Some(p) = stack.pop() {
+            let Some(e) = s.substitute.get(&p) else {
+                continue;
+            };
+            for (n, _) in e.expr.symbols() {
+                if n == *start {
+                    return Err(scaling_err(
+                        model,
+                        Some(e),
+                        "",
+                        format!("the substitutions of '{start}' form a cycle (through '{p}')"),
+                    ));
+                }
+                if seen.insert(n.clone()) {
+                    stack.push(n);
+                }
+            }
+        }
+    }
+    // parameter substitutions, until none is left
+    for _ in 0..=s.substitute.len() + 1 {
+        let mut changed = false;
+        for (p, e) in &s.substitute {
+            let e = atom(&e.expr);
+            for x in exprs.iter_mut() {
+                if symbols(x).contains(p) {
+                    *x = subs(x, p, &e);
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    for x in exprs.iter_mut() {
+        *x = x.expand();
+    }
+    let coordinates: Vec<String> = s.coordinates.iter().map(|c| c.1.clone()).collect();
+    let allowed: BTreeSet<String> = std::iter::once(s.time.clone())
+        .chain(coordinates.iter().cloned())
+        .chain(coordinates.iter().map(|q| velocity(q)))
+        .chain(s.parameters.iter().cloned())
+        .collect();
+    for (i, x) in exprs.iter_mut().enumerate() {
+        for leftover in symbols(x).difference(&allowed).cloned().collect::<Vec<_>>() {
+            if s.substitute.contains_key(&leftover) {
+                return Err(scaling_err(
+                    model,
+                    None,
+                    "scaling.substitute",
+                    format!("the substitutions of '{leftover}' form a cycle"),
+                ));
+            }
+            // A physical symbol may cancel without appearing to (x·y/(x·z)):
+            // check numerically that the value does not depend on it, then drop it.
+            let names = symbols(x);
+            let independent = (0..3).all(|seed| {
+                let mut env = sample_point(names.iter().cloned(), &s.parameters, seed);
+                env.insert(leftover.clone(), 1.0);
+                let a = eval(x, &env);
+                env.insert(leftover.clone(), 1.7);
+                let b = eval(x, &env);
+                matches!((a, b), (Ok(a), Ok(b)) if (a - b).abs() <= 1e-10 * (1.0 + a.abs()))
+            });
+            if !independent {
+                return Err(scaling_err(
+                    model,
+                    None,
+                    "scaling",
+                    format!(
+                        "after scaling, the acceleration of '{}' still depends on '{leftover}': add a substitution for it to scaling.substitute or list it in scaling.parameters",
+                        coordinates[i]
+                    ),
+                ));
+            }
+            *x = subs(x, &leftover, &Atom::num(1)).expand();
+        }
+    }
+    Ok(ScaledSystem {
+        time: s.time.clone(),
+        coordinates,
+        parameters: s.parameters.clone(),
+        large_parameter: s.large_parameter.clone(),
+        accelerations: exprs,
+    })
+}
+
+/// Expand the scaled accelerations in powers of 1/μ through order `order`
+/// (orders above `truncate` dropped).
+pub fn expand(
+    sys: &ScaledSystem,
+    order: i64,
+    truncate: Option<i64>,
+    file: &str,
+) -> Result<SeriesSystem, ExpansionError> {
+    if !(0..=MAX_ORDER).contains(&order) {
+        return Err(ExpansionError::Order {
+            order,
+            max: MAX_ORDER,
+        });
+    }
+    let eps = var(EPS);
+    let inv = Atom::num(1) / &eps;
+    let keep = truncate.map_or(order, |t| t.min(order));
+    let dynamic: Vec<Atom> = sys
+        .coordinates
+        .iter()
+        .flat_map(|q| [var(q), var(&velocity(q))])
+        .collect();
+    let series = sys
+        .accelerations
+        .iter()
+        .zip(&sys.coordinates)
+        .map(|(a, q)| {
+            let e = subs(a, &sys.large_parameter, &inv);
+            let terms = laurent(&e, order).map_err(|message| ExpansionError::Series {
+                file: file.to_string(),
+                coordinate: q.clone(),
+                mu: sys.large_parameter.clone(),
+                message,
+            })?;
+            Ok(terms
+                .into_iter()
+                .filter(|(k, c)| *k <= keep && !c.is_zero())
+                .map(|(k, c)| (k, normal_form(&c, &dynamic)))
+                .collect())
+        })
+        .collect::<Result<_, ExpansionError>>()?;
+    Ok(SeriesSystem {
+        system: sys.clone(),
+        order,
+        series,
+    })
+}
+
+/// Coefficients of εᵏ, k ≤ `order`, of the Laurent series of `e` around ε = 0.
+fn laurent(e: &Atom, order: i64) -> Result<Vec<(i64, Atom)>, String> {
+    let eps = var(EPS);
+    let s = e
+        .series(crate::symbolic::sym(EPS), Atom::num(0), order)
+        .map_err(|e| format!("{e:?}"))?;
+    let poly = s.to_atom().expand();
+    // `coefficient_list` knows non-negative powers only: shift by εˢ.
+    for shift in 0..=MAX_ORDER {
+        let shifted = (&poly * eps.clone().pow(Atom::num(shift))).expand();
+        let list = shifted.coefficient_list::<u8>(std::slice::from_ref(&eps));
+        if list.iter().any(|(_, c)| symbols(c).contains(EPS)) {
+            continue;
+        }
+        let mut out: Vec<(i64, Atom)> = list
+            .iter()
+            .map(|(k, c)| (power_of(k) - shift, c.expand()))
+            .filter(|(k, _)| *k <= order)
+            .collect();
+        out.sort_by_key(|x| x.0);
+        return Ok(out);
+    }
+    Err(format!("the series has a pole of order above {MAX_ORDER}"))
+}
+
+/// The exponent of ε in a key of `coefficient_list` (`1`, `ε`, `ε^k`).
+fn power_of(k: &Atom) -> i64 {
+    use symbolica::atom::AtomView;
+    match k.as_view() {
+        AtomView::Num(_) => 0,
+        AtomView::Var(_) => 1,
+        AtomView::Pow(p) => {
+            let (_, e) = p.get_base_exp();
+            crate::symbolic::rational(e)
+                .and_then(|r| num_traits::ToPrimitive::to_i64(&r.to_integer()))
+                .unwrap_or(0)
+        }
+        _ => 0,
+    }
+}
+
+/// The quasilinear form qᵢ'' − Σⱼ Kᵢⱼ qⱼ = Σₖ μ⁻ᵏ Fᵢₖ, where K is the
+/// τ-independent linear part of the O(1) accelerations.
+#[derive(Clone, Debug)]
+pub struct QuasiLinear {
+    /// Kᵢⱼ.
+    pub stiffness: Vec<Vec<Atom>>,
+    /// Fᵢₖ per coordinate.
+    pub forcing: Vec<Vec<(i64, Atom)>>,
+}
+
+/// Move the constant-coefficient linear O(1) terms to the left-hand side.
+pub fn quasilinear(s: &SeriesSystem) -> QuasiLinear {
+    let sys = &s.system;
+    let dynamic: BTreeSet<String> = sys
+        .coordinates
+        .iter()
+        .cloned()
+        .chain(sys.coordinates.iter().map(|q| velocity(q)))
+        .collect();
+    let at_rest = |a: &Atom| {
+        dynamic
+            .iter()
+            .fold(a.clone(), |x, q| subs(&x, q, &Atom::num(0)))
+            .expand()
+    };
+    let mut stiffness = Vec::new();
+    let mut forcing = Vec::new();
+    for ser in &s.series {
+        let c0 = ser
+            .iter()
+            .find(|(k, _)| *k == 0)
+            .map(|x| x.1.clone())
+            .unwrap_or_else(|| Atom::num(0));
+        let row: Vec<Atom> = sys
+            .coordinates
+            .iter()
+            .map(|q| {
+                let k = at_rest(&diff(&c0, q));
+                // keep the τ-independent part (a parametric term like cos(τ) q stays on the right)
+                let parts: Vec<Atom> = match k.as_view() {
+                    symbolica::atom::AtomView::Add(a) => a.iter().map(|t| t.to_owned()).collect(),
+                    _ => vec![k.clone()],
+                };
+                parts
+                    .into_iter()
+                    .filter(|t| !symbols(t).contains(&sys.time))
+                    .fold(Atom::num(0), |a, t| a + t)
+            })
+            .collect();
+        let linear = sys
+            .coordinates
+            .iter()
+            .zip(&row)
+            .fold(Atom::num(0), |acc, (q, k)| acc + k * var(q));
+        let f: Vec<(i64, Atom)> = ser
+            .iter()
+            .map(|(k, c)| {
+                if *k == 0 {
+                    (0, (c - &linear).expand())
+                } else {
+                    (*k, c.clone())
+                }
+            })
+            .filter(|(_, c)| !c.is_zero())
+            .collect();
+        stiffness.push(row);
+        forcing.push(f);
+    }
+    QuasiLinear { stiffness, forcing }
+}
+
+/// A canonical form of a series coefficient: a polynomial in the coordinates
+/// and velocities whose coefficients are rational functions of the
+/// parameters (and of τ through sin, cos), each brought over a common
+/// denominator with common factors cancelled.
+pub fn normal_form(c: &Atom, dynamic: &[Atom]) -> Atom {
+    let list = c.expand().coefficient_list::<u8>(dynamic);
+    list.iter()
+        .fold(Atom::num(0), |acc, (monomial, coef)| {
+            acc + monomial * coef.together()
+        })
+        .expand_num()
+}

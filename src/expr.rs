@@ -1,0 +1,541 @@
+//! The plain expression syntax of model files.
+//!
+//! `+ - * / ^`, parentheses, unary minus, decimal and integer literals (kept
+//! exact: `0.17` is the rational `17/100`), identifiers and the functions
+//! `sin cos tan exp log sqrt`. Every node carries its byte span in the source
+//! string, so that later stages can report `line:column`.
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+use std::collections::{BTreeSet, HashMap};
+use std::fmt;
+
+/// Functions the syntax knows.
+pub const FUNCTIONS: &[&str] = &["sin", "cos", "tan", "exp", "log", "sqrt"];
+
+/// A parsed expression with byte spans.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expr {
+    /// What the node is.
+    pub kind: ExprKind,
+    /// Byte range of the node in the source string.
+    pub span: (usize, usize),
+}
+
+/// The node kinds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExprKind {
+    /// An exact rational literal.
+    Number(BigRational),
+    /// A symbol.
+    Symbol(String),
+    /// `-x`.
+    Neg(Box<Expr>),
+    /// A binary operation.
+    Binary(BinOp, Box<Expr>, Box<Expr>),
+    /// `f(x)` for one of [`FUNCTIONS`].
+    Call(String, Box<Expr>),
+}
+
+/// Binary operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinOp {
+    /// `+`
+    Add,
+    /// `-`
+    Sub,
+    /// `*`
+    Mul,
+    /// `/`
+    Div,
+    /// `^`
+    Pow,
+}
+
+/// A syntax error at a byte offset of the source string.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+pub struct SyntaxError {
+    /// Byte offset where the error was detected.
+    pub offset: usize,
+    /// What went wrong.
+    pub message: String,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum Tok {
+    Num(BigRational),
+    Ident(String),
+    Op(char),
+}
+
+fn tokenize(src: &str) -> Result<Vec<(Tok, usize, usize)>, SyntaxError> {
+    let bytes = src.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        let c = bytes[i] as char;
+        if c.is_ascii_whitespace() {
+            i += 1;
+        } else if c.is_ascii_digit()
+            || (c == '.' && i + 1 < bytes.len() && bytes[i + 1].is_ascii_digit())
+        {
+            let start = i;
+            while i < bytes.len() && bytes[i].is_ascii_digit() {
+                i += 1;
+            }
+            let int_part = &src[start..i];
+            let mut frac_part = "";
+            if i < bytes.len() && bytes[i] == b'.' {
+                i += 1;
+                let fs = i;
+                while i < bytes.len() && bytes[i].is_ascii_digit() {
+                    i += 1;
+                }
+                frac_part = &src[fs..i];
+            }
+            if i < bytes.len() && (bytes[i] == b'e' || bytes[i] == b'E') {
+                return Err(SyntaxError {
+                    offset: i,
+                    message: "exponent notation is not supported; write the number as a decimal or a fraction".into(),
+                });
+            }
+            let digits = format!("{int_part}{frac_part}");
+            let numer: BigInt = if digits.is_empty() {
+                BigInt::zero()
+            } else {
+                digits.parse().expect("digits")
+            };
+            let denom = BigInt::from(10u32).pow(frac_part.len() as u32);
+            out.push((Tok::Num(BigRational::new(numer, denom)), start, i));
+        } else if c.is_ascii_alphabetic() || c == '_' {
+            let start = i;
+            while i < bytes.len() && (bytes[i].is_ascii_alphanumeric() || bytes[i] == b'_') {
+                i += 1;
+            }
+            out.push((Tok::Ident(src[start..i].to_string()), start, i));
+        } else if "+-*/^(),".contains(c) {
+            out.push((Tok::Op(c), i, i + 1));
+            i += 1;
+        } else {
+            let ch = src[i..].chars().next().unwrap_or('?');
+            return Err(SyntaxError {
+                offset: i,
+                message: format!("unexpected character '{ch}'"),
+            });
+        }
+    }
+    Ok(out)
+}
+
+struct Parser<'a> {
+    toks: &'a [(Tok, usize, usize)],
+    pos: usize,
+    end: usize,
+}
+
+impl Parser<'_> {
+    fn peek(&self) -> Option<&Tok> {
+        self.toks.get(self.pos).map(|t| &t.0)
+    }
+    fn offset(&self) -> usize {
+        self.toks.get(self.pos).map_or(self.end, |t| t.1)
+    }
+    fn eat(&mut self, op: char) -> bool {
+        if self.peek() == Some(&Tok::Op(op)) {
+            self.pos += 1;
+            true
+        } else {
+            false
+        }
+    }
+    fn err<T>(&self, message: impl Into<String>) -> Result<T, SyntaxError> {
+        Err(SyntaxError {
+            offset: self.offset(),
+            message: message.into(),
+        })
+    }
+    fn sum(&mut self) -> Result<Expr, SyntaxError> {
+        let mut lhs = self.product()?;
+        loop {
+            let op = if self.eat('+') {
+                BinOp::Add
+            } else if self.eat('-') {
+                BinOp::Sub
+            } else {
+                return Ok(lhs);
+            };
+            let rhs = self.product()?;
+            let span = (lhs.span.0, rhs.span.1);
+            lhs = Expr {
+                kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
+                span,
+            };
+        }
+    }
+    fn product(&mut self) -> Result<Expr, SyntaxError> {
+        let mut lhs = self.unary()?;
+        loop {
+            let op = if self.eat('*') {
+                BinOp::Mul
+            } else if self.eat('/') {
+                BinOp::Div
+            } else {
+                return Ok(lhs);
+            };
+            let rhs = self.unary()?;
+            let span = (lhs.span.0, rhs.span.1);
+            lhs = Expr {
+                kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
+                span,
+            };
+        }
+    }
+    fn unary(&mut self) -> Result<Expr, SyntaxError> {
+        let start = self.offset();
+        if self.eat('-') {
+            let inner = self.unary()?;
+            let span = (start, inner.span.1);
+            return Ok(Expr {
+                kind: ExprKind::Neg(Box::new(inner)),
+                span,
+            });
+        }
+        if self.eat('+') {
+            return self.unary();
+        }
+        self.power()
+    }
+    fn power(&mut self) -> Result<Expr, SyntaxError> {
+        let base = self.atom()?;
+        if self.eat('^') {
+            // right associative; the exponent may carry a sign: x^-1
+            let exp = self.unary()?;
+            let span = (base.span.0, exp.span.1);
+            return Ok(Expr {
+                kind: ExprKind::Binary(BinOp::Pow, Box::new(base), Box::new(exp)),
+                span,
+            });
+        }
+        Ok(base)
+    }
+    fn atom(&mut self) -> Result<Expr, SyntaxError> {
+        let Some((tok, s, e)) = self.toks.get(self.pos).cloned() else {
+            return self.err("unexpected end of expression");
+        };
+        match tok {
+            Tok::Num(n) => {
+                self.pos += 1;
+                Ok(Expr {
+                    kind: ExprKind::Number(n),
+                    span: (s, e),
+                })
+            }
+            Tok::Ident(name) => {
+                self.pos += 1;
+                if self.eat('(') {
+                    if !FUNCTIONS.contains(&name.as_str()) {
+                        return Err(SyntaxError {
+                            offset: s,
+                            message: format!(
+                                "unknown function '{name}' (known: {})",
+                                FUNCTIONS.join(", ")
+                            ),
+                        });
+                    }
+                    let arg = self.sum()?;
+                    if self.eat(',') {
+                        return self.err(format!("'{name}' takes one argument"));
+                    }
+                    if !self.eat(')') {
+                        return self.err("expected ')'");
+                    }
+                    let end = self.toks[self.pos - 1].2;
+                    Ok(Expr {
+                        kind: ExprKind::Call(name, Box::new(arg)),
+                        span: (s, end),
+                    })
+                } else {
+                    if FUNCTIONS.contains(&name.as_str()) {
+                        return Err(SyntaxError {
+                            offset: s,
+                            message: format!("function '{name}' needs an argument in parentheses"),
+                        });
+                    }
+                    Ok(Expr {
+                        kind: ExprKind::Symbol(name),
+                        span: (s, e),
+                    })
+                }
+            }
+            Tok::Op('(') => {
+                self.pos += 1;
+                let inner = self.sum()?;
+                if !self.eat(')') {
+                    return self.err("expected ')'");
+                }
+                Ok(inner)
+            }
+            Tok::Op(c) => self.err(format!("unexpected '{c}'")),
+        }
+    }
+}
+
+/// Parse an expression of the plain syntax.
+///
+/// ```
+/// let e = pendula::expr::parse("-1/2*phi^2*sin(tau) + 0.17").unwrap();
+/// assert_eq!(e.to_string(), "((-((1/2)*(phi^2)))*sin(tau))+(17/100)");
+/// ```
+pub fn parse(src: &str) -> Result<Expr, SyntaxError> {
+    let toks = tokenize(src)?;
+    if toks.is_empty() {
+        return Err(SyntaxError {
+            offset: 0,
+            message: "empty expression".into(),
+        });
+    }
+    let mut p = Parser {
+        toks: &toks,
+        pos: 0,
+        end: src.len(),
+    };
+    let e = p.sum()?;
+    if p.pos < toks.len() {
+        return p.err("unexpected token after the end of the expression");
+    }
+    Ok(e)
+}
+
+impl Expr {
+    /// The symbols the expression uses, with the span of their first use.
+    pub fn symbols(&self) -> Vec<(String, (usize, usize))> {
+        let mut seen = BTreeSet::new();
+        let mut out = Vec::new();
+        self.walk(&mut |e| {
+            if let ExprKind::Symbol(s) = &e.kind
+                && seen.insert(s.clone())
+            {
+                out.push((s.clone(), e.span));
+            }
+        });
+        out
+    }
+
+    fn walk(&self, f: &mut impl FnMut(&Expr)) {
+        f(self);
+        match &self.kind {
+            ExprKind::Neg(a) | ExprKind::Call(_, a) => a.walk(f),
+            ExprKind::Binary(_, a, b) => {
+                a.walk(f);
+                b.walk(f);
+            }
+            _ => {}
+        }
+    }
+
+    /// Evaluate with `f64` arithmetic; `None` names a missing symbol.
+    pub fn eval(&self, env: &HashMap<String, f64>) -> Result<f64, String> {
+        Ok(match &self.kind {
+            ExprKind::Number(r) => r.to_f64().unwrap_or(f64::NAN),
+            ExprKind::Symbol(s) => *env.get(s).ok_or_else(|| s.clone())?,
+            ExprKind::Neg(a) => -a.eval(env)?,
+            ExprKind::Binary(op, a, b) => {
+                let (x, y) = (a.eval(env)?, b.eval(env)?);
+                match op {
+                    BinOp::Add => x + y,
+                    BinOp::Sub => x - y,
+                    BinOp::Mul => x * y,
+                    BinOp::Div => x / y,
+                    BinOp::Pow => pow_f64(x, y),
+                }
+            }
+            ExprKind::Call(f, a) => apply_function(f, a.eval(env)?),
+        })
+    }
+}
+
+/// `x^y` that keeps integer powers exact in sign (`(-2)^3 = -8`).
+pub fn pow_f64(x: f64, y: f64) -> f64 {
+    if y.fract() == 0.0 && y.abs() < 64.0 {
+        x.powi(y as i32)
+    } else {
+        x.powf(y)
+    }
+}
+
+/// Apply one of [`FUNCTIONS`] to a float.
+pub fn apply_function(f: &str, x: f64) -> f64 {
+    match f {
+        "sin" => x.sin(),
+        "cos" => x.cos(),
+        "tan" => x.tan(),
+        "exp" => x.exp(),
+        "log" => x.ln(),
+        "sqrt" => x.sqrt(),
+        _ => f64::NAN,
+    }
+}
+
+/// Format a rational as `p/q` (or `p`).
+pub fn fmt_rational(r: &BigRational) -> String {
+    if r.denom().is_one() {
+        r.numer().to_string()
+    } else {
+        format!("{}/{}", r.numer(), r.denom())
+    }
+}
+
+/// The nearest simple rational to `r` (continued fraction, denominator at most `max_den`).
+pub fn nearest_simple_rational(r: &BigRational, max_den: u64) -> BigRational {
+    let x = r.to_f64().unwrap_or(0.0);
+    let neg = x < 0.0;
+    let x = x.abs();
+    let (mut h0, mut h1, mut k0, mut k1) = (0i64, 1i64, 1i64, 0i64);
+    let mut y = x;
+    let mut best = BigRational::from_integer(BigInt::from(x.round() as i64));
+    for _ in 0..32 {
+        let a = y.floor() as i64;
+        let h2 = a * h1 + h0;
+        let k2 = a * k1 + k0;
+        if k2 as u64 > max_den {
+            break;
+        }
+        best = BigRational::new(BigInt::from(h2), BigInt::from(k2));
+        (h0, h1, k0, k1) = (h1, h2, k1, k2);
+        let frac = y - a as f64;
+        if frac.abs() < 1e-12 {
+            break;
+        }
+        y = 1.0 / frac;
+    }
+    if neg { -best } else { best }
+}
+
+impl fmt::Display for Expr {
+    /// Fully parenthesised form in the same syntax (re-parsable, also by Symbolica).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.kind {
+            ExprKind::Number(r) => {
+                if r.denom().is_one() && !r.is_negative() {
+                    write!(f, "{}", r.numer())
+                } else {
+                    write!(f, "({})", fmt_rational(r))
+                }
+            }
+            ExprKind::Symbol(s) => write!(f, "{s}"),
+            ExprKind::Neg(a) => write!(f, "(-{a})"),
+            ExprKind::Binary(op, a, b) => {
+                let o = match op {
+                    BinOp::Add => '+',
+                    BinOp::Sub => '-',
+                    BinOp::Mul => '*',
+                    BinOp::Div => '/',
+                    BinOp::Pow => '^',
+                };
+                let wrap = |e: &Expr| matches!(e.kind, ExprKind::Binary(..));
+                let l = if wrap(a) {
+                    format!("({a})")
+                } else {
+                    a.to_string()
+                };
+                let r = if wrap(b) {
+                    format!("({b})")
+                } else {
+                    b.to_string()
+                };
+                write!(f, "{l}{o}{r}")
+            }
+            ExprKind::Call(n, a) => write!(f, "{n}({a})"),
+        }
+    }
+}
+
+/// Byte offset → 1-based (line, column) in `src`.
+pub fn line_col(src: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(src.len());
+    let before = &src[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+impl Expr {
+    /// The same expression with every number replaced by `f(number)`.
+    pub fn map_numbers(&self, f: &impl Fn(&BigRational) -> BigRational) -> Expr {
+        let kind = match &self.kind {
+            ExprKind::Number(r) => ExprKind::Number(f(r)),
+            ExprKind::Symbol(s) => ExprKind::Symbol(s.clone()),
+            ExprKind::Neg(a) => ExprKind::Neg(Box::new(a.map_numbers(f))),
+            ExprKind::Binary(op, a, b) => {
+                ExprKind::Binary(*op, Box::new(a.map_numbers(f)), Box::new(b.map_numbers(f)))
+            }
+            ExprKind::Call(n, a) => ExprKind::Call(n.clone(), Box::new(a.map_numbers(f))),
+        };
+        Expr {
+            kind,
+            span: self.span,
+        }
+    }
+
+    /// Whether any number literal is a decimal that is not a simple fraction
+    /// (denominator above `max_den`).
+    pub fn has_inexact_decimals(&self, max_den: u64) -> bool {
+        let mut found = false;
+        self.walk(&mut |e| {
+            if let ExprKind::Number(r) = &e.kind
+                && r.denom() > &BigInt::from(max_den)
+            {
+                found = true;
+            }
+        });
+        found
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimals_stay_exact() {
+        let e = parse("0.17").unwrap();
+        assert_eq!(
+            e.kind,
+            ExprKind::Number(BigRational::new(17.into(), 100.into()))
+        );
+    }
+
+    #[test]
+    fn precedence_and_power_sign() {
+        let env: HashMap<String, f64> = [("x".to_string(), 2.0)].into();
+        assert_eq!(parse("-x^2").unwrap().eval(&env).unwrap(), -4.0);
+        assert_eq!(parse("x^-1").unwrap().eval(&env).unwrap(), 0.5);
+        assert_eq!(parse("2^3^2").unwrap().eval(&env).unwrap(), 512.0);
+        assert_eq!(parse("1-2-3").unwrap().eval(&env).unwrap(), -4.0);
+        assert_eq!(parse("8/2/2").unwrap().eval(&env).unwrap(), 2.0);
+    }
+
+    #[test]
+    fn errors_carry_offsets() {
+        assert_eq!(parse("x + * y").unwrap_err().offset, 4);
+        assert_eq!(parse("sinh(x)").unwrap_err().offset, 0);
+        assert_eq!(parse("(x").unwrap_err().offset, 2);
+        assert_eq!(parse("x $").unwrap_err().offset, 2);
+    }
+
+    #[test]
+    fn nearest_rationals() {
+        let r = |p: i64, q: i64| BigRational::new(p.into(), q.into());
+        assert_eq!(nearest_simple_rational(&r(17, 100), 12), r(1, 6));
+        assert_eq!(nearest_simple_rational(&r(33, 100), 12), r(1, 3));
+        assert_eq!(nearest_simple_rational(&r(-1, 2), 12), r(-1, 2));
+    }
+
+    #[test]
+    fn line_col_counts_from_one() {
+        assert_eq!(line_col("ab\ncd", 4), (2, 2));
+        assert_eq!(line_col("ab", 0), (1, 1));
+    }
+}

@@ -1,0 +1,104 @@
+//! The `pendula` command line.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use pendula::cli;
+use pendula::report::Format;
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "pendula",
+    version,
+    about = "Symbolic-numeric derivations for Lagrangian mechanics"
+)]
+struct Args {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Fmt {
+    Text,
+    Latex,
+    Json,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Derive the equations of motion and their series in 1/mu.
+    Derive {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Highest order of the series in 1/mu.
+        #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
+        order: i64,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Fmt::Text)]
+        format: Fmt,
+        /// Compare every variant with the paper's printed equations (derivations/paper/).
+        #[arg(long)]
+        compare_paper: bool,
+        /// Write the document to FILE (atomically) instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Regenerate the report of every bundled model.
+    Reproduce {
+        /// Output directory.
+        #[arg(long, default_value = "report")]
+        out: PathBuf,
+        /// Directory of model files.
+        #[arg(long, default_value = "derivations")]
+        derivations: PathBuf,
+        /// Order of the series.
+        #[arg(long, default_value_t = 3)]
+        order: i64,
+    },
+}
+
+fn main() {
+    let args = Args::parse();
+    let _lock = match cli::symbolica_lock() {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("pendula: cannot take the Symbolica lock: {e}");
+            std::process::exit(2);
+        }
+    };
+    let result = match args.command {
+        Command::Derive {
+            model,
+            variant,
+            order,
+            format,
+            compare_paper,
+            out,
+        } => {
+            let f = match format {
+                Fmt::Text => Format::Text,
+                Fmt::Latex => Format::Latex,
+                Fmt::Json => Format::Json,
+            };
+            cli::run_derive(
+                &model,
+                variant.as_deref(),
+                order,
+                f,
+                compare_paper,
+                out.as_deref(),
+            )
+        }
+        Command::Reproduce {
+            out,
+            derivations,
+            order,
+        } => cli::run_reproduce(&derivations, &out, order),
+    };
+    if let Err(e) = result {
+        eprintln!("pendula: {e}");
+        std::process::exit(2);
+    }
+}

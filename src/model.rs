@@ -1,0 +1,906 @@
+//! Stage 1: model files (`derivations/*.toml`) → a validated [`Model`].
+//!
+//! The file format is documented in `derivations/README.md`. Every expression
+//! is parsed once; an error names the file, the field and the `line:column`
+//! of the offending text.
+
+use crate::expr::{self, Expr};
+use serde::Deserialize;
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+/// An error in a model file: one line, with file, field and position.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{file}:{line}:{column}: {field}: {message}")]
+pub struct ModelError {
+    /// The model file.
+    pub file: String,
+    /// 1-based line (0 when the error concerns the whole file).
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// The field, e.g. `bodies[0].position[1]`.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// A parsed expression together with where it came from.
+#[derive(Clone, Debug)]
+pub struct Located {
+    /// The expression.
+    pub expr: Expr,
+    /// Field name for messages.
+    pub field: String,
+    /// Byte offset of the expression text in the file.
+    pub offset: usize,
+    /// The text as written.
+    pub text: String,
+}
+
+/// A body of the model.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// Name (for messages and reports).
+    pub name: String,
+    /// Mass.
+    pub mass: Located,
+    /// Position of the centre of mass, one expression per axis.
+    pub position: Vec<Located>,
+    /// Rigid bodies: orientation angle and moment of inertia about the centre.
+    pub rotation: Option<(Located, Located)>,
+}
+
+/// A potential-energy term.
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)]
+pub enum Potential {
+    /// Uniform gravity of strength `g` acting along the unit vector `direction`:
+    /// `V = −Σ m g (direction · r)`.
+    Gravity {
+        /// Strength.
+        g: Located,
+        /// Unit vector along which gravity pulls.
+        direction: Vec<Located>,
+    },
+    /// A linear spring `V = ½ k (L − L₀)²`.
+    Spring {
+        /// Stiffness k.
+        stiffness: Located,
+        /// Rest length L₀.
+        rest_length: Located,
+        /// Length L (given, or |to − from|).
+        length: SpringLength,
+    },
+    /// A free-form potential term.
+    Expression(Located),
+}
+
+/// How a spring's length is given.
+#[derive(Clone, Debug)]
+pub enum SpringLength {
+    /// An expression for the length.
+    Given(Located),
+    /// Between two points.
+    Between(Vec<Located>, Vec<Located>),
+}
+
+/// The nondimensional scaling.
+#[derive(Clone, Debug)]
+pub struct Scaling {
+    /// Name of the new time.
+    pub time: String,
+    /// κ in τ = κ t.
+    pub time_factor: Located,
+    /// The large parameter μ.
+    pub large_parameter: String,
+    /// Parameters of the scaled equations.
+    pub parameters: Vec<String>,
+    /// Substitutions of physical parameters, applied until none is left.
+    pub substitute: BTreeMap<String, Located>,
+    /// Physical coordinate → (scaled name, expression in the scaled coordinate).
+    pub coordinates: Vec<(String, String, Located)>,
+}
+
+/// A named variant: overrides applied to the base model.
+#[derive(Clone, Debug)]
+pub struct Variant {
+    /// What the variant assumes.
+    pub description: String,
+    /// Replacement potential terms (when given).
+    pub potentials: Option<Vec<Potential>>,
+    /// Extra/overriding substitutions of the scaling.
+    pub substitute: BTreeMap<String, Located>,
+    /// Keep only the orders `≤ truncate` of the series.
+    pub truncate: Option<i64>,
+}
+
+/// A known textbook acceleration to check the derivation against.
+#[derive(Clone, Debug)]
+pub struct Check {
+    /// Physical coordinate.
+    pub coordinate: String,
+    /// Its acceleration (second time derivative) in physical variables.
+    pub acceleration: Located,
+}
+
+/// A validated model.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// Model name.
+    pub name: String,
+    /// One-paragraph description.
+    pub description: String,
+    /// Source file.
+    pub file: PathBuf,
+    /// File text (for positions).
+    pub source: String,
+    /// Time symbol.
+    pub time: String,
+    /// Physical generalized coordinates.
+    pub coordinates: Vec<String>,
+    /// Physical parameters.
+    pub parameters: Vec<String>,
+    /// Bodies.
+    pub bodies: Vec<Body>,
+    /// Potential terms.
+    pub potentials: Vec<Potential>,
+    /// Scaling to nondimensional form.
+    pub scaling: Scaling,
+    /// Name of the base variant.
+    pub default_variant: String,
+    /// Further variants.
+    pub variants: BTreeMap<String, Variant>,
+    /// Known answers.
+    pub checks: Vec<Check>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawModel {
+    name: Spanned<String>,
+    #[serde(default)]
+    description: String,
+    time: Spanned<String>,
+    coordinates: Spanned<Vec<Spanned<String>>>,
+    parameters: Spanned<Vec<Spanned<String>>>,
+    bodies: Spanned<Vec<RawBody>>,
+    #[serde(default)]
+    potentials: Vec<RawPotential>,
+    scaling: Spanned<RawScaling>,
+    #[serde(default)]
+    default_variant: Option<Spanned<String>>,
+    #[serde(default)]
+    variants: BTreeMap<String, RawVariant>,
+    #[serde(default)]
+    checks: Vec<RawCheck>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBody {
+    name: String,
+    mass: Spanned<String>,
+    position: Spanned<Vec<Spanned<String>>>,
+    angle: Option<Spanned<String>>,
+    inertia: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPotential {
+    kind: Spanned<String>,
+    g: Option<Spanned<String>>,
+    direction: Option<Spanned<Vec<Spanned<String>>>>,
+    stiffness: Option<Spanned<String>>,
+    rest_length: Option<Spanned<String>>,
+    length: Option<Spanned<String>>,
+    from: Option<Spanned<Vec<Spanned<String>>>>,
+    to: Option<Spanned<Vec<Spanned<String>>>>,
+    #[serde(rename = "V")]
+    v: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScaling {
+    time: Spanned<String>,
+    time_factor: Spanned<String>,
+    large_parameter: Spanned<String>,
+    parameters: Spanned<Vec<Spanned<String>>>,
+    #[serde(default)]
+    substitute: BTreeMap<String, Spanned<String>>,
+    #[serde(default)]
+    coordinates: BTreeMap<String, Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVariant {
+    #[serde(default)]
+    description: String,
+    potentials: Option<Vec<RawPotential>>,
+    #[serde(default)]
+    substitute: BTreeMap<String, Spanned<String>>,
+    truncate: Option<Spanned<i64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCheck {
+    coordinate: Spanned<String>,
+    acceleration: Spanned<String>,
+}
+
+/// Names no model may declare.
+const RESERVED: &[&str] = &["pi", "e", "i", "E", "I"];
+
+struct Ctx<'a> {
+    file: String,
+    src: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, offset: Option<usize>, field: &str, message: impl Into<String>) -> ModelError {
+        let (line, column) = offset.map_or((0, 0), |o| expr::line_col(self.src, o));
+        ModelError {
+            file: self.file.clone(),
+            line,
+            column,
+            field: field.to_string(),
+            message: message.into(),
+        }
+    }
+
+    /// Parse the expression in a string field. Offsets inside the string map to
+    /// the file assuming a basic one-line string (one opening quote).
+    fn expr(&self, s: &Spanned<String>, field: &str) -> Result<Located, ModelError> {
+        let base = s.span().start + 1;
+        expr::parse(s.get_ref())
+            .map(|e| Located {
+                expr: e,
+                field: field.to_string(),
+                offset: base,
+                text: s.get_ref().clone(),
+            })
+            .map_err(|e| {
+                self.err(
+                    Some(base + e.offset),
+                    field,
+                    format!("{} in '{}'", e.message, s.get_ref()),
+                )
+            })
+    }
+
+    fn name(&self, s: &Spanned<String>, field: &str) -> Result<String, ModelError> {
+        let n = s.get_ref();
+        let ok = !n.is_empty()
+            && n.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+            && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !ok {
+            return Err(self.err(
+                Some(s.span().start),
+                field,
+                format!("'{n}' is not a valid name (letters, digits, '_', starting with a letter)"),
+            ));
+        }
+        if n.ends_with("_t") || n.ends_with("_tt") || n.starts_with("pendula_") {
+            return Err(self.err(
+                Some(s.span().start),
+                field,
+                format!("'{n}' is reserved: names ending in _t/_tt denote time derivatives"),
+            ));
+        }
+        if RESERVED.contains(&n.as_str()) || expr::FUNCTIONS.contains(&n.as_str()) {
+            return Err(self.err(
+                Some(s.span().start),
+                field,
+                format!("'{n}' is a reserved name"),
+            ));
+        }
+        Ok(n.clone())
+    }
+
+    fn check_symbols(
+        &self,
+        l: &Located,
+        allowed: &BTreeSet<String>,
+        what: &str,
+    ) -> Result<(), ModelError> {
+        for (s, span) in l.expr.symbols() {
+            if !allowed.contains(&s) {
+                return Err(self.err(
+                    Some(l.offset + span.0),
+                    &l.field,
+                    format!("unknown symbol '{s}' ({what})"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn vector(
+        &self,
+        v: &Spanned<Vec<Spanned<String>>>,
+        field: &str,
+        dim: Option<usize>,
+    ) -> Result<Vec<Located>, ModelError> {
+        if v.get_ref().is_empty() {
+            return Err(self.err(Some(v.span().start), field, "empty vector"));
+        }
+        if let Some(d) = dim
+            && v.get_ref().len() != d
+        {
+            return Err(self.err(
+                Some(v.span().start),
+                field,
+                format!(
+                    "has {} components, the bodies' positions have {d}",
+                    v.get_ref().len()
+                ),
+            ));
+        }
+        v.get_ref()
+            .iter()
+            .enumerate()
+            .map(|(i, s)| self.expr(s, &format!("{field}[{i}]")))
+            .collect()
+    }
+
+    fn potentials(
+        &self,
+        raw: &[RawPotential],
+        prefix: &str,
+        dim: usize,
+        allowed: &BTreeSet<String>,
+    ) -> Result<Vec<Potential>, ModelError> {
+        let what = "not the time, a coordinate or a parameter";
+        raw.iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let f = format!("{prefix}[{i}]");
+                let kind = p.kind.get_ref().as_str();
+                let koff = Some(p.kind.span().start);
+                let need = |v: &Option<Spanned<String>>, name: &str| {
+                    v.clone().ok_or_else(|| {
+                        self.err(koff, &f, format!("a '{kind}' potential needs '{name}'"))
+                    })
+                };
+                let allowed_fields: &[&str] = match kind {
+                    "gravity" => &["g", "direction"],
+                    "spring" => &["stiffness", "rest_length", "length", "from", "to"],
+                    "expression" => &["V"],
+                    _ => return Err(self.err(
+                        koff,
+                        &format!("{f}.kind"),
+                        format!(
+                            "unknown potential kind '{kind}' (known: gravity, spring, expression)"
+                        ),
+                    )),
+                };
+                let present = [
+                    ("g", p.g.is_some()),
+                    ("direction", p.direction.is_some()),
+                    ("stiffness", p.stiffness.is_some()),
+                    ("rest_length", p.rest_length.is_some()),
+                    ("length", p.length.is_some()),
+                    ("from", p.from.is_some()),
+                    ("to", p.to.is_some()),
+                    ("V", p.v.is_some()),
+                ];
+                if let Some((extra, _)) = present
+                    .iter()
+                    .find(|(n, there)| *there && !allowed_fields.contains(n))
+                {
+                    return Err(self.err(
+                        koff,
+                        &f,
+                        format!("field '{extra}' does not belong to a '{kind}' potential"),
+                    ));
+                }
+                let out = match kind {
+                    "gravity" => Potential::Gravity {
+                        g: self.expr(&need(&p.g, "g")?, &format!("{f}.g"))?,
+                        direction: match &p.direction {
+                            Some(d) => self.vector(d, &format!("{f}.direction"), Some(dim))?,
+                            None => {
+                                return Err(self.err(
+                                    koff,
+                                    &f,
+                                    "a 'gravity' potential needs 'direction'",
+                                ));
+                            }
+                        },
+                    },
+                    "spring" => {
+                        let stiffness = need(&p.stiffness, "stiffness")?;
+                        let rest_length = need(&p.rest_length, "rest_length")?;
+                        let length = match (&p.length, &p.from, &p.to) {
+                            (Some(l), None, None) => {
+                                SpringLength::Given(self.expr(l, &format!("{f}.length"))?)
+                            }
+                            (None, Some(a), Some(b)) => SpringLength::Between(
+                                self.vector(a, &format!("{f}.from"), Some(dim))?,
+                                self.vector(b, &format!("{f}.to"), Some(dim))?,
+                            ),
+                            _ => {
+                                return Err(self.err(
+                                    koff,
+                                    &f,
+                                    "a spring needs either 'length' or both 'from' and 'to'",
+                                ));
+                            }
+                        };
+                        Potential::Spring {
+                            stiffness: self.expr(&stiffness, &format!("{f}.stiffness"))?,
+                            rest_length: self.expr(&rest_length, &format!("{f}.rest_length"))?,
+                            length,
+                        }
+                    }
+                    _ => Potential::Expression(self.expr(&need(&p.v, "V")?, &format!("{f}.V"))?),
+                };
+                for l in potential_exprs(&out) {
+                    self.check_symbols(l, allowed, what)?;
+                }
+                Ok(out)
+            })
+            .collect()
+    }
+}
+
+/// All expressions of a potential term.
+pub fn potential_exprs(p: &Potential) -> Vec<&Located> {
+    match p {
+        Potential::Gravity { g, direction } => std::iter::once(g).chain(direction).collect(),
+        Potential::Spring {
+            stiffness,
+            rest_length,
+            length,
+        } => {
+            let mut v = vec![stiffness, rest_length];
+            match length {
+                SpringLength::Given(l) => v.push(l),
+                SpringLength::Between(a, b) => v.extend(a.iter().chain(b)),
+            }
+            v
+        }
+        Potential::Expression(l) => vec![l],
+    }
+}
+
+impl Model {
+    /// Read and validate a model file.
+    pub fn load(path: &Path) -> Result<Model, ModelError> {
+        let file = path.display().to_string();
+        let whole = |m: String| ModelError {
+            file: file.clone(),
+            line: 0,
+            column: 0,
+            field: "file".into(),
+            message: m,
+        };
+        if path.is_dir() {
+            return Err(whole("is a directory, not a model file".into()));
+        }
+        let src = std::fs::read_to_string(path).map_err(|e| whole(format!("cannot read: {e}")))?;
+        Model::from_source(&src, path)
+    }
+
+    /// Validate a model from its text (`path` is used in messages).
+    pub fn from_source(src: &str, path: &Path) -> Result<Model, ModelError> {
+        let cx = Ctx {
+            file: path.display().to_string(),
+            src,
+        };
+        let raw: RawModel = toml::from_str(src).map_err(|e| {
+            let off = e.span().map(|s| s.start);
+            let msg = e
+                .message()
+                .lines()
+                .next()
+                .unwrap_or("invalid TOML")
+                .to_string();
+            cx.err(off, "toml", msg)
+        })?;
+        let name = raw.name.get_ref().clone();
+        let time = cx.name(&raw.time, "time")?;
+        let mut declared: BTreeMap<String, String> = BTreeMap::new();
+        let mut declare = |n: &str, field: &str, off: usize| -> Result<(), ModelError> {
+            if let Some(prev) = declared.insert(n.to_string(), field.to_string()) {
+                return Err(cx.err(
+                    Some(off),
+                    field,
+                    format!("'{n}' is already declared in {prev}"),
+                ));
+            }
+            Ok(())
+        };
+        declare(&time, "time", raw.time.span().start)?;
+        if raw.coordinates.get_ref().is_empty() {
+            return Err(cx.err(
+                Some(raw.coordinates.span().start),
+                "coordinates",
+                "a model needs at least one coordinate",
+            ));
+        }
+        let mut coordinates = Vec::new();
+        for (i, c) in raw.coordinates.get_ref().iter().enumerate() {
+            let f = format!("coordinates[{i}]");
+            let n = cx.name(c, &f)?;
+            declare(&n, &f, c.span().start)?;
+            coordinates.push(n);
+        }
+        let mut parameters = Vec::new();
+        for (i, c) in raw.parameters.get_ref().iter().enumerate() {
+            let f = format!("parameters[{i}]");
+            let n = cx.name(c, &f)?;
+            declare(&n, &f, c.span().start)?;
+            parameters.push(n);
+        }
+        let physical: BTreeSet<String> = std::iter::once(time.clone())
+            .chain(coordinates.iter().cloned())
+            .chain(parameters.iter().cloned())
+            .collect();
+        let what = "not the time, a coordinate or a parameter";
+
+        if raw.bodies.get_ref().is_empty() {
+            return Err(cx.err(
+                Some(raw.bodies.span().start),
+                "bodies",
+                "a model needs at least one body",
+            ));
+        }
+        let dim = raw.bodies.get_ref()[0].position.get_ref().len();
+        let mut bodies = Vec::new();
+        for (i, b) in raw.bodies.get_ref().iter().enumerate() {
+            let f = format!("bodies[{i}]");
+            let mass = cx.expr(&b.mass, &format!("{f}.mass"))?;
+            let position = cx.vector(&b.position, &format!("{f}.position"), Some(dim))?;
+            let rotation = match (&b.angle, &b.inertia) {
+                (Some(a), Some(j)) => Some((
+                    cx.expr(a, &format!("{f}.angle"))?,
+                    cx.expr(j, &format!("{f}.inertia"))?,
+                )),
+                (None, None) => None,
+                (Some(a), None) => {
+                    return Err(cx.err(
+                        Some(a.span().start),
+                        &format!("{f}.angle"),
+                        "a rigid body needs both 'angle' and 'inertia'",
+                    ));
+                }
+                (None, Some(j)) => {
+                    return Err(cx.err(
+                        Some(j.span().start),
+                        &format!("{f}.inertia"),
+                        "a rigid body needs both 'angle' and 'inertia'",
+                    ));
+                }
+            };
+            for l in std::iter::once(&mass)
+                .chain(&position)
+                .chain(rotation.iter().flat_map(|(a, j)| [a, j]))
+            {
+                cx.check_symbols(l, &physical, what)?;
+            }
+            bodies.push(Body {
+                name: b.name.clone(),
+                mass,
+                position,
+                rotation,
+            });
+        }
+        let potentials = cx.potentials(&raw.potentials, "potentials", dim, &physical)?;
+
+        // Every coordinate must enter the kinetic or potential energy.
+        let mut used = BTreeSet::new();
+        for b in &bodies {
+            for l in b.position.iter().chain(b.rotation.iter().map(|r| &r.0)) {
+                used.extend(l.expr.symbols().into_iter().map(|s| s.0));
+            }
+        }
+        for p in &potentials {
+            for l in potential_exprs(p) {
+                used.extend(l.expr.symbols().into_iter().map(|s| s.0));
+            }
+        }
+        for (i, c) in coordinates.iter().enumerate() {
+            if !used.contains(c) {
+                let off = raw.coordinates.get_ref()[i].span().start;
+                return Err(cx.err(
+                    Some(off),
+                    &format!("coordinates[{i}]"),
+                    format!("coordinate '{c}' appears in no position, angle or potential"),
+                ));
+            }
+        }
+
+        let scaling = scaling(&cx, raw.scaling.get_ref(), &time, &coordinates, &parameters)?;
+
+        let mut variants = BTreeMap::new();
+        let default_variant = raw
+            .default_variant
+            .as_ref()
+            .map_or("exact".to_string(), |s| s.get_ref().clone());
+        let scaled_names: BTreeSet<String> = scaling.parameters.iter().cloned().collect();
+        for (vname, v) in &raw.variants {
+            let f = format!("variants.{vname}");
+            if *vname == default_variant {
+                return Err(cx.err(
+                    None,
+                    &f,
+                    format!("'{vname}' is the name of the base variant"),
+                ));
+            }
+            let potentials = match &v.potentials {
+                Some(p) => Some(cx.potentials(p, &format!("{f}.potentials"), dim, &physical)?),
+                None => None,
+            };
+            let substitute = substitutions(
+                &cx,
+                &v.substitute,
+                &format!("{f}.substitute"),
+                &parameters,
+                &scaled_names,
+                &physical,
+            )?;
+            let truncate = match &v.truncate {
+                Some(t) if *t.get_ref() < 0 => {
+                    return Err(cx.err(
+                        Some(t.span().start),
+                        &format!("{f}.truncate"),
+                        "must be a non-negative order",
+                    ));
+                }
+                Some(t) => Some(*t.get_ref()),
+                None => None,
+            };
+            variants.insert(
+                vname.clone(),
+                Variant {
+                    description: v.description.clone(),
+                    potentials,
+                    substitute,
+                    truncate,
+                },
+            );
+        }
+
+        let mut checks = Vec::new();
+        for (i, c) in raw.checks.iter().enumerate() {
+            let f = format!("checks[{i}]");
+            if !coordinates.contains(c.coordinate.get_ref()) {
+                return Err(cx.err(
+                    Some(c.coordinate.span().start),
+                    &format!("{f}.coordinate"),
+                    format!("'{}' is not a coordinate", c.coordinate.get_ref()),
+                ));
+            }
+            let a = cx.expr(&c.acceleration, &format!("{f}.acceleration"))?;
+            let allowed: BTreeSet<String> = physical
+                .iter()
+                .cloned()
+                .chain(coordinates.iter().map(|q| format!("{q}_t")))
+                .collect();
+            cx.check_symbols(&a, &allowed, "not a physical symbol or velocity")?;
+            checks.push(Check {
+                coordinate: c.coordinate.get_ref().clone(),
+                acceleration: a,
+            });
+        }
+
+        Ok(Model {
+            name,
+            description: raw.description,
+            file: path.to_path_buf(),
+            source: src.to_string(),
+            time,
+            coordinates,
+            parameters,
+            bodies,
+            potentials,
+            scaling,
+            default_variant,
+            variants,
+            checks,
+        })
+    }
+
+    /// All variant names, the base one first.
+    pub fn variant_names(&self) -> Vec<String> {
+        std::iter::once(self.default_variant.clone())
+            .chain(self.variants.keys().cloned())
+            .collect()
+    }
+
+    /// An error about this model's file.
+    pub fn error_at(
+        &self,
+        l: Option<&Located>,
+        field: &str,
+        message: impl Into<String>,
+    ) -> ModelError {
+        let (line, column) = l.map_or((0, 0), |l| expr::line_col(&self.source, l.offset));
+        ModelError {
+            file: self.file.display().to_string(),
+            line,
+            column,
+            field: l.map_or(field.to_string(), |l| l.field.clone()),
+            message: message.into(),
+        }
+    }
+}
+
+fn substitutions(
+    cx: &Ctx,
+    raw: &BTreeMap<String, Spanned<String>>,
+    field: &str,
+    parameters: &[String],
+    scaled: &BTreeSet<String>,
+    physical: &BTreeSet<String>,
+) -> Result<BTreeMap<String, Located>, ModelError> {
+    let allowed: BTreeSet<String> = physical.union(scaled).cloned().collect();
+    let mut out = BTreeMap::new();
+    for (k, v) in raw {
+        let f = format!("{field}.{k}");
+        if !parameters.contains(k) {
+            return Err(cx.err(
+                Some(v.span().start),
+                &f,
+                format!("'{k}' is not a physical parameter"),
+            ));
+        }
+        let l = cx.expr(v, &f)?;
+        cx.check_symbols(&l, &allowed, "not a physical or scaled parameter")?;
+        out.insert(k.clone(), l);
+    }
+    Ok(out)
+}
+
+fn scaling(
+    cx: &Ctx,
+    s: &RawScaling,
+    time: &str,
+    coordinates: &[String],
+    parameters: &[String],
+) -> Result<Scaling, ModelError> {
+    let tname = cx.name(&s.time, "scaling.time")?;
+    let mut scaled_params = Vec::new();
+    for (i, p) in s.parameters.get_ref().iter().enumerate() {
+        let n = cx.name(p, &format!("scaling.parameters[{i}]"))?;
+        if n == tname || coordinates.contains(&n) || n == time {
+            return Err(cx.err(
+                Some(p.span().start),
+                &format!("scaling.parameters[{i}]"),
+                format!("'{n}' is the time or a coordinate"),
+            ));
+        }
+        scaled_params.push(n);
+    }
+    let mu = s.large_parameter.get_ref().clone();
+    if !scaled_params.contains(&mu) {
+        return Err(cx.err(
+            Some(s.large_parameter.span().start),
+            "scaling.large_parameter",
+            format!("'{mu}' is not one of scaling.parameters"),
+        ));
+    }
+    let physical: BTreeSet<String> = std::iter::once(time.to_string())
+        .chain(coordinates.iter().cloned())
+        .chain(parameters.iter().cloned())
+        .collect();
+    let scaled: BTreeSet<String> = scaled_params.iter().cloned().collect();
+    let time_factor = cx.expr(&s.time_factor, "scaling.time_factor")?;
+    let params: BTreeSet<String> = parameters
+        .iter()
+        .cloned()
+        .chain(scaled.iter().cloned())
+        .collect();
+    cx.check_symbols(&time_factor, &params, "not a parameter")?;
+    let substitute = substitutions(
+        cx,
+        &s.substitute,
+        "scaling.substitute",
+        parameters,
+        &scaled,
+        &physical,
+    )?;
+    let mut coords = Vec::new();
+    let mut new_names = BTreeSet::new();
+    for (k, v) in &s.coordinates {
+        let f = format!("scaling.coordinates.{k}");
+        if !coordinates.contains(k) {
+            return Err(cx.err(
+                Some(v.span().start),
+                &f,
+                format!("'{k}' is not a coordinate"),
+            ));
+        }
+        let l = cx.expr(v, &f)?;
+        let fresh: Vec<_> = l
+            .expr
+            .symbols()
+            .into_iter()
+            .filter(|(n, _)| !params.contains(n))
+            .collect();
+        let [(new, _)] = fresh.as_slice() else {
+            return Err(cx.err(
+                Some(v.span().start),
+                &f,
+                "the scaling must contain exactly one new coordinate name besides parameters",
+            ));
+        };
+        if (coordinates.contains(new) && new != k)
+            || *new == tname
+            || !new_names.insert(new.clone())
+        {
+            return Err(cx.err(
+                Some(v.span().start),
+                &f,
+                format!("scaled name '{new}' clashes with another name"),
+            ));
+        }
+        coords.push((k.clone(), new.clone(), l));
+    }
+    for c in coordinates {
+        if !s.coordinates.contains_key(c) {
+            if !new_names.insert(c.clone()) {
+                return Err(cx.err(
+                    Some(s.parameters.span().start),
+                    "scaling.coordinates",
+                    format!("'{c}' is used twice"),
+                ));
+            }
+            coords.push((
+                c.clone(),
+                c.clone(),
+                Located {
+                    expr: expr::parse(c).expect("name"),
+                    field: "scaling.coordinates".into(),
+                    offset: 0,
+                    text: c.clone(),
+                },
+            ));
+        }
+    }
+    // keep the order of the model's coordinates
+    coords.sort_by_key(|(k, _, _)| coordinates.iter().position(|c| c == k));
+    Ok(Scaling {
+        time: tname,
+        time_factor,
+        large_parameter: mu,
+        parameters: scaled_params,
+        substitute,
+        coordinates: coords,
+    })
+}
+
+impl Model {
+    /// The model with a variant's overrides applied, and the variant's truncation order.
+    pub fn with_variant(&self, name: &str) -> Result<(Model, Option<i64>), ModelError> {
+        if name == self.default_variant {
+            return Ok((self.clone(), None));
+        }
+        let Some(v) = self.variants.get(name) else {
+            return Err(ModelError {
+                file: self.file.display().to_string(),
+                line: 0,
+                column: 0,
+                field: "variants".into(),
+                message: format!(
+                    "no variant '{name}' (known: {})",
+                    self.variant_names().join(", ")
+                ),
+            });
+        };
+        let mut m = self.clone();
+        if let Some(p) = &v.potentials {
+            m.potentials = p.clone();
+        }
+        for (k, e) in &v.substitute {
+            m.scaling.substitute.insert(k.clone(), e.clone());
+        }
+        Ok((m, v.truncate))
+    }
+}

@@ -1,0 +1,291 @@
+//! Documents of a derivation: plain text, LaTeX and JSON (schema in DESIGN.md).
+
+use crate::derive::Derivation;
+use crate::lagrangian::{acceleration, velocity};
+use crate::symbolic::{Printer, Style, latex_name};
+use serde_json::json;
+use symbolica::atom::{Atom, AtomCore};
+
+/// Output formats of `derive`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Plain text.
+    Text,
+    /// LaTeX (amsmath `align*`).
+    Latex,
+    /// JSON.
+    Json,
+}
+
+fn printers(d: &Derivation) -> (Printer, Printer) {
+    let m = &d.model;
+    let physical = Printer::new(
+        m.coordinates
+            .iter()
+            .flat_map(|q| [q.clone(), velocity(q), acceleration(q)]),
+    );
+    let s = &d.scaled;
+    let scaled = Printer::new(
+        s.coordinates
+            .iter()
+            .flat_map(|q| [q.clone(), velocity(q), acceleration(q)]),
+    );
+    (physical, scaled)
+}
+
+fn mu_power(mu: &str, k: i64, style: Style) -> String {
+    match (style, k) {
+        (_, 0) => String::new(),
+        (Style::Plain, k) => format!("{mu}^{}", -k),
+        (Style::Latex, k) => format!("{}^{{{}}}", latex_name(mu), -k),
+    }
+}
+
+/// `Σₖ μ⁻ᵏ cₖ` as text, each coefficient in parentheses when it is a sum.
+pub fn series_text(p: &Printer, mu: &str, terms: &[(i64, Atom)], style: Style) -> String {
+    if terms.is_empty() {
+        return "0".into();
+    }
+    let mut out = String::new();
+    for (i, (k, c)) in terms.iter().enumerate() {
+        let body = p.print(c, style);
+        let single = !body[1..].contains(" + ") && !body[1..].contains(" - ");
+        let (neg, body) = match body.strip_prefix('-') {
+            Some(b) if single => (true, b.to_string()),
+            _ => (false, body.clone()),
+        };
+        let sep = match (i, neg) {
+            (0, true) => "-".to_string(),
+            (0, false) => String::new(),
+            (_, true) => " - ".into(),
+            (_, false) => " + ".into(),
+        };
+        let pw = mu_power(mu, *k, style);
+        // a leading rational coefficient goes before the power of μ
+        let (coef, body) = match (single, style) {
+            (true, Style::Plain) if body.starts_with(|c: char| c.is_ascii_digit()) => {
+                match body.split_once('*') {
+                    Some((c, rest)) => (format!("{c}*"), rest.to_string()),
+                    None => (String::new(), body),
+                }
+            }
+            (true, Style::Latex)
+                if body.starts_with("\\frac{")
+                    && body[6..].starts_with(|c: char| c.is_ascii_digit()) =>
+            {
+                match body.split_once("} ") {
+                    Some((c, rest)) if c.matches('{').count() == 2 => {
+                        (format!("{c}}} "), rest.to_string())
+                    }
+                    _ => (String::new(), body),
+                }
+            }
+            _ => (String::new(), body),
+        };
+        let term = match (style, pw.is_empty(), single) {
+            (_, true, _) => format!("{coef}{body}"),
+            (Style::Plain, false, true) => format!("{coef}{pw}*{body}"),
+            (Style::Plain, false, false) => format!("{pw}*({body})"),
+            (Style::Latex, false, true) => format!("{coef}{pw} {body}"),
+            (Style::Latex, false, false) => format!("{pw} \\left({body}\\right)"),
+        };
+        out.push_str(&sep);
+        out.push_str(&term);
+    }
+    out
+}
+
+/// The left-hand side qᵢ'' − Σⱼ Kᵢⱼ qⱼ of the quasilinear form.
+fn lhs(d: &Derivation, p: &Printer, i: usize, style: Style) -> String {
+    let s = &d.scaled;
+    let q = &s.coordinates[i];
+    let mut acc = crate::symbolic::var(&acceleration(q));
+    for (j, k) in d.quasilinear.stiffness[i].iter().enumerate() {
+        acc -= k * crate::symbolic::var(&s.coordinates[j]);
+    }
+    let printed = p.print(&acc.expand(), style);
+    // put the acceleration first
+    let a = match style {
+        Style::Plain => acceleration(q),
+        Style::Latex => latex_name(&acceleration(q)),
+    };
+    match printed.find(&a) {
+        Some(0) | None => printed,
+        Some(_) => {
+            let rest = printed
+                .replace(&format!(" + {a}"), "")
+                .replace(&format!("{a} + "), "");
+            format!("{a} + {rest}").replace("+ -", "- ")
+        }
+    }
+}
+
+/// The whole derivation as plain text.
+pub fn text(d: &Derivation) -> String {
+    let m = &d.model;
+    let s = &d.scaled;
+    let (pp, sp) = printers(d);
+    let mut o = String::new();
+    o += &format!(
+        "# {} — variant {}, order {}\n\n{}\n\n",
+        m.name, d.variant, d.order, m.description
+    );
+    if let Some(v) = m.variants.get(&d.variant) {
+        o += &format!("variant: {}\n", v.description);
+    }
+    o += &format!(
+        "physical: time {}, coordinates {}, parameters {}\n",
+        m.time,
+        m.coordinates.join(", "),
+        m.parameters.join(", ")
+    );
+    let subs: Vec<String> = m
+        .scaling
+        .substitute
+        .iter()
+        .map(|(k, v)| format!("{k} = {}", v.text))
+        .collect();
+    let coords: Vec<String> = m
+        .scaling
+        .coordinates
+        .iter()
+        .map(|(o, _, e)| format!("{o} = {}", e.text))
+        .collect();
+    o += &format!(
+        "scaling: {} = ({})*{}; {}; {}; large parameter {}\n\n",
+        s.time,
+        m.scaling.time_factor.text,
+        m.time,
+        coords.join(", "),
+        subs.join(", "),
+        s.large_parameter
+    );
+    o += &format!(
+        "Lagrangian:\n  T = {}\n  V = {}\n\n",
+        pp.print(&d.lagrangian.kinetic, Style::Plain),
+        pp.print(&d.lagrangian.potential, Style::Plain)
+    );
+    o += "Equations of motion M q_tt = f (physical variables):\n";
+    for (i, qi) in m.coordinates.iter().enumerate() {
+        for (j, qj) in m.coordinates.iter().enumerate() {
+            o += &format!(
+                "  M[{qi},{qj}] = {}\n",
+                pp.print(&d.equations.mass_matrix[i][j], Style::Plain)
+            );
+        }
+    }
+    for (i, qi) in m.coordinates.iter().enumerate() {
+        o += &format!(
+            "  f[{qi}] = {}\n",
+            pp.print(&d.equations.forcing[i], Style::Plain)
+        );
+    }
+    o += "\nExact accelerations (scaled variables):\n";
+    for (q, a) in s.coordinates.iter().zip(&s.accelerations) {
+        o += &format!("  {} = {}\n", acceleration(q), sp.print(a, Style::Plain));
+    }
+    let upto = d.truncate.map_or(d.order, |t| t.min(d.order));
+    o += &format!(
+        "\nQuasilinear form through {}^-{upto}:\n",
+        s.large_parameter
+    );
+    for i in 0..s.coordinates.len() {
+        o += &format!(
+            "  {} = {} + O({}^-{})\n",
+            lhs(d, &sp, i, Style::Plain),
+            series_text(
+                &sp,
+                &s.large_parameter,
+                &d.quasilinear.forcing[i],
+                Style::Plain
+            ),
+            s.large_parameter,
+            upto + 1
+        );
+    }
+    o
+}
+
+/// The derivation as a LaTeX fragment (needs amsmath).
+pub fn latex(d: &Derivation) -> String {
+    let m = &d.model;
+    let s = &d.scaled;
+    let (pp, sp) = printers(d);
+    let mut o = String::new();
+    o += &format!(
+        "% {} — variant {}, order {} (generated by pendula)\n",
+        m.name, d.variant, d.order
+    );
+    o += "\\begin{align*}\n";
+    o += &format!(
+        "T &= {} \\\\\n",
+        pp.print(&d.lagrangian.kinetic, Style::Latex)
+    );
+    o += &format!(
+        "V &= {} \\\\\n",
+        pp.print(&d.lagrangian.potential, Style::Latex)
+    );
+    for (q, a) in s.coordinates.iter().zip(&s.accelerations) {
+        o += &format!(
+            "{} &= {} \\\\\n",
+            latex_name(&acceleration(q)),
+            sp.print(a, Style::Latex)
+        );
+    }
+    let upto = d.truncate.map_or(d.order, |t| t.min(d.order));
+    let n = s.coordinates.len();
+    for i in 0..n {
+        o += &format!(
+            "{} &= {} + O\\left({}^{{-{}}}\\right){}\n",
+            lhs(d, &sp, i, Style::Latex),
+            series_text(
+                &sp,
+                &s.large_parameter,
+                &d.quasilinear.forcing[i],
+                Style::Latex
+            ),
+            latex_name(&s.large_parameter),
+            upto + 1,
+            if i + 1 < n { " \\\\" } else { "" }
+        );
+    }
+    o += "\\end{align*}\n";
+    o
+}
+
+/// The derivation as JSON: `q_tt = Σ_k μ^-k expr_k`.
+pub fn json(d: &Derivation) -> serde_json::Value {
+    let s = &d.scaled;
+    let (_, sp) = printers(d);
+    let accelerations: Vec<_> = s
+        .coordinates
+        .iter()
+        .enumerate()
+        .map(|(i, q)| {
+            json!({
+                "coordinate": q,
+                "exact": sp.print(&s.accelerations[i], Style::Plain),
+                "series": d.series.series[i].iter().map(|(k, c)| json!({"order": k, "expr": sp.print(c, Style::Plain)})).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    json!({
+        "model": d.model.name,
+        "variant": d.variant,
+        "order": d.order,
+        "time": s.time,
+        "large_parameter": s.large_parameter,
+        "parameters": s.parameters,
+        "coordinates": s.coordinates,
+        "accelerations": accelerations,
+    })
+}
+
+/// Render in a format.
+pub fn render(d: &Derivation, f: Format) -> String {
+    match f {
+        Format::Text => text(d),
+        Format::Latex => latex(d),
+        Format::Json => serde_json::to_string_pretty(&json(d)).expect("json") + "\n",
+    }
+}

@@ -1,0 +1,475 @@
+//! Glue to Symbolica: atoms from model expressions, symbol sets, numeric
+//! evaluation, and a canonical printer (plain text and LaTeX).
+//!
+//! Symbolica orders terms by the order in which symbols were first registered
+//! in the process. Everything printed by pendula goes through [`Printer`],
+//! which sorts terms and factors by keys of its own, so output is the same
+//! whatever ran before in the process.
+
+use crate::expr::{self, Expr};
+use std::collections::{BTreeSet, HashMap};
+use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
+
+/// The Symbolica symbol of a pendula name.
+pub fn sym(name: &str) -> Symbol {
+    symbolica::symbol!(name)
+}
+
+/// The atom of a single variable.
+pub fn var(name: &str) -> Atom {
+    Atom::var(sym(name))
+}
+
+/// The atom of a model expression.
+pub fn atom(e: &Expr) -> Atom {
+    let s = e.to_string();
+    symbolica::parse!(&s)
+}
+
+/// Strip the namespace Symbolica prefixes to a symbol name.
+pub fn plain_name(full: &str) -> &str {
+    full.rsplit("::").next().unwrap_or(full)
+}
+
+/// The pendula name of a Symbolica symbol.
+pub fn name_of(s: Symbol) -> String {
+    plain_name(s.get_name()).to_string()
+}
+
+/// Replace a symbol by an expression everywhere.
+pub fn subs(a: &Atom, name: &str, by: &Atom) -> Atom {
+    a.replace(var(name)).with(by.clone())
+}
+
+/// ∂a/∂name.
+pub fn diff(a: &Atom, name: &str) -> Atom {
+    a.derivative(sym(name))
+}
+
+/// The set of symbol names in an atom.
+pub fn symbols(a: &Atom) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    collect(a.as_view(), &mut out);
+    out
+}
+
+fn collect(v: AtomView<'_>, out: &mut BTreeSet<String>) {
+    match v {
+        AtomView::Num(_) => {}
+        AtomView::Var(x) => {
+            out.insert(name_of(x.get_symbol()));
+        }
+        AtomView::Fun(f) => f.iter().for_each(|a| collect(a, out)),
+        AtomView::Pow(p) => {
+            let (b, e) = p.get_base_exp();
+            collect(b, out);
+            collect(e, out);
+        }
+        AtomView::Mul(m) => m.iter().for_each(|a| collect(a, out)),
+        AtomView::Add(s) => s.iter().for_each(|a| collect(a, out)),
+    }
+}
+
+/// The exact value of a numeric atom as a rational, when it is one.
+pub fn rational(v: AtomView<'_>) -> Option<num_rational::BigRational> {
+    let AtomView::Num(_) = v else { return None };
+    let s = v.to_string();
+    match expr::parse(&s).ok()?.kind {
+        expr::ExprKind::Number(r) => Some(r),
+        expr::ExprKind::Neg(inner) => match inner.kind {
+            expr::ExprKind::Number(r) => Some(-r),
+            _ => None,
+        },
+        expr::ExprKind::Binary(expr::BinOp::Div, a, b) => {
+            let num = |e: &Expr| match &e.kind {
+                expr::ExprKind::Number(r) => Some(r.clone()),
+                expr::ExprKind::Neg(i) => match &i.kind {
+                    expr::ExprKind::Number(r) => Some(-r.clone()),
+                    _ => None,
+                },
+                _ => None,
+            };
+            Some(num(&a)? / num(&b)?)
+        }
+        _ => None,
+    }
+}
+
+/// Numeric value of an atom (tree walk, `f64`).
+pub fn eval(a: &Atom, env: &HashMap<String, f64>) -> Result<f64, String> {
+    eval_view(a.as_view(), env)
+}
+
+fn eval_view(v: AtomView<'_>, env: &HashMap<String, f64>) -> Result<f64, String> {
+    use num_traits::ToPrimitive;
+    Ok(match v {
+        AtomView::Num(_) => rational(v)
+            .and_then(|r| r.to_f64())
+            .ok_or_else(|| format!("not a rational number: {v}"))?,
+        AtomView::Var(x) => {
+            let n = name_of(x.get_symbol());
+            let n = n.as_str();
+            match env.get(n) {
+                Some(x) => *x,
+                None if n == "pi" || n == "𝜋" => std::f64::consts::PI,
+                None => return Err(format!("no value for '{n}'")),
+            }
+        }
+        AtomView::Fun(f) => {
+            let name = name_of(f.get_symbol());
+            let args: Vec<f64> = f
+                .iter()
+                .map(|a| eval_view(a, env))
+                .collect::<Result<_, _>>()?;
+            let [x] = args.as_slice() else {
+                return Err(format!("{name} with {} arguments", args.len()));
+            };
+            expr::apply_function(&name, *x)
+        }
+        AtomView::Pow(p) => {
+            let (b, e) = p.get_base_exp();
+            expr::pow_f64(eval_view(b, env)?, eval_view(e, env)?)
+        }
+        AtomView::Mul(m) => m
+            .iter()
+            .map(|a| eval_view(a, env))
+            .product::<Result<f64, _>>()?,
+        AtomView::Add(s) => s
+            .iter()
+            .map(|a| eval_view(a, env))
+            .sum::<Result<f64, _>>()?,
+    })
+}
+
+/// Output style of the [`Printer`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    /// The plain syntax of model files (re-parsable).
+    Plain,
+    /// LaTeX math.
+    Latex,
+}
+
+/// A canonical printer. Terms of a sum are sorted by (degree in the
+/// `dynamic` symbols, text); factors by text. Numbers are exact rationals.
+#[derive(Clone, Debug, Default)]
+pub struct Printer {
+    /// Symbols counted for the degree of a term (coordinates and velocities).
+    pub dynamic: BTreeSet<String>,
+}
+
+struct Term {
+    negative: bool,
+    body: String,
+    degree: usize,
+}
+
+impl Printer {
+    /// A printer that orders terms by their degree in `dynamic`.
+    pub fn new(dynamic: impl IntoIterator<Item = String>) -> Printer {
+        Printer {
+            dynamic: dynamic.into_iter().collect(),
+        }
+    }
+
+    /// Print an atom.
+    pub fn print(&self, a: &Atom, style: Style) -> String {
+        self.view(a.as_view(), style)
+    }
+
+    fn view(&self, v: AtomView<'_>, style: Style) -> String {
+        match v {
+            AtomView::Add(_) => {
+                let mut terms = self.terms(v, style);
+                terms.sort_by(|a, b| {
+                    (a.degree, &a.body, a.negative).cmp(&(b.degree, &b.body, b.negative))
+                });
+                let mut out = String::new();
+                for (i, t) in terms.iter().enumerate() {
+                    match (i, t.negative) {
+                        (0, true) => out.push('-'),
+                        (0, false) => {}
+                        (_, true) => out.push_str(" - "),
+                        (_, false) => out.push_str(" + "),
+                    }
+                    out.push_str(&t.body);
+                }
+                out
+            }
+            _ => {
+                let t = self.term(v, style);
+                if t.negative {
+                    format!("-{}", t.body)
+                } else {
+                    t.body
+                }
+            }
+        }
+    }
+
+    fn terms(&self, v: AtomView<'_>, style: Style) -> Vec<Term> {
+        match v {
+            AtomView::Add(s) => s.iter().map(|t| self.term(t, style)).collect(),
+            _ => vec![self.term(v, style)],
+        }
+    }
+
+    fn degree(&self, v: AtomView<'_>) -> usize {
+        match v {
+            AtomView::Var(x) => usize::from(self.dynamic.contains(&name_of(x.get_symbol()))),
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                let n = rational(e)
+                    .and_then(|r| num_traits::ToPrimitive::to_i64(&r.to_integer()))
+                    .unwrap_or(1);
+                self.degree(b) * n.unsigned_abs() as usize
+            }
+            AtomView::Mul(m) => m.iter().map(|f| self.degree(f)).sum(),
+            AtomView::Fun(f) => f.iter().map(|a| self.degree(a)).max().unwrap_or(0),
+            _ => 0,
+        }
+    }
+
+    /// A single term: sign, text without the sign, degree.
+    fn term(&self, v: AtomView<'_>, style: Style) -> Term {
+        let degree = self.degree(v);
+        let factors: Vec<AtomView<'_>> = match v {
+            AtomView::Mul(m) => m.iter().collect(),
+            _ => vec![v],
+        };
+        let mut coef = num_rational::BigRational::from_integer(1.into());
+        let mut num: Vec<(u8, String)> = Vec::new();
+        let mut den: Vec<String> = Vec::new();
+        for f in factors {
+            if let Some(r) = rational(f) {
+                coef *= r;
+                continue;
+            }
+            if let AtomView::Pow(p) = f {
+                let (b, e) = p.get_base_exp();
+                if let Some(r) = rational(e)
+                    && num_traits::Signed::is_negative(&r)
+                {
+                    let pos = -r;
+                    den.push(self.power(b, &pos, style));
+                    continue;
+                }
+            }
+            num.push((self.factor_class(f), self.factor(f, style)));
+        }
+        let num: Vec<String> = {
+            num.sort();
+            num.into_iter().map(|x| x.1).collect()
+        };
+        den.sort();
+        let negative = num_traits::Signed::is_negative(&coef);
+        let coef = num_traits::Signed::abs(&coef);
+        let (cn, cd) = (coef.numer().to_string(), coef.denom().to_string());
+        let one = |s: &str| s == "1";
+        let body = match style {
+            Style::Plain => {
+                let mut top: Vec<String> = Vec::new();
+                if !(one(&cn) && one(&cd)) || num.is_empty() {
+                    top.push(if one(&cd) {
+                        cn.clone()
+                    } else {
+                        format!("{cn}/{cd}")
+                    });
+                }
+                top.extend(num);
+                let mut s = top.join("*");
+                if !den.is_empty() {
+                    let d = den.join("*");
+                    if den.len() > 1 {
+                        s = format!("{s}/({d})")
+                    } else {
+                        s = format!("{s}/{d}")
+                    }
+                }
+                s
+            }
+            Style::Latex => {
+                let body = if den.is_empty() {
+                    num.join(" ")
+                } else {
+                    format!(
+                        "\\frac{{{}}}{{{}}}",
+                        if num.is_empty() {
+                            "1".to_string()
+                        } else {
+                            num.join(" ")
+                        },
+                        den.join(" ")
+                    )
+                };
+                match (one(&cn), one(&cd), num.is_empty() && den.is_empty()) {
+                    (_, true, true) => cn.clone(),
+                    (true, true, false) => body,
+                    (_, true, false) => format!("{cn} {body}"),
+                    (_, false, true) => format!("\\frac{{{cn}}}{{{cd}}}"),
+                    (_, false, false) => format!("\\frac{{{cn}}}{{{cd}}} {body}"),
+                }
+            }
+        };
+        Term {
+            negative,
+            body,
+            degree,
+        }
+    }
+
+    /// Factors print parameters first, then coordinates, then functions.
+    fn factor_class(&self, f: AtomView<'_>) -> u8 {
+        let base = match f {
+            AtomView::Pow(p) => p.get_base_exp().0,
+            _ => f,
+        };
+        match base {
+            AtomView::Var(_) if self.degree(base) == 0 => 0,
+            AtomView::Var(_) => 1,
+            _ => 2,
+        }
+    }
+
+    /// `base^exp` for a positive rational exponent.
+    fn power(&self, b: AtomView<'_>, e: &num_rational::BigRational, style: Style) -> String {
+        let base = self.factor(b, style);
+        if num_traits::One::is_one(e) {
+            return base;
+        }
+        let half = num_rational::BigRational::new(1.into(), 2.into());
+        match style {
+            Style::Plain => format!("{base}^{}", expr::fmt_rational(e)),
+            Style::Latex if *e == half => format!("\\sqrt{{{}}}", self.view(b, style)),
+            Style::Latex => format!("{base}^{{{}}}", expr::fmt_rational(e)),
+        }
+    }
+
+    /// A factor: wrapped in parentheses when it is a sum.
+    fn factor(&self, f: AtomView<'_>, style: Style) -> String {
+        match f {
+            AtomView::Add(_) => match style {
+                Style::Plain => format!("({})", self.view(f, style)),
+                Style::Latex => format!("\\left({}\\right)", self.view(f, style)),
+            },
+            AtomView::Var(x) => {
+                let n = name_of(x.get_symbol());
+                match style {
+                    Style::Plain => n,
+                    Style::Latex => latex_name(&n),
+                }
+            }
+            AtomView::Fun(fun) => {
+                let n = name_of(fun.get_symbol());
+                let n = n.as_str();
+                let args: Vec<String> = fun.iter().map(|a| self.view(a, style)).collect();
+                match style {
+                    Style::Plain => format!("{n}({})", args.join(", ")),
+                    Style::Latex
+                        if fun.get_nargs() == 1
+                            && matches!(fun.iter().next(), Some(AtomView::Var(_))) =>
+                    {
+                        format!("\\{n} {}", args[0])
+                    }
+                    Style::Latex => format!("\\{n}\\left({}\\right)", args.join(", ")),
+                }
+            }
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                match rational(e) {
+                    Some(r) if !num_traits::Signed::is_negative(&r) => self.power(b, &r, style),
+                    _ => {
+                        let base = self.factor(b, style);
+                        let ex = self.view(e, style);
+                        match style {
+                            Style::Plain => format!("{base}^({ex})"),
+                            Style::Latex => format!("{base}^{{{ex}}}"),
+                        }
+                    }
+                }
+            }
+            AtomView::Num(_) => {
+                let r = rational(f).unwrap_or_default();
+                match style {
+                    Style::Plain
+                        if r.denom().is_one_ref() && !num_traits::Signed::is_negative(&r) =>
+                    {
+                        r.numer().to_string()
+                    }
+                    Style::Plain => format!("({})", expr::fmt_rational(&r)),
+                    Style::Latex => {
+                        if r.denom().is_one_ref() {
+                            r.numer().to_string()
+                        } else {
+                            format!("\\frac{{{}}}{{{}}}", r.numer(), r.denom())
+                        }
+                    }
+                }
+            }
+            AtomView::Mul(_) => match style {
+                Style::Plain => format!("({})", self.view(f, style)),
+                Style::Latex => format!("\\left({}\\right)", self.view(f, style)),
+            },
+        }
+    }
+}
+
+trait IsOneRef {
+    fn is_one_ref(&self) -> bool;
+}
+impl IsOneRef for num_bigint::BigInt {
+    fn is_one_ref(&self) -> bool {
+        num_traits::One::is_one(self)
+    }
+}
+
+const GREEK: &[&str] = &[
+    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
+    "lambda", "mu", "nu", "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi",
+    "omega", "Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Upsilon", "Phi", "Psi",
+    "Omega",
+];
+
+/// LaTeX for a symbol name: Greek letters as Greek, `q_t` as `q'`, `q_tt` as `q''`,
+/// a trailing digit group or `_x` as a subscript, `ell` as `\ell`.
+pub fn latex_name(n: &str) -> String {
+    if let Some(b) = n.strip_suffix("_tt") {
+        return format!("{}''", latex_name(b));
+    }
+    if let Some(b) = n.strip_suffix("_t") {
+        return format!("{}'", latex_name(b));
+    }
+    if let Some((head, sub)) = n.split_once('_') {
+        return format!("{}_{{{}}}", latex_name(head), latex_name(sub));
+    }
+    let digits = n.trim_start_matches(|c: char| !c.is_ascii_digit());
+    if !digits.is_empty() && digits.len() < n.len() && digits.chars().all(|c| c.is_ascii_digit()) {
+        let head = &n[..n.len() - digits.len()];
+        return format!("{}_{{{digits}}}", latex_name(head));
+    }
+    match n {
+        "phi" => "\\varphi".into(),
+        "ell" => "\\ell".into(),
+        _ if GREEK.contains(&n) => format!("\\{n}"),
+        _ if n.len() > 1 => format!("\\mathrm{{{n}}}"),
+        _ => n.to_string(),
+    }
+}
+
+/// Reduce polynomials in sin and cos of one argument to degree ≤ 1 in sin:
+/// sin(x)^n → sin(x)^(n mod 2) (1 − cos(x)²)^(n div 2), then expand.
+/// This is an identity, so the result is equal to `a`; it removes
+/// `sin² + cos²` from kinetic energies.
+pub fn trig_normal(a: &Atom) -> Atom {
+    let mut out = a.expand();
+    for n in (2..=12).rev() {
+        let pat = symbolica::parse!(&format!("sin(pendula_x_)^{n}"));
+        let rhs = symbolica::parse!(&format!(
+            "sin(pendula_x_)^{}*(1-cos(pendula_x_)^2)^{}",
+            n % 2,
+            n / 2
+        ));
+        out = out.replace(pat).with(rhs);
+    }
+    out.expand()
+}

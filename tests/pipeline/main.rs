@@ -1,0 +1,30 @@
+//! Library-level tests, in pipeline order. One binary (Symbolica: one thread).
+
+mod euler_lagrange;
+mod series;
+mod snapshots;
+
+use pendula::model::Model;
+use std::path::PathBuf;
+
+/// All bundled model files.
+pub fn models() -> Vec<Model> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("derivations");
+    pendula::cli::bundled_models(&dir)
+        .iter()
+        .map(|p| Model::load(p).unwrap())
+        .collect()
+}
+
+/// A model by name.
+pub fn model(name: &str) -> Model {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("derivations")
+        .join(format!("{name}.toml"));
+    Model::load(&p).unwrap()
+}
+
+/// Series order used for each model in tests and snapshots.
+pub fn test_order(m: &Model) -> i64 {
+    if m.coordinates.len() > 2 { 1 } else { 3 }
+}

@@ -1,0 +1,142 @@
+//! The truncated series against the exact scaled acceleration: the error of
+//! the series through order N falls at least like μ^-(N+1).
+
+use pendula::derive::derive;
+use pendula::euler_lagrange::sample_point;
+use pendula::lagrangian::velocity;
+use pendula::symbolic::eval;
+
+fn slope_of_error(model: &str, variant: &str, order: i64) -> Vec<f64> {
+    let m = crate::model(model);
+    let d = derive(&m, variant, order).unwrap();
+    let s = &d.scaled;
+    let names = s
+        .parameters
+        .iter()
+        .cloned()
+        .chain(s.coordinates.iter().flat_map(|q| [q.clone(), velocity(q)]))
+        .chain([s.time.clone()]);
+    let mut slopes = Vec::new();
+    for (i, q) in s.coordinates.iter().enumerate() {
+        let mut pt = sample_point(names.clone(), &s.parameters, 5);
+        if order >= 4 {
+            // larger amplitudes keep the high-order error above round-off
+            for q in &s.coordinates {
+                *pt.get_mut(q).unwrap() *= 3.0;
+            }
+        }
+        let mut errors = Vec::new();
+        // keep the error above round-off: larger orders need smaller mu
+        let mus = [8.0, 16.0, 32.0, 64.0];
+        for mu in mus {
+            pt.insert(s.large_parameter.clone(), mu);
+            let exact = eval(&s.accelerations[i], &pt).unwrap();
+            let series: f64 = d.series.series[i]
+                .iter()
+                .map(|(k, c)| mu.powi(-*k as i32) * eval(c, &pt).unwrap())
+                .sum();
+            errors.push((exact - series).abs().max(1e-300));
+        }
+        let slope = (errors[2] / errors[3]).log2() / (mus[3] / mus[2]).log2();
+        assert!(
+            errors[3] < errors[0],
+            "{model}/{variant} {q}: errors {errors:?}"
+        );
+        slopes.push(slope);
+    }
+    slopes
+}
+
+#[test]
+fn series_error_falls_like_mu_to_minus_order_plus_one() {
+    for (model, variant, orders) in [
+        ("elliptic_pendulum", "exact", vec![1, 2, 3, 5]),
+        ("elliptic_pendulum", "b_over_ell", vec![1, 2]),
+        ("kapitza_pendulum", "exact", vec![2]),
+        ("double_pendulum", "exact", vec![2]),
+        ("elastic_pendulum", "exact", vec![2]),
+        ("spring_body_ellipse", "exact", vec![1]),
+    ] {
+        for n in orders {
+            for slope in slope_of_error(model, variant, n) {
+                assert!(
+                    slope > n as f64 + 0.8,
+                    "{model}/{variant} order {n}: error slope {slope:.2} < {}",
+                    n + 1
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn paper_variant_reproduces_eq6_with_one_sixth() {
+    // eq. (6) with 0.17 read as 1/6; an independent transcription, not the snapshot
+    let m = crate::model("elliptic_pendulum");
+    let d = derive(&m, "paper", 3).unwrap();
+    let got: Vec<(i64, String)> = d.series.series[0]
+        .iter()
+        .map(|(k, c)| {
+            (
+                *k,
+                pendula::symbolic::Printer::new(["phi".into()])
+                    .print(c, pendula::symbolic::Style::Plain),
+            )
+        })
+        .collect();
+    let want = vec![
+        (0, "sin(tau) - Omega^2*phi".to_string()),
+        (1, "-nu*phi*cos(tau)".into()),
+        (2, "-1/2*phi^2*sin(tau)".into()),
+        (3, "1/6*nu*phi^3*cos(tau)".into()),
+    ];
+    assert_eq!(got, want);
+}
+
+#[test]
+fn exact_variant_differs_from_eq6_by_the_cubic_gravity_term() {
+    let m = crate::model("elliptic_pendulum");
+    let refs = pendula::paper::load_for(&m).unwrap();
+    let cmp = pendula::paper::compare_all(&m, &refs, 3).unwrap();
+    let exact = cmp
+        .iter()
+        .find(|c| c.variant == "exact" && c.reading == "nearest simple rational")
+        .unwrap();
+    assert_eq!(exact.differences.len(), 1, "{:?}", exact.differences);
+    let d = &exact.differences[0];
+    assert_eq!(
+        (
+            d.order,
+            d.term.as_str(),
+            d.derived.as_str(),
+            d.printed.as_str()
+        ),
+        (2, "Omega^2*phi^3", "1/6", "0 (absent)")
+    );
+    let paper = cmp
+        .iter()
+        .find(|c| c.variant == "paper" && c.reading == "nearest simple rational")
+        .unwrap();
+    assert!(paper.differences.is_empty());
+}
+
+#[test]
+fn model2_reading_mu_d_over_h_gives_eq15_through_order_one() {
+    // eq. (15): beta'' + omega_n^2 beta = b sin(tau) - gamma + mu^-1 (a Theta cos(tau) + h Theta'^2) + ...
+    let m = crate::model("spring_body_ellipse");
+    let d = derive(&m, "exact", 1).unwrap();
+    let p = pendula::symbolic::Printer::new(
+        ["beta", "Theta", "Phi", "beta_t", "Theta_t", "Phi_t"].map(String::from),
+    );
+    let f: Vec<(i64, String)> = d.quasilinear.forcing[0]
+        .iter()
+        .map(|(k, c)| (*k, p.print(c, pendula::symbolic::Style::Plain)))
+        .collect();
+    assert_eq!(
+        f,
+        vec![
+            (0, "b*sin(tau) - gamma".to_string()),
+            (1, "a*Theta*cos(tau) + h*Theta_t^2".into())
+        ]
+    );
+}
