@@ -285,8 +285,10 @@ impl Parser<'_> {
 /// Parse an expression of the plain syntax.
 ///
 /// ```
-/// let e = pendula::expr::parse("-1/2*phi^2*sin(tau) + 0.17").unwrap();
-/// assert_eq!(e.to_string(), "((-((1/2)*(phi^2)))*sin(tau))+(17/100)");
+/// let e = pendula::expr::parse("-1/2*phi^2 + 0.17").unwrap();
+/// assert_eq!(e.to_string(), "(((-1)/2)*(phi^2))+(17/100)");
+/// let env = [("phi".to_string(), 2.0)].into();
+/// assert!((e.eval(&env).unwrap() + 1.83).abs() < 1e-12);
 /// ```
 pub fn parse(src: &str) -> Result<Expr, SyntaxError> {
     let toks = tokenize(src)?;

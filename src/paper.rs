@@ -37,7 +37,7 @@ pub struct PrintedEquation {
     pub label: String,
     /// Scaled coordinate whose acceleration it gives.
     pub coordinate: String,
-    /// qᵢ'' = Σₖ μ⁻ᵏ orders[k], as printed.
+    /// `q'' = Σ_k μ^-k orders[k]`, as printed.
     pub orders: BTreeMap<i64, Expr>,
     /// Reference file.
     pub file: PathBuf,
