@@ -319,6 +319,7 @@ pub fn quasilinear(s: &SeriesSystem) -> QuasiLinear {
         .cloned()
         .chain(sys.coordinates.iter().map(|q| velocity(q)))
         .collect();
+    let dynamic_atoms: Vec<Atom> = dynamic.iter().map(|q| var(q)).collect();
     let at_rest = |a: &Atom| {
         dynamic
             .iter()
@@ -333,20 +334,38 @@ pub fn quasilinear(s: &SeriesSystem) -> QuasiLinear {
             .find(|(k, _)| *k == 0)
             .map(|x| x.1.clone())
             .unwrap_or_else(|| Atom::num(0));
+        // Kᵢⱼ = ∂cᵢ₀/∂qⱼ at rest (q = q' = 0), without the τ-dependent parts (a
+        // parametric term like cos(τ) q stays on the right). Where the state 0 is
+        // singular (a 1/β), the coefficient of the monomial qⱼ itself is used.
+        let monomials = c0.coefficient_list::<u8>(&dynamic_atoms);
+        let tau_free = |k: &Atom| {
+            let parts: Vec<Atom> = match k.as_view() {
+                symbolica::atom::AtomView::Add(a) => a.iter().map(|t| t.to_owned()).collect(),
+                _ => vec![k.clone()],
+            };
+            parts
+                .into_iter()
+                .filter(|t| {
+                    let used = symbols(t);
+                    !used.contains(&sys.time) && used.is_disjoint(&dynamic)
+                })
+                .fold(Atom::num(0), |a, t| a + t)
+                .expand()
+        };
         let row: Vec<Atom> = sys
             .coordinates
             .iter()
             .map(|q| {
-                let k = at_rest(&diff(&c0, q));
-                // keep the τ-independent part (a parametric term like cos(τ) q stays on the right)
-                let parts: Vec<Atom> = match k.as_view() {
-                    symbolica::atom::AtomView::Add(a) => a.iter().map(|t| t.to_owned()).collect(),
-                    _ => vec![k.clone()],
-                };
-                parts
-                    .into_iter()
-                    .filter(|t| !symbols(t).contains(&sys.time))
-                    .fold(Atom::num(0), |a, t| a + t)
+                let linearised = tau_free(&at_rest(&diff(&c0, q)));
+                let env = sample_point(symbols(&linearised), &sys.parameters, 1);
+                if eval(&linearised, &env).is_ok_and(f64::is_finite) {
+                    return linearised;
+                }
+                let qa = var(q);
+                monomials
+                    .iter()
+                    .find(|(m, _)| *m == qa)
+                    .map_or_else(|| Atom::num(0), |(_, k)| tau_free(k))
             })
             .collect();
         let linear = sys

@@ -26,6 +26,23 @@ pub struct ModelError {
     pub message: String,
 }
 
+impl ModelError {
+    /// An error about a file as a whole (no position applies).
+    pub fn whole_file(
+        file: impl Into<String>,
+        field: &str,
+        message: impl Into<String>,
+    ) -> ModelError {
+        ModelError {
+            file: file.into(),
+            line: 0,
+            column: 0,
+            field: field.to_string(),
+            message: message.into(),
+        }
+    }
+}
+
 /// A parsed expression together with where it came from.
 #[derive(Clone, Debug)]
 pub struct Located {
@@ -154,6 +171,9 @@ pub struct Model {
     pub variants: BTreeMap<String, Variant>,
     /// Known answers.
     pub checks: Vec<Check>,
+    /// Byte offsets of the top-level sections (`bodies`, `scaling`), for
+    /// errors that concern a section as a whole.
+    pub sections: BTreeMap<String, usize>,
 }
 
 #[derive(Deserialize)]
@@ -473,13 +493,7 @@ impl Model {
     /// Read and validate a model file.
     pub fn load(path: &Path) -> Result<Model, ModelError> {
         let file = path.display().to_string();
-        let whole = |m: String| ModelError {
-            file: file.clone(),
-            line: 0,
-            column: 0,
-            field: "file".into(),
-            message: m,
-        };
+        let whole = |m: String| ModelError::whole_file(file.clone(), "file", m);
         if path.is_dir() {
             return Err(whole("is a directory, not a model file".into()));
         }
@@ -704,6 +718,11 @@ impl Model {
             default_variant,
             variants,
             checks,
+            sections: [
+                ("bodies".to_string(), raw.bodies.span().start),
+                ("scaling".to_string(), raw.scaling.span().start),
+            ]
+            .into(),
         })
     }
 
@@ -721,7 +740,14 @@ impl Model {
         field: &str,
         message: impl Into<String>,
     ) -> ModelError {
-        let (line, column) = l.map_or((0, 0), |l| expr::line_col(&self.source, l.offset));
+        let offset = match l {
+            Some(l) => Some(l.offset),
+            None => self
+                .sections
+                .get(field.split('.').next().unwrap_or(field))
+                .copied(),
+        };
+        let (line, column) = offset.map_or((0, 0), |o| expr::line_col(&self.source, o));
         ModelError {
             file: self.file.display().to_string(),
             line,
@@ -883,16 +909,14 @@ impl Model {
             return Ok((self.clone(), None));
         }
         let Some(v) = self.variants.get(name) else {
-            return Err(ModelError {
-                file: self.file.display().to_string(),
-                line: 0,
-                column: 0,
-                field: "variants".into(),
-                message: format!(
+            return Err(ModelError::whole_file(
+                self.file.display().to_string(),
+                "variants",
+                format!(
                     "no variant '{name}' (known: {})",
                     self.variant_names().join(", ")
                 ),
-            });
+            ));
         };
         let mut m = self.clone();
         if let Some(p) = &v.potentials {

@@ -5,7 +5,7 @@
 //! Decimal numbers are compared twice: as printed (`0.17 = 17/100`) and as the
 //! nearest simple rational (denominator ≤ 12: `0.17 → 1/6`).
 
-use crate::derive::{DeriveError, derive};
+use crate::derive::Derivation;
 use crate::expr::{self, Expr};
 use crate::model::{Model, ModelError};
 use crate::symbolic::{Printer, Style, atom, rational};
@@ -22,9 +22,18 @@ pub enum PaperError {
     /// A reference file is malformed.
     #[error(transparent)]
     File(#[from] ModelError),
-    /// The derivation failed.
-    #[error(transparent)]
-    Derive(#[from] Box<DeriveError>),
+    /// A derivation stops below the printed orders.
+    #[error(
+        "the derivation of variant '{variant}' stops at order {order}; the print needs {needed}"
+    )]
+    OrderTooLow {
+        /// Variant.
+        variant: String,
+        /// Its order.
+        order: i64,
+        /// The highest printed order.
+        needed: i64,
+    },
 }
 
 /// Largest denominator of a "simple" rational.
@@ -65,15 +74,10 @@ fn reference_dir(model: &Model) -> PathBuf {
 /// The printed equations for a model (from `paper/` next to its file).
 pub fn load_for(model: &Model) -> Result<Vec<PrintedEquation>, PaperError> {
     let mut out = Vec::new();
-    for path in crate::cli::bundled_models(&reference_dir(model)) {
+    for path in crate::cli::toml_files(&reference_dir(model)) {
         let file = path.display().to_string();
-        let src = std::fs::read_to_string(&path).map_err(|e| ModelError {
-            file: file.clone(),
-            line: 0,
-            column: 0,
-            field: "file".into(),
-            message: e.to_string(),
-        })?;
+        let src = std::fs::read_to_string(&path)
+            .map_err(|e| ModelError::whole_file(file.clone(), "file", e.to_string()))?;
         let err = |off: Option<usize>, field: &str, message: String| {
             let (line, column) = off.map_or((0, 0), |o| expr::line_col(&src, o));
             ModelError {
@@ -89,7 +93,20 @@ pub fn load_for(model: &Model) -> Result<Vec<PrintedEquation>, PaperError> {
         if raw.model != model.name {
             continue;
         }
+        let scaled: Vec<&String> = model.scaling.coordinates.iter().map(|c| &c.1).collect();
         for (i, eq) in raw.equations.iter().enumerate() {
+            if !scaled.contains(&eq.coordinate.get_ref()) {
+                return Err(err(
+                    Some(eq.coordinate.span().start),
+                    &format!("equations[{i}].coordinate"),
+                    format!(
+                        "'{}' is not a scaled coordinate of {}",
+                        eq.coordinate.get_ref(),
+                        model.name
+                    ),
+                )
+                .into());
+            }
             let mut orders = BTreeMap::new();
             for (k, v) in &eq.orders {
                 let field = format!("equations[{i}].orders.{k}");
@@ -176,35 +193,39 @@ fn terms(a: &Atom, p: &Printer) -> BTreeMap<String, num_rational::BigRational> {
     out
 }
 
-/// Compare every printed equation of a model with every variant.
+/// The highest order printed in `refs`: derivations compared with them must reach it.
+pub fn required_order(refs: &[PrintedEquation]) -> i64 {
+    refs.iter()
+        .flat_map(|e| e.orders.keys().copied())
+        .max()
+        .unwrap_or(0)
+}
+
+/// Compare every printed equation with every derivation (one per variant,
+/// each of order at least [`required_order`]).
 pub fn compare_all(
-    model: &Model,
     refs: &[PrintedEquation],
-    order: i64,
+    derivations: &[Derivation],
 ) -> Result<Vec<Comparison>, PaperError> {
+    let needed = required_order(refs);
     let mut out = Vec::new();
     for eq in refs {
-        let top = eq.orders.keys().max().copied().unwrap_or(0).max(order);
-        for v in model.variant_names() {
-            let d = derive(model, &v, top).map_err(Box::new)?;
-            let Some(i) = d
+        for d in derivations {
+            if d.order < needed {
+                return Err(PaperError::OrderTooLow {
+                    variant: d.variant.clone(),
+                    order: d.order,
+                    needed,
+                });
+            }
+            let top = d.order;
+            let v = &d.variant;
+            let i = d
                 .scaled
                 .coordinates
                 .iter()
                 .position(|q| *q == eq.coordinate)
-            else {
-                return Err(ModelError {
-                    file: eq.file.display().to_string(),
-                    line: 0,
-                    column: 0,
-                    field: "coordinate".into(),
-                    message: format!(
-                        "'{}' is not a scaled coordinate of {}",
-                        eq.coordinate, model.name
-                    ),
-                }
-                .into());
-            };
+                .expect("checked at load");
             let p = Printer::new(
                 d.scaled
                     .coordinates

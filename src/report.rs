@@ -36,7 +36,9 @@ fn printers(d: &Derivation) -> (Printer, Printer) {
 fn mu_power(mu: &str, k: i64, style: Style) -> String {
     match (style, k) {
         (_, 0) => String::new(),
+        (Style::Plain, -1) => mu.to_string(),
         (Style::Plain, k) => format!("{mu}^{}", -k),
+        (Style::Latex, -1) => latex_name(mu),
         (Style::Latex, k) => format!("{}^{{{}}}", latex_name(mu), -k),
     }
 }
@@ -51,7 +53,8 @@ pub fn series_text(p: &Printer, mu: &str, terms: &[(i64, Atom)], style: Style) -
         let body = p.print(c, style);
         let single = !body[1..].contains(" + ") && !body[1..].contains(" - ");
         let (neg, body) = match body.strip_prefix('-') {
-            Some(b) if single => (true, b.to_string()),
+            // a single term, or a bare O(1) sum, carries its sign into the separator
+            Some(b) if single || *k == 0 => (true, b.to_string()),
             _ => (false, body.clone()),
         };
         let sep = match (i, neg) {
@@ -95,28 +98,28 @@ pub fn series_text(p: &Printer, mu: &str, terms: &[(i64, Atom)], style: Style) -
     out
 }
 
-/// The left-hand side qᵢ'' − Σⱼ Kᵢⱼ qⱼ of the quasilinear form.
+/// The left-hand side qᵢ'' − Σⱼ Kᵢⱼ qⱼ of the quasilinear form, acceleration first.
 fn lhs(d: &Derivation, p: &Printer, i: usize, style: Style) -> String {
     let s = &d.scaled;
-    let q = &s.coordinates[i];
-    let mut acc = crate::symbolic::var(&acceleration(q));
-    for (j, k) in d.quasilinear.stiffness[i].iter().enumerate() {
-        acc -= k * crate::symbolic::var(&s.coordinates[j]);
-    }
-    let printed = p.print(&acc.expand(), style);
-    // put the acceleration first
+    let restoring = s
+        .coordinates
+        .iter()
+        .zip(&d.quasilinear.stiffness[i])
+        .fold(Atom::num(0), |acc, (q, k)| {
+            acc - k * crate::symbolic::var(q)
+        })
+        .expand();
     let a = match style {
-        Style::Plain => acceleration(q),
-        Style::Latex => latex_name(&acceleration(q)),
+        Style::Plain => acceleration(&s.coordinates[i]),
+        Style::Latex => latex_name(&acceleration(&s.coordinates[i])),
     };
-    match printed.find(&a) {
-        Some(0) | None => printed,
-        Some(_) => {
-            let rest = printed
-                .replace(&format!(" + {a}"), "")
-                .replace(&format!("{a} + "), "");
-            format!("{a} + {rest}").replace("+ -", "- ")
-        }
+    if restoring.is_zero() {
+        return a;
+    }
+    let rest = p.print(&restoring, style);
+    match rest.strip_prefix('-') {
+        Some(r) => format!("{a} - {r}"),
+        None => format!("{a} + {rest}"),
     }
 }
 

@@ -389,16 +389,20 @@ impl Printer {
                 }
             }
             AtomView::Num(_) => {
-                let r = rational(f).unwrap_or_default();
+                // a number that is not rational (a float, or an infinity from 1/0) prints as Symbolica has it
+                let Some(r) = rational(f) else {
+                    return format!("({f})");
+                };
                 match style {
                     Style::Plain
-                        if r.denom().is_one_ref() && !num_traits::Signed::is_negative(&r) =>
+                        if num_traits::One::is_one(r.denom())
+                            && !num_traits::Signed::is_negative(&r) =>
                     {
                         r.numer().to_string()
                     }
                     Style::Plain => format!("({})", expr::fmt_rational(&r)),
                     Style::Latex => {
-                        if r.denom().is_one_ref() {
+                        if num_traits::One::is_one(r.denom()) {
                             r.numer().to_string()
                         } else {
                             format!("\\frac{{{}}}{{{}}}", r.numer(), r.denom())
@@ -411,15 +415,6 @@ impl Printer {
                 Style::Latex => format!("\\left({}\\right)", self.view(f, style)),
             },
         }
-    }
-}
-
-trait IsOneRef {
-    fn is_one_ref(&self) -> bool;
-}
-impl IsOneRef for num_bigint::BigInt {
-    fn is_one_ref(&self) -> bool {
-        num_traits::One::is_one(self)
     }
 }
 

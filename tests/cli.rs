@@ -39,7 +39,7 @@ fn every_bad_input_gets_one_line_exit_2_and_no_output() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out.json");
     let mut n = 0;
-    for path in pendula::cli::bundled_models(&dir) {
+    for path in pendula::cli::toml_files(&dir) {
         let src = std::fs::read_to_string(&path).unwrap();
         let expected = src
             .lines()

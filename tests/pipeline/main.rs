@@ -10,7 +10,7 @@ use std::path::PathBuf;
 /// All bundled model files.
 pub fn models() -> Vec<Model> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("derivations");
-    pendula::cli::bundled_models(&dir)
+    pendula::cli::toml_files(&dir)
         .iter()
         .map(|p| Model::load(p).unwrap())
         .collect()

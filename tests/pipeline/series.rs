@@ -97,7 +97,12 @@ fn paper_variant_reproduces_eq6_with_one_sixth() {
 fn exact_variant_differs_from_eq6_by_the_cubic_gravity_term() {
     let m = crate::model("elliptic_pendulum");
     let refs = pendula::paper::load_for(&m).unwrap();
-    let cmp = pendula::paper::compare_all(&m, &refs, 3).unwrap();
+    let all: Vec<_> = m
+        .variant_names()
+        .iter()
+        .map(|v| derive(&m, v, 3).unwrap())
+        .collect();
+    let cmp = pendula::paper::compare_all(&refs, &all).unwrap();
     let exact = cmp
         .iter()
         .find(|c| c.variant == "exact" && c.reading == "nearest simple rational")
@@ -139,4 +144,47 @@ fn model2_reading_mu_d_over_h_gives_eq15_through_order_one() {
             (1, "a*Theta*cos(tau) + h*Theta_t^2".into())
         ]
     );
+}
+
+#[test]
+fn quasilinear_form_adds_back_up_to_the_series() {
+    // q'' = Σ Kᵢⱼ qⱼ + Σₖ μ⁻ᵏ Fᵢₖ must equal Σₖ μ⁻ᵏ aᵢₖ, for every model and variant
+    for m in crate::models() {
+        for v in m.variant_names() {
+            let d = derive(&m, &v, crate::test_order(&m)).unwrap();
+            let s = &d.scaled;
+            let names = s
+                .parameters
+                .iter()
+                .cloned()
+                .chain(s.coordinates.iter().flat_map(|q| [q.clone(), velocity(q)]))
+                .chain([s.time.clone()]);
+            let mut pt = sample_point(names, &s.parameters, 9);
+            pt.insert(s.large_parameter.clone(), 10.0);
+            let sum = |terms: &[(i64, symbolica::atom::Atom)]| -> f64 {
+                terms
+                    .iter()
+                    .map(|(k, c)| 10f64.powi(-*k as i32) * eval(c, &pt).unwrap())
+                    .sum()
+            };
+            for i in 0..s.coordinates.len() {
+                let linear: f64 = s
+                    .coordinates
+                    .iter()
+                    .zip(&d.quasilinear.stiffness[i])
+                    .map(|(q, k)| eval(k, &pt).unwrap() * pt[q])
+                    .sum();
+                let (a, b) = (
+                    sum(&d.series.series[i]),
+                    linear + sum(&d.quasilinear.forcing[i]),
+                );
+                assert!(
+                    (a - b).abs() < 1e-9 * (1.0 + a.abs()),
+                    "{}/{v} {}: series {a} vs quasilinear {b}",
+                    m.name,
+                    s.coordinates[i]
+                );
+            }
+        }
+    }
 }
