@@ -260,7 +260,7 @@ pub fn expand(
 }
 
 /// Coefficients of εᵏ, k ≤ `order`, of the Laurent series of `e` around ε = 0.
-fn laurent(e: &Atom, order: i64) -> Result<Vec<(i64, Atom)>, String> {
+pub fn laurent(e: &Atom, order: i64) -> Result<Vec<(i64, Atom)>, String> {
     let eps = var(EPS);
     let s = e
         .series(crate::symbolic::sym(EPS), Atom::num(0), order)

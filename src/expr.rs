@@ -427,6 +427,7 @@ impl fmt::Display for Expr {
                 }
             }
             ExprKind::Symbol(s) => write!(f, "{s}"),
+            ExprKind::Neg(a) if matches!(a.kind, ExprKind::Binary(..)) => write!(f, "(-({a}))"),
             ExprKind::Neg(a) => write!(f, "(-{a})"),
             ExprKind::Binary(op, a, b) => {
                 let o = match op {
@@ -517,6 +518,34 @@ mod tests {
         assert_eq!(parse("2^3^2").unwrap().eval(&env).unwrap(), 512.0);
         assert_eq!(parse("1-2-3").unwrap().eval(&env).unwrap(), -4.0);
         assert_eq!(parse("8/2/2").unwrap().eval(&env).unwrap(), 2.0);
+    }
+
+    #[test]
+    fn display_reparses_to_the_same_value() {
+        let env: HashMap<String, f64> = [
+            ("x".to_string(), 0.7),
+            ("y".to_string(), -1.3),
+            ("h".to_string(), 2.1),
+        ]
+        .into();
+        for src in [
+            "-(x + y)/h",
+            "-(x - y)^2",
+            "x - (y - h)",
+            "-x^-2*(y + 1)",
+            "2^-(x + 1)",
+            "-(-(x*y))",
+            "x/(y*h)",
+            "-0.17*(x - y)^3",
+        ] {
+            let e = parse(src).unwrap();
+            let again = parse(&e.to_string()).unwrap();
+            let (a, b) = (e.eval(&env).unwrap(), again.eval(&env).unwrap());
+            assert!(
+                (a - b).abs() < 1e-12 * (1.0 + a.abs()),
+                "{src} -> {e}: {a} vs {b}"
+            );
+        }
     }
 
     #[test]

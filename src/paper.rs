@@ -8,12 +8,12 @@
 use crate::derive::Derivation;
 use crate::expr::{self, Expr};
 use crate::model::{Model, ModelError};
-use crate::symbolic::{Printer, Style, atom, rational};
+use crate::symbolic::{Printer, Style, atom};
 use serde::Deserialize;
 use serde_json::json;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use symbolica::atom::{Atom, AtomCore, AtomView};
+use symbolica::atom::{Atom, AtomCore};
 use toml::Spanned;
 
 /// Errors of the audit.
@@ -120,6 +120,16 @@ pub fn load_for(model: &Model) -> Result<Vec<PrintedEquation>, PaperError> {
                 let base = v.span().start + 1;
                 let e = expr::parse(v.get_ref())
                     .map_err(|e| err(Some(base + e.offset), &field, e.message))?;
+                let mut allowed: Vec<String> = model.scaling.parameters.clone();
+                allowed.push(model.scaling.time.clone());
+                for q in &scaled {
+                    allowed.extend([q.to_string(), format!("{q}_t"), format!("{q}_tt")]);
+                }
+                if let Some((name, span)) =
+                    e.symbols().into_iter().find(|(n, _)| !allowed.contains(n))
+                {
+                    return Err(err(Some(base + span.0), &field, format!("unknown symbol '{name}' (not a scaled parameter, coordinate or derivative)")).into());
+                }
                 orders.insert(kk, e);
             }
             out.push(PrintedEquation {
@@ -159,38 +169,81 @@ pub struct Comparison {
     pub orders: Vec<i64>,
     /// Every differing term.
     pub differences: Vec<TermDifference>,
+    /// Accelerations on the printed right-hand side that were replaced by
+    /// their derived series before comparing.
+    pub substituted: Vec<String>,
 }
 
-/// Split an expanded atom into (monomial text, rational coefficient).
-fn terms(a: &Atom, p: &Printer) -> BTreeMap<String, num_rational::BigRational> {
-    let mut out: BTreeMap<String, num_rational::BigRational> = BTreeMap::new();
-    let a = a.expand();
-    let items: Vec<AtomView<'_>> = match a.as_view() {
-        AtomView::Add(s) => s.iter().collect(),
-        v => vec![v],
-    };
-    for t in items {
-        if let Some(r) = rational(t) {
-            *out.entry("1".into()).or_default() += r;
-            continue;
+/// The scaled accelerations `q_tt` that occur in a printed equation.
+fn accelerations_in(eq: &PrintedEquation, coordinates: &[String]) -> Vec<String> {
+    let used: std::collections::BTreeSet<String> = eq
+        .orders
+        .values()
+        .flat_map(|e| e.symbols().into_iter().map(|s| s.0))
+        .collect();
+    coordinates
+        .iter()
+        .map(|q| format!("{q}_tt"))
+        .filter(|a| used.contains(a))
+        .collect()
+}
+
+/// The printed equation as a series q'' = Σₖ μ⁻ᵏ pₖ through order `top`.
+/// Accelerations of other coordinates on its right-hand side are replaced by
+/// the derived series, and the result is re-expanded in 1/μ.
+fn printed_series(
+    eq: &PrintedEquation,
+    reading: &dyn Fn(&Expr) -> Expr,
+    d: &Derivation,
+    top: i64,
+) -> Result<BTreeMap<i64, Atom>, PaperError> {
+    let eps = crate::symbolic::var(crate::expansion::EPS);
+    let mut total = eq.orders.iter().fold(Atom::num(0), |acc, (k, e)| {
+        acc + eps.clone().pow(Atom::num(*k)) * atom(&reading(e))
+    });
+    for (q, ser) in d.scaled.coordinates.iter().zip(&d.series.series) {
+        let a = format!("{q}_tt");
+        if crate::symbolic::symbols(&total).contains(&a) {
+            let series = ser.iter().fold(Atom::num(0), |acc, (k, c)| {
+                acc + eps.clone().pow(Atom::num(*k)) * c
+            });
+            total = crate::symbolic::subs(&total, &a, &series);
         }
-        let mut coef = num_rational::BigRational::from_integer(1.into());
-        let mut rest = Atom::num(1);
-        match t {
-            AtomView::Mul(m) => {
-                for f in m.iter() {
-                    match rational(f) {
-                        Some(r) => coef *= r,
-                        None => rest *= f.to_owned(),
-                    }
-                }
-            }
-            v => rest = v.to_owned(),
-        }
-        *out.entry(p.print(&rest, Style::Plain)).or_default() += coef;
     }
-    out.retain(|_, v| !num_traits::Zero::is_zero(v));
-    out
+    let dynamic: Vec<Atom> = d
+        .scaled
+        .coordinates
+        .iter()
+        .flat_map(|q| {
+            [
+                crate::symbolic::var(q),
+                crate::symbolic::var(&format!("{q}_t")),
+            ]
+        })
+        .collect();
+    let coefficients = crate::expansion::laurent(&total.expand(), top).map_err(|message| {
+        ModelError::whole_file(
+            eq.file.display().to_string(),
+            "orders",
+            format!("cannot expand {} in 1/mu: {message}", eq.label),
+        )
+    })?;
+    Ok(coefficients
+        .into_iter()
+        .map(|(k, c)| (k, crate::expansion::normal_form(&c, &dynamic)))
+        .collect())
+}
+
+/// Split an atom into monomials in the state variables and the functions of
+/// time (`phi^3*cos(tau)`), each with its coefficient, a rational function of
+/// the parameters over a common denominator.
+fn terms(a: &Atom, variables: &[Atom], p: &Printer) -> BTreeMap<String, Atom> {
+    a.expand()
+        .coefficient_list::<u8>(variables)
+        .iter()
+        .map(|(m, c)| (p.print(m, Style::Plain), c.together()))
+        .filter(|(_, c)| !c.is_zero())
+        .collect()
 }
 
 /// The highest order printed in `refs`: derivations compared with them must reach it.
@@ -233,6 +286,18 @@ pub fn compare_all(
                     .flat_map(|q| [q.clone(), format!("{q}_t")]),
             );
             let derived: BTreeMap<i64, Atom> = d.series.series[i].iter().cloned().collect();
+            let substituted = accelerations_in(eq, &d.scaled.coordinates);
+            let dynamic: Vec<Atom> = d
+                .scaled
+                .coordinates
+                .iter()
+                .flat_map(|q| {
+                    [
+                        crate::symbolic::var(q),
+                        crate::symbolic::var(&format!("{q}_t")),
+                    ]
+                })
+                .collect();
             type Reading = Box<dyn Fn(&Expr) -> Expr>;
             let readings: Vec<(&str, Reading)> = vec![
                 ("as printed", Box::new(|e: &Expr| e.clone())),
@@ -258,21 +323,37 @@ pub fn compare_all(
                     .copied()
                     .unwrap_or(0)
                     .min(eq.orders.keys().min().copied().unwrap_or(0));
-                let orders: Vec<i64> = (lo..=top).collect();
+                // orders above the print's last one are not compared: the print stops there
+                let printed_top = eq.orders.keys().max().copied().unwrap_or(0);
+                let orders: Vec<i64> = (lo..=printed_top).collect();
+                let printed = printed_series(eq, &f, d, top)?;
                 let mut differences = Vec::new();
                 for &k in &orders {
-                    let dk = derived.get(&k).map_or_else(BTreeMap::new, |a| terms(a, &p));
-                    let pk = eq
-                        .orders
+                    let both = derived
                         .get(&k)
-                        .map_or_else(BTreeMap::new, |e| terms(&atom(&f(e)), &p));
+                        .into_iter()
+                        .chain(printed.get(&k))
+                        .fold(Atom::num(0), |a, x| a + x);
+                    let mut variables = dynamic.clone();
+                    variables.extend(crate::symbolic::calls_of(&both, &d.scaled.time));
+                    let dk = derived
+                        .get(&k)
+                        .map_or_else(BTreeMap::new, |a| terms(a, &variables, &p));
+                    let pk = printed
+                        .get(&k)
+                        .map_or_else(BTreeMap::new, |a| terms(a, &variables, &p));
                     let keys: std::collections::BTreeSet<&String> =
                         dk.keys().chain(pk.keys()).collect();
                     for key in keys {
-                        let (a, b) = (dk.get(key), pk.get(key));
-                        if a != b {
-                            let show = |x: Option<&num_rational::BigRational>| {
-                                x.map_or("0 (absent)".to_string(), expr::fmt_rational)
+                        let zero = Atom::num(0);
+                        let (a, b) = (dk.get(key).unwrap_or(&zero), pk.get(key).unwrap_or(&zero));
+                        if !(a - b).together().is_zero() {
+                            let show = |x: &Atom| {
+                                if x.is_zero() {
+                                    "0 (absent)".to_string()
+                                } else {
+                                    p.print(x, Style::Plain)
+                                }
                             };
                             differences.push(TermDifference {
                                 order: k,
@@ -284,6 +365,7 @@ pub fn compare_all(
                     }
                 }
                 out.push(Comparison {
+                    substituted: substituted.clone(),
                     label: eq.label.clone(),
                     variant: v.clone(),
                     reading: reading.to_string(),
@@ -308,11 +390,12 @@ pub fn summary(cmp: &[Comparison]) -> String {
             )
         } else {
             format!(
-                "{} vs `{}` ({}): {} differing terms",
+                "{} vs `{}` ({}): {} differing term{}",
                 c.label,
                 c.variant,
                 c.reading,
-                c.differences.len()
+                c.differences.len(),
+                if c.differences.len() == 1 { "" } else { "s" }
             )
         };
         parts.push(s);
@@ -330,6 +413,16 @@ pub fn text(cmp: &[Comparison]) -> String {
             "\n## {} vs variant `{}` (numbers {})\n\n",
             c.label, c.variant, c.reading
         );
+        if !c.substituted.is_empty() {
+            o += &format!(
+                "The printed right-hand side contains {}; each is replaced by its derived series before comparing.\n\n",
+                c.substituted
+                    .iter()
+                    .map(|a| format!("`{a}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
         if c.differences.is_empty() {
             o += &format!(
                 "Agrees term by term at orders {}..{}.\n",
@@ -362,6 +455,7 @@ pub fn json(cmp: &[Comparison]) -> serde_json::Value {
                     "variant": c.variant,
                     "reading": c.reading,
                     "orders": c.orders,
+                    "substituted": c.substituted,
                     "agrees": c.differences.is_empty(),
                     "differences": c.differences.iter().map(|d| json!({"order": d.order, "term": d.term, "derived": d.derived, "printed": d.printed})).collect::<Vec<_>>(),
                 })

@@ -70,6 +70,34 @@ fn collect(v: AtomView<'_>, out: &mut BTreeSet<String>) {
     }
 }
 
+/// The distinct function calls in `a` whose arguments contain the symbol `name`
+/// (e.g. `sin(tau)`, `cos(2*tau)` for the time), in a deterministic order.
+pub fn calls_of(a: &Atom, name: &str) -> Vec<Atom> {
+    fn walk(v: AtomView<'_>, name: &str, out: &mut Vec<Atom>) {
+        match v {
+            AtomView::Fun(f) => {
+                let owned = v.to_owned();
+                if symbols(&owned).contains(name) && !out.contains(&owned) {
+                    out.push(owned);
+                }
+                f.iter().for_each(|x| walk(x, name, out));
+            }
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                walk(b, name, out);
+                walk(e, name, out);
+            }
+            AtomView::Mul(m) => m.iter().for_each(|x| walk(x, name, out)),
+            AtomView::Add(m) => m.iter().for_each(|x| walk(x, name, out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(a.as_view(), name, &mut out);
+    out.sort_by_key(|x| x.to_string());
+    out
+}
+
 /// The exact value of a numeric atom as a rational, when it is one.
 pub fn rational(v: AtomView<'_>) -> Option<num_rational::BigRational> {
     let AtomView::Num(_) = v else { return None };

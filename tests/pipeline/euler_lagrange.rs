@@ -201,3 +201,47 @@ fn a_perturbed_textbook_answer_is_caught() {
     );
     assert!((eval(&acc.exprs[0], &pt).unwrap() - wrong.eval(&pt).unwrap()).abs() > 1e-3);
 }
+
+#[test]
+fn symbolica_atoms_evaluate_like_the_model_expressions() {
+    // the conversion model expression → Symbolica atom must not change a value
+    let mut exprs: Vec<pendula::expr::Expr> = [
+        "-(x + y)/h",
+        "-(x - y)^2*x^-2",
+        "2^-(x + 1) - 0.17*(x - y)^3",
+        "sqrt(x^2 + h)*cos(-(y*x))",
+    ]
+    .iter()
+    .map(|s| pendula::expr::parse(s).unwrap())
+    .collect();
+    for m in crate::models() {
+        for b in &m.bodies {
+            exprs.extend(
+                std::iter::once(&b.mass)
+                    .chain(&b.position)
+                    .map(|l| l.expr.clone()),
+            );
+        }
+        for p in &m.potentials {
+            exprs.extend(
+                pendula::model::potential_exprs(p)
+                    .into_iter()
+                    .map(|l| l.expr.clone()),
+            );
+        }
+        exprs.extend(m.checks.iter().map(|c| c.acceleration.expr.clone()));
+    }
+    for e in &exprs {
+        let names = e.symbols().into_iter().map(|s| s.0);
+        let mut env = sample_point(names, &[], 4);
+        for v in env.values_mut() {
+            *v = v.abs() + 0.1; // keep sqrt and powers real
+        }
+        let want = e.eval(&env).unwrap();
+        let got = eval(&pendula::symbolic::atom(e), &env).unwrap();
+        assert!(
+            (want - got).abs() < 1e-12 * (1.0 + want.abs()),
+            "{e}: {want} vs {got}"
+        );
+    }
+}

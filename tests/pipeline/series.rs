@@ -93,16 +93,36 @@ fn paper_variant_reproduces_eq6_with_one_sixth() {
     assert_eq!(got, want);
 }
 
-#[test]
-fn exact_variant_differs_from_eq6_by_the_cubic_gravity_term() {
-    let m = crate::model("elliptic_pendulum");
+/// The audit of a model against its printed equations, every variant at `order`.
+fn audit(model: &str, order: i64) -> Vec<pendula::paper::Comparison> {
+    let m = crate::model(model);
     let refs = pendula::paper::load_for(&m).unwrap();
     let all: Vec<_> = m
         .variant_names()
         .iter()
-        .map(|v| derive(&m, v, 3).unwrap())
+        .map(|v| derive(&m, v, order).unwrap())
         .collect();
-    let cmp = pendula::paper::compare_all(&refs, &all).unwrap();
+    pendula::paper::compare_all(&refs, &all).unwrap()
+}
+
+/// Numeric value of `derived − printed` of a difference, at a sample point.
+fn gap(d: &pendula::paper::TermDifference, at: &[(&str, f64)]) -> f64 {
+    let env: std::collections::HashMap<String, f64> =
+        at.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+    let val = |s: &str| {
+        if s == "0 (absent)" {
+            0.0
+        } else {
+            pendula::expr::parse(s).unwrap().eval(&env).unwrap()
+        }
+    };
+    val(&d.derived) - val(&d.printed)
+}
+
+#[test]
+fn exact_variant_differs_from_eq6_by_the_cubic_gravity_term() {
+    // sin(phi/mu) mu Omega^2 = Omega^2 phi - Omega^2 phi^3/(6 mu^2) + ...: the print drops the cubic term
+    let cmp = audit("elliptic_pendulum", 3);
     let exact = cmp
         .iter()
         .find(|c| c.variant == "exact" && c.reading == "nearest simple rational")
@@ -110,19 +130,52 @@ fn exact_variant_differs_from_eq6_by_the_cubic_gravity_term() {
     assert_eq!(exact.differences.len(), 1, "{:?}", exact.differences);
     let d = &exact.differences[0];
     assert_eq!(
-        (
-            d.order,
-            d.term.as_str(),
-            d.derived.as_str(),
-            d.printed.as_str()
-        ),
-        (2, "Omega^2*phi^3", "1/6", "0 (absent)")
+        (d.order, d.term.as_str(), d.printed.as_str()),
+        (2, "phi^3", "0 (absent)")
     );
+    assert!((gap(d, &[("Omega", 1.3)]) - 1.3f64.powi(2) / 6.0).abs() < 1e-12);
     let paper = cmp
         .iter()
         .find(|c| c.variant == "paper" && c.reading == "nearest simple rational")
         .unwrap();
-    assert!(paper.differences.is_empty());
+    assert!(paper.differences.is_empty(), "{:?}", paper.differences);
+    // read as printed, 0.17 differs from 1/6 by 1/6 - 17/100 = -1/300 (times nu)
+    let printed = cmp
+        .iter()
+        .find(|c| c.variant == "paper" && c.reading == "as printed")
+        .unwrap();
+    let [d] = printed.differences.as_slice() else {
+        panic!("{:?}", printed.differences)
+    };
+    assert_eq!((d.order, d.term.as_str()), (3, "phi^3*cos(tau)"));
+    assert!((gap(d, &[("nu", 0.8)]) - 0.8 * (1.0 / 6.0 - 0.17)).abs() < 1e-12);
+}
+
+#[test]
+fn model2_eq15_differs_only_in_the_sign_of_the_gravity_term() {
+    // gravity along the spring: G cos(Theta/mu) = G - G Theta^2/(2 mu^2) + ...; the print has +G Theta^2/2
+    let cmp = audit("spring_body_ellipse", 2);
+    let exact = cmp
+        .iter()
+        .find(|c| c.label == "eq. (15)" && c.variant == "exact")
+        .unwrap();
+    let [d] = exact.differences.as_slice() else {
+        panic!("{:?}", exact.differences)
+    };
+    assert_eq!((d.order, d.term.as_str()), (2, "Theta^2"));
+    let at = [("G", 0.7), ("h", 1.1), ("sigma", 1.4)];
+    assert!((gap(d, &at) + 0.7).abs() < 1e-12, "gap {}", gap(d, &at));
+    // with mu = h/d as printed, the h Theta'^2 of order mu^-1 is not there
+    let printed_mu = cmp
+        .iter()
+        .find(|c| c.label == "eq. (15)" && c.variant == "h_over_d")
+        .unwrap();
+    assert!(
+        printed_mu
+            .differences
+            .iter()
+            .any(|d| d.order == 1 && d.term == "Theta_t^2" && d.derived == "0 (absent)")
+    );
 }
 
 #[test]
