@@ -165,6 +165,18 @@ fn model2_eq15_differs_only_in_the_sign_of_the_gravity_term() {
     assert_eq!((d.order, d.term.as_str()), (2, "Theta^2"));
     let at = [("G", 0.7), ("h", 1.1), ("sigma", 1.4)];
     assert!((gap(d, &at) + 0.7).abs() < 1e-12, "gap {}", gap(d, &at));
+    // eq. (17) solved for Phi'': its O(1) Theta coefficient equals the derived one only for gamma = 0
+    let eq17 = cmp
+        .iter()
+        .find(|c| c.label == "eq. (17)" && c.variant == "exact")
+        .unwrap();
+    let theta = eq17
+        .differences
+        .iter()
+        .find(|d| d.order == 0 && d.term == "Theta")
+        .unwrap();
+    let at = |gamma: f64| [("G", 0.7), ("h", 1.1), ("sigma", 1.4), ("gamma", gamma)];
+    assert!(gap(theta, &at(0.0)).abs() < 1e-12 && gap(theta, &at(0.5)).abs() > 1e-3);
     // with mu = h/d as printed, the h Theta'^2 of order mu^-1 is not there
     let printed_mu = cmp
         .iter()
