@@ -82,11 +82,16 @@ fn scaling_err(
 }
 
 /// Apply the model's scaling to the physical accelerations.
-pub fn scale(acc: &Accelerations, model: &Model) -> Result<ScaledSystem, ExpansionError> {
+/// The change of variables alone: Qᵢ = expr(qᵢ), Q̇ᵢ = cᵢ κ qᵢ', t = τ/κ, applied
+/// to `exprs`. Returns the transformed expressions and the factors cᵢ = ∂Qᵢ/∂qᵢ.
+pub fn change_variables(
+    exprs: &[Atom],
+    time: &str,
+    model: &Model,
+) -> Result<(Vec<Atom>, Vec<Atom>), ExpansionError> {
     let s = &model.scaling;
     let kappa = atom(&s.time_factor.expr);
-    let tau = var(&s.time);
-    let mut exprs = acc.exprs.clone();
+    let mut exprs = exprs.to_vec();
     let mut factors = Vec::new();
     for (old, new, by) in &s.coordinates {
         let e = atom(&by.expr);
@@ -114,9 +119,19 @@ pub fn scale(acc: &Accelerations, model: &Model) -> Result<ScaledSystem, Expansi
         }
         factors.push(c);
     }
-    let t_old = tau.clone() / &kappa;
+    let t_old = var(&s.time) / &kappa;
+    for x in exprs.iter_mut() {
+        *x = subs(x, time, &t_old);
+    }
+    Ok((exprs, factors))
+}
+
+/// Apply the model's scaling to the physical accelerations.
+pub fn scale(acc: &Accelerations, model: &Model) -> Result<ScaledSystem, ExpansionError> {
+    let s = &model.scaling;
+    let kappa = atom(&s.time_factor.expr);
+    let (mut exprs, factors) = change_variables(&acc.exprs, &acc.time, model)?;
     for (x, c) in exprs.iter_mut().zip(&factors) {
-        *x = subs(x, &acc.time, &t_old);
         *x = (x.clone() / (c * &kappa * &kappa)).expand();
     }
     // a substitution that leads back to its own symbol never terminates

@@ -44,12 +44,23 @@ pub const SIMPLE_DENOMINATOR: u64 = 12;
 pub struct PrintedEquation {
     /// E.g. `eq. (6)`.
     pub label: String,
-    /// Scaled coordinate whose acceleration it gives.
-    pub coordinate: String,
-    /// `q'' = Σ_k μ^-k orders[k]`, as printed.
+    /// What the print gives.
+    pub quantity: Quantity,
+    /// `quantity = Σ_k μ^-k orders[k]`, as printed.
     pub orders: BTreeMap<i64, Expr>,
+    /// Compare through this order only (where the print is complete).
+    pub compare_through: Option<i64>,
     /// Reference file.
     pub file: PathBuf,
+}
+
+/// The quantity a printed equation gives.
+#[derive(Clone, Debug)]
+pub enum Quantity {
+    /// The acceleration q'' of a scaled coordinate.
+    Acceleration(String),
+    /// `factor · L` in the scaled coordinates and time, physical parameters kept.
+    Lagrangian(Expr),
 }
 
 #[derive(Deserialize)]
@@ -63,7 +74,10 @@ struct RawFile {
 #[serde(deny_unknown_fields)]
 struct RawEquation {
     label: String,
-    coordinate: Spanned<String>,
+    coordinate: Option<Spanned<String>>,
+    /// `factor * L` when the print is a Lagrangian
+    lagrangian_factor: Option<Spanned<String>>,
+    compare_through: Option<i64>,
     orders: BTreeMap<String, Spanned<String>>,
 }
 
@@ -95,18 +109,37 @@ pub fn load_for(model: &Model) -> Result<Vec<PrintedEquation>, PaperError> {
         }
         let scaled: Vec<&String> = model.scaling.coordinates.iter().map(|c| &c.1).collect();
         for (i, eq) in raw.equations.iter().enumerate() {
-            if !scaled.contains(&eq.coordinate.get_ref()) {
-                return Err(err(
-                    Some(eq.coordinate.span().start),
-                    &format!("equations[{i}].coordinate"),
-                    format!(
-                        "'{}' is not a scaled coordinate of {}",
-                        eq.coordinate.get_ref(),
-                        model.name
-                    ),
-                )
-                .into());
-            }
+            let field = format!("equations[{i}]");
+            let mut allowed: Vec<String> = vec![model.scaling.time.clone()];
+            let quantity = match (&eq.coordinate, &eq.lagrangian_factor) {
+                (Some(c), None) => {
+                    if !scaled.contains(&c.get_ref()) {
+                        return Err(err(
+                            Some(c.span().start),
+                            &format!("{field}.coordinate"),
+                            format!("'{}' is not a scaled coordinate of {}", c.get_ref(), model.name),
+                        )
+                        .into());
+                    }
+                    allowed.extend(model.scaling.parameters.iter().cloned());
+                    for q in &scaled {
+                        allowed.extend([q.to_string(), format!("{q}_t"), format!("{q}_tt")]);
+                    }
+                    Quantity::Acceleration(c.get_ref().clone())
+                }
+                (None, Some(f)) => {
+                    // a Lagrangian keeps the physical parameters; mu enters through the coordinates
+                    allowed.extend(model.parameters.iter().cloned());
+                    allowed.push(model.scaling.large_parameter.clone());
+                    for q in &scaled {
+                        allowed.extend([q.to_string(), format!("{q}_t")]);
+                    }
+                    let base = f.span().start + 1;
+                    let e = expr::parse(f.get_ref()).map_err(|e| err(Some(base + e.offset), &format!("{field}.lagrangian_factor"), e.message))?;
+                    Quantity::Lagrangian(e)
+                }
+                _ => return Err(ModelError::whole_file(file.clone(), &field, "give either 'coordinate' (an acceleration) or 'lagrangian_factor' (a Lagrangian)").into()),
+            };
             let mut orders = BTreeMap::new();
             for (k, v) in &eq.orders {
                 let field = format!("equations[{i}].orders.{k}");
@@ -120,21 +153,22 @@ pub fn load_for(model: &Model) -> Result<Vec<PrintedEquation>, PaperError> {
                 let base = v.span().start + 1;
                 let e = expr::parse(v.get_ref())
                     .map_err(|e| err(Some(base + e.offset), &field, e.message))?;
-                let mut allowed: Vec<String> = model.scaling.parameters.clone();
-                allowed.push(model.scaling.time.clone());
-                for q in &scaled {
-                    allowed.extend([q.to_string(), format!("{q}_t"), format!("{q}_tt")]);
-                }
                 if let Some((name, span)) =
                     e.symbols().into_iter().find(|(n, _)| !allowed.contains(n))
                 {
-                    return Err(err(Some(base + span.0), &field, format!("unknown symbol '{name}' (not a scaled parameter, coordinate or derivative)")).into());
+                    return Err(err(
+                        Some(base + span.0),
+                        &field,
+                        format!("unknown symbol '{name}' (not allowed in this equation)"),
+                    )
+                    .into());
                 }
                 orders.insert(kk, e);
             }
             out.push(PrintedEquation {
                 label: eq.label.clone(),
-                coordinate: eq.coordinate.get_ref().clone(),
+                quantity,
+                compare_through: eq.compare_through,
                 orders,
                 file: path.clone(),
             });
@@ -201,6 +235,9 @@ fn printed_series(
     let mut total = eq.orders.iter().fold(Atom::num(0), |acc, (k, e)| {
         acc + eps.clone().pow(Atom::num(*k)) * atom(&reading(e))
     });
+    // a print may also write the large parameter explicitly; sin² is normalised as in the derivation
+    total = crate::symbolic::subs(&total, &d.scaled.large_parameter, &(Atom::num(1) / &eps));
+    total = crate::symbolic::trig_normal(&total);
     for (q, ser) in d.scaled.coordinates.iter().zip(&d.series.series) {
         let a = format!("{q}_tt");
         if crate::symbolic::symbols(&total).contains(&a) {
@@ -249,9 +286,50 @@ fn terms(a: &Atom, variables: &[Atom], p: &Printer) -> BTreeMap<String, Atom> {
 /// The highest order printed in `refs`: derivations compared with them must reach it.
 pub fn required_order(refs: &[PrintedEquation]) -> i64 {
     refs.iter()
-        .flat_map(|e| e.orders.keys().copied())
+        .filter(|e| matches!(e.quantity, Quantity::Acceleration(_)))
+        .map(compared_through)
         .max()
         .unwrap_or(0)
+}
+
+/// The last order compared for an equation: its last printed order, or `compare_through`.
+fn compared_through(eq: &PrintedEquation) -> i64 {
+    eq.compare_through
+        .unwrap_or_else(|| eq.orders.keys().max().copied().unwrap_or(0))
+}
+
+/// `factor · L` in the scaled coordinates and time, expanded in 1/μ through `order`.
+fn lagrangian_series(
+    d: &Derivation,
+    factor: &Expr,
+    order: i64,
+    dynamic: &[Atom],
+    file: &Path,
+) -> Result<BTreeMap<i64, Atom>, PaperError> {
+    let fail = |m: String| {
+        PaperError::File(ModelError::whole_file(
+            file.display().to_string(),
+            "lagrangian_factor",
+            m,
+        ))
+    };
+    let (l, _) = crate::expansion::change_variables(
+        std::slice::from_ref(&d.lagrangian.lagrangian),
+        &d.model.time,
+        &d.model,
+    )
+    .map_err(|e| fail(e.to_string()))?;
+    let eps = crate::symbolic::var(crate::expansion::EPS);
+    let scaled = crate::symbolic::subs(
+        &(atom(factor) * &l[0]),
+        &d.scaled.large_parameter,
+        &(Atom::num(1) / eps),
+    );
+    let terms = crate::expansion::laurent(&scaled.expand(), order).map_err(fail)?;
+    Ok(terms
+        .into_iter()
+        .map(|(k, c)| (k, crate::expansion::normal_form(&c, dynamic)))
+        .collect())
 }
 
 /// Compare every printed equation with every derivation (one per variant,
@@ -264,28 +342,14 @@ pub fn compare_all(
     let mut out = Vec::new();
     for eq in refs {
         for d in derivations {
-            if d.order < needed {
-                return Err(PaperError::OrderTooLow {
-                    variant: d.variant.clone(),
-                    order: d.order,
-                    needed,
-                });
-            }
-            let top = d.order;
             let v = &d.variant;
-            let i = d
-                .scaled
-                .coordinates
-                .iter()
-                .position(|q| *q == eq.coordinate)
-                .expect("checked at load");
+            let limit = compared_through(eq);
             let p = Printer::new(
                 d.scaled
                     .coordinates
                     .iter()
                     .flat_map(|q| [q.clone(), format!("{q}_t")]),
             );
-            let derived: BTreeMap<i64, Atom> = d.series.series[i].iter().cloned().collect();
             let substituted = accelerations_in(eq, &d.scaled.coordinates);
             let dynamic: Vec<Atom> = d
                 .scaled
@@ -298,6 +362,25 @@ pub fn compare_all(
                     ]
                 })
                 .collect();
+            let derived: BTreeMap<i64, Atom> = match &eq.quantity {
+                Quantity::Acceleration(c) => {
+                    if d.order < needed {
+                        return Err(PaperError::OrderTooLow {
+                            variant: d.variant.clone(),
+                            order: d.order,
+                            needed,
+                        });
+                    }
+                    let i = d
+                        .scaled
+                        .coordinates
+                        .iter()
+                        .position(|q| q == c)
+                        .expect("checked at load");
+                    d.series.series[i].iter().cloned().collect()
+                }
+                Quantity::Lagrangian(f) => lagrangian_series(d, f, limit, &dynamic, &eq.file)?,
+            };
             type Reading = Box<dyn Fn(&Expr) -> Expr>;
             let readings: Vec<(&str, Reading)> = vec![
                 ("as printed", Box::new(|e: &Expr| e.clone())),
@@ -323,10 +406,9 @@ pub fn compare_all(
                     .copied()
                     .unwrap_or(0)
                     .min(eq.orders.keys().min().copied().unwrap_or(0));
-                // orders above the print's last one are not compared: the print stops there
-                let printed_top = eq.orders.keys().max().copied().unwrap_or(0);
-                let orders: Vec<i64> = (lo..=printed_top).collect();
-                let printed = printed_series(eq, &f, d, top)?;
+                // orders above the print's last one (or `compare_through`) are not compared
+                let orders: Vec<i64> = (lo..=limit).collect();
+                let printed = printed_series(eq, &f, d, limit)?;
                 let mut differences = Vec::new();
                 for &k in &orders {
                     let both = derived

@@ -273,6 +273,13 @@ impl Printer {
                 coef *= r;
                 continue;
             }
+            // a sum's sign depends on Symbolica's variable order: print it with its
+            // leading term positive, moving the sign into the coefficient
+            let (owned, flip) = self.positive_sum(f, style);
+            if flip {
+                coef = -coef;
+            }
+            let f = owned.as_ref().map_or(f, |a| a.as_view());
             if let AtomView::Pow(p) = f {
                 let (b, e) = p.get_base_exp();
                 if let Some(r) = rational(e)
@@ -343,6 +350,37 @@ impl Printer {
             negative,
             body,
             degree,
+        }
+    }
+
+    /// Whether the leading term of a sum (in print order) is negative.
+    fn leads_negative(&self, v: AtomView<'_>, style: Style) -> bool {
+        let mut terms = self.terms(v, style);
+        terms.sort_by(|a, b| (a.degree, &a.body, a.negative).cmp(&(b.degree, &b.body, b.negative)));
+        terms.first().is_some_and(|t| t.negative)
+    }
+
+    /// For a sum `s` or a power `s^n` whose sum leads with a negative term: the
+    /// same factor with `−s`, and whether the overall sign flips (odd `n`).
+    fn positive_sum(&self, f: AtomView<'_>, style: Style) -> (Option<Atom>, bool) {
+        match f {
+            AtomView::Add(_) if self.leads_negative(f, style) => {
+                (Some((Atom::num(-1) * f.to_owned()).expand()), true)
+            }
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                let n = rational(e)
+                    .filter(|r| r.is_integer())
+                    .and_then(|r| num_traits::ToPrimitive::to_i64(&r.to_integer()));
+                match (b, n) {
+                    (AtomView::Add(_), Some(n)) if self.leads_negative(b, style) => {
+                        let neg = (Atom::num(-1) * b.to_owned()).expand();
+                        (Some(neg.pow(e.to_owned())), n % 2 != 0)
+                    }
+                    _ => (None, false),
+                }
+            }
+            _ => (None, false),
         }
     }
 

@@ -177,6 +177,35 @@ fn model2_eq15_differs_only_in_the_sign_of_the_gravity_term() {
         .unwrap();
     let at = |gamma: f64| [("G", 0.7), ("h", 1.1), ("sigma", 1.4), ("gamma", gamma)];
     assert!(gap(theta, &at(0.0)).abs() < 1e-12 && gap(theta, &at(0.5)).abs() > 1e-3);
+    // eq. (14), the Lagrangian: through mu^-2 the print differs only by its gravity factor
+    // "M g l omega^2" (M g / omega^2 by dimensions), a time-only term, and the b Phi Phi' cos(tau)
+    // term placed at O(1) instead of mu^-2
+    let eq14 = cmp
+        .iter()
+        .find(|c| c.label == "eq. (14)" && c.variant == "exact")
+        .unwrap();
+    let units = [
+        ("M", 1.3),
+        ("K", 0.9),
+        ("d", 1.2),
+        ("l", 1.0),
+        ("g", 0.8),
+        ("h", 1.1),
+        ("a", 0.6),
+        ("b", 0.4),
+        ("omega", 1.0),
+    ];
+    for d in &eq14.differences {
+        let gravity_only = gap(d, &units).abs() < 1e-12;
+        let time_only = d.term == "sin(tau)";
+        let misplaced = d.term == "Phi*Phi_t*cos(tau)"
+            && ((d.order == 0 && d.derived == "0 (absent)")
+                || (d.order == 2 && d.printed == "0 (absent)"));
+        assert!(
+            gravity_only || time_only || misplaced,
+            "unexpected difference in eq. (14): {d:?}"
+        );
+    }
     // with mu = h/d as printed, the h Theta'^2 of order mu^-1 is not there
     let printed_mu = cmp
         .iter()
