@@ -351,7 +351,8 @@ pub fn quasilinear(s: &SeriesSystem) -> QuasiLinear {
             .unwrap_or_else(|| Atom::num(0));
         // Kᵢⱼ = ∂cᵢ₀/∂qⱼ at rest (q = q' = 0), without the τ-dependent parts (a
         // parametric term like cos(τ) q stays on the right). Where the state 0 is
-        // singular (a 1/β), the coefficient of the monomial qⱼ itself is used.
+        // singular (c₀ divides by something that vanishes at rest, like 1/β), the coefficient of the
+        // monomial qⱼ itself is used instead.
         let monomials = c0.coefficient_list::<u8>(&dynamic_atoms);
         let tau_free = |k: &Atom| {
             let parts: Vec<Atom> = match k.as_view() {
@@ -371,10 +372,13 @@ pub fn quasilinear(s: &SeriesSystem) -> QuasiLinear {
             .coordinates
             .iter()
             .map(|q| {
-                let linearised = tau_free(&at_rest(&diff(&c0, q)));
-                let env = sample_point(symbols(&linearised), &sys.parameters, 1);
-                if eval(&linearised, &env).is_ok_and(f64::is_finite) {
-                    return linearised;
+                let derivative = diff(&c0, q);
+                let mut rest = sample_point(symbols(&derivative), &sys.parameters, 1);
+                for x in &dynamic {
+                    rest.insert(x.clone(), 0.0);
+                }
+                if !crate::symbolic::divides_by_zero_at(&derivative, &rest) {
+                    return tau_free(&at_rest(&derivative));
                 }
                 let qa = var(q);
                 monomials

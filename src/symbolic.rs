@@ -98,6 +98,27 @@ pub fn calls_of(a: &Atom, name: &str) -> Vec<Atom> {
     out
 }
 
+/// Whether `a` divides by an expression that vanishes at the point `env`
+/// (a power with a negative exponent whose base evaluates to 0 there): then
+/// substituting that point is singular. Evaluated in floating point.
+pub fn divides_by_zero_at(a: &Atom, env: &HashMap<String, f64>) -> bool {
+    fn walk(v: AtomView<'_>, env: &HashMap<String, f64>) -> bool {
+        match v {
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                let negative = rational(e).is_none_or(|r| num_traits::Signed::is_negative(&r));
+                let vanishes = eval_view(b, env).map_or(true, |x| x.abs() < 1e-12);
+                (negative && vanishes) || walk(b, env) || walk(e, env)
+            }
+            AtomView::Fun(f) => f.iter().any(|x| walk(x, env)),
+            AtomView::Mul(m) => m.iter().any(|x| walk(x, env)),
+            AtomView::Add(m) => m.iter().any(|x| walk(x, env)),
+            _ => false,
+        }
+    }
+    walk(a.as_view(), env)
+}
+
 /// The exact value of a numeric atom as a rational, when it is one.
 pub fn rational(v: AtomView<'_>) -> Option<num_rational::BigRational> {
     let AtomView::Num(_) = v else { return None };

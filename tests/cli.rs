@@ -184,6 +184,11 @@ fn two_runs_at_once_both_finish() {
     );
     assert_eq!(ja, jb);
     // started together, one of them had to wait for the other's Symbolica lock, and said so
-    let said = |o: &std::process::Output| String::from_utf8_lossy(&o.stderr).contains("waiting for it to finish");
-    assert!(said(&a) || said(&b), "neither run reported waiting for the lock");
+    let said = |o: &std::process::Output| {
+        String::from_utf8_lossy(&o.stderr).contains("waiting for it to finish")
+    };
+    assert!(
+        said(&a) || said(&b),
+        "neither run reported waiting for the lock"
+    );
 }
