@@ -19,6 +19,14 @@ pub enum CliError {
     /// A paper reference file is wrong.
     #[error(transparent)]
     Paper(#[from] paper::PaperError),
+    /// The perturbation solver failed.
+    #[error("{file}: {source}")]
+    Perturbation {
+        /// Model file.
+        file: String,
+        /// Why.
+        source: Box<crate::perturbation::PerturbationError>,
+    },
     /// Writing the output failed.
     #[error("{path}: cannot write: {message}")]
     Write {
@@ -103,6 +111,35 @@ pub fn run_derive(
     } else {
         let d = derive(&m, &variant, order)?;
         report::render(&d, format)
+    };
+    emit(&doc, out)
+}
+
+/// `pendula solve`: the periodic solution of the hierarchy.
+pub fn run_solve(
+    model: &Path,
+    variant: Option<&str>,
+    order: i64,
+    format: Format,
+    out: Option<&Path>,
+) -> Result<(), CliError> {
+    let m = Model::load(model).map_err(DeriveError::from)?;
+    let variant = variant.map_or(m.default_variant.clone(), str::to_string);
+    let d = derive(&m, &variant, order)?;
+    let sol = crate::perturbation::solve(&d.series, &d.quasilinear).map_err(|source| {
+        CliError::Perturbation {
+            file: model.display().to_string(),
+            source: Box::new(source),
+        }
+    })?;
+    let doc = match format {
+        Format::Text => crate::solution_report::text(&sol, &m.name, &variant),
+        Format::Latex => crate::solution_report::latex(&sol, &m.name, &variant),
+        Format::Json => {
+            serde_json::to_string_pretty(&crate::solution_report::json(&sol, &m.name, &variant))
+                .expect("json")
+                + "\n"
+        }
     };
     emit(&doc, out)
 }

@@ -45,6 +45,23 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Solve the perturbation hierarchy for the periodic, non-resonant solution.
+    Solve {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Highest order of the solution in 1/mu.
+        #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
+        order: i64,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Fmt::Text)]
+        format: Fmt,
+        /// Write the document to FILE (atomically) instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Regenerate the report of every bundled model.
     Reproduce {
         /// Output directory.
@@ -57,6 +74,14 @@ enum Command {
         #[arg(long, default_value_t = 3)]
         order: i64,
     },
+}
+
+fn fmt(f: Fmt) -> Format {
+    match f {
+        Fmt::Text => Format::Text,
+        Fmt::Latex => Format::Latex,
+        Fmt::Json => Format::Json,
+    }
 }
 
 fn main() {
@@ -76,21 +101,27 @@ fn main() {
             format,
             compare_paper,
             out,
-        } => {
-            let f = match format {
-                Fmt::Text => Format::Text,
-                Fmt::Latex => Format::Latex,
-                Fmt::Json => Format::Json,
-            };
-            cli::run_derive(
-                &model,
-                variant.as_deref(),
-                order,
-                f,
-                compare_paper,
-                out.as_deref(),
-            )
-        }
+        } => cli::run_derive(
+            &model,
+            variant.as_deref(),
+            order,
+            fmt(format),
+            compare_paper,
+            out.as_deref(),
+        ),
+        Command::Solve {
+            model,
+            variant,
+            order,
+            format,
+            out,
+        } => cli::run_solve(
+            &model,
+            variant.as_deref(),
+            order,
+            fmt(format),
+            out.as_deref(),
+        ),
         Command::Reproduce {
             out,
             derivations,

@@ -1,6 +1,7 @@
 //! Library-level tests, in pipeline order. One binary (Symbolica: one thread).
 
 mod euler_lagrange;
+mod perturbation;
 mod series;
 mod snapshots;
 

@@ -1,0 +1,129 @@
+//! The perturbation solver: the residual certificate (exact, order by order)
+//! and the numeric residual against the exact, unexpanded equation.
+
+use pendula::derive::derive;
+use pendula::fourier::Kind;
+use pendula::perturbation::{PerturbationError, residual, solve};
+use pendula::symbolic::eval;
+use std::collections::HashMap;
+
+fn trig_value(t: &pendula::fourier::Trig, tau: f64, env: &HashMap<String, f64>) -> [f64; 3] {
+    // value, first and second derivative
+    let mut out = [0.0; 3];
+    for (&(n, k), c) in &t.terms {
+        let c = eval(c, env).unwrap();
+        let w = n as f64;
+        let (s, co) = (w * tau).sin_cos();
+        match k {
+            Kind::Cos => {
+                out[0] += c * co;
+                out[1] -= c * w * s;
+                out[2] -= c * w * w * co;
+            }
+            Kind::Sin => {
+                out[0] += c * s;
+                out[1] += c * w * co;
+                out[2] -= c * w * w * s;
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn the_solution_satisfies_the_expanded_equations_exactly_through_its_order() {
+    for (model, variant, order) in [
+        ("elliptic_pendulum", "exact", 5),
+        ("elliptic_pendulum", "paper", 4),
+        ("simple_pendulum", "exact", 3),
+        ("double_pendulum", "exact", 2),
+    ] {
+        let m = crate::model(model);
+        let d = derive(&m, variant, order).unwrap();
+        let sol = solve(&d.series, &d.quasilinear).unwrap();
+        for (i, r) in residual(&sol, &d.series).unwrap().iter().enumerate() {
+            for (k, t) in r.iter().enumerate() {
+                assert!(
+                    t.is_zero(),
+                    "{model}/{variant}: residual of {} at order {k}: {:?}",
+                    sol.coordinates[i],
+                    t.terms
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_wrong_coefficient_leaves_a_residual() {
+    let m = crate::model("elliptic_pendulum");
+    let d = derive(&m, "exact", 2).unwrap();
+    let mut sol = solve(&d.series, &d.quasilinear).unwrap();
+    sol.orders[0][1].add_term(
+        2,
+        Kind::Sin,
+        symbolica::atom::Atom::num(1) / symbolica::atom::Atom::num(1000),
+    );
+    let r = residual(&sol, &d.series).unwrap();
+    assert!(!r[0][1].is_zero());
+}
+
+#[test]
+fn residual_in_the_exact_equation_falls_like_mu_to_minus_order_plus_one() {
+    let m = crate::model("elliptic_pendulum");
+    for order in [1, 2, 3, 5] {
+        let d = derive(&m, "exact", order).unwrap();
+        let sol = solve(&d.series, &d.quasilinear).unwrap();
+        let mut errs = Vec::new();
+        for mu in [10.0, 20.0, 40.0] {
+            let env: HashMap<String, f64> = [("Omega", 2.7), ("nu", 0.8), ("mu", mu)]
+                .iter()
+                .map(|(k, v)| (k.to_string(), *v))
+                .collect();
+            let mut worst: f64 = 0.0;
+            for j in 0..16 {
+                let tau = j as f64 * std::f64::consts::TAU / 16.0;
+                let mut q = [0.0; 3];
+                for (k, t) in sol.orders[0].iter().enumerate() {
+                    let v = trig_value(t, tau, &env);
+                    for x in 0..3 {
+                        q[x] += mu.powi(-(k as i32)) * v[x];
+                    }
+                }
+                let mut at = env.clone();
+                at.insert("phi".into(), q[0]);
+                at.insert("phi_t".into(), q[1]);
+                at.insert("tau".into(), tau);
+                worst = worst.max((q[2] - eval(&d.scaled.accelerations[0], &at).unwrap()).abs());
+            }
+            errs.push(worst);
+        }
+        let slope = (errs[1] / errs[2]).log2();
+        assert!(
+            slope > order as f64 + 0.7,
+            "order {order}: residuals {errs:?}, slope {slope:.2}"
+        );
+    }
+}
+
+#[test]
+fn a_time_dependent_leading_operator_is_reported() {
+    // Kapitza: q'' + Omega^2 q = -alpha q cos(tau) + ...: Mathieu-type operator at O(1)
+    let m = crate::model("kapitza_pendulum");
+    let d = derive(&m, "exact", 1).unwrap();
+    let e = solve(&d.series, &d.quasilinear).unwrap_err();
+    assert!(
+        matches!(&e, PerturbationError::TimeDependentOperator { coordinate, term } if coordinate == "q" && term.contains("cos(tau)")),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_series_with_negative_orders_is_reported() {
+    let m = crate::model("elliptic_pendulum");
+    let d = derive(&m, "b_over_ell", 1).unwrap();
+    assert!(matches!(
+        solve(&d.series, &d.quasilinear),
+        Err(PerturbationError::NegativeOrder { order: -2, .. })
+    ));
+}
