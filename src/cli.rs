@@ -27,6 +27,9 @@ pub enum CliError {
         /// Why.
         source: Box<crate::perturbation::PerturbationError>,
     },
+    /// A `--set` list is malformed.
+    #[error("--set: {0}")]
+    Set(String),
     /// Writing the output failed.
     #[error("{path}: cannot write: {message}")]
     Write {
@@ -115,33 +118,101 @@ pub fn run_derive(
     emit(&doc, out)
 }
 
+/// The audit of the printed solutions of a model against every variant's
+/// solution (variants whose hierarchy cannot be solved are named with the reason).
+pub fn solution_audit(m: &Model, order: i64) -> Result<Option<String>, CliError> {
+    let printed = paper::load_solutions_for(m)?;
+    if printed.is_empty() {
+        return Ok(None);
+    }
+    let top = printed
+        .iter()
+        .flat_map(|p| p.orders.keys().copied())
+        .max()
+        .unwrap_or(0)
+        .max(order);
+    let mut cmp = Vec::new();
+    let mut unsolved = String::new();
+    for v in m.variant_names() {
+        let d = derive(m, &v, top)?;
+        match crate::perturbation::solve(&d.series, &d.quasilinear) {
+            Ok(sol) => cmp.extend(paper::compare_solutions(&printed, &sol, &v)),
+            Err(e) => {
+                unsolved +=
+                    &format!("\nVariant `{v}` has no periodic solution by this method: {e}.\n")
+            }
+        }
+    }
+    Ok(Some(format!("{}{unsolved}", paper::solutions_text(&cmp))))
+}
+
 /// `pendula solve`: the periodic solution of the hierarchy.
 pub fn run_solve(
     model: &Path,
     variant: Option<&str>,
     order: i64,
     format: Format,
+    compare_paper: bool,
+    set: Option<&str>,
     out: Option<&Path>,
 ) -> Result<(), CliError> {
     let m = Model::load(model).map_err(DeriveError::from)?;
+    if compare_paper {
+        let doc = solution_audit(&m, order)?
+            .unwrap_or_else(|| format!("{}: no printed solution in paper/\n", m.name));
+        return emit(&doc, out);
+    }
     let variant = variant.map_or(m.default_variant.clone(), str::to_string);
+    let values = set.map(parse_set).transpose()?;
     let d = derive(&m, &variant, order)?;
-    let sol = crate::perturbation::solve(&d.series, &d.quasilinear).map_err(|source| {
-        CliError::Perturbation {
-            file: model.display().to_string(),
-            source: Box::new(source),
+    let fail = |source| CliError::Perturbation {
+        file: model.display().to_string(),
+        source: Box::new(source),
+    };
+    let sol = crate::perturbation::solve(&d.series, &d.quasilinear).map_err(fail)?;
+    if let Some(v) = &values {
+        for w in sol.check_parameters(v).map_err(fail)? {
+            eprintln!("pendula: warning: {w}");
         }
-    })?;
+    }
     let doc = match format {
-        Format::Text => crate::solution_report::text(&sol, &m.name, &variant),
+        Format::Text => {
+            let mut t = crate::solution_report::text(&sol, &m.name, &variant);
+            if let Some(v) = &values {
+                t += &crate::solution_report::values_text(&sol, v);
+            }
+            t
+        }
         Format::Latex => crate::solution_report::latex(&sol, &m.name, &variant),
         Format::Json => {
-            serde_json::to_string_pretty(&crate::solution_report::json(&sol, &m.name, &variant))
-                .expect("json")
-                + "\n"
+            let mut j = crate::solution_report::json(&sol, &m.name, &variant);
+            if let Some(v) = &values {
+                j["values"] = crate::solution_report::values_json(&sol, v);
+            }
+            serde_json::to_string_pretty(&j).expect("json") + "\n"
         }
     };
     emit(&doc, out)
+}
+
+/// Parse `NAME=VALUE,NAME=VALUE`.
+pub fn parse_set(s: &str) -> Result<std::collections::HashMap<String, f64>, CliError> {
+    s.split(',')
+        .filter(|p| !p.trim().is_empty())
+        .map(|p| {
+            let (k, v) = p
+                .split_once('=')
+                .ok_or_else(|| CliError::Set(format!("'{p}' is not NAME=VALUE")))?;
+            let x: f64 = v
+                .trim()
+                .parse()
+                .map_err(|_| CliError::Set(format!("'{v}' in '{p}' is not a number")))?;
+            if !x.is_finite() {
+                return Err(CliError::Set(format!("'{p}' is not finite")));
+            }
+            Ok((k.trim().to_string(), x))
+        })
+        .collect()
 }
 
 fn emit(doc: &str, out: Option<&Path>) -> Result<(), CliError> {
@@ -208,6 +279,14 @@ pub fn run_reproduce(derivations: &Path, out: &Path, order: i64) -> Result<(), C
             let name = format!("audit/{}.md", m.name);
             files.push((out.join(&name), paper::text(&cmp)));
             audits += &format!("- [{}]({name}): {}\n", m.name, paper::summary(&cmp));
+        }
+        if let Some(doc) = solution_audit(&m, order)? {
+            let name = format!("audit/{}.solutions.md", m.name);
+            files.push((out.join(&name), doc));
+            audits += &format!(
+                "- [{} solutions]({name}): the printed periodic solution against each variant's\n",
+                m.name
+            );
         }
     }
     if !audits.is_empty() {

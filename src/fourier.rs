@@ -74,9 +74,12 @@ impl Trig {
             return;
         }
         let key = (n as u32, kind);
+        // no normalisation here: callers bring coefficients to a canonical
+        // form with `together` once per stage (expanding rational functions
+        // term by term is what makes high orders slow)
         let sum = match self.terms.remove(&key) {
-            Some(old) => (old + c).expand(),
-            None => c.expand(),
+            Some(old) => old + c,
+            None => c,
         };
         if !sum.is_zero() {
             self.terms.insert(key, sum);
@@ -112,7 +115,7 @@ impl Trig {
         let mut out = Trig::zero();
         for (&(n, a), x) in &self.terms {
             for (&(m, b), y) in &other.terms {
-                let c = (x * y * &half).expand();
+                let c = x * y * &half;
                 let (n, m) = (n as i64, m as i64);
                 match (a, b) {
                     (Kind::Cos, Kind::Cos) => {

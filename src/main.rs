@@ -58,6 +58,12 @@ enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = Fmt::Text)]
         format: Fmt,
+        /// Compare every variant's solution with the paper's printed solution (derivations/paper/).
+        #[arg(long)]
+        compare_paper: bool,
+        /// Evaluate at parameter values NAME=VALUE,... (an error at a resonance, a warning near one).
+        #[arg(long)]
+        set: Option<String>,
         /// Write the document to FILE (atomically) instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -114,12 +120,16 @@ fn main() {
             variant,
             order,
             format,
+            compare_paper,
+            set,
             out,
         } => cli::run_solve(
             &model,
             variant.as_deref(),
             order,
             fmt(format),
+            compare_paper,
+            set.as_deref(),
             out.as_deref(),
         ),
         Command::Reproduce {

@@ -56,6 +56,23 @@ pub enum PerturbationError {
         /// Detail.
         source: NotTrig,
     },
+    /// Parameter values at which a resonant denominator vanishes.
+    #[error(
+        "{values} is resonant: harmonic {harmonic}, {denominator} = 0 (enters at order {order}); the periodic solution does not exist there"
+    )]
+    Resonant {
+        /// The values, `Omega=2, nu=1`.
+        values: String,
+        /// The denominator.
+        denominator: String,
+        /// Harmonic n.
+        harmonic: u32,
+        /// Order where it enters.
+        order: i64,
+    },
+    /// A parameter value is missing.
+    #[error("no value for the parameter '{0}' (give it with --set {0}=...)")]
+    MissingParameter(String),
     /// A harmonic of the forcing meets a vanishing operator: no periodic solution.
     #[error(
         "secular term: at order {order} the forcing of {coordinate} has the harmonic {kind}({n} {time}) with coefficient {coefficient}, but the operator vanishes there (no periodic solution)"
@@ -184,7 +201,7 @@ fn series_mul(a: &TrigSeries, b: &TrigSeries, upto: usize) -> TrigSeries {
             out[i + j] = out[i + j].add(&x.mul(y));
         }
     }
-    out
+    out.iter().map(Trig::together).collect()
 }
 
 /// [εᵈ] of Σ monomials evaluated on the state series, for d ≤ `upto`.
@@ -311,6 +328,7 @@ pub fn solve(
                 f[i] = f[i].add(&evaluate(monos, &known, d)[d]);
             }
         }
+        let f: Vec<Trig> = f.iter().map(Trig::together).collect();
         // harmonic by harmonic
         let harmonics: BTreeSet<(u32, Kind)> =
             f.iter().flat_map(|t| t.terms.keys().copied()).collect();
@@ -430,19 +448,122 @@ pub fn residual(
 }
 
 impl PeriodicSolution {
-    /// The resonance that vanishes (|Dₙ| < tol·scale) at these parameter values, if any,
-    /// and the smallest |Dₙ| relative to its scale.
-    pub fn nearest_resonance(
+    /// Check parameter values against every resonance: an error when a
+    /// denominator vanishes (|Dₙ| ≤ 1e-9 (1 + n²)), and a warning for each one
+    /// within 5 % of vanishing (|Dₙ| < 0.05 (1 + n²)).
+    pub fn check_parameters(
         &self,
         params: &std::collections::HashMap<String, f64>,
-    ) -> Option<(&Resonance, f64)> {
-        self.resonances
-            .iter()
-            .filter_map(|r| {
-                crate::symbolic::eval(&r.denominator, params)
-                    .ok()
-                    .map(|v| (r, v.abs() / (1.0 + (r.harmonic as f64).powi(2))))
-            })
-            .min_by(|a, b| a.1.total_cmp(&b.1))
+    ) -> Result<Vec<String>, PerturbationError> {
+        for p in &self.parameters {
+            if *p != self.large_parameter && !params.contains_key(p) {
+                return Err(PerturbationError::MissingParameter(p.clone()));
+            }
+        }
+        let printer = Printer {
+            descending: true,
+            ..Printer::new(self.parameters.iter().cloned())
+        };
+        let values = {
+            let mut v: Vec<String> = params.iter().map(|(k, x)| format!("{k}={x}")).collect();
+            v.sort();
+            v.join(", ")
+        };
+        let mut warnings = Vec::new();
+        for r in &self.resonances {
+            let d = crate::symbolic::eval(&r.denominator, params)
+                .map_err(PerturbationError::MissingParameter)?;
+            let scale = 1.0 + (r.harmonic as f64).powi(2);
+            let text = printer.print(&r.denominator, Style::Plain);
+            if d.abs() <= 1e-9 * scale {
+                return Err(PerturbationError::Resonant {
+                    values,
+                    denominator: text,
+                    harmonic: r.harmonic,
+                    order: r.order,
+                });
+            }
+            if d.abs() < 0.05 * scale {
+                warnings.push(format!("near the resonance {text} = 0 (harmonic {}, order {}): it is {d:.3e} at {values}", r.harmonic, r.order));
+            }
+        }
+        Ok(warnings)
     }
+}
+
+/// Write a coefficient as numerator / Π Dₙ^eₙ over the resonant denominators
+/// (the style of eq. 8). The pole order eₙ at a zero of each Dₙ is found
+/// numerically, then checked: the numerator c · Π Dₙ^eₙ must stay finite at
+/// those zeros. `None` when a check fails (the caller keeps c as it is).
+pub fn resonance_form(
+    c: &Atom,
+    resonances: &[Resonance],
+    parameters: &[String],
+) -> Option<(Atom, Vec<(usize, u32)>)> {
+    use crate::euler_lagrange::sample_point;
+    use crate::symbolic::eval;
+    let base = sample_point(parameters.iter().cloned(), parameters, 7);
+    let mut powers = Vec::new();
+    let mut zeros = Vec::new();
+    for (idx, r) in resonances.iter().enumerate() {
+        let x = parameters
+            .iter()
+            .find(|p| symbols(&r.denominator).contains(*p))?
+            .clone();
+        // a zero of Dₙ along x, by Newton from the sample point
+        let mut env = base.clone();
+        let f = |env: &std::collections::HashMap<String, f64>| eval(&r.denominator, env).ok();
+        let mut xv = env[&x] + r.harmonic as f64;
+        for _ in 0..60 {
+            env.insert(x.clone(), xv);
+            let y = f(&env)?;
+            env.insert(x.clone(), xv + 1e-7);
+            let dy = (f(&env)? - y) / 1e-7;
+            if dy == 0.0 {
+                return None;
+            }
+            xv -= y / dy;
+        }
+        env.insert(x.clone(), xv);
+        if f(&env)?.abs() > 1e-9 {
+            return None;
+        }
+        let at = |d: f64| {
+            let mut e = env.clone();
+            e.insert(x.clone(), xv + d);
+            eval(c, &e).ok().map(f64::abs)
+        };
+        let (a, b) = (at(1e-4)?, at(2e-4)?);
+        let e = if a == 0.0 && b == 0.0 {
+            0.0
+        } else {
+            (a / b).log2().round()
+        };
+        if !(0.0..=64.0).contains(&e) {
+            return None;
+        }
+        if e > 0.0 {
+            powers.push((idx, e as u32));
+        }
+        zeros.push((x, xv, env));
+    }
+    let numerator = powers
+        .iter()
+        .fold(c.clone(), |acc, &(i, e)| {
+            acc * resonances[i].denominator.clone().pow(Atom::num(e as i64))
+        })
+        .together();
+    // the numerator has no pole left at any of the zeros
+    for (x, xv, env) in &zeros {
+        let at = |d: f64| {
+            let mut e = env.clone();
+            e.insert(x.clone(), xv + d);
+            eval(&numerator, &e).ok()
+        };
+        let (a, b) = (at(1e-4)?, at(2e-4)?);
+        if !a.is_finite() || (a - b).abs() > 1e-2 * (1.0 + a.abs()) {
+            return None;
+        }
+    }
+    Some((numerator, powers))
 }

@@ -5,13 +5,17 @@ use crate::perturbation::PeriodicSolution;
 use crate::symbolic::{Printer, Style, latex_name};
 use serde_json::json;
 
+/// Polynomials in the parameters print highest degree first: `Omega^2 - 4`.
 fn printer(sol: &PeriodicSolution) -> Printer {
-    Printer::new(
-        sol.parameters
-            .iter()
-            .filter(|p| **p != sol.large_parameter)
-            .cloned(),
-    )
+    let params = sol
+        .parameters
+        .iter()
+        .filter(|p| **p != sol.large_parameter)
+        .cloned();
+    Printer {
+        descending: true,
+        ..Printer::new(params)
+    }
 }
 
 fn harmonic(kind: Kind, n: u32, time: &str, style: Style) -> String {
@@ -24,14 +28,62 @@ fn harmonic(kind: Kind, n: u32, time: &str, style: Style) -> String {
     }
 }
 
+/// A coefficient as numerator / Π Dₙ^eₙ (eq. 8 style) when that form checks out.
+pub fn coefficient_text(
+    c: &symbolica::atom::Atom,
+    sol: &PeriodicSolution,
+    p: &Printer,
+    style: Style,
+) -> String {
+    let Some((num, powers)) =
+        crate::perturbation::resonance_form(c, &sol.resonances, &sol.parameters)
+    else {
+        return p.print(c, style);
+    };
+    if powers.is_empty() {
+        return p.print(&num, style);
+    }
+    let desc = Printer {
+        descending: true,
+        ..p.clone()
+    };
+    let factors: Vec<String> = powers
+        .iter()
+        .map(|&(i, e)| {
+            let d = desc.print(&sol.resonances[i].denominator, style);
+            match (style, e) {
+                (Style::Plain, 1) => format!("({d})"),
+                (Style::Plain, e) => format!("({d})^{e}"),
+                (Style::Latex, 1) => format!("\\left({d}\\right)"),
+                (Style::Latex, e) => format!("\\left({d}\\right)^{{{e}}}"),
+            }
+        })
+        .collect();
+    let n = p.print(&num, style);
+    let sum =
+        n.trim_start_matches('-').contains(" + ") || n.trim_start_matches('-').contains(" - ");
+    match style {
+        Style::Plain => {
+            let n = if sum { format!("({n})") } else { n };
+            if factors.len() == 1 {
+                format!("{n}/{}", factors[0])
+            } else {
+                format!("{n}/({})", factors.join("*"))
+            }
+        }
+        Style::Latex => format!("\\frac{{{n}}}{{{}}}", factors.join(" ")),
+    }
+}
+
 /// One order qᵢₖ as text.
-pub fn trig_text(t: &Trig, time: &str, p: &Printer, style: Style) -> String {
+pub fn trig_text(t: &Trig, sol: &PeriodicSolution, p: &Printer, style: Style) -> String {
+    let time = &sol.time;
     if t.terms.is_empty() {
         return "0".into();
     }
     let mut out = String::new();
     for (i, (&(n, k), c)) in t.terms.iter().enumerate() {
-        let coef = p.print(c, style);
+        let coef = coefficient_text(c, sol, p, style);
         let h = harmonic(k, n, time, style);
         let body = match (h.is_empty(), style) {
             (true, _) => coef.clone(),
@@ -56,10 +108,7 @@ pub fn text(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
     for (i, q) in sol.coordinates.iter().enumerate() {
         o += &format!("{q} = sum_k {}^-k {q}_k(tau):\n", sol.large_parameter);
         for (k, t) in sol.orders[i].iter().enumerate() {
-            o += &format!(
-                "  {q}_{k} = {}\n",
-                trig_text(t, &sol.time, &p, Style::Plain)
-            );
+            o += &format!("  {q}_{k} = {}\n", trig_text(t, sol, &p, Style::Plain));
         }
         o += "\n";
     }
@@ -94,12 +143,7 @@ pub fn latex(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
                 .map(move |(k, t)| (qn.clone(), k, t))
                 .collect::<Vec<_>>()
         })
-        .map(|(qn, k, t)| {
-            format!(
-                "{qn}_{{{k}}} &= {}",
-                trig_text(t, &sol.time, &p, Style::Latex)
-            )
-        })
+        .map(|(qn, k, t)| format!("{qn}_{{{k}}} &= {}", trig_text(t, sol, &p, Style::Latex)))
         .collect();
     o += &rows.join(" \\\\\n");
     o += &format!(
@@ -129,7 +173,7 @@ pub fn json(sol: &PeriodicSolution, model: &str, variant: &str) -> serde_json::V
                     json!({
                         "order": k,
                         "expr": p.print(&t.to_atom(&sol.time), Style::Plain),
-                        "harmonics": t.terms.iter().map(|(&(n, kind), c)| json!({"kind": kind.name(), "n": n, "coefficient": p.print(c, Style::Plain)})).collect::<Vec<_>>(),
+                        "harmonics": t.terms.iter().map(|(&(n, kind), c)| json!({"kind": kind.name(), "n": n, "coefficient": coefficient_text(c, sol, &p, Style::Plain)})).collect::<Vec<_>>(),
                     })
                 })
                 .collect();
@@ -143,6 +187,61 @@ pub fn json(sol: &PeriodicSolution, model: &str, variant: &str) -> serde_json::V
         "time": sol.time,
         "large_parameter": sol.large_parameter,
         "solutions": solutions,
-        "resonances": sol.resonances.iter().map(|r| json!({"harmonic": r.harmonic, "denominator": p.print(&r.denominator, Style::Plain), "order": r.order})).collect::<Vec<_>>(),
+        "resonances": sol.resonances.iter().map(|r| json!({"harmonic": r.harmonic, "denominator": Printer { descending: true, ..p.clone() }.print(&r.denominator, Style::Plain), "order": r.order})).collect::<Vec<_>>(),
+    })
+}
+
+/// The numeric value of every harmonic coefficient at the given parameters.
+pub fn values_text(
+    sol: &PeriodicSolution,
+    values: &std::collections::HashMap<String, f64>,
+) -> String {
+    let mut names: Vec<String> = values.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    names.sort();
+    let mut o = format!("\nNumeric coefficients at {}:\n", names.join(", "));
+    for (i, q) in sol.coordinates.iter().enumerate() {
+        for (k, t) in sol.orders[i].iter().enumerate() {
+            let parts: Vec<String> = t
+                .terms
+                .iter()
+                .map(|(&(n, kind), c)| {
+                    let v = crate::symbolic::eval(c, values).unwrap_or(f64::NAN);
+                    let h = harmonic(kind, n, &sol.time, Style::Plain);
+                    if h.is_empty() {
+                        format!("{v:.10e}")
+                    } else {
+                        format!("{v:.10e}*{h}")
+                    }
+                })
+                .collect();
+            o += &format!(
+                "  {q}_{k} = {}\n",
+                if parts.is_empty() {
+                    "0".into()
+                } else {
+                    parts.join(" + ")
+                }
+            );
+        }
+    }
+    o
+}
+
+/// The same as JSON: per coordinate and order, the harmonics with their values.
+pub fn values_json(
+    sol: &PeriodicSolution,
+    values: &std::collections::HashMap<String, f64>,
+) -> serde_json::Value {
+    let mut at: Vec<(&String, &f64)> = values.iter().collect();
+    at.sort_by(|a, b| a.0.cmp(b.0));
+    json!({
+        "parameters": at.iter().map(|(k, v)| json!({"name": k, "value": v})).collect::<Vec<_>>(),
+        "solutions": sol.coordinates.iter().enumerate().map(|(i, q)| json!({
+            "coordinate": q,
+            "orders": sol.orders[i].iter().enumerate().map(|(k, t)| json!({
+                "order": k,
+                "harmonics": t.terms.iter().map(|(&(n, kind), c)| json!({"kind": kind.name(), "n": n, "value": crate::symbolic::eval(c, values).ok()})).collect::<Vec<_>>(),
+            })).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
     })
 }

@@ -205,6 +205,8 @@ pub enum Style {
 pub struct Printer {
     /// Symbols counted for the degree of a term (coordinates and velocities).
     pub dynamic: BTreeSet<String>,
+    /// Highest degree first (polynomials in the parameters, `Omega^2 - 4`).
+    pub descending: bool,
 }
 
 struct Term {
@@ -218,6 +220,7 @@ impl Printer {
     pub fn new(dynamic: impl IntoIterator<Item = String>) -> Printer {
         Printer {
             dynamic: dynamic.into_iter().collect(),
+            descending: false,
         }
     }
 
@@ -230,9 +233,7 @@ impl Printer {
         match v {
             AtomView::Add(_) => {
                 let mut terms = self.terms(v, style);
-                terms.sort_by(|a, b| {
-                    (a.degree, &a.body, a.negative).cmp(&(b.degree, &b.body, b.negative))
-                });
+                self.sort(&mut terms);
                 let mut out = String::new();
                 for (i, t) in terms.iter().enumerate() {
                     match (i, t.negative) {
@@ -374,10 +375,21 @@ impl Printer {
         }
     }
 
+    fn sort(&self, terms: &mut [Term]) {
+        terms.sort_by(|a, b| {
+            let (da, db) = if self.descending {
+                (b.degree, a.degree)
+            } else {
+                (a.degree, b.degree)
+            };
+            (da, &a.body, a.negative).cmp(&(db, &b.body, b.negative))
+        });
+    }
+
     /// Whether the leading term of a sum (in print order) is negative.
     fn leads_negative(&self, v: AtomView<'_>, style: Style) -> bool {
         let mut terms = self.terms(v, style);
-        terms.sort_by(|a, b| (a.degree, &a.body, a.negative).cmp(&(b.degree, &b.body, b.negative)));
+        self.sort(&mut terms);
         terms.first().is_some_and(|t| t.negative)
     }
 

@@ -192,3 +192,80 @@ fn two_runs_at_once_both_finish() {
         "neither run reported waiting for the lock"
     );
 }
+
+#[test]
+fn solving_at_a_resonance_is_an_error_that_names_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("s.json");
+    let o = out.to_str().unwrap();
+    expect_error(
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2,nu=1",
+            "--out",
+            o,
+        ],
+        "harmonic 2, Omega^2 - 4 = 0 (enters at order 1)",
+        &out,
+    );
+    expect_error(
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5",
+            "--out",
+            o,
+        ],
+        "no value for the parameter 'nu'",
+        &out,
+    );
+    expect_error(
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=x",
+            "--out",
+            o,
+        ],
+        "--set: 'x' in 'Omega=x' is not a number",
+        &out,
+    );
+    expect_error(
+        &["solve", "derivations/kapitza_pendulum.toml", "--out", o],
+        "time-dependent or nonlinear coefficients",
+        &out,
+    );
+    // near a resonance: a warning, and the solution is written
+    let r = pendula(&[
+        "solve",
+        "derivations/elliptic_pendulum.toml",
+        "--set",
+        "Omega=3.01,nu=1",
+        "--format",
+        "json",
+        "--out",
+        o,
+    ]);
+    assert!(r.status.success());
+    assert!(
+        String::from_utf8_lossy(&r.stderr).contains("warning: near the resonance Omega^2 - 9 = 0")
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["solutions"][0]["coordinate"], "phi");
+    assert_eq!(
+        v["solutions"][0]["orders"][0]["harmonics"][0]["kind"],
+        "sin"
+    );
+    assert_eq!(v["solutions"][0]["orders"][0]["harmonics"][0]["n"], 1);
+    // phi_0 = sin(tau)/(Omega^2 - 1), evaluated independently
+    let c0 = v["values"]["solutions"][0]["orders"][0]["harmonics"][0]["value"]
+        .as_f64()
+        .unwrap();
+    assert!((c0 - 1.0 / (3.01f64.powi(2) - 1.0)).abs() < 1e-12);
+    assert_eq!(v["resonances"].as_array().unwrap().len(), 4);
+}

@@ -127,3 +127,57 @@ fn a_series_with_negative_orders_is_reported() {
         Err(PerturbationError::NegativeOrder { order: -2, .. })
     ));
 }
+
+#[test]
+fn eq8_is_the_paper_variant_with_a_minus_between_the_order_3_fractions() {
+    let m = crate::model("elliptic_pendulum");
+    let printed = pendula::paper::load_solutions_for(&m).unwrap();
+    assert_eq!(printed.len(), 2);
+    let d = derive(&m, "paper", 3).unwrap();
+    let sol = solve(&d.series, &d.quasilinear).unwrap();
+    let cmp = pendula::paper::compare_solutions(&printed, &sol, "paper");
+    let minus = cmp.iter().find(|c| c.label.contains("'-'")).unwrap();
+    assert!(minus.differences.is_empty(), "{:?}", minus.differences);
+    let plus = cmp.iter().find(|c| c.label.contains("'+'")).unwrap();
+    assert_eq!(
+        plus.differences
+            .iter()
+            .map(|d| (d.order, d.harmonic.as_str()))
+            .collect::<Vec<_>>(),
+        vec![(3, "sin(4*tau)")]
+    );
+    // the exact equation's extra Omega^2 phi^3/6 changes the solution from order 2 on
+    let d = derive(&m, "exact", 3).unwrap();
+    let exact = pendula::paper::compare_solutions(
+        &printed,
+        &solve(&d.series, &d.quasilinear).unwrap(),
+        "exact",
+    );
+    assert!(
+        exact
+            .iter()
+            .all(|c| c.differences.iter().all(|d| d.order >= 2)
+                && c.differences.iter().any(|d| d.order == 2))
+    );
+}
+
+#[test]
+fn resonances_of_model_1_are_omega_squared_minus_n_squared() {
+    // independent of the solver: D_n = Omega^2 - n^2 for q'' + Omega^2 q = F
+    let m = crate::model("elliptic_pendulum");
+    let d = derive(&m, "exact", 4).unwrap();
+    let sol = solve(&d.series, &d.quasilinear).unwrap();
+    let env: HashMap<String, f64> = [("Omega".to_string(), 1.37)].into();
+    let got: Vec<(u32, f64)> = sol
+        .resonances
+        .iter()
+        .map(|r| (r.harmonic, eval(&r.denominator, &env).unwrap()))
+        .collect();
+    assert_eq!(got.len(), 5, "{got:?}");
+    for (n, v) in got {
+        assert!(
+            (v - (1.37f64.powi(2) - (n * n) as f64)).abs() < 1e-12,
+            "harmonic {n}: {v}"
+        );
+    }
+}

@@ -50,3 +50,31 @@ fn audits_against_the_paper() {
         }
     });
 }
+
+#[test]
+fn periodic_solutions_of_model_1() {
+    // pinned here; the residual certificate is in perturbation.rs
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path("../../snapshots");
+    settings.set_prepend_module_to_snapshot(false);
+    let m = crate::model("elliptic_pendulum");
+    settings.bind(|| {
+        for variant in ["exact", "paper"] {
+            for order in [3, 5] {
+                let d = derive(&m, variant, order).unwrap();
+                let sol = pendula::perturbation::solve(&d.series, &d.quasilinear).unwrap();
+                insta::assert_snapshot!(
+                    format!("elliptic_pendulum.{variant}.solution{order}.text"),
+                    pendula::solution_report::text(&sol, &m.name, variant)
+                );
+                insta::assert_snapshot!(
+                    format!("elliptic_pendulum.{variant}.solution{order}.json"),
+                    serde_json::to_string_pretty(&pendula::solution_report::json(
+                        &sol, &m.name, variant
+                    ))
+                    .unwrap()
+                );
+            }
+        }
+    });
+}
