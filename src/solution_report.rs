@@ -59,6 +59,11 @@ pub fn coefficient_text(
             }
         })
         .collect();
+    let factors: Vec<String> = if factors.len() == 1 && powers[0].1 == 1 && style == Style::Latex {
+        vec![desc.print(&sol.resonances[powers[0].0].denominator, style)]
+    } else {
+        factors
+    };
     let n = p.print(&num, style);
     let sum =
         n.trim_start_matches('-').contains(" + ") || n.trim_start_matches('-').contains(" - ");
