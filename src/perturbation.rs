@@ -98,6 +98,8 @@ pub enum PerturbationError {
 pub struct Resonance {
     /// Dₙ = det(−n² I − K).
     pub denominator: Atom,
+    /// Dₙ factored over the rationals (Symbolica's `factor`), for display.
+    pub factored: Atom,
     /// The harmonic n.
     pub harmonic: u32,
     /// The first order at which it divides a coefficient.
@@ -374,6 +376,7 @@ pub fn solve(
             }
             if !symbols(&d).is_empty() && !resonances.iter().any(|r| r.harmonic == h) {
                 resonances.push(Resonance {
+                    factored: d.factor(),
                     denominator: d.clone(),
                     harmonic: h,
                     order: k,

@@ -119,11 +119,18 @@ pub fn text(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
     }
     o += "Resonances (the solution does not exist where a denominator vanishes):\n";
     for r in &sol.resonances {
-        o += &format!(
-            "  harmonic {}: {} = 0 (enters at order {})\n",
-            r.harmonic,
+        let (d, f) = (
             p.print(&r.denominator, Style::Plain),
-            r.order
+            p.print(&r.factored, Style::Plain),
+        );
+        let factored = if d == f {
+            String::new()
+        } else {
+            format!(", i.e. {f} = 0")
+        };
+        o += &format!(
+            "  harmonic {}: {d} = 0{factored} (enters at order {})\n",
+            r.harmonic, r.order
         );
     }
     o
@@ -192,7 +199,7 @@ pub fn json(sol: &PeriodicSolution, model: &str, variant: &str) -> serde_json::V
         "time": sol.time,
         "large_parameter": sol.large_parameter,
         "solutions": solutions,
-        "resonances": sol.resonances.iter().map(|r| json!({"harmonic": r.harmonic, "denominator": Printer { descending: true, ..p.clone() }.print(&r.denominator, Style::Plain), "order": r.order})).collect::<Vec<_>>(),
+        "resonances": sol.resonances.iter().map(|r| json!({"harmonic": r.harmonic, "denominator": Printer { descending: true, ..p.clone() }.print(&r.denominator, Style::Plain), "factored": p.print(&r.factored, Style::Plain), "order": r.order})).collect::<Vec<_>>(),
     })
 }
 

@@ -181,3 +181,47 @@ fn resonances_of_model_1_are_omega_squared_minus_n_squared() {
         );
     }
 }
+
+#[test]
+fn coupled_forced_oscillators_match_the_hand_solution() {
+    // (−I − K) c = f at the driving harmonic: c1 = Ω²(2Ω²−1)/D, c2 = Ω⁴/D, D = (Ω²−1)(3Ω²−1)
+    let m = crate::model("coupled_oscillators");
+    let d = derive(&m, "exact", 1).unwrap();
+    let sol = solve(&d.series, &d.quasilinear).unwrap();
+    let w = 1.7f64;
+    let env: HashMap<String, f64> = [("Omega".to_string(), w)].into();
+    let den = (w * w - 1.0) * (3.0 * w * w - 1.0);
+    let c = |i: usize| eval(sol.orders[i][0].terms.get(&(1, Kind::Cos)).unwrap(), &env).unwrap();
+    assert!(
+        (c(0) - w * w * (2.0 * w * w - 1.0) / den).abs() < 1e-12,
+        "c1 = {}",
+        c(0)
+    );
+    assert!((c(1) - w.powi(4) / den).abs() < 1e-12, "c2 = {}", c(1));
+    // the resonance is the determinant, vanishing at both normal modes
+    let r = &sol.resonances[0];
+    for root in [1.0, 1.0 / 3f64.sqrt()] {
+        let at: HashMap<String, f64> = [("Omega".to_string(), root)].into();
+        assert!(eval(&r.denominator, &at).unwrap().abs() < 1e-12);
+    }
+    for (i, r) in residual(&sol, &d.series).unwrap().iter().enumerate() {
+        assert!(
+            r.iter().all(|t| t.is_zero()),
+            "residual of {}",
+            sol.coordinates[i]
+        );
+    }
+}
+
+#[test]
+fn a_forcing_with_a_mean_on_a_free_particle_is_secular() {
+    let p =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/models/secular_drift.toml");
+    let m = pendula::model::Model::load(&p).unwrap();
+    let d = derive(&m, "exact", 0).unwrap();
+    let e = solve(&d.series, &d.quasilinear).unwrap_err();
+    assert!(
+        matches!(&e, PerturbationError::Secular { n: 0, order: 0, .. }),
+        "{e}"
+    );
+}
