@@ -81,7 +81,7 @@ struct RawSolution {
     orders: BTreeMap<String, Spanned<String>>,
 }
 
-/// A printed periodic solution q = Σₖ μ⁻ᵏ orders[k](τ).
+/// A printed periodic solution `q = Σ_k μ^-k orders[k](τ)`.
 #[derive(Clone, Debug)]
 pub struct PrintedSolution {
     /// E.g. `eq. (8), reading …`.

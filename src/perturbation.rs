@@ -119,7 +119,7 @@ pub struct PeriodicSolution {
     pub parameters: Vec<String>,
     /// Highest order.
     pub order: i64,
-    /// orders[i][k] = qᵢₖ.
+    /// `orders[i][k]` = qᵢₖ.
     pub orders: Vec<Vec<Trig>>,
     /// Every resonant denominator that occurs, by harmonic.
     pub resonances: Vec<Resonance>,

@@ -225,3 +225,62 @@ fn a_forcing_with_a_mean_on_a_free_particle_is_secular() {
         "{e}"
     );
 }
+
+#[test]
+fn series_matches_the_periodic_orbit_of_the_exact_equation_found_by_shooting() {
+    // model 1, exact equation: the 2π-periodic orbit by Newton shooting (RK4), against the
+    // series through order N on a grid of τ; the gap falls like μ^-(N+1)
+    let m = crate::model("elliptic_pendulum");
+    let order = 3;
+    let d = derive(&m, "exact", order).unwrap();
+    let sol = solve(&d.series, &d.quasilinear).unwrap();
+    let accel = d.scaled.accelerations[0].clone();
+    let (steps, grid) = (1200, 24);
+    let mut gaps = Vec::new();
+    let mus = [5.0, 10.0, 20.0];
+    for mu in mus {
+        let params: HashMap<String, f64> = [("Omega", 2.5), ("nu", 0.8), ("mu", mu)]
+            .iter()
+            .map(|(k, v)| (k.to_string(), *v))
+            .collect();
+        let series_at = |tau: f64| -> [f64; 2] {
+            let mut q = [0.0; 2];
+            for (k, t) in sol.orders[0].iter().enumerate() {
+                let v = trig_value(t, tau, &params);
+                q[0] += mu.powi(-(k as i32)) * v[0];
+                q[1] += mu.powi(-(k as i32)) * v[1];
+            }
+            q
+        };
+        let mut env = params.clone();
+        let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
+            env.insert("phi".into(), y[0]);
+            env.insert("phi_t".into(), y[1]);
+            env.insert("tau".into(), t);
+            dy[0] = y[1];
+            dy[1] = eval(&accel, &env).unwrap();
+        };
+        let tau_period = std::f64::consts::TAU;
+        let y0 = pendula::analysis::periodic_orbit(&mut rhs, tau_period, &series_at(0.0), steps)
+            .unwrap();
+        let mut gap: f64 = 0.0;
+        let mut s = 0usize;
+        pendula::integrate::rk4(&mut rhs, 0.0, &y0, tau_period, steps, |t, y| {
+            if s.is_multiple_of(steps / grid) {
+                gap = gap.max((y[0] - series_at(t)[0]).abs());
+            }
+            s += 1;
+        })
+        .unwrap();
+        gaps.push(gap);
+    }
+    eprintln!("shooting gaps at mu = {mus:?}: {gaps:?}");
+    for w in gaps.windows(2) {
+        let slope = (w[0] / w[1]).log2();
+        assert!(
+            slope > order as f64 + 0.6,
+            "gaps {gaps:?}: slope {slope:.2} below {}",
+            order + 1
+        );
+    }
+}
