@@ -146,12 +146,12 @@ pub fn solution_audit(m: &Model, order: i64) -> Result<Option<String>, CliError>
     Ok(Some(format!("{}{unsolved}", paper::solutions_text(&cmp))))
 }
 
-/// `pendula solve`: the periodic solution of the hierarchy.
+/// `pendula solve`: the periodic solution of the hierarchy (`format` `None`: Rust source).
 pub fn run_solve(
     model: &Path,
     variant: Option<&str>,
     order: i64,
-    format: Format,
+    format: Option<Format>,
     compare_paper: bool,
     set: Option<&str>,
     out: Option<&Path>,
@@ -175,6 +175,10 @@ pub fn run_solve(
             eprintln!("pendula: warning: {w}");
         }
     }
+    // `None` is the Rust source
+    let Some(format) = format else {
+        return emit(&crate::solution_report::rust(&sol, &m.name, &variant), out);
+    };
     let doc = match format {
         Format::Text => {
             let mut t = crate::solution_report::text(&sol, &m.name, &variant);

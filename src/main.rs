@@ -23,6 +23,14 @@ enum Fmt {
     Json,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum SolveFmt {
+    Text,
+    Latex,
+    Json,
+    Rust,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Derive the equations of motion and their series in 1/mu.
@@ -56,8 +64,8 @@ enum Command {
         #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
         order: i64,
         /// Output format.
-        #[arg(long, value_enum, default_value_t = Fmt::Text)]
-        format: Fmt,
+        #[arg(long, value_enum, default_value_t = SolveFmt::Text)]
+        format: SolveFmt,
         /// Compare every variant's solution with the paper's printed solution (derivations/paper/).
         #[arg(long)]
         compare_paper: bool,
@@ -123,15 +131,23 @@ fn main() {
             compare_paper,
             set,
             out,
-        } => cli::run_solve(
-            &model,
-            variant.as_deref(),
-            order,
-            fmt(format),
-            compare_paper,
-            set.as_deref(),
-            out.as_deref(),
-        ),
+        } => {
+            let f = match format {
+                SolveFmt::Text => Some(Format::Text),
+                SolveFmt::Latex => Some(Format::Latex),
+                SolveFmt::Json => Some(Format::Json),
+                SolveFmt::Rust => None,
+            };
+            cli::run_solve(
+                &model,
+                variant.as_deref(),
+                order,
+                f,
+                compare_paper,
+                set.as_deref(),
+                out.as_deref(),
+            )
+        }
         Command::Reproduce {
             out,
             derivations,

@@ -36,8 +36,8 @@ fn printers(d: &Derivation) -> (Printer, Printer) {
 fn mu_power(mu: &str, k: i64, style: Style) -> String {
     match (style, k) {
         (_, 0) => String::new(),
-        (Style::Plain, -1) => mu.to_string(),
-        (Style::Plain, k) => format!("{mu}^{}", -k),
+        (Style::Plain | Style::Rust, -1) => mu.to_string(),
+        (Style::Plain | Style::Rust, k) => format!("{mu}^{}", -k),
         (Style::Latex, -1) => latex_name(mu),
         (Style::Latex, k) => format!("{}^{{{}}}", latex_name(mu), -k),
     }
@@ -87,8 +87,8 @@ pub fn series_text(p: &Printer, mu: &str, terms: &[(i64, Atom)], style: Style) -
         };
         let term = match (style, pw.is_empty(), single) {
             (_, true, _) => format!("{coef}{body}"),
-            (Style::Plain, false, true) => format!("{coef}{pw}*{body}"),
-            (Style::Plain, false, false) => format!("{pw}*({body})"),
+            (Style::Plain | Style::Rust, false, true) => format!("{coef}{pw}*{body}"),
+            (Style::Plain | Style::Rust, false, false) => format!("{pw}*({body})"),
             (Style::Latex, false, true) => format!("{coef}{pw} {body}"),
             (Style::Latex, false, false) => format!("{pw} \\left({body}\\right)"),
         };
@@ -110,7 +110,7 @@ fn lhs(d: &Derivation, p: &Printer, i: usize, style: Style) -> String {
         })
         .expand();
     let a = match style {
-        Style::Plain => acceleration(&s.coordinates[i]),
+        Style::Plain | Style::Rust => acceleration(&s.coordinates[i]),
         Style::Latex => latex_name(&acceleration(&s.coordinates[i])),
     };
     if restoring.is_zero() {

@@ -197,6 +197,19 @@ pub enum Style {
     Plain,
     /// LaTeX math.
     Latex,
+    /// A Rust `f64` expression (rationals as `f64` literals, `powi`, `.sin()`).
+    Rust,
+}
+
+/// A rational as an `f64` literal with the `_f64` suffix (round-trip precision).
+pub fn f64_literal(r: &num_rational::BigRational) -> String {
+    let v = num_traits::ToPrimitive::to_f64(r).unwrap_or(f64::NAN);
+    let s = format!("{v:?}");
+    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
+        format!("{s}_f64")
+    } else {
+        format!("{s}.0_f64")
+    }
 }
 
 /// A canonical printer. Terms of a sum are sorted by (degree in the
@@ -345,6 +358,18 @@ impl Printer {
                 }
                 s
             }
+            Style::Rust => {
+                let mut top: Vec<String> = Vec::new();
+                if !(one(&cn) && one(&cd)) || num.is_empty() {
+                    top.push(f64_literal(&coef));
+                }
+                top.extend(num);
+                let mut s = top.join(" * ");
+                if !den.is_empty() {
+                    s = format!("{s} / ({})", den.join(" * "));
+                }
+                s
+            }
             Style::Latex => {
                 let body = if den.is_empty() {
                     num.join(" ")
@@ -439,6 +464,9 @@ impl Printer {
         let half = num_rational::BigRational::new(1.into(), 2.into());
         match style {
             Style::Plain => format!("{base}^{}", expr::fmt_rational(e)),
+            Style::Rust if *e == half => format!("{base}.sqrt()"),
+            Style::Rust if e.is_integer() => format!("{base}.powi({})", e.numer()),
+            Style::Rust => format!("{base}.powf({})", f64_literal(e)),
             Style::Latex if *e == half => format!("\\sqrt{{{}}}", self.view(b, style)),
             Style::Latex => format!("{base}^{{{}}}", expr::fmt_rational(e)),
         }
@@ -448,13 +476,13 @@ impl Printer {
     fn factor(&self, f: AtomView<'_>, style: Style) -> String {
         match f {
             AtomView::Add(_) => match style {
-                Style::Plain => format!("({})", self.view(f, style)),
+                Style::Plain | Style::Rust => format!("({})", self.view(f, style)),
                 Style::Latex => format!("\\left({}\\right)", self.view(f, style)),
             },
             AtomView::Var(x) => {
                 let n = name_of(x.get_symbol());
                 match style {
-                    Style::Plain => n,
+                    Style::Plain | Style::Rust => n,
                     Style::Latex => latex_name(&n),
                 }
             }
@@ -464,6 +492,7 @@ impl Printer {
                 let args: Vec<String> = fun.iter().map(|a| self.view(a, style)).collect();
                 match style {
                     Style::Plain => format!("{n}({})", args.join(", ")),
+                    Style::Rust => format!("({}).{n}()", args.join(", ")),
                     Style::Latex
                         if fun.get_nargs() == 1
                             && matches!(fun.iter().next(), Some(AtomView::Var(_))) =>
@@ -482,6 +511,7 @@ impl Printer {
                         let ex = self.view(e, style);
                         match style {
                             Style::Plain => format!("{base}^({ex})"),
+                            Style::Rust => format!("{base}.powf({ex})"),
                             Style::Latex => format!("{base}^{{{ex}}}"),
                         }
                     }
@@ -500,6 +530,7 @@ impl Printer {
                         r.numer().to_string()
                     }
                     Style::Plain => format!("({})", expr::fmt_rational(&r)),
+                    Style::Rust => f64_literal(&r),
                     Style::Latex => {
                         if num_traits::One::is_one(r.denom()) {
                             r.numer().to_string()
@@ -510,7 +541,7 @@ impl Printer {
                 }
             }
             AtomView::Mul(_) => match style {
-                Style::Plain => format!("({})", self.view(f, style)),
+                Style::Plain | Style::Rust => format!("({})", self.view(f, style)),
                 Style::Latex => format!("\\left({}\\right)", self.view(f, style)),
             },
         }

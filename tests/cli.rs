@@ -269,3 +269,98 @@ fn solving_at_a_resonance_is_an_error_that_names_it() {
     assert!((c0 - 1.0 / (3.01f64.powi(2) - 1.0)).abs() < 1e-12);
     assert_eq!(v["resonances"].as_array().unwrap().len(), 4);
 }
+
+#[test]
+fn exported_rust_solution_compiles_alone_and_matches_the_evaluated_coefficients() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (rs, js) = (tmp.path().join("sol.rs"), tmp.path().join("sol.json"));
+    let model = "derivations/elliptic_pendulum.toml";
+    let set = "Omega=2.7,nu=0.8,mu=7";
+    assert!(
+        pendula(&[
+            "solve",
+            model,
+            "--order",
+            "4",
+            "--format",
+            "rust",
+            "--out",
+            rs.to_str().unwrap()
+        ])
+        .status
+        .success()
+    );
+    assert!(
+        pendula(&[
+            "solve",
+            model,
+            "--order",
+            "4",
+            "--format",
+            "json",
+            "--set",
+            set,
+            "--out",
+            js.to_str().unwrap()
+        ])
+        .status
+        .success()
+    );
+    std::fs::write(
+        tmp.path().join("main.rs"),
+        "mod sol;\nfn main() {\n    let a: Vec<f64> = std::env::args().skip(1).map(|x| x.parse().unwrap()).collect();\n    let mut out = [0.0; 2];\n    sol::solution(a[0], &a[1..], &mut out);\n    println!(\"{:e} {:e}\", out[0], out[1]);\n}\n",
+    )
+    .unwrap();
+    let bin = tmp.path().join("sol_bin");
+    let c = Command::new("rustc")
+        .args(["--edition", "2021", "-O", "main.rs", "-o"])
+        .arg(&bin)
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    assert!(
+        c.status.success(),
+        "rustc: {}",
+        String::from_utf8_lossy(&c.stderr)
+    );
+    // the same series from the JSON harmonics, evaluated here
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&js).unwrap()).unwrap();
+    let mu = 7.0f64;
+    let orders = v["values"]["solutions"][0]["orders"].as_array().unwrap();
+    for tau in [0.0, 0.4, 1.3, 2.9, 5.5] {
+        let (mut q, mut dq) = (0.0, 0.0);
+        for o in orders {
+            let k = o["order"].as_i64().unwrap() as i32;
+            for h in o["harmonics"].as_array().unwrap() {
+                let (n, c) = (h["n"].as_f64().unwrap(), h["value"].as_f64().unwrap());
+                let (s, co) = (n * tau).sin_cos();
+                let (f, df) = if h["kind"] == "sin" {
+                    (s, n * co)
+                } else {
+                    (co, -n * s)
+                };
+                q += mu.powi(-k) * c * f;
+                dq += mu.powi(-k) * c * df;
+            }
+        }
+        let r = Command::new(&bin)
+            .args([tau.to_string(), "2.7".into(), "0.8".into(), "7".into()])
+            .output()
+            .unwrap();
+        let got: Vec<f64> = String::from_utf8_lossy(&r.stdout)
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect();
+        assert!(
+            (got[0] - q).abs() <= 1e-12 * q.abs().max(1e-3),
+            "tau {tau}: {} vs {q}",
+            got[0]
+        );
+        assert!(
+            (got[1] - dq).abs() <= 1e-12 * dq.abs().max(1e-3),
+            "tau {tau}: {} vs {dq}",
+            got[1]
+        );
+    }
+}
