@@ -27,6 +27,9 @@ pub enum CliError {
         /// Why.
         source: Box<crate::perturbation::PerturbationError>,
     },
+    /// The tables could not be computed.
+    #[error(transparent)]
+    Tables(crate::tables::TablesError),
     /// A `--set` list is malformed.
     #[error("--set: {0}")]
     Set(String),
@@ -229,6 +232,27 @@ fn emit(doc: &str, out: Option<&Path>) -> Result<(), CliError> {
     }
 }
 
+/// `pendula tables`: Tables 1–5 recomputed (`format`: md, csv or json).
+pub fn run_tables(
+    derivations: &Path,
+    data: &Path,
+    order: i64,
+    format: &str,
+    out: Option<&Path>,
+) -> Result<(), CliError> {
+    let m = Model::load(&derivations.join("elliptic_pendulum.toml")).map_err(DeriveError::from)?;
+    let rows = crate::tables::load_paper_rows(data).map_err(CliError::Tables)?;
+    let computed = crate::tables::compute(&m, &rows, order).map_err(CliError::Tables)?;
+    let doc = match format {
+        "csv" => crate::tables::csv(&computed),
+        "json" => {
+            serde_json::to_string_pretty(&crate::tables::json(&computed)).expect("json") + "\n"
+        }
+        _ => crate::tables::markdown(&computed),
+    };
+    emit(&doc, out)
+}
+
 /// The `.toml` files of a directory (not recursive), sorted by name.
 pub fn toml_files(dir: &Path) -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
@@ -314,6 +338,21 @@ pub fn run_reproduce(derivations: &Path, out: &Path, order: i64) -> Result<(), C
                 m.name
             );
         }
+    }
+    // Tables 1–5 of the paper, when the model and the data are there
+    let data = Path::new("data/paper_tables.csv");
+    if derivations.join("elliptic_pendulum.toml").exists() && data.exists() {
+        let m =
+            Model::load(&derivations.join("elliptic_pendulum.toml")).map_err(DeriveError::from)?;
+        let rows = crate::tables::load_paper_rows(data).map_err(CliError::Tables)?;
+        eprintln!("tables 1-5: {} rows (series and shooting)", rows.len());
+        let computed = crate::tables::compute(&m, &rows, order).map_err(CliError::Tables)?;
+        files.push((out.join("tables.md"), crate::tables::markdown(&computed)));
+        files.push((out.join("tables.csv"), crate::tables::csv(&computed)));
+        index += &format!(
+            "\n## Tables 1–5\n\n[tables.md](tables.md), [tables.csv](tables.csv). {}\n",
+            crate::tables::summary(&computed)
+        );
     }
     if !audits.is_empty() {
         index += &format!("\n## Audit against the paper\n\n{audits}");

@@ -15,3 +15,4 @@ pub mod perturbation;
 pub mod report;
 pub mod solution_report;
 pub mod symbolic;
+pub mod tables;

@@ -76,6 +76,24 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Recompute the paper's Tables 1-5 (phi_max of model 1).
+    Tables {
+        /// Output format.
+        #[arg(long, value_parser = ["md", "csv", "json"], default_value = "md")]
+        format: String,
+        /// Order of the series.
+        #[arg(long, default_value_t = 3)]
+        order: i64,
+        /// Directory of model files.
+        #[arg(long, default_value = "derivations")]
+        derivations: PathBuf,
+        /// The printed tables.
+        #[arg(long, default_value = "data/paper_tables.csv")]
+        data: PathBuf,
+        /// Write the document to FILE (atomically) instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Regenerate the report of every bundled model.
     Reproduce {
         /// Output directory.
@@ -148,6 +166,13 @@ fn main() {
                 out.as_deref(),
             )
         }
+        Command::Tables {
+            format,
+            order,
+            derivations,
+            data,
+            out,
+        } => cli::run_tables(&derivations, &data, order, &format, out.as_deref()),
         Command::Reproduce {
             out,
             derivations,

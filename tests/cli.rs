@@ -364,3 +364,49 @@ fn exported_rust_solution_compiles_alone_and_matches_the_evaluated_coefficients(
         );
     }
 }
+
+#[test]
+fn tables_json_has_the_design_fields_and_bad_data_is_reported() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("t.json");
+    let o = pendula(&[
+        "tables",
+        "--format",
+        "json",
+        "--data",
+        "tests/models/two_rows.csv",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    for key in [
+        "table",
+        "Omega",
+        "nu",
+        "mu",
+        "analytic",
+        "numeric",
+        "paper_analytic",
+        "paper_numeric",
+    ] {
+        assert!(rows.iter().all(|r| !r[key].is_null()), "missing {key}");
+    }
+    // Omega = 1.5: phi_max = 1/(Omega^2 - 1) = 0.8 to O(mu^-2)
+    assert!((rows[0]["analytic"].as_f64().unwrap() - 0.8).abs() < 1e-6);
+    let bad = tmp.path().join("b.json");
+    expect_error(
+        &[
+            "tables",
+            "--data",
+            "tests/models/bad_rows.csv",
+            "--out",
+            bad.to_str().unwrap(),
+        ],
+        "tests/models/bad_rows.csv:2: nu 'zero' is not a number",
+        &bad,
+    );
+}

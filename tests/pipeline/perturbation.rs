@@ -284,3 +284,33 @@ fn series_matches_the_periodic_orbit_of_the_exact_equation_found_by_shooting() {
         );
     }
 }
+
+#[test]
+fn table_rows_follow_the_leading_order_amplitude() {
+    // at mu = 5000, nu = 0 the periodic solution is sin(tau)/(Omega^2 - 1) up to O(mu^-2):
+    // phi_max = 1/(Omega^2 - 1) for the series and for the shooting orbit alike
+    let m = crate::model("elliptic_pendulum");
+    let rows = vec![pendula::tables::PaperRow {
+        table: 1,
+        omega: 2.5,
+        nu: 0.0,
+        mu: 5000.0,
+        analytic: "0.1905422".into(),
+        numeric: "0.1905665".into(),
+    }];
+    let r = &pendula::tables::compute(&m, &rows, 2).unwrap()[0];
+    let want = 1.0 / (2.5f64.powi(2) - 1.0);
+    for (what, x) in [
+        ("series eq. 6", r.analytic_paper),
+        ("series exact", r.analytic_exact),
+        ("orbit eq. 6", r.numeric_paper),
+        ("orbit exact", r.numeric_exact),
+    ] {
+        assert!((x - want).abs() < 1e-7, "{what}: {x} vs {want}");
+    }
+    // the printed values are not reproduced (they differ in the fourth digit)
+    assert!(!pendula::tables::reproduces(
+        r.analytic_paper,
+        &rows[0].analytic
+    ));
+}
