@@ -104,11 +104,7 @@ pub fn run_derive(
     let doc = if compare_paper {
         let refs = paper::load_for(&m)?;
         let top = order.max(paper::required_order(&refs));
-        let all = m
-            .variant_names()
-            .iter()
-            .map(|v| derive(&m, v, top))
-            .collect::<Result<Vec<_>, _>>()?;
+        let all = crate::derive::derive_all(&m, top)?;
         let cmp = paper::compare_all(&refs, &all)?;
         match format {
             Format::Json => serde_json::to_string_pretty(&paper::json(&cmp)).expect("json") + "\n",
@@ -282,11 +278,7 @@ pub fn run_reproduce(derivations: &Path, out: &Path, order: i64) -> Result<(), C
         // one derivation per variant serves both the documents and the audit
         let refs = paper::load_for(&m)?;
         let top = order.max(paper::required_order(&refs));
-        let all = m
-            .variant_names()
-            .iter()
-            .map(|v| derive(&m, v, top))
-            .collect::<Result<Vec<_>, _>>()?;
+        let all = crate::derive::derive_all(&m, top)?;
         for d in &all {
             let v = &d.variant;
             let stem = format!("derivations/{}.{}", m.name, v);

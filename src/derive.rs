@@ -74,3 +74,12 @@ pub fn derive(model: &Model, variant: &str, order: i64) -> Result<Derivation, De
         quasilinear,
     })
 }
+
+/// The pipeline for every variant of a model, the base variant first.
+pub fn derive_all(model: &Model, order: i64) -> Result<Vec<Derivation>, DeriveError> {
+    model
+        .variant_names()
+        .iter()
+        .map(|v| derive(model, v, order))
+        .collect()
+}

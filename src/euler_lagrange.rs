@@ -81,7 +81,8 @@ pub struct Accelerations {
     pub exprs: Vec<Atom>,
 }
 
-fn det(m: &[Vec<Atom>]) -> Atom {
+/// det M by Laplace expansion along the first row (zero entries skipped), expanded.
+pub fn determinant(m: &[Vec<Atom>]) -> Atom {
     match m.len() {
         0 => Atom::num(1),
         1 => m[0][0].clone(),
@@ -101,12 +102,36 @@ fn det(m: &[Vec<Atom>]) -> Atom {
                             .collect()
                     })
                     .collect();
-                let term = &m[0][j] * det(&minor);
+                let term = &m[0][j] * determinant(&minor);
                 s = if j % 2 == 0 { s + term } else { s - term };
             }
             s.expand()
         }
     }
+}
+
+/// Cramer's rule: the numerators det Mᵢ (column i replaced by `rhs`) of
+/// the solution xᵢ = det Mᵢ / det M of M x = rhs.
+pub fn cramer_numerators(m: &[Vec<Atom>], rhs: &[Atom]) -> Vec<Atom> {
+    let n = m.len();
+    (0..n)
+        .map(|i| {
+            let mi: Vec<Vec<Atom>> = (0..n)
+                .map(|r| {
+                    (0..n)
+                        .map(|c| {
+                            if c == i {
+                                rhs[r].clone()
+                            } else {
+                                m[r][c].clone()
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            determinant(&mi)
+        })
+        .collect()
 }
 
 /// Random but reproducible sample values for every symbol of an atom:
@@ -146,7 +171,7 @@ pub fn accelerations(
     model: &Model,
 ) -> Result<Accelerations, EulerLagrangeError> {
     let m = &eom.mass_matrix;
-    let d = det(m);
+    let d = determinant(m);
     let names = symbols(&d);
     let singular = (0..3).all(|seed| {
         let env = sample_point(names.iter().cloned(), &model.parameters, seed);
@@ -166,23 +191,9 @@ pub fn accelerations(
     let exprs = if n == 1 {
         vec![(&eom.forcing[0] / &m[0][0]).expand()]
     } else {
-        (0..n)
-            .map(|i| {
-                let mi: Vec<Vec<Atom>> = (0..n)
-                    .map(|r| {
-                        (0..n)
-                            .map(|c| {
-                                if c == i {
-                                    eom.forcing[r].clone()
-                                } else {
-                                    m[r][c].clone()
-                                }
-                            })
-                            .collect()
-                    })
-                    .collect();
-                det(&mi) / &d
-            })
+        cramer_numerators(m, &eom.forcing)
+            .into_iter()
+            .map(|x| x / &d)
             .collect()
     };
     Ok(Accelerations {

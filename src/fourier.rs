@@ -248,6 +248,36 @@ impl Trig {
     }
 }
 
+impl Trig {
+    /// The harmonics with numeric coefficients at the given symbol values.
+    pub fn numeric(
+        &self,
+        env: &std::collections::HashMap<String, f64>,
+    ) -> Result<Vec<(u32, Kind, f64)>, String> {
+        self.terms
+            .iter()
+            .map(|(&(n, k), c)| Ok((n, k, crate::symbolic::eval(c, env)?)))
+            .collect()
+    }
+}
+
+/// Value, first and second τ-derivative of Σ c · kind(nτ) at τ.
+pub fn eval_harmonics(harmonics: &[(u32, Kind, f64)], tau: f64) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for &(n, k, c) in harmonics {
+        let w = n as f64;
+        let (s, co) = (w * tau).sin_cos();
+        let (f, df, ddf) = match k {
+            Kind::Cos => (co, -w * s, -w * w * co),
+            Kind::Sin => (s, w * co, -w * w * s),
+        };
+        out[0] += c * f;
+        out[1] += c * df;
+        out[2] += c * ddf;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

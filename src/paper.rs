@@ -93,32 +93,48 @@ pub struct PrintedSolution {
 }
 
 /// The printed solutions for a model (from `paper/` next to its file).
-pub fn load_solutions_for(model: &Model) -> Result<Vec<PrintedSolution>, PaperError> {
+/// An error at a byte offset of a reference file.
+fn located(file: &str, src: &str, off: Option<usize>, field: &str, message: String) -> ModelError {
+    let (line, column) = off.map_or((0, 0), |o| expr::line_col(src, o));
+    ModelError {
+        file: file.to_string(),
+        line,
+        column,
+        field: field.to_string(),
+        message,
+    }
+}
+
+/// The reference files of `paper/` next to the model's file that concern this model:
+/// (file name, text, parsed contents).
+fn reference_files(model: &Model) -> Result<Vec<(String, String, RawFile)>, PaperError> {
     let mut out = Vec::new();
     for path in crate::cli::toml_files(&reference_dir(model)) {
         let file = path.display().to_string();
         let src = std::fs::read_to_string(&path)
             .map_err(|e| ModelError::whole_file(file.clone(), "file", e.to_string()))?;
-        let err = |off: usize, field: &str, message: String| {
-            let (line, column) = expr::line_col(&src, off);
-            ModelError {
-                file: file.clone(),
-                line,
-                column,
-                field: field.to_string(),
-                message,
-            }
-        };
         let raw: RawFile = toml::from_str(&src).map_err(|e| {
-            err(
-                e.span().map_or(0, |s| s.start),
+            located(
+                &file,
+                &src,
+                e.span().map(|s| s.start),
                 "toml",
                 e.message().to_string(),
             )
         })?;
-        if raw.model != model.name {
-            continue;
+        if raw.model == model.name {
+            out.push((file, src, raw));
         }
+    }
+    Ok(out)
+}
+
+pub fn load_solutions_for(model: &Model) -> Result<Vec<PrintedSolution>, PaperError> {
+    let mut out = Vec::new();
+    for (file, src, raw) in reference_files(model)? {
+        let err = |off: usize, field: &str, message: String| {
+            located(&file, &src, Some(off), field, message)
+        };
         for (i, s) in raw.solutions.iter().enumerate() {
             if !model
                 .scaling
@@ -299,25 +315,11 @@ fn reference_dir(model: &Model) -> PathBuf {
 /// The printed equations for a model (from `paper/` next to its file).
 pub fn load_for(model: &Model) -> Result<Vec<PrintedEquation>, PaperError> {
     let mut out = Vec::new();
-    for path in crate::cli::toml_files(&reference_dir(model)) {
-        let file = path.display().to_string();
-        let src = std::fs::read_to_string(&path)
-            .map_err(|e| ModelError::whole_file(file.clone(), "file", e.to_string()))?;
+    for (file, src, raw) in reference_files(model)? {
+        let path = PathBuf::from(&file);
         let err = |off: Option<usize>, field: &str, message: String| {
-            let (line, column) = off.map_or((0, 0), |o| expr::line_col(&src, o));
-            ModelError {
-                file: file.clone(),
-                line,
-                column,
-                field: field.to_string(),
-                message,
-            }
+            located(&file, &src, off, field, message)
         };
-        let raw: RawFile = toml::from_str(&src)
-            .map_err(|e| err(e.span().map(|s| s.start), "toml", e.message().to_string()))?;
-        if raw.model != model.name {
-            continue;
-        }
         let scaled: Vec<&String> = model.scaling.coordinates.iter().map(|c| &c.1).collect();
         for (i, eq) in raw.equations.iter().enumerate() {
             let field = format!("equations[{i}]");

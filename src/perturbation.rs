@@ -223,27 +223,6 @@ fn evaluate(monos: &[Monomial], state: &[TrigSeries], upto: usize) -> TrigSeries
     out
 }
 
-fn det(m: &[Vec<Atom>]) -> Atom {
-    match m.len() {
-        0 => Atom::num(1),
-        1 => m[0][0].clone(),
-        n => (0..n).fold(Atom::num(0), |s, j| {
-            let minor: Vec<Vec<Atom>> = m[1..]
-                .iter()
-                .map(|r| {
-                    r.iter()
-                        .enumerate()
-                        .filter(|(k, _)| *k != j)
-                        .map(|(_, a)| a.clone())
-                        .collect()
-                })
-                .collect();
-            let t = &m[0][j] * det(&minor);
-            if j % 2 == 0 { s + t } else { s - t }
-        }),
-    }
-}
-
 /// The state names (coordinates, then velocities, interleaved per coordinate).
 fn state_names(coordinates: &[String]) -> Vec<String> {
     coordinates
@@ -356,7 +335,7 @@ pub fn solve(
                         .unwrap_or_else(|| Atom::num(0))
                 })
                 .collect();
-            let d = det(&a).expand();
+            let d = crate::euler_lagrange::determinant(&a);
             if d.together().is_zero() {
                 if let Some((i, c)) = rhs
                     .iter()
@@ -382,21 +361,11 @@ pub fn solve(
                     order: k,
                 });
             }
-            for (i, si) in sol.iter_mut().enumerate() {
-                let ai: Vec<Vec<Atom>> = (0..n)
-                    .map(|r| {
-                        (0..n)
-                            .map(|c| {
-                                if c == i {
-                                    rhs[r].clone()
-                                } else {
-                                    a[r][c].clone()
-                                }
-                            })
-                            .collect()
-                    })
-                    .collect();
-                let c = (det(&ai) / &d).together();
+            for (si, num) in sol
+                .iter_mut()
+                .zip(crate::euler_lagrange::cramer_numerators(&a, &rhs))
+            {
+                let c = (num / &d).together();
                 if !c.is_zero() {
                     si.add_term(h as i64, kind, c);
                 }

@@ -5,7 +5,6 @@
 
 use crate::analysis::periodic_orbit;
 use crate::derive::{Derivation, derive};
-use crate::fourier::Kind;
 use crate::integrate::rk4;
 use crate::model::Model;
 use crate::perturbation::{PeriodicSolution, solve};
@@ -88,28 +87,6 @@ pub fn load_paper_rows(path: &std::path::Path) -> Result<Vec<PaperRow>, TablesEr
     Ok(rows)
 }
 
-/// Value, first and second τ-derivative of a trigonometric polynomial.
-fn trig_value(tau: f64, coefficients: &[(u32, Kind, f64)]) -> [f64; 3] {
-    let mut out = [0.0; 3];
-    for &(n, k, c) in coefficients {
-        let w = n as f64;
-        let (s, co) = (w * tau).sin_cos();
-        match k {
-            Kind::Cos => {
-                out[0] += c * co;
-                out[1] -= c * w * s;
-                out[2] -= c * w * w * co;
-            }
-            Kind::Sin => {
-                out[0] += c * s;
-                out[1] += c * w * co;
-                out[2] -= c * w * w * s;
-            }
-        }
-    }
-    out
-}
-
 /// max over τ of the series Σₖ μ⁻ᵏ φₖ(τ): the best of a 720-point grid,
 /// refined by Newton on φ'(τ) = 0.
 pub fn series_max(
@@ -120,12 +97,15 @@ pub fn series_max(
     let mu = params[&sol.large_parameter];
     let mut coefficients = Vec::new();
     for (k, t) in sol.orders[coordinate].iter().enumerate() {
-        for (&(n, kind), c) in &t.terms {
-            let v = eval(c, params).map_err(TablesError::Pipeline)?;
-            coefficients.push((n, kind, v * mu.powi(-(k as i32))));
-        }
+        let scale = mu.powi(-(k as i32));
+        coefficients.extend(
+            t.numeric(params)
+                .map_err(TablesError::Pipeline)?
+                .into_iter()
+                .map(|(n, kind, c)| (n, kind, c * scale)),
+        );
     }
-    let f = |tau: f64| trig_value(tau, &coefficients);
+    let f = |tau: f64| crate::fourier::eval_harmonics(&coefficients, tau);
     let grid = 720;
     let mut best = (0.0, f64::NEG_INFINITY);
     for j in 0..grid {
@@ -242,19 +222,16 @@ pub fn compute(model: &Model, rows: &[PaperRow], order: i64) -> Result<Vec<Row>,
                 s.check_parameters(&params)
                     .map_err(|e| TablesError::Pipeline(e.to_string()))?;
             }
-            // the series gives the initial guess for the shooting
+            // the series at τ = 0 gives the initial guess for the shooting
             let guess = |s: &PeriodicSolution| -> Result<[f64; 2], TablesError> {
-                let mu = r.mu;
                 let mut y = [0.0; 2];
                 for (k, t) in s.orders[0].iter().enumerate() {
-                    for (&(n, kind), c) in &t.terms {
-                        let v =
-                            eval(c, &params).map_err(TablesError::Pipeline)? * mu.powi(-(k as i32));
-                        match kind {
-                            Kind::Cos => y[0] += v,
-                            Kind::Sin => y[1] += v * n as f64,
-                        }
-                    }
+                    let v = crate::fourier::eval_harmonics(
+                        &t.numeric(&params).map_err(TablesError::Pipeline)?,
+                        0.0,
+                    );
+                    y[0] += v[0] * r.mu.powi(-(k as i32));
+                    y[1] += v[1] * r.mu.powi(-(k as i32));
                 }
                 Ok(y)
             };

@@ -8,26 +8,7 @@ use pendula::symbolic::eval;
 use std::collections::HashMap;
 
 fn trig_value(t: &pendula::fourier::Trig, tau: f64, env: &HashMap<String, f64>) -> [f64; 3] {
-    // value, first and second derivative
-    let mut out = [0.0; 3];
-    for (&(n, k), c) in &t.terms {
-        let c = eval(c, env).unwrap();
-        let w = n as f64;
-        let (s, co) = (w * tau).sin_cos();
-        match k {
-            Kind::Cos => {
-                out[0] += c * co;
-                out[1] -= c * w * s;
-                out[2] -= c * w * w * co;
-            }
-            Kind::Sin => {
-                out[0] += c * s;
-                out[1] += c * w * co;
-                out[2] -= c * w * w * s;
-            }
-        }
-    }
-    out
+    pendula::fourier::eval_harmonics(&t.numeric(env).unwrap(), tau)
 }
 
 #[test]

@@ -97,11 +97,7 @@ fn paper_variant_reproduces_eq6_with_one_sixth() {
 fn audit(model: &str, order: i64) -> Vec<pendula::paper::Comparison> {
     let m = crate::model(model);
     let refs = pendula::paper::load_for(&m).unwrap();
-    let all: Vec<_> = m
-        .variant_names()
-        .iter()
-        .map(|v| derive(&m, v, order).unwrap())
-        .collect();
+    let all = pendula::derive::derive_all(&m, order).unwrap();
     pendula::paper::compare_all(&refs, &all).unwrap()
 }
 

@@ -40,11 +40,7 @@ fn audits_against_the_paper() {
                 continue;
             }
             let order = pendula::paper::required_order(&refs);
-            let all: Vec<_> = m
-                .variant_names()
-                .iter()
-                .map(|v| derive(&m, v, order).unwrap())
-                .collect();
+            let all = pendula::derive::derive_all(&m, order).unwrap();
             let cmp = pendula::paper::compare_all(&refs, &all).unwrap();
             insta::assert_snapshot!(format!("{}.audit", m.name), pendula::paper::text(&cmp));
         }
