@@ -249,6 +249,107 @@ pub fn run_tables(
     emit(&doc, out)
 }
 
+/// `pendula stability`: the 2π-periodic orbit of the exact scaled equations by
+/// shooting (started from the series where the hierarchy solves), and its
+/// Floquet multipliers.
+pub fn run_stability(
+    model: &Path,
+    variant: Option<&str>,
+    set: &str,
+    json: bool,
+    out: Option<&Path>,
+) -> Result<(), CliError> {
+    let m = Model::load(model).map_err(DeriveError::from)?;
+    let variant = variant.map_or(m.default_variant.clone(), str::to_string);
+    let params = parse_set(set)?;
+    let d = derive(&m, &variant, 3)?;
+    for p in &d.scaled.parameters {
+        if !params.contains_key(p) {
+            return Err(CliError::Set(format!("no value for the parameter '{p}'")));
+        }
+    }
+    let n = d.scaled.coordinates.len();
+    let mut guess = vec![0.0; 2 * n];
+    if let Ok(sol) = crate::perturbation::solve(&d.series, &d.quasilinear) {
+        let fail = |source| CliError::Perturbation {
+            file: model.display().to_string(),
+            source: Box::new(source),
+        };
+        for w in sol.check_parameters(&params).map_err(fail)? {
+            eprintln!("pendula: warning: {w}");
+        }
+        let mu = params[&d.scaled.large_parameter];
+        for i in 0..n {
+            for (k, t) in sol.orders[i].iter().enumerate() {
+                let v = crate::fourier::eval_harmonics(
+                    &t.numeric(&params).map_err(CliError::Set)?,
+                    0.0,
+                );
+                guess[i] += v[0] * mu.powi(-(k as i32));
+                guess[n + i] += v[1] * mu.powi(-(k as i32));
+            }
+        }
+    }
+    let period = std::f64::consts::TAU;
+    let orbit = crate::analysis::floquet(
+        crate::analysis::scaled_rhs(&d, &params),
+        period,
+        &guess,
+        2000,
+    )
+    .map_err(|e| CliError::Set(format!("at {set}: {e}")))?;
+    let stable = orbit.stable(1e-6);
+    let mut at: Vec<(&String, &f64)> = params.iter().collect();
+    at.sort_by(|a, b| a.0.cmp(b.0));
+    let doc = if json {
+        let v = serde_json::json!({
+            "model": m.name,
+            "variant": variant,
+            "parameters": at.iter().map(|(k, v)| serde_json::json!({"name": k, "value": v})).collect::<Vec<_>>(),
+            "period": period,
+            "initial_state": orbit.initial,
+            "multipliers": orbit.multipliers.iter().map(|z| serde_json::json!({"re": z.re, "im": z.im})).collect::<Vec<_>>(),
+            "stable": stable,
+        });
+        serde_json::to_string_pretty(&v).expect("json") + "\n"
+    } else {
+        let mut o = format!(
+            "# {} — variant {variant}: periodic orbit at {set}\n\n",
+            m.name
+        );
+        o += &format!(
+            "initial state ({}): {:?}\n",
+            d.scaled
+                .coordinates
+                .iter()
+                .chain(d.scaled.coordinates.iter())
+                .enumerate()
+                .map(|(i, q)| if i < n { q.clone() } else { format!("{q}_t") })
+                .collect::<Vec<_>>()
+                .join(", "),
+            orbit.initial
+        );
+        for z in &orbit.multipliers {
+            o += &format!(
+                "multiplier {:+.12} {:+.12}i  |λ| = {:.12}\n",
+                z.re,
+                z.im,
+                z.norm()
+            );
+        }
+        o += &format!(
+            "verdict: {}\n",
+            if stable {
+                "stable (no multiplier outside the unit circle)"
+            } else {
+                "unstable"
+            }
+        );
+        o
+    };
+    emit(&doc, out)
+}
+
 /// The `.toml` files of a directory (not recursive), sorted by name.
 pub fn toml_files(dir: &Path) -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)

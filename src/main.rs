@@ -76,6 +76,23 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// The periodic orbit of the exact scaled equations and its Floquet multipliers.
+    Stability {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// Parameter values NAME=VALUE,...
+        #[arg(long)]
+        set: String,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Output format.
+        #[arg(long, value_parser = ["text", "json"], default_value = "text")]
+        format: String,
+        /// Write the document to FILE (atomically) instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Recompute the paper's Tables 1-5 (phi_max of model 1).
     Tables {
         /// Output format.
@@ -166,6 +183,19 @@ fn main() {
                 out.as_deref(),
             )
         }
+        Command::Stability {
+            model,
+            set,
+            variant,
+            format,
+            out,
+        } => cli::run_stability(
+            &model,
+            variant.as_deref(),
+            &set,
+            format == "json",
+            out.as_deref(),
+        ),
         Command::Tables {
             format,
             order,

@@ -410,3 +410,60 @@ fn tables_json_has_the_design_fields_and_bad_data_is_reported() {
         &bad,
     );
 }
+
+#[test]
+fn stability_json_follows_the_schema() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("st.json");
+    let o = pendula(&[
+        "stability",
+        "derivations/elliptic_pendulum.toml",
+        "--set",
+        "Omega=2.5,nu=0.8,mu=50",
+        "--format",
+        "json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    for key in [
+        "model",
+        "variant",
+        "parameters",
+        "period",
+        "initial_state",
+        "multipliers",
+        "stable",
+    ] {
+        assert!(!v[key].is_null(), "missing {key}");
+    }
+    assert_eq!(v["stable"], true);
+    // a conservative system: the two multipliers multiply to 1; at Omega = 2.5 they sit near -1
+    let z: Vec<(f64, f64)> = v["multipliers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| (m["re"].as_f64().unwrap(), m["im"].as_f64().unwrap()))
+        .collect();
+    let (re, im) = (
+        z[0].0 * z[1].0 - z[0].1 * z[1].1,
+        z[0].0 * z[1].1 + z[0].1 * z[1].0,
+    );
+    assert!((re - 1.0).abs() < 1e-6 && im.abs() < 1e-6, "{z:?}");
+    assert!((z[0].0 + 1.0).abs() < 1e-3);
+    let bad = tmp.path().join("bad.json");
+    expect_error(
+        &[
+            "stability",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5",
+            "--out",
+            bad.to_str().unwrap(),
+        ],
+        "no value for the parameter 'nu'",
+        &bad,
+    );
+}

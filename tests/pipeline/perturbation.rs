@@ -295,3 +295,65 @@ fn table_rows_follow_the_leading_order_amplitude() {
         &rows[0].analytic
     ));
 }
+
+#[test]
+fn floquet_verdicts_agree_with_long_integrations_of_a_perturbed_orbit() {
+    // model 1, exact equation: Omega = 0.5 lies in the first parametric tongue of the
+    // nu*phi*cos(tau)/mu term (unstable at small mu); Omega = 0.7 does not
+    let m = crate::model("elliptic_pendulum");
+    let d = derive(&m, "exact", 1).unwrap();
+    for (omega, expect_stable) in [(0.5, false), (0.7, true)] {
+        let params: HashMap<String, f64> = [("Omega", omega), ("nu", 1.0), ("mu", 5.0)]
+            .iter()
+            .map(|(k, v)| (k.to_string(), *v))
+            .collect();
+        let orbit = pendula::analysis::floquet(
+            pendula::analysis::scaled_rhs(&d, &params),
+            std::f64::consts::TAU,
+            &[0.0, 1.0 / (omega * omega - 1.0)],
+            1000,
+        )
+        .unwrap();
+        assert_eq!(
+            orbit.stable(1e-6),
+            expect_stable,
+            "Omega = {omega}: {:?}",
+            orbit.multipliers
+        );
+        // the same question by brute force: 20 periods from a perturbed initial state
+        let mut rhs = pendula::analysis::scaled_rhs(&d, &params);
+        let y0 = orbit.initial.clone();
+        let mut yp = y0.clone();
+        yp[0] += 1e-8;
+        let a = pendula::integrate::rk4(
+            &mut rhs,
+            0.0,
+            &y0,
+            20.0 * std::f64::consts::TAU,
+            20_000,
+            |_, _| {},
+        )
+        .unwrap();
+        let b = pendula::integrate::rk4(
+            &mut rhs,
+            0.0,
+            &yp,
+            20.0 * std::f64::consts::TAU,
+            20_000,
+            |_, _| {},
+        )
+        .unwrap();
+        let growth = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt() / 1e-8;
+        if expect_stable {
+            assert!(
+                growth < 50.0,
+                "Omega = {omega}: perturbation grew by {growth}"
+            );
+        } else {
+            assert!(
+                growth > 1e3,
+                "Omega = {omega}: perturbation grew only by {growth}"
+            );
+        }
+    }
+}
