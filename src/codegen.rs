@@ -123,14 +123,15 @@ fn reciprocals(exprs: &[Atom], prefix: &str) -> (Vec<(String, Atom)>, Vec<Atom>)
                 .fold(Atom::num(1), |acc, x| acc * go(x, prefix, found)),
             AtomView::Pow(p) => {
                 let (b, e) = p.get_base_exp();
+                // a negative integer power k of a variable, as (1/x)^|k|
                 let k = crate::symbolic::rational(e)
-                    .filter(|r| r.is_integer() && num_traits::Signed::is_negative(r));
+                    .filter(|r| r.is_integer() && num_traits::Signed::is_negative(r))
+                    .and_then(|r| num_traits::ToPrimitive::to_i64(&-r.to_integer()));
                 match (b, k) {
                     (AtomView::Var(x), Some(k)) => {
                         let name =
                             format!("{prefix}_inv_{}", crate::symbolic::name_of(x.get_symbol()));
                         found.insert(name.clone());
-                        let k: i64 = num_traits::ToPrimitive::to_i64(&-k.to_integer()).unwrap_or(1);
                         var(&name).pow(Atom::num(k))
                     }
                     _ => go(b, prefix, found).pow(go(e, prefix, found)),
@@ -423,8 +424,8 @@ mod tests {
 
     #[test]
     fn shared_subexpressions_become_temporaries_and_values_are_kept() {
-        let a = symbolica::parse!("sin(x)*(y+x)^2 + cos(sin(x)) + 3*(y+x)^2");
-        let b = symbolica::parse!("sin(x)^2/(y+x)^2");
+        let a = crate::symbolic::parse("sin(x)*(y+x)^2 + cos(sin(x)) + 3*(y+x)^2");
+        let b = crate::symbolic::parse("sin(x)^2/(y+x)^2");
         let prog = cse(&[a.clone(), b.clone()]);
         assert!(prog.temps.len() >= 2, "{:?}", prog.temps);
         // evaluate the program and compare

@@ -47,6 +47,7 @@ pub struct Derivation {
 
 /// Run the pipeline.
 pub fn derive(model: &Model, variant: &str, order: i64) -> Result<Derivation, DeriveError> {
+    crate::session::ensure();
     if !(0..=expansion::MAX_ORDER).contains(&order) {
         return Err(ExpansionError::Order {
             order,

@@ -7,7 +7,6 @@
 use crate::lagrangian::{Lagrangian, acceleration, total_time_derivative, velocity};
 use crate::model::{Model, ModelError};
 use crate::symbolic::{diff, eval, subs, symbols};
-use std::collections::HashMap;
 use symbolica::atom::{Atom, AtomCore};
 
 /// Errors of this stage.
@@ -134,35 +133,7 @@ pub fn cramer_numerators(m: &[Vec<Atom>], rhs: &[Atom]) -> Vec<Atom> {
         .collect()
 }
 
-/// Random but reproducible sample values for every symbol of an atom:
-/// parameters in [0.6, 1.9], everything else in [−0.9, 0.9].
-pub fn sample_point(
-    names: impl IntoIterator<Item = String>,
-    parameters: &[String],
-    seed: u64,
-) -> HashMap<String, f64> {
-    let mut state = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    let mut next = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((state >> 11) as f64) / ((1u64 << 53) as f64)
-    };
-    names
-        .into_iter()
-        .map(|n| {
-            let u = next();
-            let v = if parameters.contains(&n) {
-                0.6 + 1.3 * u
-            } else {
-                -0.9 + 1.8 * u
-            };
-            (n, v)
-        })
-        .collect()
-}
+pub use crate::expr::sample_point;
 
 /// Solve M q̈ = f exactly. A mass matrix whose determinant vanishes at random
 /// points is reported as singular.

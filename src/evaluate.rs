@@ -33,6 +33,26 @@ pub enum EvaluateError {
     /// A fixed value is not finite.
     #[error("parameter '{0}' must be finite")]
     NotFinite(String),
+    /// A formula divides by an expression that vanishes at the given values.
+    #[error("formula {index} divides by {divisor}, which is 0 at {at}")]
+    DivisionByZero {
+        /// Output index.
+        index: usize,
+        /// The fixed values, `name=value, …`.
+        at: String,
+        /// The vanishing divisor.
+        divisor: String,
+    },
+    /// A formula is not finite at the given parameter values (a division by zero).
+    #[error("formula {index} is not finite at {at}: it holds {number}")]
+    NotFiniteFormula {
+        /// Output index.
+        index: usize,
+        /// The fixed values, `name=value, …`.
+        at: String,
+        /// The offending number as Symbolica prints it.
+        number: String,
+    },
     /// Symbolica refused to build the evaluator.
     #[error("cannot build the evaluator: {0}")]
     Build(String),
@@ -145,7 +165,7 @@ pub fn solution(sol: &PeriodicSolution, params: &[String]) -> Formulas {
 /// An exact rational atom of an `f64` (every finite double is a dyadic rational).
 pub fn exact(v: f64) -> Option<Atom> {
     let r = num_rational::BigRational::from_float(v)?;
-    Some(symbolica::parse!(&format!(
+    Some(crate::symbolic::parse(&format!(
         "({})/({})",
         r.numer(),
         r.denom()
@@ -158,6 +178,18 @@ impl Formulas {
     pub fn fix(&self, fixed: &HashMap<String, f64>) -> Result<Formulas, EvaluateError> {
         let mut names: Vec<&String> = fixed.keys().collect();
         names.sort();
+        // a divisor that vanishes at these values: an error before substituting
+        for (index, e) in self.exprs.iter().enumerate() {
+            if let Some(d) = crate::symbolic::zero_divisor_at(e, fixed) {
+                let at: Vec<String> = names.iter().map(|k| format!("{k}={}", fixed[*k])).collect();
+                return Err(EvaluateError::DivisionByZero {
+                    index,
+                    at: at.join(", "),
+                    divisor: crate::symbolic::Printer::default()
+                        .print(&d, crate::symbolic::Style::Plain),
+                });
+            }
+        }
         let mut exprs = self.exprs.clone();
         for n in names {
             if !self.params.contains(n) {
@@ -226,6 +258,17 @@ impl Evaluator {
     ) -> Result<Evaluator, EvaluateError> {
         let f = f.fix(fixed)?;
         f.check()?;
+        for (index, e) in f.exprs.iter().enumerate() {
+            if let Some(number) = crate::symbolic::non_finite_number(e) {
+                let mut at: Vec<String> = fixed.iter().map(|(k, v)| format!("{k}={v}")).collect();
+                at.sort();
+                return Err(EvaluateError::NotFiniteFormula {
+                    index,
+                    at: at.join(", "),
+                    number,
+                });
+            }
+        }
         let inputs: Vec<Atom> = f.inputs().iter().map(|s| var(s)).collect();
         let views: Vec<_> = f.exprs.iter().map(|e| e.as_view()).collect();
         let ev = Atom::evaluator_multiple(&views, &inputs)

@@ -6,6 +6,40 @@ use crate::codegen::{cse, rust_body};
 use crate::derive::Derivation;
 use crate::evaluate::{Formulas, first_order, jacobian, solution};
 use crate::perturbation::PeriodicSolution;
+use symbolica::atom::Atom;
+
+/// Why code could not be exported.
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum ExportError {
+    /// A formula holds a number with no finite `f64` literal (`inf` and `NaN`
+    /// are not Rust).
+    #[error("`{function}`, formula {index}: the number {number} has no finite f64 value")]
+    NonFinite {
+        /// The generated function.
+        function: String,
+        /// Which output.
+        index: usize,
+        /// The number as Symbolica prints it.
+        number: String,
+    },
+    /// The bundled models could not be derived.
+    #[error(transparent)]
+    Derive(#[from] crate::derive::DeriveError),
+}
+
+/// Every number of `exprs` must print as a finite `f64` literal.
+fn check_numbers(function: &str, exprs: &[Atom]) -> Result<(), ExportError> {
+    for (index, e) in exprs.iter().enumerate() {
+        if let Some(number) = crate::symbolic::non_finite_number(e) {
+            return Err(ExportError::NonFinite {
+                function: function.to_string(),
+                index,
+                number,
+            });
+        }
+    }
+    Ok(())
+}
 
 /// 64-bit FNV-1a of a model file's text: generated modules record it, so a
 /// module is known to be stale once the file changes.
@@ -23,7 +57,13 @@ fn quote(v: &[String]) -> String {
 }
 
 /// One Rust function `name(t, [state,] params, target)` computing `f`.
-pub fn rust_function(name: &str, doc: &str, f: &Formulas, target: &str) -> String {
+pub fn rust_function(
+    name: &str,
+    doc: &str,
+    f: &Formulas,
+    target: &str,
+) -> Result<String, ExportError> {
+    check_numbers(name, &f.exprs)?;
     let prog = cse(&f.exprs);
     let state_arg = if f.state.is_empty() {
         String::new()
@@ -40,7 +80,7 @@ pub fn rust_function(name: &str, doc: &str, f: &Formulas, target: &str) -> Strin
     o += &bindings(f);
     o += &rust_body(&prog, target, "    ");
     o += "}\n";
-    o
+    Ok(o)
 }
 
 /// Gaussian elimination emitted into modules whose right-hand side solves the
@@ -96,11 +136,12 @@ fn rust_mass_matrix_system(
     mass: &[Vec<symbolica::atom::Atom>],
     forcing: &[symbolica::atom::Atom],
     doc: &str,
-) -> String {
+) -> Result<String, ExportError> {
     use crate::symbolic::diff;
     let n = mass.len();
     let ny = 2 * n;
     let flat: Vec<_> = mass.iter().flatten().chain(forcing).cloned().collect();
+    check_numbers("rhs", &flat)?;
     let head = |name: &str, target: &str, doc: &str| {
         format!(
             "{}#[allow(unused_variables, non_snake_case, clippy::all)]\npub fn {name}(t: f64, state: &[f64], params: &[f64], {target}: &mut [f64]) {{\n{}",
@@ -142,7 +183,7 @@ fn rust_mass_matrix_system(
         nn = n * n
     );
     o += SOLVE;
-    o
+    Ok(o)
 }
 
 /// What a module's right-hand side is.
@@ -162,7 +203,7 @@ pub fn rust_module(
     d: &Derivation,
     truncate: Option<i64>,
     sol: Result<&PeriodicSolution, String>,
-) -> String {
+) -> Result<String, ExportError> {
     let m = &d.model;
     let f = first_order(d, truncate);
     let n = f.state.len();
@@ -208,16 +249,16 @@ pub fn rust_module(
                 "{doc}\nAssembles the mass-matrix form M(Q, {}) Q'' = f and solves it.",
                 f.time
             ),
-        );
+        )?;
     } else {
-        o += &rust_function("rhs", &doc, &f, "dstate");
+        o += &rust_function("rhs", &doc, &f, "dstate")?;
         o += "\n";
         o += &rust_function(
             "jacobian",
             &format!("The Jacobian ∂fᵢ/∂yⱼ of `rhs`, row-major ({n}×{n}: `jac[i * {n} + j]`)."),
             &jacobian(&f),
             "jac",
-        );
+        )?;
         o += "\n";
     }
     match sol {
@@ -237,13 +278,13 @@ pub fn rust_module(
                 ),
                 &solution(s, &f.params),
                 "out",
-            );
+            )?;
         }
         Err(why) => {
             o += &format!("// No closed-form solution: {}\n", why.replace('\n', " "));
         }
     }
-    o
+    Ok(o)
 }
 
 fn resonance_list(s: &PeriodicSolution) -> String {
@@ -283,10 +324,14 @@ pub const BUNDLED_ORDER: i64 = 3;
 
 /// The generated modules of every model file in `dir` and every variant, with
 /// the registry `mod.rs`: `(file name, contents)`, in a fixed order.
-pub fn bundled(dir: &std::path::Path) -> Result<Vec<(String, String)>, crate::derive::DeriveError> {
+pub fn bundled(dir: &std::path::Path) -> Result<Vec<(String, String)>, ExportError> {
     let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| {
-            crate::model::ModelError::whole_file(dir.display().to_string(), "", e.to_string())
+            crate::derive::DeriveError::from(crate::model::ModelError::whole_file(
+                dir.display().to_string(),
+                "",
+                e.to_string(),
+            ))
         })?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
@@ -298,7 +343,7 @@ pub fn bundled(dir: &std::path::Path) -> Result<Vec<(String, String)>, crate::de
     );
     let mut entries = String::new();
     for f in &files {
-        let m = crate::model::Model::load(f)?;
+        let m = crate::model::Model::load(f).map_err(crate::derive::DeriveError::from)?;
         for v in m.variant_names() {
             let d = crate::derive::derive(&m, &v, BUNDLED_ORDER)?;
             let sol = crate::perturbation::solve(&d.series, &d.quasilinear);
@@ -307,7 +352,7 @@ pub fn bundled(dir: &std::path::Path) -> Result<Vec<(String, String)>, crate::de
                 &d,
                 crate::evaluate::variant_truncation(&d),
                 sol.as_ref().map_err(|e| e.to_string()),
-            );
+            )?;
             registry += &format!("#[rustfmt::skip]\npub mod {name};\n");
             let solution = if sol.is_ok() {
                 format!("Some(({name}::SOLUTION_ORDER, {name}::solution))")

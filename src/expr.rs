@@ -14,6 +14,16 @@ use std::fmt;
 /// Functions the syntax knows.
 pub const FUNCTIONS: &[&str] = &["sin", "cos", "tan", "exp", "log", "sqrt"];
 
+/// The deepest expression tree accepted (operations nested in operations).
+/// Every later stage walks the tree recursively; this bound keeps those walks
+/// well inside any thread's stack.
+pub const MAX_DEPTH: usize = 400;
+
+/// The deepest nesting of parentheses, signs and exponents the parser follows
+/// (its own recursion). Larger than [`MAX_DEPTH`], so that every accepted tree,
+/// printed fully parenthesised, reads back.
+pub const MAX_NESTING: usize = 4 * MAX_DEPTH;
+
 /// A parsed expression with byte spans.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Expr {
@@ -133,6 +143,8 @@ struct Parser<'a> {
     toks: &'a [(Tok, usize, usize)],
     pos: usize,
     end: usize,
+    /// Current recursion depth of `unary` (every nesting goes through it).
+    depth: usize,
 }
 
 impl Parser<'_> {
@@ -157,42 +169,46 @@ impl Parser<'_> {
         })
     }
     fn sum(&mut self) -> Result<Expr, SyntaxError> {
-        let mut lhs = self.product()?;
+        let mut terms = vec![(BinOp::Add, self.product()?)];
         loop {
             let op = if self.eat('+') {
                 BinOp::Add
             } else if self.eat('-') {
                 BinOp::Sub
             } else {
-                return Ok(lhs);
+                return Ok(chain(terms));
             };
-            let rhs = self.product()?;
-            let span = (lhs.span.0, rhs.span.1);
-            lhs = Expr {
-                kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
-                span,
-            };
+            terms.push((op, self.product()?));
         }
     }
     fn product(&mut self) -> Result<Expr, SyntaxError> {
-        let mut lhs = self.unary()?;
+        let mut factors = vec![(BinOp::Mul, self.unary()?)];
         loop {
             let op = if self.eat('*') {
                 BinOp::Mul
             } else if self.eat('/') {
                 BinOp::Div
             } else {
-                return Ok(lhs);
+                return Ok(chain(factors));
             };
-            let rhs = self.unary()?;
-            let span = (lhs.span.0, rhs.span.1);
-            lhs = Expr {
-                kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
-                span,
-            };
+            factors.push((op, self.unary()?));
         }
     }
     fn unary(&mut self) -> Result<Expr, SyntaxError> {
+        if self.depth >= MAX_NESTING {
+            return self.err(format!(
+                "expression nested deeper than {MAX_NESTING} levels of parentheses, signs and powers"
+            ));
+        }
+        self.depth += 1;
+        // every level of nesting passes here: grow the stack on the heap when
+        // it runs low, so that deep input is a syntax error at MAX_NESTING on
+        // any thread and in any build (debug frames are large)
+        let e = stacker::maybe_grow(64 * 1024, 1024 * 1024, || self.unary_inner());
+        self.depth -= 1;
+        e
+    }
+    fn unary_inner(&mut self) -> Result<Expr, SyntaxError> {
         let start = self.offset();
         if self.eat('-') {
             let inner = self.unary()?;
@@ -302,12 +318,130 @@ pub fn parse(src: &str) -> Result<Expr, SyntaxError> {
         toks: &toks,
         pos: 0,
         end: src.len(),
+        depth: 0,
     };
     let e = p.sum()?;
     if p.pos < toks.len() {
         return p.err("unexpected token after the end of the expression");
     }
+    // long sums and products nest to the left without recursion in the parser
+    if let Some(offset) = too_deep_at(&e) {
+        return Err(SyntaxError {
+            offset,
+            message: too_deep(),
+        });
+    }
     Ok(e)
+}
+
+/// Operands longer than this in one sum or product are combined as a balanced
+/// tree rather than nested to the left.
+const LONG_CHAIN: usize = 32;
+
+/// `a ∘ b ∘ c …` from operands with their operators (the first one's is
+/// ignored). Short chains nest to the left, as written; a long chain becomes
+/// a balanced tree of `+` (`*`) with subtracted terms negated (divisors raised
+/// to −1), the same value with a depth of log₂ n instead of n, so that a sum of
+/// thousands of terms (printed derivations) reads back.
+fn chain(items: Vec<(BinOp, Expr)>) -> Expr {
+    let node = |op, a: Expr, b: Expr| {
+        let span = (a.span.0, b.span.1);
+        Expr {
+            kind: ExprKind::Binary(op, Box::new(a), Box::new(b)),
+            span,
+        }
+    };
+    if items.len() <= LONG_CHAIN {
+        let mut it = items.into_iter();
+        let (_, first) = it.next().expect("one operand");
+        return it.fold(first, |acc, (op, e)| node(op, acc, e));
+    }
+    let (plus, operands): (BinOp, Vec<Expr>) = match items[1].0 {
+        BinOp::Add | BinOp::Sub => (
+            BinOp::Add,
+            items
+                .into_iter()
+                .enumerate()
+                .map(|(i, (op, e))| {
+                    if i > 0 && op == BinOp::Sub {
+                        let span = e.span;
+                        Expr {
+                            kind: ExprKind::Neg(Box::new(e)),
+                            span,
+                        }
+                    } else {
+                        e
+                    }
+                })
+                .collect(),
+        ),
+        _ => (
+            BinOp::Mul,
+            items
+                .into_iter()
+                .enumerate()
+                .map(|(i, (op, e))| {
+                    if i > 0 && op == BinOp::Div {
+                        let span = e.span;
+                        let minus_one = Expr {
+                            kind: ExprKind::Neg(Box::new(Expr {
+                                kind: ExprKind::Number(BigRational::one()),
+                                span,
+                            })),
+                            span,
+                        };
+                        node(BinOp::Pow, e, minus_one)
+                    } else {
+                        e
+                    }
+                })
+                .collect(),
+        ),
+    };
+    let mut level = operands;
+    while level.len() > 1 {
+        let mut next = Vec::with_capacity(level.len().div_ceil(2));
+        let mut it = level.into_iter();
+        while let Some(a) = it.next() {
+            next.push(match it.next() {
+                Some(b) => node(plus, a, b),
+                None => a,
+            });
+        }
+        level = next;
+    }
+    level.pop().expect("one operand")
+}
+
+fn too_deep() -> String {
+    format!("expression deeper than {MAX_DEPTH} levels of nested operations")
+}
+
+/// The start of the first node deeper than [`MAX_DEPTH`], found without recursion.
+fn too_deep_at(e: &Expr) -> Option<usize> {
+    let mut stack = vec![(e, 1usize)];
+    while let Some((node, depth)) = stack.pop() {
+        // a negative or fractional literal prints as an operation, `(-1/2)`:
+        // count it as such, so that every accepted tree reads back
+        let printed = match &node.kind {
+            ExprKind::Number(r) => {
+                depth + usize::from(r.is_negative()) + usize::from(!r.denom().is_one())
+            }
+            _ => depth,
+        };
+        if printed > MAX_DEPTH {
+            return Some(node.span.0);
+        }
+        match &node.kind {
+            ExprKind::Neg(a) | ExprKind::Call(_, a) => stack.push((a, depth + 1)),
+            ExprKind::Binary(_, a, b) => {
+                stack.push((a, depth + 1));
+                stack.push((b, depth + 1));
+            }
+            ExprKind::Number(_) | ExprKind::Symbol(_) => {}
+        }
+    }
+    None
 }
 
 impl Expr {
@@ -455,9 +589,44 @@ impl fmt::Display for Expr {
     }
 }
 
+/// Random but reproducible sample values for the symbols `names` (seeded):
+/// parameters in [0.6, 1.9], everything else in [−0.9, 0.9].
+pub fn sample_point(
+    names: impl IntoIterator<Item = String>,
+    parameters: &[String],
+    seed: u64,
+) -> HashMap<String, f64> {
+    let mut state = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((state >> 11) as f64) / ((1u64 << 53) as f64)
+    };
+    names
+        .into_iter()
+        .map(|n| {
+            let u = next();
+            let v = if parameters.contains(&n) {
+                0.6 + 1.3 * u
+            } else {
+                -0.9 + 1.8 * u
+            };
+            (n, v)
+        })
+        .collect()
+}
+
 /// Byte offset → 1-based (line, column) in `src`.
 pub fn line_col(src: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(src.len());
+    // an offset inside a multi-byte character (a string with escapes) counts
+    // from the character's start
+    let mut offset = offset.min(src.len());
+    while !src.is_char_boundary(offset) {
+        offset -= 1;
+    }
     let before = &src[..offset];
     let line = before.matches('\n').count() + 1;
     let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;

@@ -256,7 +256,19 @@ impl Figure for ConvergenceFigure {
     }
 }
 
-/// The largest Floquet modulus on an (Ω, ν) grid (`None`: no periodic orbit found).
+/// One cell of a stability chart.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StabilityCell {
+    /// The largest Floquet modulus of the periodic orbit found.
+    Modulus(f64),
+    /// An orbit was found but left out on purpose (far from the one that
+    /// continues from rest: another, coexisting orbit).
+    Filtered,
+    /// No orbit: shooting did not converge, or the parameters were rejected.
+    Failed,
+}
+
+/// The largest Floquet modulus on an (Ω, ν) grid.
 #[derive(Clone, Debug)]
 pub struct StabilityChart {
     /// Title.
@@ -266,8 +278,21 @@ pub struct StabilityChart {
     /// ν values (cell centres, increasing).
     pub nu: Vec<f64>,
     /// `values[j][i]` at `(omega[i], nu[j])`.
-    pub values: Vec<Vec<Option<f64>>>,
+    pub values: Vec<Vec<StabilityCell>>,
+    /// What [`StabilityCell::Filtered`] means for this chart (for the legend).
+    pub filtered_means: String,
 }
+
+impl StabilityChart {
+    /// How many cells are filtered and how many failed.
+    pub fn counts(&self) -> (usize, usize) {
+        let count = |c: StabilityCell| self.values.iter().flatten().filter(|v| **v == c).count();
+        (count(StabilityCell::Filtered), count(StabilityCell::Failed))
+    }
+}
+
+const FILTERED: RGBColor = RGBColor(200, 200, 200);
+const FAILED: RGBColor = RGBColor(40, 40, 40);
 
 /// Colour classes of the chart: (upper bound of |λ|max, colour, label).
 const CLASSES: [(f64, RGBColor, &str); 5] = [
@@ -315,8 +340,9 @@ impl Figure for StabilityChart {
         for (j, row) in self.values.iter().enumerate() {
             for (i, v) in row.iter().enumerate() {
                 let color = match v {
-                    None => RGBColor(160, 160, 160),
-                    Some(x) => CLASSES
+                    StabilityCell::Filtered => FILTERED,
+                    StabilityCell::Failed => FAILED,
+                    StabilityCell::Modulus(x) => CLASSES
                         .iter()
                         .find(|c| *x <= c.0)
                         .map_or(CLASSES[4].1, |c| c.1),
@@ -337,15 +363,24 @@ impl Figure for StabilityChart {
                     Rectangle::new([(x, y - 6), (x + 14, y + 6)], color.filled())
                 });
         }
-        c.draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
-            .map_err(err)?
-            .label("no periodic orbit found")
-            .legend(|(x, y)| {
-                Rectangle::new(
-                    [(x, y - 6), (x + 14, y + 6)],
-                    RGBColor(160, 160, 160).filled(),
-                )
-            });
+        let (filtered, failed) = self.counts();
+        for (label, color) in [
+            (
+                format!("{}: {filtered} cells", self.filtered_means),
+                FILTERED,
+            ),
+            (
+                format!("no orbit (shooting failed): {failed} cells"),
+                FAILED,
+            ),
+        ] {
+            c.draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+                .map_err(err)?
+                .label(label)
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 6), (x + 14, y + 6)], color.filled())
+                });
+        }
         c.configure_series_labels()
             .background_style(WHITE.mix(0.9))
             .border_style(BLACK)

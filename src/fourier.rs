@@ -176,7 +176,7 @@ impl Trig {
             let f = if n == 0 {
                 Atom::num(1)
             } else {
-                symbolica::parse!(&format!("{}({n}*{time})", k.name()))
+                crate::symbolic::parse(&format!("{}({n}*{time})", k.name()))
             };
             acc + c * f
         })
@@ -281,10 +281,9 @@ pub fn eval_harmonics(harmonics: &[(u32, Kind, f64)], tau: f64) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use symbolica::parse;
 
     fn t(s: &str) -> Trig {
-        Trig::from_atom(&parse!(s), "tau").unwrap()
+        Trig::from_atom(&crate::symbolic::parse(s), "tau").unwrap()
     }
 
     #[test]
@@ -311,8 +310,8 @@ mod tests {
 
     #[test]
     fn rejects_what_is_not_a_trig_polynomial() {
-        assert!(Trig::from_atom(&parse!("sin(tau/2)"), "tau").is_err());
-        assert!(Trig::from_atom(&parse!("tau*sin(tau)"), "tau").is_err());
-        assert!(Trig::from_atom(&parse!("exp(tau)"), "tau").is_err());
+        assert!(Trig::from_atom(&crate::symbolic::parse("sin(tau/2)"), "tau").is_err());
+        assert!(Trig::from_atom(&crate::symbolic::parse("tau*sin(tau)"), "tau").is_err());
+        assert!(Trig::from_atom(&crate::symbolic::parse("exp(tau)"), "tau").is_err());
     }
 }

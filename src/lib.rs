@@ -32,6 +32,7 @@ pub mod paper;
 pub mod perturbation;
 pub mod report;
 pub mod reproduce;
+pub mod session;
 pub mod solution_report;
 pub mod study;
 pub mod symbolic;

@@ -49,7 +49,7 @@ enum Command {
         /// Compare every variant with the paper's printed equations (derivations/paper/).
         #[arg(long)]
         compare_paper: bool,
-        /// Write the document to FILE (atomically) instead of standard output.
+        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -72,7 +72,7 @@ enum Command {
         /// Evaluate at parameter values NAME=VALUE,... (an error at a resonance, a warning near one).
         #[arg(long)]
         set: Option<String>,
-        /// Write the document to FILE (atomically) instead of standard output.
+        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -89,7 +89,7 @@ enum Command {
         /// Output format.
         #[arg(long, value_parser = ["text", "json"], default_value = "text")]
         format: String,
-        /// Write the document to FILE (atomically) instead of standard output.
+        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -98,13 +98,13 @@ enum Command {
         /// Output format.
         #[arg(long, value_parser = ["md", "csv", "json"], default_value = "md")]
         format: String,
-        /// Directory of model files.
-        #[arg(long, default_value = "derivations")]
-        derivations: PathBuf,
-        /// The printed tables.
-        #[arg(long, default_value = "data/paper_tables.csv")]
-        data: PathBuf,
-        /// Write the document to FILE (atomically) instead of standard output.
+        /// Directory of model files (default: derivations/ of the pendula checkout).
+        #[arg(long)]
+        derivations: Option<PathBuf>,
+        /// The printed tables (default: data/paper_tables.csv of the checkout).
+        #[arg(long)]
+        data: Option<PathBuf>,
+        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
         #[arg(long)]
         out: Option<PathBuf>,
     },
@@ -122,18 +122,18 @@ enum Command {
         /// What to write.
         #[arg(long, value_parser = ["rust", "latex"])]
         to: String,
-        /// Write to FILE (atomically) instead of standard output.
+        /// Write to FILE (atomically) instead of standard output (missing folders are created).
         #[arg(long)]
         out: Option<PathBuf>,
     },
     /// Rewrite the generated Rust modules of the bundled models (src/generated/).
     Generate {
-        /// Directory of model files.
-        #[arg(long, default_value = "derivations")]
-        derivations: PathBuf,
-        /// Output directory.
-        #[arg(long, default_value = "src/generated")]
-        out: PathBuf,
+        /// Directory of model files (default: derivations/ of the pendula checkout).
+        #[arg(long)]
+        derivations: Option<PathBuf>,
+        /// Output directory (default: src/generated/ of the checkout; created if missing).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Integrate a model's equations of motion and write the time series (CSV).
     Simulate {
@@ -148,14 +148,14 @@ enum Command {
         /// Integrator.
         #[arg(long, value_parser = ["dop853", "rk4"], default_value = "dop853")]
         method: String,
-        /// Relative tolerance of DOP853.
-        #[arg(long, default_value_t = 1e-10)]
+        /// Relative tolerance of DOP853, in (0, 1).
+        #[arg(long, default_value_t = 1e-10, allow_negative_numbers = true)]
         rtol: f64,
         /// RK4 steps per 2*pi of time.
         #[arg(long, default_value_t = 100)]
         steps: usize,
-        /// End time (default 20*pi).
-        #[arg(long)]
+        /// End time in the scaled time of the model (default 20*pi).
+        #[arg(long, allow_negative_numbers = true)]
         t_end: Option<f64>,
         /// Number of output intervals.
         #[arg(long, default_value_t = 1000)]
@@ -164,21 +164,21 @@ enum Command {
         /// series at t = 0 where the hierarchy solves, else zero.
         #[arg(long, allow_hyphen_values = true)]
         initial: Option<String>,
-        /// Write the CSV to FILE (atomically) instead of standard output.
+        /// Write the CSV to FILE (atomically) instead of standard output (missing folders are created).
         #[arg(long)]
         out: Option<PathBuf>,
     },
     /// Regenerate everything: derivations, solutions, audits, LaTeX, Tables 1-5, figures.
     Reproduce {
-        /// Output directory.
+        /// Output directory (created if missing).
         #[arg(long, default_value = "report")]
         out: PathBuf,
-        /// Directory of model files.
-        #[arg(long, default_value = "derivations")]
-        derivations: PathBuf,
-        /// The printed tables.
-        #[arg(long, default_value = "data/paper_tables.csv")]
-        data: PathBuf,
+        /// Directory of model files (default: derivations/ of the pendula checkout).
+        #[arg(long)]
+        derivations: Option<PathBuf>,
+        /// The printed tables (default: data/paper_tables.csv of the checkout).
+        #[arg(long)]
+        data: Option<PathBuf>,
         /// Order of the series.
         #[arg(long, default_value_t = 3)]
         order: i64,
@@ -195,13 +195,6 @@ fn fmt(f: Fmt) -> Format {
 
 fn main() {
     let args = Args::parse();
-    let _lock = match cli::symbolica_lock() {
-        Ok(l) => l,
-        Err(e) => {
-            eprintln!("pendula: cannot take the Symbolica lock: {e}");
-            std::process::exit(2);
-        }
-    };
     let result = match args.command {
         Command::Derive {
             model,
@@ -261,7 +254,12 @@ fn main() {
             derivations,
             data,
             out,
-        } => cli::run_tables(&derivations, &data, &format, out.as_deref()),
+        } => cli::run_tables(
+            derivations.as_deref(),
+            data.as_deref(),
+            &format,
+            out.as_deref(),
+        ),
         Command::Export {
             model,
             variant,
@@ -269,7 +267,9 @@ fn main() {
             to,
             out,
         } => cli::run_export(&model, variant.as_deref(), order, &to, out.as_deref()),
-        Command::Generate { derivations, out } => cli::run_generate(&derivations, &out),
+        Command::Generate { derivations, out } => {
+            cli::run_generate(derivations.as_deref(), out.as_deref())
+        }
         Command::Simulate {
             model,
             set,
@@ -304,7 +304,13 @@ fn main() {
             derivations,
             data,
             order,
-        } => pendula::reproduce::run(&derivations, &data, &out, order),
+        } => (|| {
+            cli::check_order(order)?;
+            let derivations =
+                cli::bundled_path(derivations.as_deref(), "--derivations", "derivations")?;
+            let data = cli::bundled_path(data.as_deref(), "--data", "data/paper_tables.csv")?;
+            pendula::reproduce::run(&derivations, &data, &out, order)
+        })(),
     };
     if let Err(e) = result {
         eprintln!("pendula: {e}");

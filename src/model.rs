@@ -4,15 +4,15 @@
 //! is parsed once; an error names the file, the field and the `line:column`
 //! of the offending text.
 
-use crate::expr::{self, Expr};
+use crate::expr::{self, BinOp, Expr, ExprKind};
 use serde::Deserialize;
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
 /// An error in a model file: one line, with file, field and position.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{file}:{line}:{column}: {field}: {message}")]
+#[error("{}: {field}: {message}", self.place())]
 pub struct ModelError {
     /// The model file.
     pub file: String,
@@ -27,6 +27,15 @@ pub struct ModelError {
 }
 
 impl ModelError {
+    /// `file:line:column`, or `file` alone when the error concerns the whole file.
+    pub fn place(&self) -> String {
+        if self.line == 0 {
+            self.file.clone()
+        } else {
+            format!("{}:{}:{}", self.file, self.line, self.column)
+        }
+    }
+
     /// An error about a file as a whole (no position applies).
     pub fn whole_file(
         file: impl Into<String>,
@@ -192,7 +201,7 @@ struct RawModel {
     #[serde(default)]
     default_variant: Option<Spanned<String>>,
     #[serde(default)]
-    variants: BTreeMap<String, RawVariant>,
+    variants: BTreeMap<String, Spanned<RawVariant>>,
     #[serde(default)]
     checks: Vec<RawCheck>,
 }
@@ -277,7 +286,7 @@ impl Ctx<'_> {
     /// the file assuming a basic one-line string (one opening quote).
     fn expr(&self, s: &Spanned<String>, field: &str) -> Result<Located, ModelError> {
         let base = s.span().start + 1;
-        expr::parse(s.get_ref())
+        let l = expr::parse(s.get_ref())
             .map(|e| Located {
                 expr: e,
                 field: field.to_string(),
@@ -285,12 +294,20 @@ impl Ctx<'_> {
                 text: s.get_ref().clone(),
             })
             .map_err(|e| {
+                let text = s.get_ref();
+                let shown = if text.chars().count() > 60 {
+                    format!("{}…", text.chars().take(60).collect::<String>())
+                } else {
+                    text.clone()
+                };
                 self.err(
                     Some(base + e.offset),
                     field,
-                    format!("{} in '{}'", e.message, s.get_ref()),
+                    format!("{} in '{shown}'", e.message),
                 )
-            })
+            })?;
+        self.check_divisions(&l)?;
+        Ok(l)
     }
 
     fn name(&self, s: &Spanned<String>, field: &str) -> Result<String, ModelError> {
@@ -338,6 +355,47 @@ impl Ctx<'_> {
             }
         }
         Ok(())
+    }
+
+    /// A gravity direction must be a unit vector (else it silently scales g):
+    /// |d|² = 1 at seeded sample points of its symbols.
+    fn check_unit(&self, d: &[Located], offset: usize, field: &str) -> Result<(), ModelError> {
+        for p in sample_points(d.iter().map(|l| &l.expr), 3) {
+            let mut n2 = 0.0;
+            for l in d {
+                let x = l.expr.eval(&p).unwrap_or(f64::NAN);
+                n2 += x * x;
+            }
+            // NaN (a direction that cannot be evaluated) fails too
+            if (n2 - 1.0).abs() > 1e-12 || n2.is_nan() {
+                return Err(self.err(
+                    Some(offset),
+                    field,
+                    format!(
+                        "is not a unit vector (|direction|² = {n2}); give the strength in 'g' and a unit direction"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Divisions by an expression that is zero at every sample point (`1/0`,
+    /// `x/(a - a)`, `0^-1`): an error at the divisor.
+    fn check_divisions(&self, l: &Located) -> Result<(), ModelError> {
+        let mut bad: Option<&Expr> = None;
+        find_zero_divisor(&l.expr, &mut bad);
+        match bad {
+            Some(d) => Err(self.err(
+                Some(l.offset + d.span.0),
+                &l.field,
+                format!(
+                    "division by zero: '{}' is 0",
+                    l.text.get(d.span.0..d.span.1).unwrap_or("?")
+                ),
+            )),
+            None => Ok(()),
+        }
     }
 
     fn vector(
@@ -423,7 +481,11 @@ impl Ctx<'_> {
                     "gravity" => Potential::Gravity {
                         g: self.expr(&need(&p.g, "g")?, &format!("{f}.g"))?,
                         direction: match &p.direction {
-                            Some(d) => self.vector(d, &format!("{f}.direction"), Some(dim))?,
+                            Some(d) => {
+                                let v = self.vector(d, &format!("{f}.direction"), Some(dim))?;
+                                self.check_unit(&v, d.span().start, &format!("{f}.direction"))?;
+                                v
+                            }
                             None => {
                                 return Err(self.err(
                                     koff,
@@ -466,6 +528,61 @@ impl Ctx<'_> {
                 Ok(out)
             })
             .collect()
+    }
+}
+
+/// Seeded sample points for numeric checks of a model's expressions: every
+/// symbol of `exprs` gets a value in [0.6, 1.9] (a fixed sequence, so that the
+/// same file always gives the same verdict).
+fn sample_points<'a>(
+    exprs: impl IntoIterator<Item = &'a Expr>,
+    count: u64,
+) -> Vec<HashMap<String, f64>> {
+    let names: Vec<String> = exprs
+        .into_iter()
+        .flat_map(|e| e.symbols().into_iter().map(|s| s.0))
+        .collect::<BTreeSet<String>>()
+        .into_iter()
+        .collect();
+    (0..count)
+        .map(|seed| expr::sample_point(names.iter().cloned(), &names, seed + 101))
+        .collect()
+}
+
+/// The first divisor in `e` that is zero at every sample point.
+fn find_zero_divisor<'a>(e: &'a Expr, out: &mut Option<&'a Expr>) {
+    if out.is_some() {
+        return;
+    }
+    let zero = |d: &Expr| {
+        let points = sample_points([d], 3);
+        points.iter().all(|p| d.eval(p).is_ok_and(|v| v == 0.0))
+    };
+    match &e.kind {
+        ExprKind::Binary(BinOp::Div, a, b) => {
+            if zero(b) {
+                *out = Some(b);
+                return;
+            }
+            find_zero_divisor(a, out);
+            find_zero_divisor(b, out);
+        }
+        ExprKind::Binary(BinOp::Pow, a, b) => {
+            let p = &sample_points([b.as_ref()], 1)[0];
+            let negative = b.eval(p).is_ok_and(|v| v < 0.0);
+            if negative && zero(a) {
+                *out = Some(a);
+                return;
+            }
+            find_zero_divisor(a, out);
+            find_zero_divisor(b, out);
+        }
+        ExprKind::Binary(_, a, b) => {
+            find_zero_divisor(a, out);
+            find_zero_divisor(b, out);
+        }
+        ExprKind::Neg(a) | ExprKind::Call(_, a) => find_zero_divisor(a, out),
+        ExprKind::Number(_) | ExprKind::Symbol(_) => {}
     }
 }
 
@@ -638,11 +755,12 @@ impl Model {
             .as_ref()
             .map_or("exact".to_string(), |s| s.get_ref().clone());
         let scaled_names: BTreeSet<String> = scaling.parameters.iter().cloned().collect();
-        for (vname, v) in &raw.variants {
+        for (vname, spanned) in &raw.variants {
+            let v = spanned.get_ref();
             let f = format!("variants.{vname}");
             if *vname == default_variant {
                 return Err(cx.err(
-                    None,
+                    Some(spanned.span().start),
                     &f,
                     format!("'{vname}' is the name of the base variant"),
                 ));
@@ -818,6 +936,20 @@ fn scaling(
         .collect();
     let scaled: BTreeSet<String> = scaled_params.iter().cloned().collect();
     let time_factor = cx.expr(&s.time_factor, "scaling.time_factor")?;
+    let points = sample_points([&time_factor.expr], 3);
+    if points
+        .iter()
+        .all(|p| time_factor.expr.eval(p).is_ok_and(|v| v == 0.0))
+    {
+        return Err(cx.err(
+            Some(time_factor.offset),
+            "scaling.time_factor",
+            format!(
+                "'{}' is zero: tau = kappa*t needs a nonzero kappa",
+                time_factor.text
+            ),
+        ));
+    }
     let params: BTreeSet<String> = parameters
         .iter()
         .cloned()

@@ -308,7 +308,8 @@ struct RawEquation {
     orders: BTreeMap<String, Spanned<String>>,
 }
 
-fn reference_dir(model: &Model) -> PathBuf {
+/// The folder of the paper's transcriptions for a model (`derivations/paper/`).
+pub fn reference_dir(model: &Model) -> PathBuf {
     model.file.parent().unwrap_or(Path::new(".")).join("paper")
 }
 

@@ -1,4 +1,4 @@
-//! Documents of a derivation: plain text, LaTeX and JSON (schema in DESIGN.md).
+//! Documents of a derivation: plain text, LaTeX and JSON (schema in the README).
 
 use crate::derive::Derivation;
 use crate::lagrangian::{acceleration, velocity};

@@ -30,7 +30,7 @@ impl Output {
         self.files.push((self.root.join(name), Content::Text(s)));
     }
     fn figure<F: Figure>(&mut self, stem: &str, fig: &F) -> Result<(), CliError> {
-        let (svg, png) = render(fig).map_err(|e| CliError::Set(format!("figure {stem}: {e}")))?;
+        let (svg, png) = render(fig).map_err(|e| figure_error(stem, e))?;
         self.files
             .push((self.root.join(format!("{stem}.svg")), Content::Text(svg)));
         self.files
@@ -39,8 +39,11 @@ impl Output {
     }
 }
 
-fn fail(e: String) -> CliError {
-    CliError::Set(e)
+fn figure_error(stem: &str, e: impl std::fmt::Display) -> CliError {
+    CliError::Figure {
+        name: stem.to_string(),
+        message: e.to_string(),
+    }
 }
 
 /// Ω intervals where the row of the chart nearest ν is unstable.
@@ -55,7 +58,7 @@ fn tongues(chart: &crate::figures::StabilityChart, nu: f64) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = Vec::new();
     let mut open: Option<f64> = None;
     for (i, v) in chart.values[j].iter().enumerate() {
-        let unstable = v.is_some_and(|x| x > 1.0 + 1e-6);
+        let unstable = matches!(v, crate::figures::StabilityCell::Modulus(x) if *x > 1.0 + 1e-6);
         match (unstable, open) {
             (true, None) => open = Some(chart.omega[i]),
             (false, Some(a)) => {
@@ -73,10 +76,23 @@ fn tongues(chart: &crate::figures::StabilityChart, nu: f64) -> Vec<(f64, f64)> {
 
 /// Run it: `derivations` holds the model files, `data` the printed tables.
 pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<(), CliError> {
+    crate::cli::check_writable(out)?;
     let started = std::time::Instant::now();
     let models = toml_files(derivations);
+    if models.is_empty() {
+        return Err(CliError::Locate {
+            path: derivations.display().to_string(),
+            message: "no model file (*.toml) here; pass --derivations DIR".into(),
+        });
+    }
+    if !data.is_file() {
+        return Err(CliError::Locate {
+            path: data.display().to_string(),
+            message: "not found (the printed Tables 1-5); pass --data FILE".into(),
+        });
+    }
     let model1 = derivations.join("elliptic_pendulum.toml");
-    let with_paper = model1.exists() && data.exists();
+    let with_paper = model1.is_file();
     let steps = models.len() as u64 + if with_paper { 5 + 3 } else { 0 } + 1;
     let pb = ProgressBar::new(steps);
     pb.set_style(
@@ -155,8 +171,15 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
     }
     let mut findings = String::new();
     let mut figures = String::new();
-    let mut tables_md = String::new();
-    if with_paper {
+    let tables_md;
+    if !with_paper {
+        let why = format!(
+            "Not made: {} holds no `elliptic_pendulum.toml` (the paper's model 1).\n",
+            derivations.display()
+        );
+        tables_md = why.clone();
+        figures = why;
+    } else {
         let m = Model::load(&model1).map_err(DeriveError::from)?;
         pb.set_message("Tables 1-5");
         let rows = crate::tables::load_paper_rows(data).map_err(CliError::Tables)?;
@@ -170,8 +193,8 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
         pb.inc(1);
         for (k, case) in crate::study::CASES.iter().enumerate() {
             pb.set_message(format!("figure: case {}", k + 1));
-            let fig = crate::study::case_figure(&m, case).map_err(fail)?;
             let stem = format!("figures/case{}", k + 1);
+            let fig = crate::study::case_figure(&m, case).map_err(|e| figure_error(&stem, e))?;
             o.figure(&stem, &fig)?;
             let gap = fig
                 .analytic
@@ -192,7 +215,8 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
         }
         pb.set_message("figure: convergence");
         let mus: Vec<f64> = (0..10).map(|k| 4.0 * 1.45f64.powi(k)).collect();
-        let conv = crate::study::convergence(&m, 2.5, 0.8, &mus, 4).map_err(fail)?;
+        let conv = crate::study::convergence(&m, 2.5, 0.8, &mus, 4)
+            .map_err(|e| figure_error("figures/convergence", e))?;
         o.figure("figures/convergence", &conv)?;
         let slopes: Vec<String> = conv
             .lines
@@ -213,13 +237,16 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
         let omegas: Vec<f64> = (0..100).map(|i| 0.05 + 0.025 * i as f64).collect();
         let nus: Vec<f64> = (0..41).map(|j| 0.05 * j as f64).collect();
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let chart = crate::study::stability_grid(&m, mu, &omegas, &nus, threads).map_err(fail)?;
+        let chart = crate::study::stability_grid(&m, mu, &omegas, &nus, threads)
+            .map_err(|e| figure_error("figures/stability", e))?;
         o.figure("figures/stability", &chart)?;
         let t = tongues(&chart, 1.0);
         let list: Vec<String> = t.iter().map(|(a, b)| format!("{a:.3}–{b:.3}")).collect();
+        let (filtered, failed) = chart.counts();
         figures += &format!(
-            "### Stability chart\n\n![stability](figures/stability.png)\n\nAt μ = {mu}, ν = 1 the 2π-periodic orbit is unstable for Ω in {} (grid step 0.025).\n\n",
-            list.join(", ")
+            "### Stability chart\n\n![stability](figures/stability.png)\n\nAt μ = {mu}, ν = 1 the 2π-periodic orbit is unstable for Ω in {} (grid step 0.025). Of the {} cells, {filtered} hold an orbit far from rest (|y| > 10 μ, left out, light grey) and in {failed} shooting found no orbit (dark grey).\n\n",
+            list.join(", "),
+            chart.omega.len() * chart.nu.len()
         );
         findings += &format!(
             "- Stability is not a property of the amplitude alone: at μ = {mu} the periodic orbit of the exact equation has Floquet multipliers outside the unit circle in parametric-resonance tongues (at ν = 1: Ω in {}), which the paper's phase diagrams cannot show.\n",
@@ -256,7 +283,16 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
     o.text("report.md", index);
     pb.inc(1);
     let n = o.files.len();
+    // fault injection for the tests: a pause between files widens the window
+    // in which a kill lands in the middle of writing
+    let pause = std::env::var("PENDULA_TEST_PAUSE_BETWEEN_WRITES_MS")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+        .map(std::time::Duration::from_millis);
     for (p, c) in &o.files {
+        if let Some(d) = pause {
+            std::thread::sleep(d);
+        }
         match c {
             Content::Text(s) => write_atomic(p, s)?,
             Content::Bytes(b) => write_atomic_bytes(p, b)?,

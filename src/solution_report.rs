@@ -170,7 +170,7 @@ pub fn latex(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
     o
 }
 
-/// The solution as JSON (schema in DESIGN.md).
+/// The solution as JSON (schema in the README).
 pub fn json(sol: &PeriodicSolution, model: &str, variant: &str) -> serde_json::Value {
     let p = printer(sol);
     let solutions: Vec<_> = sol
@@ -203,21 +203,63 @@ pub fn json(sol: &PeriodicSolution, model: &str, variant: &str) -> serde_json::V
     })
 }
 
-/// The numeric value of every harmonic coefficient at the given parameters.
+/// Numeric coefficients per coordinate, order and term: `(kind, n, value)`.
+pub type Coefficients = Vec<Vec<Vec<(Kind, u32, f64)>>>;
+
+/// The numeric value of every coefficient at `values`, per coordinate and
+/// order: `(kind, n, value)` in the order of the terms. An error names the
+/// first coefficient that cannot be evaluated or is not finite there.
+pub fn numeric_coefficients(
+    sol: &PeriodicSolution,
+    values: &std::collections::HashMap<String, f64>,
+) -> Result<Coefficients, String> {
+    let at = {
+        let mut v: Vec<String> = values.iter().map(|(k, x)| format!("{k}={x}")).collect();
+        v.sort();
+        v.join(", ")
+    };
+    sol.coordinates
+        .iter()
+        .enumerate()
+        .map(|(i, q)| {
+            sol.orders[i]
+                .iter()
+                .enumerate()
+                .map(|(k, t)| {
+                    t.terms
+                        .iter()
+                        .map(|(&(n, kind), c)| {
+                            let v = crate::symbolic::eval(c, values)?;
+                            if !v.is_finite() {
+                                return Err(format!(
+                                    "the coefficient of {}({n}*{}) in {q}_{k} is {v} at {at}",
+                                    kind.name(),
+                                    sol.time
+                                ));
+                            }
+                            Ok((kind, n, v))
+                        })
+                        .collect()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The coefficients of [`numeric_coefficients`] as text.
 pub fn values_text(
     sol: &PeriodicSolution,
     values: &std::collections::HashMap<String, f64>,
+    numbers: &Coefficients,
 ) -> String {
     let mut names: Vec<String> = values.iter().map(|(k, v)| format!("{k}={v}")).collect();
     names.sort();
     let mut o = format!("\nNumeric coefficients at {}:\n", names.join(", "));
     for (i, q) in sol.coordinates.iter().enumerate() {
-        for (k, t) in sol.orders[i].iter().enumerate() {
-            let parts: Vec<String> = t
-                .terms
+        for (k, terms) in numbers[i].iter().enumerate() {
+            let parts: Vec<String> = terms
                 .iter()
-                .map(|(&(n, kind), c)| {
-                    let v = crate::symbolic::eval(c, values).unwrap_or(f64::NAN);
+                .map(|&(kind, n, v)| {
                     let h = harmonic(kind, n, &sol.time, Style::Plain);
                     if h.is_empty() {
                         format!("{v:.10e}")
@@ -243,6 +285,7 @@ pub fn values_text(
 pub fn values_json(
     sol: &PeriodicSolution,
     values: &std::collections::HashMap<String, f64>,
+    numbers: &Coefficients,
 ) -> serde_json::Value {
     let mut at: Vec<(&String, &f64)> = values.iter().collect();
     at.sort_by(|a, b| a.0.cmp(b.0));
@@ -250,9 +293,9 @@ pub fn values_json(
         "parameters": at.iter().map(|(k, v)| json!({"name": k, "value": v})).collect::<Vec<_>>(),
         "solutions": sol.coordinates.iter().enumerate().map(|(i, q)| json!({
             "coordinate": q,
-            "orders": sol.orders[i].iter().enumerate().map(|(k, t)| json!({
+            "orders": numbers[i].iter().enumerate().map(|(k, terms)| json!({
                 "order": k,
-                "harmonics": t.terms.iter().map(|(&(n, kind), c)| json!({"kind": kind.name(), "n": n, "value": crate::symbolic::eval(c, values).ok()})).collect::<Vec<_>>(),
+                "harmonics": terms.iter().map(|&(kind, n, v)| json!({"kind": kind.name(), "n": n, "value": v})).collect::<Vec<_>>(),
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
     })
@@ -261,7 +304,11 @@ pub fn values_json(
 /// The solution as a self-contained Rust module (no dependencies):
 /// `solution(tau, params, out)` writes the coordinates, then their τ-derivatives,
 /// of q = Σₖ μ⁻ᵏ qₖ(τ) through the solved order.
-pub fn rust(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
+pub fn rust(
+    sol: &PeriodicSolution,
+    model: &str,
+    variant: &str,
+) -> Result<String, crate::export::ExportError> {
     let quote = |v: &[String]| {
         v.iter()
             .map(|s| format!("{s:?}"))
@@ -285,6 +332,6 @@ pub fn rust(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
         "Writes q_i(tau) to out[i] and q_i'(tau) to out[n + i].",
         &crate::evaluate::solution(sol, &sol.parameters),
         "out",
-    );
-    o
+    )?;
+    Ok(o)
 }

@@ -3,7 +3,7 @@
 //! integrations run on the generated modules, the grid on all cores.
 
 use crate::analysis::floquet;
-use crate::figures::{CaseFigure, ConvergenceFigure, StabilityChart};
+use crate::figures::{CaseFigure, ConvergenceFigure, StabilityCell, StabilityChart};
 use crate::integrate::{DenseStep, Options, dop853, rk4};
 use crate::model::Model;
 use crate::native::Compiled;
@@ -297,21 +297,27 @@ pub fn stability_grid(
             .iter()
             .map(|(k, v)| (k.to_string(), *v))
             .collect();
-        let v = exact.param_vector(&params).ok().and_then(|p| {
-            let mut sys = Native {
-                compiled: exact,
-                params: p,
-            };
-            // leading order φ₀ = sin τ/(Ω² − 1) as the guess
-            let guess = [0.0, 1.0 / (om * om - 1.0)];
-            floquet(&mut sys, std::f64::consts::TAU, &guess)
-                .ok()
-                .filter(|o| o.initial.iter().all(|x| x.abs() < 10.0 * mu))
-                .map(|o| o.largest())
-        });
+        let v = match exact.param_vector(&params) {
+            Err(_) => StabilityCell::Failed,
+            Ok(p) => {
+                let mut sys = Native {
+                    compiled: exact,
+                    params: p,
+                };
+                // leading order φ₀ = sin τ/(Ω² − 1) as the guess
+                let guess = [0.0, 1.0 / (om * om - 1.0)];
+                match floquet(&mut sys, std::f64::consts::TAU, &guess) {
+                    Err(_) => StabilityCell::Failed,
+                    Ok(o) if o.initial.iter().all(|x| x.abs() < 10.0 * mu) => {
+                        StabilityCell::Modulus(o.largest())
+                    }
+                    Ok(_) => StabilityCell::Filtered,
+                }
+            }
+        };
         (i, j, v)
     });
-    let mut values = vec![vec![None; omegas.len()]; nus.len()];
+    let mut values = vec![vec![StabilityCell::Failed; omegas.len()]; nus.len()];
     for (i, j, v) in results {
         values[j][i] = v;
     }
@@ -322,5 +328,6 @@ pub fn stability_grid(
         omega: omegas.to_vec(),
         nu: nus.to_vec(),
         values,
+        filtered_means: "orbit far from rest (|y| > 10 μ), left out".into(),
     })
 }

@@ -12,6 +12,7 @@ use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
 
 /// The Symbolica symbol of a pendula name.
 pub fn sym(name: &str) -> Symbol {
+    crate::session::ensure();
     symbolica::symbol!(name)
 }
 
@@ -20,10 +21,15 @@ pub fn var(name: &str) -> Atom {
     Atom::var(sym(name))
 }
 
+/// Parse text in Symbolica's input syntax (our plain syntax is a subset).
+pub fn parse(text: &str) -> Atom {
+    crate::session::ensure();
+    symbolica::parse!(text)
+}
+
 /// The atom of a model expression.
 pub fn atom(e: &Expr) -> Atom {
-    let s = e.to_string();
-    symbolica::parse!(&s)
+    parse(&e.to_string())
 }
 
 /// Strip the namespace Symbolica prefixes to a symbol name.
@@ -117,6 +123,32 @@ pub fn divides_by_zero_at(a: &Atom, env: &HashMap<String, f64>) -> bool {
         }
     }
     walk(a.as_view(), env)
+}
+
+/// The first divisor of `a` (the base of a negative power) that depends on
+/// the symbols of `values` only and vanishes there: substituting those values
+/// would divide by zero (and make Symbolica warn on standard output), so
+/// callers check first.
+pub fn zero_divisor_at(a: &Atom, values: &HashMap<String, f64>) -> Option<Atom> {
+    fn walk(v: AtomView<'_>, values: &HashMap<String, f64>) -> Option<Atom> {
+        match v {
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                let negative = rational(e).is_some_and(|r| num_traits::Signed::is_negative(&r));
+                let base = b.to_owned();
+                let known = symbols(&base).iter().all(|s| values.contains_key(s));
+                if negative && known && eval_view(b, values).is_ok_and(|x| x == 0.0) {
+                    return Some(base);
+                }
+                walk(b, values).or_else(|| walk(e, values))
+            }
+            AtomView::Fun(f) => f.iter().find_map(|x| walk(x, values)),
+            AtomView::Mul(m) => m.iter().find_map(|x| walk(x, values)),
+            AtomView::Add(m) => m.iter().find_map(|x| walk(x, values)),
+            _ => None,
+        }
+    }
+    walk(a.as_view(), values)
 }
 
 /// The exact value of a numeric atom as a rational, when it is one.
@@ -224,14 +256,46 @@ pub enum Style {
 }
 
 /// A rational as an `f64` literal with the `_f64` suffix (round-trip precision).
+///
+/// # Panics
+/// When `r` has no finite `f64` value (beyond ±1.8e308). Code export checks
+/// every number first with [`non_finite_number`] and reports such a number as
+/// an error, so that no `inf` or `NaN` literal (invalid Rust) is ever written.
 pub fn f64_literal(r: &num_rational::BigRational) -> String {
-    let v = num_traits::ToPrimitive::to_f64(r).unwrap_or(f64::NAN);
+    let v = num_traits::ToPrimitive::to_f64(r)
+        .filter(|v| v.is_finite())
+        .expect("a finite f64: checked by non_finite_number before export");
     let s = format!("{v:?}");
-    if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {
+    if s.contains('.') || s.contains('e') {
         format!("{s}_f64")
     } else {
         format!("{s}.0_f64")
     }
+}
+
+/// The first number in `a` that has no finite `f64` value — a rational beyond
+/// the range of `f64`, or a number that is not rational at all (an infinity
+/// from a division by zero, a float) — as Symbolica prints it.
+pub fn non_finite_number(a: &Atom) -> Option<String> {
+    fn walk(v: AtomView<'_>) -> Option<String> {
+        match v {
+            AtomView::Num(_) => match rational(v) {
+                Some(r) if num_traits::ToPrimitive::to_f64(&r).is_some_and(|x| x.is_finite()) => {
+                    None
+                }
+                _ => Some(v.to_string()),
+            },
+            AtomView::Var(_) => None,
+            AtomView::Fun(f) => f.iter().find_map(walk),
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                walk(b).or_else(|| walk(e))
+            }
+            AtomView::Mul(m) => m.iter().find_map(walk),
+            AtomView::Add(s) => s.iter().find_map(walk),
+        }
+    }
+    walk(a.as_view())
 }
 
 /// A canonical printer. Terms of a sum are sorted by (degree in the
@@ -479,18 +543,49 @@ impl Printer {
 
     /// `base^exp` for a positive rational exponent.
     fn power(&self, b: AtomView<'_>, e: &num_rational::BigRational, style: Style) -> String {
-        let base = self.factor(b, style);
+        let base = self.base(b, style);
         if num_traits::One::is_one(e) {
-            return base;
+            return self.factor(b, style);
         }
         let half = num_rational::BigRational::new(1.into(), 2.into());
         match style {
-            Style::Plain => format!("{base}^{}", expr::fmt_rational(e)),
+            // `x^1/2` would read back as `(x^1)/2`: a fraction exponent is parenthesised
+            Style::Plain if e.is_integer() => format!("{base}^{}", e.numer()),
+            Style::Plain => format!("{base}^({})", expr::fmt_rational(e)),
             Style::Rust if *e == half => format!("{base}.sqrt()"),
             Style::Rust if e.is_integer() => format!("{base}.powi({})", e.numer()),
             Style::Rust => format!("{base}.powf({})", f64_literal(e)),
             Style::Latex if *e == half => format!("\\sqrt{{{}}}", self.view(b, style)),
-            Style::Latex => format!("{base}^{{{}}}", expr::fmt_rational(e)),
+            Style::Latex => match b {
+                // cos²τ is `\cos^{2} \tau`, not `\cos \tau^{2}` (which reads as cos(τ²))
+                AtomView::Fun(fun) if fun.get_nargs() == 1 => {
+                    let n = name_of(fun.get_symbol());
+                    let arg = fun
+                        .iter()
+                        .next()
+                        .map(|a| self.view(a, style))
+                        .unwrap_or_default();
+                    let ex = expr::fmt_rational(e);
+                    match fun.iter().next() {
+                        Some(AtomView::Var(_)) => format!("\\{n}^{{{ex}}} {arg}"),
+                        _ => format!("\\{n}^{{{ex}}}\\left({arg}\\right)"),
+                    }
+                }
+                _ => format!("{base}^{{{}}}", expr::fmt_rational(e)),
+            },
+        }
+    }
+
+    /// The base of a power: a factor, with a power or a negative number
+    /// parenthesised (`(x^2)^(1/2)`, `(-2.0_f64).powi(3)`).
+    fn base(&self, b: AtomView<'_>, style: Style) -> String {
+        let f = self.factor(b, style);
+        let negative_number = rational(b).is_some_and(|r| num_traits::Signed::is_negative(&r));
+        match (b, style) {
+            (AtomView::Pow(_), Style::Latex) => format!("\\left({f}\\right)"),
+            (AtomView::Pow(_), _) => format!("({f})"),
+            (_, Style::Rust) if negative_number => format!("({f})"),
+            _ => f,
         }
     }
 
@@ -529,7 +624,7 @@ impl Printer {
                 match rational(e) {
                     Some(r) if !num_traits::Signed::is_negative(&r) => self.power(b, &r, style),
                     _ => {
-                        let base = self.factor(b, style);
+                        let base = self.base(b, style);
                         let ex = self.view(e, style);
                         match style {
                             Style::Plain => format!("{base}^({ex})"),
@@ -610,8 +705,8 @@ pub fn latex_name(n: &str) -> String {
 pub fn trig_normal(a: &Atom) -> Atom {
     let mut out = a.expand();
     for n in (2..=12).rev() {
-        let pat = symbolica::parse!(&format!("sin(pendula_x_)^{n}"));
-        let rhs = symbolica::parse!(&format!(
+        let pat = parse(&format!("sin(pendula_x_)^{n}"));
+        let rhs = parse(&format!(
             "sin(pendula_x_)^{}*(1-cos(pendula_x_)^2)^{}",
             n % 2,
             n / 2

@@ -51,6 +51,10 @@ pub struct PaperRow {
     pub analytic: String,
     /// φ_max numerical, as printed.
     pub numeric: String,
+    /// The printed analytic value as a number.
+    pub analytic_value: f64,
+    /// The printed numeric value as a number.
+    pub numeric_value: f64,
 }
 
 /// Read `table,Omega,nu,mu,phi_max_analytical,phi_max_numerical` rows.
@@ -88,6 +92,8 @@ pub fn load_paper_rows(path: &std::path::Path) -> Result<Vec<PaperRow>, TablesEr
             mu: num_of(m, "mu")?,
             analytic: a.to_string(),
             numeric: num.to_string(),
+            analytic_value: num_of(a, "phi_max_analytical")?,
+            numeric_value: num_of(num, "phi_max_numerical")?,
         });
     }
     Ok(rows)
@@ -240,12 +246,12 @@ pub struct Row {
 impl Row {
     /// Printed analytic value minus the series of eq. (6).
     pub fn analytic_difference(&self) -> f64 {
-        self.paper.analytic.parse::<f64>().unwrap_or(f64::NAN) - self.analytic_paper
+        self.paper.analytic_value - self.analytic_paper
     }
 
     /// Printed numeric value minus φ_max on the periodic orbit of eq. (6).
     pub fn numeric_difference(&self) -> f64 {
-        self.paper.numeric.parse::<f64>().unwrap_or(f64::NAN) - self.numeric_paper
+        self.paper.numeric_value - self.numeric_paper
     }
 }
 
@@ -256,7 +262,9 @@ fn decimals(s: &str) -> i32 {
 
 /// Whether `x` equals the printed `s` to its printed digits.
 pub fn reproduces(x: f64, s: &str) -> bool {
-    let p: f64 = s.parse().unwrap_or(f64::NAN);
+    let Ok(p) = s.parse::<f64>() else {
+        return false;
+    };
     (x - p).abs() <= 0.5 * 10f64.powi(-decimals(s)) + 1e-15
 }
 
@@ -370,7 +378,6 @@ pub fn summary(rows: &[Row]) -> String {
     let count = |f: &dyn Fn(&Row) -> bool| rows.iter().filter(|r| f(r)).count();
     let n = rows.len();
     let max = |f: &dyn Fn(&Row) -> f64| rows.iter().map(f).fold(0.0, f64::max);
-    let printed = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
     let mut o = format!(
         "Reproduced to the printed digits: analytic column {} of {n} by the series of eq. (6), {} of {n} by the series of the exact equation; numeric column {} of {n} by the periodic orbit of eq. (6), {} of {n} by that of the exact equation, {} of {n} by RK4 on eq. (6) from the series' initial state.\n\n",
         count(&|r| reproduces(r.analytic_paper, &r.paper.analytic)),
@@ -385,8 +392,8 @@ pub fn summary(rows: &[Row]) -> String {
         max(&|r| (r.analytic_exact - r.numeric_exact).abs()),
         max(&|r| (r.numeric_paper - r.numeric_exact).abs()),
         max(&|r| (r.rk4_paper - r.numeric_paper).abs()),
-        max(&|r| (printed(&r.paper.analytic) / r.analytic_exact - 1.0).abs()),
-        max(&|r| (printed(&r.paper.numeric) / r.numeric_exact - 1.0).abs()),
+        max(&|r| (r.paper.analytic_value / r.analytic_exact - 1.0).abs()),
+        max(&|r| (r.paper.numeric_value / r.numeric_exact - 1.0).abs()),
     );
     // ν enters at order μ⁻¹: at fixed Ω and μ, how much do the values move with ν?
     let mut groups: std::collections::BTreeMap<(u64, u64), Vec<&Row>> = Default::default();
@@ -407,7 +414,7 @@ pub fn summary(rows: &[Row]) -> String {
         .map(|g| {
             (
                 g,
-                spread(g, &|r| printed(&r.paper.analytic)),
+                spread(g, &|r| r.paper.analytic_value),
                 spread(g, &|r| r.analytic_exact),
             )
         })
@@ -422,7 +429,7 @@ pub fn summary(rows: &[Row]) -> String {
             "What explains the differences: ν enters the solution only at order μ⁻¹ (φ₁ ∝ ν sin 2τ), so at fixed Ω and μ the maximum can move with ν by O(1/μ) only. At Ω = {om}, μ = {mu} the computed φ_max moves by {our_spread:.1e} between the printed ν values, the printed analytic values by {printed_spread:.1e} ({}). No series in 1/μ at this μ produces that: the printed tables are not the maxima of the paper's own eq. (8) at the stated parameters, and at μ = 5000 every computed value equals the leading-order amplitude 1/(Ω² − 1) to about 1e-7 (Table 1, Ω = 2.5: 1/(Ω² − 1) = {:.7}). The printed numeric columns differ from the analytic ones by up to {:.1e}, far more than RK4 with any reasonable step errs here; we cannot tell from the paper which equation, step or interval produced them.\n",
             values.join(", "),
             1.0 / (2.5f64.powi(2) - 1.0),
-            max(&|r| (printed(&r.paper.numeric) - printed(&r.paper.analytic)).abs()),
+            max(&|r| (r.paper.numeric_value - r.paper.analytic_value).abs()),
         );
     }
     o
@@ -458,7 +465,7 @@ pub fn csv(rows: &[Row]) -> String {
     o
 }
 
-/// The tables as JSON rows (fields of DESIGN.md and more).
+/// The tables as JSON rows (the fields are listed in the README).
 pub fn json(rows: &[Row]) -> serde_json::Value {
     serde_json::Value::Array(
         rows.iter()
@@ -469,7 +476,7 @@ pub fn json(rows: &[Row]) -> serde_json::Value {
                     "analytic": r.analytic_paper, "numeric": r.numeric_paper,
                     "analytic_exact": r.analytic_exact, "numeric_exact": r.numeric_exact, "rk4": r.rk4_paper,
                     "analytic_difference": r.analytic_difference(), "numeric_difference": r.numeric_difference(),
-                    "paper_analytic": p.analytic.parse::<f64>().ok(), "paper_numeric": p.numeric.parse::<f64>().ok(),
+                    "paper_analytic": p.analytic_value, "paper_numeric": p.numeric_value,
                     "analytic_reproduced": reproduces(r.analytic_paper, &p.analytic),
                     "numeric_reproduced": reproduces(r.numeric_paper, &p.numeric),
                     "rk4_reproduced": reproduces(r.rk4_paper, &p.numeric),

@@ -4,6 +4,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+#[path = "common/compiled.rs"]
+mod compiled;
+#[path = "fuzz/fuzz.rs"]
+mod fuzz;
+
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
@@ -16,8 +21,14 @@ fn pendula(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// Run `args`, expect exit code 2, exactly one line on stderr equal to
+/// `pendula: {expected}` (the lock's waiting notice aside), and no `out` file.
 fn expect_error(args: &[&str], expected: &str, out: &Path) {
     let o = pendula(args);
+    check_error(args, &o, expected, out);
+}
+
+fn check_error(args: &[&str], o: &std::process::Output, expected: &str, out: &Path) {
     let stderr = String::from_utf8_lossy(&o.stderr);
     let lines: Vec<&str> = stderr
         .lines()
@@ -25,101 +36,481 @@ fn expect_error(args: &[&str], expected: &str, out: &Path) {
         .collect();
     assert_eq!(o.status.code(), Some(2), "{args:?}: stderr {stderr}");
     assert_eq!(lines.len(), 1, "{args:?}: want one line, got {stderr}");
-    assert!(
-        lines[0].starts_with("pendula: ") && lines[0].contains(expected),
-        "{args:?}: '{}' lacks '{expected}'",
-        lines[0]
-    );
+    assert_eq!(lines[0], format!("pendula: {expected}"), "{args:?}");
     assert!(!out.exists(), "{args:?} wrote {}", out.display());
 }
 
-#[test]
-fn every_bad_input_gets_one_line_exit_2_and_no_output() {
+/// The bad model files: the first line of each says `# expect: MESSAGE`,
+/// the whole line the command must print.
+fn bad_model_files() -> Vec<(String, String)> {
     let dir = root().join("tests/bad_input");
-    let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("out.json");
-    let mut n = 0;
-    for path in pendula::cli::toml_files(&dir) {
-        let src = std::fs::read_to_string(&path).unwrap();
-        let expected = src
-            .lines()
-            .next()
-            .and_then(|l| l.strip_prefix("# expect: "))
-            .unwrap_or_else(|| panic!("{} lacks '# expect:'", path.display()));
-        let p = path
-            .strip_prefix(root())
-            .unwrap()
-            .to_str()
-            .unwrap()
-            .to_string();
-        expect_error(
-            &[
-                "derive",
-                &p,
-                "--format",
-                "json",
-                "--out",
-                out.to_str().unwrap(),
-            ],
-            expected,
-            &out,
-        );
-        n += 1;
-    }
-    assert!(n >= 15, "only {n} bad inputs");
+    pendula::cli::toml_files(&dir)
+        .iter()
+        .map(|path| {
+            let src = std::fs::read_to_string(path).unwrap();
+            let expected = src
+                .lines()
+                .next()
+                .and_then(|l| l.strip_prefix("# expect: "))
+                .unwrap_or_else(|| panic!("{} lacks '# expect:'", path.display()))
+                .to_string();
+            let p = path
+                .strip_prefix(root())
+                .unwrap()
+                .to_str()
+                .unwrap()
+                .to_string();
+            (p, expected)
+        })
+        .collect()
 }
 
-#[test]
-fn bad_arguments_are_reported_too() {
-    let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("out.txt");
-    let o = out.to_str().unwrap();
-    expect_error(
-        &["derive", "derivations", "--out", o],
-        "derivations:0:0: file: is a directory",
-        &out,
-    );
-    expect_error(
-        &["derive", "derivations/missing.toml", "--out", o],
-        "cannot read",
-        &out,
-    );
-    expect_error(
+/// Bad command-line options: the arguments and the whole line expected.
+/// `OUT` stands for the output file, which must not be written.
+const BAD_OPTIONS: &[(&[&str], &str)] = &[
+    (
+        &["derive", "derivations", "--out", "OUT"],
+        "derivations: file: is a directory, not a model file",
+    ),
+    (
+        &["derive", "derivations/missing.toml", "--out", "OUT"],
+        "derivations/missing.toml: file: cannot read: No such file or directory (os error 2)",
+    ),
+    (
         &[
             "derive",
             "derivations/simple_pendulum.toml",
             "--order",
             "-1",
             "--out",
-            o,
+            "OUT",
         ],
-        "order -1 is out of range",
-        &out,
-    );
-    expect_error(
+        "--order: -1 is out of range (0 to 30)",
+    ),
+    (
         &[
             "derive",
             "derivations/simple_pendulum.toml",
             "--order",
             "1000",
             "--out",
-            o,
+            "OUT",
         ],
-        "order 1000 is out of range",
-        &out,
-    );
-    expect_error(
+        "--order: 1000 is out of range (0 to 30)",
+    ),
+    (
         &[
             "derive",
             "derivations/simple_pendulum.toml",
             "--variant",
             "nope",
             "--out",
-            o,
+            "OUT",
         ],
-        "no variant 'nope'",
+        "--variant: derivations/simple_pendulum.toml has no variant 'nope' (variants: exact)",
+    ),
+    (
+        &[
+            "derive",
+            "derivations/simple_pendulum.toml",
+            "--compare-paper",
+            "--out",
+            "OUT",
+        ],
+        "--compare-paper: derivations/paper holds no transcription of a printed equation of 'simple_pendulum'",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/simple_pendulum.toml",
+            "--compare-paper",
+            "--out",
+            "OUT",
+        ],
+        "--compare-paper: derivations/paper holds no transcription of a printed solution of 'simple_pendulum'",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--variant",
+            "paper",
+            "--order",
+            "4",
+            "--out",
+            "OUT",
+        ],
+        "--order: 4 exceeds the truncation of variant 'paper' (its equations stop at mu^-3); solve to --order 3 at most",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2,nu=1",
+            "--out",
+            "OUT",
+        ],
+        "derivations/elliptic_pendulum.toml: Omega=2, nu=1 is resonant: harmonic 2, Omega^2 - 4 = 0 (enters at order 1); the periodic solution does not exist there",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5",
+            "--out",
+            "OUT",
+        ],
+        "--set: no value for the parameter 'nu' (parameters: Omega, nu, mu)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=x",
+            "--out",
+            "OUT",
+        ],
+        "--set: 'x' in 'Omega=x' is not a number",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=1,g=9.81",
+            "--out",
+            "OUT",
+        ],
+        "--set: 'g' is not a parameter of the scaled equations (parameters: Omega, nu, mu)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omgea=2.5,nu=1",
+            "--out",
+            "OUT",
+        ],
+        "--set: 'Omgea' is not a parameter of the scaled equations (parameters: Omega, nu, mu)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=1.7,Omega=2,nu=1",
+            "--out",
+            "OUT",
+        ],
+        "--set: 'Omega' is given twice",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=inf,nu=1",
+            "--out",
+            "OUT",
+        ],
+        "--set: 'Omega=inf' is not finite",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,,nu=1",
+            "--out",
+            "OUT",
+        ],
+        "--set: empty entry in 'Omega=2.5,,nu=1'",
+    ),
+    (
+        &["solve", "derivations/kapitza_pendulum.toml", "--out", "OUT"],
+        "derivations/kapitza_pendulum.toml: the leading-order operator of q has time-dependent or nonlinear coefficients: term (-alpha*cos(tau))*q at order 0",
+    ),
+    (
+        &[
+            "stability",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=0.8,mu=0",
+            "--out",
+            "OUT",
+        ],
+        "--set: mu = 0: the large parameter must be nonzero",
+    ),
+    (
+        &[
+            "stability",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5",
+            "--out",
+            "OUT",
+        ],
+        "--set: no value for the parameter 'nu' (parameters: Omega, nu, mu)",
+    ),
+    (
+        &[
+            "simulate",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=0.8",
+            "--out",
+            "OUT",
+        ],
+        "--set: no value for the parameter 'mu' (parameters: Omega, nu, mu)",
+    ),
+    (
+        &[
+            "simulate",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=0.8,mu=0",
+            "--out",
+            "OUT",
+        ],
+        "--set: mu = 0: the large parameter must be nonzero",
+    ),
+    (
+        &[
+            "simulate",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=0.8,mu=20",
+            "--initial",
+            "0.1",
+            "--out",
+            "OUT",
+        ],
+        "--initial: needs 2 values (phi, phi_t), got 1",
+    ),
+    (
+        &[
+            "simulate",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=0.8,mu=20",
+            "--initial",
+            "NaN,0",
+            "--out",
+            "OUT",
+        ],
+        "--initial: 'NaN' is not finite",
+    ),
+    (
+        &[
+            "simulate",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=0.8,mu=20",
+            "--method",
+            "rk4",
+            "--steps",
+            "0",
+            "--out",
+            "OUT",
+        ],
+        "--steps: must be at least 1",
+    ),
+    (
+        &[
+            "simulate",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=0.8,mu=20",
+            "--rtol",
+            "0",
+            "--out",
+            "OUT",
+        ],
+        "--rtol: must lie strictly between 0 and 1, got 0",
+    ),
+    (
+        &[
+            "simulate",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=0.8,mu=20",
+            "--rtol",
+            "1",
+            "--out",
+            "OUT",
+        ],
+        "--rtol: must lie strictly between 0 and 1, got 1",
+    ),
+    (
+        &[
+            "simulate",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=0.8,mu=20",
+            "--t-end",
+            "-1",
+            "--out",
+            "OUT",
+        ],
+        "--t-end: must be a positive number, got -1",
+    ),
+    (
+        &[
+            "simulate",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=0.8,mu=20",
+            "--samples",
+            "0",
+            "--out",
+            "OUT",
+        ],
+        "--samples: must be at least 1",
+    ),
+    (
+        &["tables", "--derivations", "no/such/folder", "--out", "OUT"],
+        "--derivations: no/such/folder: no such file or folder",
+    ),
+    (
+        &["tables", "--data", "no/such/file.csv", "--out", "OUT"],
+        "--data: no/such/file.csv: no such file or folder",
+    ),
+    (
+        &[
+            "tables",
+            "--data",
+            "tests/models/bad_rows.csv",
+            "--out",
+            "OUT",
+        ],
+        "tests/models/bad_rows.csv:2: nu 'zero' is not a number",
+    ),
+    (
+        &["reproduce", "--data", "no/such/file.csv", "--out", "OUT"],
+        "--data: no/such/file.csv: no such file or folder",
+    ),
+    (
+        &[
+            "export",
+            "tests/models/secular_drift.toml",
+            "--variant",
+            "nope",
+            "--to",
+            "rust",
+            "--out",
+            "OUT",
+        ],
+        "--variant: tests/models/secular_drift.toml has no variant 'nope' (variants: exact)",
+    ),
+];
+
+#[test]
+fn every_bad_input_gets_its_one_line_exit_2_and_no_output() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out.json");
+    let o = out.to_str().unwrap();
+    let files = bad_model_files();
+    for (path, expected) in &files {
+        expect_error(
+            &["derive", path, "--format", "json", "--out", o],
+            expected,
+            &out,
+        );
+    }
+    for (args, expected) in BAD_OPTIONS {
+        let args: Vec<&str> = args
+            .iter()
+            .map(|a| if *a == "OUT" { o } else { a })
+            .collect();
+        expect_error(&args, expected, &out);
+    }
+    let n = files.len() + BAD_OPTIONS.len();
+    assert!(
+        files.len() >= 35 && BAD_OPTIONS.len() >= 30,
+        "only {n} bad inputs"
+    );
+}
+
+#[test]
+fn deep_input_is_an_error_not_a_crash() {
+    // run as the binary with the ordinary main-thread stack (RUST_MIN_STACK,
+    // set for the tests, would hide an overflow in a spawned thread)
+    let tmp = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(root().join("derivations/simple_pendulum.toml")).unwrap();
+    let out = tmp.path().join("out.json");
+    let run = |name: &str, text: String| {
+        let path = tmp.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        let args = [
+            "derive",
+            path.to_str().unwrap(),
+            "--order",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let o = Command::new(env!("CARGO_BIN_EXE_pendula"))
+            .args(args)
+            .env_remove("RUST_MIN_STACK")
+            .output()
+            .unwrap();
+        (o, path)
+    };
+    let deep = format!("{}g{}", "(".repeat(20_000), ")".repeat(20_000));
+    let (o, path) = run(
+        "deep.toml",
+        base.replace("g = \"g\"", &format!("g = \"{deep}\"")),
+    );
+    check_error(
+        &["deep"],
+        &o,
+        &format!(
+            "{}:17:1606: potentials[0].g: expression nested deeper than 1600 levels of parentheses, signs and powers in '{}…'",
+            path.display(),
+            "(".repeat(60)
+        ),
         &out,
     );
+    let (o, path) = run(
+        "minus.toml",
+        base.replace("g = \"g\"", &format!("g = \"{}g\"", "-".repeat(20_000))),
+    );
+    check_error(
+        &["minus"],
+        &o,
+        &format!(
+            "{}:17:1606: potentials[0].g: expression nested deeper than 1600 levels of parentheses, signs and powers in '{}…'",
+            path.display(),
+            "-".repeat(60)
+        ),
+        &out,
+    );
+    let (o, path) = run(
+        "array.toml",
+        base.replace(
+            "direction = [\"1\", \"0\"]",
+            &format!("direction = {}1{}", "[".repeat(20_000), "]".repeat(20_000)),
+        ),
+    );
+    check_error(
+        &["array"],
+        &o,
+        &format!("{}:18:92: toml: recursion limit exceeded", path.display()),
+        &out,
+    );
+    // a long flat sum is not deep: it derives (g + g + … = 5000 g)
+    let sum = vec!["g"; 5000].join(" + ");
+    let (o, _) = run(
+        "sum.toml",
+        base.replace("g = \"g\"", &format!("g = \"{sum}\"")),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("q_tt + 5000*q = 0"), "{text}");
 }
 
 #[test]
@@ -152,93 +543,70 @@ fn derive_json_follows_the_schema() {
 }
 
 #[test]
-fn two_runs_at_once_both_finish() {
+fn runs_started_together_all_finish_with_complete_output() {
+    // eight processes at the same instant, several rounds: each waits for the
+    // Symbolica lock as long as it needs; none may abort, whatever the order
     let tmp = tempfile::tempdir().unwrap();
-    let spawn = |name: &str| {
-        Command::new(env!("CARGO_BIN_EXE_pendula"))
-            .args([
-                "derive",
-                "derivations/double_pendulum.toml",
-                "--format",
-                "json",
-                "--out",
-                tmp.path().join(name).to_str().unwrap(),
-            ])
-            .current_dir(root())
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap()
-    };
-    let (a, b) = (spawn("a.json"), spawn("b.json"));
-    let (a, b) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
-    assert!(
-        a.status.success() && b.status.success(),
-        "{} / {}",
-        String::from_utf8_lossy(&a.stderr),
-        String::from_utf8_lossy(&b.stderr)
-    );
-    let (ja, jb) = (
-        std::fs::read_to_string(tmp.path().join("a.json")).unwrap(),
-        std::fs::read_to_string(tmp.path().join("b.json")).unwrap(),
-    );
-    assert_eq!(ja, jb);
-    // started together, one of them had to wait for the other's Symbolica lock, and said so
-    let said = |o: &std::process::Output| {
-        String::from_utf8_lossy(&o.stderr).contains("waiting for it to finish")
-    };
-    assert!(
-        said(&a) || said(&b),
-        "neither run reported waiting for the lock"
-    );
+    let reference = tmp.path().join("reference.json");
+    let o = pendula(&[
+        "derive",
+        "derivations/simple_pendulum.toml",
+        "--order",
+        "2",
+        "--format",
+        "json",
+        "--out",
+        reference.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let want = std::fs::read_to_string(&reference).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&want).unwrap();
+    assert_eq!(v["accelerations"][0]["series"].as_array().unwrap().len(), 2);
+    for round in 0..4 {
+        let children: Vec<(PathBuf, std::process::Child)> = (0..8)
+            .map(|i| {
+                let out = tmp.path().join(format!("r{round}_{i}.json"));
+                let child = Command::new(env!("CARGO_BIN_EXE_pendula"))
+                    .args([
+                        "derive",
+                        "derivations/simple_pendulum.toml",
+                        "--order",
+                        "2",
+                        "--format",
+                        "json",
+                        "--out",
+                    ])
+                    .arg(&out)
+                    .current_dir(root())
+                    .stdout(std::process::Stdio::null())
+                    .stderr(std::process::Stdio::piped())
+                    .spawn()
+                    .unwrap();
+                (out, child)
+            })
+            .collect();
+        for (out, child) in children {
+            let o = child.wait_with_output().unwrap();
+            assert!(
+                o.status.success(),
+                "round {round}: {:?} {}",
+                o.status,
+                String::from_utf8_lossy(&o.stderr)
+            );
+            assert_eq!(
+                std::fs::read_to_string(&out).unwrap(),
+                want,
+                "round {round}"
+            );
+        }
+    }
 }
 
 #[test]
-fn solving_at_a_resonance_is_an_error_that_names_it() {
+fn near_a_resonance_solve_warns_and_still_writes() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("s.json");
     let o = out.to_str().unwrap();
-    expect_error(
-        &[
-            "solve",
-            "derivations/elliptic_pendulum.toml",
-            "--set",
-            "Omega=2,nu=1",
-            "--out",
-            o,
-        ],
-        "harmonic 2, Omega^2 - 4 = 0 (enters at order 1)",
-        &out,
-    );
-    expect_error(
-        &[
-            "solve",
-            "derivations/elliptic_pendulum.toml",
-            "--set",
-            "Omega=2.5",
-            "--out",
-            o,
-        ],
-        "no value for the parameter 'nu'",
-        &out,
-    );
-    expect_error(
-        &[
-            "solve",
-            "derivations/elliptic_pendulum.toml",
-            "--set",
-            "Omega=x",
-            "--out",
-            o,
-        ],
-        "--set: 'x' in 'Omega=x' is not a number",
-        &out,
-    );
-    expect_error(
-        &["solve", "derivations/kapitza_pendulum.toml", "--out", o],
-        "time-dependent or nonlinear coefficients",
-        &out,
-    );
     // near a resonance: a warning, and the solution is written
     let r = pendula(&[
         "solve",
@@ -306,22 +674,9 @@ fn exported_rust_solution_compiles_alone_and_matches_the_evaluated_coefficients(
         .status
         .success()
     );
-    std::fs::write(
-        tmp.path().join("main.rs"),
+    let bin = compiled::compile(
+        tmp.path(),
         "mod sol;\nfn main() {\n    let a: Vec<f64> = std::env::args().skip(1).map(|x| x.parse().unwrap()).collect();\n    let mut out = [0.0; 2];\n    sol::solution(a[0], &a[1..], &mut out);\n    println!(\"{:e} {:e}\", out[0], out[1]);\n}\n",
-    )
-    .unwrap();
-    let bin = tmp.path().join("sol_bin");
-    let c = Command::new("rustc")
-        .args(["--edition", "2021", "-O", "main.rs", "-o"])
-        .arg(&bin)
-        .current_dir(tmp.path())
-        .output()
-        .unwrap();
-    assert!(
-        c.status.success(),
-        "rustc: {}",
-        String::from_utf8_lossy(&c.stderr)
     );
     // the same series from the JSON harmonics, evaluated here
     let v: serde_json::Value =
@@ -344,14 +699,8 @@ fn exported_rust_solution_compiles_alone_and_matches_the_evaluated_coefficients(
                 dq += mu.powi(-k) * c * df;
             }
         }
-        let r = Command::new(&bin)
-            .args([tau.to_string(), "2.7".into(), "0.8".into(), "7".into()])
-            .output()
-            .unwrap();
-        let got: Vec<f64> = String::from_utf8_lossy(&r.stdout)
-            .split_whitespace()
-            .map(|x| x.parse().unwrap())
-            .collect();
+        let args = [tau.to_string(), "2.7".into(), "0.8".into(), "7".into()];
+        let got = compiled::run_values(&bin, &args, 2);
         assert!(
             (got[0] - q).abs() <= 1e-12 * q.abs().max(1e-3),
             "tau {tau}: {} vs {q}",
@@ -404,18 +753,6 @@ fn tables_json_has_the_design_fields_and_bad_data_is_reported() {
     }
     // Omega = 1.5: phi_max = 1/(Omega^2 - 1) = 0.8 to O(mu^-2)
     assert!((rows[0]["analytic"].as_f64().unwrap() - 0.8).abs() < 1e-6);
-    let bad = tmp.path().join("b.json");
-    expect_error(
-        &[
-            "tables",
-            "--data",
-            "tests/models/bad_rows.csv",
-            "--out",
-            bad.to_str().unwrap(),
-        ],
-        "tests/models/bad_rows.csv:2: nu 'zero' is not a number",
-        &bad,
-    );
 }
 
 #[test]
@@ -460,19 +797,6 @@ fn stability_json_follows_the_schema() {
     );
     assert!((re - 1.0).abs() < 1e-6 && im.abs() < 1e-6, "{z:?}");
     assert!((z[0].0 + 1.0).abs() < 1e-3);
-    let bad = tmp.path().join("bad.json");
-    expect_error(
-        &[
-            "stability",
-            "derivations/elliptic_pendulum.toml",
-            "--set",
-            "Omega=2.5",
-            "--out",
-            bad.to_str().unwrap(),
-        ],
-        "no value for the parameter 'nu'",
-        &bad,
-    );
 }
 
 #[test]
@@ -508,30 +832,21 @@ fn export_writes_the_generated_module_and_a_latex_document() {
     let doc = std::fs::read_to_string(&tex).unwrap();
     assert!(doc.starts_with("\\documentclass") && doc.trim_end().ends_with("\\end{document}"));
     assert!(doc.contains("No closed-form solution"), "model 2 has none");
-    // a bad model is one line, exit 2, nothing written
-    let bad = tmp.path().join("bad.rs");
-    expect_error(
-        &[
-            "export",
-            "tests/models/secular_drift.toml",
-            "--variant",
-            "nope",
-            "--to",
-            "rust",
-            "--out",
-            bad.to_str().unwrap(),
-        ],
-        "nope",
-        &bad,
-    );
 }
 
 #[test]
-fn reproduce_writes_tables_figures_latex_and_an_index() {
+fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index() {
+    // run from a folder outside the checkout, with a relative --out: the
+    // bundled models and data are found from the executable
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("report");
-    let o = pendula(&["reproduce", "--out", out.to_str().unwrap()]);
+    let o = Command::new(env!("CARGO_BIN_EXE_pendula"))
+        .args(["reproduce", "--out", "report"])
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(walk(&out).len() > 70, "only {} files", walk(&out).len());
     for f in [
         "report.md",
         "tables.md",
@@ -578,6 +893,20 @@ fn reproduce_writes_tables_figures_latex_and_an_index() {
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
 
+/// A folder with two small bundled models (no paper model: a quick `reproduce`).
+fn small_model_folder(tmp: &Path) -> PathBuf {
+    let models = tmp.join("models");
+    std::fs::create_dir_all(&models).unwrap();
+    for m in ["simple_pendulum", "coupled_oscillators"] {
+        std::fs::copy(
+            root().join(format!("derivations/{m}.toml")),
+            models.join(format!("{m}.toml")),
+        )
+        .unwrap();
+    }
+    models
+}
+
 fn walk(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
     for e in std::fs::read_dir(dir).unwrap() {
@@ -596,15 +925,7 @@ fn walk(dir: &Path) -> Vec<PathBuf> {
 fn reproduce_is_deterministic() {
     // two runs over a small model directory give byte-identical files
     let tmp = tempfile::tempdir().unwrap();
-    let models = tmp.path().join("models");
-    std::fs::create_dir_all(&models).unwrap();
-    for m in ["simple_pendulum", "coupled_oscillators"] {
-        std::fs::copy(
-            root().join(format!("derivations/{m}.toml")),
-            models.join(format!("{m}.toml")),
-        )
-        .unwrap();
-    }
+    let models = small_model_folder(tmp.path());
     let run = |name: &str| {
         let out = tmp.path().join(name);
         let o = pendula(&[
@@ -618,6 +939,12 @@ fn reproduce_is_deterministic() {
         out
     };
     let (a, b) = (run("a"), run("b"));
+    // no section is dropped silently: without model 1 the report says why
+    let index = std::fs::read_to_string(a.join("report.md")).unwrap();
+    assert!(
+        index.contains("holds no `elliptic_pendulum.toml` (the paper's model 1)"),
+        "{index}"
+    );
     let (fa, fb) = (walk(&a), walk(&b));
     assert_eq!(fa.len(), fb.len());
     assert!(fa.len() > 5);
@@ -670,31 +997,220 @@ fn simulate_follows_the_series_and_reports_bad_input() {
         }
         assert_eq!(n, 1001);
     }
-    let bad = tmp.path().join("bad.csv");
+}
+
+#[test]
+fn tables_and_generate_work_from_another_folder() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_pendula"))
+            .args(args)
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    run(&["tables", "--format", "csv", "--out", "t.csv"]);
+    let rows = std::fs::read_to_string(tmp.path().join("t.csv")).unwrap();
+    assert_eq!(
+        rows.lines().count(),
+        1 + 67,
+        "a header and the 67 printed rows"
+    );
+    // the README's finding: none of the 67 printed values reproduces to its
+    // printed digits, by any of the five computations
+    run(&["tables", "--format", "json", "--out", "t.json"]);
+    let text = std::fs::read_to_string(tmp.path().join("t.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 67);
+    let data = std::fs::read_to_string(root().join("data/paper_tables.csv")).unwrap();
+    let printed: Vec<Vec<&str>> = data
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let digits = |s: &str| s.split_once('.').map_or(0, |(_, d)| d.len() as i32);
+    let agrees =
+        |x: f64, s: &str| (x - s.parse::<f64>().unwrap()).abs() <= 0.5 * 10f64.powi(-digits(s));
+    let mut reproduced = 0;
+    for (r, p) in rows.iter().zip(&printed) {
+        for (key, column) in [
+            ("analytic", 4),
+            ("analytic_exact", 4),
+            ("numeric", 5),
+            ("numeric_exact", 5),
+            ("rk4", 5),
+        ] {
+            reproduced += usize::from(agrees(r[key].as_f64().unwrap(), p[column]));
+        }
+    }
+    assert_eq!(reproduced, 0, "{reproduced} printed values reproduce");
+    // generate into a folder of ours: the modules equal the bundled ones
+    run(&["generate", "--out", "gen"]);
+    let bundled = walk(&root().join("src/generated"));
+    assert!(bundled.len() >= 12);
+    for f in &bundled {
+        let name = f.file_name().unwrap();
+        assert_eq!(
+            std::fs::read_to_string(tmp.path().join("gen").join(name)).unwrap(),
+            std::fs::read_to_string(f).unwrap(),
+            "{} is stale or differs",
+            name.to_string_lossy()
+        );
+    }
+}
+
+#[test]
+fn a_killed_reproduce_leaves_no_partial_file_and_the_next_run_cleans_up() {
+    let tmp = tempfile::tempdir().unwrap();
+    let models = small_model_folder(tmp.path());
+    let out = tmp.path().join("out");
+    let args = [
+        "reproduce",
+        "--derivations",
+        models.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    // a pause between files, so that the kill lands while files are being written
+    let mut child = Command::new(env!("CARGO_BIN_EXE_pendula"))
+        .args(args)
+        .current_dir(root())
+        .env("PENDULA_TEST_PAUSE_BETWEEN_WRITES_MS", "40")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while walk_if_exists(&out).len() < 3 {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "finished before it was killed"
+        );
+        assert!(
+            started.elapsed().as_secs() < 300,
+            "no file written in 300 s"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    // SIGKILL: no chance to clean up
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    assert!(!status.success());
+    let before: Vec<(PathBuf, Vec<u8>)> = walk(&out)
+        .into_iter()
+        .map(|p| {
+            let b = std::fs::read(&p).unwrap();
+            (p, b)
+        })
+        .collect();
+    let finals: Vec<&(PathBuf, Vec<u8>)> =
+        before.iter().filter(|(p, _)| !is_temporary(p)).collect();
+    assert!(!finals.is_empty());
+    // the next run completes, removes the temporaries of the killed one, and
+    // every file the killed run had put under its final name is complete:
+    // byte for byte what the finished run writes
+    let o = pendula(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let after = walk(&out);
+    assert!(after.iter().all(|p| !is_temporary(p)), "{after:?}");
+    assert!(
+        after.len() > finals.len(),
+        "the killed run had written everything"
+    );
+    for (p, bytes) in finals {
+        assert_eq!(
+            &std::fs::read(p).unwrap(),
+            bytes,
+            "{} was partial",
+            p.display()
+        );
+    }
+}
+
+fn is_temporary(p: &Path) -> bool {
+    p.file_name()
+        .unwrap()
+        .to_string_lossy()
+        .starts_with(pendula::cli::TEMP_PREFIX)
+}
+
+fn walk_if_exists(dir: &Path) -> Vec<PathBuf> {
+    if dir.is_dir() { walk(dir) } else { Vec::new() }
+}
+
+#[test]
+fn unwritable_output_and_blow_ups_are_clear_errors() {
+    let tmp = tempfile::tempdir().unwrap();
+    // a regular file where a folder is needed (permission bits do not stop root)
+    let blocker = tmp.path().join("file");
+    std::fs::write(&blocker, "x").unwrap();
+    let out = blocker.join("sub/out.json");
     expect_error(
         &[
-            "simulate",
-            "derivations/elliptic_pendulum.toml",
-            "--set",
-            "Omega=2.5,nu=0.8",
+            "derive",
+            "derivations/simple_pendulum.toml",
             "--out",
-            bad.to_str().unwrap(),
+            out.to_str().unwrap(),
         ],
-        "no value for the parameter 'mu'",
-        &bad,
+        &format!(
+            "{}: cannot write: Not a directory (os error 20)",
+            out.display()
+        ),
+        &out,
     );
-    expect_error(
-        &[
-            "simulate",
-            "derivations/elliptic_pendulum.toml",
-            "--set",
-            "Omega=2.5,nu=0.8,mu=20",
-            "--initial",
-            "0.1",
-            "--out",
-            bad.to_str().unwrap(),
-        ],
-        "--initial needs 2 values",
-        &bad,
+    let dir = blocker.join("report");
+    let o = pendula(&[
+        "reproduce",
+        "--derivations",
+        "tests/models",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    check_error(
+        &["reproduce"],
+        &o,
+        &format!(
+            "{}: cannot write: {} is a file, not a folder",
+            dir.display(),
+            blocker.display()
+        ),
+        &dir,
     );
+    // q'' = 4 q^3 (V = -q^4) runs off to infinity at t* = 0.927037 (see the model file)
+    let csv = tmp.path().join("blow.csv");
+    let args = [
+        "simulate",
+        "tests/models/blow_up.toml",
+        "--set",
+        "mu=1",
+        "--initial",
+        "1,0",
+        "--t-end",
+        "10",
+        "--out",
+        csv.to_str().unwrap(),
+    ];
+    let o = pendula(&args);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let line = stderr
+        .lines()
+        .find(|l| !l.contains("waiting for it"))
+        .unwrap_or_default();
+    let prefix = "pendula: tests/models/blow_up.toml at mu=1: the step size underflowed at t = ";
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(line.starts_with(prefix), "{line}");
+    let t: f64 = line[prefix.len()..]
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((t - 0.927037).abs() < 1e-5, "blow-up at {t}, want 0.927037");
+    assert!(!csv.exists());
 }

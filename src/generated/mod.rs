@@ -21,6 +21,8 @@ pub mod simple_pendulum_exact;
 pub mod spring_body_ellipse_exact;
 #[rustfmt::skip]
 pub mod spring_body_ellipse_h_over_d;
+#[rustfmt::skip]
+pub mod spring_pendulum_xy_exact;
 
 use crate::native::Compiled;
 
@@ -135,5 +137,16 @@ pub const ALL: &[Compiled] = &[
         rhs: spring_body_ellipse_h_over_d::rhs,
         jacobian: spring_body_ellipse_h_over_d::jacobian,
         solution: None,
+    },
+    Compiled {
+        model: "spring_pendulum_xy",
+        variant: "exact",
+        source_hash: spring_pendulum_xy_exact::SOURCE_HASH,
+        state: spring_pendulum_xy_exact::STATE,
+        params: spring_pendulum_xy_exact::PARAMS,
+        rhs_order: spring_pendulum_xy_exact::RHS_ORDER,
+        rhs: spring_pendulum_xy_exact::rhs,
+        jacobian: spring_pendulum_xy_exact::jacobian,
+        solution: Some((spring_pendulum_xy_exact::SOLUTION_ORDER, spring_pendulum_xy_exact::solution)),
     },
 ];

@@ -9,7 +9,7 @@ pub use dop853::{DenseStep, Dop853, Options, Stats, dop853};
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum IntegrateError {
     /// The state stopped being finite.
-    #[error("the state became non-finite at t = {t}")]
+    #[error("the state became non-finite at t = {t:.6e}")]
     NonFinite {
         /// Time of the first non-finite state.
         t: f64,
@@ -19,7 +19,7 @@ pub enum IntegrateError {
     NoSteps,
     /// The adaptive step size fell below the resolution of t.
     #[error(
-        "the step size underflowed at t = {t} (h = {h:e}): the solution is too stiff or singular there"
+        "the step size underflowed at t = {t:.6e} (h = {h:.3e}): the solution is too stiff or singular there"
     )]
     StepUnderflow {
         /// Time reached.
@@ -28,7 +28,7 @@ pub enum IntegrateError {
         h: f64,
     },
     /// Too many steps.
-    #[error("more than {max} steps before t = {t}")]
+    #[error("more than {max} steps before t = {t:.6e}")]
     TooManySteps {
         /// The limit.
         max: usize,
@@ -137,6 +137,10 @@ mod tests {
                 atol: rtol * 1e-3,
                 ..Options::default()
             };
+            // errors relative to the local scale rtol |y| + atol (faer's habit: a
+            // tolerance scaled to the problem), not an absolute bound: exp(−9) is
+            // 1.2e-4, so an absolute 100 rtol would be most of the value
+            let scale = |y: f64| rtol * y.abs() + opts.atol;
             let mut worst: f64 = 0.0;
             let (y, stats) = dop853(
                 |t, y, d| d[0] = -2.0 * t * y[0],
@@ -147,17 +151,25 @@ mod tests {
                 |s| {
                     for k in 1..8 {
                         let t = s.t0 + (s.t1 - s.t0) * k as f64 / 8.0;
-                        worst = worst.max((s.component(0, t) - (-t * t).exp()).abs());
+                        // on the scale of the solution's largest value, 1
+                        let exact = (-t * t).exp();
+                        worst = worst.max((s.component(0, t) - exact).abs() / scale(1.0));
                     }
                 },
             )
             .unwrap();
-            assert!((y[0] - (-9f64).exp()).abs() < 100.0 * rtol, "{rtol}: {y:?}");
-            assert!(worst < 100.0 * rtol, "{rtol}: dense error {worst:e}");
+            let end = (y[0] - (-9f64).exp()).abs() / scale((-9f64).exp());
+            assert!(end < 5.0, "{rtol}: end error {end} × (rtol |y| + atol)");
+            // the interpolant is of order 7, one below the steps: a looser bound
+            assert!(
+                worst < 100.0,
+                "{rtol}: dense error {worst} × (rtol max|y| + atol)"
+            );
             assert!(stats.accepted > 0 && stats.evaluations > 12 * stats.accepted);
             let (y, _) = dop853(oscillator, 0.0, &[1.0, 0.0], 200.0, &opts, |_| {}).unwrap();
+            // over 32 periods the global error grows with the number of steps
             let e = ((y[0] - 200f64.cos()).powi(2) + (y[1] + 200f64.sin()).powi(2)).sqrt();
-            assert!(e < 1e3 * rtol, "{rtol}: oscillator error {e:e}");
+            assert!(e < 1e3 * scale(1.0), "{rtol}: oscillator error {e:e}");
         }
     }
 

@@ -1,87 +1,120 @@
-//! The Euler–Lagrange equations against a finite-difference evaluation of
-//! d/dt ∂L/∂q̇ − ∂L/∂q built from the model file alone (no Symbolica), and the
-//! classics against their textbook accelerations.
+//! The Euler–Lagrange equations against d/dt ∂L/∂q̇ − ∂L/∂q evaluated from the
+//! model file alone (no Symbolica) with exact derivatives (multidual numbers,
+//! `dual.rs`), and the classics against their textbook accelerations.
 
+use crate::dual::{self, Md};
 use pendula::euler_lagrange::{accelerations, euler_lagrange, sample_point};
-use pendula::expr::Expr;
-use pendula::lagrangian::{acceleration, lagrangian, velocity};
+use pendula::lagrangian::{Lagrangian, acceleration, lagrangian, velocity};
 use pendula::model::{Model, Potential, SpringLength};
 use pendula::symbolic::eval;
 use std::collections::HashMap;
 
 type Env = HashMap<String, f64>;
 
-fn ev(e: &Expr, env: &Env) -> f64 {
-    e.eval(env).unwrap()
-}
-
-/// Numeric L(q, q̇, t) from the model's expressions: velocities by central
-/// differences of the positions.
-fn lagrangian_numeric(m: &Model, params: &Env, q: &[f64], qd: &[f64], t: f64) -> f64 {
-    let env_at = |q: &[f64], t: f64| {
-        let mut e = params.clone();
-        e.insert(m.time.clone(), t);
-        for (n, v) in m.coordinates.iter().zip(q) {
-            e.insert(n.clone(), *v);
-        }
-        e
-    };
-    let h = 1e-6;
-    // d/dt of an expression along q(t) = q + q̇ s
-    let rate = |x: &Expr| {
-        let qp: Vec<f64> = q.iter().zip(qd).map(|(a, b)| a + b * h).collect();
-        let qm: Vec<f64> = q.iter().zip(qd).map(|(a, b)| a - b * h).collect();
-        (ev(x, &env_at(&qp, t + h)) - ev(x, &env_at(&qm, t - h))) / (2.0 * h)
-    };
-    let env = env_at(q, t);
-    let mut l = 0.0;
+/// L(q, q̇, t) from the model's expressions over multiduals (q, q̇ and t may
+/// carry ε₀ and ε₁). The velocity of a position r(q, t) is the ε₂ part of
+/// r(q + ε₂ q̇, t + ε₂): exact, like every other derivative here.
+fn lagrangian_md(m: &Model, params: &Env, q: &[Md], qd: &[Md], t: Md) -> Md {
+    let eta = Md::var(0.0, 2, 1.0);
+    let mut env: HashMap<String, Md> = params.iter().map(|(k, v)| (k.clone(), Md::c(*v))).collect();
+    let mut moving = env.clone();
+    env.insert(m.time.clone(), t);
+    moving.insert(m.time.clone(), t + eta);
+    for (i, n) in m.coordinates.iter().enumerate() {
+        env.insert(n.clone(), q[i]);
+        moving.insert(n.clone(), q[i] + eta * qd[i]);
+    }
+    let ev = |e: &pendula::expr::Expr| dual::eval(e, &env);
+    let rate = |e: &pendula::expr::Expr| dual::eval(e, &moving).d(2);
+    let half = Md::c(0.5);
+    let mut l = Md::c(0.0);
     for b in &m.bodies {
-        let mass = ev(&b.mass.expr, &env);
-        let v2: f64 = b.position.iter().map(|x| rate(&x.expr).powi(2)).sum();
-        l += 0.5 * mass * v2;
+        let v2 = b
+            .position
+            .iter()
+            .fold(Md::c(0.0), |acc, x| acc + rate(&x.expr) * rate(&x.expr));
+        l = l + half * ev(&b.mass.expr) * v2;
         if let Some((angle, inertia)) = &b.rotation {
-            l += 0.5 * ev(&inertia.expr, &env) * rate(&angle.expr).powi(2);
+            let w = rate(&angle.expr);
+            l = l + half * ev(&inertia.expr) * w * w;
         }
     }
     for p in &m.potentials {
-        l -= match p {
-            Potential::Gravity { g, direction } => m
-                .bodies
-                .iter()
-                .map(|b| {
-                    let dr: f64 = direction
-                        .iter()
-                        .zip(&b.position)
-                        .map(|(d, x)| ev(&d.expr, &env) * ev(&x.expr, &env))
-                        .sum();
-                    -ev(&b.mass.expr, &env) * ev(&g.expr, &env) * dr
-                })
-                .sum::<f64>(),
+        let v = match p {
+            Potential::Gravity { g, direction } => m.bodies.iter().fold(Md::c(0.0), |acc, b| {
+                let dr = direction
+                    .iter()
+                    .zip(&b.position)
+                    .fold(Md::c(0.0), |s, (d, x)| s + ev(&d.expr) * ev(&x.expr));
+                acc - ev(&b.mass.expr) * ev(&g.expr) * dr
+            }),
             Potential::Spring {
                 stiffness,
                 rest_length,
                 length,
             } => {
                 let len = match length {
-                    SpringLength::Given(l) => ev(&l.expr, &env),
-                    SpringLength::Between(a, b) => a
-                        .iter()
-                        .zip(b)
-                        .map(|(x, y)| (ev(&y.expr, &env) - ev(&x.expr, &env)).powi(2))
-                        .sum::<f64>()
-                        .sqrt(),
+                    SpringLength::Given(l) => ev(&l.expr),
+                    SpringLength::Between(a, b) => {
+                        let d2 = a.iter().zip(b).fold(Md::c(0.0), |s, (x, y)| {
+                            let d = ev(&y.expr) - ev(&x.expr);
+                            s + d * d
+                        });
+                        // |d| = sqrt(d²), through the expression evaluator
+                        let sqrt = pendula::expr::parse("sqrt(s)").unwrap();
+                        dual::eval(&sqrt, &[("s".to_string(), d2)].into())
+                    }
                 };
-                0.5 * ev(&stiffness.expr, &env) * (len - ev(&rest_length.expr, &env)).powi(2)
+                let stretch = len - ev(&rest_length.expr);
+                half * ev(&stiffness.expr) * stretch * stretch
             }
-            Potential::Expression(v) => ev(&v.expr, &env),
+            Potential::Expression(v) => ev(&v.expr),
         };
+        l = l - v;
     }
     l
 }
 
-fn el_matches_finite_differences(m: &Model) {
-    let l = lagrangian(m);
-    let eom = euler_lagrange(&l);
+/// L(q, q̇, t) over multiduals.
+type NumericLagrangian<'a> = dyn Fn(&[Md], &[Md], Md) -> Md + 'a;
+
+/// Eᵢ = d/dt ∂L/∂q̇ᵢ − ∂L/∂qᵢ at (q, q̇, q̈, t) from any L over multiduals:
+/// along q(s) = q + q̇ s (+ q̈ s²/2) the mixed ε₀ε₁ part of L(q(ε₀), q̇ + q̈ε₀
+/// + ε₁eᵢ, t + ε₀) is d/dt ∂L/∂q̇ᵢ, the ε₁ part of L(q + ε₁eᵢ, q̇, t) is ∂L/∂qᵢ.
+fn euler_lagrange_md(
+    l: &NumericLagrangian<'_>,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    t: f64,
+    i: usize,
+) -> f64 {
+    let n = q.len();
+    let path_q: Vec<Md> = (0..n).map(|j| Md::var(q[j], 0, qd[j])).collect();
+    let path_v: Vec<Md> = (0..n)
+        .map(|j| Md::var(qd[j], 0, qdd[j]) + Md::var(0.0, 1, f64::from(j == i)))
+        .collect();
+    let dpdt = l(&path_q, &path_v, Md::var(t, 0, 1.0)).part(0b011);
+    let at_q: Vec<Md> = (0..n)
+        .map(|j| Md::var(q[j], 1, f64::from(j == i)))
+        .collect();
+    let at_v: Vec<Md> = qd.iter().map(|v| Md::c(*v)).collect();
+    let dldq = l(&at_q, &at_v, Md::c(t)).part(0b010);
+    dpdt - dldq
+}
+
+/// |a − b| within rounding of the terms: a tolerance of 1e-9 on the scale of
+/// the values (multiduals carry no truncation error, only rounding).
+fn assert_close(what: &str, symbolic: f64, exact: f64) {
+    let scale = 1.0 + symbolic.abs().max(exact.abs());
+    assert!(
+        (symbolic - exact).abs() <= 1e-9 * scale,
+        "{what}: symbolic {symbolic} vs exact derivatives {exact}"
+    );
+}
+
+fn el_matches_exact_derivatives(m: &Model) {
+    let eom = euler_lagrange(&lagrangian(m));
     let n = m.coordinates.len();
     for seed in 0..3u64 {
         let names: Vec<String> = m
@@ -100,54 +133,126 @@ fn el_matches_finite_differences(m: &Model) {
         let q0: Vec<f64> = m.coordinates.iter().map(|q| pt[q]).collect();
         let v0: Vec<f64> = m.coordinates.iter().map(|q| pt[&velocity(q)]).collect();
         let a0: Vec<f64> = m.coordinates.iter().map(|q| pt[&acceleration(q)]).collect();
-        let t0 = pt[&m.time];
-        let path = |s: f64| -> (Vec<f64>, Vec<f64>) {
-            let q = (0..n)
-                .map(|i| q0[i] + v0[i] * s + 0.5 * a0[i] * s * s)
-                .collect();
-            let v = (0..n).map(|i| v0[i] + a0[i] * s).collect();
-            (q, v)
-        };
-        let h = 1e-3;
+        let l = |q: &[Md], v: &[Md], t: Md| lagrangian_md(m, &params, q, v, t);
         for i in 0..n {
-            let momentum = |s: f64| {
-                let (q, mut v) = path(s);
-                v[i] += h;
-                let lp = lagrangian_numeric(m, &params, &q, &v, t0 + s);
-                v[i] -= 2.0 * h;
-                let lm = lagrangian_numeric(m, &params, &q, &v, t0 + s);
-                (lp - lm) / (2.0 * h)
-            };
-            let dpdt = (momentum(h) - momentum(-h)) / (2.0 * h);
-            let (q, v) = path(0.0);
-            let mut qp = q.clone();
-            qp[i] += h;
-            let mut qm = q.clone();
-            qm[i] -= h;
-            let dldq = (lagrangian_numeric(m, &params, &qp, &v, t0)
-                - lagrangian_numeric(m, &params, &qm, &v, t0))
-                / (2.0 * h);
-            let numeric = dpdt - dldq;
+            let exact = euler_lagrange_md(&l, &q0, &v0, &a0, pt[&m.time], i);
             let symbolic = eval(&eom.residuals[i], &pt).unwrap();
-            let scale = 1.0 + numeric.abs().max(symbolic.abs());
-            assert!(
-                (numeric - symbolic).abs() < 1e-4 * scale,
-                "{}: E[{}] symbolic {symbolic} vs finite differences {numeric}",
-                m.name,
-                m.coordinates[i]
+            assert_close(
+                &format!("{}: E[{}]", m.name, m.coordinates[i]),
+                symbolic,
+                exact,
             );
         }
     }
 }
 
 #[test]
-fn euler_lagrange_equations_match_finite_differences_for_every_model_and_variant() {
+fn euler_lagrange_equations_match_exact_derivatives_for_every_model_and_variant() {
     for m in crate::models() {
         for v in m.variant_names() {
             let (mv, _) = m.with_variant(&v).unwrap();
-            el_matches_finite_differences(&mv);
+            el_matches_exact_derivatives(&mv);
         }
     }
+}
+
+#[test]
+fn the_exact_derivative_check_catches_a_wrong_equation() {
+    // a check that cannot fail proves nothing: a wrong residual (a sign in
+    // the gravity term of the simple pendulum) must be told apart
+    let m = crate::model("simple_pendulum");
+    let params: Env = [("m", 1.3), ("l", 0.8), ("g", 9.8)]
+        .iter()
+        .map(|(k, v)| (k.to_string(), *v))
+        .collect();
+    let l = |q: &[Md], v: &[Md], t: Md| lagrangian_md(&m, &params, q, v, t);
+    let (q, qd, qdd) = (0.4, -0.3, 0.9);
+    let exact = euler_lagrange_md(&l, &[q], &[qd], &[qdd], 0.2, 0);
+    // m l² θ'' + m g l sin θ by hand, and the same with the sign flipped
+    let right = 1.3 * 0.8 * 0.8 * qdd + 1.3 * 9.8 * 0.8 * f64::sin(q);
+    let wrong = 1.3 * 0.8 * 0.8 * qdd - 1.3 * 9.8 * 0.8 * f64::sin(q);
+    assert!(
+        (exact - right).abs() < 1e-12 * right.abs(),
+        "{exact} vs {right}"
+    );
+    assert!((exact - wrong).abs() > 1.0);
+}
+
+/// A random Lagrangian in two coordinates: a sum of terms
+/// c · q₁ᵃ q₂ᵇ q̇₁ᶜ q̇₂ᵈ · f(q₁ + k t) with f one of 1, sin, cos.
+fn random_lagrangian(seed: u64) -> String {
+    let mut state = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    let mut next = |n: u64| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state % n
+    };
+    let terms = 2 + next(4);
+    let mut out = Vec::new();
+    for _ in 0..terms {
+        let c = format!("{}/{}", next(9) as i64 - 4, 1 + next(5));
+        let mut t = vec![c];
+        for v in ["q1", "q2", "q1_t", "q2_t"] {
+            match next(3) {
+                0 => {}
+                e => t.push(format!("{v}^{e}")),
+            }
+        }
+        match next(3) {
+            0 => {}
+            1 => t.push(format!("sin(q1 + {}*t)", next(3))),
+            _ => t.push(format!("cos(q2 - {}*t)", next(3))),
+        }
+        out.push(t.join("*"));
+    }
+    // keep it regular: a kinetic part with a mass matrix that does not vanish
+    out.push("(q1_t^2 + q2_t^2)/2".into());
+    out.join(" + ")
+}
+
+#[test]
+fn random_lagrangians_give_the_euler_lagrange_equations_of_exact_derivatives() {
+    let qs = vec!["q1".to_string(), "q2".to_string()];
+    let mut checked = 0;
+    for seed in 0..40 {
+        let src = random_lagrangian(seed);
+        let e = pendula::expr::parse(&src).unwrap();
+        let atom = pendula::symbolic::atom(&e);
+        let l = Lagrangian {
+            time: "t".into(),
+            coordinates: qs.clone(),
+            kinetic: atom.clone(),
+            potential: symbolica::atom::Atom::num(0),
+            lagrangian: atom,
+        };
+        let eom = euler_lagrange(&l);
+        let names = ["q1", "q2", "q1_t", "q2_t", "q1_tt", "q2_tt", "t"].map(String::from);
+        let pt = sample_point(names, &[], seed);
+        let numeric = |q: &[Md], v: &[Md], t: Md| {
+            let env: HashMap<String, Md> = [
+                ("q1", q[0]),
+                ("q2", q[1]),
+                ("q1_t", v[0]),
+                ("q2_t", v[1]),
+                ("t", t),
+            ]
+            .iter()
+            .map(|(k, v)| (k.to_string(), *v))
+            .collect();
+            dual::eval(&e, &env)
+        };
+        let q = [pt["q1"], pt["q2"]];
+        let qd = [pt["q1_t"], pt["q2_t"]];
+        let qdd = [pt["q1_tt"], pt["q2_tt"]];
+        for i in 0..2 {
+            let exact = euler_lagrange_md(&numeric, &q, &qd, &qdd, pt["t"], i);
+            let symbolic = eval(&eom.residuals[i], &pt).unwrap();
+            assert_close(&format!("L = {src}: E[{i}]"), symbolic, exact);
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 80);
 }
 
 #[test]

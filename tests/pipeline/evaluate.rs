@@ -165,24 +165,13 @@ fn exported_module_compiles_alone_with_rustc_and_matches_the_jit() {
         let m = model(name);
         let d = derive(&m, variant, 3).unwrap();
         let sol = solve(&d.series, &d.quasilinear);
-        let src = rust_module(&d, None, sol.as_ref().map_err(|e| e.to_string()));
+        let src = rust_module(&d, None, sol.as_ref().map_err(|e| e.to_string())).unwrap();
         let dir = tmp.path().join(name);
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join("model.rs"), &src).unwrap();
-        std::fs::write(
-            dir.join("main.rs"),
+        let bin = crate::compiled::compile(
+            &dir,
             "mod model;\nfn main() {\n    let a: Vec<f64> = std::env::args().skip(1).map(|x| x.parse().unwrap()).collect();\n    let n = model::STATE.len();\n    let mut d = vec![0.0; n];\n    model::rhs(a[0], &a[1..1 + n], &a[1 + n..], &mut d);\n    let s: Vec<String> = d.iter().map(|x| format!(\"{x:e}\")).collect();\n    println!(\"{}\", s.join(\" \"));\n}\n",
-        )
-        .unwrap();
-        let c = std::process::Command::new("rustc")
-            .args(["--edition", "2021", "-O", "main.rs", "-o", "bin"])
-            .current_dir(&dir)
-            .output()
-            .unwrap();
-        assert!(
-            c.status.success(),
-            "rustc: {}",
-            String::from_utf8_lossy(&c.stderr)
         );
         let f = first_order(&d, None);
         let mut jit = Evaluator::new(&f, &HashMap::new(), Backend::Jit).unwrap();
@@ -193,14 +182,8 @@ fn exported_module_compiles_alone_with_rustc_and_matches_the_jit() {
                 .chain(params.iter().copied())
                 .map(|x| format!("{x:e}"))
                 .collect();
-            let r = std::process::Command::new(dir.join("bin"))
-                .args(&args)
-                .output()
-                .unwrap();
-            let got: Vec<f64> = String::from_utf8_lossy(&r.stdout)
-                .split_whitespace()
-                .map(|x| x.parse().unwrap())
-                .collect();
+            // a crashing or silent binary fails here, not by zipping over nothing
+            let got = crate::compiled::run_values(&bin, &args, f.exprs.len());
             let mut want = vec![0.0; f.exprs.len()];
             jit.call(t, &state, &params, &mut want);
             for (g, w) in got.iter().zip(&want) {
@@ -214,21 +197,22 @@ fn exported_module_compiles_alone_with_rustc_and_matches_the_jit() {
 }
 
 #[test]
-fn latex_document_compiles_with_pdflatex_when_present() {
+fn latex_document_compiles_with_pdflatex() {
     let m = model("elliptic_pendulum");
     let d = derive(&m, "exact", 3).unwrap();
     let sol = solve(&d.series, &d.quasilinear);
     let doc = pendula::export::latex_document(&d, sol.as_ref().map_err(|e| e.to_string()));
     assert!(doc.contains("\\usepackage{amsmath}") && doc.contains("\\Omega"));
     assert!(doc.contains("\\varphi") || doc.contains("\\phi"));
-    if std::process::Command::new("pdflatex")
+    // pdflatex is a test requirement (.ci/run installs texlive-latex-base):
+    // without it this test fails rather than passing unseen
+    let v = std::process::Command::new("pdflatex")
         .arg("--version")
-        .output()
-        .is_err()
-    {
-        eprintln!("pdflatex not installed: compile step skipped");
-        return;
-    }
+        .output();
+    assert!(
+        v.is_ok_and(|o| o.status.success()),
+        "pdflatex is needed by this test: apt-get install texlive-latex-base"
+    );
     for (name, variant) in [
         ("elliptic_pendulum", "exact"),
         ("spring_body_ellipse", "exact"),

@@ -1,10 +1,15 @@
 //! Library-level tests, in pipeline order. One binary (Symbolica: one thread).
 
+#[path = "../common/compiled.rs"]
+mod compiled;
+mod dual;
 mod euler_lagrange;
 mod evaluate;
 #[path = "../hand_written.rs"]
 mod hand_written;
 mod perturbation;
+mod properties;
+mod round_trip;
 mod series;
 mod snapshots;
 
@@ -12,12 +17,16 @@ use pendula::model::Model;
 use std::path::PathBuf;
 
 /// All bundled model files.
+/// All bundled model files (at least the eight bundled today: a loop over
+/// them must never pass over none).
 pub fn models() -> Vec<Model> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("derivations");
-    pendula::cli::toml_files(&dir)
+    let all: Vec<Model> = pendula::cli::toml_files(&dir)
         .iter()
         .map(|p| Model::load(p).unwrap())
-        .collect()
+        .collect();
+    assert!(all.len() >= 8, "only {} bundled models found", all.len());
+    all
 }
 
 /// A model by name.

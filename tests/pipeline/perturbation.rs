@@ -281,6 +281,8 @@ fn table_rows_follow_the_leading_order_amplitude() {
         mu: 5000.0,
         analytic: "0.1905422".into(),
         numeric: "0.1905665".into(),
+        analytic_value: 0.1905422,
+        numeric_value: 0.1905665,
     }];
     let r = &pendula::tables::compute(&m, &rows).unwrap()[0];
     let want = 1.0 / (2.5f64.powi(2) - 1.0);
@@ -325,6 +327,21 @@ fn floquet_verdicts_agree_with_long_integrations_of_a_perturbed_orbit() {
             "Omega = {omega}: {:?}",
             orbit.multipliers
         );
+        // a conservative system: the multipliers multiply to 1
+        let product = orbit.multipliers[0] * orbit.multipliers[1];
+        assert!(
+            (product.re - 1.0).abs() < 1e-8 && product.im.abs() < 1e-8,
+            "{product}"
+        );
+        if !expect_stable {
+            // the figures the README quotes
+            let mut re: Vec<f64> = orbit.multipliers.iter().map(|z| z.re).collect();
+            re.sort_by(f64::total_cmp);
+            assert!(
+                (re[0] + 1.854).abs() < 5e-4 && (re[1] + 0.539).abs() < 5e-4,
+                "{re:?}"
+            );
+        }
         // the same question by brute force: 20 periods from a perturbed initial state
         // brute force on the tree-walked exact acceleration (independent of the module)
         let accel = d.scaled.accelerations[0].clone();
@@ -364,9 +381,12 @@ fn floquet_verdicts_agree_with_long_integrations_of_a_perturbed_orbit() {
                 "Omega = {omega}: perturbation grew by {growth}"
             );
         } else {
+            // over 20 periods a perturbation grows like |λ|²⁰ of the largest multiplier
+            let rate = growth.ln() / 20.0;
             assert!(
-                growth > 1e3,
-                "Omega = {omega}: perturbation grew only by {growth}"
+                (rate - orbit.largest().ln()).abs() < 0.15,
+                "Omega = {omega}: perturbation grew by {growth}, |λ|^20 = {}",
+                orbit.largest().powi(20)
             );
         }
     }

@@ -191,17 +191,29 @@ fn model2_eq15_differs_only_in_the_sign_of_the_gravity_term() {
         ("b", 0.4),
         ("omega", 1.0),
     ];
+    let (mut gravity, mut time, mut at_order_0, mut missing_at_2) = (0, 0, 0, 0);
     for d in &eq14.differences {
         let gravity_only = gap(d, &units).abs() < 1e-12;
         let time_only = d.term == "sin(tau)";
-        let misplaced = d.term == "Phi*Phi_t*cos(tau)"
-            && ((d.order == 0 && d.derived == "0 (absent)")
-                || (d.order == 2 && d.printed == "0 (absent)"));
+        let placed_at_0 =
+            d.term == "Phi*Phi_t*cos(tau)" && d.order == 0 && d.derived == "0 (absent)";
+        let absent_at_2 =
+            d.term == "Phi*Phi_t*cos(tau)" && d.order == 2 && d.printed == "0 (absent)";
         assert!(
-            gravity_only || time_only || misplaced,
+            gravity_only || time_only || placed_at_0 || absent_at_2,
             "unexpected difference in eq. (14): {d:?}"
         );
+        gravity += usize::from(gravity_only && !time_only);
+        time += usize::from(time_only);
+        at_order_0 += usize::from(placed_at_0);
+        missing_at_2 += usize::from(absent_at_2);
     }
+    // and each of the three findings is really there (the loop alone would
+    // pass over an empty list)
+    assert!(
+        gravity >= 1 && time >= 1 && at_order_0 == 1 && missing_at_2 == 1,
+        "eq. (14): gravity {gravity}, time-only {time}, misplaced {at_order_0}/{missing_at_2}"
+    );
     // with mu = h/d as printed, the h Theta'^2 of order mu^-1 is not there
     let printed_mu = cmp
         .iter()

@@ -55,8 +55,10 @@ fn periodic_solutions_of_model_1() {
     settings.set_prepend_module_to_snapshot(false);
     let m = crate::model("elliptic_pendulum");
     settings.bind(|| {
-        for variant in ["exact", "paper"] {
-            for order in [3, 5] {
+        // the paper variant's equation is cut at mu^-3: its solution is pinned
+        // through that order only (`solve` refuses to go further)
+        for (variant, orders) in [("exact", &[3, 5][..]), ("paper", &[3][..])] {
+            for &order in orders {
                 let d = derive(&m, variant, order).unwrap();
                 let sol = pendula::perturbation::solve(&d.series, &d.quasilinear).unwrap();
                 insta::assert_snapshot!(
@@ -95,6 +97,7 @@ fn exports_of_every_bundled_model() {
                         pendula::evaluate::variant_truncation(&d),
                         sol.clone()
                     )
+                    .unwrap()
                 );
                 insta::assert_snapshot!(
                     format!("{}.{v}.export.tex", m.name),

@@ -1,0 +1,42 @@
+//! Compile a small Rust program with `rustc` and run it: the checks of the
+//! exported modules (shared by the test binaries).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// Write `main.rs` (next to the modules already in `dir`) and compile it with
+/// `rustc -O`; the test fails with rustc's message if it does not compile.
+pub fn compile(dir: &Path, main: &str) -> PathBuf {
+    std::fs::write(dir.join("main.rs"), main).unwrap();
+    let bin = dir.join("bin");
+    let c = Command::new("rustc")
+        .args(["--edition", "2021", "-O", "main.rs", "-o"])
+        .arg(&bin)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(
+        c.status.success(),
+        "rustc: {}",
+        String::from_utf8_lossy(&c.stderr)
+    );
+    bin
+}
+
+/// Run `bin` with `args`; it must succeed and print exactly `count` numbers.
+pub fn run_values(bin: &Path, args: &[String], count: usize) -> Vec<f64> {
+    let r = Command::new(bin).args(args).output().unwrap();
+    assert!(
+        r.status.success(),
+        "{}: {:?} {}",
+        bin.display(),
+        r.status,
+        String::from_utf8_lossy(&r.stderr)
+    );
+    let got: Vec<f64> = String::from_utf8_lossy(&r.stdout)
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(got.len(), count, "{}: one value per output", bin.display());
+    got
+}
