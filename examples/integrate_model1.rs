@@ -8,6 +8,8 @@ fn main() {
     let params = [2.5, 0.8, 5.0]; // Omega, nu, mu
     let mut y0 = [0.0; 2];
     m1::solution(0.0, &params, &mut y0);
+    // the initial state, for the SciPy peer (benches/peers/scipy_dop853.py)
+    println!("y0 {:.17e} {:.17e}", y0[0], y0[1]);
     let t_end = 200.0 * std::f64::consts::PI;
     for rtol in [1e-8, 1e-12] {
         let opts = Options {
