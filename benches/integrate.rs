@@ -47,6 +47,40 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
+    // the limit: the right-hand-side calls alone, as many as DOP853 makes at
+    // rtol 1e-12 (67 925), called in a dependent chain as the stages are (each
+    // call's input depends on the previous output), so that no two overlap
+    let calls = {
+        let opts = Options {
+            rtol: 1e-12,
+            atol: 1e-12,
+            dense: false,
+            ..Options::default()
+        };
+        let mut sys = Native {
+            compiled: exact,
+            params: params.to_vec(),
+        };
+        let (_, stats) =
+            dop853(|t, y, d| sys.rhs(t, y, d), 0.0, &y0, t_end, &opts, |_| {}).unwrap();
+        stats.evaluations
+    };
+    g.bench_function(format!("rhs_calls_alone_{calls}"), |b| {
+        b.iter(|| {
+            let mut sys = Native {
+                compiled: exact,
+                params: params.to_vec(),
+            };
+            let (mut y, mut d) = (black_box(y0), [0.0; 2]);
+            let h = black_box(1e-3);
+            for k in 0..calls {
+                sys.rhs(k as f64 * h, &y, &mut d);
+                y[0] += h * d[0];
+                y[1] += h * d[1];
+            }
+            y
+        })
+    });
     g.bench_function("rk4_100_steps_per_period", |b| {
         b.iter(|| {
             let mut sys = Native {
