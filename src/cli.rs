@@ -186,6 +186,59 @@ pub fn check_order(order: i64) -> Result<i64, CliError> {
     }
 }
 
+/// `pendula check`: the `[[checks]]` bound to the variant and the
+/// Euler–Lagrange equations against exact derivatives (every variant asked
+/// for), a verdict per check on the document; a failed check is an error.
+pub fn run_check(model: &Path, variant: Option<&str>, out: Option<&Path>) -> Result<(), CliError> {
+    let m = Model::load(model).map_err(DeriveError::from)?;
+    let variant = variant_of(&m, variant)?;
+    let d = crate::derive::derive_unchecked(&m, &variant, 0)?;
+    let textbook = crate::check::textbook(&d.model, &d.accelerations);
+    let el = crate::check::euler_lagrange(&d.model, &d.equations);
+    let mut doc = format!("# {} — variant {variant}: checks\n\n", m.name);
+    if textbook.is_empty() {
+        doc += if m.checks.is_empty() {
+            "no [[checks]] in the model file\n"
+        } else {
+            "the model's [[checks]] bind the base variant, and this variant declares none\n"
+        };
+    }
+    for o in textbook.iter().chain(&el) {
+        doc += &format!(
+            "{}: {} (worst: derived {:e}, expected {:e} at {})\n",
+            o.what,
+            if o.passed { "ok" } else { "FAILED" },
+            o.derived,
+            o.expected,
+            o.point
+        );
+    }
+    let failed = textbook.iter().chain(&el).filter(|o| !o.passed).count();
+    doc += &format!(
+        "verdict: {}\n",
+        if failed == 0 {
+            format!("all {} checks pass", textbook.len() + el.len())
+        } else {
+            format!("{failed} of {} checks fail", textbook.len() + el.len())
+        }
+    );
+    if let Some((k, o)) = textbook.iter().enumerate().find(|(_, o)| !o.passed) {
+        print!("{doc}");
+        return Err(DeriveError::from(crate::derive::check_error(&d.model, k, o)).into());
+    }
+    if let Some(o) = el.iter().find(|o| !o.passed) {
+        print!("{doc}");
+        return Err(CliError::Numeric {
+            context: format!("{}: {}", model.display(), o.what),
+            message: format!(
+                "the derived residual is {:e}, exact derivatives give {:e} at {}",
+                o.derived, o.expected, o.point
+            ),
+        });
+    }
+    emit(&doc, out)
+}
+
 /// `pendula derive`.
 pub fn run_derive(
     model: &Path,

@@ -45,8 +45,37 @@ pub struct Derivation {
     pub quasilinear: QuasiLinear,
 }
 
-/// Run the pipeline.
+/// Run the pipeline, and check it against the `[[checks]]` bound to the
+/// variant (the base variant's, unless a variant declares its own; a mismatch
+/// is an error at the check, naming the coordinate, the point and both values).
 pub fn derive(model: &Model, variant: &str, order: i64) -> Result<Derivation, DeriveError> {
+    let d = derive_unchecked(model, variant, order)?;
+    // `d.model` carries the checks bound to this variant (the base's, or its own)
+    let outcomes = crate::check::textbook(&d.model, &d.accelerations);
+    if let Some((k, o)) = outcomes.iter().enumerate().find(|(_, o)| !o.passed) {
+        return Err(check_error(&d.model, k, o).into());
+    }
+    Ok(d)
+}
+
+/// The error of a failed `[[checks]]` entry `k`, at its acceleration.
+pub fn check_error(m: &Model, k: usize, o: &crate::check::Outcome) -> ModelError {
+    m.error_at(
+        Some(&m.checks[k].acceleration),
+        "",
+        format!(
+            "the derived {}_tt is {:e}, the check gives {:e} at {}",
+            o.coordinate, o.derived, o.expected, o.point
+        ),
+    )
+}
+
+/// Run the pipeline without the `[[checks]]` (`pendula check` reports them).
+pub fn derive_unchecked(
+    model: &Model,
+    variant: &str,
+    order: i64,
+) -> Result<Derivation, DeriveError> {
     crate::session::ensure();
     if !(0..=expansion::MAX_ORDER).contains(&order) {
         return Err(ExpansionError::Order {

@@ -11,9 +11,11 @@
 //! line in [`cli`].
 #![allow(missing_docs)]
 pub mod analysis;
+pub mod check;
 pub mod cli;
 pub mod codegen;
 pub mod derive;
+pub mod dual;
 pub mod euler_lagrange;
 pub mod evaluate;
 pub mod expansion;

@@ -53,6 +53,17 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Run the model file's [[checks]] and the Euler-Lagrange check; a verdict per check.
+    Check {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Solve the perturbation hierarchy for the periodic, non-resonant solution.
     Solve {
         /// Model file (derivations/*.toml).
@@ -211,6 +222,11 @@ fn main() {
             compare_paper,
             out.as_deref(),
         ),
+        Command::Check {
+            model,
+            variant,
+            out,
+        } => cli::run_check(&model, variant.as_deref(), out.as_deref()),
         Command::Solve {
             model,
             variant,

@@ -140,6 +140,9 @@ pub struct Variant {
     pub substitute: BTreeMap<String, Located>,
     /// Keep only the orders `≤ truncate` of the series.
     pub truncate: Option<i64>,
+    /// The variant's own `[[variants.NAME.checks]]`; `None`: the base
+    /// variant's checks do not apply to it.
+    pub checks: Option<Vec<Check>>,
 }
 
 /// A known textbook acceleration to check the derivation against.
@@ -253,6 +256,8 @@ struct RawVariant {
     #[serde(default)]
     substitute: BTreeMap<String, Spanned<String>>,
     truncate: Option<Spanned<i64>>,
+    #[serde(default)]
+    checks: Vec<RawCheck>,
 }
 
 #[derive(Deserialize)]
@@ -396,6 +401,39 @@ impl Ctx<'_> {
             )),
             None => Ok(()),
         }
+    }
+
+    /// `[[checks]]` entries (of the model, or of a variant under `prefix`).
+    fn checks(
+        &self,
+        raw: &[RawCheck],
+        prefix: &str,
+        coordinates: &[String],
+        physical: &BTreeSet<String>,
+    ) -> Result<Vec<Check>, ModelError> {
+        let allowed: BTreeSet<String> = physical
+            .iter()
+            .cloned()
+            .chain(coordinates.iter().map(|q| format!("{q}_t")))
+            .collect();
+        let mut checks = Vec::new();
+        for (i, c) in raw.iter().enumerate() {
+            let f = format!("{prefix}[{i}]");
+            if !coordinates.contains(c.coordinate.get_ref()) {
+                return Err(self.err(
+                    Some(c.coordinate.span().start),
+                    &format!("{f}.coordinate"),
+                    format!("'{}' is not a coordinate", c.coordinate.get_ref()),
+                ));
+            }
+            let a = self.expr(&c.acceleration, &format!("{f}.acceleration"))?;
+            self.check_symbols(&a, &allowed, "not a physical symbol or velocity")?;
+            checks.push(Check {
+                coordinate: c.coordinate.get_ref().clone(),
+                acceleration: a,
+            });
+        }
+        Ok(checks)
     }
 
     fn vector(
@@ -795,31 +833,18 @@ impl Model {
                     potentials,
                     substitute,
                     truncate,
+                    checks: None,
                 },
             );
         }
 
-        let mut checks = Vec::new();
-        for (i, c) in raw.checks.iter().enumerate() {
-            let f = format!("checks[{i}]");
-            if !coordinates.contains(c.coordinate.get_ref()) {
-                return Err(cx.err(
-                    Some(c.coordinate.span().start),
-                    &format!("{f}.coordinate"),
-                    format!("'{}' is not a coordinate", c.coordinate.get_ref()),
-                ));
+        let checks = cx.checks(&raw.checks, "checks", &coordinates, &physical)?;
+        for (vname, spanned) in &raw.variants {
+            let f = format!("variants.{vname}.checks");
+            let declared = cx.checks(&spanned.get_ref().checks, &f, &coordinates, &physical)?;
+            if let Some(v) = variants.get_mut(vname) {
+                v.checks = (!declared.is_empty()).then_some(declared);
             }
-            let a = cx.expr(&c.acceleration, &format!("{f}.acceleration"))?;
-            let allowed: BTreeSet<String> = physical
-                .iter()
-                .cloned()
-                .chain(coordinates.iter().map(|q| format!("{q}_t")))
-                .collect();
-            cx.check_symbols(&a, &allowed, "not a physical symbol or velocity")?;
-            checks.push(Check {
-                coordinate: c.coordinate.get_ref().clone(),
-                acceleration: a,
-            });
         }
 
         Ok(Model {
@@ -1054,6 +1079,8 @@ impl Model {
         if let Some(p) = &v.potentials {
             m.potentials = p.clone();
         }
+        // checks bind the base variant unless this one declares its own
+        m.checks = v.checks.clone().unwrap_or_default();
         for (k, e) in &v.substitute {
             m.scaling.substitute.insert(k.clone(), e.clone());
         }

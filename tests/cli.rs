@@ -502,11 +502,13 @@ fn deep_input_is_an_error_not_a_crash() {
         &format!("{}:18:92: toml: recursion limit exceeded", path.display()),
         &out,
     );
-    // a long flat sum is not deep: it derives (g + g + … = 5000 g)
+    // a long flat sum is not deep: it derives (g + g + … = 5000 g), and the
+    // model's check, scaled to match, passes
     let sum = vec!["g"; 5000].join(" + ");
     let (o, _) = run(
         "sum.toml",
-        base.replace("g = \"g\"", &format!("g = \"{sum}\"")),
+        base.replace("g = \"g\"", &format!("g = \"{sum}\""))
+            .replace("\"-g/l*sin(theta)\"", "\"-5000*g/l*sin(theta)\""),
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(&out).unwrap();
@@ -1213,4 +1215,44 @@ fn unwritable_output_and_blow_ups_are_clear_errors() {
         .unwrap();
     assert!((t - 0.927037).abs() < 1e-5, "blow-up at {t}, want 0.927037");
     assert!(!csv.exists());
+}
+
+#[test]
+fn check_passes_on_every_bundled_model_and_fails_on_a_wrong_check() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("check.txt");
+    let mut models = 0;
+    for path in pendula::cli::toml_files(&root().join("derivations")) {
+        let p = path.to_str().unwrap();
+        let o = pendula(&["check", p, "--out", out.to_str().unwrap()]);
+        assert!(
+            o.status.success(),
+            "{p}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let doc = std::fs::read_to_string(&out).unwrap();
+        let verdict = doc.lines().last().unwrap();
+        assert!(
+            verdict.starts_with("verdict: all ") && verdict.ends_with(" checks pass"),
+            "{p}: {doc}"
+        );
+        // one Euler–Lagrange check per coordinate at least
+        assert!(doc.matches("Euler–Lagrange: ").count() >= 1, "{doc}");
+        models += 1;
+    }
+    assert!(models >= 8);
+    // a wrong textbook answer: the same one-line error as `derive`, exit 2, nothing written
+    let (path, expected) = bad_model_files()
+        .into_iter()
+        .find(|(p, _)| p.ends_with("38_wrong_check.toml"))
+        .unwrap();
+    std::fs::remove_file(&out).unwrap();
+    let o = pendula(&["check", &path, "--out", out.to_str().unwrap()]);
+    check_error(&["check"], &o, &expected, &out);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("checks[0]: theta_tt: FAILED")
+            && stdout.contains("verdict: 1 of 2 checks fail"),
+        "{stdout}"
+    );
 }

@@ -4,7 +4,7 @@
 #![allow(clippy::all, non_snake_case, unused)]
 
 /// 64-bit FNV-1a hash of the model file this module was generated from.
-pub const SOURCE_HASH: u64 = 0xb2787176a6995906;
+pub const SOURCE_HASH: u64 = 0x4043bf2f26b3221f;
 /// State variables, in the order `state` holds them: coordinates, then their derivatives.
 pub const STATE: &[&str] = &["phi", "phi_t"];
 /// Parameters, in the order `params` takes them.

@@ -1,107 +1,17 @@
 //! The Euler–Lagrange equations against d/dt ∂L/∂q̇ − ∂L/∂q evaluated from the
 //! model file alone (no Symbolica) with exact derivatives (multidual numbers,
-//! `dual.rs`), and the classics against their textbook accelerations.
+//! `pendula::dual`, through `pendula::check`), and the classics against their
+//! textbook accelerations.
 
-use crate::dual::{self, Md};
+use pendula::check::{euler_lagrange_residual, lagrangian as lagrangian_md};
+use pendula::dual::{self, Md};
 use pendula::euler_lagrange::{accelerations, euler_lagrange, sample_point};
 use pendula::lagrangian::{Lagrangian, acceleration, lagrangian, velocity};
-use pendula::model::{Model, Potential, SpringLength};
+use pendula::model::Model;
 use pendula::symbolic::eval;
 use std::collections::HashMap;
 
 type Env = HashMap<String, f64>;
-
-/// L(q, q̇, t) from the model's expressions over multiduals (q, q̇ and t may
-/// carry ε₀ and ε₁). The velocity of a position r(q, t) is the ε₂ part of
-/// r(q + ε₂ q̇, t + ε₂): exact, like every other derivative here.
-fn lagrangian_md(m: &Model, params: &Env, q: &[Md], qd: &[Md], t: Md) -> Md {
-    let eta = Md::var(0.0, 2, 1.0);
-    let mut env: HashMap<String, Md> = params.iter().map(|(k, v)| (k.clone(), Md::c(*v))).collect();
-    let mut moving = env.clone();
-    env.insert(m.time.clone(), t);
-    moving.insert(m.time.clone(), t + eta);
-    for (i, n) in m.coordinates.iter().enumerate() {
-        env.insert(n.clone(), q[i]);
-        moving.insert(n.clone(), q[i] + eta * qd[i]);
-    }
-    let ev = |e: &pendula::expr::Expr| dual::eval(e, &env);
-    let rate = |e: &pendula::expr::Expr| dual::eval(e, &moving).d(2);
-    let half = Md::c(0.5);
-    let mut l = Md::c(0.0);
-    for b in &m.bodies {
-        let v2 = b
-            .position
-            .iter()
-            .fold(Md::c(0.0), |acc, x| acc + rate(&x.expr) * rate(&x.expr));
-        l = l + half * ev(&b.mass.expr) * v2;
-        if let Some((angle, inertia)) = &b.rotation {
-            let w = rate(&angle.expr);
-            l = l + half * ev(&inertia.expr) * w * w;
-        }
-    }
-    for p in &m.potentials {
-        let v = match p {
-            Potential::Gravity { g, direction } => m.bodies.iter().fold(Md::c(0.0), |acc, b| {
-                let dr = direction
-                    .iter()
-                    .zip(&b.position)
-                    .fold(Md::c(0.0), |s, (d, x)| s + ev(&d.expr) * ev(&x.expr));
-                acc - ev(&b.mass.expr) * ev(&g.expr) * dr
-            }),
-            Potential::Spring {
-                stiffness,
-                rest_length,
-                length,
-            } => {
-                let len = match length {
-                    SpringLength::Given(l) => ev(&l.expr),
-                    SpringLength::Between(a, b) => {
-                        let d2 = a.iter().zip(b).fold(Md::c(0.0), |s, (x, y)| {
-                            let d = ev(&y.expr) - ev(&x.expr);
-                            s + d * d
-                        });
-                        // |d| = sqrt(d²), through the expression evaluator
-                        let sqrt = pendula::expr::parse("sqrt(s)").unwrap();
-                        dual::eval(&sqrt, &[("s".to_string(), d2)].into())
-                    }
-                };
-                let stretch = len - ev(&rest_length.expr);
-                half * ev(&stiffness.expr) * stretch * stretch
-            }
-            Potential::Expression(v) => ev(&v.expr),
-        };
-        l = l - v;
-    }
-    l
-}
-
-/// L(q, q̇, t) over multiduals.
-type NumericLagrangian<'a> = dyn Fn(&[Md], &[Md], Md) -> Md + 'a;
-
-/// Eᵢ = d/dt ∂L/∂q̇ᵢ − ∂L/∂qᵢ at (q, q̇, q̈, t) from any L over multiduals:
-/// along q(s) = q + q̇ s (+ q̈ s²/2) the mixed ε₀ε₁ part of L(q(ε₀), q̇ + q̈ε₀
-/// + ε₁eᵢ, t + ε₀) is d/dt ∂L/∂q̇ᵢ, the ε₁ part of L(q + ε₁eᵢ, q̇, t) is ∂L/∂qᵢ.
-fn euler_lagrange_md(
-    l: &NumericLagrangian<'_>,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    t: f64,
-    i: usize,
-) -> f64 {
-    let n = q.len();
-    let path_q: Vec<Md> = (0..n).map(|j| Md::var(q[j], 0, qd[j])).collect();
-    let path_v: Vec<Md> = (0..n)
-        .map(|j| Md::var(qd[j], 0, qdd[j]) + Md::var(0.0, 1, f64::from(j == i)))
-        .collect();
-    let dpdt = l(&path_q, &path_v, Md::var(t, 0, 1.0)).part(0b011);
-    let at_q: Vec<Md> = (0..n)
-        .map(|j| Md::var(q[j], 1, f64::from(j == i)))
-        .collect();
-    let at_v: Vec<Md> = qd.iter().map(|v| Md::c(*v)).collect();
-    let dldq = l(&at_q, &at_v, Md::c(t)).part(0b010);
-    dpdt - dldq
-}
 
 /// |a − b| within rounding of the terms: a tolerance of 1e-9 on the scale of
 /// the values (multiduals carry no truncation error, only rounding).
@@ -135,7 +45,7 @@ fn el_matches_exact_derivatives(m: &Model) {
         let a0: Vec<f64> = m.coordinates.iter().map(|q| pt[&acceleration(q)]).collect();
         let l = |q: &[Md], v: &[Md], t: Md| lagrangian_md(m, &params, q, v, t);
         for i in 0..n {
-            let exact = euler_lagrange_md(&l, &q0, &v0, &a0, pt[&m.time], i);
+            let exact = euler_lagrange_residual(&l, &q0, &v0, &a0, pt[&m.time], i).unwrap();
             let symbolic = eval(&eom.residuals[i], &pt).unwrap();
             assert_close(
                 &format!("{}: E[{}]", m.name, m.coordinates[i]),
@@ -167,7 +77,7 @@ fn the_exact_derivative_check_catches_a_wrong_equation() {
         .collect();
     let l = |q: &[Md], v: &[Md], t: Md| lagrangian_md(&m, &params, q, v, t);
     let (q, qd, qdd) = (0.4, -0.3, 0.9);
-    let exact = euler_lagrange_md(&l, &[q], &[qd], &[qdd], 0.2, 0);
+    let exact = euler_lagrange_residual(&l, &[q], &[qd], &[qdd], 0.2, 0).unwrap();
     // m l² θ'' + m g l sin θ by hand, and the same with the sign flipped
     let right = 1.3 * 0.8 * 0.8 * qdd + 1.3 * 9.8 * 0.8 * f64::sin(q);
     let wrong = 1.3 * 0.8 * 0.8 * qdd - 1.3 * 9.8 * 0.8 * f64::sin(q);
@@ -246,7 +156,7 @@ fn random_lagrangians_give_the_euler_lagrange_equations_of_exact_derivatives() {
         let qd = [pt["q1_t"], pt["q2_t"]];
         let qdd = [pt["q1_tt"], pt["q2_tt"]];
         for i in 0..2 {
-            let exact = euler_lagrange_md(&numeric, &q, &qd, &qdd, pt["t"], i);
+            let exact = euler_lagrange_residual(&numeric, &q, &qd, &qdd, pt["t"], i).unwrap();
             let symbolic = eval(&eom.residuals[i], &pt).unwrap();
             assert_close(&format!("L = {src}: E[{i}]"), symbolic, exact);
             checked += 1;

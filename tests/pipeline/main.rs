@@ -2,7 +2,6 @@
 
 #[path = "../common/compiled.rs"]
 mod compiled;
-mod dual;
 mod euler_lagrange;
 mod evaluate;
 #[path = "../hand_written.rs"]

@@ -2,9 +2,10 @@
 //! over multidual numbers a + Σ b_S ε_S, S ⊆ {ε₀, ε₁, ε₂}, with εᵢ² = 0. Each
 //! generator carries one first derivative; the coefficient of ε₀ε₁ is the mixed
 //! second derivative, exact to rounding (no step size, no truncation error).
-//! Used as the independent check of the Euler–Lagrange equations.
+//! Used as the independent check of the Euler–Lagrange equations
+//! ([`crate::check`]): no Symbolica, no step size.
 
-use pendula::expr::{BinOp, Expr, ExprKind};
+use crate::expr::{BinOp, Expr, ExprKind};
 use std::collections::HashMap;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -79,6 +80,10 @@ impl Md {
             p * (p - 1.0) * (p - 2.0) * x.powf(p - 3.0),
         ])
     }
+    /// The square root.
+    pub fn sqrt(self) -> Md {
+        self.powf(0.5)
+    }
     fn recip(self) -> Md {
         self.powf(-1.0)
     }
@@ -128,21 +133,22 @@ impl Div for Md {
     }
 }
 
-/// Evaluate a model-file expression over multiduals.
-pub fn eval(e: &Expr, env: &HashMap<String, Md>) -> Md {
-    match &e.kind {
-        ExprKind::Number(r) => Md::c(num_traits::ToPrimitive::to_f64(r).unwrap()),
-        ExprKind::Symbol(s) => *env.get(s).unwrap_or_else(|| panic!("no value for {s}")),
-        ExprKind::Neg(a) => -eval(a, env),
+/// Evaluate a model-file expression over multiduals; `Err` names a symbol
+/// without a value.
+pub fn eval(e: &Expr, env: &HashMap<String, Md>) -> Result<Md, String> {
+    Ok(match &e.kind {
+        ExprKind::Number(r) => Md::c(num_traits::ToPrimitive::to_f64(r).unwrap_or(f64::NAN)),
+        ExprKind::Symbol(s) => *env.get(s).ok_or_else(|| s.clone())?,
+        ExprKind::Neg(a) => -eval(a, env)?,
         ExprKind::Binary(op, a, b) => {
-            let x = eval(a, env);
+            let x = eval(a, env)?;
             match op {
-                BinOp::Add => x + eval(b, env),
-                BinOp::Sub => x - eval(b, env),
-                BinOp::Mul => x * eval(b, env),
-                BinOp::Div => x / eval(b, env),
+                BinOp::Add => x + eval(b, env)?,
+                BinOp::Sub => x - eval(b, env)?,
+                BinOp::Mul => x * eval(b, env)?,
+                BinOp::Div => x / eval(b, env)?,
                 BinOp::Pow => {
-                    let y = eval(b, env);
+                    let y = eval(b, env)?;
                     let constant = y.0[1..].iter().all(|v| *v == 0.0);
                     match y.re() {
                         // integer powers by repeated products: exact, and valid for x < 0
@@ -160,7 +166,7 @@ pub fn eval(e: &Expr, env: &HashMap<String, Md>) -> Md {
             }
         }
         ExprKind::Call(f, a) => {
-            let x = eval(a, env);
+            let x = eval(a, env)?;
             match f.as_str() {
                 "sin" => x.sin(),
                 "cos" => x.cos(),
@@ -168,23 +174,24 @@ pub fn eval(e: &Expr, env: &HashMap<String, Md>) -> Md {
                 "exp" => x.exp(),
                 "log" => x.ln(),
                 "sqrt" => x.powf(0.5),
-                other => panic!("unknown function {other}"),
+                other => return Err(format!("{other}()")),
             }
         }
-    }
+    })
 }
 
+#[cfg(test)]
 #[test]
 fn multiduals_give_exact_derivatives() {
     // f(x, y) = sin(x y) + x^3/y: ∂f/∂x, ∂f/∂y and ∂²f/∂x∂y against the closed forms
-    let e = pendula::expr::parse("sin(x*y) + x^3/y").unwrap();
+    let e = crate::expr::parse("sin(x*y) + x^3/y").unwrap();
     let (x, y) = (0.7, 1.3);
     let env: HashMap<String, Md> = [
         ("x".to_string(), Md::var(x, 0, 1.0)),
         ("y".to_string(), Md::var(y, 1, 1.0)),
     ]
     .into();
-    let v = eval(&e, &env);
+    let v = eval(&e, &env).unwrap();
     let fx = y * (x * y).cos() + 3.0 * x * x / y;
     let fy = x * (x * y).cos() - x.powi(3) / (y * y);
     let fxy = (x * y).cos() - x * y * (x * y).sin() - 3.0 * x * x / (y * y);
