@@ -717,7 +717,7 @@ fn exported_rust_solution_compiles_alone_and_matches_the_evaluated_coefficients(
 }
 
 #[test]
-fn tables_json_has_the_design_fields_and_bad_data_is_reported() {
+fn tables_json_has_the_documented_fields() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("t.json");
     let o = pendula(&[
@@ -962,7 +962,7 @@ fn reproduce_is_deterministic() {
 }
 
 #[test]
-fn simulate_follows_the_series_and_reports_bad_input() {
+fn simulate_follows_the_series() {
     let tmp = tempfile::tempdir().unwrap();
     let csv = tmp.path().join("sim.csv");
     for method in ["dop853", "rk4"] {
