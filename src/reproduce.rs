@@ -241,7 +241,17 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
             .map_err(|e| figure_error("figures/stability", e))?;
         o.figure("figures/stability", &chart)?;
         let t = tongues(&chart, 1.0);
-        let list: Vec<String> = t.iter().map(|(a, b)| format!("{a:.3}–{b:.3}")).collect();
+        // an interval of one grid cell is that cell's Ω
+        let list: Vec<String> = t
+            .iter()
+            .map(|(a, b)| {
+                if a == b {
+                    format!("{a:.3}")
+                } else {
+                    format!("{a:.3}–{b:.3}")
+                }
+            })
+            .collect();
         let (filtered, failed) = chart.counts();
         figures += &format!(
             "### Stability chart\n\n![stability](figures/stability.png)\n\nAt μ = {mu}, ν = 1 the 2π-periodic orbit is unstable for Ω in {} (grid step 0.025). Of the {} cells, {filtered} hold an orbit far from rest (|y| > 10 μ, left out, light grey) and in {failed} shooting found no orbit (dark grey).\n\n",
