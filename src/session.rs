@@ -77,7 +77,7 @@ fn acquire() -> std::io::Result<File> {
     if let Some(holder) = Holder::parse(&previous) {
         holder.wait_until_exited();
     }
-    let me = Holder::current()?;
+    let me = Holder::current();
     f.set_len(0)?;
     f.seek(SeekFrom::Start(0))?;
     writeln!(f, "{} {}", me.pid, me.start)?;
@@ -101,10 +101,10 @@ impl Holder {
         Some(Holder { pid, start })
     }
 
-    fn current() -> std::io::Result<Holder> {
+    fn current() -> Holder {
         let pid = std::process::id();
         let start = proc_stat(pid).map_or(0, |s| s.1);
-        Ok(Holder { pid, start })
+        Holder { pid, start }
     }
 
     /// Wait until the process is gone or a zombie (exited, not yet reaped: it
@@ -143,7 +143,7 @@ mod tests {
 
     #[test]
     fn holder_round_trips_and_reads_this_process() {
-        let me = Holder::current().unwrap();
+        let me = Holder::current();
         assert!(me.start > 0, "no start time read from /proc");
         let again = Holder::parse(&format!("{} {}\n", me.pid, me.start)).unwrap();
         assert_eq!(again, me);

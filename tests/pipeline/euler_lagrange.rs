@@ -6,7 +6,7 @@
 use pendula::check::{euler_lagrange_residual, lagrangian as lagrangian_md};
 use pendula::dual::{self, Md};
 use pendula::euler_lagrange::{accelerations, euler_lagrange, sample_point};
-use pendula::lagrangian::{Lagrangian, acceleration, lagrangian, velocity};
+use pendula::lagrangian::{Lagrangian, lagrangian, velocity};
 use pendula::model::Model;
 use pendula::symbolic::eval;
 use std::collections::HashMap;
@@ -23,36 +23,18 @@ fn assert_close(what: &str, symbolic: f64, exact: f64) {
     );
 }
 
+/// The library's check (`pendula::check::euler_lagrange`, exact multidual
+/// derivatives of the model file's Lagrangian, no Symbolica) on one model.
 fn el_matches_exact_derivatives(m: &Model) {
     let eom = euler_lagrange(&lagrangian(m));
-    let n = m.coordinates.len();
-    for seed in 0..3u64 {
-        let names: Vec<String> = m
-            .parameters
-            .iter()
-            .cloned()
-            .chain(
-                m.coordinates
-                    .iter()
-                    .flat_map(|q| [q.clone(), velocity(q), acceleration(q)]),
-            )
-            .chain([m.time.clone()])
-            .collect();
-        let pt = sample_point(names, &m.parameters, seed + 11);
-        let params: Env = m.parameters.iter().map(|p| (p.clone(), pt[p])).collect();
-        let q0: Vec<f64> = m.coordinates.iter().map(|q| pt[q]).collect();
-        let v0: Vec<f64> = m.coordinates.iter().map(|q| pt[&velocity(q)]).collect();
-        let a0: Vec<f64> = m.coordinates.iter().map(|q| pt[&acceleration(q)]).collect();
-        let l = |q: &[Md], v: &[Md], t: Md| lagrangian_md(m, &params, q, v, t);
-        for i in 0..n {
-            let exact = euler_lagrange_residual(&l, &q0, &v0, &a0, pt[&m.time], i).unwrap();
-            let symbolic = eval(&eom.residuals[i], &pt).unwrap();
-            assert_close(
-                &format!("{}: E[{}]", m.name, m.coordinates[i]),
-                symbolic,
-                exact,
-            );
-        }
+    let outcomes = pendula::check::euler_lagrange(m, &eom);
+    assert_eq!(outcomes.len(), m.coordinates.len());
+    for o in outcomes {
+        assert!(
+            o.passed,
+            "{}: {}: symbolic {} vs exact derivatives {} at {}",
+            m.name, o.what, o.derived, o.expected, o.point
+        );
     }
 }
 
