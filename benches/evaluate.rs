@@ -9,13 +9,11 @@
 mod hand_written;
 
 use criterion::{Criterion, black_box, criterion_group, criterion_main};
+use pendula::compile::evaluate::{Backend, Evaluator, Formulas, first_order, solution, tree_walk};
 use pendula::derive::derive;
-use pendula::evaluate::{
-    Backend, Evaluator, Formulas, first_order, solution, tree_walk, variant_truncation,
-};
 use pendula::generated;
 use pendula::model::Model;
-use pendula::perturbation::solve;
+use pendula::solve::solve;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -67,7 +65,7 @@ fn bench(c: &mut Criterion) {
     group(
         c,
         "rhs_model1_eq6",
-        &first_order(&d1, variant_truncation(&d1)),
+        &first_order(&d1, d1.rhs_truncation()),
         &[0.3, -0.2],
         &p1,
         generated::elliptic_pendulum_paper::rhs,

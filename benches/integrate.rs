@@ -4,9 +4,9 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
 use criterion::{Criterion, black_box, criterion_group, criterion_main};
-use pendula::integrate::{Options, dop853, rk4};
+use pendula::compile::system::{Native, System};
 use pendula::model::Model;
-use pendula::system::{Native, System};
+use pendula::numeric::integrate::{Options, dop853, rk4};
 use std::path::Path;
 
 fn root() -> &'static Path {
@@ -15,7 +15,7 @@ fn root() -> &'static Path {
 
 fn bench(c: &mut Criterion) {
     let m = Model::load(&root().join("derivations/elliptic_pendulum.toml")).unwrap();
-    let exact = pendula::native::find(&m, "exact").expect("generated module");
+    let exact = pendula::compile::native::find(&m, "exact").expect("generated module");
     let params = [2.5, 0.8, 5.0];
     let mut y0 = [0.0; 2];
     (exact.solution.unwrap().1)(0.0, &params, &mut y0);
@@ -100,11 +100,12 @@ fn bench(c: &mut Criterion) {
     });
     g.finish();
 
-    let rows = pendula::tables::load_paper_rows(&root().join("data/paper_tables.csv")).unwrap();
+    let rows =
+        pendula::paper::tables::load_paper_rows(&root().join("data/paper_tables.csv")).unwrap();
     let mut g = c.benchmark_group("tables");
     g.sample_size(10);
     g.bench_function("tables_1_to_5", |b| {
-        b.iter(|| pendula::tables::compute(&m, &rows).unwrap())
+        b.iter(|| pendula::paper::tables::compute(&m, &rows).unwrap())
     });
     g.finish();
 
@@ -113,7 +114,7 @@ fn bench(c: &mut Criterion) {
     let out = tempfile::tempdir().unwrap();
     g.bench_function("reproduce_end_to_end", |b| {
         b.iter(|| {
-            pendula::reproduce::run(
+            pendula::paper::reproduce::run(
                 &root().join("derivations"),
                 &root().join("data/paper_tables.csv"),
                 out.path(),

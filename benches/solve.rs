@@ -5,7 +5,7 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use pendula::derive::derive;
 use pendula::model::Model;
-use pendula::perturbation::solve;
+use pendula::solve::solve;
 use std::path::Path;
 
 fn bench(c: &mut Criterion) {

@@ -2,7 +2,7 @@
 //! 100 periods with DOP853 and compare with the closed-form series.
 //! `cargo run --release --example integrate_model1`
 use pendula::generated::elliptic_pendulum_exact as m1;
-use pendula::integrate::{Options, dop853};
+use pendula::numeric::integrate::{Options, dop853};
 
 fn main() {
     let params = [2.5, 0.8, 5.0]; // Omega, nu, mu

@@ -1,42 +1,78 @@
 //! pendula: Lagrangian mechanics from model files to Euler–Lagrange equations,
 //! series in a large parameter, closed-form periodic solutions, fast
-//! evaluators, code export, integration and stability.
+//! evaluators, exported code, integration and stability.
 //!
-//! Modules in pipeline order: [`model`] (files) → [`lagrangian`] →
-//! [`euler_lagrange`] → [`expansion`] (scaling, series in 1/μ) → [`mod@derive`]
-//! (all of it) → [`perturbation`] (the hierarchy) → [`codegen`], [`evaluate`],
-//! [`export`], [`native`], [`system`] (numbers and code) → [`integrate`],
-//! [`analysis`] (orbits, Floquet) → [`tables`], [`study`], [`figures`] →
-//! [`reproduce`]; documents in [`report`], [`solution_report`]; the command
-//! line in [`cli`].
-#![allow(missing_docs)]
-pub mod analysis;
-pub mod check;
+//! # The pipeline, stage by stage
+//!
+//! Each stage is a folder and returns an immutable value the next one takes.
+//!
+//! 1. [`model`]: a model file (`derivations/*.toml`, format in
+//!    `derivations/README.md`) becomes a validated [`Model`]: coordinates
+//!    q, parameters, body positions r_b(q, t), gravity, springs, inertia, a
+//!    scaling τ = κt, q = c·Q to a nondimensional form with a large
+//!    parameter μ, and variants.
+//! 2. [`mod@derive`]: T = ½ Σ m_b |ṙ_b|² + ½ Σ J_b θ̇_b², V from the potentials,
+//!    L = T − V; the Euler–Lagrange equations d/dt ∂L/∂q̇ − ∂L/∂q = 0 as
+//!    M(q, t) q̈ = f(q, q̇, t); the accelerations; the scaled equations and
+//!    their series q'' = Σₖ μ⁻ᵏ aₖ(q, q', τ); the quasilinear form
+//!    q'' − K q = F(q, q', τ; μ) of the large-parameter method. All exact:
+//!    1/6 stays 1/6. The result is a [`Derivation`].
+//! 3. [`mod@solve`]: the hierarchy q = Σₖ μ⁻ᵏ qₖ(τ), each order q''ₖ − K qₖ =
+//!    Fₖ(τ) solved harmonic by harmonic with coefficients that are exact
+//!    rational functions of the parameters; every resonant denominator
+//!    Dₙ = det(−n²I − K) named. The result is a [`PeriodicSolution`].
+//! 4. [`report`]: documents of both (text, LaTeX, JSON structs) and figures.
+//! 5. [`compile`] and [`export`]: formulas as fast evaluators of
+//!    y' = F(τ, y; p), y = (q, q'), and as self-contained Rust modules and
+//!    LaTeX documents that need neither pendula nor Symbolica.
+//! 6. [`numeric`]: RK4 and DOP853, periodic orbits by shooting, Floquet
+//!    multipliers (eigenvalues of the monodromy matrix).
+//! 7. [`paper`]: everything specific to the seed paper (audit, Tables 1–5,
+//!    figures, `reproduce`); [`cli`]: the command line.
+//!
+//! Helpers below every stage: [`expr`] (the model-file expression syntax,
+//! no Symbolica), [`symbolic`] (glue to Symbolica, canonical printing,
+//! [`symbolic::names`]), [`io`] (atomic writes), [`error`] (one [`Error`]).
+//!
+//! # Example: the simple pendulum
+//!
+//! ```
+//! use pendula::{Model, derive, report};
+//! let file = concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/simple_pendulum.toml");
+//! let model = Model::load(std::path::Path::new(file)).unwrap();
+//! // θ'' = −(g/l) sin θ; scaled by τ = √(g/l) t, θ = q/μ:
+//! // q'' = −μ sin(q/μ) = −q + q³/(6μ²) + O(μ⁻⁴), exactly
+//! let d = derive(&model, &model.default_variant, 2).unwrap();
+//! let doc = report::json(&d);
+//! let q = &doc.accelerations[0];
+//! assert_eq!(q.exact, "-mu*sin(q/mu)");
+//! let series: Vec<(i64, &str)> = q.series.iter().map(|t| (t.order, t.expr.as_str())).collect();
+//! assert_eq!(series, [(0, "-q"), (2, "1/6*q^3")]);
+//! ```
+//!
+//! Symbolica is used under its own licence, which the user holds; exported
+//! artefacts (Rust, LaTeX, JSON) do not depend on it.
+
 pub mod cli;
-pub mod codegen;
+pub mod compile;
 pub mod derive;
-pub mod dual;
-pub mod euler_lagrange;
-pub mod evaluate;
-pub mod expansion;
+pub mod error;
 pub mod export;
 pub mod expr;
-pub mod figures;
-pub mod fourier;
 #[allow(missing_docs)]
 #[rustfmt::skip]
 pub mod generated;
-pub mod integrate;
-pub mod lagrangian;
+pub mod io;
 pub mod model;
-pub mod native;
+pub mod numeric;
 pub mod paper;
-pub mod perturbation;
 pub mod report;
-pub mod reproduce;
-pub mod session;
-pub mod solution_report;
-pub mod study;
+pub mod solve;
 pub mod symbolic;
-pub mod system;
-pub mod tables;
+
+pub use compile::evaluate::{Backend, Evaluator, Formulas};
+pub use compile::system::System;
+pub use derive::{Derivation, derive};
+pub use error::{Error, Result};
+pub use model::{Model, ModelError};
+pub use solve::{PeriodicSolution, solve};

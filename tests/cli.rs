@@ -44,7 +44,7 @@ fn check_error(args: &[&str], o: &std::process::Output, expected: &str, out: &Pa
 /// the whole line the command must print.
 fn bad_model_files() -> Vec<(String, String)> {
     let dir = root().join("tests/bad_input");
-    pendula::cli::toml_files(&dir)
+    pendula::io::toml_files(&dir)
         .iter()
         .map(|path| {
             let src = std::fs::read_to_string(path).unwrap();
@@ -405,6 +405,66 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
             "OUT",
         ],
         "--variant: tests/models/secular_drift.toml has no variant 'nope' (variants: exact)",
+    ),
+    (
+        &[
+            "stability",
+            "derivations/double_pendulum.toml",
+            "--set",
+            "lam=1,kappa=1,mu=5",
+            "--out",
+            "OUT",
+        ],
+        "--period: the equations of derivations/double_pendulum.toml do not depend on tau: give the period of the orbit",
+    ),
+    (
+        &[
+            "stability",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=0.5,nu=1,mu=5",
+            "--period",
+            "-1",
+            "--out",
+            "OUT",
+        ],
+        "--period: must be a positive number, got -1",
+    ),
+    (
+        &[
+            "simulate",
+            "derivations/simple_pendulum.toml",
+            "--set",
+            "mu=2",
+            "--method",
+            "euler",
+            "--out",
+            "OUT",
+        ],
+        "invalid value 'euler' for '--method <METHOD>' (possible values: dop853, rk4)",
+    ),
+    (
+        &[
+            "simulate",
+            "derivations/simple_pendulum.toml",
+            "--set",
+            "mu=2",
+            "--format",
+            "xml",
+            "--out",
+            "OUT",
+        ],
+        "invalid value 'xml' for '--format <FORMAT>' (possible values: csv, json)",
+    ),
+    (
+        &[
+            "derive",
+            "derivations/simple_pendulum.toml",
+            "--bogus",
+            "--out",
+            "OUT",
+        ],
+        "unexpected argument '--bogus' found",
     ),
 ];
 
@@ -821,6 +881,35 @@ fn export_writes_the_generated_module_and_a_latex_document() {
         std::fs::read_to_string(&rs).unwrap(),
         std::fs::read_to_string(root().join("src/generated/elliptic_pendulum_paper.rs")).unwrap()
     );
+    // --order is the order of the series and the solution; --rhs series
+    // takes the right-hand side from the series through that order
+    for (rhs, header) in [
+        (
+            "exact",
+            "Right-hand side: the exact scaled equations of motion.",
+        ),
+        (
+            "series",
+            "Right-hand side: the series of the equations of motion through mu^-2.",
+        ),
+    ] {
+        let o = pendula(&[
+            "export",
+            "derivations/elliptic_pendulum.toml",
+            "--order",
+            "2",
+            "--rhs",
+            rhs,
+            "--to",
+            "rust",
+            "--out",
+            rs.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = std::fs::read_to_string(&rs).unwrap();
+        assert!(text.contains(header), "{rhs}: {}", &text[..300]);
+        assert!(text.contains("pub const SOLUTION_ORDER: i64 = 2;"), "{rhs}");
+    }
     let tex = tmp.path().join("m.tex");
     let o = pendula(&[
         "export",
@@ -965,7 +1054,8 @@ fn reproduce_is_deterministic() {
 fn simulate_follows_the_series() {
     let tmp = tempfile::tempdir().unwrap();
     let csv = tmp.path().join("sim.csv");
-    for method in ["dop853", "rk4"] {
+    let json = tmp.path().join("sim.json");
+    let simulate = |method: &str, format: &str, out: &Path| {
         let o = pendula(&[
             "simulate",
             "derivations/elliptic_pendulum.toml",
@@ -975,10 +1065,15 @@ fn simulate_follows_the_series() {
             method,
             "--steps",
             "400",
+            "--format",
+            format,
             "--out",
-            csv.to_str().unwrap(),
+            out.to_str().unwrap(),
         ]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    for method in ["dop853", "rk4"] {
+        simulate(method, "csv", &csv);
         let text = std::fs::read_to_string(&csv).unwrap();
         let mut lines = text.lines();
         assert_eq!(lines.next(), Some("tau,phi,phi_t"));
@@ -998,6 +1093,24 @@ fn simulate_follows_the_series() {
             n += 1;
         }
         assert_eq!(n, 1001);
+        // the same run as JSON holds the same numbers
+        simulate(method, "json", &json);
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        assert_eq!(v["columns"], serde_json::json!(["tau", "phi", "phi_t"]));
+        let rows = v["rows"].as_array().unwrap();
+        assert_eq!(rows.len(), 1001);
+        for (row, line) in rows.iter().zip(text.lines().skip(1)) {
+            let from_csv: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            let from_json: Vec<f64> = row
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
+            // CSV prints {:e} (shortest round-trip), JSON the shortest too
+            assert_eq!(from_csv, from_json, "{method}");
+        }
     }
 }
 
@@ -1139,7 +1252,7 @@ fn is_temporary(p: &Path) -> bool {
     p.file_name()
         .unwrap()
         .to_string_lossy()
-        .starts_with(pendula::cli::TEMP_PREFIX)
+        .starts_with(pendula::io::TEMP_PREFIX)
 }
 
 fn walk_if_exists(dir: &Path) -> Vec<PathBuf> {
@@ -1222,7 +1335,7 @@ fn check_passes_on_every_bundled_model_and_fails_on_a_wrong_check() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("check.txt");
     let mut models = 0;
-    for path in pendula::cli::toml_files(&root().join("derivations")) {
+    for path in pendula::io::toml_files(&root().join("derivations")) {
         let p = path.to_str().unwrap();
         let o = pendula(&["check", p, "--out", out.to_str().unwrap()]);
         assert!(
@@ -1255,4 +1368,86 @@ fn check_passes_on_every_bundled_model_and_fails_on_a_wrong_check() {
             && stdout.contains("verdict: 1 of 2 checks fail"),
         "{stdout}"
     );
+}
+
+/// The tree reads as the pipeline: every module opens with a doc paragraph,
+/// no hand-written file exceeds 600 lines, and no stage imports a stage
+/// above it (folders ranked in pipeline order; `generated/` depends on nothing).
+#[test]
+fn stages_import_only_stages_below_them() {
+    const ORDER: &[&str] = &[
+        "io",
+        "expr",
+        "generated",
+        "symbolic",
+        "model",
+        "derive",
+        "solve",
+        "compile",
+        "numeric",
+        "report",
+        "export",
+        "paper",
+        "error",
+        "cli",
+        "lib",
+    ];
+    let src = root().join("src");
+    let mut files = Vec::new();
+    let mut stack = vec![src.clone()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    assert!(files.len() > 40, "only {} source files", files.len());
+    let stage = |p: &Path| -> String {
+        let rel = p.strip_prefix(&src).unwrap();
+        let first = rel
+            .components()
+            .next()
+            .unwrap()
+            .as_os_str()
+            .to_string_lossy();
+        first.trim_end_matches(".rs").to_string()
+    };
+    let rank = |s: &str| ORDER.iter().position(|x| *x == s);
+    let mut problems = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        let me = stage(f);
+        if me == "main" {
+            continue;
+        }
+        let Some(mine) = rank(&me) else {
+            problems.push(format!("{}: stage '{me}' has no rank", f.display()));
+            continue;
+        };
+        if !text.starts_with("//!") {
+            problems.push(format!("{}: no module doc", f.display()));
+        }
+        let lines = text.lines().count();
+        if lines > 600 && me != "generated" {
+            problems.push(format!("{}: {lines} lines", f.display()));
+        }
+        for (i, _) in text.match_indices("crate::") {
+            let rest = &text[i + 7..];
+            let name: String = rest
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect();
+            if let Some(theirs) = rank(&name)
+                && theirs > mine
+            {
+                problems.push(format!("{}: {me} imports {name}", f.display()));
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
 }

@@ -24,7 +24,33 @@ pub mod spring_body_ellipse_h_over_d;
 #[rustfmt::skip]
 pub mod spring_pendulum_xy_exact;
 
-use crate::native::Compiled;
+/// `f(t, state, params, out)`.
+pub type StateFn = fn(f64, &[f64], &[f64], &mut [f64]);
+/// `f(t, params, out)`.
+pub type TimeFn = fn(f64, &[f64], &mut [f64]);
+
+/// One generated module: what it was generated from, and its functions.
+#[derive(Clone, Copy, Debug)]
+pub struct Compiled {
+    /// Model name.
+    pub model: &'static str,
+    /// Variant name.
+    pub variant: &'static str,
+    /// FNV-1a hash of the model file it was generated from.
+    pub source_hash: u64,
+    /// State names: coordinates, then velocities.
+    pub state: &'static [&'static str],
+    /// Parameter names in the order `params` takes them.
+    pub params: &'static [&'static str],
+    /// Series order of `rhs` (`None`: exact equations).
+    pub rhs_order: Option<i64>,
+    /// The first-order system.
+    pub rhs: StateFn,
+    /// Its Jacobian, row-major.
+    pub jacobian: StateFn,
+    /// The closed-form solution and its order, when the hierarchy is solvable.
+    pub solution: Option<(i64, TimeFn)>,
+}
 
 /// Every generated module.
 pub const ALL: &[Compiled] = &[

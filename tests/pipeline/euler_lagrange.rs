@@ -1,14 +1,15 @@
 //! The Euler–Lagrange equations against d/dt ∂L/∂q̇ − ∂L/∂q evaluated from the
 //! model file alone (no Symbolica) with exact derivatives (multidual numbers,
-//! `pendula::dual`, through `pendula::check`), and the classics against their
+//! `pendula::expr::dual`, through `pendula::derive::check`), and the classics against their
 //! textbook accelerations.
 
-use pendula::check::{euler_lagrange_residual, lagrangian as lagrangian_md};
-use pendula::dual::{self, Md};
-use pendula::euler_lagrange::{accelerations, euler_lagrange, sample_point};
-use pendula::lagrangian::{Lagrangian, lagrangian, velocity};
+use pendula::derive::check::{euler_lagrange_residual, lagrangian as lagrangian_md};
+use pendula::derive::euler_lagrange::{accelerations, euler_lagrange, sample_point};
+use pendula::derive::lagrangian::{Lagrangian, lagrangian};
+use pendula::expr::dual::{self, Md};
 use pendula::model::Model;
 use pendula::symbolic::eval;
+use pendula::symbolic::names::velocity;
 use std::collections::HashMap;
 
 type Env = HashMap<String, f64>;
@@ -23,11 +24,11 @@ fn assert_close(what: &str, symbolic: f64, exact: f64) {
     );
 }
 
-/// The library's check (`pendula::check::euler_lagrange`, exact multidual
+/// The library's check (`pendula::derive::check::euler_lagrange`, exact multidual
 /// derivatives of the model file's Lagrangian, no Symbolica) on one model.
 fn el_matches_exact_derivatives(m: &Model) {
     let eom = euler_lagrange(&lagrangian(m));
-    let outcomes = pendula::check::euler_lagrange(m, &eom);
+    let outcomes = pendula::derive::check::euler_lagrange(m, &eom);
     assert_eq!(outcomes.len(), m.coordinates.len());
     for o in outcomes {
         assert!(

@@ -1,13 +1,13 @@
 //! Evaluators, generated modules and exported Rust against direct substitution.
 
 use super::{model, models};
-use pendula::derive::derive;
-use pendula::euler_lagrange::sample_point;
-use pendula::evaluate::{
-    Backend, Evaluator, Formulas, first_order, jacobian, solution, tree_walk, variant_truncation,
+use pendula::compile::evaluate::{
+    Backend, Evaluator, Formulas, first_order, jacobian, solution, tree_walk,
 };
+use pendula::derive::derive;
+use pendula::derive::euler_lagrange::sample_point;
 use pendula::export::{BUNDLED_ORDER, bundled, rust_module};
-use pendula::perturbation::solve;
+use pendula::solve::solve;
 use pendula::symbolic::magnitude;
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -50,7 +50,7 @@ fn evaluators_match_direct_substitution_for_every_model() {
     for m in models() {
         for v in m.variant_names() {
             let d = derive(&m, &v, BUNDLED_ORDER).unwrap();
-            let rhs = first_order(&d, variant_truncation(&d));
+            let rhs = first_order(&d, d.rhs_truncation());
             let mut sets = vec![rhs.clone(), jacobian(&rhs)];
             if let Ok(sol) = solve(&d.series, &d.quasilinear) {
                 sets.push(solution(&sol, &rhs.params));
@@ -126,10 +126,10 @@ fn generated_modules_are_current() {
 fn generated_modules_match_the_evaluators() {
     for m in models() {
         for v in m.variant_names() {
-            let c = pendula::native::find(&m, &v)
+            let c = pendula::compile::native::find(&m, &v)
                 .unwrap_or_else(|| panic!("no current generated module for {} {v}", m.name));
             let d = derive(&m, &v, BUNDLED_ORDER).unwrap();
-            let f = first_order(&d, variant_truncation(&d));
+            let f = first_order(&d, d.rhs_truncation());
             assert_eq!(c.state, f.state.as_slice());
             assert_eq!(c.params, f.params.as_slice());
             let j = jacobian(&f);
@@ -165,7 +165,7 @@ fn exported_module_compiles_alone_with_rustc_and_matches_the_jit() {
         let m = model(name);
         let d = derive(&m, variant, 3).unwrap();
         let sol = solve(&d.series, &d.quasilinear);
-        let src = rust_module(&d, None, sol.as_ref().map_err(|e| e.to_string())).unwrap();
+        let src = rust_module(&d, None, sol.as_ref()).unwrap();
         let dir = tmp.path().join(name);
         std::fs::create_dir_all(&dir).unwrap();
         std::fs::write(dir.join("model.rs"), &src).unwrap();
@@ -201,7 +201,7 @@ fn latex_document_compiles_with_pdflatex() {
     let m = model("elliptic_pendulum");
     let d = derive(&m, "exact", 3).unwrap();
     let sol = solve(&d.series, &d.quasilinear);
-    let doc = pendula::export::latex_document(&d, sol.as_ref().map_err(|e| e.to_string()));
+    let doc = pendula::export::latex_document(&d, sol.as_ref());
     assert!(doc.contains("\\usepackage{amsmath}") && doc.contains("\\Omega"));
     assert!(doc.contains("\\varphi") || doc.contains("\\phi"));
     // pdflatex is a test requirement (.ci/run installs texlive-latex-base):
@@ -220,7 +220,7 @@ fn latex_document_compiles_with_pdflatex() {
         let m = model(name);
         let d = derive(&m, variant, 3).unwrap();
         let sol = solve(&d.series, &d.quasilinear);
-        let doc = pendula::export::latex_document(&d, sol.as_ref().map_err(|e| e.to_string()));
+        let doc = pendula::export::latex_document(&d, sol.as_ref());
         let tmp = tempfile::tempdir().unwrap();
         std::fs::write(tmp.path().join("doc.tex"), doc).unwrap();
         let o = std::process::Command::new("pdflatex")

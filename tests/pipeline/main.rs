@@ -15,12 +15,11 @@ mod snapshots;
 use pendula::model::Model;
 use std::path::PathBuf;
 
-/// All bundled model files.
 /// All bundled model files (at least the eight bundled today: a loop over
 /// them must never pass over none).
 pub fn models() -> Vec<Model> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("derivations");
-    let all: Vec<Model> = pendula::cli::toml_files(&dir)
+    let all: Vec<Model> = pendula::io::toml_files(&dir)
         .iter()
         .map(|p| Model::load(p).unwrap())
         .collect();

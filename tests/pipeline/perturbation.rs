@@ -2,13 +2,13 @@
 //! and the numeric residual against the exact, unexpanded equation.
 
 use pendula::derive::derive;
-use pendula::fourier::Kind;
-use pendula::perturbation::{PerturbationError, residual, solve};
+use pendula::solve::fourier::Kind;
+use pendula::solve::{PerturbationError, residual, solve};
 use pendula::symbolic::eval;
 use std::collections::HashMap;
 
-fn trig_value(t: &pendula::fourier::Trig, tau: f64, env: &HashMap<String, f64>) -> [f64; 3] {
-    pendula::fourier::eval_harmonics(&t.numeric(env).unwrap(), tau)
+fn trig_value(t: &pendula::solve::fourier::Trig, tau: f64, env: &HashMap<String, f64>) -> [f64; 3] {
+    pendula::solve::fourier::eval_harmonics(&t.numeric(env).unwrap(), tau)
 }
 
 #[test]
@@ -112,11 +112,11 @@ fn a_series_with_negative_orders_is_reported() {
 #[test]
 fn eq8_is_the_paper_variant_with_a_minus_between_the_order_3_fractions() {
     let m = crate::model("elliptic_pendulum");
-    let printed = pendula::paper::load_solutions_for(&m).unwrap();
+    let printed = pendula::paper::solutions::load_solutions_for(&m).unwrap();
     assert_eq!(printed.len(), 2);
     let d = derive(&m, "paper", 3).unwrap();
     let sol = solve(&d.series, &d.quasilinear).unwrap();
-    let cmp = pendula::paper::compare_solutions(&printed, &sol, "paper");
+    let cmp = pendula::paper::solutions::compare_solutions(&printed, &sol, "paper");
     let minus = cmp.iter().find(|c| c.label.contains("'-'")).unwrap();
     assert!(minus.differences.is_empty(), "{:?}", minus.differences);
     let plus = cmp.iter().find(|c| c.label.contains("'+'")).unwrap();
@@ -129,7 +129,7 @@ fn eq8_is_the_paper_variant_with_a_minus_between_the_order_3_fractions() {
     );
     // the exact equation's extra Omega^2 phi^3/6 changes the solution from order 2 on
     let d = derive(&m, "exact", 3).unwrap();
-    let exact = pendula::paper::compare_solutions(
+    let exact = pendula::paper::solutions::compare_solutions(
         &printed,
         &solve(&d.series, &d.quasilinear).unwrap(),
         "exact",
@@ -244,12 +244,13 @@ fn series_matches_the_periodic_orbit_of_the_exact_equation_found_by_shooting() {
         let tau_period = std::f64::consts::TAU;
         // shooting on the generated module (variational equations, DOP853); the gap is
         // then measured along RK4 on the tree-walked expression: two independent codes
-        let mut sys = pendula::system::system_for(&d, None, &params).unwrap();
+        let mut sys = pendula::compile::system::system_for(&d, None, &params).unwrap();
         let (y0, _) =
-            pendula::analysis::periodic_orbit(sys.as_mut(), tau_period, &series_at(0.0)).unwrap();
+            pendula::numeric::floquet::periodic_orbit(sys.as_mut(), tau_period, &series_at(0.0))
+                .unwrap();
         let mut gap: f64 = 0.0;
         let mut s = 0usize;
-        pendula::integrate::rk4(&mut rhs, 0.0, &y0, tau_period, steps, |t, y| {
+        pendula::numeric::integrate::rk4(&mut rhs, 0.0, &y0, tau_period, steps, |t, y| {
             if s.is_multiple_of(steps / grid) {
                 gap = gap.max((y[0] - series_at(t)[0]).abs());
             }
@@ -274,7 +275,7 @@ fn table_rows_follow_the_leading_order_amplitude() {
     // at mu = 5000, nu = 0 the periodic solution is sin(tau)/(Omega^2 - 1) up to O(mu^-2):
     // phi_max = 1/(Omega^2 - 1) for the series and for the shooting orbit alike
     let m = crate::model("elliptic_pendulum");
-    let rows = vec![pendula::tables::PaperRow {
+    let rows = vec![pendula::paper::tables::PaperRow {
         table: 1,
         omega: 2.5,
         nu: 0.0,
@@ -284,7 +285,7 @@ fn table_rows_follow_the_leading_order_amplitude() {
         analytic_value: 0.1905422,
         numeric_value: 0.1905665,
     }];
-    let r = &pendula::tables::compute(&m, &rows).unwrap()[0];
+    let r = &pendula::paper::tables::compute(&m, &rows).unwrap()[0];
     let want = 1.0 / (2.5f64.powi(2) - 1.0);
     for (what, x) in [
         ("series eq. 6", r.analytic_paper),
@@ -297,7 +298,7 @@ fn table_rows_follow_the_leading_order_amplitude() {
     // RK4 (h = 2π/100) from the series' initial state: near, not on, the periodic orbit
     assert!((r.rk4_paper - want).abs() < 2e-6, "RK4: {}", r.rk4_paper);
     // the printed values are not reproduced (they differ in the fourth digit)
-    assert!(!pendula::tables::reproduces(
+    assert!(!pendula::paper::tables::reproduces(
         r.analytic_paper,
         &rows[0].analytic
     ));
@@ -314,8 +315,8 @@ fn floquet_verdicts_agree_with_long_integrations_of_a_perturbed_orbit() {
             .iter()
             .map(|(k, v)| (k.to_string(), *v))
             .collect();
-        let mut sys = pendula::system::system_for(&d, None, &params).unwrap();
-        let orbit = pendula::analysis::floquet(
+        let mut sys = pendula::compile::system::system_for(&d, None, &params).unwrap();
+        let orbit = pendula::numeric::floquet::floquet(
             sys.as_mut(),
             std::f64::consts::TAU,
             &[0.0, 1.0 / (omega * omega - 1.0)],
@@ -356,7 +357,7 @@ fn floquet_verdicts_agree_with_long_integrations_of_a_perturbed_orbit() {
         let y0 = orbit.initial.clone();
         let mut yp = y0.clone();
         yp[0] += 1e-8;
-        let a = pendula::integrate::rk4(
+        let a = pendula::numeric::integrate::rk4(
             &mut rhs,
             0.0,
             &y0,
@@ -365,7 +366,7 @@ fn floquet_verdicts_agree_with_long_integrations_of_a_perturbed_orbit() {
             |_, _| {},
         )
         .unwrap();
-        let b = pendula::integrate::rk4(
+        let b = pendula::numeric::integrate::rk4(
             &mut rhs,
             0.0,
             &yp,

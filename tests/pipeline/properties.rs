@@ -4,9 +4,9 @@
 //! against the evaluator and the tree walk. (Random Lagrangians are in
 //! `euler_lagrange.rs`, printed expressions read back in `round_trip.rs`.)
 
-use pendula::evaluate::{Backend, Evaluator, Formulas, tree_walk};
+use pendula::compile::evaluate::{Backend, Evaluator, Formulas, tree_walk};
 use pendula::expr::parse;
-use pendula::fourier::{Trig, eval_harmonics};
+use pendula::solve::fourier::{Trig, eval_harmonics};
 use std::collections::HashMap;
 
 /// A small xorshift generator.

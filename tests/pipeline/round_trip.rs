@@ -5,8 +5,8 @@
 
 use pendula::derive::{Derivation, derive};
 use pendula::expr::{Expr, parse, sample_point};
-use pendula::perturbation::solve;
 use pendula::report::{Format, render};
+use pendula::solve::solve;
 use pendula::symbolic::{eval, magnitude, symbols};
 use std::collections::{BTreeSet, HashMap};
 use symbolica::atom::Atom;
@@ -104,8 +104,13 @@ fn solution_documents(d: &Derivation) -> usize {
     };
     let what = format!("{}.{} solution", d.model.name, d.variant);
     let mut n = 0;
-    let json = pendula::solution_report::json(&sol, &d.model.name, &d.variant);
-    let text = pendula::solution_report::text(&sol, &d.model.name, &d.variant);
+    let json = serde_json::to_value(pendula::report::solution::json(
+        &sol,
+        &d.model.name,
+        &d.variant,
+    ))
+    .unwrap();
+    let text = pendula::report::solution::text(&sol, &d.model.name, &d.variant);
     for (i, s) in json["solutions"].as_array().unwrap().iter().enumerate() {
         for (k, o) in s["orders"].as_array().unwrap().iter().enumerate() {
             let t = &sol.orders[i][k];

@@ -2,9 +2,9 @@
 //! the series through order N falls at least like μ^-(N+1).
 
 use pendula::derive::derive;
-use pendula::euler_lagrange::sample_point;
-use pendula::lagrangian::velocity;
+use pendula::derive::euler_lagrange::sample_point;
 use pendula::symbolic::eval;
+use pendula::symbolic::names::velocity;
 
 fn slope_of_error(model: &str, variant: &str, order: i64) -> Vec<f64> {
     let m = crate::model(model);
@@ -94,15 +94,15 @@ fn paper_variant_reproduces_eq6_with_one_sixth() {
 }
 
 /// The audit of a model against its printed equations, every variant at `order`.
-fn audit(model: &str, order: i64) -> Vec<pendula::paper::Comparison> {
+fn audit(model: &str, order: i64) -> Vec<pendula::paper::equations::Comparison> {
     let m = crate::model(model);
-    let refs = pendula::paper::load_for(&m).unwrap();
+    let refs = pendula::paper::equations::load_for(&m).unwrap();
     let all = pendula::derive::derive_all(&m, order).unwrap();
-    pendula::paper::compare_all(&refs, &all).unwrap()
+    pendula::paper::equations::compare_all(&refs, &all).unwrap()
 }
 
 /// Numeric value of `derived − printed` of a difference, at a sample point.
-fn gap(d: &pendula::paper::TermDifference, at: &[(&str, f64)]) -> f64 {
+fn gap(d: &pendula::paper::equations::TermDifference, at: &[(&str, f64)]) -> f64 {
     let env: std::collections::HashMap<String, f64> =
         at.iter().map(|(k, v)| (k.to_string(), *v)).collect();
     let val = |s: &str| {
@@ -289,4 +289,60 @@ fn quasilinear_form_adds_back_up_to_the_series() {
             }
         }
     }
+}
+
+/// The forcing period comes from the equations: 2π for every model driven
+/// by sin τ, cos τ; none for the autonomous ones. Checked independently: the
+/// accelerations repeat after T and not after T/2 (forced), or do not
+/// contain τ at all (autonomous).
+#[test]
+fn the_forcing_period_is_read_from_the_equations() {
+    use pendula::derive::Forcing;
+    let mut seen = (0, 0);
+    for m in crate::models() {
+        let d = derive(&m, &m.default_variant, 1).unwrap();
+        let s = &d.scaled;
+        let uses_time = s
+            .accelerations
+            .iter()
+            .any(|a| pendula::symbolic::symbols(a).contains(&s.time));
+        match d.forcing() {
+            Forcing::Autonomous => {
+                assert!(!uses_time, "{}", m.name);
+                seen.0 += 1;
+            }
+            Forcing::Periodic(t) => {
+                assert!(uses_time, "{}", m.name);
+                assert!(
+                    (t - std::f64::consts::TAU).abs() < 1e-12,
+                    "{}: T = {t}",
+                    m.name
+                );
+                let mut half_differs = false;
+                for a in &s.accelerations {
+                    let mut env: std::collections::HashMap<String, f64> =
+                        pendula::symbolic::symbols(a)
+                            .into_iter()
+                            .enumerate()
+                            .map(|(j, n)| (n, 0.37 + 0.29 * j as f64))
+                            .collect();
+                    let at = |env: &mut std::collections::HashMap<String, f64>, tau: f64| {
+                        env.insert(s.time.clone(), tau);
+                        eval(a, env).unwrap()
+                    };
+                    let (x0, x1, xh) = (
+                        at(&mut env, 0.7),
+                        at(&mut env, 0.7 + t),
+                        at(&mut env, 0.7 + t / 2.0),
+                    );
+                    assert!((x0 - x1).abs() <= 1e-9 * (1.0 + x0.abs()), "{}", m.name);
+                    half_differs |= (x0 - xh).abs() > 1e-6;
+                }
+                assert!(half_differs, "{}: T/2 is a period too", m.name);
+                seen.1 += 1;
+            }
+            Forcing::NotPeriodic => panic!("{}: not periodic", m.name),
+        }
+    }
+    assert!(seen.0 >= 3 && seen.1 >= 3, "{seen:?}");
 }

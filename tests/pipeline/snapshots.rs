@@ -35,14 +35,17 @@ fn audits_against_the_paper() {
     settings.set_prepend_module_to_snapshot(false);
     settings.bind(|| {
         for m in crate::models() {
-            let refs = pendula::paper::load_for(&m).unwrap();
+            let refs = pendula::paper::equations::load_for(&m).unwrap();
             if refs.is_empty() {
                 continue;
             }
-            let order = pendula::paper::required_order(&refs);
+            let order = pendula::paper::equations::required_order(&refs);
             let all = pendula::derive::derive_all(&m, order).unwrap();
-            let cmp = pendula::paper::compare_all(&refs, &all).unwrap();
-            insta::assert_snapshot!(format!("{}.audit", m.name), pendula::paper::text(&cmp));
+            let cmp = pendula::paper::equations::compare_all(&refs, &all).unwrap();
+            insta::assert_snapshot!(
+                format!("{}.audit", m.name),
+                pendula::paper::equations::text(&cmp)
+            );
         }
     });
 }
@@ -60,14 +63,14 @@ fn periodic_solutions_of_model_1() {
         for (variant, orders) in [("exact", &[3, 5][..]), ("paper", &[3][..])] {
             for &order in orders {
                 let d = derive(&m, variant, order).unwrap();
-                let sol = pendula::perturbation::solve(&d.series, &d.quasilinear).unwrap();
+                let sol = pendula::solve::solve(&d.series, &d.quasilinear).unwrap();
                 insta::assert_snapshot!(
                     format!("elliptic_pendulum.{variant}.solution{order}.text"),
-                    pendula::solution_report::text(&sol, &m.name, variant)
+                    pendula::report::solution::text(&sol, &m.name, variant)
                 );
                 insta::assert_snapshot!(
                     format!("elliptic_pendulum.{variant}.solution{order}.json"),
-                    serde_json::to_string_pretty(&pendula::solution_report::json(
+                    serde_json::to_string_pretty(&pendula::report::solution::json(
                         &sol, &m.name, variant
                     ))
                     .unwrap()
@@ -88,16 +91,11 @@ fn exports_of_every_bundled_model() {
         for m in crate::models() {
             for v in m.variant_names() {
                 let d = derive(&m, &v, pendula::export::BUNDLED_ORDER).unwrap();
-                let sol = pendula::perturbation::solve(&d.series, &d.quasilinear);
-                let sol = sol.as_ref().map_err(|e| e.to_string());
+                let sol = pendula::solve::solve(&d.series, &d.quasilinear);
+                let sol = sol.as_ref();
                 insta::assert_snapshot!(
                     format!("{}.{v}.export.rs", m.name),
-                    pendula::export::rust_module(
-                        &d,
-                        pendula::evaluate::variant_truncation(&d),
-                        sol.clone()
-                    )
-                    .unwrap()
+                    pendula::export::rust_module(&d, d.rhs_truncation(), sol).unwrap()
                 );
                 insta::assert_snapshot!(
                     format!("{}.{v}.export.tex", m.name),

@@ -1,0 +1,342 @@
+//! The command line's grammar (clap): subcommands, typed options and the value
+//! parsers of `--set` and `--initial`, so that a malformed value is rejected
+//! before any work, by the option's name.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// `pendula`'s arguments.
+#[derive(Parser, Debug)]
+#[command(
+    name = "pendula",
+    version,
+    about = "Symbolic-numeric derivations for Lagrangian mechanics"
+)]
+pub struct Args {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Formats of the derivation document.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum DeriveFormat {
+    /// Plain text.
+    Text,
+    /// LaTeX (amsmath).
+    Latex,
+    /// JSON (schema in derivations/README.md).
+    Json,
+}
+
+/// Formats of the solution document.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SolveFormat {
+    /// Plain text.
+    Text,
+    /// LaTeX (amsmath).
+    Latex,
+    /// JSON (schema in derivations/README.md).
+    Json,
+    /// A self-contained Rust module `solution(tau, params, out)`.
+    Rust,
+}
+
+/// Formats of `stability`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum StabilityFormat {
+    /// Plain text.
+    Text,
+    /// JSON (schema in derivations/README.md).
+    Json,
+}
+
+/// Formats of `tables`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TablesFormat {
+    /// Markdown with a summary.
+    Md,
+    /// CSV, one row per printed row.
+    Csv,
+    /// JSON (schema in derivations/README.md).
+    Json,
+}
+
+/// What `export` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ExportTarget {
+    /// A self-contained Rust module.
+    Rust,
+    /// A standalone LaTeX document.
+    Latex,
+}
+
+/// The right-hand side an exported Rust module computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RhsKind {
+    /// The exact scaled equations (a variant's own truncation still applies).
+    Exact,
+    /// The series of the equations through 1/mu^ORDER.
+    Series,
+}
+
+/// Integrators of `simulate`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Adaptive Dormand-Prince 8(5,3) with dense output.
+    Dop853,
+    /// Fixed-step classical Runge-Kutta (the paper's method).
+    Rk4,
+}
+
+/// Formats of `simulate`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SimulateFormat {
+    /// `time,state...` rows.
+    Csv,
+    /// `{"columns": [...], "rows": [[...], ...]}`.
+    Json,
+}
+
+/// `NAME=VALUE,NAME=VALUE`: finite values, each name once, in the order given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assignments {
+    /// The values, in the order given.
+    pub values: Vec<(String, f64)>,
+    /// The text as given (documents quote it).
+    pub text: String,
+}
+
+/// Parse the value of `--set` (the value parser of clap).
+pub fn parse_set(s: &str) -> Result<Assignments, String> {
+    let mut out: Vec<(String, f64)> = Vec::new();
+    for p in s.split(',') {
+        if p.trim().is_empty() {
+            return Err(format!("empty entry in '{s}'"));
+        }
+        let (k, v) = p
+            .split_once('=')
+            .ok_or_else(|| format!("'{p}' is not NAME=VALUE"))?;
+        let k = k.trim();
+        let x: f64 = v
+            .trim()
+            .parse()
+            .map_err(|_| format!("'{}' in '{p}' is not a number", v.trim()))?;
+        if !x.is_finite() {
+            return Err(format!("'{p}' is not finite"));
+        }
+        if out.iter().any(|(n, _)| n == k) {
+            return Err(format!("'{k}' is given twice"));
+        }
+        out.push((k.to_string(), x));
+    }
+    Ok(Assignments {
+        values: out,
+        text: s.to_string(),
+    })
+}
+
+impl std::fmt::Display for Assignments {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text)
+    }
+}
+
+/// A comma-separated list of finite numbers (the value parser of `--initial`;
+/// its length is checked against the state once the model is known).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Numbers(pub Vec<f64>);
+
+/// Parse the value of `--initial`.
+pub fn parse_numbers(s: &str) -> Result<Numbers, String> {
+    s.split(',')
+        .map(|x| {
+            let x = x.trim();
+            match x.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                Ok(_) => Err(format!("'{x}' is not finite")),
+                Err(_) => Err(format!("'{x}' is not a number")),
+            }
+        })
+        .collect::<Result<Vec<f64>, String>>()
+        .map(Numbers)
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Derive the equations of motion and their series in 1/mu.
+    Derive {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Highest order of the series in 1/mu.
+        #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
+        order: i64,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = DeriveFormat::Text)]
+        format: DeriveFormat,
+        /// Compare every variant with the paper's printed equations (derivations/paper/).
+        #[arg(long)]
+        compare_paper: bool,
+        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Run the model file's checks and the Euler–Lagrange check.
+    #[command(
+        about = "Run the model file's [[checks]] and the Euler-Lagrange check; a verdict per check."
+    )]
+    Check {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Solve the perturbation hierarchy for the periodic, non-resonant solution.
+    Solve {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Highest order of the solution in 1/mu.
+        #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
+        order: i64,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = SolveFormat::Text)]
+        format: SolveFormat,
+        /// Compare every variant's solution with the paper's printed solution (derivations/paper/).
+        #[arg(long)]
+        compare_paper: bool,
+        /// Evaluate at parameter values NAME=VALUE,... (an error at a resonance, a warning near one).
+        #[arg(long, value_parser = parse_set)]
+        set: Option<Assignments>,
+        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// The periodic orbit of the exact scaled equations and its Floquet multipliers.
+    Stability {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// Parameter values NAME=VALUE,...
+        #[arg(long, value_parser = parse_set)]
+        set: Assignments,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Period of the orbit in the scaled time (default: the forcing period
+        /// of the equations; required for autonomous equations).
+        #[arg(long, allow_negative_numbers = true)]
+        period: Option<f64>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = StabilityFormat::Text)]
+        format: StabilityFormat,
+        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Recompute the paper's Tables 1-5 (phi_max of model 1).
+    Tables {
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = TablesFormat::Md)]
+        format: TablesFormat,
+        /// Directory of model files (default: derivations/ of the pendula checkout).
+        #[arg(long)]
+        derivations: Option<PathBuf>,
+        /// The printed tables (default: data/paper_tables.csv of the checkout).
+        #[arg(long)]
+        data: Option<PathBuf>,
+        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Export a model as a self-contained Rust module or a standalone LaTeX document.
+    Export {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Order in 1/mu of the series and of the closed-form solution.
+        #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
+        order: i64,
+        /// Right-hand side of the Rust module: the exact equations, or their
+        /// series through --order.
+        #[arg(long, value_enum, default_value_t = RhsKind::Exact)]
+        rhs: RhsKind,
+        /// What to write.
+        #[arg(long, value_enum)]
+        to: ExportTarget,
+        /// Write to FILE (atomically) instead of standard output (missing folders are created).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Rewrite the generated Rust modules of the bundled models (src/generated/).
+    Generate {
+        /// Directory of model files (default: derivations/ of the pendula checkout).
+        #[arg(long)]
+        derivations: Option<PathBuf>,
+        /// Output directory (default: src/generated/ of the checkout; created if missing).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Integrate a model's equations of motion and write the time series.
+    Simulate {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// Parameter values NAME=VALUE,...
+        #[arg(long, value_parser = parse_set)]
+        set: Assignments,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// The integrator: DOP853 (adaptive, dense output) or RK4 (fixed step).
+        #[arg(long, value_enum, default_value_t = MethodArg::Dop853)]
+        method: MethodArg,
+        /// Relative tolerance of DOP853, in (0, 1).
+        #[arg(long, default_value_t = 1e-10, allow_negative_numbers = true)]
+        rtol: f64,
+        /// RK4 steps per 2*pi of time.
+        #[arg(long, default_value_t = 100)]
+        steps: usize,
+        /// End time in the scaled time of the model (default 20*pi).
+        #[arg(long, allow_negative_numbers = true)]
+        t_end: Option<f64>,
+        /// Number of output intervals.
+        #[arg(long, default_value_t = 1000)]
+        samples: usize,
+        /// Initial state (coordinates, then velocities); default: the closed-form
+        /// series at t = 0 where the hierarchy solves, else zero.
+        #[arg(long, allow_hyphen_values = true, value_parser = parse_numbers)]
+        initial: Option<Numbers>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = SimulateFormat::Csv)]
+        format: SimulateFormat,
+        /// Write the series to FILE (atomically) instead of standard output (missing folders are created).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Regenerate everything: derivations, solutions, audits, LaTeX, Tables 1-5, figures.
+    Reproduce {
+        /// Output directory (created if missing).
+        #[arg(long, default_value = "report")]
+        out: PathBuf,
+        /// Directory of model files (default: derivations/ of the pendula checkout).
+        #[arg(long)]
+        derivations: Option<PathBuf>,
+        /// The printed tables (default: data/paper_tables.csv of the checkout).
+        #[arg(long)]
+        data: Option<PathBuf>,
+        /// Order of the series.
+        #[arg(long, default_value_t = 3)]
+        order: i64,
+    },
+}

@@ -1,0 +1,538 @@
+//! One function per subcommand: load, call the stages, write one document.
+
+use super::args::{
+    Assignments, Command, DeriveFormat, ExportTarget, MethodArg, Numbers, RhsKind, SimulateFormat,
+    SolveFormat, StabilityFormat, TablesFormat,
+};
+use super::{bundled_path, check_order, emit, option_error, parameter_values, variant_of};
+use crate::derive::{Derivation, derive};
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::numeric::NumericError;
+use crate::numeric::simulate::Method;
+use crate::paper;
+use crate::report::{self, Format};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Dispatch a parsed command line.
+pub fn run(command: Command) -> Result<()> {
+    match command {
+        Command::Derive {
+            model,
+            variant,
+            order,
+            format,
+            compare_paper,
+            out,
+        } => {
+            let format = match format {
+                DeriveFormat::Text => Format::Text,
+                DeriveFormat::Latex => Format::Latex,
+                DeriveFormat::Json => Format::Json,
+            };
+            derive_command(
+                &model,
+                variant.as_deref(),
+                order,
+                format,
+                compare_paper,
+                out.as_deref(),
+            )
+        }
+        Command::Check {
+            model,
+            variant,
+            out,
+        } => check(&model, variant.as_deref(), out.as_deref()),
+        Command::Solve {
+            model,
+            variant,
+            order,
+            format,
+            compare_paper,
+            set,
+            out,
+        } => solve(
+            &model,
+            variant.as_deref(),
+            order,
+            format,
+            compare_paper,
+            set.as_ref(),
+            out.as_deref(),
+        ),
+        Command::Stability {
+            model,
+            set,
+            variant,
+            period,
+            format,
+            out,
+        } => stability(
+            &model,
+            variant.as_deref(),
+            &set,
+            period,
+            format,
+            out.as_deref(),
+        ),
+        Command::Tables {
+            format,
+            derivations,
+            data,
+            out,
+        } => tables(
+            derivations.as_deref(),
+            data.as_deref(),
+            format,
+            out.as_deref(),
+        ),
+        Command::Export {
+            model,
+            variant,
+            order,
+            rhs,
+            to,
+            out,
+        } => export(&model, variant.as_deref(), order, rhs, to, out.as_deref()),
+        Command::Generate { derivations, out } => generate(derivations.as_deref(), out.as_deref()),
+        Command::Simulate {
+            model,
+            set,
+            variant,
+            method,
+            rtol,
+            steps,
+            t_end,
+            samples,
+            initial,
+            format,
+            out,
+        } => {
+            let method = match method {
+                MethodArg::Rk4 => Method::Rk4 {
+                    steps_per_period: steps,
+                },
+                MethodArg::Dop853 => Method::Dop853 { rtol },
+            };
+            simulate(
+                &model,
+                variant.as_deref(),
+                &set,
+                SimulateOptions {
+                    method,
+                    t_end: t_end.unwrap_or(20.0 * std::f64::consts::PI),
+                    samples,
+                    initial: initial.as_ref(),
+                    format,
+                },
+                out.as_deref(),
+            )
+        }
+        Command::Reproduce {
+            out,
+            derivations,
+            data,
+            order,
+        } => {
+            check_order(order)?;
+            let derivations = bundled_path(derivations.as_deref(), "--derivations", "derivations")?;
+            let data = bundled_path(data.as_deref(), "--data", "data/paper_tables.csv")?;
+            Ok(paper::reproduce::run(&derivations, &data, &out, order)?)
+        }
+    }
+}
+
+fn solve_error(model: &Path, source: crate::solve::PerturbationError) -> Error {
+    Error::Solve {
+        file: model.display().to_string(),
+        source: Box::new(source),
+    }
+}
+
+/// `pendula check`: the `[[checks]]` bound to the variant and the
+/// Euler–Lagrange equations against exact derivatives, a verdict per check on
+/// the document; a failed check is an error (after the document is printed).
+fn check(model: &Path, variant: Option<&str>, out: Option<&Path>) -> Result<()> {
+    let m = Model::load(model)?;
+    let variant = variant_of(&m, variant)?;
+    let d = crate::derive::derive_unchecked(&m, &variant, 0)?;
+    let textbook = crate::derive::check::textbook(&d.model, &d.accelerations);
+    let el = crate::derive::check::euler_lagrange(&d.model, &d.equations);
+    let doc = report::check::text(&m, &variant, &textbook, &el);
+    if let Some((k, o)) = textbook.iter().enumerate().find(|(_, o)| !o.passed) {
+        print!("{doc}");
+        return Err(crate::derive::check_error(&d.model, k, o).into());
+    }
+    if let Some(o) = el.iter().find(|o| !o.passed) {
+        print!("{doc}");
+        return Err(Error::Check {
+            context: format!("{}: {}", model.display(), o.what),
+            derived: o.derived,
+            expected: o.expected,
+            point: o.point.clone(),
+        });
+    }
+    emit(&doc, out)
+}
+
+/// `pendula derive`: one variant's document, or (`--compare-paper`) the audit
+/// of every variant against the printed equations.
+fn derive_command(
+    model: &Path,
+    variant: Option<&str>,
+    order: i64,
+    format: Format,
+    compare_paper: bool,
+    out: Option<&Path>,
+) -> Result<()> {
+    check_order(order)?;
+    let m = Model::load(model)?;
+    let variant = variant_of(&m, variant)?;
+    let doc = if compare_paper {
+        let refs = paper::equations::load_for(&m)?;
+        if refs.is_empty() {
+            return Err(option_error(
+                "--compare-paper",
+                format!(
+                    "{} holds no transcription of a printed equation of '{}'",
+                    paper::reference_dir(&m).display(),
+                    m.name
+                ),
+            ));
+        }
+        let top = order.max(paper::equations::required_order(&refs));
+        let all = crate::derive::derive_all(&m, top)?;
+        let cmp = paper::equations::compare_all(&refs, &all)?;
+        match format {
+            Format::Json => report::json_text(&paper::equations::json(&cmp)),
+            _ => paper::equations::text(&cmp),
+        }
+    } else {
+        report::render(&derive(&m, &variant, order)?, format)
+    };
+    emit(&doc, out)
+}
+
+/// `pendula solve`: the periodic solution of the hierarchy, or
+/// (`--compare-paper`) the audit of every variant's solution.
+fn solve(
+    model: &Path,
+    variant: Option<&str>,
+    order: i64,
+    format: SolveFormat,
+    compare_paper: bool,
+    set: Option<&Assignments>,
+    out: Option<&Path>,
+) -> Result<()> {
+    check_order(order)?;
+    let m = Model::load(model)?;
+    if compare_paper {
+        let doc = paper::solutions::audit(&m, order)?.ok_or_else(|| {
+            option_error(
+                "--compare-paper",
+                format!(
+                    "{} holds no transcription of a printed solution of '{}'",
+                    paper::reference_dir(&m).display(),
+                    m.name
+                ),
+            )
+        })?;
+        return emit(&doc, out);
+    }
+    let variant = variant_of(&m, variant)?;
+    let d = derive(&m, &variant, order)?;
+    if let Some(t) = d.truncate.filter(|t| order > *t) {
+        return Err(option_error(
+            "--order",
+            format!(
+                "{order} exceeds the truncation of variant '{variant}' (its equations stop at {}^-{t}); solve to --order {t} at most",
+                d.scaled.large_parameter
+            ),
+        ));
+    }
+    let sol = crate::solve::solve(&d.series, &d.quasilinear).map_err(|e| solve_error(model, e))?;
+    let values = match set {
+        Some(s) => {
+            let v = parameter_values(s, &sol.parameters, &sol.large_parameter, false)?;
+            for w in sol
+                .check_parameters(&v)
+                .map_err(|e| solve_error(model, e))?
+            {
+                eprintln!("pendula: warning: {w}");
+            }
+            let numbers = report::solution::numeric_coefficients(&sol, &v)
+                .map_err(|e| solve_error(model, e))?;
+            Some((v, numbers))
+        }
+        None => None,
+    };
+    let doc = match format {
+        SolveFormat::Rust => crate::export::solution_module(&sol, &m.name, &variant)?,
+        SolveFormat::Text => {
+            let mut t = report::solution::text(&sol, &m.name, &variant);
+            if let Some((v, numbers)) = &values {
+                t += &report::solution::values_text(&sol, v, numbers);
+            }
+            t
+        }
+        SolveFormat::Latex => report::solution::latex(&sol, &m.name, &variant),
+        SolveFormat::Json => {
+            let mut j = report::solution::json(&sol, &m.name, &variant);
+            if let Some((v, numbers)) = &values {
+                j.values = Some(report::solution::values_json(&sol, v, numbers));
+            }
+            report::json_text(&j)
+        }
+    };
+    emit(&doc, out)
+}
+
+/// `pendula tables`: Tables 1–5 recomputed.
+fn tables(
+    derivations: Option<&Path>,
+    data: Option<&Path>,
+    format: TablesFormat,
+    out: Option<&Path>,
+) -> Result<()> {
+    let derivations = bundled_path(derivations, "--derivations", "derivations")?;
+    let data = bundled_path(data, "--data", "data/paper_tables.csv")?;
+    let m = Model::load(&derivations.join(paper::MODEL1_FILE))?;
+    let rows = paper::tables::load_paper_rows(&data)?;
+    let computed = paper::tables::compute(&m, &rows)?;
+    let doc = match format {
+        TablesFormat::Csv => paper::tables::csv(&computed),
+        TablesFormat::Json => report::json_text(&paper::tables::json(&computed)),
+        TablesFormat::Md => paper::tables::markdown(&computed),
+    };
+    emit(&doc, out)
+}
+
+/// The closed-form series at τ = 0 as an initial state (a warning near a
+/// resonance, an error at one), or `None` where the hierarchy does not solve.
+fn series_initial_state(
+    model: &Path,
+    d: &Derivation,
+    params: &HashMap<String, f64>,
+) -> Result<Option<Vec<f64>>> {
+    let Ok(sol) = crate::solve::solve(&d.series, &d.quasilinear) else {
+        return Ok(None);
+    };
+    for w in sol
+        .check_parameters(params)
+        .map_err(|e| solve_error(model, e))?
+    {
+        eprintln!("pendula: warning: {w}");
+    }
+    let y = sol
+        .state_at(0.0, params)
+        .map_err(|e| solve_error(model, e))?;
+    if let Some(i) = y.iter().position(|v| !v.is_finite()) {
+        return Err(Error::Numeric {
+            context: format!("{}: the series at {} = 0", model.display(), sol.time),
+            source: NumericError::NotFinite(format!("state component {i} is {}", y[i])),
+        });
+    }
+    Ok(Some(y))
+}
+
+/// `pendula stability`: the periodic orbit of the exact scaled equations by
+/// shooting (started from the series where the hierarchy solves), and its
+/// Floquet multipliers. The period is the forcing period of the equations,
+/// or `--period` (required when the equations are autonomous).
+fn stability(
+    model: &Path,
+    variant: Option<&str>,
+    set: &Assignments,
+    period: Option<f64>,
+    format: StabilityFormat,
+    out: Option<&Path>,
+) -> Result<()> {
+    if let Some(p) = period.filter(|p| !(p.is_finite() && *p > 0.0)) {
+        return Err(option_error(
+            "--period",
+            format!("must be a positive number, got {p}"),
+        ));
+    }
+    let m = Model::load(model)?;
+    let variant = variant_of(&m, variant)?;
+    let d = derive(&m, &variant, crate::export::BUNDLED_ORDER)?;
+    let params = parameter_values(set, &d.scaled.parameters, &d.scaled.large_parameter, true)?;
+    let period = match (period, d.forcing()) {
+        (Some(p), _) => p,
+        (None, crate::derive::Forcing::Periodic(p)) => p,
+        (None, crate::derive::Forcing::Autonomous) => {
+            return Err(option_error(
+                "--period",
+                format!(
+                    "the equations of {} do not depend on {}: give the period of the orbit",
+                    model.display(),
+                    d.scaled.time
+                ),
+            ));
+        }
+        (None, crate::derive::Forcing::NotPeriodic) => {
+            return Err(option_error(
+                "--period",
+                format!(
+                    "the equations of {} are not periodic in {} with a period pendula can find: give the period of the orbit",
+                    model.display(),
+                    d.scaled.time
+                ),
+            ));
+        }
+    };
+    let guess = series_initial_state(model, &d, &params)?
+        .unwrap_or_else(|| vec![0.0; 2 * d.scaled.coordinates.len()]);
+    let numeric = |source: NumericError| Error::Numeric {
+        context: format!("{} at {set}", model.display()),
+        source,
+    };
+    let mut sys =
+        crate::compile::system::system_for(&d, None, &params).map_err(|e| numeric(e.into()))?;
+    let orbit = crate::numeric::floquet::floquet(sys.as_mut(), period, &guess)
+        .map_err(|e| numeric(e.into()))?;
+    let finite = orbit.initial.iter().all(|x| x.is_finite())
+        && orbit
+            .multipliers
+            .iter()
+            .all(|z| z.re.is_finite() && z.im.is_finite());
+    if !finite {
+        return Err(numeric(NumericError::NotFinite(
+            "the orbit or its Floquet multipliers are not finite".into(),
+        )));
+    }
+    let doc = report::stability::Stability::new(&d, &params, &set.to_string(), period, &orbit);
+    let doc = match format {
+        StabilityFormat::Json => report::json_text(&doc),
+        StabilityFormat::Text => doc.text(),
+    };
+    emit(&doc, out)
+}
+
+/// `pendula export`: the Rust module or the LaTeX document of a model.
+fn export(
+    model: &Path,
+    variant: Option<&str>,
+    order: i64,
+    rhs: RhsKind,
+    to: ExportTarget,
+    out: Option<&Path>,
+) -> Result<()> {
+    check_order(order)?;
+    let m = Model::load(model)?;
+    let variant = variant_of(&m, variant)?;
+    let d = derive(&m, &variant, order)?;
+    let sol = crate::solve::solve(&d.series, &d.quasilinear);
+    let sol = sol.as_ref();
+    let doc = match to {
+        ExportTarget::Rust => {
+            let truncate = match rhs {
+                RhsKind::Exact => d.rhs_truncation(),
+                RhsKind::Series => Some(d.series_order()),
+            };
+            crate::export::rust_module(&d, truncate, sol)?
+        }
+        ExportTarget::Latex => crate::export::latex_document(&d, sol),
+    };
+    emit(&doc, out)
+}
+
+/// `pendula generate`: rewrite the generated modules of the bundled models.
+fn generate(derivations: Option<&Path>, out: Option<&Path>) -> Result<()> {
+    let derivations = bundled_path(derivations, "--derivations", "derivations")?;
+    let out = match out {
+        Some(o) => o.to_path_buf(),
+        None => bundled_path(None, "--out", "src/generated")?,
+    };
+    for (name, text) in crate::export::bundled(&derivations)? {
+        crate::io::write_atomic(&out.join(&name), &text)?;
+        eprintln!("pendula: wrote {}", out.join(&name).display());
+    }
+    Ok(())
+}
+
+/// Options of `pendula simulate`.
+struct SimulateOptions<'a> {
+    method: Method,
+    t_end: f64,
+    samples: usize,
+    initial: Option<&'a Numbers>,
+    format: SimulateFormat,
+}
+
+/// `pendula simulate`: integrate the scaled exact equations (or the variant's
+/// truncated series) and write `time,state...` at equally spaced times.
+fn simulate(
+    model: &Path,
+    variant: Option<&str>,
+    set: &Assignments,
+    opts: SimulateOptions<'_>,
+    out: Option<&Path>,
+) -> Result<()> {
+    let m = Model::load(model)?;
+    let variant = variant_of(&m, variant)?;
+    let d = derive(&m, &variant, crate::export::BUNDLED_ORDER)?;
+    let truncate = d.rhs_truncation();
+    let f = crate::compile::evaluate::first_order(&d, truncate);
+    let params = parameter_values(set, &f.params, &d.scaled.large_parameter, true)?;
+    if !(opts.t_end.is_finite() && opts.t_end > 0.0) {
+        return Err(option_error(
+            "--t-end",
+            format!("must be a positive number, got {}", opts.t_end),
+        ));
+    }
+    if opts.samples == 0 {
+        return Err(option_error("--samples", "must be at least 1"));
+    }
+    match opts.method {
+        Method::Rk4 {
+            steps_per_period: 0,
+        } => return Err(option_error("--steps", "must be at least 1")),
+        Method::Dop853 { rtol } if !(rtol > 0.0 && rtol < 1.0) => {
+            return Err(option_error(
+                "--rtol",
+                format!("must lie strictly between 0 and 1, got {rtol}"),
+            ));
+        }
+        _ => {}
+    }
+    let y0: Vec<f64> = match opts.initial {
+        Some(Numbers(v)) if v.len() != f.state.len() => {
+            return Err(option_error(
+                "--initial",
+                format!(
+                    "needs {} values ({}), got {}",
+                    f.state.len(),
+                    f.state.join(", "),
+                    v.len()
+                ),
+            ));
+        }
+        Some(Numbers(v)) => v.clone(),
+        None => {
+            series_initial_state(model, &d, &params)?.unwrap_or_else(|| vec![0.0; f.state.len()])
+        }
+    };
+    let numeric = |source: NumericError| Error::Numeric {
+        context: format!("{} at {set}", model.display()),
+        source,
+    };
+    let mut sys =
+        crate::compile::system::system_for(&d, truncate, &params).map_err(|e| numeric(e.into()))?;
+    let rows = crate::numeric::simulate::simulate(
+        sys.as_mut(),
+        &y0,
+        opts.t_end,
+        opts.method,
+        opts.samples,
+    )
+    .map_err(|e| numeric(e.into()))?;
+    let series = report::trajectory::Trajectory::new(&f.time, &f.state, rows);
+    let doc = match opts.format {
+        SimulateFormat::Csv => series.csv(),
+        SimulateFormat::Json => report::json_text(&series),
+    };
+    emit(&doc, out)
+}

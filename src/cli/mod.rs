@@ -1,0 +1,182 @@
+//! The command line: a thin layer over the library. [`args`] is the grammar,
+//! `commands` one function per subcommand; each loads a model, calls the
+//! stages and writes one document. Options are checked by name before any
+//! work; every failure is one line on stderr and exit code 2.
+//!
+//! Machine-readable output goes through `--out FILE` (written atomically), since
+//! an unlicensed Symbolica prints its notice on standard output.
+
+pub mod args;
+mod commands;
+
+use crate::error::{Error, Result};
+use crate::model::Model;
+use args::{Args, Assignments, Command};
+use clap::Parser;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// Run the command line: parse the arguments, run the subcommand, and exit
+/// with code 2 and one line on stderr on any error.
+pub fn main() {
+    let args = match Args::try_parse() {
+        Ok(a) => a,
+        Err(e) => exit_on_clap_error(e),
+    };
+    if let Err(e) = run(args.command) {
+        eprintln!("pendula: {e}");
+        std::process::exit(2);
+    }
+}
+
+/// Help and version go to stdout (exit 0); a usage error is one line,
+/// `pendula: --set: 'x' in 'Omega=x' is not a number`, and exit code 2.
+fn exit_on_clap_error(e: clap::Error) -> ! {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion)
+        || e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    {
+        e.exit();
+    }
+    let option = match e.get(ContextKind::InvalidArg) {
+        Some(ContextValue::String(s)) => s.split_whitespace().next().map(str::to_string),
+        _ => None,
+    };
+    let line = match (e.kind(), option, std::error::Error::source(&e)) {
+        // a value parser of ours: its own message after the option's name
+        (ErrorKind::ValueValidation, Some(o), Some(why)) => format!("{o}: {why}"),
+        _ => {
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            let mut line = first.trim_start_matches("error: ").to_string();
+            if let Some(ContextValue::Strings(valid)) = e.get(ContextKind::ValidValue) {
+                line += &format!(" (possible values: {})", valid.join(", "));
+            }
+            line
+        }
+    };
+    eprintln!("pendula: {line}");
+    std::process::exit(2);
+}
+
+/// Run one subcommand.
+pub fn run(command: Command) -> Result<()> {
+    commands::run(command)
+}
+
+/// An error about the value of a command-line option.
+pub fn option_error(option: &'static str, message: impl Into<String>) -> Error {
+    Error::Option {
+        option,
+        message: message.into(),
+    }
+}
+
+/// The variant asked for (`--variant`), or the base variant; an unknown name
+/// is an error naming the option and the variants there are.
+pub fn variant_of(m: &Model, variant: Option<&str>) -> Result<String> {
+    match variant {
+        None => Ok(m.default_variant.clone()),
+        Some(v) if m.variant_names().iter().any(|n| n == v) => Ok(v.to_string()),
+        Some(v) => Err(option_error(
+            "--variant",
+            format!(
+                "{} has no variant '{v}' (variants: {})",
+                m.file.display(),
+                m.variant_names().join(", ")
+            ),
+        )),
+    }
+}
+
+/// `--order` must lie in 0..=[`crate::derive::expansion::MAX_ORDER`].
+pub fn check_order(order: i64) -> Result<i64> {
+    let max = crate::derive::expansion::MAX_ORDER;
+    if (0..=max).contains(&order) {
+        Ok(order)
+    } else {
+        Err(option_error(
+            "--order",
+            format!("{order} is out of range (0 to {max})"),
+        ))
+    }
+}
+
+/// The values of `--set` checked against the parameters of the equations: each
+/// given name must be a parameter, every parameter needs a value (the large
+/// parameter only when `large_required`), and the large parameter must be
+/// nonzero (the scaled equations divide by it).
+pub fn parameter_values(
+    set: &Assignments,
+    parameters: &[String],
+    large_parameter: &str,
+    large_required: bool,
+) -> Result<HashMap<String, f64>> {
+    let given = &set.values;
+    let list = parameters.join(", ");
+    if let Some((k, _)) = given.iter().find(|(k, _)| !parameters.contains(k)) {
+        return Err(option_error(
+            "--set",
+            format!("'{k}' is not a parameter of the scaled equations (parameters: {list})"),
+        ));
+    }
+    if let Some(p) = parameters
+        .iter()
+        .find(|p| (large_required || *p != large_parameter) && !given.iter().any(|(k, _)| k == *p))
+    {
+        return Err(option_error(
+            "--set",
+            format!("no value for the parameter '{p}' (parameters: {list})"),
+        ));
+    }
+    if given.iter().any(|(k, v)| k == large_parameter && *v == 0.0) {
+        return Err(option_error(
+            "--set",
+            format!("{large_parameter} = 0: the large parameter must be nonzero"),
+        ));
+    }
+    Ok(given.iter().cloned().collect())
+}
+
+/// A path given by `option`, which must exist, or by default `relative` in the
+/// checkout ([`crate::io::checkout_root`]), so that the bundled models and
+/// data are found from any working directory.
+pub fn bundled_path(given: Option<&Path>, option: &'static str, relative: &str) -> Result<PathBuf> {
+    use crate::io::IoError;
+    match given {
+        Some(p) if p.exists() => Ok(p.to_path_buf()),
+        Some(p) => Err(option_error(
+            option,
+            format!("{}: no such file or folder", p.display()),
+        )),
+        None => {
+            let root = crate::io::checkout_root().ok_or_else(|| IoError::Locate {
+                path: relative.to_string(),
+                message: format!(
+                    "cannot find the pendula checkout that holds it (the executable is outside one); pass {option}"
+                ),
+            })?;
+            let p = root.join(relative);
+            if p.exists() {
+                Ok(p)
+            } else {
+                Err(IoError::Locate {
+                    path: p.display().to_string(),
+                    message: format!("not found in the checkout; pass {option}"),
+                }
+                .into())
+            }
+        }
+    }
+}
+
+/// The document to `--out` (atomically) or to standard output.
+fn emit(doc: &str, out: Option<&Path>) -> Result<()> {
+    match out {
+        Some(p) => Ok(crate::io::write_atomic(p, doc)?),
+        None => {
+            print!("{doc}");
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,42 @@
+//! The registry of the bundled models as generated Rust (`src/generated/`,
+//! written by `pendula generate`): plain functions without Symbolica,
+//! callable from any number of threads, found by model, variant and the hash
+//! of the model file they were generated from (a stale module is never used).
+
+use crate::model::Model;
+
+pub use crate::generated::{Compiled, StateFn, TimeFn};
+
+/// The generated module of a model's variant, if one exists and was generated
+/// from the model file as it is now.
+pub fn find(model: &Model, variant: &str) -> Option<&'static Compiled> {
+    let hash = source_hash(&model.source);
+    crate::generated::ALL
+        .iter()
+        .find(|c| c.model == model.name && c.variant == variant && c.source_hash == hash)
+}
+
+impl Compiled {
+    /// Parameter values in this module's order, from a name → value map.
+    pub fn param_vector(
+        &self,
+        values: &std::collections::HashMap<String, f64>,
+    ) -> Result<Vec<f64>, crate::compile::evaluate::EvaluateError> {
+        self.params
+            .iter()
+            .map(|p| {
+                values.get(*p).copied().ok_or_else(|| {
+                    crate::compile::evaluate::EvaluateError::MissingParameter(p.to_string())
+                })
+            })
+            .collect()
+    }
+}
+
+/// 64-bit FNV-1a of a model file's text: generated modules record it, so a
+/// module is known to be stale once the file changes.
+pub fn source_hash(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}

@@ -1,0 +1,217 @@
+//! The derivation pipeline end to end: model → Lagrangian → Euler–Lagrange →
+//! accelerations → scaling → series → quasilinear form. One immutable value.
+
+pub mod check;
+pub mod euler_lagrange;
+pub mod expansion;
+pub mod lagrangian;
+
+use crate::model::{Model, ModelError};
+use euler_lagrange::{Accelerations, EquationsOfMotion, EulerLagrangeError};
+use expansion::{ExpansionError, QuasiLinear, ScaledSystem, SeriesSystem};
+use lagrangian::Lagrangian;
+
+/// Errors of the whole derivation.
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum DeriveError {
+    /// The model file or variant.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The equations of motion.
+    #[error(transparent)]
+    EulerLagrange(#[from] EulerLagrangeError),
+    /// Scaling and series.
+    #[error(transparent)]
+    Expansion(#[from] ExpansionError),
+}
+
+/// Everything derived for one model, variant and order.
+#[derive(Clone, Debug)]
+pub struct Derivation {
+    /// The model with the variant applied.
+    pub model: Model,
+    /// Variant name.
+    pub variant: String,
+    /// Requested order.
+    pub order: i64,
+    /// Truncation of the variant, if any.
+    pub truncate: Option<i64>,
+    /// T, V, L.
+    pub lagrangian: Lagrangian,
+    /// M q̈ = f.
+    pub equations: EquationsOfMotion,
+    /// q̈ in physical variables.
+    pub accelerations: Accelerations,
+    /// Scaled exact accelerations.
+    pub scaled: ScaledSystem,
+    /// The series in 1/μ.
+    pub series: SeriesSystem,
+    /// The quasilinear form.
+    pub quasilinear: QuasiLinear,
+}
+
+/// How the scaled equations depend on time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Forcing {
+    /// They do not: any period is possible, none is given.
+    Autonomous,
+    /// They are periodic with this smallest period (from the harmonics
+    /// k·τ of their trigonometric arguments, checked numerically).
+    Periodic(f64),
+    /// They depend on time, but not periodically with a period found that way.
+    NotPeriodic,
+}
+
+impl Derivation {
+    /// The order of the series actually derived: the requested order, capped
+    /// by the variant's truncation.
+    pub fn series_order(&self) -> i64 {
+        self.truncate.map_or(self.order, |t| t.min(self.order))
+    }
+
+    /// The truncation of the right-hand side the variant asks for (`None`:
+    /// the exact equations), capped by the requested order.
+    pub fn rhs_truncation(&self) -> Option<i64> {
+        self.truncate.map(|t| t.min(self.order))
+    }
+
+    /// The forcing period of the scaled equations in their time τ: for
+    /// harmonics cos(kᵢτ + cᵢ), sin(kᵢτ + cᵢ) with rational kᵢ, T = 2π/gcd(kᵢ),
+    /// accepted when the accelerations agree at τ and τ + T at sample points.
+    pub fn forcing(&self) -> Forcing {
+        forcing_period(&self.scaled.accelerations, &self.scaled.time)
+    }
+}
+
+/// See [`Derivation::forcing`].
+pub fn forcing_period(exprs: &[symbolica::atom::Atom], time: &str) -> Forcing {
+    use crate::symbolic::{calls_of, diff, eval, name_of, rational, symbols};
+    use num_integer::Integer;
+    use num_rational::BigRational;
+    if !exprs.iter().any(|e| symbols(e).contains(time)) {
+        return Forcing::Autonomous;
+    }
+    let mut rate: Option<BigRational> = None;
+    // every call with τ in its arguments, nested ones included: sin and cos
+    // give the harmonics; other functions of them are checked numerically below
+    for e in exprs {
+        for call in calls_of(e, time) {
+            let symbolica::atom::AtomView::Fun(c) = call.as_view() else {
+                continue;
+            };
+            if !matches!(name_of(c.get_symbol()).as_str(), "sin" | "cos") {
+                continue;
+            }
+            let Some(arg) = c.iter().next().map(|a| a.to_owned()) else {
+                continue;
+            };
+            let k = diff(&arg, time);
+            let Some(k) = rational(k.as_view()) else {
+                return Forcing::NotPeriodic;
+            };
+            let k = num_traits::Signed::abs(&k);
+            rate = Some(match rate {
+                None => k,
+                Some(r) => BigRational::new(r.numer().gcd(k.numer()), r.denom().lcm(k.denom())),
+            });
+        }
+    }
+    let Some(rate) = rate.filter(|r| !num_traits::Zero::is_zero(r)) else {
+        return Forcing::NotPeriodic;
+    };
+    let period = std::f64::consts::TAU / num_traits::ToPrimitive::to_f64(&rate).unwrap_or(f64::NAN);
+    if !period.is_finite() {
+        return Forcing::NotPeriodic;
+    }
+    // the harmonics' period is the equations' period only if time enters
+    // through them alone: compare at sample points
+    for (i, e) in exprs.iter().enumerate() {
+        for s in 0..3 {
+            let mut env: std::collections::HashMap<String, f64> = symbols(e)
+                .into_iter()
+                .enumerate()
+                .map(|(j, n)| (n, 0.618_034 + 0.297_1 * (j + 2 * s + i) as f64))
+                .collect();
+            let t0 = 0.4142135624 + s as f64;
+            env.insert(time.to_string(), t0);
+            let a = eval(e, &env);
+            env.insert(time.to_string(), t0 + period);
+            let b = eval(e, &env);
+            match (a, b) {
+                (Ok(a), Ok(b)) if (a - b).abs() <= 1e-9 * (1.0 + a.abs()) => {}
+                (Ok(a), Ok(_)) if !a.is_finite() => {}
+                _ => return Forcing::NotPeriodic,
+            }
+        }
+    }
+    Forcing::Periodic(period)
+}
+
+/// Run the pipeline, and check it against the `[[checks]]` bound to the
+/// variant (the base variant's, unless a variant declares its own; a mismatch
+/// is an error at the check, naming the coordinate, the point and both values).
+pub fn derive(model: &Model, variant: &str, order: i64) -> Result<Derivation, DeriveError> {
+    let d = derive_unchecked(model, variant, order)?;
+    // `d.model` carries the checks bound to this variant (the base's, or its own)
+    let outcomes = crate::derive::check::textbook(&d.model, &d.accelerations);
+    if let Some((k, o)) = outcomes.iter().enumerate().find(|(_, o)| !o.passed) {
+        return Err(check_error(&d.model, k, o).into());
+    }
+    Ok(d)
+}
+
+/// The error of a failed `[[checks]]` entry `k`, at its acceleration.
+pub fn check_error(m: &Model, k: usize, o: &crate::derive::check::Outcome) -> ModelError {
+    m.error_at(
+        Some(&m.checks[k].acceleration),
+        "",
+        format!(
+            "the derived {}_tt is {:e}, the check gives {:e} at {}",
+            o.coordinate, o.derived, o.expected, o.point
+        ),
+    )
+}
+
+/// Run the pipeline without the `[[checks]]` (`pendula check` reports them).
+pub fn derive_unchecked(
+    model: &Model,
+    variant: &str,
+    order: i64,
+) -> Result<Derivation, DeriveError> {
+    crate::symbolic::session::ensure();
+    if !(0..=expansion::MAX_ORDER).contains(&order) {
+        return Err(ExpansionError::Order {
+            order,
+            max: expansion::MAX_ORDER,
+        }
+        .into());
+    }
+    let (m, truncate) = model.with_variant(variant)?;
+    let lagrangian = lagrangian::lagrangian(&m);
+    let equations = euler_lagrange::euler_lagrange(&lagrangian);
+    let accelerations = euler_lagrange::accelerations(&equations, &m)?;
+    let scaled = expansion::scale(&accelerations, &m)?;
+    let series = expansion::expand(&scaled, order, truncate, &m.file.display().to_string())?;
+    let quasilinear = expansion::quasilinear(&series);
+    Ok(Derivation {
+        model: m,
+        variant: variant.to_string(),
+        order,
+        truncate,
+        lagrangian,
+        equations,
+        accelerations,
+        scaled,
+        series,
+        quasilinear,
+    })
+}
+
+/// The pipeline for every variant of a model, the base variant first.
+pub fn derive_all(model: &Model, order: i64) -> Result<Vec<Derivation>, DeriveError> {
+    model
+        .variant_names()
+        .iter()
+        .map(|v| derive(model, v, order))
+        .collect()
+}

@@ -1,0 +1,77 @@
+//! The crate's one error type, [`Error`]: each stage's own error, wrapped
+//! without rewording, plus the command line's own (a bad option). Its
+//! `Display` is the one line the binary prints on stderr before exit code 2.
+
+use crate::derive::DeriveError;
+use crate::export::ExportError;
+use crate::io::IoError;
+use crate::model::ModelError;
+use crate::numeric::NumericError;
+use crate::paper::PaperError;
+use crate::solve::PerturbationError;
+
+/// Every way pendula can fail.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A model file or variant is wrong (names file, field and line:column).
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// A derivation failed.
+    #[error(transparent)]
+    Derive(#[from] DeriveError),
+    /// The perturbation hierarchy of a model file has no periodic solution
+    /// (or the parameter values are resonant).
+    #[error("{file}: {source}")]
+    Solve {
+        /// The model file.
+        file: String,
+        /// What went wrong, as the failing stage says it.
+        source: Box<PerturbationError>,
+    },
+    /// An evaluator could not be built (a symbol without a value, a division
+    /// by zero at fixed parameters).
+    #[error(transparent)]
+    Evaluate(#[from] crate::compile::evaluate::EvaluateError),
+    /// Code or a document could not be exported.
+    #[error(transparent)]
+    Export(#[from] ExportError),
+    /// The paper's audit, tables, figures or report failed.
+    #[error(transparent)]
+    Paper(#[from] PaperError),
+    /// Numeric work failed: an integration, a shooting or a Floquet analysis.
+    #[error("{context}: {source}")]
+    Numeric {
+        /// What was being computed: the model file and the parameters.
+        context: String,
+        /// What went wrong, as the failing stage says it.
+        source: NumericError,
+    },
+    /// A derived equation fails a check against exact derivatives.
+    #[error(
+        "{context}: the derived residual is {derived:e}, exact derivatives give {expected:e} at {point}"
+    )]
+    Check {
+        /// The model file and the check.
+        context: String,
+        /// The derived value at the worst point.
+        derived: f64,
+        /// The exact value there.
+        expected: f64,
+        /// The point, `name=value, …`.
+        point: String,
+    },
+    /// A command-line option has a wrong value: `--set: 'g' is not a parameter …`.
+    #[error("{option}: {message}")]
+    Option {
+        /// The option, e.g. `--set`.
+        option: &'static str,
+        /// What is wrong with its value.
+        message: String,
+    },
+    /// A file could not be written or found.
+    #[error(transparent)]
+    Io(#[from] IoError),
+}
+
+/// `Result` with the crate's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;

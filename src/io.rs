@@ -1,0 +1,141 @@
+//! Files: atomic writes (a temporary file renamed over the target, so a killed
+//! run leaves no half-written output), the checkout that holds the bundled
+//! models and data, and the listing of model files. Below every stage that
+//! writes or finds files; no Symbolica.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// A file could not be written, or a bundled file or folder was not found.
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum IoError {
+    /// Writing failed.
+    #[error("{path}: cannot write: {message}")]
+    Write {
+        /// The target.
+        path: String,
+        /// What went wrong, as the failing stage says it.
+        message: String,
+    },
+    /// A bundled model, data file or folder is missing.
+    #[error("{path}: {message}")]
+    Locate {
+        /// The path looked for.
+        path: String,
+        /// What is missing and how to give it.
+        message: String,
+    },
+}
+
+/// Fail early, before any work, when files cannot be written under `dir`:
+/// its first existing ancestor must be a folder we can create files in.
+pub fn check_writable(dir: &Path) -> Result<(), IoError> {
+    let err = |m: String| IoError::Write {
+        path: dir.display().to_string(),
+        message: m,
+    };
+    let base = dir
+        .ancestors()
+        .find(|a| a.as_os_str().is_empty() || a.exists())
+        .filter(|a| !a.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !base.is_dir() {
+        return Err(err(format!("{} is a file, not a folder", base.display())));
+    }
+    tempfile::tempfile_in(base).map_err(|e| err(e.to_string()))?;
+    Ok(())
+}
+
+/// Temporary files of [`write_atomic`] are named `.pendula-tmp-PID-XXXXXX`.
+pub const TEMP_PREFIX: &str = ".pendula-tmp-";
+
+/// Remove temporary files in `dir` left by a pendula process that no longer
+/// runs (killed while writing); those of live processes are left alone.
+pub fn remove_stale_temporaries(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(rest) = name.to_str().and_then(|n| n.strip_prefix(TEMP_PREFIX)) else {
+            continue;
+        };
+        let Some(pid) = rest.split('-').next().and_then(|p| p.parse::<u32>().ok()) else {
+            continue;
+        };
+        if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+            // best effort: a file another cleaner removed first is fine
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// Write `contents` to `path` atomically: a temporary file in the same
+/// directory, renamed over the target when complete. Missing folders are
+/// created; stale temporaries of killed runs in that folder are removed.
+pub fn write_atomic(path: &Path, contents: &str) -> Result<(), IoError> {
+    write_atomic_bytes(path, contents.as_bytes())
+}
+
+/// [`write_atomic`] for bytes.
+pub fn write_atomic_bytes(path: &Path, contents: &[u8]) -> Result<(), IoError> {
+    let err = |m: String| IoError::Write {
+        path: path.display().to_string(),
+        message: m,
+    };
+    if path.is_dir() {
+        return Err(err("is a directory".into()));
+    }
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&dir).map_err(|e| err(e.to_string()))?;
+    remove_stale_temporaries(&dir);
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!("{TEMP_PREFIX}{}-", std::process::id()))
+        .tempfile_in(&dir)
+        .map_err(|e| err(e.to_string()))?;
+    tmp.write_all(contents).map_err(|e| err(e.to_string()))?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644))
+            .map_err(|e| err(e.to_string()))?;
+    }
+    tmp.persist(path).map_err(|e| err(e.to_string()))?;
+    Ok(())
+}
+
+/// The checkout this binary belongs to: the folder above the executable (as in
+/// `target/release/pendula`) that holds `Cargo.toml` and `derivations/`, else
+/// the folder it was built from, when that still exists.
+pub fn checkout_root() -> Option<PathBuf> {
+    let is_root = |d: &Path| d.join("Cargo.toml").is_file() && d.join("derivations").is_dir();
+    let exe = std::env::current_exe()
+        .ok()
+        .and_then(|e| e.canonicalize().ok());
+    if let Some(root) = exe
+        .as_deref()
+        .and_then(|e| e.ancestors().skip(1).find(|d| is_root(d)))
+    {
+        return Some(root.to_path_buf());
+    }
+    let built = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    is_root(&built).then_some(built)
+}
+
+/// The `.toml` files of a directory (not recursive), sorted by name.
+pub fn toml_files(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.filter_map(|e| e.ok())
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}

@@ -1,0 +1,244 @@
+//! Stage 1: model files (`derivations/*.toml`) → a validated [`Model`].
+//!
+//! The file format is documented in `derivations/README.md`. Every expression
+//! is parsed once; an error names the file, the field and the `line:column`
+//! of the offending text.
+
+mod error;
+mod scaling;
+mod schema;
+mod validate;
+
+pub use error::ModelError;
+
+use crate::expr::{self, Expr};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// A parsed expression together with where it came from.
+#[derive(Clone, Debug)]
+pub struct Located {
+    /// The expression.
+    pub expr: Expr,
+    /// Field name for messages.
+    pub field: String,
+    /// Byte offset of the expression text in the file.
+    pub offset: usize,
+    /// The text as written.
+    pub text: String,
+}
+
+/// A body of the model.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// Name (for messages and reports).
+    pub name: String,
+    /// The body's mass (an expression of the parameters).
+    pub mass: Located,
+    /// Position of the centre of mass, one expression per axis.
+    pub position: Vec<Located>,
+    /// Rigid bodies: orientation angle and moment of inertia about the centre.
+    pub rotation: Option<(Located, Located)>,
+}
+
+/// A potential-energy term.
+#[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)]
+pub enum Potential {
+    /// Uniform gravity of strength `g` acting along the unit vector `direction`:
+    /// `V = −Σ m g (direction · r)`.
+    Gravity {
+        /// The gravitational acceleration g.
+        g: Located,
+        /// Unit vector along which gravity pulls.
+        direction: Vec<Located>,
+    },
+    /// A linear spring `V = ½ k (L − L₀)²`.
+    Spring {
+        /// Stiffness k.
+        stiffness: Located,
+        /// Rest length L₀.
+        rest_length: Located,
+        /// Length L (given, or |to − from|).
+        length: SpringLength,
+    },
+    /// A free-form potential term.
+    Expression(Located),
+}
+
+/// How a spring's length is given.
+#[derive(Clone, Debug)]
+pub enum SpringLength {
+    /// An expression for the length.
+    Given(Located),
+    /// Between two points.
+    Between(Vec<Located>, Vec<Located>),
+}
+
+/// The nondimensional scaling.
+#[derive(Clone, Debug)]
+pub struct Scaling {
+    /// Name of the new time.
+    pub time: String,
+    /// κ in τ = κ t.
+    pub time_factor: Located,
+    /// The large parameter μ.
+    pub large_parameter: String,
+    /// Parameters of the scaled equations.
+    pub parameters: Vec<String>,
+    /// Substitutions of physical parameters, applied until none is left.
+    pub substitute: BTreeMap<String, Located>,
+    /// Physical coordinate → (scaled name, expression in the scaled coordinate).
+    pub coordinates: Vec<(String, String, Located)>,
+}
+
+/// A named variant: overrides applied to the base model.
+#[derive(Clone, Debug)]
+pub struct Variant {
+    /// What the variant assumes.
+    pub description: String,
+    /// Replacement potential terms (when given).
+    pub potentials: Option<Vec<Potential>>,
+    /// Extra/overriding substitutions of the scaling.
+    pub substitute: BTreeMap<String, Located>,
+    /// Keep only the orders `≤ truncate` of the series.
+    pub truncate: Option<i64>,
+    /// The variant's own `[[variants.NAME.checks]]`; `None`: the base
+    /// variant's checks do not apply to it.
+    pub checks: Option<Vec<Check>>,
+}
+
+/// A known textbook acceleration to check the derivation against.
+#[derive(Clone, Debug)]
+pub struct Check {
+    /// Physical coordinate.
+    pub coordinate: String,
+    /// Its acceleration (second time derivative) in physical variables.
+    pub acceleration: Located,
+}
+
+/// A validated model.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// Model name.
+    pub name: String,
+    /// One-paragraph description.
+    pub description: String,
+    /// Source file.
+    pub file: PathBuf,
+    /// File text (for positions).
+    pub source: String,
+    /// Time symbol.
+    pub time: String,
+    /// Physical generalized coordinates.
+    pub coordinates: Vec<String>,
+    /// Physical parameters.
+    pub parameters: Vec<String>,
+    /// The bodies: point masses and rigid bodies, with their positions.
+    pub bodies: Vec<Body>,
+    /// Potential terms.
+    pub potentials: Vec<Potential>,
+    /// Scaling to nondimensional form.
+    pub scaling: Scaling,
+    /// Name of the base variant.
+    pub default_variant: String,
+    /// Further variants.
+    pub variants: BTreeMap<String, Variant>,
+    /// Known answers.
+    pub checks: Vec<Check>,
+    /// Byte offsets of the top-level sections (`bodies`, `scaling`), for
+    /// errors that concern a section as a whole.
+    pub sections: BTreeMap<String, usize>,
+}
+/// All expressions of a potential term.
+pub fn potential_exprs(p: &Potential) -> Vec<&Located> {
+    match p {
+        Potential::Gravity { g, direction } => std::iter::once(g).chain(direction).collect(),
+        Potential::Spring {
+            stiffness,
+            rest_length,
+            length,
+        } => {
+            let mut v = vec![stiffness, rest_length];
+            match length {
+                SpringLength::Given(l) => v.push(l),
+                SpringLength::Between(a, b) => v.extend(a.iter().chain(b)),
+            }
+            v
+        }
+        Potential::Expression(l) => vec![l],
+    }
+}
+
+impl Model {
+    /// Read and validate a model file.
+    pub fn load(path: &Path) -> Result<Model, ModelError> {
+        let file = path.display().to_string();
+        let whole = |m: String| ModelError::whole_file(file.clone(), "file", m);
+        if path.is_dir() {
+            return Err(whole("is a directory, not a model file".into()));
+        }
+        let src = std::fs::read_to_string(path).map_err(|e| whole(format!("cannot read: {e}")))?;
+        Model::from_source(&src, path)
+    }
+
+    /// All variant names, the base one first.
+    pub fn variant_names(&self) -> Vec<String> {
+        std::iter::once(self.default_variant.clone())
+            .chain(self.variants.keys().cloned())
+            .collect()
+    }
+
+    /// An error about this model's file.
+    pub fn error_at(
+        &self,
+        l: Option<&Located>,
+        field: &str,
+        message: impl Into<String>,
+    ) -> ModelError {
+        let offset = match l {
+            Some(l) => Some(l.offset),
+            None => self
+                .sections
+                .get(field.split('.').next().unwrap_or(field))
+                .copied(),
+        };
+        let field = l.map_or(field.to_string(), |l| l.field.clone());
+        ModelError::at(
+            &self.file.display().to_string(),
+            &self.source,
+            offset,
+            &field,
+            message,
+        )
+    }
+}
+
+impl Model {
+    /// The model with a variant's overrides applied, and the variant's truncation order.
+    pub fn with_variant(&self, name: &str) -> Result<(Model, Option<i64>), ModelError> {
+        if name == self.default_variant {
+            return Ok((self.clone(), None));
+        }
+        let Some(v) = self.variants.get(name) else {
+            return Err(ModelError::whole_file(
+                self.file.display().to_string(),
+                "variants",
+                format!(
+                    "no variant '{name}' (known: {})",
+                    self.variant_names().join(", ")
+                ),
+            ));
+        };
+        let mut m = self.clone();
+        if let Some(p) = &v.potentials {
+            m.potentials = p.clone();
+        }
+        // checks bind the base variant unless this one declares its own
+        m.checks = v.checks.clone().unwrap_or_default();
+        for (k, e) in &v.substitute {
+            m.scaling.substitute.insert(k.clone(), e.clone());
+        }
+        Ok((m, v.truncate))
+    }
+}

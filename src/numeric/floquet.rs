@@ -1,0 +1,206 @@
+//! Stage 8: periodic orbits and their stability.
+//!
+//! The T-periodic orbit of y' = f(t, y) is a zero of G(y₀) = Φ_T(y₀) − y₀, Φ_T
+//! the flow over one period. Newton's method needs ∂Φ_T/∂y₀ = M, the monodromy
+//! matrix, integrated with the flow from the variational equations
+//! M' = (∂f/∂y) M, M(0) = I. The Floquet multipliers are the eigenvalues of M
+//! on the orbit: the orbit is linearly stable when none lies outside the unit
+//! circle.
+
+use crate::compile::system::System;
+use crate::numeric::integrate::{IntegrateError, Options, dop853};
+use nalgebra::{Complex, DMatrix};
+
+/// Errors of the shooting method.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ShootingError {
+    /// The integration failed.
+    #[error(transparent)]
+    Integrate(#[from] IntegrateError),
+    /// Newton did not converge.
+    #[error("shooting did not converge in {iterations} iterations (|G| = {residual:.3e})")]
+    NoConvergence {
+        /// Iterations done.
+        iterations: usize,
+        /// Last residual.
+        residual: f64,
+    },
+    /// The Jacobian of G is singular (a multiplier equal to 1).
+    #[error("the shooting Jacobian is singular (a Floquet multiplier equals 1)")]
+    Singular,
+}
+
+/// Tolerances of the shooting integrations.
+pub fn shooting_options() -> Options {
+    Options {
+        rtol: 1e-12,
+        atol: 1e-14,
+        dense: false,
+        ..Options::default()
+    }
+}
+
+/// Φ_T(y₀) and the monodromy matrix M = ∂Φ_T/∂y₀, by integrating the flow
+/// together with the variational equations (n + n² equations, DOP853).
+pub fn monodromy(
+    sys: &mut dyn System,
+    period: f64,
+    y0: &[f64],
+    opts: &Options,
+) -> Result<(Vec<f64>, DMatrix<f64>), ShootingError> {
+    let n = sys.dim();
+    let mut z0 = vec![0.0; n + n * n];
+    z0[..n].copy_from_slice(y0);
+    for i in 0..n {
+        z0[n + i * n + i] = 1.0; // M stored row-major
+    }
+    let mut jac = vec![0.0; n * n];
+    let (z, _) = dop853(
+        |t, z: &[f64], dz: &mut [f64]| {
+            let (y, m) = z.split_at(n);
+            sys.rhs(t, y, &mut dz[..n]);
+            sys.jacobian(t, y, &mut jac);
+            for i in 0..n {
+                for j in 0..n {
+                    dz[n + i * n + j] = (0..n).map(|k| jac[i * n + k] * m[k * n + j]).sum();
+                }
+            }
+        },
+        0.0,
+        &z0,
+        period,
+        opts,
+        |_| {},
+    )?;
+    let m = DMatrix::from_row_slice(n, n, &z[n..]);
+    Ok((z[..n].to_vec(), m))
+}
+
+/// The initial state of the `period`-periodic orbit near `guess` and its
+/// monodromy matrix (Newton on Φ_T(y) − y with the variational Jacobian).
+pub fn periodic_orbit(
+    sys: &mut dyn System,
+    period: f64,
+    guess: &[f64],
+) -> Result<(Vec<f64>, DMatrix<f64>), ShootingError> {
+    let n = guess.len();
+    let opts = shooting_options();
+    let mut y = guess.to_vec();
+    let mut residual = f64::INFINITY;
+    for _ in 0..30 {
+        let (end, m) = monodromy(sys, period, &y, &opts)?;
+        let g: Vec<f64> = end.iter().zip(&y).map(|(a, b)| a - b).collect();
+        residual = g.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        if residual < 1e-11 * (1.0 + y.iter().map(|x| x.abs()).fold(0.0, f64::max)) {
+            return Ok((y, m));
+        }
+        let jac = m - DMatrix::<f64>::identity(n, n);
+        let rhs = nalgebra::DVector::from_vec(g.iter().map(|x| -x).collect());
+        let dy = jac.lu().solve(&rhs).ok_or(ShootingError::Singular)?;
+        for j in 0..n {
+            y[j] += dy[j];
+        }
+    }
+    Err(ShootingError::NoConvergence {
+        iterations: 30,
+        residual,
+    })
+}
+
+/// A periodic orbit with its Floquet multipliers.
+#[derive(Clone, Debug)]
+pub struct FloquetOrbit {
+    /// Initial state on the orbit.
+    pub initial: Vec<f64>,
+    /// The multipliers, largest modulus first.
+    pub multipliers: Vec<Complex<f64>>,
+}
+
+impl FloquetOrbit {
+    /// Linearly stable when no multiplier lies outside the unit circle (to `tol`).
+    pub fn stable(&self, tol: f64) -> bool {
+        self.multipliers.iter().all(|m| m.norm() <= 1.0 + tol)
+    }
+
+    /// The largest modulus of a multiplier.
+    pub fn largest(&self) -> f64 {
+        self.multipliers.first().map_or(0.0, |m| m.norm())
+    }
+}
+
+/// Eigenvalues of a monodromy matrix, largest modulus first.
+pub fn multipliers(m: &DMatrix<f64>) -> Vec<Complex<f64>> {
+    let mut v: Vec<Complex<f64>> = m.complex_eigenvalues().iter().copied().collect();
+    v.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(b.im.total_cmp(&a.im)));
+    v
+}
+
+/// The periodic orbit near `guess` and its Floquet multipliers.
+pub fn floquet(
+    sys: &mut dyn System,
+    period: f64,
+    guess: &[f64],
+) -> Result<FloquetOrbit, ShootingError> {
+    let (initial, m) = periodic_orbit(sys, period, guess)?;
+    Ok(FloquetOrbit {
+        initial,
+        multipliers: multipliers(&m),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compile::system::Closures;
+
+    #[test]
+    fn forced_linear_oscillator_has_the_known_periodic_orbit() {
+        // y'' + w² y = cos t: periodic orbit y = cos t/(w² − 1)
+        let w2 = 2.7;
+        let mut sys = Closures {
+            n: 2,
+            f: |t: f64, y: &[f64], d: &mut [f64]| {
+                d[0] = y[1];
+                d[1] = -w2 * y[0] + t.cos();
+            },
+            j: |_t: f64, _y: &[f64], j: &mut [f64]| j.copy_from_slice(&[0.0, 1.0, -w2, 0.0]),
+        };
+        let (y0, m) = periodic_orbit(&mut sys, std::f64::consts::TAU, &[0.0, 0.0]).unwrap();
+        assert!((y0[0] - 1.0 / (w2 - 1.0)).abs() < 1e-10, "{y0:?}");
+        assert!(y0[1].abs() < 1e-10);
+        // M = exp(2π A) for the constant A: a rotation by 2π√w2
+        let th = std::f64::consts::TAU * w2.sqrt();
+        assert!((m[(0, 0)] - th.cos()).abs() < 1e-9 && (m[(1, 1)] - th.cos()).abs() < 1e-9);
+        assert!((m[(0, 1)] - th.sin() / w2.sqrt()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn mathieu_multipliers_inside_and_outside_the_first_tongue() {
+        // y'' + (a + 2 q cos 2t) y = 0, period π: a = 1, q = 0.3 lies in the first
+        // instability tongue (|λ| > 1), a = 2.5, q = 0.3 is stable (|λ| = 1)
+        let run = |a: f64, q: f64| {
+            let mut sys = Closures {
+                n: 2,
+                f: move |t: f64, y: &[f64], d: &mut [f64]| {
+                    d[0] = y[1];
+                    d[1] = -(a + 2.0 * q * (2.0 * t).cos()) * y[0];
+                },
+                j: move |t: f64, _y: &[f64], j: &mut [f64]| {
+                    j.copy_from_slice(&[0.0, 1.0, -(a + 2.0 * q * (2.0 * t).cos()), 0.0])
+                },
+            };
+            floquet(&mut sys, std::f64::consts::PI, &[0.0, 0.0]).unwrap()
+        };
+        let unstable = run(1.0, 0.3);
+        assert!(
+            !unstable.stable(1e-6) && unstable.largest() > 1.2,
+            "{:?}",
+            unstable.multipliers
+        );
+        let stable = run(2.5, 0.3);
+        assert!(stable.stable(1e-6), "{:?}", stable.multipliers);
+        // Hamiltonian: the product of the multipliers is 1 (Liouville)
+        let p = stable.multipliers[0] * stable.multipliers[1];
+        assert!((p.re - 1.0).abs() < 1e-9 && p.im.abs() < 1e-9);
+    }
+}

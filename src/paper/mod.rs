@@ -1,0 +1,162 @@
+//! The seed paper, and only it: its printed equations and solutions,
+//! transcribed into `derivations/paper/*.toml` and audited against the
+//! derivation ([`equations`], [`solutions`]); its Tables 1–5 recomputed
+//! ([`tables`]); the studies behind its figures ([`study`]); and `pendula
+//! reproduce`, which regenerates all of it ([`reproduce`]). Everything that
+//! knows a model of the paper by name — the file of model 1, its variant of
+//! eq. (6), its parameters Ω, ν, μ, the cases of the tables — lives here.
+
+pub mod equations;
+pub mod reproduce;
+pub mod solutions;
+pub mod study;
+pub mod tables;
+
+use crate::model::{Model, ModelError};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// Errors of the paper's audit, tables, figures and report.
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum PaperError {
+    /// The printed tables' data file is malformed.
+    #[error("{file}:{line}: {message}")]
+    Data {
+        /// The data file's path.
+        file: String,
+        /// 1-based line.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A derivation failed.
+    #[error(transparent)]
+    Derive(#[from] crate::derive::DeriveError),
+    /// A perturbation hierarchy has no solution, or parameters are resonant.
+    #[error(transparent)]
+    Solve(#[from] crate::solve::PerturbationError),
+    /// The generated module of a model is older than its file.
+    #[error(
+        "the generated module of {model} ({variant}) is stale: run `pendula generate` and rebuild"
+    )]
+    Stale {
+        /// Model name.
+        model: String,
+        /// The variant's name.
+        variant: String,
+    },
+    /// A generated module has no closed-form solution.
+    #[error("{variant}: no generated solution")]
+    NoGeneratedSolution {
+        /// The variant's name.
+        variant: String,
+    },
+    /// Numeric work failed (context: the table row, the parameter values).
+    #[error("{context}: {source}")]
+    Numeric {
+        /// What was being computed: the table row, the case or the parameter values.
+        context: String,
+        /// What went wrong, as the failing stage says it.
+        source: crate::numeric::NumericError,
+    },
+    /// A figure could not be computed.
+    #[error("figure {name}: {source}")]
+    Figure {
+        /// The figure's file stem.
+        name: String,
+        /// What went wrong, as the failing stage says it.
+        source: Box<PaperError>,
+    },
+    /// A figure could not be drawn.
+    #[error("figure {name}: {source}")]
+    Draw {
+        /// The figure's file stem.
+        name: String,
+        /// What went wrong, as the failing stage says it.
+        source: crate::report::figures::FigureError,
+    },
+    /// The output could not be written, or the inputs found.
+    #[error(transparent)]
+    Io(#[from] crate::io::IoError),
+    /// A reference file is malformed.
+    #[error(transparent)]
+    File(#[from] ModelError),
+    /// A derivation stops below the printed orders.
+    #[error(
+        "the derivation of variant '{variant}' stops at order {order}; the print needs {needed}"
+    )]
+    OrderTooLow {
+        /// The variant's name.
+        variant: String,
+        /// Its order.
+        order: i64,
+        /// The highest printed order.
+        needed: i64,
+    },
+}
+
+/// The file of the paper's model 1 (point mass on a string) in the model folder.
+pub const MODEL1_FILE: &str = "elliptic_pendulum.toml";
+
+/// The variant of model 1 that holds the paper's own eq. (6).
+pub const MODEL1_EQ6_VARIANT: &str = "paper";
+
+/// Model 1's parameters (Ω, ν, μ) by the names its model file gives them.
+pub fn model1_parameters(omega: f64, nu: f64, mu: f64) -> std::collections::HashMap<String, f64> {
+    [("Omega", omega), ("nu", nu), ("mu", mu)]
+        .iter()
+        .map(|(k, v)| (k.to_string(), *v))
+        .collect()
+}
+
+/// The generated module of a model's variant, or an error when it is stale.
+pub fn generated_module(
+    model: &Model,
+    variant: &str,
+) -> Result<&'static crate::compile::native::Compiled, PaperError> {
+    crate::compile::native::find(model, variant).ok_or_else(|| PaperError::Stale {
+        model: model.name.clone(),
+        variant: variant.to_string(),
+    })
+}
+
+/// A transcription file of `derivations/paper/`: the model it concerns,
+/// its printed equations and solutions.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawFile {
+    pub(crate) model: String,
+    #[serde(default)]
+    pub(crate) equations: Vec<equations::RawEquation>,
+    #[serde(default)]
+    pub(crate) solutions: Vec<solutions::RawSolution>,
+}
+
+/// The reference files of `paper/` next to the model's file that concern this model:
+/// (file name, text, parsed contents).
+pub(crate) fn reference_files(model: &Model) -> Result<Vec<(String, String, RawFile)>, PaperError> {
+    let mut out = Vec::new();
+    for path in crate::io::toml_files(&reference_dir(model)) {
+        let file = path.display().to_string();
+        let src = std::fs::read_to_string(&path)
+            .map_err(|e| ModelError::whole_file(file.clone(), "file", e.to_string()))?;
+        let raw: RawFile = toml::from_str(&src).map_err(|e| {
+            ModelError::at(
+                &file,
+                &src,
+                e.span().map(|s| s.start),
+                "toml",
+                e.message().to_string(),
+            )
+        })?;
+        if raw.model == model.name {
+            out.push((file, src, raw));
+        }
+    }
+    Ok(out)
+}
+
+/// The folder of the paper's transcriptions for a model (`derivations/paper/`).
+pub fn reference_dir(model: &Model) -> PathBuf {
+    model.file.parent().unwrap_or(Path::new(".")).join("paper")
+}

@@ -1,0 +1,331 @@
+//! `pendula reproduce`: everything the paper shows, regenerated — derivations,
+//! solutions and audits of every bundled model, standalone LaTeX documents,
+//! Tables 1–5, the figures — with an index `report.md` stating the findings.
+//!
+//! All files are computed first and then written one by one atomically, so an
+//! interrupted run leaves no half-written file; the output does not depend on
+//! timing or on the number of threads.
+
+use super::{PaperError, equations, solutions, study, tables};
+use crate::io::{IoError, check_writable, toml_files, write_atomic, write_atomic_bytes};
+use crate::model::Model;
+use crate::report::figures::{Figure, StabilityCell, StabilityChart, render};
+use crate::report::{self, Format};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+
+enum Content {
+    Text(String),
+    Bytes(Vec<u8>),
+}
+
+struct Output {
+    files: Vec<(PathBuf, Content)>,
+    root: PathBuf,
+}
+
+impl Output {
+    fn text(&mut self, name: &str, s: String) {
+        self.files.push((self.root.join(name), Content::Text(s)));
+    }
+    fn figure<F: Figure>(&mut self, stem: &str, fig: &F) -> Result<(), PaperError> {
+        let (svg, png) = render(fig).map_err(|source| PaperError::Draw {
+            name: stem.to_string(),
+            source,
+        })?;
+        self.files
+            .push((self.root.join(format!("{stem}.svg")), Content::Text(svg)));
+        self.files
+            .push((self.root.join(format!("{stem}.png")), Content::Bytes(png)));
+        Ok(())
+    }
+}
+
+/// A figure's computation failed.
+fn figure_error(stem: &str, e: PaperError) -> PaperError {
+    PaperError::Figure {
+        name: stem.to_string(),
+        source: Box::new(e),
+    }
+}
+
+/// Ω intervals where the row of the chart nearest ν is unstable.
+fn tongues(chart: &StabilityChart, nu: f64) -> Vec<(f64, f64)> {
+    let j = (0..chart.nu.len())
+        .min_by(|a, b| {
+            (chart.nu[*a] - nu)
+                .abs()
+                .total_cmp(&(chart.nu[*b] - nu).abs())
+        })
+        .unwrap_or(0);
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut open: Option<f64> = None;
+    for (i, v) in chart.values[j].iter().enumerate() {
+        let unstable = matches!(v, StabilityCell::Modulus(x) if *x > 1.0 + 1e-6);
+        match (unstable, open) {
+            (true, None) => open = Some(chart.omega[i]),
+            (false, Some(a)) => {
+                out.push((a, chart.omega[i - 1]));
+                open = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(a) = open {
+        out.push((a, chart.omega[chart.omega.len() - 1]));
+    }
+    out
+}
+
+/// Run it: `derivations` holds the model files, `data` the printed tables.
+pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<(), PaperError> {
+    check_writable(out)?;
+    let started = std::time::Instant::now();
+    let models = toml_files(derivations);
+    if models.is_empty() {
+        return Err(IoError::Locate {
+            path: derivations.display().to_string(),
+            message: "no model file (*.toml) here; pass --derivations DIR".into(),
+        }
+        .into());
+    }
+    if !data.is_file() {
+        return Err(IoError::Locate {
+            path: data.display().to_string(),
+            message: "not found (the printed Tables 1-5); pass --data FILE".into(),
+        }
+        .into());
+    }
+    let model1 = derivations.join(super::MODEL1_FILE);
+    let with_paper = model1.is_file();
+    let steps = models.len() as u64 + if with_paper { 5 + 3 } else { 0 } + 1;
+    let pb = ProgressBar::new(steps);
+    pb.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut o = Output {
+        files: Vec::new(),
+        root: out.to_path_buf(),
+    };
+    let mut derivation_rows = String::new();
+    let mut audits = String::new();
+    for path in &models {
+        let m = Model::load(path).map_err(crate::derive::DeriveError::from)?;
+        pb.set_message(format!("derivations: {}", m.name));
+        let refs = equations::load_for(&m)?;
+        let top = order.max(equations::required_order(&refs));
+        let all = crate::derive::derive_all(&m, top)?;
+        // each variant's hierarchy is solved once, for its documents and the audit
+        let solved: Vec<_> = all
+            .iter()
+            .map(|d| crate::solve::solve(&d.series, &d.quasilinear))
+            .collect();
+        for (d, sol) in all.iter().zip(&solved) {
+            let v = &d.variant;
+            let stem = format!("derivations/{}.{}", m.name, v);
+            for (ext, f) in [
+                ("txt", Format::Text),
+                ("tex", Format::Latex),
+                ("json", Format::Json),
+            ] {
+                o.text(&format!("{stem}.{ext}"), report::render(d, f));
+            }
+            let solution = match sol {
+                Ok(sol) => {
+                    let sstem = format!("solutions/{}.{}", m.name, v);
+                    o.text(
+                        &format!("{sstem}.txt"),
+                        crate::report::solution::text(sol, &m.name, v),
+                    );
+                    o.text(
+                        &format!("{sstem}.tex"),
+                        crate::report::solution::latex(sol, &m.name, v),
+                    );
+                    o.text(
+                        &format!("{sstem}.json"),
+                        report::json_text(&crate::report::solution::json(sol, &m.name, v)),
+                    );
+                    format!("[txt]({sstem}.txt) [tex]({sstem}.tex) [json]({sstem}.json)")
+                }
+                Err(e) => format!("none: {e}").replace('|', "/"),
+            };
+            let doc = format!("latex/{}.{}.tex", m.name, v);
+            o.text(&doc, crate::export::latex_document(d, sol.as_ref()));
+            derivation_rows += &format!(
+                "| {} | {v} | [txt]({stem}.txt) [tex]({stem}.tex) [json]({stem}.json) | {solution} | [document]({doc}) |\n",
+                m.name
+            );
+        }
+        if !refs.is_empty() {
+            let cmp = equations::compare_all(&refs, &all)?;
+            let name = format!("audit/{}.md", m.name);
+            o.text(&name, equations::text(&cmp));
+            audits += &format!("- [{}]({name}): {}\n", m.name, equations::summary(&cmp));
+        }
+        let printed = solutions::load_solutions_for(&m)?;
+        let solution_audit = if printed.is_empty() {
+            None
+        } else if solutions::audit_order(&printed, order) == top {
+            let pairs: Vec<_> = all
+                .iter()
+                .zip(&solved)
+                .map(|(d, s)| (d.variant.clone(), s.clone()))
+                .collect();
+            Some(solutions::audit_text(&printed, &pairs))
+        } else {
+            solutions::audit(&m, order)?
+        };
+        if let Some(doc) = solution_audit {
+            let name = format!("audit/{}.solutions.md", m.name);
+            o.text(&name, doc);
+            audits += &format!(
+                "- [{} solutions]({name}): the printed periodic solution (eq. 8) against each variant's solution\n",
+                m.name
+            );
+        }
+        pb.inc(1);
+    }
+    let mut findings = String::new();
+    let mut figures = String::new();
+    let tables_md;
+    if !with_paper {
+        let why = format!(
+            "Not made: {} holds no `elliptic_pendulum.toml` (the paper's model 1).\n",
+            derivations.display()
+        );
+        tables_md = why.clone();
+        figures = why;
+    } else {
+        let m = Model::load(&model1).map_err(crate::derive::DeriveError::from)?;
+        pb.set_message("Tables 1-5");
+        let rows = tables::load_paper_rows(data)?;
+        let computed = tables::compute(&m, &rows)?;
+        o.text("tables.md", tables::markdown(&computed));
+        o.text("tables.csv", tables::csv(&computed));
+        tables_md = format!(
+            "[tables.md](tables.md), [tables.csv](tables.csv).\n\n{}\n",
+            tables::summary(&computed)
+        );
+        pb.inc(1);
+        for (k, case) in study::CASES.iter().enumerate() {
+            pb.set_message(format!("figure: case {}", k + 1));
+            let stem = format!("figures/case{}", k + 1);
+            let fig = study::case_figure(&m, case).map_err(|e| figure_error(&stem, e))?;
+            o.figure(&stem, &fig)?;
+            let gap = fig
+                .analytic
+                .iter()
+                .zip(&fig.numeric)
+                .map(|(a, n)| (a.1 - n.1).abs())
+                .fold(0.0, f64::max);
+            figures += &format!(
+                "### Case {} (Table {}: Ω = {}, ν = {}, μ = {})\n\n![case {}]({stem}.png)\n\nLargest gap between the series of eq. (6) and the exact equation over four periods: {gap:.1e}.\n\n",
+                k + 1,
+                case.table,
+                case.omega,
+                case.nu,
+                case.mu,
+                k + 1
+            );
+            pb.inc(1);
+        }
+        pb.set_message("figure: convergence");
+        let mus: Vec<f64> = (0..10).map(|k| 4.0 * 1.45f64.powi(k)).collect();
+        let conv = study::convergence(&m, 2.5, 0.8, &mus, 4)
+            .map_err(|e| figure_error("figures/convergence", e))?;
+        o.figure("figures/convergence", &conv)?;
+        let slopes: Vec<String> = conv
+            .lines
+            .iter()
+            .map(|(n, s, _)| format!("N = {n}: {s:.2}"))
+            .collect();
+        figures += &format!(
+            "### Convergence in μ\n\n![convergence](figures/convergence.png)\n\nSlopes of log(error) against log μ (expected −(N + 1)): {}.\n\n",
+            slopes.join(", ")
+        );
+        findings += &format!(
+            "- The series of the exact model-1 equation converges as the method says: the error of the series through μ⁻ᴺ against the periodic orbit falls with slopes {} (Ω = 2.5, ν = 0.8).\n",
+            slopes.join(", ")
+        );
+        pb.inc(1);
+        pb.set_message("figure: stability chart (all cores)");
+        let mu = 5.0;
+        let omegas: Vec<f64> = (0..100).map(|i| 0.05 + 0.025 * i as f64).collect();
+        let nus: Vec<f64> = (0..41).map(|j| 0.05 * j as f64).collect();
+        let chart = study::stability_grid(&m, mu, &omegas, &nus)
+            .map_err(|e| figure_error("figures/stability", e))?;
+        o.figure("figures/stability", &chart)?;
+        let t = tongues(&chart, 1.0);
+        // an interval of one grid cell is that cell's Ω
+        let list: Vec<String> = t
+            .iter()
+            .map(|(a, b)| {
+                if a == b {
+                    format!("{a:.3}")
+                } else {
+                    format!("{a:.3}–{b:.3}")
+                }
+            })
+            .collect();
+        let (filtered, failed) = chart.counts();
+        figures += &format!(
+            "### Stability chart\n\n![stability](figures/stability.png)\n\nAt μ = {mu}, ν = 1 the 2π-periodic orbit is unstable for Ω in {} (grid step 0.025). Of the {} cells, {filtered} hold an orbit far from rest (|y| > 10 μ, left out, light grey) and in {failed} shooting found no orbit (dark grey).\n\n",
+            list.join(", "),
+            chart.omega.len() * chart.nu.len()
+        );
+        findings += &format!(
+            "- Stability is not a property of the amplitude alone: at μ = {mu} the periodic orbit of the exact equation has Floquet multipliers outside the unit circle in parametric-resonance tongues (at ν = 1: Ω in {}), which the paper's phase diagrams cannot show.\n",
+            list.join(", ")
+        );
+        pb.inc(1);
+        findings += &format!(
+            "- Tables 1–5: {}\n",
+            tables::summary(&computed).lines().next().unwrap_or("")
+        );
+    }
+    pb.set_message("report.md");
+    let mut index = String::from(
+        "# pendula report\n\nRegenerated by `pendula reproduce` from the model files in `derivations/` and the printed tables in `data/paper_tables.csv`.\n\n## Findings\n\n",
+    );
+    index += &findings;
+    if !audits.is_empty() {
+        index += "- The printed equations against the derivation (details in the audit files):\n";
+        for l in audits.lines() {
+            index += &format!("  {l}\n");
+        }
+    }
+    if !tables_md.is_empty() {
+        index += &format!("\n## Tables 1–5\n\n{tables_md}");
+    }
+    if !figures.is_empty() {
+        index += &format!("\n## Figures\n\nSVG files next to each PNG.\n\n{figures}");
+    }
+    index += "\n## Derivations, solutions and LaTeX documents\n\n| model | variant | derivation | periodic solution | LaTeX |\n|---|---|---|---|---|\n";
+    index += &derivation_rows;
+    o.text("report.md", index);
+    pb.inc(1);
+    let n = o.files.len();
+    // fault injection for the tests: a pause between files widens the window
+    // in which a kill lands in the middle of writing
+    let pause = std::env::var("PENDULA_TEST_PAUSE_BETWEEN_WRITES_MS")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+        .map(std::time::Duration::from_millis);
+    for (p, c) in &o.files {
+        if let Some(d) = pause {
+            std::thread::sleep(d);
+        }
+        match c {
+            Content::Text(s) => write_atomic(p, s)?,
+            Content::Bytes(b) => write_atomic_bytes(p, b)?,
+        }
+    }
+    pb.finish_and_clear();
+    eprintln!(
+        "pendula: wrote {n} files under {} in {:.1} s",
+        out.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

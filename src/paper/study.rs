@@ -1,0 +1,243 @@
+//! Numerical studies behind the figures: the paper's five model-1 cases, the
+//! convergence of the series in μ, and a stability chart over (Ω, ν). The
+//! integrations run on the generated modules, the grid on all cores.
+
+use super::{PaperError, generated_module, model1_parameters};
+use crate::compile::system::Native;
+use crate::model::Model;
+use crate::numeric::NumericError;
+use crate::numeric::floquet::floquet;
+use crate::numeric::simulate::{Method, simulate};
+use crate::report::figures::{CaseFigure, ConvergenceFigure, StabilityCell, StabilityChart};
+use std::collections::HashMap;
+
+/// One of the paper's model-1 cases (its Tables 1–5).
+#[derive(Clone, Copy, Debug)]
+pub struct Case {
+    /// Table of the paper.
+    pub table: u32,
+    /// Ω.
+    pub omega: f64,
+    /// ν.
+    pub nu: f64,
+    /// μ.
+    pub mu: f64,
+}
+
+/// A representative row of each of Tables 1–5.
+pub const CASES: [Case; 5] = [
+    Case {
+        table: 1,
+        omega: 2.5,
+        nu: 0.0,
+        mu: 5000.0,
+    },
+    Case {
+        table: 2,
+        omega: 2.5,
+        nu: 1.0,
+        mu: 5000.0,
+    },
+    Case {
+        table: 3,
+        omega: 2.5,
+        nu: 1.5,
+        mu: 5000.0,
+    },
+    Case {
+        table: 4,
+        omega: 1.5,
+        nu: 0.5,
+        mu: 1250.0,
+    },
+    Case {
+        table: 5,
+        omega: 2.5,
+        nu: 0.5,
+        mu: 1250.0,
+    },
+];
+
+fn numeric(context: String) -> impl Fn(NumericError) -> PaperError {
+    move |source| PaperError::Numeric {
+        context: context.clone(),
+        source,
+    }
+}
+
+/// A case: the series of eq. (6) against DOP853 on the exact equation from the
+/// series' initial state, over four periods.
+pub fn case_figure(model: &Model, case: &Case) -> Result<CaseFigure, PaperError> {
+    let paper = generated_module(model, super::MODEL1_EQ6_VARIANT)?;
+    let exact = generated_module(model, &model.default_variant)?;
+    let params = model1_parameters(case.omega, case.nu, case.mu);
+    let fail = numeric(format!("Table {} case", case.table));
+    let p = paper.param_vector(&params).map_err(|e| fail(e.into()))?;
+    let (_, series) = paper
+        .solution
+        .ok_or_else(|| PaperError::NoGeneratedSolution {
+            variant: paper.variant.to_string(),
+        })?;
+    let t_end = 4.0 * std::f64::consts::TAU;
+    let n = 800;
+    let analytic: Vec<(f64, f64, f64)> = (0..=n)
+        .map(|k| {
+            let t = t_end * k as f64 / n as f64;
+            let mut o = [0.0; 2];
+            series(t, &p, &mut o);
+            (t, o[0], o[1])
+        })
+        .collect();
+    let mut sys = Native {
+        compiled: exact,
+        params: exact.param_vector(&params).map_err(|e| fail(e.into()))?,
+    };
+    let y0 = [analytic[0].1, analytic[0].2];
+    let numeric = simulate(&mut sys, &y0, t_end, Method::Dop853 { rtol: 1e-12 }, n)
+        .map_err(|e| fail(e.into()))?
+        .into_iter()
+        .map(|(t, y)| (t, y[0], y[1]))
+        .collect();
+    Ok(CaseFigure {
+        title: format!(
+            "Model 1, case of Table {}: Ω = {}, ν = {}, μ = {}",
+            case.table, case.omega, case.nu, case.mu
+        ),
+        analytic_label: "series of eq. (6) through μ^-3".into(),
+        numeric_label: "exact equation, DOP853 (rtol 1e-12)".into(),
+        analytic,
+        numeric,
+    })
+}
+
+/// Largest |series through μ^-N − periodic orbit| over τ, for N = 0..=max_order
+/// and each μ, at Ω and ν; the series from Symbolica's JIT (this thread), the
+/// orbit from the generated exact module. Returns the figure.
+pub fn convergence(
+    model: &Model,
+    omega: f64,
+    nu: f64,
+    mus: &[f64],
+    max_order: i64,
+) -> Result<ConvergenceFigure, PaperError> {
+    use crate::compile::evaluate::{Backend, Evaluator, solution};
+    let d = crate::derive::derive(model, &model.default_variant, max_order)?;
+    let sol = crate::solve::solve(&d.series, &d.quasilinear)?;
+    let exact = generated_module(model, &model.default_variant)?;
+    let mut evals = Vec::new();
+    for n in 0..=max_order {
+        let mut s = sol.clone();
+        for o in s.orders.iter_mut() {
+            o.truncate(n as usize + 1);
+        }
+        s.order = n;
+        let f = solution(&s, &d.scaled.parameters);
+        evals.push(
+            Evaluator::new(&f, &HashMap::new(), Backend::Jit)
+                .map_err(|e| numeric(format!("the series through order {n}"))(e.into()))?,
+        );
+    }
+    let mut lines: Vec<crate::report::figures::ConvergenceLine> =
+        (0..=max_order).map(|n| (n, 0.0, Vec::new())).collect();
+    let tau = std::f64::consts::TAU;
+    for &mu in mus {
+        let params = model1_parameters(omega, nu, mu);
+        sol.check_parameters(&params)?;
+        let fail = numeric(format!("mu = {mu}"));
+        let pv: Vec<f64> = d.scaled.parameters.iter().map(|p| params[p]).collect();
+        let mut sys = Native {
+            compiled: exact,
+            params: exact.param_vector(&params).map_err(|e| fail(e.into()))?,
+        };
+        let mut guess = [0.0; 2];
+        evals[max_order as usize].call(0.0, &[], &pv, &mut guess);
+        let (y0, _) = crate::numeric::floquet::periodic_orbit(&mut sys, tau, &guess)
+            .map_err(|e| fail(e.into()))?;
+        let grid = 64;
+        let orbit = simulate(&mut sys, &y0, tau, Method::Dop853 { rtol: 1e-13 }, grid)
+            .map_err(|e| fail(e.into()))?;
+        for (n, ev) in evals.iter_mut().enumerate() {
+            let mut gap: f64 = 0.0;
+            for (t, y) in &orbit {
+                let mut q = [0.0; 2];
+                ev.call(*t, &[], &pv, &mut q);
+                gap = gap.max((q[0] - y[0]).abs());
+            }
+            lines[n].2.push((mu, gap));
+        }
+    }
+    // least-squares slope of log(error) against log(μ), above the integrator's floor
+    for l in lines.iter_mut() {
+        let pts: Vec<(f64, f64)> =
+            l.2.iter()
+                .filter(|p| p.1 > 1e-11)
+                .map(|p| (p.0.ln(), p.1.ln()))
+                .collect();
+        let m = pts.len() as f64;
+        if m >= 2.0 {
+            let (sx, sy) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+            let (mx, my) = (sx / m, sy / m);
+            let (num, den) = pts.iter().fold((0.0, 0.0), |a, p| {
+                (a.0 + (p.0 - mx) * (p.1 - my), a.1 + (p.0 - mx).powi(2))
+            });
+            l.1 = num / den;
+        }
+    }
+    Ok(ConvergenceFigure {
+        title: format!(
+            "Model 1, exact equation: error of the series through μ^-N (Ω = {omega}, ν = {nu})"
+        ),
+        lines,
+    })
+}
+
+/// The largest Floquet modulus of the 2π-periodic orbit of the exact model-1
+/// equation on an (Ω, ν) grid at μ, computed on all cores through the
+/// generated module (the cells do not depend on the number of threads).
+pub fn stability_grid(
+    model: &Model,
+    mu: f64,
+    omegas: &[f64],
+    nus: &[f64],
+) -> Result<StabilityChart, PaperError> {
+    let exact = generated_module(model, &model.default_variant)?;
+    let cells: Vec<(usize, usize)> = (0..nus.len())
+        .flat_map(|j| (0..omegas.len()).map(move |i| (i, j)))
+        .collect();
+    let results = crate::numeric::parallel_map(&cells, |&(i, j)| {
+        let (om, nu) = (omegas[i], nus[j]);
+        let params = model1_parameters(om, nu, mu);
+        let v = match exact.param_vector(&params) {
+            Err(_) => StabilityCell::Failed,
+            Ok(p) => {
+                let mut sys = Native {
+                    compiled: exact,
+                    params: p,
+                };
+                // leading order φ₀ = sin τ/(Ω² − 1) as the guess
+                let guess = [0.0, 1.0 / (om * om - 1.0)];
+                match floquet(&mut sys, std::f64::consts::TAU, &guess) {
+                    Err(_) => StabilityCell::Failed,
+                    Ok(o) if o.initial.iter().all(|x| x.abs() < 10.0 * mu) => {
+                        StabilityCell::Modulus(o.largest())
+                    }
+                    Ok(_) => StabilityCell::Filtered,
+                }
+            }
+        };
+        (i, j, v)
+    });
+    let mut values = vec![vec![StabilityCell::Failed; omegas.len()]; nus.len()];
+    for (i, j, v) in results {
+        values[j][i] = v;
+    }
+    Ok(StabilityChart {
+        title: format!(
+            "Model 1, exact equation, μ = {mu}: largest Floquet modulus of the 2π-periodic orbit"
+        ),
+        omega: omegas.to_vec(),
+        nu: nus.to_vec(),
+        values,
+        filtered_means: "orbit far from rest (|y| > 10 μ), left out".into(),
+    })
+}

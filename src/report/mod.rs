@@ -1,0 +1,349 @@
+//! Documents of a derivation: plain text, LaTeX and JSON (schema in the README).
+
+pub mod check;
+pub mod figures;
+pub mod solution;
+pub mod stability;
+pub mod trajectory;
+
+use crate::derive::Derivation;
+use crate::symbolic::names::{acceleration, velocity};
+use crate::symbolic::{Printer, Style, latex_name};
+use serde::Serialize;
+use symbolica::atom::{Atom, AtomCore};
+
+/// Output formats of `derive`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Plain text.
+    Text,
+    /// LaTeX (amsmath `align*`).
+    Latex,
+    /// JSON.
+    Json,
+}
+
+fn printers(d: &Derivation) -> (Printer, Printer) {
+    let m = &d.model;
+    let physical = Printer::new(
+        m.coordinates
+            .iter()
+            .flat_map(|q| [q.clone(), velocity(q), acceleration(q)]),
+    );
+    let s = &d.scaled;
+    let scaled = Printer::new(
+        s.coordinates
+            .iter()
+            .flat_map(|q| [q.clone(), velocity(q), acceleration(q)]),
+    );
+    (physical, scaled)
+}
+
+fn mu_power(mu: &str, k: i64, style: Style) -> String {
+    match (style, k) {
+        (_, 0) => String::new(),
+        (Style::Plain | Style::Rust, -1) => mu.to_string(),
+        (Style::Plain | Style::Rust, k) => format!("{mu}^{}", -k),
+        (Style::Latex, -1) => latex_name(mu),
+        (Style::Latex, k) => format!("{}^{{{}}}", latex_name(mu), -k),
+    }
+}
+
+/// `Σₖ μ⁻ᵏ cₖ` as text, each coefficient in parentheses when it is a sum.
+pub fn series_text(p: &Printer, mu: &str, terms: &[(i64, Atom)], style: Style) -> String {
+    if terms.is_empty() {
+        return "0".into();
+    }
+    let mut out = String::new();
+    for (i, (k, c)) in terms.iter().enumerate() {
+        let body = p.print(c, style);
+        let single = !body[1..].contains(" + ") && !body[1..].contains(" - ");
+        let (neg, body) = match body.strip_prefix('-') {
+            // a single term, or a bare O(1) sum, carries its sign into the separator
+            Some(b) if single || *k == 0 => (true, b.to_string()),
+            _ => (false, body.clone()),
+        };
+        let sep = match (i, neg) {
+            (0, true) => "-".to_string(),
+            (0, false) => String::new(),
+            (_, true) => " - ".into(),
+            (_, false) => " + ".into(),
+        };
+        let pw = mu_power(mu, *k, style);
+        // a leading rational coefficient goes before the power of μ
+        let (coef, body) = match (single, style) {
+            (true, Style::Plain) if body.starts_with(|c: char| c.is_ascii_digit()) => {
+                match body.split_once('*') {
+                    Some((c, rest)) => (format!("{c}*"), rest.to_string()),
+                    None => (String::new(), body),
+                }
+            }
+            (true, Style::Latex)
+                if body.starts_with("\\frac{")
+                    && body[6..].starts_with(|c: char| c.is_ascii_digit()) =>
+            {
+                match body.split_once("} ") {
+                    Some((c, rest)) if c.matches('{').count() == 2 => {
+                        (format!("{c}}} "), rest.to_string())
+                    }
+                    _ => (String::new(), body),
+                }
+            }
+            _ => (String::new(), body),
+        };
+        let term = match (style, pw.is_empty(), single) {
+            (_, true, _) => format!("{coef}{body}"),
+            (Style::Plain | Style::Rust, false, true) => format!("{coef}{pw}*{body}"),
+            (Style::Plain | Style::Rust, false, false) => format!("{pw}*({body})"),
+            (Style::Latex, false, true) => format!("{coef}{pw} {body}"),
+            (Style::Latex, false, false) => format!("{pw} \\left({body}\\right)"),
+        };
+        out.push_str(&sep);
+        out.push_str(&term);
+    }
+    out
+}
+
+/// The left-hand side qᵢ'' − Σⱼ Kᵢⱼ qⱼ of the quasilinear form, acceleration first.
+fn lhs(d: &Derivation, p: &Printer, i: usize, style: Style) -> String {
+    let s = &d.scaled;
+    let restoring = s
+        .coordinates
+        .iter()
+        .zip(&d.quasilinear.stiffness[i])
+        .fold(Atom::num(0), |acc, (q, k)| {
+            acc - k * crate::symbolic::var(q)
+        })
+        .expand();
+    let a = match style {
+        Style::Plain | Style::Rust => acceleration(&s.coordinates[i]),
+        Style::Latex => latex_name(&acceleration(&s.coordinates[i])),
+    };
+    if restoring.is_zero() {
+        return a;
+    }
+    let rest = p.print(&restoring, style);
+    match rest.strip_prefix('-') {
+        Some(r) => format!("{a} - {r}"),
+        None => format!("{a} + {rest}"),
+    }
+}
+
+/// The whole derivation as plain text.
+pub fn text(d: &Derivation) -> String {
+    let m = &d.model;
+    let s = &d.scaled;
+    let (pp, sp) = printers(d);
+    let mut o = String::new();
+    o += &format!(
+        "# {} — variant {}, order {}\n\n{}\n\n",
+        m.name, d.variant, d.order, m.description
+    );
+    if let Some(v) = m.variants.get(&d.variant) {
+        o += &format!("variant: {}\n", v.description);
+    }
+    o += &format!(
+        "physical: time {}, coordinates {}, parameters {}\n",
+        m.time,
+        m.coordinates.join(", "),
+        m.parameters.join(", ")
+    );
+    let subs: Vec<String> = m
+        .scaling
+        .substitute
+        .iter()
+        .map(|(k, v)| format!("{k} = {}", v.text))
+        .collect();
+    let coords: Vec<String> = m
+        .scaling
+        .coordinates
+        .iter()
+        .map(|(o, _, e)| format!("{o} = {}", e.text))
+        .collect();
+    o += &format!(
+        "scaling: {} = ({})*{}; {}; {}; large parameter {}\n\n",
+        s.time,
+        m.scaling.time_factor.text,
+        m.time,
+        coords.join(", "),
+        subs.join(", "),
+        s.large_parameter
+    );
+    o += &format!(
+        "Lagrangian:\n  T = {}\n  V = {}\n\n",
+        pp.print(&d.lagrangian.kinetic, Style::Plain),
+        pp.print(&d.lagrangian.potential, Style::Plain)
+    );
+    o += "Equations of motion M q_tt = f (physical variables):\n";
+    for (i, qi) in m.coordinates.iter().enumerate() {
+        for (j, qj) in m.coordinates.iter().enumerate() {
+            o += &format!(
+                "  M[{qi},{qj}] = {}\n",
+                pp.print(&d.equations.mass_matrix[i][j], Style::Plain)
+            );
+        }
+    }
+    for (i, qi) in m.coordinates.iter().enumerate() {
+        o += &format!(
+            "  f[{qi}] = {}\n",
+            pp.print(&d.equations.forcing[i], Style::Plain)
+        );
+    }
+    o += "\nExact accelerations (scaled variables):\n";
+    for (q, a) in s.coordinates.iter().zip(&s.accelerations) {
+        o += &format!("  {} = {}\n", acceleration(q), sp.print(a, Style::Plain));
+    }
+    let upto = d.series_order();
+    o += &format!(
+        "\nQuasilinear form through {}^-{upto}:\n",
+        s.large_parameter
+    );
+    for i in 0..s.coordinates.len() {
+        o += &format!(
+            "  {} = {} + O({}^-{})\n",
+            lhs(d, &sp, i, Style::Plain),
+            series_text(
+                &sp,
+                &s.large_parameter,
+                &d.quasilinear.forcing[i],
+                Style::Plain
+            ),
+            s.large_parameter,
+            upto + 1
+        );
+    }
+    o
+}
+
+/// The derivation as a LaTeX fragment (needs amsmath).
+pub fn latex(d: &Derivation) -> String {
+    let m = &d.model;
+    let s = &d.scaled;
+    let (pp, sp) = printers(d);
+    let mut o = String::new();
+    o += &format!(
+        "% {} — variant {}, order {} (generated by pendula)\n",
+        m.name, d.variant, d.order
+    );
+    o += "\\begin{align*}\n";
+    o += &format!(
+        "T &= {} \\\\\n",
+        pp.print(&d.lagrangian.kinetic, Style::Latex)
+    );
+    o += &format!(
+        "V &= {} \\\\\n",
+        pp.print(&d.lagrangian.potential, Style::Latex)
+    );
+    for (q, a) in s.coordinates.iter().zip(&s.accelerations) {
+        o += &format!(
+            "{} &= {} \\\\\n",
+            latex_name(&acceleration(q)),
+            sp.print(a, Style::Latex)
+        );
+    }
+    let upto = d.series_order();
+    let n = s.coordinates.len();
+    for i in 0..n {
+        o += &format!(
+            "{} &= {} + O\\left({}^{{-{}}}\\right){}\n",
+            lhs(d, &sp, i, Style::Latex),
+            series_text(
+                &sp,
+                &s.large_parameter,
+                &d.quasilinear.forcing[i],
+                Style::Latex
+            ),
+            latex_name(&s.large_parameter),
+            upto + 1,
+            if i + 1 < n { " \\\\" } else { "" }
+        );
+    }
+    o += "\\end{align*}\n";
+    o
+}
+
+/// One term μ⁻ᵏ expr of a series.
+#[derive(Clone, Debug, Serialize)]
+pub struct TermJson {
+    /// k.
+    pub order: i64,
+    /// The coefficient in model-file syntax.
+    pub expr: String,
+}
+
+/// The acceleration of one scaled coordinate.
+#[derive(Clone, Debug, Serialize)]
+pub struct AccelerationJson {
+    /// The scaled coordinate q.
+    pub coordinate: String,
+    /// q'' of the exact scaled equations, in model-file syntax.
+    pub exact: String,
+    /// q'' = Σₖ μ⁻ᵏ exprₖ through the derived order.
+    pub series: Vec<TermJson>,
+}
+
+/// The document of `pendula derive --format json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct DerivationJson {
+    /// Model name.
+    pub model: String,
+    /// The variant's name.
+    pub variant: String,
+    /// Requested order of the series.
+    pub order: i64,
+    /// The scaled time.
+    pub time: String,
+    /// The large parameter μ.
+    pub large_parameter: String,
+    /// Parameters of the scaled equations.
+    pub parameters: Vec<String>,
+    /// Scaled coordinates.
+    pub coordinates: Vec<String>,
+    /// One entry per coordinate.
+    pub accelerations: Vec<AccelerationJson>,
+}
+
+/// The derivation as JSON: `q_tt = Σ_k μ^-k expr_k` (schema: [`DerivationJson`]).
+pub fn json(d: &Derivation) -> DerivationJson {
+    let s = &d.scaled;
+    let (_, sp) = printers(d);
+    DerivationJson {
+        model: d.model.name.clone(),
+        variant: d.variant.clone(),
+        order: d.order,
+        time: s.time.clone(),
+        large_parameter: s.large_parameter.clone(),
+        parameters: s.parameters.clone(),
+        coordinates: s.coordinates.clone(),
+        accelerations: s
+            .coordinates
+            .iter()
+            .enumerate()
+            .map(|(i, q)| AccelerationJson {
+                coordinate: q.clone(),
+                exact: sp.print(&s.accelerations[i], Style::Plain),
+                series: d.series.series[i]
+                    .iter()
+                    .map(|(k, c)| TermJson {
+                        order: *k,
+                        expr: sp.print(c, Style::Plain),
+                    })
+                    .collect(),
+            })
+            .collect(),
+    }
+}
+
+/// Pretty JSON of a document, with a final newline.
+pub fn json_text<T: Serialize>(doc: &T) -> String {
+    serde_json::to_string_pretty(doc).expect("documents serialize") + "\n"
+}
+
+/// Render in a format.
+pub fn render(d: &Derivation, f: Format) -> String {
+    match f {
+        Format::Text => text(d),
+        Format::Latex => latex(d),
+        Format::Json => json_text(&json(d)),
+    }
+}

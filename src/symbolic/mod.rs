@@ -1,0 +1,282 @@
+//! Glue to Symbolica: atoms from model expressions, symbol sets, numeric
+//! evaluation, and a canonical printer (plain text and LaTeX).
+//!
+//! Symbolica orders terms by the order in which symbols were first registered
+//! in the process. Everything printed by pendula goes through [`Printer`],
+//! which sorts terms and factors by keys of its own, so output is the same
+//! whatever ran before in the process.
+
+pub mod names;
+mod print;
+pub mod session;
+
+pub use print::{Printer, Style, f64_literal, latex_name, non_finite_number};
+
+use crate::expr::{self, Expr};
+use std::collections::{BTreeSet, HashMap};
+use symbolica::atom::{Atom, AtomCore, AtomView, Symbol};
+
+/// The Symbolica symbol of a pendula name.
+pub fn sym(name: &str) -> Symbol {
+    crate::symbolic::session::ensure();
+    symbolica::symbol!(name)
+}
+
+/// The atom of a single variable.
+pub fn var(name: &str) -> Atom {
+    Atom::var(sym(name))
+}
+
+/// Parse text in Symbolica's input syntax (our plain syntax is a subset).
+pub fn parse(text: &str) -> Atom {
+    crate::symbolic::session::ensure();
+    symbolica::parse!(text)
+}
+
+/// The atom of a model expression.
+pub fn atom(e: &Expr) -> Atom {
+    parse(&e.to_string())
+}
+
+/// Strip the namespace Symbolica prefixes to a symbol name.
+pub fn plain_name(full: &str) -> &str {
+    full.rsplit("::").next().unwrap_or(full)
+}
+
+/// The pendula name of a Symbolica symbol.
+pub fn name_of(s: Symbol) -> String {
+    plain_name(s.get_name()).to_string()
+}
+
+/// The dynamic symbols of the scaled equations as atoms, each coordinate
+/// followed by its velocity ([`names::interleaved_state`]): the variables of
+/// monomials in normal forms and comparisons.
+pub fn dynamic_symbols(coordinates: &[String]) -> Vec<Atom> {
+    names::interleaved_state(coordinates)
+        .iter()
+        .map(|n| var(n))
+        .collect()
+}
+
+/// Replace a symbol by an expression everywhere.
+pub fn subs(a: &Atom, name: &str, by: &Atom) -> Atom {
+    a.replace(var(name)).with(by.clone())
+}
+
+/// ∂a/∂name.
+pub fn diff(a: &Atom, name: &str) -> Atom {
+    a.derivative(sym(name))
+}
+
+/// The set of symbol names in an atom.
+pub fn symbols(a: &Atom) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    collect(a.as_view(), &mut out);
+    out
+}
+
+fn collect(v: AtomView<'_>, out: &mut BTreeSet<String>) {
+    match v {
+        AtomView::Num(_) => {}
+        AtomView::Var(x) => {
+            out.insert(name_of(x.get_symbol()));
+        }
+        AtomView::Fun(f) => f.iter().for_each(|a| collect(a, out)),
+        AtomView::Pow(p) => {
+            let (b, e) = p.get_base_exp();
+            collect(b, out);
+            collect(e, out);
+        }
+        AtomView::Mul(m) => m.iter().for_each(|a| collect(a, out)),
+        AtomView::Add(s) => s.iter().for_each(|a| collect(a, out)),
+    }
+}
+
+/// The distinct function calls in `a` whose arguments contain the symbol `name`
+/// (e.g. `sin(tau)`, `cos(2*tau)` for the time), in a deterministic order.
+pub fn calls_of(a: &Atom, name: &str) -> Vec<Atom> {
+    fn walk(v: AtomView<'_>, name: &str, out: &mut Vec<Atom>) {
+        match v {
+            AtomView::Fun(f) => {
+                let owned = v.to_owned();
+                if symbols(&owned).contains(name) && !out.contains(&owned) {
+                    out.push(owned);
+                }
+                f.iter().for_each(|x| walk(x, name, out));
+            }
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                walk(b, name, out);
+                walk(e, name, out);
+            }
+            AtomView::Mul(m) => m.iter().for_each(|x| walk(x, name, out)),
+            AtomView::Add(m) => m.iter().for_each(|x| walk(x, name, out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(a.as_view(), name, &mut out);
+    out.sort_by_key(|x| x.to_string());
+    out
+}
+
+/// Whether `a` divides by an expression that vanishes at the point `env`
+/// (a power with a negative exponent whose base evaluates to 0 there): then
+/// substituting that point is singular. Evaluated in floating point.
+pub fn divides_by_zero_at(a: &Atom, env: &HashMap<String, f64>) -> bool {
+    fn walk(v: AtomView<'_>, env: &HashMap<String, f64>) -> bool {
+        match v {
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                let negative = rational(e).is_none_or(|r| num_traits::Signed::is_negative(&r));
+                let vanishes = eval_view(b, env).map_or(true, |x| x.abs() < 1e-12);
+                (negative && vanishes) || walk(b, env) || walk(e, env)
+            }
+            AtomView::Fun(f) => f.iter().any(|x| walk(x, env)),
+            AtomView::Mul(m) => m.iter().any(|x| walk(x, env)),
+            AtomView::Add(m) => m.iter().any(|x| walk(x, env)),
+            _ => false,
+        }
+    }
+    walk(a.as_view(), env)
+}
+
+/// The first divisor of `a` (the base of a negative power) that depends on
+/// the symbols of `values` only and vanishes there: substituting those values
+/// would divide by zero (and make Symbolica warn on standard output), so
+/// callers check first.
+pub fn zero_divisor_at(a: &Atom, values: &HashMap<String, f64>) -> Option<Atom> {
+    fn walk(v: AtomView<'_>, values: &HashMap<String, f64>) -> Option<Atom> {
+        match v {
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                let negative = rational(e).is_some_and(|r| num_traits::Signed::is_negative(&r));
+                let base = b.to_owned();
+                let known = symbols(&base).iter().all(|s| values.contains_key(s));
+                if negative && known && eval_view(b, values).is_ok_and(|x| x == 0.0) {
+                    return Some(base);
+                }
+                walk(b, values).or_else(|| walk(e, values))
+            }
+            AtomView::Fun(f) => f.iter().find_map(|x| walk(x, values)),
+            AtomView::Mul(m) => m.iter().find_map(|x| walk(x, values)),
+            AtomView::Add(m) => m.iter().find_map(|x| walk(x, values)),
+            _ => None,
+        }
+    }
+    walk(a.as_view(), values)
+}
+
+/// The exact value of a numeric atom as a rational, when it is one.
+pub fn rational(v: AtomView<'_>) -> Option<num_rational::BigRational> {
+    let AtomView::Num(_) = v else { return None };
+    let s = v.to_string();
+    match expr::parse(&s).ok()?.kind {
+        expr::ExprKind::Number(r) => Some(r),
+        expr::ExprKind::Neg(inner) => match inner.kind {
+            expr::ExprKind::Number(r) => Some(-r),
+            _ => None,
+        },
+        expr::ExprKind::Binary(expr::BinOp::Div, a, b) => {
+            let num = |e: &Expr| match &e.kind {
+                expr::ExprKind::Number(r) => Some(r.clone()),
+                expr::ExprKind::Neg(i) => match &i.kind {
+                    expr::ExprKind::Number(r) => Some(-r.clone()),
+                    _ => None,
+                },
+                _ => None,
+            };
+            Some(num(&a)? / num(&b)?)
+        }
+        _ => None,
+    }
+}
+
+/// Numeric value of an atom (tree walk, `f64`).
+pub fn eval(a: &Atom, env: &HashMap<String, f64>) -> Result<f64, expr::EvalError> {
+    eval_view(a.as_view(), env)
+}
+
+/// The scale of an atom's value for rounding-error tolerances: the tree walk
+/// with every sum replaced by the sum of its terms' absolute values.
+pub fn magnitude(a: &Atom, env: &HashMap<String, f64>) -> Result<f64, expr::EvalError> {
+    fn go(v: AtomView<'_>, env: &HashMap<String, f64>) -> Result<f64, expr::EvalError> {
+        Ok(match v {
+            AtomView::Add(s) => s.iter().map(|t| go(t, env)).sum::<Result<f64, _>>()?,
+            AtomView::Mul(m) => m.iter().map(|t| go(t, env)).product::<Result<f64, _>>()?,
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                let e = eval_view(e, env)?;
+                if e > 0.0 {
+                    go(b, env)?.powf(e)
+                } else {
+                    eval_view(b, env)?.abs().powf(e)
+                }
+            }
+            _ => eval_view(v, env)?.abs(),
+        })
+    }
+    go(a.as_view(), env)
+}
+
+fn eval_view(v: AtomView<'_>, env: &HashMap<String, f64>) -> Result<f64, expr::EvalError> {
+    use num_traits::ToPrimitive;
+    Ok(match v {
+        AtomView::Num(_) => rational(v)
+            .and_then(|r| r.to_f64())
+            .ok_or_else(|| expr::EvalError::NotRational(v.to_string()))?,
+        AtomView::Var(x) => {
+            let n = name_of(x.get_symbol());
+            let n = n.as_str();
+            match env.get(n) {
+                Some(x) => *x,
+                None if n == "pi" || n == "𝜋" => std::f64::consts::PI,
+                None => return Err(expr::EvalError::Unbound(n.to_string())),
+            }
+        }
+        AtomView::Fun(f) => {
+            let name = name_of(f.get_symbol());
+            let args: Vec<f64> = f
+                .iter()
+                .map(|a| eval_view(a, env))
+                .collect::<Result<_, _>>()?;
+            let [x] = args.as_slice() else {
+                return Err(expr::EvalError::Arity {
+                    name,
+                    arity: args.len(),
+                });
+            };
+            expr::apply_function(&name, *x)
+        }
+        AtomView::Pow(p) => {
+            let (b, e) = p.get_base_exp();
+            expr::pow_f64(eval_view(b, env)?, eval_view(e, env)?)
+        }
+        AtomView::Mul(m) => m
+            .iter()
+            .map(|a| eval_view(a, env))
+            .product::<Result<f64, _>>()?,
+        AtomView::Add(s) => s
+            .iter()
+            .map(|a| eval_view(a, env))
+            .sum::<Result<f64, _>>()?,
+    })
+}
+
+/// Reduce polynomials in sin and cos of one argument to degree ≤ 1 in sin:
+/// sin(x)^n → sin(x)^(n mod 2) (1 − cos(x)²)^(n div 2), then expand.
+/// This is an identity, so the result is equal to `a`; it removes
+/// `sin² + cos²` from kinetic energies.
+pub fn trig_normal(a: &Atom) -> Atom {
+    let mut out = a.expand();
+    for n in (2..=12).rev() {
+        let pat = parse(&format!("sin(pendula_x_)^{n}"));
+        let rhs = parse(&format!(
+            "sin(pendula_x_)^{}*(1-cos(pendula_x_)^2)^{}",
+            n % 2,
+            n / 2
+        ));
+        out = out.replace(pat).with(rhs);
+    }
+    out.expand()
+}
