@@ -5,7 +5,7 @@
 //! Run with `cargo bench --bench evaluate` (one Symbolica process at a time).
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 
-#[path = "../tests/hand_written.rs"]
+#[path = "../tests/common/hand_written.rs"]
 mod hand_written;
 
 use criterion::{Criterion, black_box, criterion_group, criterion_main};

@@ -466,6 +466,15 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
         ],
         "unexpected argument '--bogus' found",
     ),
+    (
+        &[
+            "stability",
+            "derivations/simple_pendulum.toml",
+            "--out",
+            "OUT",
+        ],
+        "missing required arguments: --set <SET>",
+    ),
 ];
 
 #[test]

@@ -187,7 +187,7 @@ pub enum Command {
     },
     /// Run the model file's checks and the Euler–Lagrange check.
     #[command(
-        about = "Run the model file's [[checks]] and the Euler-Lagrange check; a verdict per check."
+        about = "Run the model file's [[checks]] and the Euler-Lagrange check; a verdict per check"
     )]
     Check {
         /// Model file (derivations/*.toml).

@@ -45,6 +45,12 @@ fn exit_on_clap_error(e: clap::Error) -> ! {
     let line = match (e.kind(), option, std::error::Error::source(&e)) {
         // a value parser of ours: its own message after the option's name
         (ErrorKind::ValueValidation, Some(o), Some(why)) => format!("{o}: {why}"),
+        (ErrorKind::MissingRequiredArgument, _, _) => match e.get(ContextKind::InvalidArg) {
+            Some(ContextValue::Strings(names)) => {
+                format!("missing required arguments: {}", names.join(", "))
+            }
+            _ => "missing required arguments".to_string(),
+        },
         _ => {
             let text = e.render().to_string();
             let first = text.lines().next().unwrap_or("invalid arguments");

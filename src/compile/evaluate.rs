@@ -113,6 +113,23 @@ pub fn first_order(d: &Derivation, truncate: Option<i64>) -> Formulas {
 
 use crate::symbolic::names::state_names;
 
+/// The values of `names` from a name → value map, in the order of `names`;
+/// the first name without a value is an error.
+pub fn values_in_order<S: AsRef<str>>(
+    names: &[S],
+    values: &HashMap<String, f64>,
+) -> Result<Vec<f64>, EvaluateError> {
+    names
+        .iter()
+        .map(|p| {
+            values
+                .get(p.as_ref())
+                .copied()
+                .ok_or_else(|| EvaluateError::MissingParameter(p.as_ref().to_string()))
+        })
+        .collect()
+}
+
 /// The Jacobian ∂fᵢ/∂yⱼ of a first-order system, row-major.
 pub fn jacobian(f: &Formulas) -> Formulas {
     let exprs = f

@@ -22,14 +22,7 @@ impl Compiled {
         &self,
         values: &std::collections::HashMap<String, f64>,
     ) -> Result<Vec<f64>, crate::compile::evaluate::EvaluateError> {
-        self.params
-            .iter()
-            .map(|p| {
-                values.get(*p).copied().ok_or_else(|| {
-                    crate::compile::evaluate::EvaluateError::MissingParameter(p.to_string())
-                })
-            })
-            .collect()
+        crate::compile::evaluate::values_in_order(self.params, values)
     }
 }
 

@@ -114,15 +114,8 @@ pub fn system_for(
         return Ok(Box::new(n?));
     }
     let f = first_order(d, truncate);
-    let missing: Vec<&String> = f
-        .params
-        .iter()
-        .filter(|p| !params.contains_key(*p))
-        .collect();
-    if let Some(p) = missing.first() {
-        return Err(EvaluateError::MissingParameter(p.to_string()));
-    }
-    let fixed: HashMap<String, f64> = f.params.iter().map(|p| (p.clone(), params[p])).collect();
+    let values = crate::compile::evaluate::values_in_order(&f.params, params)?;
+    let fixed: HashMap<String, f64> = f.params.iter().cloned().zip(values).collect();
     Ok(Box::new(Jit {
         n: f.state.len(),
         rhs: Evaluator::new(&f, &fixed, Backend::Jit)?,

@@ -452,12 +452,10 @@ pub fn text(cmp: &[Comparison]) -> String {
         }
         o += "| order | term | derived | printed |\n|---|---|---|---|\n";
         for d in &c.differences {
+            // the order as the power of μ it multiplies: μ^0, μ^-3
             o += &format!(
-                "| {} | `{}` | {} | {} |\n",
-                mu_power(d.order),
-                d.term,
-                d.derived,
-                d.printed
+                "| μ^{} | `{}` | {} | {} |\n",
+                -d.order, d.term, d.derived, d.printed
             );
         }
     }
@@ -496,9 +494,4 @@ pub fn json(cmp: &[Comparison]) -> Vec<ComparisonJson<'_>> {
             differences: &c.differences,
         })
         .collect()
-}
-
-/// `μ^-k` for display (`μ^0`, `μ^-3`, `μ^2`).
-fn mu_power(k: i64) -> String {
-    format!("μ^{}", -k)
 }

@@ -49,6 +49,11 @@ fn figure_error(stem: &str, e: PaperError) -> PaperError {
     }
 }
 
+/// A figure's section of the report: heading, the PNG, what it shows.
+fn figure_paragraph(heading: &str, alt: &str, stem: &str, text: &str) -> String {
+    format!("### {heading}\n\n![{alt}]({stem}.png)\n\n{text}\n\n")
+}
+
 /// Ω intervals where the row of the chart nearest ν is unstable.
 fn tongues(chart: &StabilityChart, nu: f64) -> Vec<(f64, f64)> {
     let j = (0..chart.nu.len())
@@ -109,6 +114,8 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
         root: out.to_path_buf(),
     };
     let mut derivation_rows = String::new();
+    // model 1's solutions, kept for the tables when derived at their order
+    let mut model1_solutions: Option<Vec<crate::solve::PeriodicSolution>> = None;
     let mut audits = String::new();
     for path in &models {
         let m = Model::load(path).map_err(crate::derive::DeriveError::from)?;
@@ -163,6 +170,21 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
             o.text(&name, equations::text(&cmp));
             audits += &format!("- [{}]({name}): {}\n", m.name, equations::summary(&cmp));
         }
+        if *path == model1 && top == crate::export::BUNDLED_ORDER {
+            let wanted = tables::variants(&m);
+            let found: Vec<_> = wanted
+                .iter()
+                .filter_map(|v| {
+                    all.iter()
+                        .zip(&solved)
+                        .find(|(d, _)| d.variant == *v)
+                        .and_then(|(_, s)| s.as_ref().ok().cloned())
+                })
+                .collect();
+            if found.len() == wanted.len() {
+                model1_solutions = Some(found);
+            }
+        }
         let printed = solutions::load_solutions_for(&m)?;
         let solution_audit = if printed.is_empty() {
             None
@@ -200,7 +222,10 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
         let m = Model::load(&model1).map_err(crate::derive::DeriveError::from)?;
         pb.set_message("Tables 1-5");
         let rows = tables::load_paper_rows(data)?;
-        let computed = tables::compute(&m, &rows)?;
+        let computed = match &model1_solutions {
+            Some(sols) => tables::compute_with(&m, sols, &rows)?,
+            None => tables::compute(&m, &rows)?,
+        };
         o.text("tables.md", tables::markdown(&computed));
         o.text("tables.csv", tables::csv(&computed));
         tables_md = format!(
@@ -219,14 +244,20 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
                 .zip(&fig.numeric)
                 .map(|(a, n)| (a.1 - n.1).abs())
                 .fold(0.0, f64::max);
-            figures += &format!(
-                "### Case {} (Table {}: Ω = {}, ν = {}, μ = {})\n\n![case {}]({stem}.png)\n\nLargest gap between the series of eq. (6) and the exact equation over four periods: {gap:.1e}.\n\n",
-                k + 1,
-                case.table,
-                case.omega,
-                case.nu,
-                case.mu,
-                k + 1
+            figures += &figure_paragraph(
+                &format!(
+                    "Case {} (Table {}: Ω = {}, ν = {}, μ = {})",
+                    k + 1,
+                    case.table,
+                    case.omega,
+                    case.nu,
+                    case.mu
+                ),
+                &format!("case {}", k + 1),
+                &stem,
+                &format!(
+                    "Largest gap between the series of eq. (6) and the exact equation over four periods: {gap:.1e}."
+                ),
             );
             pb.inc(1);
         }
@@ -240,9 +271,14 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
             .iter()
             .map(|(n, s, _)| format!("N = {n}: {s:.2}"))
             .collect();
-        figures += &format!(
-            "### Convergence in μ\n\n![convergence](figures/convergence.png)\n\nSlopes of log(error) against log μ (expected −(N + 1)): {}.\n\n",
-            slopes.join(", ")
+        figures += &figure_paragraph(
+            "Convergence in μ",
+            "convergence",
+            "figures/convergence",
+            &format!(
+                "Slopes of log(error) against log μ (expected −(N + 1)): {}.",
+                slopes.join(", ")
+            ),
         );
         findings += &format!(
             "- The series of the exact model-1 equation converges as the method says: the error of the series through μ⁻ᴺ against the periodic orbit falls with slopes {} (Ω = 2.5, ν = 0.8).\n",
@@ -269,10 +305,15 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
             })
             .collect();
         let (filtered, failed) = chart.counts();
-        figures += &format!(
-            "### Stability chart\n\n![stability](figures/stability.png)\n\nAt μ = {mu}, ν = 1 the 2π-periodic orbit is unstable for Ω in {} (grid step 0.025). Of the {} cells, {filtered} hold an orbit far from rest (|y| > 10 μ, left out, light grey) and in {failed} shooting found no orbit (dark grey).\n\n",
-            list.join(", "),
-            chart.omega.len() * chart.nu.len()
+        figures += &figure_paragraph(
+            "Stability chart",
+            "stability",
+            "figures/stability",
+            &format!(
+                "At μ = {mu}, ν = 1 the 2π-periodic orbit is unstable for Ω in {} (grid step 0.025). Of the {} cells, {filtered} hold an orbit far from rest (|y| > 10 μ, left out, light grey) and in {failed} shooting found no orbit (dark grey).",
+                list.join(", "),
+                chart.omega.len() * chart.nu.len()
+            ),
         );
         findings += &format!(
             "- Stability is not a property of the amplitude alone: at μ = {mu} the periodic orbit of the exact equation has Floquet multipliers outside the unit circle in parametric-resonance tongues (at ν = 1: Ω in {}), which the paper's phase diagrams cannot show.\n",

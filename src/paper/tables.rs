@@ -17,7 +17,7 @@ use crate::numeric::NumericError;
 use crate::numeric::floquet::periodic_orbit;
 use crate::numeric::integrate::{DenseStep, Options, dop853, rk4};
 use crate::paper::PaperError;
-use crate::solve::solve;
+use crate::solve::{PeriodicSolution, solve};
 use serde::Serialize;
 
 /// One printed row.
@@ -302,18 +302,35 @@ pub fn reproduces(x: f64, s: &str) -> bool {
 /// Recompute every row, on all cores. The resonances are checked on the exact
 /// solutions (order 3), the numbers come from the generated modules.
 pub fn compute(model: &Model, rows: &[PaperRow]) -> Result<Vec<Row>, PaperError> {
-    let order = crate::export::BUNDLED_ORDER;
     let mut sols = Vec::new();
-    let mut compiled = Vec::new();
-    for v in [super::MODEL1_EQ6_VARIANT, model.default_variant.as_str()] {
-        let d = derive(model, v, order)?;
+    for v in variants(model) {
+        let d = derive(model, v, crate::export::BUNDLED_ORDER)?;
         sols.push(solve(&d.series, &d.quasilinear)?);
-        compiled.push(super::generated_module(model, v)?);
     }
+    compute_with(model, &sols, rows)
+}
+
+/// The variants the tables compare, in this order: the paper's eq. (6) and
+/// the model's base variant (the exact equation).
+pub fn variants(model: &Model) -> [&str; 2] {
+    [super::MODEL1_EQ6_VARIANT, model.default_variant.as_str()]
+}
+
+/// [`compute`] from the solutions of the two [`variants`] already at hand
+/// (their resonances are checked at every row).
+pub fn compute_with(
+    model: &Model,
+    sols: &[PeriodicSolution],
+    rows: &[PaperRow],
+) -> Result<Vec<Row>, PaperError> {
+    let compiled = variants(model)
+        .iter()
+        .map(|v| super::generated_module(model, v))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut machines = Vec::new();
     for r in rows {
         let params = super::model1_parameters(r.omega, r.nu, r.mu);
-        for s in &sols {
+        for s in sols {
             s.check_parameters(&params)?;
         }
         let native = |c: &'static Compiled| -> Result<Native, PaperError> {

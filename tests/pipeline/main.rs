@@ -4,7 +4,7 @@
 mod compiled;
 mod euler_lagrange;
 mod evaluate;
-#[path = "../hand_written.rs"]
+#[path = "../common/hand_written.rs"]
 mod hand_written;
 mod perturbation;
 mod properties;
