@@ -363,18 +363,7 @@ pub fn laurent(e: &Atom, order: i64) -> Result<Vec<(i64, Atom)>, LaurentError> {
 
 /// The exponent of ε in a key of `coefficient_list` (`1`, `ε`, `ε^k`).
 fn power_of(k: &Atom) -> i64 {
-    use symbolica::atom::AtomView;
-    match k.as_view() {
-        AtomView::Num(_) => 0,
-        AtomView::Var(_) => 1,
-        AtomView::Pow(p) => {
-            let (_, e) = p.get_base_exp();
-            crate::symbolic::rational(e)
-                .and_then(|r| num_traits::ToPrimitive::to_i64(&r.to_integer()))
-                .unwrap_or(0)
-        }
-        _ => 0,
-    }
+    crate::symbolic::monomial_exponents(k, &[EPS.to_string()]).map_or(0, |e| i64::from(e[0]))
 }
 
 /// The quasilinear form qᵢ'' − Σⱼ Kᵢⱼ qⱼ = Σₖ μ⁻ᵏ Fᵢₖ, where K is the

@@ -12,7 +12,7 @@ use crate::derive::expansion::{QuasiLinear, SeriesSystem};
 use crate::solve::fourier::{Kind, NotTrig, Trig};
 use crate::symbolic::{Printer, Style, symbols, var};
 use std::collections::{BTreeSet, HashMap};
-use symbolica::atom::{Atom, AtomCore, AtomView};
+use symbolica::atom::{Atom, AtomCore};
 
 /// Errors of the perturbation solver.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -153,31 +153,6 @@ struct Monomial {
     coefficient: Trig,
 }
 
-fn exponents(key: &Atom, names: &[String]) -> Option<Vec<u32>> {
-    let mut e = vec![0u32; names.len()];
-    let factors: Vec<AtomView<'_>> = match key.as_view() {
-        AtomView::Mul(m) => m.iter().collect(),
-        v => vec![v],
-    };
-    for f in factors {
-        let (base, p) = match f {
-            AtomView::Num(_) => continue,
-            AtomView::Pow(pw) => {
-                let (b, x) = pw.get_base_exp();
-                let r = crate::symbolic::rational(x)?;
-                (b, num_traits::ToPrimitive::to_u32(&r.to_integer())?)
-            }
-            v => (v, 1),
-        };
-        let AtomView::Var(v) = base else { return None };
-        let i = names
-            .iter()
-            .position(|n| *n == crate::symbolic::name_of(v.get_symbol()))?;
-        e[i] += p;
-    }
-    Some(e)
-}
-
 fn monomials(
     a: &Atom,
     state: &[String],
@@ -197,7 +172,7 @@ fn monomials(
         if !symbols(coef).is_disjoint(&names) {
             return Err(bad());
         }
-        let exponents = exponents(key, state).ok_or_else(bad)?;
+        let exponents = crate::symbolic::monomial_exponents(key, state).ok_or_else(bad)?;
         let coefficient =
             Trig::from_atom(coef, time).map_err(|source| PerturbationError::NotTrig {
                 coordinate: coordinate.into(),

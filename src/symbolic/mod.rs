@@ -58,6 +58,32 @@ pub fn dynamic_symbols(coordinates: &[String]) -> Vec<Atom> {
         .collect()
 }
 
+/// The exponents of a monomial `key` (as `coefficient_list` returns it:
+/// `1`, `x`, `x^2*y`, …) over the symbols `names`; `None` when a factor is
+/// not a listed symbol to a non-negative integer power.
+pub fn monomial_exponents(key: &Atom, names: &[String]) -> Option<Vec<u32>> {
+    let mut e = vec![0u32; names.len()];
+    let factors: Vec<AtomView<'_>> = match key.as_view() {
+        AtomView::Mul(m) => m.iter().collect(),
+        v => vec![v],
+    };
+    for f in factors {
+        let (base, p) = match f {
+            AtomView::Num(_) => continue,
+            AtomView::Pow(pw) => {
+                let (b, x) = pw.get_base_exp();
+                let r = rational(x)?;
+                (b, num_traits::ToPrimitive::to_u32(&r.to_integer())?)
+            }
+            v => (v, 1),
+        };
+        let AtomView::Var(v) = base else { return None };
+        let i = names.iter().position(|n| *n == name_of(v.get_symbol()))?;
+        e[i] += p;
+    }
+    Some(e)
+}
+
 /// Replace a symbol by an expression everywhere.
 pub fn subs(a: &Atom, name: &str, by: &Atom) -> Atom {
     a.replace(var(name)).with(by.clone())
