@@ -1,10 +1,11 @@
-//! The derivation pipeline end to end: model → Lagrangian → Euler–Lagrange →
+//! Stage 2: the derivation pipeline end to end: model → Lagrangian → Euler–Lagrange →
 //! accelerations → scaling → series → quasilinear form. One immutable value.
 
 pub mod check;
 pub mod euler_lagrange;
 pub mod expansion;
 pub mod lagrangian;
+pub mod mass_series;
 
 use crate::model::{Model, ModelError};
 use euler_lagrange::{Accelerations, EquationsOfMotion, EulerLagrangeError};
@@ -191,7 +192,19 @@ pub fn derive_unchecked(
     let equations = euler_lagrange::euler_lagrange(&lagrangian);
     let accelerations = euler_lagrange::accelerations(&equations, &m)?;
     let scaled = expansion::scale(&accelerations, &m)?;
-    let series = expansion::expand(&scaled, order, truncate, &m.file.display().to_string())?;
+    let file = m.file.display().to_string();
+    // coupled systems: series first from the mass-matrix form (only M₀ is
+    // inverted); one coordinate, or a singular M₀: the series of the exact
+    // accelerations
+    let fast = if scaled.coordinates.len() > 1 {
+        mass_series::expand_mass_form(&equations, &m, &scaled, order, truncate, &file)?
+    } else {
+        None
+    };
+    let series = match fast {
+        Some(s) => s,
+        None => expansion::expand(&scaled, order, truncate, &file)?,
+    };
     let quasilinear = expansion::quasilinear(&series);
     Ok(Derivation {
         model: m,

@@ -346,3 +346,42 @@ fn the_forcing_period_is_read_from_the_equations() {
     }
     assert!(seen.0 >= 3 && seen.1 >= 3, "{seen:?}");
 }
+
+/// Series first (the mass-matrix route) gives the series of the exact route,
+/// term by term, for every coupled bundled model and variant.
+#[test]
+fn the_mass_matrix_route_gives_the_same_series() {
+    let mut compared = 0;
+    for m in crate::models() {
+        if m.coordinates.len() < 2 {
+            continue;
+        }
+        for v in m.variant_names() {
+            let d = derive(&m, &v, crate::test_order(&m)).unwrap();
+            let fast = pendula::derive::mass_series::expand_mass_form(
+                &d.equations,
+                &d.model,
+                &d.scaled,
+                d.order,
+                d.truncate,
+                "test",
+            )
+            .unwrap()
+            .unwrap_or_else(|| panic!("{} {v}: M0 singular", m.name));
+            let p = pendula::symbolic::Printer::default();
+            for (i, q) in d.scaled.coordinates.iter().enumerate() {
+                let old: Vec<(i64, String)> = d.series.series[i]
+                    .iter()
+                    .map(|(k, c)| (*k, p.print(c, pendula::symbolic::Style::Plain)))
+                    .collect();
+                let new: Vec<(i64, String)> = fast.series[i]
+                    .iter()
+                    .map(|(k, c)| (*k, p.print(c, pendula::symbolic::Style::Plain)))
+                    .collect();
+                assert_eq!(old, new, "{} {v} {q}", m.name);
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared >= 4, "{compared}");
+}
