@@ -21,14 +21,15 @@
 //!    Fₖ(τ) solved harmonic by harmonic with coefficients that are exact
 //!    rational functions of the parameters; every resonant denominator
 //!    Dₙ = det(−n²I − K) named. The result is a [`PeriodicSolution`].
-//! 4. [`report`]: documents of both (text, LaTeX, JSON structs) and figures.
-//! 5. [`compile`] and [`export`]: formulas as fast evaluators of
-//!    y' = F(τ, y; p), y = (q, q'), and as self-contained Rust modules and
-//!    LaTeX documents that need neither pendula nor Symbolica.
-//! 6. [`numeric`]: RK4 and DOP853, periodic orbits by shooting, Floquet
-//!    multipliers (eigenvalues of the monodromy matrix).
-//! 7. [`paper`]: everything specific to the seed paper (audit, Tables 1–5,
-//!    figures, `reproduce`); [`cli`]: the command line.
+//! 4. [`compile`]: formulas as fast evaluators of y' = F(τ, y; p),
+//!    y = (q, q'): Symbolica's evaluator and JIT, or the generated modules.
+//! 5. [`numeric`]: RK4 and DOP853, sampled trajectories, periodic orbits by
+//!    shooting, Floquet multipliers (eigenvalues of the monodromy matrix).
+//! 6. [`report`]: documents of all of it (text, LaTeX, JSON structs) and figures.
+//! 7. [`export`]: self-contained Rust modules and LaTeX documents that need
+//!    neither pendula nor Symbolica.
+//! 8. [`paper`]: everything specific to the seed paper (audit, Tables 1–5,
+//!    figures, `reproduce`); then [`cli`], the command line.
 //!
 //! Helpers below every stage: [`expr`] (the model-file expression syntax,
 //! no Symbolica), [`symbolic`] (glue to Symbolica, canonical printing,

@@ -1,4 +1,4 @@
-//! Stage 6 (first part): straight-line programs of derived formulas, with
+//! Straight-line programs of derived formulas, with
 //! common subexpressions shared, and their Rust source.
 //!
 //! A [`Program`] computes outputs y₁ … yₘ from named inputs through temporaries

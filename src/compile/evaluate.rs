@@ -1,4 +1,4 @@
-//! Stage 6 (second part): numeric evaluators of derived formulas.
+//! Numeric evaluators of derived formulas.
 //!
 //! Every formula is evaluated with one signature, `f(t, state, params) → out`:
 //! `state` holds the coordinates qᵢ then their derivatives qᵢ', `params` the

@@ -1,4 +1,4 @@
-//! Stage 3: the Euler–Lagrange equations, mass matrix, forcing and the
+//! The Euler–Lagrange equations, mass matrix, forcing and the
 //! accelerations solved exactly.
 //!
 //! Eᵢ = d/dt ∂L/∂q̇ᵢ − ∂L/∂qᵢ = Σⱼ Mᵢⱼ q̈ⱼ − fᵢ, so M = ∂E/∂q̈ and f = −E|_{q̈=0};

@@ -1,4 +1,4 @@
-//! Stage 4: the nondimensional scaling and the series in 1/μ.
+//! The nondimensional scaling and the series in 1/μ.
 //!
 //! With τ = κt and Qᵢ = cᵢ qᵢ (+ const), d/dt = κ d/dτ, so
 //! qᵢ'' = Q̈ᵢ / (cᵢ κ²). Parameter substitutions are applied until none is

@@ -1,4 +1,4 @@
-//! Stage 2: kinetic and potential energy, L = T − V.
+//! Kinetic and potential energy, L = T − V.
 //!
 //! Velocities are total time derivatives, so supports that move explicitly in
 //! time are handled: ṙ = ∂r/∂t + Σⱼ (∂r/∂qⱼ) q̇ⱼ. A coordinate `q` has the

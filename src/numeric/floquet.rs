@@ -1,4 +1,4 @@
-//! Stage 8: periodic orbits and their stability.
+//! Periodic orbits and their stability.
 //!
 //! The T-periodic orbit of y' = f(t, y) is a zero of G(y₀) = Φ_T(y₀) − y₀, Φ_T
 //! the flow over one period. Newton's method needs ∂Φ_T/∂y₀ = M, the monodromy

@@ -1,4 +1,4 @@
-//! Stage 7 (first part): integration of first-order systems y' = f(t, y):
+//! Integration of first-order systems y' = f(t, y):
 //! the classical fourth-order Runge–Kutta method of the paper ([`rk4`]) and
 //! the adaptive Dormand–Prince 8(5,3) method with dense output ([`dop853`]).
 

@@ -1,4 +1,4 @@
-//! Stage 7: numbers in time. Integrators of y' = f(t, y) ([`integrate`]: the
+//! Stage 5: numbers in time. Integrators of y' = f(t, y) ([`integrate`]: the
 //! paper's RK4 and DOP853 with dense output), sampled trajectories
 //! ([`simulate`]), and T-periodic orbits by shooting with their Floquet
 //! multipliers, the eigenvalues of the monodromy matrix ([`floquet`]). Every

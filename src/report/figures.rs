@@ -1,4 +1,4 @@
-//! Stage 9: figures (plotters, SVG and PNG). Every figure is a value that
+//! Figures (plotters, SVG and PNG). Every figure is a value that
 //! draws itself on any backend; [`render`] gives the SVG text and the PNG
 //! bytes, which the caller writes atomically.
 //!

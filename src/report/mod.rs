@@ -1,4 +1,7 @@
-//! Documents of a derivation: plain text, LaTeX and JSON (schema in the README).
+//! Stage 6: documents — of a derivation (text, LaTeX, JSON: [`DerivationJson`]),
+//! of a periodic solution ([`solution`]), of the checks, a stability analysis
+//! and a trajectory — and the figures ([`figures`]). Every JSON document is a
+//! `Serialize` struct; the shapes are listed in `derivations/README.md`.
 
 pub mod check;
 pub mod figures;

@@ -1,4 +1,4 @@
-//! Stage 5: the perturbation hierarchy of the large-parameter method.
+//! Stage 3: the perturbation hierarchy of the large-parameter method.
 //!
 //! With qᵢ = Σₖ μ⁻ᵏ qᵢₖ(τ) substituted into qᵢ'' − Σⱼ Kᵢⱼ qⱼ = Σₘ μ⁻ᵐ Fᵢₘ(q, q', τ)
 //! and powers of 1/μ equated, each order is the linear problem
