@@ -50,119 +50,106 @@ pub fn expand_mass_form(
     let n = sys.coordinates.len();
     let mu = &sys.large_parameter;
     let (m, f) = scaled_mass_matrix_form(eom, model)?;
-    let fail_for = |i: usize| {
+    let fail_for = |i: usize| -> Failure<'_> {
         let q = sys.coordinates[i].clone();
-        move |source| ExpansionError::Series {
+        Box::new(move |source| ExpansionError::Series {
             file: file.to_string(),
             coordinate: q.clone(),
             mu: mu.clone(),
             source,
-        }
+        })
     };
-    // the lowest order of each row of M̃
-    let mut shift = vec![0i64; n];
+    // the lowest order oᵢⱼ of every entry of M̃ (None: the entry is zero)
+    let mut lowest = vec![vec![None; n]; n];
     for (i, row) in m.iter().enumerate() {
         let fail = fail_for(i);
-        let mut lowest = None;
-        let mut probe = 0;
-        while lowest.is_none() && probe <= MAX_ORDER {
-            for e in row {
-                if let Some((k, _)) = coefficients(e, mu, probe, &fail)?.first() {
-                    lowest = Some(lowest.map_or(*k, |l: i64| l.min(*k)));
-                }
+        for (j, e) in row.iter().enumerate() {
+            if e.is_zero() {
+                continue;
             }
-            probe += 4;
+            let mut probe = 0;
+            while lowest[i][j].is_none() && probe <= MAX_ORDER {
+                lowest[i][j] = coefficients(e, mu, probe, &fail)?.first().map(|x| x.0);
+                probe += 4;
+            }
         }
-        let Some(r) = lowest else {
-            return Ok(None);
-        };
-        shift[i] = r;
     }
-    // f'ᵢ = ε^(−rᵢ) fᵢ through `order`, and the lowest order of the solution
-    let mut fs = Vec::with_capacity(n);
+    // Q''ⱼ = ε^σⱼ bⱼ and row i divided by ε^ρᵢ, ρᵢ = minⱼ (oᵢⱼ + σⱼ): the first
+    // σ (smallest shifts first) whose leading matrix N₀ is nonsingular
+    let Some((sigma, rho, n0, det)) = balance(&m, &lowest, mu, sys, &fail_for)? else {
+        return Ok(None);
+    };
+    let smin = *sigma.iter().min().unwrap_or(&0);
+    let top = order - smin; // bⱼ is needed through order − σⱼ ≤ top
+    // gᵢ = ε^(−ρᵢ) f̃ᵢ through `top`, and the lowest order of b
+    let mut gs = Vec::with_capacity(n);
     for (i, e) in f.iter().enumerate() {
-        let terms = coefficients(e, mu, order + shift[i], &fail_for(i))?;
-        fs.push(
+        let terms = coefficients(e, mu, top + rho[i], &fail_for(i))?;
+        gs.push(
             terms
                 .into_iter()
-                .map(|(k, c)| (k - shift[i], c))
+                .map(|(k, c)| (k - rho[i], c))
                 .collect::<Vec<_>>(),
         );
     }
-    let kmin = fs
+    let kmin = gs
         .iter()
         .filter_map(|t| t.first().map(|x| x.0))
         .min()
         .unwrap_or(0)
         .min(0);
-    // M'ᵢⱼ = ε^(−rᵢ) M̃ᵢⱼ through order − kmin
-    let mut ms: Vec<Vec<Vec<(i64, Atom)>>> = Vec::with_capacity(n);
+    // Nᵢⱼ = ε^(σⱼ − ρᵢ) M̃ᵢⱼ through top − kmin
+    let mut ns: Vec<Vec<Vec<(i64, Atom)>>> = Vec::with_capacity(n);
     for (i, row) in m.iter().enumerate() {
         let mut out = Vec::with_capacity(n);
-        for e in row {
-            let terms = coefficients(e, mu, shift[i] + order - kmin, &fail_for(i))?;
-            out.push(terms.into_iter().map(|(k, c)| (k - shift[i], c)).collect());
+        for (j, e) in row.iter().enumerate() {
+            let shift = sigma[j] - rho[i];
+            let terms = coefficients(e, mu, top - kmin - shift, &fail_for(i))?;
+            out.push(terms.into_iter().map(|(k, c)| (k + shift, c)).collect());
         }
-        ms.push(out);
+        ns.push(out);
     }
-    let m0: Vec<Vec<Atom>> = ms
-        .iter()
-        .map(|row| row.iter().map(|t| at(t, 0)).collect())
-        .collect();
-    let det = determinant(&m0);
-    let names = symbols(&det);
-    let singular = (0..3).all(|seed| {
-        let env = sample_point(names.iter().cloned(), &sys.parameters, seed);
-        eval(&det, &env).map_or(true, |x| x.abs() < 1e-12 || !x.is_finite())
-    });
-    if singular {
-        return Ok(None);
-    }
-    // adjugate: column j solves M₀ x = eⱼ (times det)
+    // adjugate: column j solves N₀ x = eⱼ (times det)
     let adjugate: Vec<Vec<Atom>> = (0..n)
         .map(|j| {
-            let unit: Vec<Atom> = (0..n)
-                .map(|r| Atom::num(i64::from(r == j)))
-                .collect();
-            cramer_numerators(&m0, &unit)
+            let unit: Vec<Atom> = (0..n).map(|r| Atom::num(i64::from(r == j))).collect();
+            cramer_numerators(&n0, &unit)
         })
         .collect();
     let dynamic = dynamic_symbols(&sys.coordinates);
     let keep = truncate.map_or(order, |t| t.min(order));
-    let mut solved: Vec<Vec<Atom>> = Vec::new(); // solved[k − kmin][i]
-    for k in kmin..=order {
+    let mut solved: Vec<Vec<Atom>> = Vec::new(); // solved[k − kmin][j] = b_{j,k}
+    for k in kmin..=top {
         let rhs: Vec<Atom> = (0..n)
             .map(|i| {
-                let mut r = at(&fs[i], k);
-                for (step, a) in solved.iter().enumerate() {
+                let mut r = at(&gs[i], k);
+                for (step, b) in solved.iter().enumerate() {
                     let j = k - (kmin + step as i64);
-                    if j < 1 {
-                        continue;
-                    }
-                    for (c, ac) in a.iter().enumerate() {
-                        let mij = at(&ms[i][c], j);
-                        if !mij.is_zero() && !ac.is_zero() {
-                            r = r - mij * ac;
+                    for (c, bc) in b.iter().enumerate() {
+                        let nij = at(&ns[i][c], j);
+                        if !nij.is_zero() && !bc.is_zero() {
+                            r = r - nij * bc;
                         }
                     }
                 }
                 r.expand()
             })
             .collect();
-        let a: Vec<Atom> = (0..n)
+        let b: Vec<Atom> = (0..n)
             .map(|i| {
                 let num = (0..n).fold(Atom::num(0), |s, j| s + &adjugate[j][i] * &rhs[j]);
                 normal_form(&(num / &det), &dynamic)
             })
             .collect();
-        solved.push(a);
+        solved.push(b);
     }
+    // aⱼ,ₖ = bⱼ,ₖ₋σⱼ
     let series = (0..n)
-        .map(|i| {
+        .map(|j| {
             solved
                 .iter()
                 .enumerate()
-                .map(|(step, a)| (kmin + step as i64, a[i].clone()))
+                .map(|(step, b)| (kmin + step as i64 + sigma[j], b[j].clone()))
                 .filter(|(k, c)| *k <= keep && !c.is_zero())
                 .collect()
         })
@@ -172,4 +159,89 @@ pub fn expand_mass_form(
         order,
         series,
     }))
+}
+
+/// How a failed expansion of row i is reported.
+type Failure<'a> = Box<dyn Fn(super::expansion::LaurentError) -> ExpansionError + 'a>;
+
+type Balanced = (Vec<i64>, Vec<i64>, Vec<Vec<Atom>>, Atom);
+
+/// Column shifts σ and row shifts ρ that make the leading matrix N₀ of
+/// ε^(σⱼ − ρᵢ) M̃ᵢⱼ nonsingular (checked at sample points), smallest |σ| first;
+/// with N₀ and its determinant. `None`: no shifts in −3..=3 do.
+fn balance<'a>(
+    m: &[Vec<Atom>],
+    lowest: &[Vec<Option<i64>>],
+    mu: &str,
+    sys: &ScaledSystem,
+    fail_for: &dyn Fn(usize) -> Failure<'a>,
+) -> Result<Option<Balanced>, ExpansionError> {
+    let n = m.len();
+    let mut candidates: Vec<Vec<i64>> = vec![vec![0]];
+    for _ in 1..n {
+        candidates = candidates
+            .into_iter()
+            .flat_map(|c| {
+                (-3..=3).map(move |s| {
+                    let mut c = c.clone();
+                    c.push(s);
+                    c
+                })
+            })
+            .collect();
+    }
+    candidates.sort_by_key(|c| (c.iter().map(|s| s.abs()).sum::<i64>(), c.clone()));
+    for sigma in candidates {
+        let rho: Vec<i64> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .filter_map(|j| lowest[i][j].map(|o| o + sigma[j]))
+                    .min()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let leading = |i: usize, j: usize| lowest[i][j].is_some_and(|o| o + sigma[j] == rho[i]);
+        // structurally nonsingular: some permutation of leading entries
+        if !permutation_exists(n, &leading) {
+            continue;
+        }
+        let mut n0 = vec![vec![Atom::num(0); n]; n];
+        for i in 0..n {
+            for j in 0..n {
+                if leading(i, j) {
+                    let o = lowest[i][j].unwrap_or(0);
+                    n0[i][j] = at(&coefficients(&m[i][j], mu, o, &*fail_for(i))?, o);
+                }
+            }
+        }
+        let det = determinant(&n0);
+        let names = symbols(&det);
+        let singular = (0..3).all(|seed| {
+            let env = sample_point(names.iter().cloned(), &sys.parameters, seed);
+            eval(&det, &env).map_or(true, |x| x.abs() < 1e-12 || !x.is_finite())
+        });
+        if !singular {
+            return Ok(Some((sigma, rho, n0, det)));
+        }
+    }
+    Ok(None)
+}
+
+fn permutation_exists(n: usize, ok: &dyn Fn(usize, usize) -> bool) -> bool {
+    fn go(i: usize, n: usize, used: &mut Vec<bool>, ok: &dyn Fn(usize, usize) -> bool) -> bool {
+        if i == n {
+            return true;
+        }
+        for j in 0..n {
+            if !used[j] && ok(i, j) {
+                used[j] = true;
+                if go(i + 1, n, used, ok) {
+                    return true;
+                }
+                used[j] = false;
+            }
+        }
+        false
+    }
+    go(0, n, &mut vec![false; n], ok)
 }

@@ -348,7 +348,8 @@ fn the_forcing_period_is_read_from_the_equations() {
 }
 
 /// Series first (the mass-matrix route) gives the series of the exact route,
-/// term by term, for every coupled bundled model and variant.
+/// term by term (equal values at sample points), for every coupled bundled
+/// model and variant; and it is the route taken for all of them.
 #[test]
 fn the_mass_matrix_route_gives_the_same_series() {
     let mut compared = 0;
@@ -367,21 +368,40 @@ fn the_mass_matrix_route_gives_the_same_series() {
                 "test",
             )
             .unwrap()
-            .unwrap_or_else(|| panic!("{} {v}: M0 singular", m.name));
-            let p = pendula::symbolic::Printer::default();
+            .unwrap_or_else(|| panic!("{} {v}: no balanced M0", m.name));
+            let exact =
+                pendula::derive::expansion::expand(&d.scaled, d.order, d.truncate, "test").unwrap();
             for (i, q) in d.scaled.coordinates.iter().enumerate() {
-                let old: Vec<(i64, String)> = d.series.series[i]
+                let orders: std::collections::BTreeSet<i64> = exact.series[i]
                     .iter()
-                    .map(|(k, c)| (*k, p.print(c, pendula::symbolic::Style::Plain)))
+                    .chain(&fast.series[i])
+                    .map(|(k, _)| *k)
                     .collect();
-                let new: Vec<(i64, String)> = fast.series[i]
-                    .iter()
-                    .map(|(k, c)| (*k, p.print(c, pendula::symbolic::Style::Plain)))
-                    .collect();
-                assert_eq!(old, new, "{} {v} {q}", m.name);
+                for k in orders {
+                    let term = |s: &pendula::derive::expansion::SeriesSystem| {
+                        s.series[i]
+                            .iter()
+                            .find(|(j, _)| *j == k)
+                            .map_or_else(|| symbolica::atom::Atom::num(0), |(_, c)| c.clone())
+                    };
+                    let (a, b) = (term(&exact), term(&fast));
+                    for seed in 0..3 {
+                        let names = pendula::symbolic::symbols(&a)
+                            .union(&pendula::symbolic::symbols(&b))
+                            .cloned()
+                            .collect::<Vec<_>>();
+                        let env = sample_point(names, &d.scaled.parameters, seed);
+                        let (x, y) = (eval(&a, &env).unwrap(), eval(&b, &env).unwrap());
+                        assert!(
+                            (x - y).abs() <= 1e-9 * (1.0 + x.abs()),
+                            "{} {v} {q} order {k}: {x} vs {y}",
+                            m.name
+                        );
+                    }
+                }
             }
             compared += 1;
         }
     }
-    assert!(compared >= 4, "{compared}");
+    assert!(compared >= 5, "{compared}");
 }
