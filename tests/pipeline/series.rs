@@ -346,3 +346,62 @@ fn the_forcing_period_is_read_from_the_equations() {
     }
     assert!(seen.0 >= 3 && seen.1 >= 3, "{seen:?}");
 }
+
+/// Series first (the mass-matrix route) gives the series of the exact route,
+/// term by term (equal values at sample points), for every coupled bundled
+/// model and variant; and it is the route taken for all of them.
+#[test]
+fn the_mass_matrix_route_gives_the_same_series() {
+    let mut compared = 0;
+    for m in crate::models() {
+        if m.coordinates.len() < 2 {
+            continue;
+        }
+        for v in m.variant_names() {
+            let d = derive(&m, &v, crate::test_order(&m)).unwrap();
+            let fast = pendula::derive::mass_series::expand_mass_form(
+                &d.equations,
+                &d.model,
+                &d.scaled,
+                d.order,
+                d.truncate,
+                "test",
+            )
+            .unwrap()
+            .unwrap_or_else(|| panic!("{} {v}: no balanced M0", m.name));
+            let exact =
+                pendula::derive::expansion::expand(&d.scaled, d.order, d.truncate, "test").unwrap();
+            for (i, q) in d.scaled.coordinates.iter().enumerate() {
+                let orders: std::collections::BTreeSet<i64> = exact.series[i]
+                    .iter()
+                    .chain(&fast.series[i])
+                    .map(|(k, _)| *k)
+                    .collect();
+                for k in orders {
+                    let term = |s: &pendula::derive::expansion::SeriesSystem| {
+                        s.series[i]
+                            .iter()
+                            .find(|(j, _)| *j == k)
+                            .map_or_else(|| symbolica::atom::Atom::num(0), |(_, c)| c.clone())
+                    };
+                    let (a, b) = (term(&exact), term(&fast));
+                    for seed in 0..3 {
+                        let names = pendula::symbolic::symbols(&a)
+                            .union(&pendula::symbolic::symbols(&b))
+                            .cloned()
+                            .collect::<Vec<_>>();
+                        let env = sample_point(names, &d.scaled.parameters, seed);
+                        let (x, y) = (eval(&a, &env).unwrap(), eval(&b, &env).unwrap());
+                        assert!(
+                            (x - y).abs() <= 1e-9 * (1.0 + x.abs()),
+                            "{} {v} {q} order {k}: {x} vs {y}",
+                            m.name
+                        );
+                    }
+                }
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared >= 5, "{compared}");
+}
