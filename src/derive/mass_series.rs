@@ -1,13 +1,18 @@
 //! Series first, for coupled systems: the scaled mass-matrix form
-//! M̃(Q, τ; μ) Q'' = f̃(Q, Q', τ; μ) is expanded in ε = 1/μ entry by entry,
-//! each row shifted so that its lowest order in M̃ is ε⁰, M̃ = Σₖ εᵏ Mₖ,
-//! f̃ = Σₖ εᵏ fₖ, and the series Q'' = Σₖ εᵏ aₖ is solved order by order,
+//! M̃(Q, τ; μ) Q'' = f̃(Q, Q', τ; μ) is expanded in ε = 1/μ entry by entry and
+//! the series of Q'' solved order by order, so that the exact accelerations
+//! M̃⁻¹ f̃ are never expanded and only one matrix is ever inverted.
 //!
-//! aₖ = M₀⁻¹ (fₖ − Σ_{j ≥ 1} Mⱼ aₖ₋ⱼ),
+//! Coordinates of different sizes make the leading matrix singular (model 2:
+//! Φ'' is of order μ while β'' is of order 1), so the unknowns and the rows
+//! are balanced first: Q''ⱼ = ε^σⱼ bⱼ and row i divided by ε^ρᵢ with
+//! ρᵢ = minⱼ (oᵢⱼ + σⱼ), oᵢⱼ the lowest order of M̃ᵢⱼ, choosing the smallest
+//! shifts σ whose leading matrix N₀ is nonsingular. With N = Σₖ εᵏ Nₖ and
+//! g = Σₖ εᵏ gₖ the balanced matrix and right-hand side,
 //!
-//! so that only M₀ is ever inverted (by its adjugate) and the exact
-//! accelerations M̃⁻¹ f̃ are never expanded. Where M₀ is singular the caller
-//! takes the exact route.
+//! bₖ = N₀⁻¹ (gₖ − Σ_{j ≥ 1} Nⱼ bₖ₋ⱼ),   N₀⁻¹ = adj N₀ / det N₀.
+//!
+//! Where no shifts in −3..=3 balance M̃ the caller takes the exact route.
 
 use super::euler_lagrange::{EquationsOfMotion, cramer_numerators, determinant, sample_point};
 use super::expansion::{
@@ -128,7 +133,7 @@ pub fn expand_mass_form(
                     for (c, bc) in b.iter().enumerate() {
                         let nij = at(&ns[i][c], j);
                         if !nij.is_zero() && !bc.is_zero() {
-                            r = r - nij * bc;
+                            r -= nij * bc;
                         }
                     }
                 }

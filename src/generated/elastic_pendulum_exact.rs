@@ -154,4 +154,4 @@ fn solve<const N: usize>(mut m: [[f64; N]; N], b: &mut [f64; N]) {
         b[c] = s / m[c][c];
     }
 }
-// No closed-form solution: the order-0 term of x'' is not a polynomial in the coordinates and velocities: 1*(lam/(1+2*x+x^2))
+// No closed-form solution: the order-0 term of q'' is not a polynomial in the coordinates and velocities: q*(lam-lam/(1+2*x+x^2))
