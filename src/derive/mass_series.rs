@@ -3,8 +3,8 @@
 //! the series of Q'' solved order by order, so that the exact accelerations
 //! M̃⁻¹ f̃ are never expanded and only one matrix is ever inverted.
 //!
-//! Coordinates of different sizes make the leading matrix singular (model 2:
-//! Φ'' is of order μ while β'' is of order 1), so the unknowns and the rows
+//! Coordinates of different sizes make the leading matrix singular (one
+//! acceleration of order μ, another of order 1), so the unknowns and the rows
 //! are balanced first: Q''ⱼ = ε^σⱼ bⱼ and row i divided by ε^ρᵢ with
 //! ρᵢ = minⱼ (oᵢⱼ + σⱼ), oᵢⱼ the lowest order of M̃ᵢⱼ, choosing the smallest
 //! shifts σ whose leading matrix N₀ is nonsingular. With N = Σₖ εᵏ Nₖ and
