@@ -136,6 +136,16 @@ pub fn cramer_numerators(m: &[Vec<Atom>], rhs: &[Atom]) -> Vec<Atom> {
 
 pub use crate::expr::sample_point;
 
+/// Whether a determinant is zero (or not finite) at three seeded sample points
+/// of its symbols: the test of a singular matrix of expressions.
+pub fn vanishes_at_samples(det: &Atom, parameters: &[String]) -> bool {
+    let names = symbols(det);
+    (0..3).all(|seed| {
+        let env = sample_point(names.iter().cloned(), parameters, seed);
+        eval(det, &env).map_or(true, |x| x.abs() < 1e-12 || !x.is_finite())
+    })
+}
+
 /// Solve M q̈ = f exactly. A mass matrix whose determinant vanishes at random
 /// points is reported as singular.
 pub fn accelerations(
@@ -144,12 +154,7 @@ pub fn accelerations(
 ) -> Result<Accelerations, EulerLagrangeError> {
     let m = &eom.mass_matrix;
     let d = determinant(m);
-    let names = symbols(&d);
-    let singular = (0..3).all(|seed| {
-        let env = sample_point(names.iter().cloned(), &model.parameters, seed);
-        eval(&d, &env).map_or(true, |x| x.abs() < 1e-12 || !x.is_finite())
-    });
-    if singular {
+    if vanishes_at_samples(&d, &model.parameters) {
         return Err(EulerLagrangeError::SingularMassMatrix(model.error_at(
             None,
             "bodies",

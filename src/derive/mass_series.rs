@@ -14,13 +14,15 @@
 //!
 //! Where no shifts in −3..=3 balance M̃ the caller takes the exact route.
 
-use super::euler_lagrange::{EquationsOfMotion, cramer_numerators, determinant, sample_point};
+use super::euler_lagrange::{
+    EquationsOfMotion, cramer_numerators, determinant, vanishes_at_samples,
+};
 use super::expansion::{
     EPS, ExpansionError, MAX_ORDER, ScaledSystem, SeriesSystem, laurent, normal_form,
     scaled_mass_matrix_form,
 };
 use crate::model::Model;
-use crate::symbolic::{dynamic_symbols, eval, subs, symbols, var};
+use crate::symbolic::{dynamic_symbols, subs, var};
 use symbolica::atom::{Atom, AtomCore};
 
 /// The coefficients εᵏ of `e` (μ → 1/ε) for k ≤ `order`, as a map k → coefficient.
@@ -220,12 +222,7 @@ fn balance<'a>(
             }
         }
         let det = determinant(&n0);
-        let names = symbols(&det);
-        let singular = (0..3).all(|seed| {
-            let env = sample_point(names.iter().cloned(), &sys.parameters, seed);
-            eval(&det, &env).map_or(true, |x| x.abs() < 1e-12 || !x.is_finite())
-        });
-        if !singular {
+        if !vanishes_at_samples(&det, &sys.parameters) {
             return Ok(Some((sigma, rho, n0, det)));
         }
     }
