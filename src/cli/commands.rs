@@ -210,7 +210,11 @@ fn derive_command(
             _ => paper::equations::text(&cmp),
         }
     } else {
-        report::render(&derive(&m, &variant, order)?, format)
+        let d = derive(&m, &variant, order)?;
+        if let Some(note) = &d.series.note {
+            eprintln!("pendula: note: {}: {note}", model.display());
+        }
+        report::render(&d, format)
     };
     emit(&doc, out)
 }

@@ -1,14 +1,12 @@
-//! The nondimensional scaling and the series in 1/μ.
-//!
-//! With τ = κt and Qᵢ = cᵢ qᵢ (+ const), d/dt = κ d/dτ, so
-//! qᵢ'' = Q̈ᵢ / (cᵢ κ²). Parameter substitutions are applied until none is
-//! left; μ → 1/ε and the accelerations are expanded in ε:
-//! qᵢ'' = Σₖ μ⁻ᵏ aᵢₖ(q, q', τ) with exact rational coefficients.
+//! The series in 1/μ of the scaled accelerations: μ → 1/ε and each is
+//! expanded in ε, qᵢ'' = Σₖ μ⁻ᵏ aᵢₖ(q, q', τ) with exact rational
+//! coefficients; and the quasilinear form of the series.
 
-use crate::derive::euler_lagrange::{Accelerations, sample_point};
-use crate::model::{Model, ModelError};
+use crate::derive::euler_lagrange::sample_point;
+use crate::derive::scaling::ScaledSystem;
+use crate::model::ModelError;
 use crate::symbolic::names::velocity;
-use crate::symbolic::{atom, diff, eval, subs, symbols, var};
+use crate::symbolic::{diff, subs, symbols, var};
 use std::collections::BTreeSet;
 use symbolica::atom::{Atom, AtomCore};
 
@@ -57,21 +55,6 @@ pub enum LaurentError {
 /// Largest order accepted by [`expand`].
 pub const MAX_ORDER: i64 = 30;
 
-/// The equations in scaled variables.
-#[derive(Clone, Debug)]
-pub struct ScaledSystem {
-    /// New time τ.
-    pub time: String,
-    /// Scaled coordinates.
-    pub coordinates: Vec<String>,
-    /// Parameters of the scaled equations.
-    pub parameters: Vec<String>,
-    /// The large parameter μ.
-    pub large_parameter: String,
-    /// qᵢ'' exactly, in the scaled variables.
-    pub accelerations: Vec<Atom>,
-}
-
 /// The series qᵢ'' = Σₖ μ⁻ᵏ aᵢₖ.
 #[derive(Clone, Debug)]
 pub struct SeriesSystem {
@@ -81,216 +64,13 @@ pub struct SeriesSystem {
     pub order: i64,
     /// Per coordinate: (k, aᵢₖ) for increasing k, zero coefficients omitted.
     pub series: Vec<Vec<(i64, Atom)>>,
+    /// Why a coupled system's series came from the exact accelerations
+    /// instead of its mass-matrix form (`None`: the usual route).
+    pub note: Option<String>,
 }
 
 /// Internal symbol for ε = 1/μ.
 pub const EPS: &str = "pendula_eps";
-
-fn scaling_err(
-    model: &Model,
-    l: Option<&crate::model::Located>,
-    field: &str,
-    msg: String,
-) -> ExpansionError {
-    ExpansionError::Scaling(model.error_at(l, field, msg))
-}
-
-/// The change of variables alone: Qᵢ = expr(qᵢ), Q̇ᵢ = cᵢ κ qᵢ', t = τ/κ, applied
-/// to `exprs`. Returns the transformed expressions and the factors cᵢ = ∂Qᵢ/∂qᵢ.
-pub fn change_variables(
-    exprs: &[Atom],
-    time: &str,
-    model: &Model,
-) -> Result<(Vec<Atom>, Vec<Atom>), ExpansionError> {
-    let s = &model.scaling;
-    let kappa = atom(&s.time_factor.expr);
-    let mut exprs = exprs.to_vec();
-    let mut factors = Vec::new();
-    for (old, new, by) in &s.coordinates {
-        let e = atom(&by.expr);
-        let c = diff(&e, new).expand();
-        if symbols(&c).contains(new) {
-            return Err(scaling_err(
-                model,
-                Some(by),
-                "",
-                format!("the scaling of '{old}' must be affine in '{new}'"),
-            ));
-        }
-        if c.is_zero() {
-            return Err(scaling_err(
-                model,
-                Some(by),
-                "",
-                format!("the scaling of '{old}' does not depend on '{new}'"),
-            ));
-        }
-        let v_new = &c * &kappa * var(&velocity(new));
-        for x in exprs.iter_mut() {
-            *x = subs(x, &velocity(old), &v_new);
-            *x = subs(x, old, &e);
-        }
-        factors.push(c);
-    }
-    let t_old = var(&s.time) / &kappa;
-    for x in exprs.iter_mut() {
-        *x = subs(x, time, &t_old);
-    }
-    Ok((exprs, factors))
-}
-
-/// The scaling's parameter substitutions, applied until none is left (a cycle
-/// of substitutions is an error).
-pub fn substitute_parameters(exprs: &mut [Atom], model: &Model) -> Result<(), ExpansionError> {
-    let s = &model.scaling;
-    // a substitution that leads back to its own symbol never terminates
-    for start in s.substitute.keys() {
-        let mut stack: Vec<String> = vec![start.clone()];
-        let mut seen = BTreeSet::new();
-        while let Some(p) = stack.pop() {
-            let Some(e) = s.substitute.get(&p) else {
-                continue;
-            };
-            for (n, _) in e.expr.symbols() {
-                if n == *start {
-                    return Err(scaling_err(
-                        model,
-                        Some(e),
-                        "",
-                        format!("the substitutions of '{start}' form a cycle (through '{p}')"),
-                    ));
-                }
-                if seen.insert(n.clone()) {
-                    stack.push(n);
-                }
-            }
-        }
-    }
-    // parameter substitutions, until none is left
-    for _ in 0..=s.substitute.len() + 1 {
-        let mut changed = false;
-        for (p, e) in &s.substitute {
-            let e = atom(&e.expr);
-            for x in exprs.iter_mut() {
-                if symbols(x).contains(p) {
-                    *x = subs(x, p, &e);
-                    changed = true;
-                }
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-    Ok(())
-}
-
-/// The scaled equations in mass-matrix form M̃(Q, τ) Q'' = f̃(Q, Q', τ): the
-/// physical M q̈ = f under the change of variables (q̈ⱼ = cⱼ κ² Qⱼ''), the
-/// parameter substitutions applied. Physical symbols that cancel from the
-/// accelerations (checked by [`scale`]) are set to 1, which leaves M̃⁻¹ f̃
-/// unchanged.
-pub fn scaled_mass_matrix_form(
-    eom: &crate::derive::euler_lagrange::EquationsOfMotion,
-    model: &Model,
-) -> Result<(Vec<Vec<Atom>>, Vec<Atom>), ExpansionError> {
-    let n = eom.coordinates.len();
-    let kappa = atom(&model.scaling.time_factor.expr);
-    let flat: Vec<Atom> = eom
-        .mass_matrix
-        .iter()
-        .flatten()
-        .chain(eom.forcing.iter())
-        .cloned()
-        .collect();
-    let (mut xs, factors) = change_variables(&flat, &eom.time, model)?;
-    for i in 0..n {
-        for j in 0..n {
-            xs[i * n + j] = &xs[i * n + j] * &factors[j] * &kappa * &kappa;
-        }
-    }
-    substitute_parameters(&mut xs, model)?;
-    let (_, allowed) = scaled_symbols(model);
-    for x in xs.iter_mut() {
-        for leftover in symbols(x).difference(&allowed).cloned().collect::<Vec<_>>() {
-            *x = subs(x, &leftover, &Atom::num(1));
-        }
-        *x = x.expand();
-    }
-    let f = xs.split_off(n * n);
-    let m = xs.chunks(n).map(|r| r.to_vec()).collect();
-    Ok((m, f))
-}
-
-/// The scaled coordinates, and every symbol the scaled equations may use:
-/// time, coordinates, velocities, parameters.
-fn scaled_symbols(model: &Model) -> (Vec<String>, BTreeSet<String>) {
-    let s = &model.scaling;
-    let coordinates: Vec<String> = s.coordinates.iter().map(|c| c.1.clone()).collect();
-    let allowed = std::iter::once(s.time.clone())
-        .chain(coordinates.iter().cloned())
-        .chain(coordinates.iter().map(|q| velocity(q)))
-        .chain(s.parameters.iter().cloned())
-        .collect();
-    (coordinates, allowed)
-}
-
-/// Apply the model's scaling to the physical accelerations.
-pub fn scale(acc: &Accelerations, model: &Model) -> Result<ScaledSystem, ExpansionError> {
-    let s = &model.scaling;
-    let kappa = atom(&s.time_factor.expr);
-    let (mut exprs, factors) = change_variables(&acc.exprs, &acc.time, model)?;
-    for (x, c) in exprs.iter_mut().zip(&factors) {
-        *x = (x.clone() / (c * &kappa * &kappa)).expand();
-    }
-    substitute_parameters(&mut exprs, model)?;
-    for x in exprs.iter_mut() {
-        *x = x.expand();
-    }
-    let (coordinates, allowed) = scaled_symbols(model);
-    for (i, x) in exprs.iter_mut().enumerate() {
-        for leftover in symbols(x).difference(&allowed).cloned().collect::<Vec<_>>() {
-            if s.substitute.contains_key(&leftover) {
-                return Err(scaling_err(
-                    model,
-                    None,
-                    "scaling.substitute",
-                    format!("the substitutions of '{leftover}' form a cycle"),
-                ));
-            }
-            // A physical symbol may cancel without appearing to (x·y/(x·z)):
-            // check numerically that the value does not depend on it, then drop it.
-            let names = symbols(x);
-            let independent = (0..3).all(|seed| {
-                let mut env = sample_point(names.iter().cloned(), &s.parameters, seed);
-                env.insert(leftover.clone(), 1.0);
-                let a = eval(x, &env);
-                env.insert(leftover.clone(), 1.7);
-                let b = eval(x, &env);
-                matches!((a, b), (Ok(a), Ok(b)) if (a - b).abs() <= 1e-10 * (1.0 + a.abs()))
-            });
-            if !independent {
-                return Err(scaling_err(
-                    model,
-                    None,
-                    "scaling",
-                    format!(
-                        "after scaling, the acceleration of '{}' still depends on '{leftover}': add a substitution for it to scaling.substitute or list it in scaling.parameters",
-                        coordinates[i]
-                    ),
-                ));
-            }
-            *x = subs(x, &leftover, &Atom::num(1)).expand();
-        }
-    }
-    Ok(ScaledSystem {
-        time: s.time.clone(),
-        coordinates,
-        parameters: s.parameters.clone(),
-        large_parameter: s.large_parameter.clone(),
-        accelerations: exprs,
-    })
-}
 
 /// Expand the scaled accelerations in powers of 1/μ through order `order`
 /// (orders above `truncate` dropped).
@@ -333,6 +113,7 @@ pub fn expand(
         system: sys.clone(),
         order,
         series,
+        note: None,
     })
 }
 

@@ -14,14 +14,9 @@
 //!
 //! Where no shifts in −3..=3 balance M̃ the caller takes the exact route.
 
-use super::euler_lagrange::{
-    EquationsOfMotion, cramer_numerators, determinant, vanishes_at_samples,
-};
-use super::expansion::{
-    EPS, ExpansionError, MAX_ORDER, ScaledSystem, SeriesSystem, laurent, normal_form,
-    scaled_mass_matrix_form,
-};
-use crate::model::Model;
+use super::euler_lagrange::{cramer_numerators, determinant, vanishes_at_samples};
+use super::expansion::{EPS, ExpansionError, MAX_ORDER, SeriesSystem, laurent, normal_form};
+use super::scaling::ScaledSystem;
 use crate::symbolic::{dynamic_symbols, subs, var};
 use symbolica::atom::{Atom, AtomCore};
 
@@ -44,19 +39,39 @@ fn at(terms: &[(i64, Atom)], k: i64) -> Atom {
         .map_or_else(|| Atom::num(0), |(_, c)| c.clone())
 }
 
+/// Why the mass-matrix route does not apply: no shifts balance M̃.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Unbalanced {
+    /// The lowest power of 1/μ of every nonzero entry, as `[qᵢ,qⱼ] μ^-k`.
+    pub lowest: Vec<String>,
+}
+
+impl std::fmt::Display for Unbalanced {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "no shifts in -3..=3 of the unknowns' orders make the leading matrix of the scaled mass matrix nonsingular (lowest orders of its entries: {}), so the series come from the exact accelerations",
+            self.lowest.join(", ")
+        )
+    }
+}
+
 /// The series of `sys` through `order` (orders above `truncate` dropped) by
-/// the mass-matrix route; `Ok(None)` when M₀ is singular at sample points.
+/// the mass-matrix route; `Ok(Err(_))` when no shifts make the leading matrix
+/// nonsingular at sample points (the entries' lowest orders named), or `sys`
+/// has no mass form.
 pub fn expand_mass_form(
-    eom: &EquationsOfMotion,
-    model: &Model,
     sys: &ScaledSystem,
     order: i64,
     truncate: Option<i64>,
     file: &str,
-) -> Result<Option<SeriesSystem>, ExpansionError> {
+) -> Result<Result<SeriesSystem, Unbalanced>, ExpansionError> {
     let n = sys.coordinates.len();
     let mu = &sys.large_parameter;
-    let (m, f) = scaled_mass_matrix_form(eom, model)?;
+    let Some(form) = &sys.mass_form else {
+        return Ok(Err(Unbalanced { lowest: Vec::new() }));
+    };
+    let (m, f) = (&form.mass_matrix, &form.forcing);
     let fail_for = |i: usize| -> Failure<'_> {
         let q = sys.coordinates[i].clone();
         Box::new(move |source| ExpansionError::Series {
@@ -83,8 +98,13 @@ pub fn expand_mass_form(
     }
     // Q''ⱼ = ε^σⱼ bⱼ and row i divided by ε^ρᵢ, ρᵢ = minⱼ (oᵢⱼ + σⱼ): the first
     // σ (smallest shifts first) whose leading matrix N₀ is nonsingular
-    let Some((sigma, rho, n0, det)) = balance(&m, &lowest, mu, sys, &fail_for)? else {
-        return Ok(None);
+    let Some((sigma, rho, n0, det)) = balance(m, &lowest, mu, sys, &fail_for)? else {
+        let q = &sys.coordinates;
+        let lowest = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .filter_map(|(i, j)| lowest[i][j].map(|o| format!("[{},{}] {mu}^{}", q[i], q[j], -o)))
+            .collect();
+        return Ok(Err(Unbalanced { lowest }));
     };
     let smin = *sigma.iter().min().unwrap_or(&0);
     let top = order - smin; // bⱼ is needed through order − σⱼ ≤ top
@@ -161,10 +181,11 @@ pub fn expand_mass_form(
                 .collect()
         })
         .collect();
-    Ok(Some(SeriesSystem {
+    Ok(Ok(SeriesSystem {
         system: sys.clone(),
         order,
         series,
+        note: None,
     }))
 }
 

@@ -6,11 +6,13 @@ pub mod euler_lagrange;
 pub mod expansion;
 pub mod lagrangian;
 pub mod mass_series;
+pub mod scaling;
 
 use crate::model::{Model, ModelError};
 use euler_lagrange::{Accelerations, EquationsOfMotion, EulerLagrangeError};
-use expansion::{ExpansionError, QuasiLinear, ScaledSystem, SeriesSystem};
+use expansion::{ExpansionError, QuasiLinear, SeriesSystem};
 use lagrangian::Lagrangian;
+use scaling::ScaledSystem;
 
 /// Errors of the whole derivation.
 #[derive(Clone, Debug, thiserror::Error)]
@@ -191,19 +193,21 @@ pub fn derive_unchecked(
     let lagrangian = lagrangian::lagrangian(&m);
     let equations = euler_lagrange::euler_lagrange(&lagrangian);
     let accelerations = euler_lagrange::accelerations(&equations, &m)?;
-    let scaled = expansion::scale(&accelerations, &m)?;
+    let scaled = scaling::scale(&equations, &accelerations, &m)?;
     let file = m.file.display().to_string();
     // coupled systems: series first from the mass-matrix form (only M₀ is
     // inverted); one coordinate, or a singular M₀: the series of the exact
     // accelerations
-    let fast = if scaled.coordinates.len() > 1 {
-        mass_series::expand_mass_form(&equations, &m, &scaled, order, truncate, &file)?
+    let series = if scaled.coordinates.len() > 1 {
+        match mass_series::expand_mass_form(&scaled, order, truncate, &file)? {
+            Ok(s) => s,
+            Err(why) => expansion::SeriesSystem {
+                note: Some(why.to_string()),
+                ..expansion::expand(&scaled, order, truncate, &file)?
+            },
+        }
     } else {
-        None
-    };
-    let series = match fast {
-        Some(s) => s,
-        None => expansion::expand(&scaled, order, truncate, &file)?,
+        expansion::expand(&scaled, order, truncate, &file)?
     };
     let quasilinear = expansion::quasilinear(&series);
     Ok(Derivation {

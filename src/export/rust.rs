@@ -45,8 +45,50 @@ pub fn rust_function(
     Ok(o)
 }
 
-/// Gaussian elimination emitted into modules whose right-hand side solves the
-/// mass-matrix form numerically.
+/// The linear solve emitted into modules whose right-hand side solves the
+/// mass-matrix form numerically: for 2 and 3 coordinates Cramer's rule with
+/// the adjugate (one division, no branches: the pivoting of Gaussian
+/// elimination cost model 2's right-hand side 40 % of its time), else
+/// Gaussian elimination with partial pivoting.
+fn solve_source(n: usize) -> String {
+    match n {
+        2 => SOLVE_2.to_string(),
+        3 => SOLVE_3.to_string(),
+        _ => SOLVE.to_string(),
+    }
+}
+
+const SOLVE_2: &str = "/// Solves m x = b by Cramer's rule; b becomes x.
+fn solve(m: [[f64; 2]; 2], b: &mut [f64; 2]) {
+    let inv = 1.0 / (m[0][0] * m[1][1] - m[0][1] * m[1][0]);
+    *b = [
+        (m[1][1] * b[0] - m[0][1] * b[1]) * inv,
+        (m[0][0] * b[1] - m[1][0] * b[0]) * inv,
+    ];
+}
+";
+
+const SOLVE_3: &str = "/// Solves m x = b by Cramer's rule (x = adj(m) b / det m); b becomes x.
+fn solve(m: [[f64; 3]; 3], b: &mut [f64; 3]) {
+    let c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
+    let c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
+    let c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
+    let inv = 1.0 / (m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02);
+    let c10 = m[0][2] * m[2][1] - m[0][1] * m[2][2];
+    let c11 = m[0][0] * m[2][2] - m[0][2] * m[2][0];
+    let c12 = m[0][1] * m[2][0] - m[0][0] * m[2][1];
+    let c20 = m[0][1] * m[1][2] - m[0][2] * m[1][1];
+    let c21 = m[0][2] * m[1][0] - m[0][0] * m[1][2];
+    let c22 = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    *b = [
+        (c00 * b[0] + c10 * b[1] + c20 * b[2]) * inv,
+        (c01 * b[0] + c11 * b[1] + c21 * b[2]) * inv,
+        (c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv,
+    ];
+}
+";
+
+/// Gaussian elimination with partial pivoting, for more than 3 coordinates.
 const SOLVE: &str = "/// Solves m x = b by Gaussian elimination with partial pivoting; b becomes x.
 fn solve<const N: usize>(mut m: [[f64; N]; N], b: &mut [f64; N]) {
     for c in 0..N {
@@ -144,7 +186,7 @@ fn rust_mass_matrix_system(
         "    solve(m, &mut a);\n    jac.fill(0.0);\n    for i in 0..{n} {{\n        jac[i * {ny} + {n} + i] = 1.0;\n    }}\n    for j in 0..{ny} {{\n        let off = {block} * (j + 1);\n        let mut r = [0.0_f64; {n}];\n        for i in 0..{n} {{\n            r[i] = w[off + {nn} + i];\n            for k in 0..{n} {{\n                r[i] -= w[off + i * {n} + k] * a[k];\n            }}\n        }}\n        solve(m, &mut r);\n        for i in 0..{n} {{\n            jac[({n} + i) * {ny} + j] = r[i];\n        }}\n    }}\n}}\n\n",
         nn = n * n
     );
-    o += SOLVE;
+    o += &solve_source(n);
     Ok(o)
 }
 
@@ -197,16 +239,15 @@ pub fn rust_module(
         rhs_description(d, truncate)
     );
     let mass_form = match truncate {
-        None if d.scaled.coordinates.len() > 1 => {
-            crate::derive::expansion::scaled_mass_matrix_form(&d.equations, &d.model).ok()
-        }
+        None => d.scaled.mass_form.as_ref(),
         _ => None,
     };
-    if let Some((mass, forcing)) = mass_form {
+    if let Some(form) = mass_form {
+        let (mass, forcing) = (&form.mass_matrix, &form.forcing);
         o += &rust_mass_matrix_system(
             &f,
-            &mass,
-            &forcing,
+            mass,
+            forcing,
             &format!(
                 "{doc}\nAssembles the mass-matrix form M(Q, {}) Q'' = f and solves it.",
                 f.time

@@ -127,31 +127,12 @@ pub fn jacobian(t: f64, state: &[f64], params: &[f64], jac: &mut [f64]) {
     }
 }
 
-/// Solves m x = b by Gaussian elimination with partial pivoting; b becomes x.
-fn solve<const N: usize>(mut m: [[f64; N]; N], b: &mut [f64; N]) {
-    for c in 0..N {
-        let mut p = c;
-        for r in c + 1..N {
-            if m[r][c].abs() > m[p][c].abs() {
-                p = r;
-            }
-        }
-        m.swap(c, p);
-        b.swap(c, p);
-        for r in c + 1..N {
-            let l = m[r][c] / m[c][c];
-            for k in c..N {
-                m[r][k] -= l * m[c][k];
-            }
-            b[r] -= l * b[c];
-        }
-    }
-    for c in (0..N).rev() {
-        let mut s = b[c];
-        for k in c + 1..N {
-            s -= m[c][k] * b[k];
-        }
-        b[c] = s / m[c][c];
-    }
+/// Solves m x = b by Cramer's rule; b becomes x.
+fn solve(m: [[f64; 2]; 2], b: &mut [f64; 2]) {
+    let inv = 1.0 / (m[0][0] * m[1][1] - m[0][1] * m[1][0]);
+    *b = [
+        (m[1][1] * b[0] - m[0][1] * b[1]) * inv,
+        (m[0][0] * b[1] - m[1][0] * b[0]) * inv,
+    ];
 }
 // No closed-form solution: the order-0 term of q'' is not a polynomial in the coordinates and velocities: q*(lam-lam/(1+2*x+x^2))

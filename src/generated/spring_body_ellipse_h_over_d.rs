@@ -222,31 +222,22 @@ pub fn jacobian(t: f64, state: &[f64], params: &[f64], jac: &mut [f64]) {
     }
 }
 
-/// Solves m x = b by Gaussian elimination with partial pivoting; b becomes x.
-fn solve<const N: usize>(mut m: [[f64; N]; N], b: &mut [f64; N]) {
-    for c in 0..N {
-        let mut p = c;
-        for r in c + 1..N {
-            if m[r][c].abs() > m[p][c].abs() {
-                p = r;
-            }
-        }
-        m.swap(c, p);
-        b.swap(c, p);
-        for r in c + 1..N {
-            let l = m[r][c] / m[c][c];
-            for k in c..N {
-                m[r][k] -= l * m[c][k];
-            }
-            b[r] -= l * b[c];
-        }
-    }
-    for c in (0..N).rev() {
-        let mut s = b[c];
-        for k in c + 1..N {
-            s -= m[c][k] * b[k];
-        }
-        b[c] = s / m[c][c];
-    }
+/// Solves m x = b by Cramer's rule (x = adj(m) b / det m); b becomes x.
+fn solve(m: [[f64; 3]; 3], b: &mut [f64; 3]) {
+    let c00 = m[1][1] * m[2][2] - m[1][2] * m[2][1];
+    let c01 = m[1][2] * m[2][0] - m[1][0] * m[2][2];
+    let c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
+    let inv = 1.0 / (m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02);
+    let c10 = m[0][2] * m[2][1] - m[0][1] * m[2][2];
+    let c11 = m[0][0] * m[2][2] - m[0][2] * m[2][0];
+    let c12 = m[0][1] * m[2][0] - m[0][0] * m[2][1];
+    let c20 = m[0][1] * m[1][2] - m[0][2] * m[1][1];
+    let c21 = m[0][2] * m[1][0] - m[0][0] * m[1][2];
+    let c22 = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+    *b = [
+        (c00 * b[0] + c10 * b[1] + c20 * b[2]) * inv,
+        (c01 * b[0] + c11 * b[1] + c21 * b[2]) * inv,
+        (c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv,
+    ];
 }
 // No closed-form solution: the series of Theta'' starts at order -1 (mu^1): the hierarchy needs orders >= 0

@@ -259,7 +259,7 @@ fn lagrangian_series(
             m,
         ))
     };
-    let (l, _) = crate::derive::expansion::change_variables(
+    let (l, _) = crate::derive::scaling::change_variables(
         std::slice::from_ref(&d.lagrangian.lagrangian),
         &d.model.time,
         &d.model,

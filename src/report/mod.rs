@@ -197,6 +197,9 @@ pub fn text(d: &Derivation) -> String {
         o += &format!("  {} = {}\n", acceleration(q), sp.print(a, Style::Plain));
     }
     let upto = d.series_order();
+    if let Some(note) = &d.series.note {
+        o += &format!("\nNote: {note}.\n");
+    }
     o += &format!(
         "\nQuasilinear form through {}^-{upto}:\n",
         s.large_parameter
@@ -237,12 +240,46 @@ pub fn latex(d: &Derivation) -> String {
         "V &= {} \\\\\n",
         pp.print(&d.lagrangian.potential, Style::Latex)
     );
-    for (q, a) in s.coordinates.iter().zip(&s.accelerations) {
-        o += &format!(
-            "{} &= {} \\\\\n",
-            latex_name(&acceleration(q)),
-            sp.print(a, Style::Latex)
-        );
+    match &s.mass_form {
+        // coupled: Cramer's rule, the numerators and the determinant named
+        Some(f) => {
+            for (i, q) in s.coordinates.iter().enumerate() {
+                let factor = (Atom::num(1) / &f.column_factors[i]).expand();
+                let printed = sp.print(&factor, Style::Latex);
+                let factor = if factor == Atom::num(1) {
+                    String::new()
+                } else if matches!(factor.as_view(), symbolica::atom::AtomView::Add(_)) {
+                    format!("\\left({printed}\\right) ")
+                } else {
+                    format!("{printed} ")
+                };
+                o += &format!(
+                    "{} &= {factor}\\frac{{\\mathcal{{N}}_{{{q}}}}}{{\\mathcal{{D}}}} \\\\\n",
+                    latex_name(&acceleration(q)),
+                    q = latex_name(q)
+                );
+            }
+            for (i, q) in s.coordinates.iter().enumerate() {
+                o += &format!(
+                    "\\mathcal{{N}}_{{{}}} &= {} \\\\\n",
+                    latex_name(q),
+                    sp.print(&f.numerators[i], Style::Latex)
+                );
+            }
+            o += &format!(
+                "\\mathcal{{D}} &= {} \\\\\n",
+                sp.print(&f.determinant, Style::Latex)
+            );
+        }
+        None => {
+            for (q, a) in s.coordinates.iter().zip(&s.accelerations) {
+                o += &format!(
+                    "{} &= {} \\\\\n",
+                    latex_name(&acceleration(q)),
+                    sp.print(a, Style::Latex)
+                );
+            }
+        }
     }
     let upto = d.series_order();
     let n = s.coordinates.len();
@@ -262,6 +299,9 @@ pub fn latex(d: &Derivation) -> String {
         );
     }
     o += "\\end{align*}\n";
+    if let Some(note) = &d.series.note {
+        o += &format!("% Note: {note}.\n");
+    }
     o
 }
 
@@ -304,6 +344,10 @@ pub struct DerivationJson {
     pub coordinates: Vec<String>,
     /// One entry per coordinate.
     pub accelerations: Vec<AccelerationJson>,
+    /// Present when a coupled system's series came from the exact
+    /// accelerations instead of its mass-matrix form: why.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub series_note: Option<String>,
 }
 
 /// The derivation as JSON: `q_tt = Σ_k μ^-k expr_k` (schema: [`DerivationJson`]).
@@ -334,6 +378,7 @@ pub fn json(d: &Derivation) -> DerivationJson {
                     .collect(),
             })
             .collect(),
+        series_note: d.series.note.clone(),
     }
 }
 

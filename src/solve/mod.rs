@@ -7,11 +7,12 @@
 //! determinants Dₙ = det(−n² I − K) are the resonant denominators.
 
 pub mod fourier;
+pub mod powers;
 
 use crate::derive::expansion::{QuasiLinear, SeriesSystem};
 use crate::solve::fourier::{Kind, NotTrig, Trig};
 use crate::symbolic::{Printer, Style, symbols, var};
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use symbolica::atom::{Atom, AtomCore};
 
 /// Errors of the perturbation solver.
@@ -279,42 +280,65 @@ pub fn solve(
     }
     let mut orders: Vec<Vec<Trig>> = vec![Vec::new(); n];
     let mut resonances: Vec<Resonance> = Vec::new();
+    let mut operators: BTreeMap<u32, (Vec<Vec<Atom>>, Atom, bool)> = BTreeMap::new();
+    // a monomial of order m is needed through level top − m
+    let mut powers = powers::Powers::new(forcing.iter().flatten().flat_map(|(m, monos)| {
+        monos
+            .iter()
+            .map(move |mono| (&mono.exponents, (top - m).max(0) as usize))
+    }));
     for k in 0..=top {
-        // the forcing at order k
-        let known = state_series(&orders);
+        // the forcing at order k: [μ⁻ᵏ] Σₘ μ⁻ᵐ Fₘ(q) with q known through k − 1
+        if k > 0 {
+            powers.extend(&state_series(&orders), (k - 1) as usize);
+        }
         let mut f: Vec<Trig> = vec![Trig::zero(); n];
         for i in 0..n {
             for (m, monos) in &forcing[i] {
-                if *m > k {
+                if *m > k || (*m == 0 && k > 0) {
                     continue;
                 }
+                // order 0: the monomials are constants (checked above)
                 let d = (k - m) as usize;
-                if *m == 0 {
-                    if k == 0 {
-                        f[i] = f[i].add(&evaluate(monos, &known, 0)[0]);
+                for mono in monos {
+                    if mono.exponents.iter().all(|&e| e == 0) {
+                        if d == 0 {
+                            f[i] = f[i].add(&mono.coefficient);
+                        }
+                        continue;
                     }
-                    continue;
+                    let p = powers.coefficient(&mono.exponents, d);
+                    if !p.terms.is_empty() {
+                        f[i] = f[i].add(&p.mul(&mono.coefficient));
+                    }
                 }
-                f[i] = f[i].add(&evaluate(monos, &known, d)[d]);
             }
         }
-        let f: Vec<Trig> = f.iter().map(Trig::together).collect();
-        // harmonic by harmonic
+        // harmonic by harmonic (the forcing's coefficients are brought to a
+        // common denominator only through the solution's: a harmonic whose
+        // coefficients cancel gives zero and names no resonance)
         let harmonics: BTreeSet<(u32, Kind)> =
             f.iter().flat_map(|t| t.terms.keys().copied()).collect();
         let mut sol: Vec<Trig> = vec![Trig::zero(); n];
         for (h, kind) in harmonics {
-            let w = Atom::num(-(h as i64) * (h as i64));
-            let a: Vec<Vec<Atom>> = (0..n)
-                .map(|r| {
-                    (0..n)
-                        .map(|c| {
-                            let diag = if r == c { w.clone() } else { Atom::num(0) };
-                            (diag - &quasi.stiffness[r][c]).expand()
-                        })
-                        .collect()
-                })
-                .collect();
+            // the operator at harmonic h, −h² − K, and its determinant: the
+            // same at every order
+            let (a, d, singular) = operators.entry(h).or_insert_with(|| {
+                let w = Atom::num(-(h as i64) * (h as i64));
+                let a: Vec<Vec<Atom>> = (0..n)
+                    .map(|r| {
+                        (0..n)
+                            .map(|c| {
+                                let diag = if r == c { w.clone() } else { Atom::num(0) };
+                                (diag - &quasi.stiffness[r][c]).expand()
+                            })
+                            .collect()
+                    })
+                    .collect();
+                let d = crate::derive::euler_lagrange::determinant(&a);
+                let singular = d.together().is_zero();
+                (a, d, singular)
+            });
             let rhs: Vec<Atom> = f
                 .iter()
                 .map(|t| {
@@ -324,8 +348,7 @@ pub fn solve(
                         .unwrap_or_else(|| Atom::num(0))
                 })
                 .collect();
-            let d = crate::derive::euler_lagrange::determinant(&a);
-            if d.together().is_zero() {
+            if *singular {
                 if let Some((i, c)) = rhs
                     .iter()
                     .enumerate()
@@ -342,7 +365,18 @@ pub fn solve(
                 }
                 continue;
             }
-            if !symbols(&d).is_empty() && !resonances.iter().any(|r| r.harmonic == h) {
+            let mut forced = false;
+            for (si, num) in sol
+                .iter_mut()
+                .zip(crate::derive::euler_lagrange::cramer_numerators(a, &rhs))
+            {
+                let c = (num / &*d).together();
+                if !c.is_zero() {
+                    forced = true;
+                    si.add_term(h as i64, kind, c);
+                }
+            }
+            if forced && !symbols(d).is_empty() && !resonances.iter().any(|r| r.harmonic == h) {
                 resonances.push(Resonance {
                     factored: d.factor(),
                     denominator: d.clone(),
@@ -350,19 +384,9 @@ pub fn solve(
                     order: k,
                 });
             }
-            for (si, num) in sol
-                .iter_mut()
-                .zip(crate::derive::euler_lagrange::cramer_numerators(&a, &rhs))
-            {
-                let c = (num / &d).together();
-                if !c.is_zero() {
-                    si.add_term(h as i64, kind, c);
-                }
-            }
         }
-        for (o, s) in orders.iter_mut().zip(&sol) {
-            o.push(s.together());
-        }
+        // one term per harmonic, each already over a common denominator
+        orders.iter_mut().zip(sol).for_each(|(o, s)| o.push(s));
     }
     resonances.sort_by_key(|r| r.harmonic);
     Ok(PeriodicSolution {

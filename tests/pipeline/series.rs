@@ -360,15 +360,11 @@ fn the_mass_matrix_route_gives_the_same_series() {
         for v in m.variant_names() {
             let d = derive(&m, &v, crate::test_order(&m)).unwrap();
             let fast = pendula::derive::mass_series::expand_mass_form(
-                &d.equations,
-                &d.model,
-                &d.scaled,
-                d.order,
-                d.truncate,
-                "test",
+                &d.scaled, d.order, d.truncate, "test",
             )
             .unwrap()
-            .unwrap_or_else(|| panic!("{} {v}: no balanced M0", m.name));
+            .unwrap_or_else(|why| panic!("{} {v}: {why}", m.name));
+            assert!(d.series.note.is_none(), "{} {v}", m.name);
             let exact =
                 pendula::derive::expansion::expand(&d.scaled, d.order, d.truncate, "test").unwrap();
             for (i, q) in d.scaled.coordinates.iter().enumerate() {
@@ -404,4 +400,97 @@ fn the_mass_matrix_route_gives_the_same_series() {
         }
     }
     assert!(compared >= 5, "{compared}");
+}
+
+/// The exact accelerations of coupled systems, Cramer's rule on the scaled
+/// mass-matrix form, take the values of the physical accelerations q̈ = M⁻¹f
+/// under the change of variables, Q''ᵢ = q̈ᵢ/(cᵢκ²), at sample points.
+#[test]
+fn the_scaled_cramer_accelerations_equal_the_scaled_physical_ones() {
+    use pendula::derive::scaling::{change_variables, substitute_parameters};
+    use symbolica::atom::AtomCore;
+    let mut compared = 0;
+    for m in crate::models() {
+        if m.coordinates.len() < 2 {
+            continue;
+        }
+        for v in m.variant_names() {
+            let d = derive(&m, &v, 1).unwrap();
+            assert!(d.scaled.mass_form.is_some(), "{} {v}", m.name);
+            let (mut old, factors) =
+                change_variables(&d.accelerations.exprs, &d.accelerations.time, &d.model).unwrap();
+            let kappa = pendula::symbolic::atom(&d.model.scaling.time_factor.expr);
+            for (x, c) in old.iter_mut().zip(&factors) {
+                *x = x.clone() / (c * &kappa * &kappa);
+            }
+            substitute_parameters(&mut old, &d.model).unwrap();
+            for (i, q) in d.scaled.coordinates.iter().enumerate() {
+                let new = &d.scaled.accelerations[i];
+                for seed in 0..4 {
+                    let names: Vec<String> = pendula::symbolic::symbols(&old[i])
+                        .union(&pendula::symbolic::symbols(new))
+                        .cloned()
+                        .collect();
+                    // physical symbols that cancel: 1, as the pipeline sets them
+                    // (any positive value would do: sqrt(L²A) = L sqrt(A))
+                    let mut env = sample_point(names, &d.scaled.parameters, seed);
+                    for p in &d.model.parameters {
+                        if let Some(x) = env.get_mut(p) {
+                            *x = 1.0;
+                        }
+                    }
+                    let (x, y) = (
+                        eval(&old[i].expand(), &env).unwrap(),
+                        eval(new, &env).unwrap(),
+                    );
+                    assert!(
+                        (x - y).abs() <= 1e-9 * (1.0 + x.abs()),
+                        "{} {v} {q} seed {seed}: {x} vs {y}",
+                        m.name
+                    );
+                }
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared >= 6, "{compared}");
+}
+
+/// A scaled mass matrix that no shift of orders balances: the series come
+/// from the exact accelerations, with a note naming the entries' orders, and
+/// they are the exact ones (X'' = −μ(X − Y) − X, Y'' = μ(X − Y)).
+#[test]
+fn an_unbalanceable_mass_matrix_falls_back_with_a_note() {
+    let p =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/models/unbalanced_pair.toml");
+    let m = pendula::Model::load(&p).unwrap();
+    let d = derive(&m, "exact", 2).unwrap();
+    let note = d.series.note.as_deref().unwrap();
+    assert!(
+        note.contains("[X,X] mu^0, [X,Y] mu^0, [Y,X] mu^0, [Y,Y] mu^0"),
+        "{note}"
+    );
+    let printed: Vec<Vec<(i64, String)>> = d
+        .series
+        .series
+        .iter()
+        .map(|s| {
+            s.iter()
+                .map(|(k, c)| {
+                    (
+                        *k,
+                        pendula::symbolic::Printer::default()
+                            .print(c, pendula::symbolic::Style::Plain),
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    assert_eq!(
+        printed,
+        vec![
+            vec![(-1, "-X + Y".to_string()), (0, "-X".to_string())],
+            vec![(-1, "X - Y".to_string())]
+        ]
+    );
 }
