@@ -17,10 +17,13 @@
 //!    their series q'' = Σₖ μ⁻ᵏ aₖ(q, q', τ); the quasilinear form
 //!    q'' − K q = F(q, q', τ; μ) of the large-parameter method. All exact:
 //!    1/6 stays 1/6. The result is a [`Derivation`].
-//! 3. [`mod@solve`]: the hierarchy q = Σₖ μ⁻ᵏ qₖ(τ), each order q''ₖ − K qₖ =
-//!    Fₖ(τ) solved harmonic by harmonic with coefficients that are exact
-//!    rational functions of the parameters; every resonant denominator
-//!    Dₙ = det(−n²I − K) named. The result is a [`PeriodicSolution`].
+//! 3. [`mod@solve`]: the hierarchy q = Σₖ μ⁻ᵏ qₖ(τ), the unknowns in blocks
+//!    ordered by their O(1) dependencies, each order of a block
+//!    q''ₖ − K′ qₖ = Fₖ(τ) solved harmonic by harmonic with coefficients that
+//!    are exact rational functions of the parameters, every resonant
+//!    denominator Dₙ = det(−n²I − K′) named; a block with periodic
+//!    coefficients (a Hill operator) as a series in a parameter
+//!    ([`SolveOptions`]). The result is a [`PeriodicSolution`].
 //! 4. [`compile`]: formulas as fast evaluators of y' = F(τ, y; p),
 //!    y = (q, q'): Symbolica's evaluator and JIT, or the generated modules.
 //! 5. [`numeric`]: RK4 and DOP853, sampled trajectories, periodic orbits by
@@ -76,4 +79,4 @@ pub use compile::system::System;
 pub use derive::{Derivation, derive};
 pub use error::{Error, Result};
 pub use model::{Model, ModelError};
-pub use solve::{PeriodicSolution, solve};
+pub use solve::{PeriodicSolution, SolveOptions, solve, solve_with};

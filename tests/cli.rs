@@ -69,6 +69,50 @@ fn bad_model_files() -> Vec<(String, String)> {
 /// `OUT` stands for the output file, which must not be written.
 const BAD_OPTIONS: &[(&[&str], &str)] = &[
     (
+        &[
+            "solve",
+            "derivations/spring_body_ellipse.toml",
+            "--parametric",
+            "b",
+            "--out",
+            "OUT",
+        ],
+        "--parametric: 'b' is not NAME:ORDER",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/spring_body_ellipse.toml",
+            "--parametric",
+            "b:two",
+            "--out",
+            "OUT",
+        ],
+        "--parametric: the order 'two' is not a whole number",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/spring_body_ellipse.toml",
+            "--parametric",
+            "zeta:1",
+            "--out",
+            "OUT",
+        ],
+        "--parametric: 'zeta' is not a parameter of the scaled equations (a, b, h, G, omega_n, gamma, sigma, mu)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/spring_body_ellipse.toml",
+            "--order",
+            "1",
+            "--out",
+            "OUT",
+        ],
+        "derivations/spring_body_ellipse.toml: the leading-order operator of Phi has time-dependent coefficients: term (b*omega_n^2*sigma^2*sin(tau)/((1 + omega_n)*(1 - omega_n)*(G + gamma)))*Phi (a Hill operator: give a parameter it vanishes with, --parametric NAME:ORDER) at order 0",
+    ),
+    (
         &["derive", "derivations", "--out", "OUT"],
         "derivations: file: is a directory, not a model file",
     ),
@@ -232,7 +276,7 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
     ),
     (
         &["solve", "derivations/kapitza_pendulum.toml", "--out", "OUT"],
-        "derivations/kapitza_pendulum.toml: the leading-order operator of q has time-dependent or nonlinear coefficients: term (-alpha*cos(tau))*q at order 0",
+        "derivations/kapitza_pendulum.toml: the leading-order operator of q has time-dependent coefficients: term (-alpha*cos(tau))*q (a Hill operator: give a parameter it vanishes with, --parametric NAME:ORDER) at order 0",
     ),
     (
         &[

@@ -2,6 +2,7 @@
 # pendula and the peers a user would otherwise pick, side by side in one run:
 #   derive + expand (Euler-Lagrange -> scaled -> accelerations -> series in 1/mu)
 #     pendula (criterion, in-process) vs plain SymPy, models 1 and 2;
+#   derive + solve of model 1's hierarchy to mu^-3, pendula (criterion) vs SymPy;
 #   the whole `pendula derive MODEL --format json --out F` command vs the SymPy script;
 #   DOP853 on the exact model-1 equation over [0, 200 pi], pendula (criterion) vs SciPy.
 # Installs SymPy and SciPy with pip when they are missing. Prints a Markdown
@@ -27,6 +28,9 @@ median() {
 echo "criterion: derive (models 1 and 2) ..." >&2
 cargo bench -q --bench derive -- --warm-up-time 1 --measurement-time 3 \
   'derive/(elliptic_pendulum/3|spring_body_ellipse/2)$' > "$tmp/derive.log" 2>&1
+echo "criterion: solve (model 1) ..." >&2
+cargo bench -q --bench solve -- --warm-up-time 1 --measurement-time 3 \
+  'solve/elliptic_pendulum/3$' > "$tmp/solve.log" 2>&1
 echo "criterion: integrate ..." >&2
 cargo bench -q --bench integrate -- --warm-up-time 1 --measurement-time 3 \
   'integrate_model1_200pi/dop853' > "$tmp/integrate.log" 2>&1
@@ -55,6 +59,10 @@ $bin derive derivations/elliptic_pendulum.toml --order 3 --format json --out "$t
 $bin derive derivations/spring_body_ellipse.toml --order 2 --format json --out "$tmp/p2.json" > /dev/null
 check1=$(python3 $here/check_series.py "$tmp/p1.json" "$tmp/s1.json")
 check2=$(python3 $here/check_series.py "$tmp/p2.json" "$tmp/s2.json")
+# derive + solve of model 1, and the same periodic solution
+so1=$(python3 $here/sympy_solve.py 3 --json "$tmp/so1.json")
+$bin solve derivations/elliptic_pendulum.toml --variant exact --order 3 --format json --out "$tmp/q1.json" > /dev/null
+check3=$(python3 $here/check_solution.py "$tmp/q1.json" "$tmp/so1.json")
 
 # the whole pendula command, wall clock, median of 5 (the SymPy script's is above)
 read -r cli2 _ <<< "$(wall 5 $bin derive derivations/spring_body_ellipse.toml --order 2 --format json --out "$tmp/c2.json")"
@@ -66,12 +74,14 @@ read -r sc8 nfev8 end8 <<< "$(python3 $here/scipy_dop853.py 1e-8 $y0)"
 
 d1=$(median "derive/elliptic_pendulum/3")
 d2=$(median "derive/spring_body_ellipse/2")
+q1=$(median "solve/elliptic_pendulum/3")
 i12=$(median "integrate_model1_200pi/dop853_rtol_1e-12")
 i8=$(median "integrate_model1_200pi/dop853_rtol_1e-8")
 
-python3 - "$d1" "$s1" "$d2" "$s2" "$cli2" "$py2" "$i12" "$sc12" "$nfev12" "$i8" "$sc8" "$nfev8" <<'EOF'
+python3 - "$d1" "$s1" "$d2" "$s2" "$cli2" "$py2" "$i12" "$sc12" "$nfev12" "$i8" "$sc8" "$nfev8" "$q1" "$so1" <<'EOF'
 import sys
 v = sys.argv[1:]
+q1, so1 = float(v[12]) * 1e-9, float(v[13])
 def t(s):
     s = float(s)
     return f"{s * 1e3:.3g} ms" if s < 1 else f"{s:.3g} s"
@@ -80,12 +90,13 @@ i12, sc12, n12, i8, sc8, n8 = float(v[6]) * 1e-9, float(v[7]), v[8], float(v[9])
 print("| work | pendula | peer | peer / pendula |")
 print("|---|---|---|---|")
 print(f"| model 1 derive + series to mu^-3 (in-process) | {t(d1)} | SymPy {t(s1)} | {s1 / d1:.0f}x |")
+print(f"| model 1 derive + solve to mu^-3 (in-process) | {t(q1)} | SymPy {t(so1)} | {so1 / q1:.0f}x |")
 print(f"| model 2 derive + series to mu^-2 (in-process) | {t(d2)} | SymPy {t(s2)} | {s2 / d2:.0f}x |")
 print(f"| model 2: whole `pendula derive --order 2 --format json` vs the SymPy script | {t(cli2)} | SymPy {t(py2)} | {py2 / cli2:.0f}x |")
 print(f"| DOP853 rtol = atol = 1e-12, [0, 200 pi] | {t(i12)} | SciPy {t(sc12)} ({n12} evaluations) | {sc12 / i12:.0f}x |")
 print(f"| DOP853 rtol = atol = 1e-8, [0, 200 pi] | {t(i8)} | SciPy {t(sc8)} ({n8} evaluations) | {sc8 / i8:.0f}x |")
 EOF
 echo
-echo "Series checked against SymPy: model 1: $check1; model 2: $check2."
+echo "Series checked against SymPy: model 1: $check1; model 2: $check2. Model 1's periodic solution: $check3."
 echo "Measured $(date -u +%Y-%m-%d) on $(nproc) cores, $(awk '/model name/ {sub(/.*: /, ""); print; exit}' /proc/cpuinfo), $(free -g | awk '/Mem/ {print $2}') GiB; \`bash benches/peers/run.sh\`;"
 echo "SymPy $(python3 -c 'import sympy; print(sympy.__version__)'), SciPy $(python3 -c 'import scipy; print(scipy.__version__)'), $(python3 --version), $(rustc --version | cut -d' ' -f1-2)."

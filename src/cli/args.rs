@@ -107,6 +107,25 @@ pub struct Assignments {
     pub text: String,
 }
 
+/// `NAME:ORDER` of `--parametric` (ORDER a whole number, at most 12).
+pub fn parse_parametric(s: &str) -> Result<(String, u32), String> {
+    let (name, order) = s
+        .split_once(':')
+        .ok_or_else(|| format!("'{s}' is not NAME:ORDER"))?;
+    let name = name.trim();
+    if name.is_empty() || !name.chars().all(|c| c.is_alphanumeric() || c == '_') {
+        return Err(format!("'{name}' is not a parameter name"));
+    }
+    let order: u32 = order
+        .trim()
+        .parse()
+        .map_err(|_| format!("the order '{}' is not a whole number", order.trim()))?;
+    if order > 12 {
+        return Err(format!("the order {order} is above 12"));
+    }
+    Ok((name.to_string(), order))
+}
+
 /// Parse the value of `--set` (the value parser of clap).
 pub fn parse_set(s: &str) -> Result<Assignments, String> {
     let mut out: Vec<(String, f64)> = Vec::new();
@@ -218,6 +237,10 @@ pub enum Command {
         /// Evaluate at parameter values NAME=VALUE,... (an error at a resonance, a warning near one).
         #[arg(long, value_parser = parse_set)]
         set: Option<Assignments>,
+        /// Solve operators with periodic coefficients (Hill equations) that vanish
+        /// with the parameter NAME as series in it through NAME^ORDER.
+        #[arg(long, value_parser = parse_parametric, value_name = "NAME:ORDER")]
+        parametric: Option<(String, u32)>,
         /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
         #[arg(long)]
         out: Option<PathBuf>,

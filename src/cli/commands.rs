@@ -52,6 +52,7 @@ pub fn run(command: Command) -> Result<()> {
             format,
             compare_paper,
             set,
+            parametric,
             out,
         } => solve(
             &model,
@@ -60,6 +61,7 @@ pub fn run(command: Command) -> Result<()> {
             format,
             compare_paper,
             set.as_ref(),
+            parametric,
             out.as_deref(),
         ),
         Command::Stability {
@@ -219,6 +221,7 @@ fn derive_command(
     emit(&doc, out)
 }
 
+#[allow(clippy::too_many_arguments)] // one argument per option of the command
 /// `pendula solve`: the periodic solution of the hierarchy, or
 /// (`--compare-paper`) the audit of every variant's solution.
 fn solve(
@@ -228,6 +231,7 @@ fn solve(
     format: SolveFormat,
     compare_paper: bool,
     set: Option<&Assignments>,
+    parametric: Option<(String, u32)>,
     out: Option<&Path>,
 ) -> Result<()> {
     check_order(order)?;
@@ -256,7 +260,29 @@ fn solve(
             ),
         ));
     }
-    let sol = crate::solve::solve(&d.series, &d.quasilinear).map_err(|e| solve_error(model, e))?;
+    if let Some((p, _)) = &parametric
+        && !d.scaled.parameters.contains(p)
+    {
+        return Err(option_error(
+            "--parametric",
+            format!(
+                "'{p}' is not a parameter of the scaled equations ({})",
+                d.scaled.parameters.join(", ")
+            ),
+        ));
+    }
+    let options = crate::solve::SolveOptions { parametric };
+    let mut sol = crate::solve::solve_with(&d.series, &d.quasilinear, &options)
+        .map_err(|e| solve_error(model, e))?;
+    // a constant the last order leaves open is fixed one order higher
+    if sol.notes.iter().any(|n| n.open)
+        && order < crate::derive::expansion::MAX_ORDER
+        && d.truncate.is_none_or(|t| order < t)
+    {
+        let d1 = derive(&m, &variant, order + 1)?;
+        sol = crate::solve::solve_below_top(&d1.series, &d1.quasilinear, &options)
+            .map_err(|e| solve_error(model, e))?;
+    }
     let values = match set {
         Some(s) => {
             let v = parameter_values(s, &sol.parameters, &sol.large_parameter, false)?;

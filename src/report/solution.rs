@@ -111,10 +111,17 @@ pub fn text(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
     );
     for (i, q) in sol.coordinates.iter().enumerate() {
         o += &format!("{q} = sum_k {}^-k {q}_k(tau):\n", sol.large_parameter);
+        let method = method_line(sol, i);
+        if !method.is_empty() {
+            o += &format!("  ({method})\n");
+        }
         for (k, t) in sol.orders[i].iter().enumerate() {
             o += &format!("  {q}_{k} = {}\n", trig_text(t, sol, &p, Style::Plain));
         }
         o += "\n";
+    }
+    for n in &sol.notes {
+        o += &format!("Note: {}.\n\n", n.text);
     }
     o += "Resonances (the solution does not exist where a denominator vanishes):\n";
     for r in &sol.resonances {
@@ -166,6 +173,15 @@ pub fn latex(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
             .join(", "),
         qs = "q"
     );
+    for (i, q) in sol.coordinates.iter().enumerate() {
+        let method = method_line(sol, i);
+        if !method.is_empty() {
+            o += &format!("% {q}: {method}\n");
+        }
+    }
+    for n in &sol.notes {
+        o += &format!("% Note: {}.\n", n.text);
+    }
     o
 }
 
@@ -187,6 +203,9 @@ pub struct OrderJson {
     pub order: usize,
     /// qₖ(τ) in model-file syntax.
     pub expr: String,
+    /// How it was solved: `harmonic` (a constant-coefficient operator,
+    /// exactly) or `series in b through b^K` (a Hill operator).
+    pub method: String,
     /// Its harmonics.
     pub harmonics: Vec<HarmonicJson>,
 }
@@ -230,6 +249,9 @@ pub struct SolutionJson {
     pub solutions: Vec<CoordinateJson>,
     /// Every resonant denominator.
     pub resonances: Vec<ResonanceJson>,
+    /// What the reader must know (constants the hierarchy leaves open).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
     /// The coefficients at `--set` values, when given.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub values: Option<ValuesJson>,
@@ -260,6 +282,7 @@ pub fn json(sol: &PeriodicSolution, model: &str, variant: &str) -> SolutionJson 
                     .map(|(k, t)| OrderJson {
                         order: k,
                         expr: p.print(&t.to_atom(&sol.time), Style::Plain),
+                        method: sol.methods[i][k].describe(),
                         harmonics: t
                             .terms
                             .iter()
@@ -283,8 +306,35 @@ pub fn json(sol: &PeriodicSolution, model: &str, variant: &str) -> SolutionJson 
                 order: r.order,
             })
             .collect(),
+        notes: sol.notes.iter().map(|n| n.text.clone()).collect(),
         values: None,
     }
+}
+
+/// The methods of a coordinate's orders that are not `harmonic`, as one
+/// line (empty when every order is).
+fn method_line(sol: &PeriodicSolution, i: usize) -> String {
+    let mut by: Vec<(String, Vec<String>)> = Vec::new();
+    for (k, m) in sol.methods[i].iter().enumerate() {
+        if *m == crate::solve::Method::Harmonic {
+            continue;
+        }
+        let d = m.describe();
+        match by.iter_mut().find(|(x, _)| *x == d) {
+            Some((_, ks)) => ks.push(k.to_string()),
+            None => by.push((d, vec![k.to_string()])),
+        }
+    }
+    by.iter()
+        .map(|(d, ks)| {
+            format!(
+                "a Hill operator (periodic coefficients) at order{} {}: {d}",
+                if ks.len() > 1 { "s" } else { "" },
+                ks.join(", ")
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// Numeric coefficients per coordinate, order and term: `(kind, n, value)`.

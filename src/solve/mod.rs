@@ -1,18 +1,27 @@
 //! Stage 3: the perturbation hierarchy of the large-parameter method.
 //!
 //! With qᵢ = Σₖ μ⁻ᵏ qᵢₖ(τ) substituted into qᵢ'' − Σⱼ Kᵢⱼ qⱼ = Σₘ μ⁻ᵐ Fᵢₘ(q, q', τ)
-//! and powers of 1/μ equated, each order is the linear problem
-//! qₖ'' − K qₖ = Fₖ(q₀, …, qₖ₋₁, τ), a trigonometric polynomial. Its periodic
-//! solution is found harmonic by harmonic: (−n² I − K) cₙ = fₙ. The
-//! determinants Dₙ = det(−n² I − K) are the resonant denominators.
+//! and powers of 1/μ equated, each order is a linear problem for qₖ with a
+//! trigonometric polynomial as forcing. The unknowns are solved in blocks, in
+//! the order of their O(1) dependencies ([`hierarchy`]): a block with
+//! constant coefficients harmonic by harmonic, (−n² I − K′) cₙ = fₙ, whose
+//! determinants Dₙ are the resonant denominators; a block whose O(1) operator
+//! has periodic coefficients (a Hill equation) as a series in a parameter it
+//! vanishes with ([`hill`]); the free constant of a coordinate without
+//! restoring term is fixed by the next order's zero-mean condition.
 
+mod blocks;
 pub mod fourier;
+pub mod hierarchy;
+pub mod hill;
 pub mod powers;
 
+pub use hierarchy::{Method, Note, SolveOptions};
+
 use crate::derive::expansion::{QuasiLinear, SeriesSystem};
-use crate::solve::fourier::{Kind, NotTrig, Trig};
+use crate::solve::fourier::{NotTrig, Trig};
 use crate::symbolic::{Printer, Style, symbols, var};
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeSet, HashMap};
 use symbolica::atom::{Atom, AtomCore};
 
 /// Errors of the perturbation solver.
@@ -26,9 +35,29 @@ pub enum PerturbationError {
         /// Lowest order.
         order: i64,
     },
-    /// The O(1) equation is not linear with constant coefficients.
+    /// A product of two unknowns of the same block at O(1): the leading
+    /// order is genuinely nonlinear.
     #[error(
-        "the leading-order operator of {coordinate} has time-dependent or nonlinear coefficients: term {term} at order 0"
+        "the leading-order equation of {coordinate} is nonlinear in the unknowns it is solved with: term {term} at order 0"
+    )]
+    NonlinearCoupling {
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// The term.
+        term: String,
+    },
+    /// A Hill operator cannot be expanded in its parameter.
+    #[error("the operator of {coordinate} with periodic coefficients: {why}")]
+    Parametric {
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// Why.
+        why: String,
+    },
+    /// The O(1) operator has time-dependent coefficients and no parameter
+    /// to expand in was given.
+    #[error(
+        "the leading-order operator of {coordinate} has time-dependent coefficients: term {term} at order 0"
     )]
     TimeDependentOperator {
         /// The coordinate whose equation is concerned.
@@ -144,13 +173,19 @@ pub struct PeriodicSolution {
     pub order: i64,
     /// `orders[i][k]` = qᵢₖ.
     pub orders: Vec<Vec<Trig>>,
+    /// `methods[i][k]`: how qᵢₖ was solved.
+    pub methods: Vec<Vec<Method>>,
     /// Every resonant denominator that occurs, by harmonic.
     pub resonances: Vec<Resonance>,
+    /// What the reader must know (constants the hierarchy leaves open).
+    pub notes: Vec<Note>,
 }
 
 /// A monomial Π xⱼ^eⱼ of the state (coordinates and velocities) with a Trig coefficient.
 struct Monomial {
+    /// Exponents over the interleaved state (q₀, q₀', q₁, q₁', …).
     exponents: Vec<u32>,
+    /// Its coefficient, a trigonometric polynomial in τ.
     coefficient: Trig,
 }
 
@@ -229,20 +264,50 @@ fn state_series(orders: &[Vec<Trig>]) -> Vec<TrigSeries> {
         .collect()
 }
 
-/// Solve the hierarchy through the series' order.
+/// Solve the hierarchy through the series' order (no parametric expansion).
 pub fn solve(
     series: &SeriesSystem,
     quasi: &QuasiLinear,
 ) -> Result<PeriodicSolution, PerturbationError> {
+    solve_with(series, quasi, &SolveOptions::default())
+}
+
+/// Solve the hierarchy through the series' order, block by block
+/// ([`hierarchy`]), Hill operators as series in `options.parametric`.
+pub fn solve_with(
+    series: &SeriesSystem,
+    quasi: &QuasiLinear,
+    options: &SolveOptions,
+) -> Result<PeriodicSolution, PerturbationError> {
+    solve_blocks(series, quasi, options, false)
+}
+
+/// The solution through one order below the series' order N, whose free
+/// constants (of coordinates without restoring term) order N fixes: order N
+/// is solved only as far as that needs.
+pub fn solve_below_top(
+    series: &SeriesSystem,
+    quasi: &QuasiLinear,
+    options: &SolveOptions,
+) -> Result<PeriodicSolution, PerturbationError> {
+    Ok(solve_blocks(series, quasi, options, true)?.truncated(series.order - 1))
+}
+
+fn solve_blocks(
+    series: &SeriesSystem,
+    quasi: &QuasiLinear,
+    options: &SolveOptions,
+    top_for_constants: bool,
+) -> Result<PeriodicSolution, PerturbationError> {
     let sys = &series.system;
     let n = sys.coordinates.len();
     let state = crate::symbolic::names::interleaved_state(&sys.coordinates);
-    let top = series.order;
-    // forcing monomials per coordinate and order
-    let mut forcing: Vec<Vec<(i64, Vec<Monomial>)>> = Vec::new();
+    // forcing monomials per coordinate: O(1), and the orders m ≥ 1
+    let mut order0: Vec<Vec<Monomial>> = Vec::with_capacity(n);
+    let mut higher: Vec<Vec<(i64, Vec<Monomial>)>> = Vec::with_capacity(n);
     for (i, f) in quasi.forcing.iter().enumerate() {
         let q = &sys.coordinates[i];
-        let mut per = Vec::new();
+        let (mut zero, mut per) = (Vec::new(), Vec::new());
         for (k, a) in f {
             if *k < 0 {
                 return Err(PerturbationError::NegativeOrder {
@@ -251,152 +316,38 @@ pub fn solve(
                 });
             }
             let monos = monomials(a, &state, &sys.time, q, *k)?;
-            if *k == 0
-                && let Some(m) = monos.iter().find(|m| m.exponents.iter().any(|&e| e > 0))
-            {
-                let key = state
-                    .iter()
-                    .zip(&m.exponents)
-                    .filter(|(_, e)| **e > 0)
-                    .map(|(s, e)| {
-                        if *e == 1 {
-                            s.clone()
-                        } else {
-                            format!("{s}^{e}")
-                        }
-                    })
-                    .collect::<Vec<_>>()
-                    .join("*");
-                let coef = Printer::new(state.clone())
-                    .print(&m.coefficient.to_atom(&sys.time), Style::Plain);
-                return Err(PerturbationError::TimeDependentOperator {
-                    coordinate: q.clone(),
-                    term: format!("({coef})*{key}"),
-                });
+            if *k == 0 {
+                zero.extend(monos);
+            } else {
+                per.push((*k, monos));
             }
-            per.push((*k, monos));
         }
-        forcing.push(per);
+        order0.push(zero);
+        higher.push(per);
     }
-    let mut orders: Vec<Vec<Trig>> = vec![Vec::new(); n];
-    let mut resonances: Vec<Resonance> = Vec::new();
-    let mut operators: BTreeMap<u32, (Vec<Vec<Atom>>, Atom, bool)> = BTreeMap::new();
-    // a monomial of order m is needed through level top − m
-    let mut powers = powers::Powers::new(forcing.iter().flatten().flat_map(|(m, monos)| {
-        monos
-            .iter()
-            .map(move |mono| (&mono.exponents, (top - m).max(0) as usize))
-    }));
-    for k in 0..=top {
-        // the forcing at order k: [μ⁻ᵏ] Σₘ μ⁻ᵐ Fₘ(q) with q known through k − 1
-        if k > 0 {
-            powers.extend(&state_series(&orders), (k - 1) as usize);
-        }
-        let mut f: Vec<Trig> = vec![Trig::zero(); n];
-        for i in 0..n {
-            for (m, monos) in &forcing[i] {
-                if *m > k || (*m == 0 && k > 0) {
-                    continue;
-                }
-                // order 0: the monomials are constants (checked above)
-                let d = (k - m) as usize;
-                for mono in monos {
-                    if mono.exponents.iter().all(|&e| e == 0) {
-                        if d == 0 {
-                            f[i] = f[i].add(&mono.coefficient);
-                        }
-                        continue;
-                    }
-                    let p = powers.coefficient(&mono.exponents, d);
-                    if !p.terms.is_empty() {
-                        f[i] = f[i].add(&p.mul(&mono.coefficient));
-                    }
-                }
-            }
-        }
-        // harmonic by harmonic (the forcing's coefficients are brought to a
-        // common denominator only through the solution's: a harmonic whose
-        // coefficients cancel gives zero and names no resonance)
-        let harmonics: BTreeSet<(u32, Kind)> =
-            f.iter().flat_map(|t| t.terms.keys().copied()).collect();
-        let mut sol: Vec<Trig> = vec![Trig::zero(); n];
-        for (h, kind) in harmonics {
-            // the operator at harmonic h, −h² − K, and its determinant: the
-            // same at every order
-            let (a, d, singular) = operators.entry(h).or_insert_with(|| {
-                let w = Atom::num(-(h as i64) * (h as i64));
-                let a: Vec<Vec<Atom>> = (0..n)
-                    .map(|r| {
-                        (0..n)
-                            .map(|c| {
-                                let diag = if r == c { w.clone() } else { Atom::num(0) };
-                                (diag - &quasi.stiffness[r][c]).expand()
-                            })
-                            .collect()
-                    })
-                    .collect();
-                let d = crate::derive::euler_lagrange::determinant(&a);
-                let singular = d.together().is_zero();
-                (a, d, singular)
-            });
-            let rhs: Vec<Atom> = f
-                .iter()
-                .map(|t| {
-                    t.terms
-                        .get(&(h, kind))
-                        .cloned()
-                        .unwrap_or_else(|| Atom::num(0))
-                })
-                .collect();
-            if *singular {
-                if let Some((i, c)) = rhs
-                    .iter()
-                    .enumerate()
-                    .find(|(_, c)| !c.together().is_zero())
-                {
-                    return Err(PerturbationError::Secular {
-                        coordinate: sys.coordinates[i].clone(),
-                        order: k,
-                        n: h,
-                        kind: kind.name().into(),
-                        time: sys.time.clone(),
-                        coefficient: Printer::default().print(&c.together(), Style::Plain),
-                    });
-                }
-                continue;
-            }
-            let mut forced = false;
-            for (si, num) in sol
-                .iter_mut()
-                .zip(crate::derive::euler_lagrange::cramer_numerators(a, &rhs))
-            {
-                let c = (num / &*d).together();
-                if !c.is_zero() {
-                    forced = true;
-                    si.add_term(h as i64, kind, c);
-                }
-            }
-            if forced && !symbols(d).is_empty() && !resonances.iter().any(|r| r.harmonic == h) {
-                resonances.push(Resonance {
-                    factored: d.factor(),
-                    denominator: d.clone(),
-                    harmonic: h,
-                    order: k,
-                });
-            }
-        }
-        // one term per harmonic, each already over a common denominator
-        orders.iter_mut().zip(sol).for_each(|(o, s)| o.push(s));
-    }
-    resonances.sort_by_key(|r| r.harmonic);
+    let h = hierarchy::Hierarchy {
+        n,
+        top: series.order,
+        time: &sys.time,
+        coordinates: &sys.coordinates,
+        state: &state,
+        stiffness: &quasi.stiffness,
+        order0,
+        higher,
+        options,
+        top_for_constants,
+    };
+    let solved = h.solve()?;
     Ok(PeriodicSolution {
         time: sys.time.clone(),
         large_parameter: sys.large_parameter.clone(),
         coordinates: sys.coordinates.clone(),
         parameters: sys.parameters.clone(),
-        order: top,
-        orders,
-        resonances,
+        order: series.order,
+        orders: solved.orders,
+        methods: solved.methods,
+        resonances: solved.resonances,
+        notes: solved.notes,
     })
 }
 
@@ -433,6 +384,23 @@ pub fn residual(
 }
 
 impl PeriodicSolution {
+    /// The solution through `order` only (`order` ≤ self.order): a solve one
+    /// order higher fixes the constants an open [`Note`] names.
+    pub fn truncated(&self, order: i64) -> PeriodicSolution {
+        let keep = (order + 1).max(0) as usize;
+        let mut s = self.clone();
+        s.order = order.min(self.order);
+        for o in s.orders.iter_mut() {
+            o.truncate(keep);
+        }
+        for m in s.methods.iter_mut() {
+            m.truncate(keep);
+        }
+        s.resonances.retain(|r| r.order <= order);
+        s.notes.retain(|n| n.order <= order);
+        s
+    }
+
     /// (q(τ), q'(τ)) of the series at parameter values: coordinates, then derivatives.
     pub fn state_at(
         &self,

@@ -392,3 +392,131 @@ fn floquet_verdicts_agree_with_long_integrations_of_a_perturbed_orbit() {
         }
     }
 }
+
+/// Model 2 (rigid body on a spring): block by block. β and Θ have constant
+/// coefficients; Φ meets β₀(τ) in its O(1) operator (a Hill equation), solved
+/// as a series in b; Θ, without restoring term, gains a constant fixed by the
+/// zero mean of the next order. The residual certificate: the β and Θ rows
+/// vanish exactly, the Φ rows like b³ (the series in b is cut after b²).
+#[test]
+fn model2_is_solved_block_by_block_with_its_hill_operator_as_a_series_in_b() {
+    use pendula::solve::{Method, SolveOptions, solve_below_top};
+    let m = crate::model("spring_body_ellipse");
+    let d = derive(&m, "exact", 2).unwrap();
+    let options = SolveOptions {
+        parametric: Some(("b".into(), 2)),
+    };
+    let sol = solve_below_top(&d.series, &d.quasilinear, &options).unwrap();
+    assert_eq!(sol.order, 1);
+    let series = Method::ParametricSeries {
+        parameter: "b".into(),
+        order: 2,
+    };
+    assert_eq!(
+        sol.methods,
+        vec![
+            vec![Method::Harmonic; 2],
+            vec![Method::Harmonic; 2],
+            vec![series.clone(), series]
+        ]
+    );
+    assert!(sol.notes.is_empty(), "{:?}", sol.notes);
+    // without a parameter the Hill operator is an error naming it
+    let err = pendula::solve::solve(&d.series, &d.quasilinear).unwrap_err();
+    assert!(
+        matches!(&err, PerturbationError::TimeDependentOperator { coordinate, .. } if coordinate == "Phi"),
+        "{err}"
+    );
+    let r = residual(&sol, &d.series).unwrap();
+    for (i, q) in sol.coordinates.iter().enumerate() {
+        for (k, t) in r[i].iter().enumerate() {
+            if q != "Phi" {
+                assert!(t.is_zero(), "{q} order {k}: residual {t:?}");
+                continue;
+            }
+            // Φ: every coefficient falls like b³
+            for c in t.terms.values() {
+                let at = |b: f64| {
+                    let env: HashMap<String, f64> = [
+                        ("a", 0.1),
+                        ("b", b),
+                        ("h", 1.0),
+                        ("G", 1.0),
+                        ("omega_n", 3.2),
+                        ("gamma", 0.5),
+                        ("sigma", 2.3),
+                    ]
+                    .iter()
+                    .map(|(k, v)| (k.to_string(), *v))
+                    .collect();
+                    eval(c, &env).unwrap()
+                };
+                let (r1, r2) = (at(0.02), at(0.01));
+                assert!(
+                    r1.abs() < 1e-4 && (r1 / r2).log2() > 2.6,
+                    "Phi order {k}: residual {r1:e} at b = 0.02, {r2:e} at 0.01"
+                );
+            }
+        }
+    }
+    // against the periodic orbit of the exact equations (shooting from the
+    // series): the gap in the initial state falls like μ⁻² for N = 1
+    let mut gaps = Vec::new();
+    let mus = [10.0, 20.0, 40.0];
+    for mu in mus {
+        let params: HashMap<String, f64> = [
+            ("a", 0.1),
+            ("b", 0.02),
+            ("h", 1.0),
+            ("G", 1.0),
+            ("omega_n", 3.2),
+            ("gamma", 0.5),
+            ("sigma", 2.3),
+            ("mu", mu),
+        ]
+        .iter()
+        .map(|(k, v)| (k.to_string(), *v))
+        .collect();
+        let guess = sol.state_at(0.0, &params).unwrap();
+        let mut sys = pendula::compile::system::system_for(&d, None, &params).unwrap();
+        let (y0, _) =
+            pendula::numeric::floquet::periodic_orbit(sys.as_mut(), std::f64::consts::TAU, &guess)
+                .unwrap();
+        let gap = y0
+            .iter()
+            .zip(&guess)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        gaps.push(gap);
+    }
+    eprintln!("model 2 shooting gaps at mu = {mus:?}: {gaps:?}");
+    for w in gaps.windows(2) {
+        let slope = (w[0] / w[1]).log2();
+        assert!(slope > 1.6, "gaps {gaps:?}: slope {slope:.2} below 2");
+    }
+}
+
+/// The Kapitza pendulum's leading operator is a Mathieu operator; with the
+/// drive's amplitude as the parameter the hierarchy goes through (and the
+/// hanging state is the periodic solution).
+#[test]
+fn kapitza_goes_through_the_parametric_path() {
+    use pendula::solve::{Method, SolveOptions, solve_with};
+    let m = crate::model("kapitza_pendulum");
+    let d = derive(&m, "exact", 2).unwrap();
+    assert!(solve(&d.series, &d.quasilinear).is_err());
+    let sol = solve_with(
+        &d.series,
+        &d.quasilinear,
+        &SolveOptions {
+            parametric: Some(("alpha".into(), 2)),
+        },
+    )
+    .unwrap();
+    assert!(matches!(sol.methods[0][0], Method::ParametricSeries { .. }));
+    assert!(
+        residual(&sol, &d.series).unwrap()[0]
+            .iter()
+            .all(|t| t.is_zero())
+    );
+}

@@ -81,6 +81,27 @@ fn periodic_solutions_of_model_1() {
 }
 
 #[test]
+fn periodic_solution_of_model_2() {
+    // pinned here; the residual certificate and the shooting comparison are
+    // in perturbation.rs (model2_is_solved_block_by_block_...)
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path("../../snapshots");
+    settings.set_prepend_module_to_snapshot(false);
+    let m = crate::model("spring_body_ellipse");
+    settings.bind(|| {
+        let d = derive(&m, "exact", 2).unwrap();
+        let options = pendula::solve::SolveOptions {
+            parametric: Some(("b".into(), 2)),
+        };
+        let sol = pendula::solve::solve_below_top(&d.series, &d.quasilinear, &options).unwrap();
+        insta::assert_snapshot!(
+            "spring_body_ellipse.exact.solution1_b2.text",
+            pendula::report::solution::text(&sol, &m.name, "exact")
+        );
+    });
+}
+
+#[test]
 fn exports_of_every_bundled_model() {
     // pinned here; the values are checked against direct substitution, the JIT,
     // rustc-compiled code and hand-written equations in evaluate.rs

@@ -1,0 +1,83 @@
+//! The blocks of a hierarchy: which unknowns each O(1) equation needs, and
+//! the strongly connected components of that graph in dependency order; and
+//! small helpers the block solver shares.
+
+use super::Monomial;
+use super::fourier::Trig;
+use crate::symbolic::{Printer, Style, subs};
+use symbolica::atom::{Atom, AtomCore};
+
+/// The blocks: strongly connected components of the O(1) dependencies,
+/// dependencies first (ties in declared order).
+pub(super) fn blocks(deps: &[Vec<bool>]) -> Vec<Vec<usize>> {
+    let n = deps.len();
+    // reach[i][j]: i depends on j, directly or not
+    let mut reach = deps.to_vec();
+    for k in 0..n {
+        let via = reach[k].clone();
+        for row in reach.iter_mut() {
+            if row[k] {
+                for (r, v) in row.iter_mut().zip(&via) {
+                    *r |= *v;
+                }
+            }
+        }
+    }
+    let mut seen = vec![false; n];
+    let mut comps: Vec<Vec<usize>> = Vec::new();
+    for i in 0..n {
+        if seen[i] {
+            continue;
+        }
+        let comp: Vec<usize> = (0..n)
+            .filter(|&j| j == i || (reach[i][j] && reach[j][i]))
+            .collect();
+        comp.iter().for_each(|&j| seen[j] = true);
+        comps.push(comp);
+    }
+    // topological: a block after every block it depends on
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    while !comps.is_empty() {
+        let pos = comps
+            .iter()
+            .position(|c| {
+                c.iter().all(|&i| {
+                    (0..n).all(|j| {
+                        !deps[i][j] || c.contains(&j) || out.iter().any(|b| b.contains(&j))
+                    })
+                })
+            })
+            .expect("the condensation of a graph is acyclic");
+        out.push(comps.remove(pos));
+    }
+    out
+}
+
+pub(super) fn printed_monomial(state: &[String], m: &Monomial, time: &str) -> String {
+    let key = state
+        .iter()
+        .zip(&m.exponents)
+        .filter(|(_, e)| **e > 0)
+        .map(|(s, e)| {
+            if *e == 1 {
+                s.clone()
+            } else {
+                format!("{s}^{e}")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("*");
+    let coef = Printer::new(state.to_vec()).print(&m.coefficient.to_atom(time), Style::Plain);
+    format!("({coef})*{key}")
+}
+
+pub(super) fn subs_trig(t: &Trig, from: &str, to: &Atom) -> Trig {
+    let mut out = Trig::zero();
+    for (&(n, k), c) in &t.terms {
+        let c = subs(c, from, to).together();
+        if !c.is_zero() {
+            out.add_term(n as i64, k, c);
+        }
+    }
+    out
+}
