@@ -14,7 +14,7 @@
 
 use super::fourier::Trig;
 use std::collections::BTreeMap;
-use symbolica::atom::{Atom, AtomCore};
+use symbolica::atom::Atom;
 
 /// The monomials Pₑ of the state, coefficient by coefficient.
 pub struct Powers {
@@ -101,17 +101,8 @@ impl Powers {
 
     /// Substitute `symbol` → `value` in every coefficient computed so far.
     pub fn substitute(&mut self, symbol: &str, value: &Atom) {
-        for s in self.series.values_mut() {
-            for t in s.iter_mut() {
-                let mut out = Trig::zero();
-                for (&(n, k), c) in &t.terms {
-                    let c = crate::symbolic::subs(c, symbol, value).together();
-                    if !c.is_zero() {
-                        out.add_term(n as i64, k, c);
-                    }
-                }
-                *t = out;
-            }
+        for t in self.series.values_mut().flatten() {
+            *t = super::blocks::subs_trig(t, symbol, value);
         }
     }
 
