@@ -107,6 +107,21 @@ pub struct Assignments {
     pub text: String,
 }
 
+impl Assignments {
+    /// The values as exact rationals of their decimal text, all but `skip`.
+    pub fn exact_values(&self, skip: &str) -> Vec<(String, symbolica::atom::Atom)> {
+        self.text
+            .split(',')
+            .filter_map(|p| p.split_once('='))
+            .filter(|(k, _)| k.trim() != skip)
+            .filter_map(|(k, v)| {
+                let e = crate::expr::parse(v.trim()).ok()?;
+                Some((k.trim().to_string(), crate::symbolic::atom(&e)))
+            })
+            .collect()
+    }
+}
+
 /// `NAME:ORDER` of `--parametric` (ORDER a whole number, at most 12).
 pub fn parse_parametric(s: &str) -> Result<(String, u32), String> {
     let (name, order) = s

@@ -271,15 +271,37 @@ fn solve(
             ),
         ));
     }
-    let options = crate::solve::SolveOptions { parametric };
-    let mut sol = crate::solve::solve_with(&d.series, &d.quasilinear, &options)
-        .map_err(|e| solve_error(model, e))?;
+    let mut options = crate::solve::SolveOptions {
+        parametric,
+        harmonic_balance: None,
+    };
+    let mut d = d;
+    let mut sol = match crate::solve::solve_with(&d.series, &d.quasilinear, &options) {
+        // a Hill operator at given values: harmonic balance on the equations
+        // with the values substituted (exactly, as the decimals given)
+        Err(crate::solve::PerturbationError::TimeDependentOperator { .. })
+            if set.is_some() && options.parametric.is_none() =>
+        {
+            let set = set.expect("checked");
+            parameter_values(set, &d.scaled.parameters, &d.scaled.large_parameter, false)?;
+            d = substituted(d, set);
+            options.harmonic_balance = Some(HARMONICS);
+            crate::solve::solve_with(&d.series, &d.quasilinear, &options)
+        }
+        other => other,
+    }
+    .map_err(|e| solve_error(model, e))?;
     // a constant the last order leaves open is fixed one order higher
     if sol.notes.iter().any(|n| n.open)
         && order < crate::derive::expansion::MAX_ORDER
         && d.truncate.is_none_or(|t| order < t)
     {
-        let d1 = derive(&m, &variant, order + 1)?;
+        let mut d1 = derive(&m, &variant, order + 1)?;
+        if options.harmonic_balance.is_some()
+            && let Some(set) = set
+        {
+            d1 = substituted(d1, set);
+        }
         sol = crate::solve::solve_below_top(&d1.series, &d1.quasilinear, &options)
             .map_err(|e| solve_error(model, e))?;
     }
@@ -317,6 +339,15 @@ fn solve(
         }
     };
     emit(&doc, out)
+}
+
+/// Harmonics of the harmonic balance of `solve --set` on a Hill operator.
+const HARMONICS: u32 = 12;
+
+/// The derivation with the `--set` values substituted exactly (μ stays).
+fn substituted(d: crate::derive::Derivation, set: &Assignments) -> crate::derive::Derivation {
+    let values = set.exact_values(&d.scaled.large_parameter);
+    d.at_values(&values)
 }
 
 /// `pendula tables`: Tables 1–5 recomputed.

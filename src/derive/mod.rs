@@ -78,6 +78,35 @@ impl Derivation {
         self.truncate.map(|t| t.min(self.order))
     }
 
+    /// The series and the quasilinear form with parameter values substituted
+    /// (exact numbers; the other fields unchanged), for solvers that work at
+    /// given values (harmonic balance).
+    pub fn at_values(mut self, values: &[(String, symbolica::atom::Atom)]) -> Derivation {
+        use symbolica::atom::AtomCore;
+        let put = |a: &mut symbolica::atom::Atom| {
+            for (k, v) in values {
+                *a = crate::symbolic::subs(a, k, v);
+            }
+            *a = a.expand();
+        };
+        self.series
+            .series
+            .iter_mut()
+            .flatten()
+            .for_each(|(_, a)| put(a));
+        self.quasilinear
+            .stiffness
+            .iter_mut()
+            .flatten()
+            .for_each(put);
+        self.quasilinear
+            .forcing
+            .iter_mut()
+            .flatten()
+            .for_each(|(_, a)| put(a));
+        self
+    }
+
     /// The forcing period of the scaled equations in their time τ: for
     /// harmonics cos(kᵢτ + cᵢ), sin(kᵢτ + cᵢ) with rational kᵢ, T = 2π/gcd(kᵢ),
     /// accepted when the accelerations agree at τ and τ + T at sample points.

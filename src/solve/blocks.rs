@@ -2,9 +2,10 @@
 //! the strongly connected components of that graph in dependency order; and
 //! small helpers the block solver shares.
 
-use super::Monomial;
-use super::fourier::Trig;
-use crate::symbolic::{Printer, Style, subs};
+use super::fourier::{Kind, Trig};
+use super::hierarchy::{Free, Hierarchy};
+use super::{Monomial, PerturbationError};
+use crate::symbolic::{Printer, Style, subs, symbols};
 use symbolica::atom::{Atom, AtomCore};
 
 /// The blocks: strongly connected components of the O(1) dependencies,
@@ -80,4 +81,41 @@ pub(super) fn subs_trig(t: &Trig, from: &str, to: &Atom) -> Trig {
         }
     }
     out
+}
+
+impl Hierarchy<'_> {
+    /// A free constant of an earlier order fixed by the zero mean this
+    /// block's forcing must have (a 1×1 block without restoring term).
+    pub(super) fn fix_free(
+        &self,
+        rows: &[usize],
+        g: &[Trig],
+        free: &mut Vec<Free>,
+    ) -> Result<Option<(String, Atom)>, PerturbationError> {
+        if rows.len() != 1 {
+            return Ok(None);
+        }
+        let Some(mean) = g[0].terms.get(&(0, Kind::Cos)) else {
+            return Ok(None);
+        };
+        let names = symbols(mean);
+        let Some(pos) = free.iter().position(|f| names.contains(&f.symbol)) else {
+            return Ok(None);
+        };
+        let f = free.remove(pos);
+        // the mean is affine in the constant: α C + β = 0
+        let alpha = crate::symbolic::diff(mean, &f.symbol).together();
+        let beta = subs(mean, &f.symbol, &Atom::num(0)).together();
+        if alpha.is_zero() || symbols(&alpha).contains(&f.symbol) {
+            return Err(PerturbationError::Secular {
+                coordinate: self.coordinates[rows[0]].clone(),
+                order: f.order + 1,
+                n: 0,
+                kind: "cos".into(),
+                time: self.time.to_string(),
+                coefficient: Printer::default().print(&mean.together(), Style::Plain),
+            });
+        }
+        Ok(Some((f.symbol, (-beta / alpha).together())))
+    }
 }

@@ -13,7 +13,7 @@
 //! left, each harmonic is solved exactly, (−n² − K′) cₙ = gₙ. A periodic
 //! remainder J̃_B(τ) (a Hill operator) that vanishes with a bookkeeping
 //! parameter p is solved as a series in p: x = Σⱼ pʲ xⱼ through p^K, with
-//! xⱼ'' − K′ xⱼ = [pʲ] g + Σ_{l ≥ 1} [pˡ] J̃ xⱼ₋ₗ, each again harmonic by
+//! xⱼ'' − K′ xⱼ = \[pʲ\] g + Σ_{l ≥ 1} \[pˡ\] J̃ xⱼ₋ₗ, each again harmonic by
 //! harmonic. A coordinate without restoring term (K′ = 0 at n = 0) gains a
 //! free constant at each order; it is fixed by the zero mean that the next
 //! order's forcing of that coordinate must have, and substituted everywhere.
@@ -33,10 +33,14 @@ pub struct SolveOptions {
     /// A parameter p and an order K: operators with periodic coefficients
     /// that vanish at p = 0 are solved as series in p through p^K.
     pub parametric: Option<(String, u32)>,
+    /// Harmonics H of the harmonic balance used for operators with periodic
+    /// coefficients when every coefficient is a number (the parameters
+    /// substituted) and no `parametric` is given.
+    pub harmonic_balance: Option<u32>,
 }
 
 /// How one order of one coordinate was solved.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Method {
     /// A constant-coefficient operator, harmonic by harmonic, exactly.
     Harmonic,
@@ -48,6 +52,15 @@ pub enum Method {
         /// The highest power of p kept.
         order: u32,
     },
+    /// An operator with periodic coefficients at numeric parameter values,
+    /// by harmonic balance (Hill's method) truncated at `harmonics`.
+    HarmonicBalance {
+        /// The truncation H.
+        harmonics: u32,
+        /// The largest change of a coefficient from H to 2H harmonics,
+        /// relative to the largest coefficient: the error estimate.
+        change: f64,
+    },
 }
 
 impl Method {
@@ -58,6 +71,10 @@ impl Method {
             Method::ParametricSeries { parameter, order } => {
                 format!("series in {parameter} through {parameter}^{order}")
             }
+            Method::HarmonicBalance { harmonics, change } => format!(
+                "harmonic balance with {harmonics} harmonics (relative change to {}: {change:.1e})",
+                2 * harmonics
+            ),
         }
     }
 }
@@ -95,10 +112,10 @@ impl Block {
 }
 
 /// A constant of integration not yet fixed: coordinate, order, its symbol.
-struct Free {
-    coordinate: usize,
-    order: i64,
-    symbol: String,
+pub(super) struct Free {
+    pub(super) coordinate: usize,
+    pub(super) order: i64,
+    pub(super) symbol: String,
 }
 
 /// Everything the hierarchy produces.
@@ -279,7 +296,36 @@ impl Hierarchy<'_> {
                 }
                 // the mean this block's coordinate must have fixes a free constant
                 let op = operators[bidx].as_ref().expect("built above");
-                let (x, method) = if op.is_parametric() {
+                // numbers, but for the free constants the forcing is affine in
+                let numeric = || {
+                    let free_only = |c: &Atom| {
+                        symbols(c)
+                            .iter()
+                            .all(|n| free.iter().any(|f| f.symbol == *n))
+                    };
+                    op.stiffness.iter().flatten().all(|e| symbols(e).is_empty())
+                        && op
+                            .periodic
+                            .iter()
+                            .flatten()
+                            .all(|t| t.terms.values().all(|c| symbols(c).is_empty()))
+                        && g.iter().all(|t| t.terms.values().all(free_only))
+                };
+                let (x, method) = if op.is_parametric()
+                    && self.options.parametric.is_none()
+                    && let Some(h) = self.options.harmonic_balance
+                    && numeric()
+                {
+                    let constants: Vec<String> = free.iter().map(|f| f.symbol.clone()).collect();
+                    let (x, change) = self.balance(op, &g, h, &constants)?;
+                    (
+                        x,
+                        Method::HarmonicBalance {
+                            harmonics: h,
+                            change,
+                        },
+                    )
+                } else if op.is_parametric() {
                     let Some((p, order)) = self.options.parametric.clone() else {
                         let (bi, bj) = (0..rows.len())
                             .flat_map(|a| (0..rows.len()).map(move |b| (a, b)))
@@ -419,41 +465,6 @@ impl Hierarchy<'_> {
             resonances,
             notes,
         })
-    }
-
-    /// A free constant of an earlier order fixed by the zero mean this
-    /// block's forcing must have (a 1×1 block without restoring term).
-    fn fix_free(
-        &self,
-        rows: &[usize],
-        g: &[Trig],
-        free: &mut Vec<Free>,
-    ) -> Result<Option<(String, Atom)>, PerturbationError> {
-        if rows.len() != 1 {
-            return Ok(None);
-        }
-        let Some(mean) = g[0].terms.get(&(0, Kind::Cos)) else {
-            return Ok(None);
-        };
-        let names = symbols(mean);
-        let Some(pos) = free.iter().position(|f| names.contains(&f.symbol)) else {
-            return Ok(None);
-        };
-        let f = free.remove(pos);
-        // the mean is affine in the constant: α C + β = 0
-        let alpha = crate::symbolic::diff(mean, &f.symbol).together();
-        let beta = subs(mean, &f.symbol, &Atom::num(0)).together();
-        if alpha.is_zero() || symbols(&alpha).contains(&f.symbol) {
-            return Err(PerturbationError::Secular {
-                coordinate: self.coordinates[rows[0]].clone(),
-                order: f.order + 1,
-                n: 0,
-                kind: "cos".into(),
-                time: self.time.to_string(),
-                coefficient: Printer::default().print(&mean.together(), Style::Plain),
-            });
-        }
-        Ok(Some((f.symbol, (-beta / alpha).together())))
     }
 
     /// Solve x'' − K′x = g harmonic by harmonic (no periodic part).

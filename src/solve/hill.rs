@@ -1,6 +1,6 @@
 //! Hill operators: a block whose O(1) operator has periodic coefficients,
 //! x'' − (K′ + J̃(τ)) x = g, with J̃ vanishing with a parameter p, solved as
-//! x = Σⱼ pʲ xⱼ through p^K: xⱼ'' − K′ xⱼ = [pʲ] g + Σ_{l ≥ 1} [pˡ] J̃ xⱼ₋ₗ,
+//! x = Σⱼ pʲ xⱼ through p^K: xⱼ'' − K′ xⱼ = \[pʲ\] g + Σ_{l ≥ 1} \[pˡ\] J̃ xⱼ₋ₗ,
 //! each a constant-coefficient problem; its resonant denominators are those
 //! of K′ at the harmonics the products reach.
 
@@ -36,7 +36,7 @@ fn fraction(c: &Atom) -> (Atom, Atom) {
     (num, den)
 }
 
-/// The Taylor coefficients [pʲ] of every coefficient of `t`, j ≤ `order`.
+/// The Taylor coefficients \[pʲ\] of every coefficient of `t`, j ≤ `order`.
 /// A coefficient whose denominator is free of p is read off its expanded
 /// numerator; otherwise Symbolica's series.
 fn taylor(t: &Trig, p: &str, order: u32, coordinate: &str) -> Result<Vec<Trig>, PerturbationError> {
@@ -155,4 +155,188 @@ impl Hierarchy<'_> {
             })
             .collect())
     }
+}
+
+impl Hierarchy<'_> {
+    /// A Hill block at numeric coefficients by harmonic balance: the
+    /// coefficients of cos nτ, sin nτ (n ≤ H) of every coordinate of the block
+    /// such that x'' − K′x − J̃x − g has no harmonic ≤ H (a linear system,
+    /// solved in f64 by LU), once with H and once with 2H harmonics; the
+    /// solution with 2H, cut at H, is returned with the relative change of
+    /// its coefficients from H to 2H, which must stay below 1e-12.
+    pub(super) fn balance(
+        &self,
+        op: &Block,
+        g: &[Trig],
+        harmonics: u32,
+        constants: &[String],
+    ) -> Result<(Vec<Trig>, f64), PerturbationError> {
+        // g affine in free constants Cⱼ: x = x(g|C=0) + Σ Cⱼ x(∂g/∂Cⱼ)
+        let used: Vec<&String> = constants
+            .iter()
+            .filter(|c| {
+                g.iter()
+                    .any(|t| t.terms.values().any(|a| symbols(a).contains(*c)))
+            })
+            .collect();
+        if !used.is_empty() {
+            let zero: Vec<Trig> = g
+                .iter()
+                .map(|t| {
+                    used.iter().fold(t.clone(), |t, c| {
+                        super::blocks::subs_trig(&t, c, &Atom::num(0))
+                    })
+                })
+                .collect();
+            let (mut x, mut change) = self.balance(op, &zero, harmonics, &[])?;
+            for c in used {
+                let part: Vec<Trig> = g
+                    .iter()
+                    .map(|t| {
+                        let mut d = Trig::zero();
+                        for (&(n, k), a) in &t.terms {
+                            let da = crate::symbolic::diff(a, c).together();
+                            if !da.is_zero() {
+                                d.add_term(n as i64, k, da);
+                            }
+                        }
+                        d
+                    })
+                    .collect();
+                let (xc, ch) = self.balance(op, &part, harmonics, &[])?;
+                change = change.max(ch);
+                for (xi, xci) in x.iter_mut().zip(&xc) {
+                    *xi = xi.add(&xci.scale(&var(c))).together();
+                }
+            }
+            return Ok((x, change));
+        }
+        let top_g = g
+            .iter()
+            .flat_map(|t| t.terms.keys().map(|k| k.0))
+            .max()
+            .unwrap_or(0);
+        let h = harmonics.max(top_g);
+        let small = self.balance_at(op, g, h)?;
+        let large = self.balance_at(op, g, 2 * h)?;
+        let scale = large.iter().fold(0.0_f64, |m, c| m.max(c.abs()));
+        let mut change = 0.0_f64;
+        let b = op.rows.len();
+        let per = (2 * h + 1) as usize;
+        let per2 = (4 * h + 1) as usize;
+        for r in 0..b {
+            for i in 0..per {
+                change = change.max((small[r * per + i] - large[r * per2 + i]).abs());
+            }
+        }
+        let change = if scale > 0.0 { change / scale } else { 0.0 };
+        if change.is_nan() || change >= 1e-12 {
+            return Err(PerturbationError::Parametric {
+                coordinate: self.coordinates[op.rows[0]].clone(),
+                why: format!(
+                    "harmonic balance does not converge: the coefficients change by {change:.1e} (relative) from {h} to {} harmonics",
+                    2 * h
+                ),
+            });
+        }
+        let x = (0..b)
+            .map(|r| {
+                let mut t = Trig::zero();
+                for i in 0..per {
+                    let v = large[r * per2 + i];
+                    if v != 0.0 {
+                        let (n, kind) = basis(i);
+                        // the f64 as its shortest decimal, read as an exact rational
+                        t.add_term(n as i64, kind, decimal(v));
+                    }
+                }
+                t
+            })
+            .collect();
+        Ok((x, change))
+    }
+
+    /// The harmonic-balance coefficients with H harmonics: per coordinate of
+    /// the block, [a₀, a₁, b₁, a₂, b₂, …] of Σ aₙ cos nτ + bₙ sin nτ.
+    fn balance_at(&self, op: &Block, g: &[Trig], h: u32) -> Result<Vec<f64>, PerturbationError> {
+        let b = op.rows.len();
+        let per = (2 * h + 1) as usize;
+        let n = b * per;
+        let value = |c: &Atom| -> Result<f64, PerturbationError> {
+            Ok(crate::symbolic::eval(c, &std::collections::HashMap::new())?)
+        };
+        let index = |(m, kind): (u32, super::fourier::Kind)| -> Option<usize> {
+            match kind {
+                _ if m > h => None,
+                super::fourier::Kind::Cos if m == 0 => Some(0),
+                super::fourier::Kind::Cos => Some(2 * m as usize - 1),
+                super::fourier::Kind::Sin => Some(2 * m as usize),
+            }
+        };
+        let mut a = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for c in 0..b {
+            for col in 0..per {
+                let (m, kind) = basis(col);
+                let e = Trig::single(m as i64, kind, Atom::num(1));
+                for r in 0..b {
+                    // (L e)_r = δ_rc (−m²) e − K′_rc e − J̃_rc e
+                    let mut le = Trig::zero();
+                    if r == c {
+                        le = le.add(&e.scale(&Atom::num(-(m as i64) * (m as i64))));
+                    }
+                    le = le.add(&e.scale(&(-op.stiffness[r][c].clone())));
+                    if !op.periodic[r][c].terms.is_empty() {
+                        le = le.add(&op.periodic[r][c].mul(&e).scale(&Atom::num(-1)));
+                    }
+                    for (&key, v) in &le.terms {
+                        if let Some(i) = index(key) {
+                            a[(r * per + i, c * per + col)] += value(v)?;
+                        }
+                    }
+                }
+            }
+        }
+        let mut rhs = nalgebra::DVector::<f64>::zeros(n);
+        for (r, t) in g.iter().enumerate() {
+            for (&key, v) in &t.terms {
+                if let Some(i) = index(key) {
+                    rhs[r * per + i] += value(v)?;
+                }
+            }
+        }
+        let x = a
+            .lu()
+            .solve(&rhs)
+            .ok_or_else(|| PerturbationError::Parametric {
+                coordinate: self.coordinates[op.rows[0]].clone(),
+                why: format!(
+                    "the harmonic-balance system with {h} harmonics is singular (a resonance)"
+                ),
+            })?;
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(PerturbationError::Parametric {
+                coordinate: self.coordinates[op.rows[0]].clone(),
+                why: format!("the harmonic-balance solution with {h} harmonics is not finite"),
+            });
+        }
+        Ok(x.iter().copied().collect())
+    }
+}
+
+/// The harmonic of basis index i: 0 → cos 0, 2m − 1 → cos mτ, 2m → sin mτ.
+fn basis(i: usize) -> (u32, super::fourier::Kind) {
+    use super::fourier::Kind;
+    if i == 0 {
+        (0, Kind::Cos)
+    } else if i % 2 == 1 {
+        (i.div_ceil(2) as u32, Kind::Cos)
+    } else {
+        ((i / 2) as u32, Kind::Sin)
+    }
+}
+
+/// The exact rational a decimal (the shortest one that reads back as `v`) is.
+pub fn decimal(v: f64) -> Atom {
+    let e = crate::expr::parse(&format!("{v}")).expect("a finite f64 prints as a decimal");
+    crate::symbolic::atom(&e)
 }

@@ -6,7 +6,7 @@
 //! to L adds one coefficient per monomial, by the Cauchy product with its
 //! parent Pₑ = P_{e−uⱼ} · xⱼ (j the last nonzero exponent):
 //!
-//! [εᴸ] Pₑ = Σ_{i=0..L} [εⁱ] P_{e−uⱼ} · xⱼ,L−i,
+//! \[εᴸ\] Pₑ = Σ_{i=0..L} \[εⁱ\] P_{e−uⱼ} · xⱼ,L−i,
 //!
 //! parents first (increasing degree). Order N of the hierarchy thus costs
 //! O(N) products per monomial, instead of recomputing every power from
@@ -21,7 +21,7 @@ pub struct Powers {
     /// Exponent vectors, parents before children, with the highest level
     /// each is needed at (a parent's at least its children's).
     order: Vec<(Vec<u32>, usize)>,
-    /// Pₑ: `series[e][l]` = [εˡ] Pₑ for l ≤ the level reached.
+    /// Pₑ: `series[e][l]` = \[εˡ\] Pₑ for l ≤ the level reached.
     series: BTreeMap<Vec<u32>, Vec<Trig>>,
 }
 
@@ -57,7 +57,7 @@ impl Powers {
         Powers { order, series }
     }
 
-    /// Compute [εᴸ] Pₑ, L = `level`, for every monomial needed at level L,
+    /// Compute \[εᴸ\] Pₑ, L = `level`, for every monomial needed at level L,
     /// from the state series `state` (known through order L); levels below
     /// must be done.
     pub fn extend(&mut self, state: &[Vec<Trig>], level: usize) {
@@ -106,7 +106,7 @@ impl Powers {
         }
     }
 
-    /// [εˡ] Pₑ (computed levels only).
+    /// \[εˡ\] Pₑ (computed levels only).
     pub fn coefficient(&self, e: &[u32], l: usize) -> &Trig {
         &self.series[e][l]
     }

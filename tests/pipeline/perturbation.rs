@@ -405,6 +405,7 @@ fn model2_is_solved_block_by_block_with_its_hill_operator_as_a_series_in_b() {
     let d = derive(&m, "exact", 2).unwrap();
     let options = SolveOptions {
         parametric: Some(("b".into(), 2)),
+        ..Default::default()
     };
     let sol = solve_below_top(&d.series, &d.quasilinear, &options).unwrap();
     assert_eq!(sol.order, 1);
@@ -510,6 +511,7 @@ fn kapitza_goes_through_the_parametric_path() {
         &d.quasilinear,
         &SolveOptions {
             parametric: Some(("alpha".into(), 2)),
+            ..Default::default()
         },
     )
     .unwrap();
@@ -519,4 +521,134 @@ fn kapitza_goes_through_the_parametric_path() {
             .iter()
             .all(|t| t.is_zero())
     );
+}
+
+/// The closed form of model 2 cut after b^K, against the periodic orbit of
+/// the exact equations at a large μ (where the error in 1/μ is far below the
+/// error in b): the gap falls like b^(K+1).
+#[test]
+fn model2_closed_form_error_falls_like_b_to_the_order_plus_one() {
+    use pendula::solve::{SolveOptions, solve_below_top};
+    let m = crate::model("spring_body_ellipse");
+    let d = derive(&m, "exact", 2).unwrap();
+    let mu = 400.0;
+    for k in [0u32, 1] {
+        let sol = solve_below_top(
+            &d.series,
+            &d.quasilinear,
+            &SolveOptions {
+                parametric: Some(("b".into(), k)),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let mut gaps = Vec::new();
+        let bs = [0.2, 0.1];
+        for b in bs {
+            let params: HashMap<String, f64> = [
+                ("a", 0.1),
+                ("b", b),
+                ("h", 1.0),
+                ("G", 1.0),
+                ("omega_n", 3.2),
+                ("gamma", 0.5),
+                ("sigma", 2.3),
+                ("mu", mu),
+            ]
+            .iter()
+            .map(|(k, v)| (k.to_string(), *v))
+            .collect();
+            let guess = sol.state_at(0.0, &params).unwrap();
+            let mut sys = pendula::compile::system::system_for(&d, None, &params).unwrap();
+            let (y0, _) = pendula::numeric::floquet::periodic_orbit(
+                sys.as_mut(),
+                std::f64::consts::TAU,
+                &guess,
+            )
+            .unwrap();
+            // Φ and Φ' carry the error in b (β and Θ are exact in b)
+            let gap = [2, 5]
+                .iter()
+                .map(|&i| (y0[i] - guess[i]).abs())
+                .fold(0.0, f64::max);
+            gaps.push(gap);
+        }
+        let slope = (gaps[0] / gaps[1]).log2();
+        eprintln!("K = {k}: gaps {gaps:?} at b = {bs:?}, slope {slope:.2}");
+        assert!(
+            slope > k as f64 + 0.6,
+            "K = {k}: gaps {gaps:?}: slope {slope:.2} below {}",
+            k + 1
+        );
+    }
+}
+
+/// Harmonic balance (Hill's method) at numeric parameter values: the Hill
+/// block of model 2 solved on the equations with the values substituted; its
+/// error estimate is tiny, and the series through μ⁻¹ meets the periodic
+/// orbit of the exact equations found by shooting with a gap falling like μ⁻².
+#[test]
+fn model2_by_harmonic_balance_matches_shooting() {
+    use pendula::solve::{Method, SolveOptions, solve_below_top};
+    let m = crate::model("spring_body_ellipse");
+    let values: Vec<(String, symbolica::atom::Atom)> = [
+        ("a", "1/10"),
+        ("b", "1/10"),
+        ("h", "1"),
+        ("G", "1"),
+        ("omega_n", "16/5"),
+        ("gamma", "1/2"),
+        ("sigma", "23/10"),
+    ]
+    .iter()
+    .map(|(k, v)| (k.to_string(), pendula::symbolic::parse(v)))
+    .collect();
+    let d = derive(&m, "exact", 2).unwrap().at_values(&values);
+    let options = SolveOptions {
+        harmonic_balance: Some(12),
+        ..Default::default()
+    };
+    let sol = solve_below_top(&d.series, &d.quasilinear, &options).unwrap();
+    for k in 0..2 {
+        match &sol.methods[2][k] {
+            Method::HarmonicBalance { harmonics, change } => {
+                assert_eq!(*harmonics, 12);
+                assert!(*change < 1e-12, "{change}");
+            }
+            other => panic!("Phi order {k}: {other:?}"),
+        }
+    }
+    let mut gaps = Vec::new();
+    let mus = [10.0, 20.0, 40.0];
+    for mu in mus {
+        let mut params: HashMap<String, f64> = [
+            ("a", 0.1),
+            ("b", 0.1),
+            ("h", 1.0),
+            ("G", 1.0),
+            ("omega_n", 3.2),
+            ("gamma", 0.5),
+            ("sigma", 2.3),
+        ]
+        .iter()
+        .map(|(k, v)| (k.to_string(), *v))
+        .collect();
+        params.insert("mu".into(), mu);
+        let guess = sol.state_at(0.0, &params).unwrap();
+        let mut sys = pendula::compile::system::system_for(&d, None, &params).unwrap();
+        let (y0, _) =
+            pendula::numeric::floquet::periodic_orbit(sys.as_mut(), std::f64::consts::TAU, &guess)
+                .unwrap();
+        let gap = y0
+            .iter()
+            .zip(&guess)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        gaps.push(gap);
+    }
+    eprintln!("harmonic balance: shooting gaps at mu = {mus:?}: {gaps:?}");
+    for w in gaps.windows(2) {
+        let slope = (w[0] / w[1]).log2();
+        assert!(slope > 1.6, "gaps {gaps:?}: slope {slope:.2} below 2");
+    }
 }

@@ -92,6 +92,7 @@ fn periodic_solution_of_model_2() {
         let d = derive(&m, "exact", 2).unwrap();
         let options = pendula::solve::SolveOptions {
             parametric: Some(("b".into(), 2)),
+            ..Default::default()
         };
         let sol = pendula::solve::solve_below_top(&d.series, &d.quasilinear, &options).unwrap();
         insta::assert_snapshot!(
