@@ -393,6 +393,43 @@ fn floquet_verdicts_agree_with_long_integrations_of_a_perturbed_orbit() {
     }
 }
 
+/// Model 2's parameters of these tests (h = G = 1, ω_n = 3.2, γ = 0.5, σ = 2.3).
+fn model2_params(a: f64, b: f64, mu: f64) -> HashMap<String, f64> {
+    [
+        ("a", a),
+        ("b", b),
+        ("h", 1.0),
+        ("G", 1.0),
+        ("omega_n", 3.2),
+        ("gamma", 0.5),
+        ("sigma", 2.3),
+        ("mu", mu),
+    ]
+    .iter()
+    .map(|(k, v)| (k.to_string(), *v))
+    .collect()
+}
+
+/// The largest gap, over the state components `which`, between the series'
+/// initial state and that of the 2π-periodic orbit of the exact equations
+/// found by shooting from it.
+fn shooting_gap(
+    d: &pendula::Derivation,
+    sol: &pendula::PeriodicSolution,
+    params: &HashMap<String, f64>,
+    which: &[usize],
+) -> f64 {
+    let guess = sol.state_at(0.0, params).unwrap();
+    let mut sys = pendula::compile::system::system_for(d, None, params).unwrap();
+    let (y0, _) =
+        pendula::numeric::floquet::periodic_orbit(sys.as_mut(), std::f64::consts::TAU, &guess)
+            .unwrap();
+    which
+        .iter()
+        .map(|&i| (y0[i] - guess[i]).abs())
+        .fold(0.0, f64::max)
+}
+
 /// Model 2 (rigid body on a spring): block by block. β and Θ have constant
 /// coefficients; Φ meets β₀(τ) in its O(1) operator (a Hill equation), solved
 /// as a series in b; Θ, without restoring term, gains a constant fixed by the
@@ -437,21 +474,7 @@ fn model2_is_solved_block_by_block_with_its_hill_operator_as_a_series_in_b() {
             }
             // Φ: every coefficient falls like b³
             for c in t.terms.values() {
-                let at = |b: f64| {
-                    let env: HashMap<String, f64> = [
-                        ("a", 0.1),
-                        ("b", b),
-                        ("h", 1.0),
-                        ("G", 1.0),
-                        ("omega_n", 3.2),
-                        ("gamma", 0.5),
-                        ("sigma", 2.3),
-                    ]
-                    .iter()
-                    .map(|(k, v)| (k.to_string(), *v))
-                    .collect();
-                    eval(c, &env).unwrap()
-                };
+                let at = |b: f64| eval(c, &model2_params(0.1, b, 1.0)).unwrap();
                 let (r1, r2) = (at(0.02), at(0.01));
                 assert!(
                     r1.abs() < 1e-4 && (r1 / r2).log2() > 2.6,
@@ -462,34 +485,11 @@ fn model2_is_solved_block_by_block_with_its_hill_operator_as_a_series_in_b() {
     }
     // against the periodic orbit of the exact equations (shooting from the
     // series): the gap in the initial state falls like μ⁻² for N = 1
-    let mut gaps = Vec::new();
     let mus = [10.0, 20.0, 40.0];
-    for mu in mus {
-        let params: HashMap<String, f64> = [
-            ("a", 0.1),
-            ("b", 0.02),
-            ("h", 1.0),
-            ("G", 1.0),
-            ("omega_n", 3.2),
-            ("gamma", 0.5),
-            ("sigma", 2.3),
-            ("mu", mu),
-        ]
+    let gaps: Vec<f64> = mus
         .iter()
-        .map(|(k, v)| (k.to_string(), *v))
+        .map(|&mu| shooting_gap(&d, &sol, &model2_params(0.1, 0.02, mu), &[0, 1, 2, 3, 4, 5]))
         .collect();
-        let guess = sol.state_at(0.0, &params).unwrap();
-        let mut sys = pendula::compile::system::system_for(&d, None, &params).unwrap();
-        let (y0, _) =
-            pendula::numeric::floquet::periodic_orbit(sys.as_mut(), std::f64::consts::TAU, &guess)
-                .unwrap();
-        let gap = y0
-            .iter()
-            .zip(&guess)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        gaps.push(gap);
-    }
     eprintln!("model 2 shooting gaps at mu = {mus:?}: {gaps:?}");
     for w in gaps.windows(2) {
         let slope = (w[0] / w[1]).log2();
@@ -542,37 +542,12 @@ fn model2_closed_form_error_falls_like_b_to_the_order_plus_one() {
             },
         )
         .unwrap();
-        let mut gaps = Vec::new();
         let bs = [0.2, 0.1];
-        for b in bs {
-            let params: HashMap<String, f64> = [
-                ("a", 0.1),
-                ("b", b),
-                ("h", 1.0),
-                ("G", 1.0),
-                ("omega_n", 3.2),
-                ("gamma", 0.5),
-                ("sigma", 2.3),
-                ("mu", mu),
-            ]
+        // Φ and Φ' carry the error in b (β and Θ are exact in b)
+        let gaps: Vec<f64> = bs
             .iter()
-            .map(|(k, v)| (k.to_string(), *v))
+            .map(|&b| shooting_gap(&d, &sol, &model2_params(0.1, b, mu), &[2, 5]))
             .collect();
-            let guess = sol.state_at(0.0, &params).unwrap();
-            let mut sys = pendula::compile::system::system_for(&d, None, &params).unwrap();
-            let (y0, _) = pendula::numeric::floquet::periodic_orbit(
-                sys.as_mut(),
-                std::f64::consts::TAU,
-                &guess,
-            )
-            .unwrap();
-            // Φ and Φ' carry the error in b (β and Θ are exact in b)
-            let gap = [2, 5]
-                .iter()
-                .map(|&i| (y0[i] - guess[i]).abs())
-                .fold(0.0, f64::max);
-            gaps.push(gap);
-        }
         let slope = (gaps[0] / gaps[1]).log2();
         eprintln!("K = {k}: gaps {gaps:?} at b = {bs:?}, slope {slope:.2}");
         assert!(
@@ -618,34 +593,11 @@ fn model2_by_harmonic_balance_matches_shooting() {
             other => panic!("Phi order {k}: {other:?}"),
         }
     }
-    let mut gaps = Vec::new();
     let mus = [10.0, 20.0, 40.0];
-    for mu in mus {
-        let mut params: HashMap<String, f64> = [
-            ("a", 0.1),
-            ("b", 0.1),
-            ("h", 1.0),
-            ("G", 1.0),
-            ("omega_n", 3.2),
-            ("gamma", 0.5),
-            ("sigma", 2.3),
-        ]
+    let gaps: Vec<f64> = mus
         .iter()
-        .map(|(k, v)| (k.to_string(), *v))
+        .map(|&mu| shooting_gap(&d, &sol, &model2_params(0.1, 0.1, mu), &[0, 1, 2, 3, 4, 5]))
         .collect();
-        params.insert("mu".into(), mu);
-        let guess = sol.state_at(0.0, &params).unwrap();
-        let mut sys = pendula::compile::system::system_for(&d, None, &params).unwrap();
-        let (y0, _) =
-            pendula::numeric::floquet::periodic_orbit(sys.as_mut(), std::f64::consts::TAU, &guess)
-                .unwrap();
-        let gap = y0
-            .iter()
-            .zip(&guess)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        gaps.push(gap);
-    }
     eprintln!("harmonic balance: shooting gaps at mu = {mus:?}: {gaps:?}");
     for w in gaps.windows(2) {
         let slope = (w[0] / w[1]).log2();
