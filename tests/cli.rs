@@ -1504,3 +1504,89 @@ fn stages_import_only_stages_below_them() {
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
+
+/// Model 2: `solve --set` reaches its Hill operator by harmonic balance, and
+/// `stability` starts Newton from that series, so the orbit it finds is the
+/// one the series describes (through μ⁻¹ at μ = 10: within 10 % of Φ's
+/// amplitude), not a larger coexisting orbit; a conservative system's
+/// multipliers lie on the unit circle.
+#[test]
+fn model2_stability_starts_from_the_harmonic_balance_series() {
+    let tmp = tempfile::tempdir().unwrap();
+    let set = "a=0.1,b=0.1,h=1,G=1,omega_n=3.2,gamma=0.5,sigma=2.3,mu=10";
+    let (sol, st) = (tmp.path().join("sol.json"), tmp.path().join("st.json"));
+    let model = "derivations/spring_body_ellipse.toml";
+    for args in [
+        vec![
+            "solve",
+            model,
+            "--order",
+            "1",
+            "--set",
+            set,
+            "--format",
+            "json",
+            "--out",
+            sol.to_str().unwrap(),
+        ],
+        vec![
+            "stability",
+            model,
+            "--set",
+            set,
+            "--format",
+            "json",
+            "--out",
+            st.to_str().unwrap(),
+        ],
+    ] {
+        let o = pendula(&args);
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let read = |p: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    let (sol, st) = (read(&sol), read(&st));
+    let phi = &sol["solutions"][2];
+    assert_eq!(phi["coordinate"], "Phi");
+    for o in phi["orders"].as_array().unwrap() {
+        assert!(
+            o["method"]
+                .as_str()
+                .unwrap()
+                .starts_with("harmonic balance with 12 harmonics"),
+            "{o}"
+        );
+    }
+    // Φ(0) of the series: the cosine harmonics, μ⁻ᵏ-weighted
+    let values = &sol["values"]["solutions"][2]["orders"];
+    let phi0: f64 = values
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|o| {
+            let k = o["order"].as_i64().unwrap() as i32;
+            o["harmonics"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|h| h["kind"] == "cos")
+                .map(|h| h["value"].as_f64().unwrap())
+                .sum::<f64>()
+                * 10f64.powi(-k)
+        })
+        .sum();
+    let orbit = st["initial_state"][2].as_f64().unwrap();
+    assert!(
+        (orbit - phi0).abs() < 0.1 * phi0.abs() && phi0.abs() > 0.05,
+        "the orbit's Phi(0) = {orbit}, the series' {phi0}"
+    );
+    for m in st["multipliers"].as_array().unwrap() {
+        let (re, im) = (m["re"].as_f64().unwrap(), m["im"].as_f64().unwrap());
+        assert!(((re * re + im * im).sqrt() - 1.0).abs() < 1e-6, "{m}");
+    }
+}

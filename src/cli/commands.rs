@@ -377,8 +377,26 @@ fn series_initial_state(
     d: &Derivation,
     params: &HashMap<String, f64>,
 ) -> Result<Option<Vec<f64>>> {
-    let Ok(sol) = crate::solve::solve(&d.series, &d.quasilinear) else {
-        return Ok(None);
+    let sol = match crate::solve::solve(&d.series, &d.quasilinear) {
+        Ok(sol) => sol,
+        // a Hill operator: harmonic balance at these values
+        Err(crate::solve::PerturbationError::TimeDependentOperator { .. }) => {
+            let values: Vec<(String, symbolica::atom::Atom)> = params
+                .iter()
+                .filter(|(k, _)| **k != d.scaled.large_parameter)
+                .map(|(k, v)| (k.clone(), crate::solve::hill::decimal(*v)))
+                .collect();
+            let dv = d.clone().at_values(&values);
+            let options = crate::solve::SolveOptions {
+                harmonic_balance: Some(HARMONICS),
+                ..Default::default()
+            };
+            match crate::solve::solve_with(&dv.series, &dv.quasilinear, &options) {
+                Ok(sol) => sol,
+                Err(_) => return Ok(None),
+            }
+        }
+        Err(_) => return Ok(None),
     };
     for w in sol
         .check_parameters(params)
