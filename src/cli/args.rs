@@ -122,23 +122,9 @@ impl Assignments {
     }
 }
 
-/// `NAME:ORDER` of `--parametric` (ORDER a whole number, at most 12).
+/// `NAME:ORDER` of `--parametric` (the value parser of clap).
 pub fn parse_parametric(s: &str) -> Result<(String, u32), String> {
-    let (name, order) = s
-        .split_once(':')
-        .ok_or_else(|| format!("'{s}' is not NAME:ORDER"))?;
-    let name = name.trim();
-    if name.is_empty() || !name.chars().all(|c| c.is_alphanumeric() || c == '_') {
-        return Err(format!("'{name}' is not a parameter name"));
-    }
-    let order: u32 = order
-        .trim()
-        .parse()
-        .map_err(|_| format!("the order '{}' is not a whole number", order.trim()))?;
-    if order > 12 {
-        return Err(format!("the order {order} is above 12"));
-    }
-    Ok((name.to_string(), order))
+    crate::solve::SolveOptions::parse_parametric(s)
 }
 
 /// Parse the value of `--set` (the value parser of clap).

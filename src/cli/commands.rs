@@ -275,36 +275,19 @@ fn solve(
         parametric,
         harmonic_balance: None,
     };
-    let mut d = d;
-    let mut sol = match crate::solve::solve_with(&d.series, &d.quasilinear, &options) {
-        // a Hill operator at given values: harmonic balance on the equations
-        // with the values substituted (exactly, as the decimals given)
-        Err(crate::solve::PerturbationError::TimeDependentOperator { .. })
-            if set.is_some() && options.parametric.is_none() =>
-        {
-            let set = set.expect("checked");
-            parameter_values(set, &d.scaled.parameters, &d.scaled.large_parameter, false)?;
-            d = substituted(d, set);
-            options.harmonic_balance = Some(HARMONICS);
-            crate::solve::solve_with(&d.series, &d.quasilinear, &options)
-        }
-        other => other,
-    }
-    .map_err(|e| solve_error(model, e))?;
-    // a constant the last order leaves open is fixed one order higher
-    if sol.notes.iter().any(|n| n.open)
-        && order < crate::derive::expansion::MAX_ORDER
-        && d.truncate.is_none_or(|t| order < t)
+    let next = || derive(&m, &variant, order + 1);
+    let mut sol = crate::solve::solve_fixing_constants(&d, &options, None, next)?;
+    // a Hill operator at given values: harmonic balance on the equations with
+    // the values substituted (exactly, as the decimals given)
+    if let (Err(crate::solve::PerturbationError::TimeDependentOperator { .. }), Some(set), None) =
+        (&sol, set, &options.parametric)
     {
-        let mut d1 = derive(&m, &variant, order + 1)?;
-        if options.harmonic_balance.is_some()
-            && let Some(set) = set
-        {
-            d1 = substituted(d1, set);
-        }
-        sol = crate::solve::solve_below_top(&d1.series, &d1.quasilinear, &options)
-            .map_err(|e| solve_error(model, e))?;
+        parameter_values(set, &d.scaled.parameters, &d.scaled.large_parameter, false)?;
+        options.harmonic_balance = Some(HARMONICS);
+        let values = set.exact_values(&d.scaled.large_parameter);
+        sol = crate::solve::solve_fixing_constants(&d, &options, Some(&values), next)?;
     }
+    let sol = sol.map_err(|e| solve_error(model, e))?;
     let values = match set {
         Some(s) => {
             let v = parameter_values(s, &sol.parameters, &sol.large_parameter, false)?;
@@ -343,12 +326,6 @@ fn solve(
 
 /// Harmonics of the harmonic balance of `solve --set` on a Hill operator.
 const HARMONICS: u32 = 12;
-
-/// The derivation with the `--set` values substituted exactly (μ stays).
-fn substituted(d: crate::derive::Derivation, set: &Assignments) -> crate::derive::Derivation {
-    let values = set.exact_values(&d.scaled.large_parameter);
-    d.at_values(&values)
-}
 
 /// `pendula tables`: Tables 1–5 recomputed.
 fn tables(

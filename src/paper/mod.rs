@@ -130,6 +130,10 @@ pub(crate) struct RawFile {
     pub(crate) equations: Vec<equations::RawEquation>,
     #[serde(default)]
     pub(crate) solutions: Vec<solutions::RawSolution>,
+    /// `NAME:K`: the printed solutions are compared with the hierarchy solved
+    /// with a Hill operator as a series in NAME through NAME^K.
+    #[serde(default)]
+    pub(crate) parametric: Option<toml::Spanned<String>>,
 }
 
 /// The reference files of `paper/` next to the model's file that concern this model:

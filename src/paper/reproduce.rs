@@ -188,6 +188,9 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
         let printed = solutions::load_solutions_for(&m)?;
         let solution_audit = if printed.is_empty() {
             None
+        } else if printed.iter().any(|p| p.parametric.is_some()) {
+            // solved with a Hill operator as a series: only through the printed orders
+            solutions::audit(&m, 0)?
         } else if solutions::audit_order(&printed, order) == top {
             let pairs: Vec<_> = all
                 .iter()
@@ -201,9 +204,15 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
         if let Some(doc) = solution_audit {
             let name = format!("audit/{}.solutions.md", m.name);
             o.text(&name, doc);
+            let mut labels: Vec<&str> = printed
+                .iter()
+                .map(|p| p.label.split(',').next().unwrap_or(&p.label))
+                .collect();
+            labels.dedup();
             audits += &format!(
-                "- [{} solutions]({name}): the printed periodic solution (eq. 8) against each variant's solution\n",
-                m.name
+                "- [{} solutions]({name}): the printed periodic solutions ({}) against each variant's solution\n",
+                m.name,
+                labels.join(", ")
             );
         }
         pb.inc(1);

@@ -29,6 +29,8 @@ pub struct PrintedSolution {
     pub coordinate: String,
     /// Each order as harmonics.
     pub orders: BTreeMap<i64, crate::solve::fourier::Trig>,
+    /// The `parametric` of its file: how the hierarchy is solved for it.
+    pub parametric: Option<(String, u32)>,
 }
 
 /// The printed solutions for a model (from `paper/` next to its file).
@@ -37,6 +39,13 @@ pub fn load_solutions_for(model: &Model) -> Result<Vec<PrintedSolution>, PaperEr
     for (file, src, raw) in reference_files(model)? {
         let err = |off: usize, field: &str, message: String| {
             ModelError::at(&file, &src, Some(off), field, message)
+        };
+        let parametric = match &raw.parametric {
+            Some(p) => Some(
+                crate::solve::SolveOptions::parse_parametric(p.get_ref())
+                    .map_err(|m| err(p.span().start, "parametric", m))?,
+            ),
+            None => None,
         };
         for (i, s) in raw.solutions.iter().enumerate() {
             if !model
@@ -73,6 +82,7 @@ pub fn load_solutions_for(model: &Model) -> Result<Vec<PrintedSolution>, PaperEr
                 label: s.label.clone(),
                 coordinate: s.coordinate.get_ref().clone(),
                 orders,
+                parametric: parametric.clone(),
             });
         }
     }
@@ -121,11 +131,17 @@ pub fn compare_solutions(
                 .orders
                 .keys()
                 .copied()
-                .filter(|k| *k >= 0 && *k <= sol.order)
+                .filter(|k| *k <= sol.order)
                 .collect();
             let mut differences = Vec::new();
+            let none = crate::solve::fourier::Trig::zero();
             for &k in &orders {
-                let derived = &sol.orders[i][k as usize];
+                // the hierarchy has no orders below 0
+                let derived = if k < 0 {
+                    &none
+                } else {
+                    &sol.orders[i][k as usize]
+                };
                 let pr = &ps.orders[&k];
                 let keys: std::collections::BTreeSet<_> = derived
                     .terms
@@ -210,10 +226,18 @@ pub fn audit(m: &Model, order: i64) -> Result<Option<String>, PaperError> {
         return Ok(None);
     }
     let top = audit_order(&printed, order);
+    let options = crate::solve::SolveOptions {
+        parametric: printed.iter().find_map(|p| p.parametric.clone()),
+        ..Default::default()
+    };
     let mut solved = Vec::new();
     for v in m.variant_names() {
         let d = crate::derive::derive(m, &v, top)?;
-        solved.push((v, crate::solve::solve(&d.series, &d.quasilinear)));
+        let next = || crate::derive::derive(m, &v, top + 1);
+        solved.push((
+            v.clone(),
+            crate::solve::solve_fixing_constants(&d, &options, None, next)?,
+        ));
     }
     Ok(Some(audit_text(&printed, &solved)))
 }

@@ -39,6 +39,27 @@ pub struct SolveOptions {
     pub harmonic_balance: Option<u32>,
 }
 
+impl SolveOptions {
+    /// `NAME:ORDER` (ORDER a whole number, at most 12) as a `parametric`.
+    pub fn parse_parametric(s: &str) -> Result<(String, u32), String> {
+        let (name, order) = s
+            .split_once(':')
+            .ok_or_else(|| format!("'{s}' is not NAME:ORDER"))?;
+        let name = name.trim();
+        if name.is_empty() || !name.chars().all(|c| c.is_alphanumeric() || c == '_') {
+            return Err(format!("'{name}' is not a parameter name"));
+        }
+        let order: u32 = order
+            .trim()
+            .parse()
+            .map_err(|_| format!("the order '{}' is not a whole number", order.trim()))?;
+        if order > 12 {
+            return Err(format!("the order {order} is above 12"));
+        }
+        Ok((name.to_string(), order))
+    }
+}
+
 /// How one order of one coordinate was solved.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Method {

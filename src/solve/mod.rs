@@ -282,6 +282,35 @@ pub fn solve_with(
     solve_blocks(series, quasi, options, false)
 }
 
+/// Solve a derivation (with `values` substituted first, for harmonic
+/// balance); where the solution leaves a constant open (a coordinate
+/// without restoring term at the top order), solve the derivation one order
+/// higher, `next()`, as far as fixing it needs. Outer error: `next` failed.
+pub fn solve_fixing_constants<E>(
+    d: &crate::derive::Derivation,
+    options: &SolveOptions,
+    values: Option<&[(String, Atom)]>,
+    next: impl FnOnce() -> Result<crate::derive::Derivation, E>,
+) -> Result<Result<PeriodicSolution, PerturbationError>, E> {
+    let at = |d: &crate::derive::Derivation| match values {
+        Some(v) => d.clone().at_values(v),
+        None => d.clone(),
+    };
+    let d0 = at(d);
+    let sol = match solve_with(&d0.series, &d0.quasilinear, options) {
+        Ok(sol) => sol,
+        Err(e) => return Ok(Err(e)),
+    };
+    if !sol.notes.iter().any(|n| n.open)
+        || d.order >= crate::derive::expansion::MAX_ORDER
+        || d.truncate.is_some_and(|t| d.order >= t)
+    {
+        return Ok(Ok(sol));
+    }
+    let d1 = at(&next()?);
+    Ok(solve_below_top(&d1.series, &d1.quasilinear, options))
+}
+
 /// The solution through one order below the series' order N, whose free
 /// constants (of coordinates without restoring term) order N fixes: order N
 /// is solved only as far as that needs.

@@ -494,3 +494,25 @@ fn an_unbalanceable_mass_matrix_falls_back_with_a_note() {
         ]
     );
 }
+
+/// The audit of eqs. (22)–(23) (model 2's printed solution): β agrees through
+/// μ⁻¹; Θ₀ has the opposite sign; Φ₀'s printed σ² is the derived
+/// σ₀² = σ²G/(G + γ); eq. (23)'s a² cos 2τ term stands at μ¹ in the print,
+/// an order the hierarchy does not have.
+#[test]
+fn model2_printed_solution_audit() {
+    let m = crate::model("spring_body_ellipse");
+    let text = pendula::paper::solutions::audit(&m, 0).unwrap().unwrap();
+    for expected in [
+        "## eq. (22), beta vs variant `exact`\n\nAgrees at every harmonic of orders 0..1.",
+        "| 0 | `cos(1*tau)` | `-a/h` | `a/h` |",
+        "| 0 | `cos(1*tau)` | `G*a*sigma^2/((G + gamma - G*sigma^2)*h)` | `G*a*sigma^2/((1 + sigma)*(1 - sigma)*(G + gamma)*h)` |",
+        "| -1 | `cos(2*tau)` | `0 (absent)` | `a^2/((2 + omega_n)*(2 - omega_n)*h)` |",
+    ] {
+        assert!(text.contains(expected), "missing {expected:?} in\n{text}");
+    }
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path("../../snapshots");
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(|| insta::assert_snapshot!("spring_body_ellipse.solutions_audit", text));
+}
