@@ -1513,7 +1513,8 @@ fn stages_import_only_stages_below_them() {
 #[test]
 fn model2_stability_starts_from_the_harmonic_balance_series() {
     let tmp = tempfile::tempdir().unwrap();
-    let set = "a=0.1,b=0.1,h=1,G=1,omega_n=3.2,gamma=0.5,sigma=2.3,mu=10";
+    // (1e-1: every number syntax --set takes reaches the exact substitution)
+    let set = "a=1e-1,b=0.1,h=1,G=1,omega_n=3.2,gamma=0.5,sigma=2.3,mu=10";
     let (sol, st) = (tmp.path().join("sol.json"), tmp.path().join("st.json"));
     let model = "derivations/spring_body_ellipse.toml";
     for args in [

@@ -108,16 +108,13 @@ pub struct Assignments {
 }
 
 impl Assignments {
-    /// The values as exact rationals of their decimal text, all but `skip`.
+    /// The values, all but `skip`, as exact rationals: each f64 as its
+    /// shortest decimal (`0.1` and `1e-1` both give 1/10).
     pub fn exact_values(&self, skip: &str) -> Vec<(String, symbolica::atom::Atom)> {
-        self.text
-            .split(',')
-            .filter_map(|p| p.split_once('='))
-            .filter(|(k, _)| k.trim() != skip)
-            .filter_map(|(k, v)| {
-                let e = crate::expr::parse(v.trim()).ok()?;
-                Some((k.trim().to_string(), crate::symbolic::atom(&e)))
-            })
+        self.values
+            .iter()
+            .filter(|(k, _)| k != skip)
+            .map(|(k, v)| (k.clone(), crate::solve::hill::decimal(*v)))
             .collect()
     }
 }
