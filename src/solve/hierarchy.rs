@@ -18,12 +18,12 @@
 //! free constant at each order; it is fixed by the zero mean that the next
 //! order's forcing of that coordinate must have, and substituted everywhere.
 
-use super::blocks::{blocks, printed_monomial, subs_trig};
+use super::blocks::{blocks, printed_monomial, settle, subs_trig};
 use super::fourier::{Kind, Trig};
 use super::powers::Powers;
 use super::{Monomial, PerturbationError, Resonance, evaluate, state_series};
 use crate::derive::euler_lagrange::{cramer_numerators, determinant};
-use crate::symbolic::{Printer, Style, subs, symbols, var};
+use crate::symbolic::{Printer, Style, symbols, var};
 use std::collections::BTreeMap;
 use symbolica::atom::{Atom, AtomCore};
 
@@ -374,56 +374,39 @@ impl Hierarchy<'_> {
                 } else {
                     let fixed = self.fix_free(rows, &g, &mut free)?;
                     if let Some((symbol, value)) = fixed {
-                        for o in orders.iter_mut().flatten() {
-                            *o = subs_trig(o, &symbol, &value);
-                        }
-                        for c in current.iter_mut().flatten() {
-                            *c = subs_trig(c, &symbol, &value);
-                        }
-                        for h in higher.iter_mut() {
-                            *h = subs_trig(h, &symbol, &value);
-                        }
-                        for gi in g.iter_mut() {
-                            *gi = subs_trig(gi, &symbol, &value);
-                        }
-                        powers.substitute(&symbol, &value);
-                        for (bi, b) in operators.iter_mut().enumerate() {
-                            let Some(b) = b else { continue };
-                            for t in b.periodic.iter_mut().flatten() {
-                                *t = subs_trig(t, &symbol, &value);
-                            }
-                            if b.stiffness
-                                .iter()
-                                .flatten()
-                                .any(|e| symbols(e).contains(&symbol))
-                            {
-                                for e in b.stiffness.iter_mut().flatten() {
-                                    *e = subs(e, &symbol, &value).together();
-                                }
-                                dets.retain(|key, _| key.0 != bi);
-                            }
-                        }
+                        settle(
+                            &symbol,
+                            &value,
+                            &mut orders,
+                            &mut current,
+                            [&mut higher, &mut g],
+                            &mut powers,
+                            &mut operators,
+                            &mut dets,
+                        );
                     }
                     // a constant of order k − 1 that this order's mean does not fix
                     // stays arbitrary: a family of periodic solutions, 0 chosen
                     if rows.len() == 1 {
-                        let mean = g[0].terms.get(&(0, Kind::Cos));
+                        let mean = g[0].terms.get(&(0, Kind::Cos)).cloned();
                         while let Some(pos) = free.iter().position(|f| {
                             f.coordinate == rows[0]
                                 && f.order < k
-                                && !mean.is_some_and(|m| symbols(m).contains(&f.symbol))
+                                && !mean
+                                    .as_ref()
+                                    .is_some_and(|m| symbols(m).contains(&f.symbol))
                         }) {
                             let f = free.remove(pos);
-                            for o in orders.iter_mut().flatten() {
-                                *o = subs_trig(o, &f.symbol, &Atom::num(0));
-                            }
-                            for c in current.iter_mut().flatten() {
-                                *c = subs_trig(c, &f.symbol, &Atom::num(0));
-                            }
-                            for h in higher.iter_mut() {
-                                *h = subs_trig(h, &f.symbol, &Atom::num(0));
-                            }
-                            powers.substitute(&f.symbol, &Atom::num(0));
+                            settle(
+                                &f.symbol,
+                                &Atom::num(0),
+                                &mut orders,
+                                &mut current,
+                                [&mut higher, &mut g],
+                                &mut powers,
+                                &mut operators,
+                                &mut dets,
+                            );
                             notes.push(Note {
                                 order: f.order,
                                 text: format!(
@@ -489,7 +472,6 @@ impl Hierarchy<'_> {
     }
 
     /// Solve x'' − K′x = g harmonic by harmonic (no periodic part).
-    #[allow(clippy::too_many_arguments)]
     pub(super) fn harmonic(
         &self,
         op: &Block,
