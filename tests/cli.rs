@@ -1022,8 +1022,50 @@ fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index() {
             "{stem}.svg"
         );
     }
+    // model 2: the four cases, the chart, and the drawings of both models
+    for stem in [
+        "model2_case1",
+        "model2_case2",
+        "model2_case3",
+        "model2_case4",
+        "model2_stability",
+        "motion_model1",
+        "motion_model2",
+    ] {
+        let png = std::fs::read(out.join(format!("figures/{stem}.png"))).unwrap();
+        assert!(
+            png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 5000,
+            "{stem}.png"
+        );
+        let svg = std::fs::read_to_string(out.join(format!("figures/{stem}.svg"))).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("Model"), "{stem}.svg");
+    }
+    for k in 1..=4 {
+        let csv = std::fs::read_to_string(out.join(format!("figures/model2_case{k}.csv"))).unwrap();
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(header.len(), 3 + 18, "{header:?}");
+        let rows: Vec<&str> = lines.collect();
+        assert_eq!(rows.len(), 2 * 801, "two values of mu, 801 samples each");
+        for r in &rows {
+            for v in r.split(',').skip(1) {
+                assert!(v.parse::<f64>().unwrap().is_finite(), "{r}");
+            }
+        }
+    }
     let index = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(index.contains("## Findings") && index.contains("figures/stability.png"));
+    assert!(index.contains("## Model 2") && index.contains("figures/model2_stability.png"));
+    assert!(
+        index.contains("Case (iv) (a = 0), μ = 20: Θ = Φ = 0 holds"),
+        "the check of case (iv) is in the findings"
+    );
+    for f in [
+        "solutions/spring_body_ellipse.exact.b2.txt",
+        "solutions/spring_body_ellipse.exact.b2.json",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
     // the convergence slopes reported are those of the method: −(N + 1)
     for n in 0..4 {
         let needle = format!("N = {n}: -{}.0", n + 1);
@@ -1035,6 +1077,52 @@ fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index() {
         .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with(".tmp"))
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn reproduce_names_a_bad_value_in_the_cases_file_and_writes_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let models = tmp.path().join("models");
+    std::fs::create_dir_all(models.join("paper")).unwrap();
+    std::fs::copy(
+        root().join("derivations/spring_body_ellipse.toml"),
+        models.join("spring_body_ellipse.toml"),
+    )
+    .unwrap();
+    let cases = std::fs::read_to_string(root().join("derivations/paper/cases_model2.toml"))
+        .unwrap()
+        .replace(
+            "values = { a = 0.1, b = 0.2 }",
+            "values = { a = 0.1, bb = 0.2 }",
+        );
+    std::fs::write(models.join("paper/cases_model2.toml"), &cases).unwrap();
+    let line = cases.lines().position(|l| l.contains("bb = 0.2")).unwrap() + 1;
+    let out = tmp.path().join("report");
+    let o = Command::new(env!("CARGO_BIN_EXE_pendula"))
+        .arg("reproduce")
+        .arg("--derivations")
+        .arg(&models)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("pendula:")).collect();
+    assert_eq!(lines.len(), 1, "{err}");
+    assert!(
+        lines[0].contains(&format!("cases_model2.toml:{line}:"))
+            && lines[0].contains("cases.list[2].values")
+            && lines[0].contains("'bb' is not a scaled parameter"),
+        "{}",
+        lines[0]
+    );
+    assert!(!out.exists() || walk(&out).is_empty(), "nothing written");
 }
 
 /// A folder with two small bundled models (no paper model: a quick `reproduce`).

@@ -76,6 +76,24 @@ pub fn monodromy(
     Ok((z[..n].to_vec(), m))
 }
 
+/// Limits of the Newton iteration of [`periodic_orbit_within`].
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    /// Most Newton iterations.
+    pub iterations: usize,
+    /// Most integration steps per period.
+    pub steps: usize,
+}
+
+impl Default for Limits {
+    fn default() -> Limits {
+        Limits {
+            iterations: 30,
+            steps: shooting_options().max_steps,
+        }
+    }
+}
+
 /// The initial state of the `period`-periodic orbit near `guess` and its
 /// monodromy matrix (Newton on Φ_T(y) − y with the variational Jacobian).
 pub fn periodic_orbit(
@@ -83,11 +101,25 @@ pub fn periodic_orbit(
     period: f64,
     guess: &[f64],
 ) -> Result<(Vec<f64>, DMatrix<f64>), ShootingError> {
+    periodic_orbit_within(sys, period, guess, Limits::default())
+}
+
+/// [`periodic_orbit`] within `limits` (a survey gives up early where there is
+/// no orbit near the guess).
+pub fn periodic_orbit_within(
+    sys: &mut dyn System,
+    period: f64,
+    guess: &[f64],
+    limits: Limits,
+) -> Result<(Vec<f64>, DMatrix<f64>), ShootingError> {
     let n = guess.len();
-    let opts = shooting_options();
+    let opts = Options {
+        max_steps: limits.steps,
+        ..shooting_options()
+    };
     let mut y = guess.to_vec();
     let mut residual = f64::INFINITY;
-    for _ in 0..30 {
+    for _ in 0..limits.iterations {
         let (end, m) = monodromy(sys, period, &y, &opts)?;
         let g: Vec<f64> = end.iter().zip(&y).map(|(a, b)| a - b).collect();
         residual = g.iter().map(|x| x.abs()).fold(0.0, f64::max);
@@ -102,7 +134,7 @@ pub fn periodic_orbit(
         }
     }
     Err(ShootingError::NoConvergence {
-        iterations: 30,
+        iterations: limits.iterations,
         residual,
     })
 }
@@ -141,11 +173,59 @@ pub fn floquet(
     period: f64,
     guess: &[f64],
 ) -> Result<FloquetOrbit, ShootingError> {
-    let (initial, m) = periodic_orbit(sys, period, guess)?;
+    floquet_within(sys, period, guess, Limits::default())
+}
+
+/// [`floquet`] within `limits`.
+pub fn floquet_within(
+    sys: &mut dyn System,
+    period: f64,
+    guess: &[f64],
+    limits: Limits,
+) -> Result<FloquetOrbit, ShootingError> {
+    let (initial, m) = periodic_orbit_within(sys, period, guess, limits)?;
     Ok(FloquetOrbit {
         initial,
         multipliers: multipliers(&m),
     })
+}
+
+/// A long integration of a perturbed orbit: the largest deviation |δ(kT)|∞,
+/// k = 1..=periods, between the trajectories from `y0` and from `y0` with every
+/// component moved by `eps` (DOP853, the shooting tolerances). On an unstable
+/// orbit it grows like |λ|maxᵏ; on a stable one it stays of the order of `eps`.
+pub fn perturbed_deviation(
+    sys: &mut dyn System,
+    period: f64,
+    y0: &[f64],
+    eps: f64,
+    periods: usize,
+) -> Result<Vec<f64>, ShootingError> {
+    let opts = shooting_options();
+    let mut a = y0.to_vec();
+    let mut b: Vec<f64> = y0.iter().map(|v| v + eps).collect();
+    let mut out = Vec::with_capacity(periods);
+    for k in 0..periods {
+        let t0 = k as f64 * period;
+        for y in [&mut a, &mut b] {
+            let (end, _) = dop853(
+                |t, z: &[f64], dz: &mut [f64]| sys.rhs(t, z, dz),
+                t0,
+                y,
+                t0 + period,
+                &opts,
+                |_| {},
+            )?;
+            *y = end;
+        }
+        out.push(
+            a.iter()
+                .zip(&b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max),
+        );
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -7,6 +7,8 @@
 //! eq. (6), its parameters Ω, ν, μ, the cases of the tables — lives here.
 
 pub mod equations;
+pub mod model2;
+pub mod motion;
 pub mod reproduce;
 pub mod solutions;
 pub mod study;
@@ -98,6 +100,9 @@ pub enum PaperError {
 /// The file of the paper's model 1 (point mass on a string) in the model folder.
 pub const MODEL1_FILE: &str = "elliptic_pendulum.toml";
 
+/// The file of the paper's model 2 (rigid body on a spring) in the model folder.
+pub const MODEL2_FILE: &str = "spring_body_ellipse.toml";
+
 /// The variant of model 1 that holds the paper's own eq. (6).
 pub const MODEL1_EQ6_VARIANT: &str = "paper";
 
@@ -134,6 +139,9 @@ pub(crate) struct RawFile {
     /// with a Hill operator as a series in NAME through NAME^K.
     #[serde(default)]
     pub(crate) parametric: Option<toml::Spanned<String>>,
+    /// Parameter values of the paper's cases (model 2's section 4.2).
+    #[serde(default)]
+    pub(crate) cases: Option<model2::RawCases>,
 }
 
 /// The reference files of `paper/` next to the model's file that concern this model:

@@ -14,21 +14,22 @@ use crate::report::{self, Format};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
-enum Content {
+pub(super) enum Content {
     Text(String),
     Bytes(Vec<u8>),
 }
 
-struct Output {
+/// The files of a run, written only once all are computed.
+pub(super) struct Output {
     files: Vec<(PathBuf, Content)>,
     root: PathBuf,
 }
 
 impl Output {
-    fn text(&mut self, name: &str, s: String) {
+    pub(super) fn text(&mut self, name: &str, s: String) {
         self.files.push((self.root.join(name), Content::Text(s)));
     }
-    fn figure<F: Figure>(&mut self, stem: &str, fig: &F) -> Result<(), PaperError> {
+    pub(super) fn figure<F: Figure>(&mut self, stem: &str, fig: &F) -> Result<(), PaperError> {
         let (svg, png) = render(fig).map_err(|source| PaperError::Draw {
             name: stem.to_string(),
             source,
@@ -42,7 +43,7 @@ impl Output {
 }
 
 /// A figure's computation failed.
-fn figure_error(stem: &str, e: PaperError) -> PaperError {
+pub(super) fn figure_error(stem: &str, e: PaperError) -> PaperError {
     PaperError::Figure {
         name: stem.to_string(),
         source: Box::new(e),
@@ -50,36 +51,41 @@ fn figure_error(stem: &str, e: PaperError) -> PaperError {
 }
 
 /// A figure's section of the report: heading, the PNG, what it shows.
-fn figure_paragraph(heading: &str, alt: &str, stem: &str, text: &str) -> String {
+pub(super) fn figure_paragraph(heading: &str, alt: &str, stem: &str, text: &str) -> String {
     format!("### {heading}\n\n![{alt}]({stem}.png)\n\n{text}\n\n")
 }
 
-/// Ω intervals where the row of the chart nearest ν is unstable.
-fn tongues(chart: &StabilityChart, nu: f64) -> Vec<(f64, f64)> {
-    let j = (0..chart.nu.len())
-        .min_by(|a, b| {
-            (chart.nu[*a] - nu)
-                .abs()
-                .total_cmp(&(chart.nu[*b] - nu).abs())
-        })
+/// x intervals where the row of the chart nearest `y` is unstable, as text
+/// (`a–b`; an interval of one grid cell is that cell's x).
+pub(super) fn tongues(chart: &StabilityChart, y: f64) -> Vec<String> {
+    let j = (0..chart.y.len())
+        .min_by(|a, b| (chart.y[*a] - y).abs().total_cmp(&(chart.y[*b] - y).abs()))
         .unwrap_or(0);
     let mut out: Vec<(f64, f64)> = Vec::new();
     let mut open: Option<f64> = None;
     for (i, v) in chart.values[j].iter().enumerate() {
         let unstable = matches!(v, StabilityCell::Modulus(x) if *x > 1.0 + 1e-6);
         match (unstable, open) {
-            (true, None) => open = Some(chart.omega[i]),
+            (true, None) => open = Some(chart.x[i]),
             (false, Some(a)) => {
-                out.push((a, chart.omega[i - 1]));
+                out.push((a, chart.x[i - 1]));
                 open = None;
             }
             _ => {}
         }
     }
     if let Some(a) = open {
-        out.push((a, chart.omega[chart.omega.len() - 1]));
+        out.push((a, chart.x[chart.x.len() - 1]));
     }
-    out
+    out.iter()
+        .map(|(a, b)| {
+            if a == b {
+                format!("{a:.3}")
+            } else {
+                format!("{a:.3}–{b:.3}")
+            }
+        })
+        .collect()
 }
 
 /// Run it: `derivations` holds the model files, `data` the printed tables.
@@ -102,8 +108,9 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
         .into());
     }
     let model1 = derivations.join(super::MODEL1_FILE);
+    let model2 = derivations.join(super::MODEL2_FILE);
     let with_paper = model1.is_file();
-    let steps = models.len() as u64 + if with_paper { 5 + 3 } else { 0 } + 1;
+    let steps = models.len() as u64 + if with_paper { 5 + 4 } else { 0 } + 2;
     let pb = ProgressBar::new(steps);
     pb.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
@@ -154,6 +161,12 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
                         report::json_text(&crate::report::solution::json(sol, &m.name, v)),
                     );
                     format!("[txt]({sstem}.txt) [tex]({sstem}.tex) [json]({sstem}.json)")
+                }
+                Err(e @ crate::solve::PerturbationError::TimeDependentOperator { .. })
+                    if *path == model2 =>
+                {
+                    format!("none as it stands ({e}); with Φ as a series in b: see Model 2 below")
+                        .replace('|', "/")
                 }
                 Err(e) => format!("none: {e}").replace('|', "/"),
             };
@@ -301,18 +314,7 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
         let chart = study::stability_grid(&m, mu, &omegas, &nus)
             .map_err(|e| figure_error("figures/stability", e))?;
         o.figure("figures/stability", &chart)?;
-        let t = tongues(&chart, 1.0);
-        // an interval of one grid cell is that cell's Ω
-        let list: Vec<String> = t
-            .iter()
-            .map(|(a, b)| {
-                if a == b {
-                    format!("{a:.3}")
-                } else {
-                    format!("{a:.3}–{b:.3}")
-                }
-            })
-            .collect();
+        let list = tongues(&chart, 1.0);
         let (filtered, failed) = chart.counts();
         figures += &figure_paragraph(
             "Stability chart",
@@ -321,7 +323,7 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
             &format!(
                 "At μ = {mu}, ν = 1 the 2π-periodic orbit is unstable for Ω in {} (grid step 0.025). Of the {} cells, {filtered} hold an orbit far from rest (|y| > 10 μ, left out, light grey) and in {failed} shooting found no orbit (dark grey).",
                 list.join(", "),
-                chart.omega.len() * chart.nu.len()
+                chart.x.len() * chart.y.len()
             ),
         );
         findings += &format!(
@@ -329,11 +331,41 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
             list.join(", ")
         );
         pb.inc(1);
+        pb.set_message("figure: motion of model 1");
+        let stem = "figures/motion_model1";
+        let fig = study::motion(&m).map_err(|e| figure_error(stem, e))?;
+        o.figure(stem, &fig)?;
+        figures += &figure_paragraph(
+            "Model 1, the motion",
+            "model 1 motion",
+            stem,
+            "The suspension point A on its ellipse and the string to the bob at eight instants of one period of the periodic orbit of the exact equation (the paper's Figs. 1, 2 and 5), to true scale, and magnified views of A's and the bob's paths. Positions from the model file's expressions (eq. 2).",
+        );
+        pb.inc(1);
         findings += &format!(
             "- Tables 1–5: {}\n",
             tables::summary(&computed).lines().next().unwrap_or("")
         );
     }
+    pb.set_message("model 2: solution, cases, stability chart");
+    let mut model2_text = String::new();
+    if model2.is_file() {
+        let m = Model::load(&model2).map_err(crate::derive::DeriveError::from)?;
+        match super::model2::load_cases(&m)? {
+            Some(cases) => {
+                let sec = super::model2::report::section(&mut o, &m, &cases)?;
+                findings += &sec.findings;
+                model2_text = sec.text;
+            }
+            None => {
+                model2_text = format!(
+                    "Not made: {} holds no cases of model 2.\n",
+                    super::reference_dir(&m).display()
+                )
+            }
+        }
+    }
+    pb.inc(1);
     pb.set_message("report.md");
     let mut index = String::from(
         "# pendula report\n\nRegenerated by `pendula reproduce` from the model files in `derivations/` and the printed tables in `data/paper_tables.csv`.\n\n## Findings\n\n",
@@ -350,6 +382,9 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
     }
     if !figures.is_empty() {
         index += &format!("\n## Figures\n\nSVG files next to each PNG.\n\n{figures}");
+    }
+    if !model2_text.is_empty() {
+        index += &format!("\n## Model 2\n\n{model2_text}");
     }
     index += "\n## Derivations, solutions and LaTeX documents\n\n| model | variant | derivation | periodic solution | LaTeX |\n|---|---|---|---|---|\n";
     index += &derivation_rows;

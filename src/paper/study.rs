@@ -235,9 +235,51 @@ pub fn stability_grid(
         title: format!(
             "Model 1, exact equation, μ = {mu}: largest Floquet modulus of the 2π-periodic orbit"
         ),
-        omega: omegas.to_vec(),
-        nu: nus.to_vec(),
+        x: omegas.to_vec(),
+        y: nus.to_vec(),
+        axes: (
+            "Ω (natural over driving frequency, dimensionless)".into(),
+            "ν = a/b (ellipse aspect, dimensionless)".into(),
+        ),
+        marks: Vec::new(),
         values,
         filtered_means: "orbit far from rest (|y| > 10 μ), left out".into(),
     })
+}
+
+/// The drawing of model 1's motion: the periodic orbit of the exact equation
+/// at Ω = 2.5, ν = 0.8, μ = 5 (b = ℓ/5: the ellipse visible next to the string).
+pub fn motion(model: &Model) -> Result<crate::report::figures::MotionFigure, PaperError> {
+    let (omega, nu, mu) = (2.5, 0.8, 5.0);
+    let exact = generated_module(model, &model.default_variant)?;
+    let params = model1_parameters(omega, nu, mu);
+    let fail = numeric(format!("Omega = {omega}, nu = {nu}, mu = {mu}"));
+    let p = exact.param_vector(&params).map_err(|e| fail(e.into()))?;
+    let (_, series) = exact
+        .solution
+        .ok_or_else(|| PaperError::NoGeneratedSolution {
+            variant: exact.variant.to_string(),
+        })?;
+    let mut guess = vec![0.0; exact.state.len()];
+    series(0.0, &p, &mut guess);
+    let mut sys = Native {
+        compiled: exact,
+        params: p,
+    };
+    let orbit = floquet(&mut sys, std::f64::consts::TAU, &guess).map_err(|e| fail(e.into()))?;
+    let samples = super::motion::orbit_samples(exact, &params, &orbit.initial, "motion")?;
+    let sketch = super::motion::Sketch {
+        anchor: ["a*cos(omega*t)", "b*sin(omega*t)"],
+        links: &[],
+        free: &[("omega", 1.0), ("M", 1.0), ("ell", 1.0)],
+    };
+    super::motion::motion_figure(
+        model,
+        format!(
+            "Model 1: one period of the periodic orbit of the exact equation (Ω = {omega}, ν = {nu}, μ = {mu}, ℓ = 1)"
+        ),
+        &params,
+        &sketch,
+        |tau| Ok(super::motion::at_tau(&samples, tau)),
+    )
 }

@@ -11,6 +11,7 @@ mod properties;
 mod round_trip;
 mod series;
 mod snapshots;
+mod studies;
 
 use pendula::model::Model;
 use std::path::PathBuf;

@@ -1,0 +1,371 @@
+//! Model 2's part of `pendula reproduce`: its closed-form solution, the four
+//! cases with their figures and data, the stability chart over (σ, b), the
+//! drawing of the motion, and the report's paragraphs.
+
+use super::{Cases, ClosedForm, ORDER, PARAMETRIC, exact_module, run_case, stability_grid};
+use crate::compile::system::Native;
+use crate::model::Model;
+use crate::numeric::floquet::{floquet, perturbed_deviation};
+use crate::paper::PaperError;
+use crate::paper::motion::{Sketch, at_tau, motion_figure, orbit_samples};
+use crate::paper::reproduce::{Output, figure_error, figure_paragraph, tongues};
+use crate::report::figures::{StabilityCell, StateFigure};
+use std::collections::{BTreeMap, HashMap};
+use std::f64::consts::TAU;
+
+/// What model 2's section adds to the report.
+pub struct Section {
+    /// The report's section (Markdown).
+    pub text: String,
+    /// Lines for the findings.
+    pub findings: String,
+}
+
+/// The suspension point O₁ and the spring's end, in the model file's symbols.
+pub const SKETCH: Sketch<'static> = Sketch {
+    anchor: ["a*cos(omega*t)", "b*sin(omega*t)"],
+    links: &[[
+        "a*cos(omega*t) + (d + beta)*sin(theta)",
+        "b*sin(omega*t) + (d + beta)*cos(theta)",
+    ]],
+    free: &[("omega", 1.0), ("M", 1.0)],
+};
+
+/// Coordinates' symbols in the figures.
+const SYMBOLS: [&str; 3] = ["β", "Θ", "Φ"];
+
+/// Periods of the long integrations that confirm the verdicts.
+const LONG: usize = 200;
+/// Periods of the long integration of the unstable orbit.
+const UNSTABLE_PERIODS: usize = 80;
+
+fn fmt_params(p: &BTreeMap<String, f64>) -> String {
+    p.iter()
+        .map(|(k, v)| format!("{k} = {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Everything of model 2: files into `o`, the section's text.
+pub(in crate::paper) fn section(
+    o: &mut Output,
+    m: &Model,
+    cases: &Cases,
+) -> Result<Section, PaperError> {
+    let started = std::time::Instant::now();
+    let mut cf = ClosedForm::new(m, ORDER, PARAMETRIC)?;
+    let v = &m.default_variant;
+    let stem = format!("solutions/{}.{v}.{}{}", m.name, PARAMETRIC.0, PARAMETRIC.1);
+    let sol = cf.solution.clone();
+    o.text(
+        &format!("{stem}.txt"),
+        crate::report::solution::text(&sol, &m.name, v),
+    );
+    o.text(
+        &format!("{stem}.tex"),
+        crate::report::solution::latex(&sol, &m.name, v),
+    );
+    o.text(
+        &format!("{stem}.json"),
+        crate::report::json_text(&crate::report::solution::json(&sol, &m.name, v)),
+    );
+    let exact = exact_module(m)?;
+    let mu_name = m.scaling.large_parameter.clone();
+    let state: Vec<String> = exact.state.iter().map(|s| s.to_string()).collect();
+    let state: Vec<&str> = state.iter().map(|s| s.as_str()).collect();
+    let mut text = format!(
+        "### Model 2: periodic solution\n\nThe closed form through {mu_name}^-{ORDER}, with Φ's Hill operator (it meets β₀(τ), which holds b sin τ) as a series in {} through {}^{} ([txt]({stem}.txt) [tex]({stem}.tex) [json]({stem}.json)); {} resonant denominators named. Computed in {:.1} s.\n\n",
+        PARAMETRIC.0,
+        PARAMETRIC.0,
+        PARAMETRIC.1,
+        sol.resonances.len(),
+        started.elapsed().as_secs_f64()
+    );
+    text += &format!(
+        "### Model 2: the four cases of section 4.2\n\nThe paper gives the shape of each ellipse and μ = 2500 only; the other values are chosen here and recorded in `{}`: {} (lengths in units of h). Each case is computed at μ = {}. Curves: the closed-form series (line), RK4 on the exact equations from the series' state at τ = 0 ({} steps per period, the paper's check; dots), and the 2π-periodic orbit of the exact equations found by shooting from the series (DOP853; dashed). The verdict is that of the orbit's Floquet multipliers, confirmed by integrating the orbit moved by 1e-8 in every component over {LONG} periods.\n\n| case | shape | μ | series − orbit: β, Θ, Φ | RK4 − orbit: β, Θ, Φ | max \\|Θ\\|, \\|Φ\\| on the orbit | \\|λ\\|max | verdict | deviation after {LONG} periods / 1e-8 |\n|---|---|---|---|---|---|---|---|---|\n",
+        file_name(&cases.file),
+        fmt_params(
+            &cases.list[0]
+                .values
+                .iter()
+                .filter(|(k, _)| *k != "a" && *k != "b")
+                .map(|(k, v)| (k.clone(), *v))
+                .collect()
+        ),
+        cases
+            .mu
+            .iter()
+            .map(|m| m.to_string())
+            .collect::<Vec<_>>()
+            .join(" and "),
+        super::RK4_STEPS
+    );
+    let mut figures = String::new();
+    let mut findings = String::new();
+    let mut moderate_run = None;
+    // (stable, long-integration deviation / 1e-8) of every run
+    let mut verdicts: Vec<(bool, f64)> = Vec::new();
+    // the largest series gap in Φ at the largest μ: (gap, μ, case)
+    let mu_top = cases.mu.iter().copied().fold(0.0, f64::max);
+    let mut phi_gap = (0.0f64, mu_top, String::new(), f64::NAN);
+    for (k, case) in cases.list.iter().enumerate() {
+        let fstem = format!("figures/model2_case{}", k + 1);
+        let mut runs = Vec::new();
+        for mu in &cases.mu {
+            let run = run_case(&mut cf, exact, case, *mu, &mu_name)
+                .map_err(|e| figure_error(&fstem, e))?;
+            let mut sys = Native {
+                compiled: exact,
+                params: exact
+                    .param_vector(&run.params.clone().into_iter().collect())
+                    .map_err(|e| numeric(&fstem, e.into()))?,
+            };
+            let dev = perturbed_deviation(&mut sys, TAU, &run.floquet.initial, 1e-8, LONG)
+                .map_err(|e| numeric(&fstem, e.into()))?;
+            let worst = dev.iter().fold(0.0f64, |a, b| a.max(*b)) / 1e-8;
+            verdicts.push((run.floquet.stable(1e-6), worst));
+            if *mu == mu_top && case.values.get(PARAMETRIC.0) == Some(&0.0) {
+                phi_gap.3 = run.gap[2];
+            }
+            if *mu == mu_top && run.gap[2] > phi_gap.0 {
+                phi_gap.0 = run.gap[2];
+                phi_gap.2 = format!("case ({})", case.name);
+            }
+            let amp = |i: usize| run.orbit.iter().map(|p| p.1[i].abs()).fold(0.0, f64::max);
+            text += &format!(
+                "| ({}) | {} | {mu} | {:.1e}, {:.1e}, {:.1e} | {:.1e}, {:.1e}, {:.1e} | {:.2e}, {:.2e} | {:.9} | {} | {worst:.1} |\n",
+                case.name,
+                case.shape,
+                run.gap[0],
+                run.gap[1],
+                run.gap[2],
+                run.rk4_gap[0],
+                run.rk4_gap[1],
+                run.rk4_gap[2],
+                amp(1),
+                amp(2),
+                run.floquet.largest(),
+                if run.floquet.stable(1e-6) {
+                    "stable"
+                } else {
+                    "unstable"
+                },
+            );
+            if case.values.get("a") == Some(&0.0) {
+                findings += &format!(
+                    "- Case ({}) ({}), μ = {mu}: Θ = Φ = 0 holds, as the paper says: the largest |Θ|, |Φ| are {:.1e}, {:.1e} in the series and {:.1e}, {:.1e} on the periodic orbit (the vertical motion of the suspension point leaves the body hanging straight); that orbit is {} (|λ|max = {:.9}).\n",
+                    case.name,
+                    case.shape,
+                    run.series.iter().map(|p| p.1[1].abs()).fold(0.0, f64::max),
+                    run.series.iter().map(|p| p.1[2].abs()).fold(0.0, f64::max),
+                    amp(1),
+                    amp(2),
+                    if run.floquet.stable(1e-6) {
+                        "stable"
+                    } else {
+                        "unstable"
+                    },
+                    run.floquet.largest()
+                );
+            }
+            runs.push(run);
+        }
+        let fig = StateFigure {
+            title: format!(
+                "Model 2, case ({}) {}: {}",
+                case.name,
+                case.shape,
+                fmt_params(&case.values)
+            ),
+            time: "τ = ωt".into(),
+            panels: super::case_panels(&runs, &SYMBOLS, &mu_name),
+        };
+        o.figure(&fstem, &fig)?;
+        o.text(
+            &format!("{fstem}.csv"),
+            super::case_csv(&runs, &state, &mu_name),
+        );
+        figures += &figure_paragraph(
+            &format!("Model 2, case ({}): {}", case.name, case.shape),
+            &format!("model 2 case {}", case.name),
+            &fstem,
+            &format!(
+                "β(τ), Θ(τ), Φ(τ) and their phase portraits at each μ (the paper's Figs. 14–33); data in [{fstem}.csv]({fstem}.csv)."
+            ),
+        );
+        if k == 1 {
+            moderate_run = runs.last().cloned();
+        }
+    }
+    text += "\n";
+    let (n_stable, n_all) = (verdicts.iter().filter(|v| v.0).count(), verdicts.len());
+    let worst_dev = verdicts.iter().map(|v| v.1).fold(0.0, f64::max);
+    findings += &format!(
+        "- Model 2, the four cases (parameters chosen here, see the model-2 section): {n_stable} of the {n_all} periodic orbits (four cases, {} values of μ) are stable by their Floquet multipliers; the largest deviation of a long integration ({LONG} periods, start moved by 1e-8) is {worst_dev:.1} × 1e-8. At μ = {} the series' largest gap to the orbit in Φ is {:.1e} ({}) against {:.1e} where {} = 0 (where the series in {} is exact): the gap is that of the cut after {}^{}, not of the series in 1/μ.\n",
+        cases.mu.len(),
+        phi_gap.1,
+        phi_gap.0,
+        phi_gap.2,
+        phi_gap.3,
+        PARAMETRIC.0,
+        PARAMETRIC.0,
+        PARAMETRIC.0,
+        PARAMETRIC.1,
+    );
+    // the stability chart over (σ, b)
+    let chart_stem = "figures/model2_stability";
+    let mut base: BTreeMap<String, f64> = cases.list[0].values.clone();
+    let mu_chart = cases.mu.iter().copied().fold(f64::INFINITY, f64::min);
+    base.insert(mu_name.clone(), mu_chart);
+    base.insert("a".into(), 0.1);
+    let sigmas: Vec<f64> = (0..225).map(|i| 0.2 + 0.0125 * i as f64).collect();
+    let bs: Vec<f64> = (0..16).map(|j| 0.02 * j as f64).collect();
+    let values = stability_grid(&mut cf, exact, &base, ("sigma", &sigmas), ("b", &bs), 0.5)
+        .map_err(|e| figure_error(chart_stem, e))?;
+    let (g, gamma) = (base["G"], base["gamma"]);
+    // Φ's parametric resonances 2σ₀ = n, σ₀² = σ² G/(G + γ)
+    let marks: Vec<(f64, String)> = (1..=4)
+        .map(|n| {
+            let s = 0.5 * n as f64 * ((g + gamma) / g).sqrt();
+            let forced = if n % 2 == 0 {
+                format!(", σ₀ = {}", n / 2)
+            } else {
+                String::new()
+            };
+            (s, format!("2σ₀ = {n}{forced}"))
+        })
+        .collect();
+    let fixed: BTreeMap<String, f64> = base
+        .iter()
+        .filter(|(k, _)| *k != "sigma" && *k != "b")
+        .map(|(k, v)| (k.clone(), *v))
+        .collect();
+    let chart = super::chart(
+        format!(
+            "Model 2, exact equations, {mu_name} = {mu_chart}, a = {}: largest Floquet modulus of the 2π-periodic orbit",
+            base["a"]
+        ),
+        (
+            "σ (body-rotation frequency parameter, J σ² = M h (G + γ), dimensionless)".into(),
+            "b (vertical half-axis of the ellipse, units of h)".into(),
+        ),
+        &sigmas,
+        &bs,
+        values,
+        marks.clone(),
+    );
+    o.figure(chart_stem, &chart)?;
+    let top = bs[bs.len() - 1];
+    let list = tongues(&chart, top);
+    let (filtered, failed) = chart.counts();
+    // the most unstable cell left of σ₀ = 1, confirmed by a long integration
+    let mut worst: Option<(usize, usize, f64)> = None;
+    for (j, row) in chart.values.iter().enumerate() {
+        for (i, c) in row.iter().enumerate() {
+            if let StabilityCell::Modulus(x) = c
+                && sigmas[i] < marks[1].0
+                && worst.is_none_or(|w| *x > w.2)
+            {
+                worst = Some((i, j, *x));
+            }
+        }
+    }
+    let mut unstable = String::new();
+    if let Some((i, j, x)) = worst.filter(|w| w.2 > 1.0 + 1e-6) {
+        let mut p: HashMap<String, f64> = base.clone().into_iter().collect();
+        p.insert("sigma".into(), sigmas[i]);
+        p.insert("b".into(), bs[j]);
+        let guess = cf.state(0.0, &p)?;
+        let mut sys = Native {
+            compiled: exact,
+            params: exact
+                .param_vector(&p)
+                .map_err(|e| numeric(chart_stem, e.into()))?,
+        };
+        let orbit = floquet(&mut sys, TAU, &guess).map_err(|e| numeric(chart_stem, e.into()))?;
+        let (n, last) = (UNSTABLE_PERIODS, 20);
+        let dev = perturbed_deviation(&mut sys, TAU, &orbit.initial, 1e-12, n)
+            .map_err(|e| numeric(chart_stem, e.into()))?;
+        // the growth once the unstable direction dominates: the last periods
+        let rate = (dev[n - 1] / dev[n - 1 - last]).powf(1.0 / last as f64);
+        unstable = format!(
+            " The most unstable orbit left of σ₀ = 1 is at σ = {:.4}, b = {:.2}: |λ|max = {x:.4}. An integration of that orbit moved by 1e-12 in every component deviates by {:.1e} after one period and {:.1e} after {n}; over the last {last} periods the deviation grows by a factor {rate:.4} per period (|λ|max = {:.4}).",
+            sigmas[i],
+            bs[j],
+            dev[0],
+            dev[n - 1],
+            orbit.largest()
+        );
+        findings += &format!(
+            "- Model 2 is not always stable: in Φ's principal parametric tongue (2σ₀ = 1, σ ≈ {:.3}) the orbit at σ = {:.4}, b = {:.2} has |λ|max = {x:.4}, and a perturbation of it grows by {rate:.4} per period in a long integration; the paper's analysis cannot show this.\n",
+            marks[0].0, sigmas[i], bs[j]
+        );
+    }
+    figures += &figure_paragraph(
+        "Model 2, stability chart",
+        "model 2 stability",
+        chart_stem,
+        &format!(
+            "Newton from the closed-form series at each cell, {} cells over σ ∈ [{:.2}, {:.2}] and b ∈ [0, {top:.2}], at {}. Marks: Φ's parametric resonances 2σ₀ = n (σ₀² = σ²G/(G + γ)); at even n also the forced resonances σ₀ = n/2 of the series, where its denominators vanish (no usable start). At b = {top:.2} the orbit is unstable for σ in {}. Of the cells, {filtered} hold an orbit far from the series (left out, light grey) and in {failed} shooting found no orbit (dark grey).{unstable}",
+            sigmas.len() * bs.len(),
+            sigmas[0],
+            sigmas[sigmas.len() - 1],
+            fmt_params(&fixed),
+            if list.is_empty() {
+                "none".into()
+            } else {
+                list.join(", ")
+            },
+        ),
+    );
+    // the motion of case (ii) at the moderate μ
+    if let Some(run) = moderate_run {
+        let mstem = "figures/motion_model2";
+        let scaled: HashMap<String, f64> = run.params.clone().into_iter().collect();
+        let samples = orbit_samples(exact, &scaled, &run.floquet.initial, mstem)?;
+        let fig = motion_figure(
+            m,
+            format!(
+                "Model 2, case ({}) {}: one period of the periodic orbit ({})",
+                run.name,
+                run.shape,
+                fmt_params(&run.params)
+            ),
+            &scaled,
+            &SKETCH,
+            |tau| Ok(at_tau(&samples, tau)),
+        )
+        .map_err(|e| figure_error(mstem, e))?;
+        o.figure(mstem, &fig)?;
+        figures += &figure_paragraph(
+            "Model 2, the motion",
+            "model 2 motion",
+            mstem,
+            "The suspension point O₁ on its ellipse, the spring to its end and the rigid arm h to the body's centre at eight instants of one period, to true scale (d = μh: the spring is μ times the arm), and magnified views of O₁'s and the centre's paths. Positions from the model file's expressions (eqs. 10–11) on the periodic orbit of the exact equations. The paper has no such figure for model 2.",
+        );
+    }
+    text += "\n";
+    text += &figures;
+    Ok(Section { text, findings })
+}
+
+fn numeric(stem: &str, source: crate::numeric::NumericError) -> PaperError {
+    PaperError::Numeric {
+        context: stem.to_string(),
+        source,
+    }
+}
+
+fn file_name(path: &str) -> String {
+    let p = std::path::Path::new(path);
+    let parent = p
+        .parent()
+        .and_then(|d| d.file_name())
+        .map(|d| d.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let name = p
+        .file_name()
+        .map(|f| f.to_string_lossy().to_string())
+        .unwrap_or_default();
+    format!("derivations/{parent}/{name}")
+}

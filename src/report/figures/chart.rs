@@ -1,0 +1,157 @@
+//! A stability chart: the largest Floquet modulus over a grid of two parameters.
+
+use super::{Figure, FigureError, err};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// One cell of a stability chart.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StabilityCell {
+    /// The largest Floquet modulus of the periodic orbit found.
+    Modulus(f64),
+    /// An orbit was found but left out on purpose (far from the one that
+    /// continues from rest: another, coexisting orbit).
+    Filtered,
+    /// No orbit: shooting did not converge, or the parameters were rejected.
+    Failed,
+}
+
+/// The largest Floquet modulus on a grid of two parameters (x, y).
+#[derive(Clone, Debug)]
+pub struct StabilityChart {
+    /// The title printed above the figure.
+    pub title: String,
+    /// The horizontal parameter's values (cell centres, increasing).
+    pub x: Vec<f64>,
+    /// The vertical parameter's values (cell centres, increasing).
+    pub y: Vec<f64>,
+    /// Axis descriptions (horizontal, vertical).
+    pub axes: (String, String),
+    /// Vertical marks with a label, e.g. where a tongue is expected to start.
+    pub marks: Vec<(f64, String)>,
+    /// `values[j][i]` at `(x[i], y[j])`.
+    pub values: Vec<Vec<StabilityCell>>,
+    /// What [`StabilityCell::Filtered`] means for this chart (for the legend).
+    pub filtered_means: String,
+}
+
+impl StabilityChart {
+    /// How many cells are filtered and how many failed.
+    pub fn counts(&self) -> (usize, usize) {
+        let count = |c: StabilityCell| self.values.iter().flatten().filter(|v| **v == c).count();
+        (count(StabilityCell::Filtered), count(StabilityCell::Failed))
+    }
+}
+
+const FILTERED: RGBColor = RGBColor(200, 200, 200);
+const FAILED: RGBColor = RGBColor(40, 40, 40);
+
+/// Colour classes of the chart: (upper bound of |λ|max, colour, label).
+const CLASSES: [(f64, RGBColor, &str); 5] = [
+    (1.0 + 1e-6, RGBColor(220, 232, 245), "stable: |λ| ≤ 1"),
+    (1.1, RGBColor(253, 204, 138), "1 < |λ| ≤ 1.1"),
+    (2.0, RGBColor(252, 141, 89), "1.1 < |λ| ≤ 2"),
+    (10.0, RGBColor(215, 48, 31), "2 < |λ| ≤ 10"),
+    (f64::INFINITY, RGBColor(127, 0, 0), "|λ| > 10"),
+];
+
+impl Figure for StabilityChart {
+    fn size(&self) -> (u32, u32) {
+        (1300, 640)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), FigureError>
+    where
+        DB::ErrorType: 'static,
+    {
+        area.fill(&WHITE).map_err(err)?;
+        let half = |v: &[f64]| {
+            if v.len() > 1 {
+                0.5 * (v[1] - v[0])
+            } else {
+                0.5
+            }
+        };
+        let (ho, hn) = (half(&self.x), half(&self.y));
+        let (o0, o1) = (self.x[0] - ho, self.x[self.x.len() - 1] + ho);
+        let (n0, n1) = (self.y[0] - hn, self.y[self.y.len() - 1] + hn);
+        let titled = area.titled(&self.title, ("sans-serif", 20)).map_err(err)?;
+        let (area, side) = titled.split_horizontally(1000);
+        let mut c = ChartBuilder::on(&area)
+            .margin(12)
+            .x_label_area_size(50)
+            .y_label_area_size(60)
+            .build_cartesian_2d(o0..o1, n0..n1)
+            .map_err(err)?;
+        c.configure_mesh()
+            .x_desc(self.axes.0.as_str())
+            .y_desc(self.axes.1.as_str())
+            .disable_mesh()
+            .draw()
+            .map_err(err)?;
+        let mut cells = Vec::new();
+        for (j, row) in self.values.iter().enumerate() {
+            for (i, v) in row.iter().enumerate() {
+                let color = match v {
+                    StabilityCell::Filtered => FILTERED,
+                    StabilityCell::Failed => FAILED,
+                    StabilityCell::Modulus(x) => CLASSES
+                        .iter()
+                        .find(|c| *x <= c.0)
+                        .map_or(CLASSES[4].1, |c| c.1),
+                };
+                let (o, n) = (self.x[i], self.y[j]);
+                cells.push(Rectangle::new(
+                    [(o - ho, n - hn), (o + ho, n + hn)],
+                    color.filled(),
+                ));
+            }
+        }
+        c.draw_series(cells).map_err(err)?;
+        for (x, label) in &self.marks {
+            c.draw_series(std::iter::once(PathElement::new(
+                vec![(*x, n0), (*x, n1)],
+                BLACK.stroke_width(1),
+            )))
+            .map_err(err)?;
+            c.draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (*x + 0.006 * (o1 - o0), n1 - 0.02 * (n1 - n0)),
+                ("sans-serif", 14)
+                    .into_font()
+                    .transform(FontTransform::Rotate90),
+            )))
+            .map_err(err)?;
+        }
+        let (filtered, failed) = self.counts();
+        let mut entries: Vec<(String, RGBColor)> = CLASSES
+            .iter()
+            .map(|(_, color, label)| (label.to_string(), *color))
+            .collect();
+        entries.push((
+            format!("{}: {filtered} cells", self.filtered_means),
+            FILTERED,
+        ));
+        entries.push((
+            format!("no orbit (shooting failed): {failed} cells"),
+            FAILED,
+        ));
+        for (k, (label, color)) in entries.iter().enumerate() {
+            let y = 60 + 26 * k as i32;
+            side.draw(&Rectangle::new([(10, y - 7), (26, y + 7)], color.filled()))
+                .map_err(err)?;
+            side.draw(&Rectangle::new(
+                [(10, y - 7), (26, y + 7)],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(err)?;
+            side.draw(&Text::new(
+                label.clone(),
+                (34, y - 7),
+                ("sans-serif", 13).into_font(),
+            ))
+            .map_err(err)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,186 @@
+//! The paper's model-2 studies: the four cases (verdicts confirmed by long
+//! integrations, Θ = Φ = 0 in case iv), an unstable orbit of the chart, and
+//! the drawing of the motion against the model's geometry.
+
+use pendula::compile::system::Native;
+use pendula::numeric::floquet::{floquet, perturbed_deviation};
+use pendula::paper::model2::{ClosedForm, ORDER, PARAMETRIC, exact_module, load_cases, run_case};
+use std::collections::HashMap;
+use std::f64::consts::TAU;
+
+#[test]
+fn model2_cases_verdicts_hold_over_long_integrations() {
+    let m = crate::model("spring_body_ellipse");
+    let cases = load_cases(&m)
+        .unwrap()
+        .expect("the bundled cases of model 2");
+    assert_eq!(cases.list.len(), 4, "cases (i)-(iv)");
+    let mut cf = ClosedForm::new(&m, ORDER, PARAMETRIC).unwrap();
+    let exact = exact_module(&m).unwrap();
+    let mu = 20.0;
+    for case in &cases.list {
+        let run = run_case(&mut cf, exact, case, mu, "mu").unwrap();
+        // the orbit continues from the series: close to it (the series' error
+        // at mu = 20, b <= 0.2 is below 1e-2)
+        assert!(
+            run.gap.iter().all(|g| *g < 1e-2),
+            "case {}: {:?}",
+            case.name,
+            run.gap
+        );
+        assert!(
+            run.floquet.stable(1e-6),
+            "case {}: {:?}",
+            case.name,
+            run.floquet.multipliers
+        );
+        // a conservative system: the multipliers' product is 1 (Liouville)
+        let p = run
+            .floquet
+            .multipliers
+            .iter()
+            .fold(nalgebra::Complex::new(1.0, 0.0), |a, z| a * z);
+        assert!((p.re - 1.0).abs() < 1e-8 && p.im.abs() < 1e-8, "{p}");
+        let params: HashMap<String, f64> = run.params.clone().into_iter().collect();
+        let mut sys = Native {
+            compiled: exact,
+            params: exact.param_vector(&params).unwrap(),
+        };
+        let eps = 1e-8;
+        let dev = perturbed_deviation(&mut sys, TAU, &run.floquet.initial, eps, 200).unwrap();
+        let worst = dev.iter().fold(0.0f64, |a, b| a.max(*b));
+        assert!(worst < 1e3 * eps, "case {}: deviation {worst:e}", case.name);
+        if case.values["a"] == 0.0 {
+            // case (iv): the body hangs straight, Theta = Phi = 0
+            for p in run.series.iter().chain(&run.orbit).chain(&run.rk4) {
+                for k in [1, 2, 4, 5] {
+                    assert!(p.1[k].abs() < 1e-12, "case {}: {:?}", case.name, p.1);
+                }
+            }
+        } else {
+            assert!(run.orbit.iter().any(|p| p.1[1].abs() > 1e-3), "Theta moves");
+        }
+    }
+}
+
+#[test]
+fn model2_orbit_in_the_principal_tongue_is_unstable_and_a_perturbation_grows_like_its_multiplier() {
+    let m = crate::model("spring_body_ellipse");
+    let mut cf = ClosedForm::new(&m, ORDER, PARAMETRIC).unwrap();
+    let exact = exact_module(&m).unwrap();
+    let p: HashMap<String, f64> = [
+        ("a", 0.1),
+        ("b", 0.3),
+        ("h", 1.0),
+        ("G", 1.0),
+        ("omega_n", 3.2),
+        ("gamma", 0.5),
+        ("sigma", 0.6),
+        ("mu", 20.0),
+    ]
+    .iter()
+    .map(|(k, v)| (k.to_string(), *v))
+    .collect();
+    let guess = cf.state(0.0, &p).unwrap();
+    let mut sys = Native {
+        compiled: exact,
+        params: exact.param_vector(&p).unwrap(),
+    };
+    let orbit = floquet(&mut sys, TAU, &guess).unwrap();
+    let lambda = orbit.largest();
+    assert!(lambda > 1.2, "|lambda|max = {lambda}");
+    let d: f64 = orbit
+        .initial
+        .iter()
+        .zip(&guess)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(d < 0.05, "the orbit continues from the series: {d}");
+    let dev = perturbed_deviation(&mut sys, TAU, &orbit.initial, 1e-12, 80).unwrap();
+    let rate = (dev[79] / dev[59]).powf(1.0 / 20.0);
+    assert!((rate / lambda - 1.0).abs() < 0.02, "{rate} vs {lambda}");
+    assert!(dev[79] > 1e4 * dev[0], "{dev:?}");
+}
+
+#[test]
+fn motion_drawing_of_model2_keeps_the_spring_and_arm_lengths() {
+    let m = crate::model("spring_body_ellipse");
+    let scaled: HashMap<String, f64> = [
+        ("a", 0.2),
+        ("b", 0.1),
+        ("h", 1.0),
+        ("G", 1.0),
+        ("omega_n", 3.2),
+        ("gamma", 0.5),
+        ("sigma", 2.3),
+        ("mu", 20.0),
+    ]
+    .iter()
+    .map(|(k, v)| (k.to_string(), *v))
+    .collect();
+    let phys = pendula::paper::motion::physical_values(&m, &scaled, &[("omega", 1.0), ("M", 1.0)])
+        .unwrap();
+    assert!((phys["d"] - 20.0).abs() < 1e-12, "d = mu h");
+    // an arbitrary state: beta, Theta, Phi and velocities
+    let state = vec![0.3, 4.0, -6.0, 0.0, 0.0, 0.0];
+    let fig = pendula::paper::motion::motion_figure(
+        &m,
+        "test".into(),
+        &scaled,
+        &pendula::paper::model2::report::SKETCH,
+        |_| Ok(state.clone()),
+    )
+    .unwrap();
+    let dist = |p: (f64, f64), q: (f64, f64)| (p.0 - q.0).hypot(p.1 - q.1);
+    for s in &fig.snapshots {
+        // spring: anchor -> end, length d + beta; arm: end -> centre, length h
+        assert!((dist(s.anchor, s.links[0]) - 20.3).abs() < 1e-9, "{s:?}");
+        assert!((dist(s.links[0], s.body) - 1.0).abs() < 1e-9, "{s:?}");
+        // the spring's angle from the vertical is theta = Theta/mu (gravity down)
+        let (dx, dy) = (s.links[0].0 - s.anchor.0, s.links[0].1 - s.anchor.1);
+        assert!((dx.atan2(-dy) - 0.2).abs() < 1e-9, "{dx} {dy}");
+    }
+    // the suspension point on the ellipse (a cos tau, b sin tau)
+    for p in &fig.anchor_path {
+        assert!(((p.0 / 0.2).powi(2) + (p.1 / 0.1).powi(2) - 1.0).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn model2_newton_from_rest_and_from_the_series_at_mu_10() {
+    // the orbit that continues from the static equilibrium is the one Newton
+    // finds from the series; from the zero state it may find another
+    let m = crate::model("spring_body_ellipse");
+    let mut cf = ClosedForm::new(&m, ORDER, PARAMETRIC).unwrap();
+    let exact = exact_module(&m).unwrap();
+    let p: HashMap<String, f64> = [
+        ("a", 0.1),
+        ("b", 0.1),
+        ("h", 1.0),
+        ("G", 1.0),
+        ("omega_n", 3.2),
+        ("gamma", 0.5),
+        ("sigma", 2.3),
+        ("mu", 10.0),
+    ]
+    .iter()
+    .map(|(k, v)| (k.to_string(), *v))
+    .collect();
+    let guess = cf.state(0.0, &p).unwrap();
+    let mut sys = Native {
+        compiled: exact,
+        params: exact.param_vector(&p).unwrap(),
+    };
+    let from_series = floquet(&mut sys, TAU, &guess).unwrap();
+    let from_rest = floquet(&mut sys, TAU, &[0.0; 6]).unwrap();
+    // from the series: the small orbit (Phi(0) = -0.128), stable
+    assert!(
+        (from_series.initial[2] + 0.128).abs() < 2e-3,
+        "{:?}",
+        from_series.initial
+    );
+    assert!(from_series.stable(1e-6), "{:?}", from_series.multipliers);
+    // from rest: a larger, coexisting orbit (Phi(0) = -0.77), unstable
+    assert!(from_rest.initial[2].abs() > 0.5, "{:?}", from_rest.initial);
+    assert!(from_rest.largest() > 1.05, "{:?}", from_rest.multipliers);
+}
