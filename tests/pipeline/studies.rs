@@ -8,6 +8,23 @@ use pendula::paper::model2::{ClosedForm, ORDER, PARAMETRIC, exact_module, load_c
 use std::collections::HashMap;
 use std::f64::consts::TAU;
 
+/// Model 2's scaled parameters: h = G = 1, omega_n = 3.2, gamma = 0.5 and these.
+fn params(a: f64, b: f64, sigma: f64, mu: f64) -> HashMap<String, f64> {
+    [
+        ("a", a),
+        ("b", b),
+        ("h", 1.0),
+        ("G", 1.0),
+        ("omega_n", 3.2),
+        ("gamma", 0.5),
+        ("sigma", sigma),
+        ("mu", mu),
+    ]
+    .iter()
+    .map(|(k, v)| (k.to_string(), *v))
+    .collect()
+}
+
 #[test]
 fn model2_cases_verdicts_hold_over_long_integrations() {
     let m = crate::model("spring_body_ellipse");
@@ -68,19 +85,7 @@ fn model2_orbit_in_the_principal_tongue_is_unstable_and_a_perturbation_grows_lik
     let m = crate::model("spring_body_ellipse");
     let mut cf = ClosedForm::new(&m, ORDER, PARAMETRIC).unwrap();
     let exact = exact_module(&m).unwrap();
-    let p: HashMap<String, f64> = [
-        ("a", 0.1),
-        ("b", 0.3),
-        ("h", 1.0),
-        ("G", 1.0),
-        ("omega_n", 3.2),
-        ("gamma", 0.5),
-        ("sigma", 0.6),
-        ("mu", 20.0),
-    ]
-    .iter()
-    .map(|(k, v)| (k.to_string(), *v))
-    .collect();
+    let p = params(0.1, 0.3, 0.6, 20.0);
     let guess = cf.state(0.0, &p).unwrap();
     let mut sys = Native {
         compiled: exact,
@@ -105,19 +110,7 @@ fn model2_orbit_in_the_principal_tongue_is_unstable_and_a_perturbation_grows_lik
 #[test]
 fn motion_drawing_of_model2_keeps_the_spring_and_arm_lengths() {
     let m = crate::model("spring_body_ellipse");
-    let scaled: HashMap<String, f64> = [
-        ("a", 0.2),
-        ("b", 0.1),
-        ("h", 1.0),
-        ("G", 1.0),
-        ("omega_n", 3.2),
-        ("gamma", 0.5),
-        ("sigma", 2.3),
-        ("mu", 20.0),
-    ]
-    .iter()
-    .map(|(k, v)| (k.to_string(), *v))
-    .collect();
+    let scaled = params(0.2, 0.1, 2.3, 20.0);
     let phys = pendula::paper::motion::physical_values(&m, &scaled, &[("omega", 1.0), ("M", 1.0)])
         .unwrap();
     assert!((phys["d"] - 20.0).abs() < 1e-12, "d = mu h");
@@ -153,19 +146,7 @@ fn model2_newton_from_rest_and_from_the_series_at_mu_10() {
     let m = crate::model("spring_body_ellipse");
     let mut cf = ClosedForm::new(&m, ORDER, PARAMETRIC).unwrap();
     let exact = exact_module(&m).unwrap();
-    let p: HashMap<String, f64> = [
-        ("a", 0.1),
-        ("b", 0.1),
-        ("h", 1.0),
-        ("G", 1.0),
-        ("omega_n", 3.2),
-        ("gamma", 0.5),
-        ("sigma", 2.3),
-        ("mu", 10.0),
-    ]
-    .iter()
-    .map(|(k, v)| (k.to_string(), *v))
-    .collect();
+    let p = params(0.1, 0.1, 2.3, 10.0);
     let guess = cf.state(0.0, &p).unwrap();
     let mut sys = Native {
         compiled: exact,
