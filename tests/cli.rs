@@ -1679,3 +1679,87 @@ fn model2_stability_starts_from_the_harmonic_balance_series() {
         assert!(((re * re + im * im).sqrt() - 1.0).abs() < 1e-6, "{m}");
     }
 }
+
+#[test]
+fn the_tutorial_commands_run_and_print_what_it_says() {
+    // the ```sh block of derivations/README.md's step-by-step section, run
+    // from the checkout as a user would
+    let guide = std::fs::read_to_string(root().join("derivations/README.md")).unwrap();
+    let section = guide
+        .split("## A model step by step")
+        .nth(1)
+        .expect("the tutorial section");
+    let block = section
+        .split("```sh\n")
+        .nth(1)
+        .and_then(|b| b.split("```").next())
+        .expect("its commands");
+    let commands: Vec<&str> = block
+        .lines()
+        .filter(|l| l.starts_with("pendula "))
+        .collect();
+    assert!(commands.len() >= 5, "{commands:?}");
+    for c in &commands {
+        let args: Vec<&str> = c.split_whitespace().skip(1).collect();
+        let o = Command::new(env!("CARGO_BIN_EXE_pendula"))
+            .args(&args)
+            .current_dir(root())
+            .output()
+            .unwrap();
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.success(),
+            "{c}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(out.trim().len() > 20, "{c}: {out}");
+        if args[0] == "solve" {
+            // the numbers the tutorial quotes
+            for needle in ["7.8003120125e-1*cos(tau)", "1.2480499220e-1*sin(tau)"] {
+                assert!(
+                    out.contains(needle)
+                        && section.contains(
+                            &needle
+                                .replace("*cos(tau)", " cos τ")
+                                .replace("*sin(tau)", "")
+                        ),
+                    "{needle} in {out}"
+                );
+            }
+        }
+        if args[0] == "derive" {
+            assert!(
+                out.contains("R = 1/2*c*theta_t^2") && out.contains("Q[theta] = F*cos(omega*t)"),
+                "{out}"
+            );
+        }
+    }
+}
+
+#[test]
+fn stability_of_a_damped_model_reports_liouvilles_determinant() {
+    let o = Command::new(env!("CARGO_BIN_EXE_pendula"))
+        .args([
+            "stability",
+            "derivations/damped_duffing.toml",
+            "--set",
+            "Omega=1.6,delta=0.3,beta3=1,f=1,mu=8",
+            "--format",
+            "json",
+        ])
+        .current_dir(root())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let start = text.find('{').expect("a JSON document");
+    let j: serde_json::Value = serde_json::from_str(&text[start..]).unwrap();
+    let det = j["determinant"].as_f64().unwrap();
+    let liouville = j["liouville"].as_f64().unwrap();
+    let expected = (-0.3 * std::f64::consts::TAU).exp();
+    assert!(
+        (det - expected).abs() < 1e-9 && (liouville - expected).abs() < 1e-9,
+        "{det} {liouville} {expected}"
+    );
+    assert_eq!(j["stable"], serde_json::Value::Bool(true));
+}

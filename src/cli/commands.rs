@@ -4,15 +4,15 @@ use super::args::{
     Assignments, Command, DeriveFormat, ExportTarget, MethodArg, Numbers, RhsKind, SimulateFormat,
     SolveFormat, StabilityFormat, TablesFormat,
 };
+use super::start::series_initial_state;
 use super::{bundled_path, check_order, emit, option_error, parameter_values, variant_of};
-use crate::derive::{Derivation, derive};
+use crate::derive::derive;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::numeric::NumericError;
 use crate::numeric::simulate::Method;
 use crate::paper;
 use crate::report::{self, Format};
-use std::collections::HashMap;
 use std::path::Path;
 
 /// Dispatch a parsed command line.
@@ -146,7 +146,7 @@ pub fn run(command: Command) -> Result<()> {
     }
 }
 
-fn solve_error(model: &Path, source: crate::solve::PerturbationError) -> Error {
+pub(super) fn solve_error(model: &Path, source: crate::solve::PerturbationError) -> Error {
     Error::Solve {
         file: model.display().to_string(),
         source: Box::new(source),
@@ -325,7 +325,7 @@ fn solve(
 }
 
 /// Harmonics of the harmonic balance of `solve --set` on a Hill operator.
-const HARMONICS: u32 = 12;
+pub(super) const HARMONICS: u32 = 12;
 
 /// `pendula tables`: Tables 1–5 recomputed.
 fn tables(
@@ -345,52 +345,6 @@ fn tables(
         TablesFormat::Md => paper::tables::markdown(&computed),
     };
     emit(&doc, out)
-}
-
-/// The closed-form series at τ = 0 as an initial state (a warning near a
-/// resonance, an error at one), or `None` where the hierarchy does not solve.
-fn series_initial_state(
-    model: &Path,
-    d: &Derivation,
-    params: &HashMap<String, f64>,
-) -> Result<Option<Vec<f64>>> {
-    let sol = match crate::solve::solve(&d.series, &d.quasilinear) {
-        Ok(sol) => sol,
-        // a Hill operator: harmonic balance at these values
-        Err(crate::solve::PerturbationError::TimeDependentOperator { .. }) => {
-            let values: Vec<(String, symbolica::atom::Atom)> = params
-                .iter()
-                .filter(|(k, _)| **k != d.scaled.large_parameter)
-                .map(|(k, v)| (k.clone(), crate::solve::hill::decimal(*v)))
-                .collect();
-            let dv = d.clone().at_values(&values);
-            let options = crate::solve::SolveOptions {
-                harmonic_balance: Some(HARMONICS),
-                ..Default::default()
-            };
-            match crate::solve::solve_with(&dv.series, &dv.quasilinear, &options) {
-                Ok(sol) => sol,
-                Err(_) => return Ok(None),
-            }
-        }
-        Err(_) => return Ok(None),
-    };
-    for w in sol
-        .check_parameters(params)
-        .map_err(|e| solve_error(model, e))?
-    {
-        eprintln!("pendula: warning: {w}");
-    }
-    let y = sol
-        .state_at(0.0, params)
-        .map_err(|e| solve_error(model, e))?;
-    if let Some(i) = y.iter().position(|v| !v.is_finite()) {
-        return Err(Error::Numeric {
-            context: format!("{}: the series at {} = 0", model.display(), sol.time),
-            source: NumericError::NotFinite(format!("state component {i} is {}", y[i])),
-        });
-    }
-    Ok(Some(y))
 }
 
 /// `pendula stability`: the periodic orbit of the exact scaled equations by
@@ -459,7 +413,10 @@ fn stability(
             "the orbit or its Floquet multipliers are not finite".into(),
         )));
     }
-    let doc = report::stability::Stability::new(&d, &params, &set.to_string(), period, &orbit);
+    let liouville = crate::numeric::floquet::liouville(sys.as_mut(), period, &orbit.initial)
+        .map_err(|e| numeric(e.into()))?;
+    let doc =
+        report::stability::Stability::new(&d, &params, &set.to_string(), period, &orbit, liouville);
     let doc = match format {
         StabilityFormat::Json => report::json_text(&doc),
         StabilityFormat::Text => doc.text(),

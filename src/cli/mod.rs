@@ -8,6 +8,7 @@
 
 pub mod args;
 mod commands;
+mod start;
 
 use crate::error::{Error, Result};
 use crate::model::Model;

@@ -229,6 +229,26 @@ pub fn euler_lagrange_residual(
     Ok(dpdt - dldq)
 }
 
+/// ∂R/∂q̇ᵢ − Qᵢ at the point `p` (symbols by name, velocities as `q_t`): the
+/// derivative exact, as the ε part of R with q̇ᵢ + ε.
+fn nonconservative(
+    m: &Model,
+    p: &HashMap<String, f64>,
+    i: usize,
+) -> Result<f64, crate::expr::EvalError> {
+    let mut out = 0.0;
+    if let Some(r) = &m.dissipation {
+        let mut env: HashMap<String, Md> = p.iter().map(|(k, v)| (k.clone(), Md::c(*v))).collect();
+        let v = velocity(&m.coordinates[i]);
+        env.insert(v.clone(), Md::var(p[&v], 0, 1.0));
+        out += dual::eval(&r.expr, &env)?.part(0b001);
+    }
+    for f in m.forces.iter().filter(|f| f.coordinate == m.coordinates[i]) {
+        out -= f.force.expr.eval(p)?;
+    }
+    Ok(out)
+}
+
 /// The symbolic Euler–Lagrange residuals of `m` against exact derivatives of
 /// its Lagrangian, one outcome per coordinate.
 pub fn euler_lagrange(m: &Model, eom: &EquationsOfMotion) -> Vec<Outcome> {
@@ -250,6 +270,7 @@ pub fn euler_lagrange(m: &Model, eom: &EquationsOfMotion) -> Vec<Outcome> {
                     );
                     let l = |q: &[Md], v: &[Md], t: Md| lagrangian(m, &params, q, v, t);
                     let expected = euler_lagrange_residual(&l, &q, &qd, &qdd, p[&m.time], i)
+                        .and_then(|e| Ok(e + nonconservative(m, p, i)?))
                         .unwrap_or(f64::NAN);
                     let derived = crate::symbolic::eval(&eom.residuals[i], p).unwrap_or(f64::NAN);
                     (p.clone(), derived, expected)

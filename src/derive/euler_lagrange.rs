@@ -1,7 +1,8 @@
 //! The Euler–Lagrange equations, mass matrix, forcing and the
 //! accelerations solved exactly.
 //!
-//! Eᵢ = d/dt ∂L/∂q̇ᵢ − ∂L/∂qᵢ = Σⱼ Mᵢⱼ q̈ⱼ − fᵢ, so M = ∂E/∂q̈ and f = −E|_{q̈=0};
+//! Eᵢ = d/dt ∂L/∂q̇ᵢ − ∂L/∂qᵢ + ∂R/∂q̇ᵢ − Qᵢ = Σⱼ Mᵢⱼ q̈ⱼ − fᵢ (R the Rayleigh
+//! function, Q the generalized forces), so M = ∂E/∂q̈ and f = −E|_{q̈=0};
 //! q̈ = M⁻¹ f by Cramer's rule.
 
 use crate::derive::lagrangian::{Lagrangian, total_time_derivative};
@@ -25,7 +26,7 @@ pub struct EquationsOfMotion {
     pub time: String,
     /// The generalized coordinates, in declared order.
     pub coordinates: Vec<String>,
-    /// Eᵢ = d/dt ∂L/∂q̇ᵢ − ∂L/∂qᵢ.
+    /// Eᵢ = d/dt ∂L/∂q̇ᵢ − ∂L/∂qᵢ + ∂R/∂q̇ᵢ − Qᵢ.
     pub residuals: Vec<Atom>,
     /// Mᵢⱼ = ∂Eᵢ/∂q̈ⱼ.
     pub mass_matrix: Vec<Vec<Atom>>,
@@ -38,9 +39,13 @@ pub fn euler_lagrange(l: &Lagrangian) -> EquationsOfMotion {
     let qs = &l.coordinates;
     let residuals: Vec<Atom> = qs
         .iter()
-        .map(|q| {
+        .zip(&l.forces)
+        .map(|(q, force)| {
             let p = diff(&l.lagrangian, &velocity(q));
-            (total_time_derivative(&p, &l.time, qs) - diff(&l.lagrangian, q)).expand()
+            (total_time_derivative(&p, &l.time, qs) - diff(&l.lagrangian, q)
+                + diff(&l.dissipation, &velocity(q))
+                - force)
+                .expand()
         })
         .collect();
     let mass_matrix = residuals

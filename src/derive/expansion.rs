@@ -147,12 +147,15 @@ fn power_of(k: &Atom) -> i64 {
     crate::symbolic::monomial_exponents(k, &[EPS.to_string()]).map_or(0, |e| i64::from(e[0]))
 }
 
-/// The quasilinear form qᵢ'' − Σⱼ Kᵢⱼ qⱼ = Σₖ μ⁻ᵏ Fᵢₖ, where K is the
-/// τ-independent linear part of the O(1) accelerations.
+/// The quasilinear form qᵢ'' − Σⱼ Kᵢⱼ qⱼ − Σⱼ Cᵢⱼ qⱼ' = Σₖ μ⁻ᵏ Fᵢₖ, where K
+/// and C are the τ-independent linear parts of the O(1) accelerations in the
+/// coordinates and in the velocities (C = 0 without dissipation).
 #[derive(Clone, Debug)]
 pub struct QuasiLinear {
     /// Kᵢⱼ.
     pub stiffness: Vec<Vec<Atom>>,
+    /// Cᵢⱼ (−C is the damping matrix).
+    pub damping: Vec<Vec<Atom>>,
     /// Fᵢₖ per coordinate.
     pub forcing: Vec<Vec<(i64, Atom)>>,
 }
@@ -174,7 +177,9 @@ pub fn quasilinear(s: &SeriesSystem) -> QuasiLinear {
             .expand()
     };
     let mut stiffness = Vec::new();
+    let mut damping = Vec::new();
     let mut forcing = Vec::new();
+    let velocities: Vec<String> = sys.coordinates.iter().map(|q| velocity(q)).collect();
     for ser in &s.series {
         let c0 = ser
             .iter()
@@ -200,29 +205,33 @@ pub fn quasilinear(s: &SeriesSystem) -> QuasiLinear {
                 .fold(Atom::num(0), |a, t| a + t)
                 .expand()
         };
-        let row: Vec<Atom> = sys
-            .coordinates
-            .iter()
-            .map(|q| {
-                let derivative = diff(&c0, q);
-                let mut rest = sample_point(symbols(&derivative), &sys.parameters, 1);
-                for x in &dynamic {
-                    rest.insert(x.clone(), 0.0);
-                }
-                if !crate::symbolic::divides_by_zero_at(&derivative, &rest) {
-                    return tau_free(&at_rest(&derivative));
-                }
-                let qa = var(q);
-                monomials
-                    .iter()
-                    .find(|(m, _)| *m == qa)
-                    .map_or_else(|| Atom::num(0), |(_, k)| tau_free(k))
-            })
-            .collect();
+        let linear_part = |names: &[String]| -> Vec<Atom> {
+            names
+                .iter()
+                .map(|q| {
+                    let derivative = diff(&c0, q);
+                    let mut rest = sample_point(symbols(&derivative), &sys.parameters, 1);
+                    for x in &dynamic {
+                        rest.insert(x.clone(), 0.0);
+                    }
+                    if !crate::symbolic::divides_by_zero_at(&derivative, &rest) {
+                        return tau_free(&at_rest(&derivative));
+                    }
+                    let qa = var(q);
+                    monomials
+                        .iter()
+                        .find(|(m, _)| *m == qa)
+                        .map_or_else(|| Atom::num(0), |(_, k)| tau_free(k))
+                })
+                .collect()
+        };
+        let row = linear_part(&sys.coordinates);
+        let drow = linear_part(&velocities);
         let linear = sys
             .coordinates
             .iter()
             .zip(&row)
+            .chain(velocities.iter().zip(&drow))
             .fold(Atom::num(0), |acc, (q, k)| acc + k * var(q));
         let f: Vec<(i64, Atom)> = ser
             .iter()
@@ -236,9 +245,14 @@ pub fn quasilinear(s: &SeriesSystem) -> QuasiLinear {
             .filter(|(_, c)| !c.is_zero())
             .collect();
         stiffness.push(row);
+        damping.push(drow);
         forcing.push(f);
     }
-    QuasiLinear { stiffness, forcing }
+    QuasiLinear {
+        stiffness,
+        damping,
+        forcing,
+    }
 }
 
 /// A canonical form of a series coefficient: a polynomial in the coordinates

@@ -1,4 +1,5 @@
-//! Kinetic and potential energy, L = T − V.
+//! Kinetic and potential energy, L = T − V, and the non-conservative terms:
+//! the Rayleigh function R and the generalized forces Q.
 //!
 //! Velocities are total time derivatives, so supports that move explicitly in
 //! time are handled: ṙ = ∂r/∂t + Σⱼ (∂r/∂qⱼ) q̇ⱼ. A coordinate `q` has the
@@ -21,6 +22,10 @@ pub struct Lagrangian {
     pub potential: Atom,
     /// L = T − V (expanded).
     pub lagrangian: Atom,
+    /// The Rayleigh dissipation function R(q, q̇, t) (0 when none).
+    pub dissipation: Atom,
+    /// The generalized force Qᵢ on each coordinate (0 when none).
+    pub forces: Vec<Atom>,
 }
 
 use crate::symbolic::names::{acceleration, velocity};
@@ -97,11 +102,27 @@ pub fn lagrangian(model: &Model) -> Lagrangian {
     let kinetic = crate::symbolic::trig_normal(&kinetic);
     let potential = crate::symbolic::trig_normal(&potential);
     let lagrangian = (&kinetic - &potential).expand();
+    let dissipation = model
+        .dissipation
+        .as_ref()
+        .map_or_else(|| Atom::num(0), |r| atom(&r.expr));
+    let forces = qs
+        .iter()
+        .map(|q| {
+            model
+                .forces
+                .iter()
+                .find(|f| f.coordinate == *q)
+                .map_or_else(|| Atom::num(0), |f| atom(&f.force.expr))
+        })
+        .collect();
     Lagrangian {
         time: t.clone(),
         coordinates: qs.clone(),
         kinetic,
         potential,
         lagrangian,
+        dissipation,
+        forces,
     }
 }

@@ -97,6 +97,7 @@ impl Derivation {
         self.quasilinear
             .stiffness
             .iter_mut()
+            .chain(self.quasilinear.damping.iter_mut())
             .flatten()
             .for_each(put);
         self.quasilinear

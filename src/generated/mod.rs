@@ -4,6 +4,10 @@
 #[rustfmt::skip]
 pub mod coupled_oscillators_exact;
 #[rustfmt::skip]
+pub mod damped_driven_pendulum_exact;
+#[rustfmt::skip]
+pub mod damped_duffing_exact;
+#[rustfmt::skip]
 pub mod double_pendulum_exact;
 #[rustfmt::skip]
 pub mod elastic_pendulum_exact;
@@ -64,6 +68,28 @@ pub const ALL: &[Compiled] = &[
         rhs: coupled_oscillators_exact::rhs,
         jacobian: coupled_oscillators_exact::jacobian,
         solution: Some((coupled_oscillators_exact::SOLUTION_ORDER, coupled_oscillators_exact::solution)),
+    },
+    Compiled {
+        model: "damped_driven_pendulum",
+        variant: "exact",
+        source_hash: damped_driven_pendulum_exact::SOURCE_HASH,
+        state: damped_driven_pendulum_exact::STATE,
+        params: damped_driven_pendulum_exact::PARAMS,
+        rhs_order: damped_driven_pendulum_exact::RHS_ORDER,
+        rhs: damped_driven_pendulum_exact::rhs,
+        jacobian: damped_driven_pendulum_exact::jacobian,
+        solution: Some((damped_driven_pendulum_exact::SOLUTION_ORDER, damped_driven_pendulum_exact::solution)),
+    },
+    Compiled {
+        model: "damped_duffing",
+        variant: "exact",
+        source_hash: damped_duffing_exact::SOURCE_HASH,
+        state: damped_duffing_exact::STATE,
+        params: damped_duffing_exact::PARAMS,
+        rhs_order: damped_duffing_exact::RHS_ORDER,
+        rhs: damped_duffing_exact::rhs,
+        jacobian: damped_duffing_exact::jacobian,
+        solution: Some((damped_duffing_exact::SOLUTION_ORDER, damped_duffing_exact::solution)),
     },
     Compiled {
         model: "double_pendulum",

@@ -5,6 +5,7 @@
 //! of the offending text.
 
 mod error;
+mod forces;
 mod scaling;
 mod schema;
 mod validate;
@@ -117,6 +118,15 @@ pub struct Check {
     pub acceleration: Located,
 }
 
+/// A generalized force Qᵢ on one coordinate (non-conservative: driving, friction).
+#[derive(Clone, Debug)]
+pub struct Force {
+    /// The coordinate it acts on.
+    pub coordinate: String,
+    /// Qᵢ(q, q̇, t) in physical variables.
+    pub force: Located,
+}
+
 /// A validated model.
 #[derive(Clone, Debug)]
 pub struct Model {
@@ -146,6 +156,10 @@ pub struct Model {
     pub variants: BTreeMap<String, Variant>,
     /// Known answers.
     pub checks: Vec<Check>,
+    /// The Rayleigh dissipation function R(q, q̇, t) ≥ 0, when given.
+    pub dissipation: Option<Located>,
+    /// Generalized forces, at most one per coordinate.
+    pub forces: Vec<Force>,
     /// Byte offsets of the top-level sections (`bodies`, `scaling`), for
     /// errors that concern a section as a whole.
     pub sections: BTreeMap<String, usize>,

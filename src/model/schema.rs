@@ -24,6 +24,25 @@ pub(super) struct RawModel {
     pub(super) variants: BTreeMap<String, Spanned<RawVariant>>,
     #[serde(default)]
     pub(super) checks: Vec<RawCheck>,
+    #[serde(default)]
+    pub(super) dissipation: Option<Spanned<RawDissipation>>,
+    #[serde(default)]
+    pub(super) forces: Vec<RawForce>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawDissipation {
+    #[serde(rename = "R")]
+    pub(super) r: Spanned<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawForce {
+    pub(super) coordinate: Spanned<String>,
+    #[serde(rename = "Q")]
+    pub(super) q: Spanned<String>,
 }
 
 #[derive(Deserialize)]

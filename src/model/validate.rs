@@ -567,6 +567,8 @@ impl Model {
             }
         }
 
+        let dissipation = cx.dissipation(raw.dissipation.as_ref(), &coordinates, &physical)?;
+        let forces = cx.forces(&raw.forces, &coordinates, &physical)?;
         Ok(Model {
             name,
             description: raw.description,
@@ -581,6 +583,8 @@ impl Model {
             default_variant,
             variants,
             checks,
+            dissipation,
+            forces,
             sections: [
                 ("bodies".to_string(), raw.bodies.span().start),
                 ("scaling".to_string(), raw.scaling.span().start),

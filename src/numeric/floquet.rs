@@ -190,6 +190,30 @@ pub fn floquet_within(
     })
 }
 
+/// Liouville's formula: det M = exp(∫₀ᵀ tr ∂f/∂y dt) along the trajectory from
+/// `y0`, the integral taken with the flow (DOP853, the shooting tolerances).
+/// On a periodic orbit it equals the product of the Floquet multipliers: 1 for
+/// a Hamiltonian system, exp(−δT) for x'' + δx' + … .
+pub fn liouville(sys: &mut dyn System, period: f64, y0: &[f64]) -> Result<f64, ShootingError> {
+    let n = sys.dim();
+    let mut z0 = y0.to_vec();
+    z0.push(0.0);
+    let mut jac = vec![0.0; n * n];
+    let (z, _) = dop853(
+        |t, z: &[f64], dz: &mut [f64]| {
+            sys.rhs(t, &z[..n], &mut dz[..n]);
+            sys.jacobian(t, &z[..n], &mut jac);
+            dz[n] = (0..n).map(|i| jac[i * n + i]).sum();
+        },
+        0.0,
+        &z0,
+        period,
+        &shooting_options(),
+        |_| {},
+    )?;
+    Ok(z[n].exp())
+}
+
 /// A long integration of a perturbed orbit: the largest deviation |δ(kT)|∞,
 /// k = 1..=periods, between the trajectories from `y0` and from `y0` with every
 /// component moved by `eps` (DOP853, the shooting tolerances). On an unstable

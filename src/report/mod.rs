@@ -107,13 +107,15 @@ pub fn series_text(p: &Printer, mu: &str, terms: &[(i64, Atom)], style: Style) -
     out
 }
 
-/// The left-hand side qᵢ'' − Σⱼ Kᵢⱼ qⱼ of the quasilinear form, acceleration first.
+/// The left-hand side qᵢ'' − Σⱼ Cᵢⱼ qⱼ' − Σⱼ Kᵢⱼ qⱼ of the quasilinear form,
+/// acceleration first.
 fn lhs(d: &Derivation, p: &Printer, i: usize, style: Style) -> String {
     let s = &d.scaled;
-    let restoring = s
-        .coordinates
+    let velocities: Vec<String> = s.coordinates.iter().map(|q| velocity(q)).collect();
+    let restoring = velocities
         .iter()
-        .zip(&d.quasilinear.stiffness[i])
+        .zip(&d.quasilinear.damping[i])
+        .chain(s.coordinates.iter().zip(&d.quasilinear.stiffness[i]))
         .fold(Atom::num(0), |acc, (q, k)| {
             acc - k * crate::symbolic::var(q)
         })
@@ -130,6 +132,22 @@ fn lhs(d: &Derivation, p: &Printer, i: usize, style: Style) -> String {
         Some(r) => format!("{a} - {r}"),
         None => format!("{a} + {rest}"),
     }
+}
+
+/// The Rayleigh function and the non-zero generalized forces: (`R` or
+/// `Q[q]`, expression), in the coordinates' order.
+fn nonconservative(d: &Derivation) -> Vec<(String, &Atom)> {
+    let l = &d.lagrangian;
+    let mut out = Vec::new();
+    if !l.dissipation.is_zero() {
+        out.push(("R".to_string(), &l.dissipation));
+    }
+    for (q, f) in l.coordinates.iter().zip(&l.forces) {
+        if !f.is_zero() {
+            out.push((format!("Q[{q}]"), f));
+        }
+    }
+    out
 }
 
 /// The whole derivation as plain text.
@@ -173,10 +191,14 @@ pub fn text(d: &Derivation) -> String {
         s.large_parameter
     );
     o += &format!(
-        "Lagrangian:\n  T = {}\n  V = {}\n\n",
+        "Lagrangian:\n  T = {}\n  V = {}\n",
         pp.print(&d.lagrangian.kinetic, Style::Plain),
         pp.print(&d.lagrangian.potential, Style::Plain)
     );
+    for (name, a) in nonconservative(d) {
+        o += &format!("  {name} = {}\n", pp.print(a, Style::Plain));
+    }
+    o += "\n";
     o += "Equations of motion M q_tt = f (physical variables):\n";
     for (i, qi) in m.coordinates.iter().enumerate() {
         for (j, qj) in m.coordinates.iter().enumerate() {
@@ -240,6 +262,13 @@ pub fn latex(d: &Derivation) -> String {
         "V &= {} \\\\\n",
         pp.print(&d.lagrangian.potential, Style::Latex)
     );
+    for (name, a) in nonconservative(d) {
+        let name = match name.split_once('[') {
+            Some((_, rest)) => format!("Q_{{{}}}", latex_name(rest.trim_end_matches(']'))),
+            None => name,
+        };
+        o += &format!("{name} &= {} \\\\\n", pp.print(a, Style::Latex));
+    }
     match &s.mass_form {
         // coupled: Cramer's rule, the numerators and the determinant named
         Some(f) => {

@@ -41,6 +41,10 @@ pub struct Stability {
     pub multipliers: Vec<Complex>,
     /// No multiplier outside the unit circle (tolerance 1e-6).
     pub stable: bool,
+    /// The product of the multipliers (the monodromy's determinant, real).
+    pub determinant: f64,
+    /// Liouville's exp(∫₀ᵀ tr ∂f/∂y dτ) along the orbit: equals `determinant`.
+    pub liouville: f64,
     #[serde(skip)]
     state: Vec<String>,
     #[serde(skip)]
@@ -55,6 +59,7 @@ impl Stability {
         at: &str,
         period: f64,
         orbit: &FloquetOrbit,
+        liouville: f64,
     ) -> Stability {
         let mut parameters: Vec<Value> = params
             .iter()
@@ -76,6 +81,12 @@ impl Stability {
                 .map(|z| Complex { re: z.re, im: z.im })
                 .collect(),
             stable: orbit.stable(1e-6),
+            determinant: orbit
+                .multipliers
+                .iter()
+                .fold(nalgebra::Complex::new(1.0, 0.0), |a, z| a * z)
+                .re,
+            liouville,
             state: crate::symbolic::names::state_names(&d.scaled.coordinates),
             at: at.to_string(),
         }
@@ -100,6 +111,10 @@ impl Stability {
                 z.re.hypot(z.im)
             );
         }
+        o += &format!(
+            "product of the multipliers {:.12}, Liouville's exp(∫ tr ∂f/∂y dτ) {:.12}\n",
+            self.determinant, self.liouville
+        );
         o += &format!(
             "verdict: {}\n",
             if self.stable {

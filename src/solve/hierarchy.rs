@@ -117,11 +117,13 @@ pub struct Note {
     pub open: bool,
 }
 
-/// One block's operator q'' − (K′ + J̃(τ)) q.
+/// One block's operator q'' − C q' − (K′ + J̃(τ)) q.
 pub(super) struct Block {
     pub(super) rows: Vec<usize>,
     /// K′ = K_BB + the constant part of J_B.
     pub(super) stiffness: Vec<Vec<Atom>>,
+    /// C = C_BB, the velocities' constant coefficients (0 without dissipation).
+    pub(super) damping: Vec<Vec<Atom>>,
     /// J̃: the time-dependent part of J_B (empty Trigs when none).
     pub(super) periodic: Vec<Vec<Trig>>,
 }
@@ -129,6 +131,11 @@ pub(super) struct Block {
 impl Block {
     fn is_parametric(&self) -> bool {
         self.periodic.iter().flatten().any(|t| !t.terms.is_empty())
+    }
+
+    /// Whether the velocities enter the operator (dissipation, gyroscopic terms).
+    fn is_damped(&self) -> bool {
+        self.damping.iter().flatten().any(|c| !c.is_zero())
     }
 }
 
@@ -155,6 +162,7 @@ pub(super) struct Hierarchy<'a> {
     pub coordinates: &'a [String],
     pub state: &'a [String],
     pub stiffness: &'a [Vec<Atom>],
+    pub damping: &'a [Vec<Atom>],
     /// O(1) monomials per coordinate.
     pub order0: Vec<Vec<Monomial>>,
     /// Higher orders: per coordinate (m, monomials), m ≥ 1.
@@ -175,6 +183,7 @@ impl Hierarchy<'_> {
                     .map(|j| {
                         i != j
                             && (!self.stiffness[i][j].is_zero()
+                                || !self.damping[i][j].is_zero()
                                 || self.order0[i]
                                     .iter()
                                     .any(|m| m.exponents[2 * j] > 0 || m.exponents[2 * j + 1] > 0))
@@ -233,9 +242,14 @@ impl Hierarchy<'_> {
                 periodic[bi][bj] = per;
             }
         }
+        let damping = rows
+            .iter()
+            .map(|&i| rows.iter().map(|&j| self.damping[i][j].clone()).collect())
+            .collect();
         Ok(Block {
             rows: rows.to_vec(),
             stiffness,
+            damping,
             periodic,
         })
     }
@@ -310,6 +324,10 @@ impl Hierarchy<'_> {
                             let cj = cj.as_ref().expect("dependencies are solved first");
                             gi = gi.add(&cj.scale(&self.stiffness[i][j]));
                         }
+                        if !rows.contains(&j) && !self.damping[i][j].is_zero() {
+                            let cj = cj.as_ref().expect("dependencies are solved first");
+                            gi = gi.add(&cj.derivative().scale(&self.damping[i][j]));
+                        }
                     }
                     // O(1) monomials at order k, this block's order k set to zero
                     let r = evaluate(&self.order0[i], &known, k as usize).swap_remove(k as usize);
@@ -332,6 +350,12 @@ impl Hierarchy<'_> {
                             .all(|t| t.terms.values().all(|c| symbols(c).is_empty()))
                         && g.iter().all(|t| t.terms.values().all(free_only))
                 };
+                if op.is_parametric() && op.is_damped() {
+                    return Err(PerturbationError::TimeDependentOperator {
+                        coordinate: self.coordinates[rows[0]].clone(),
+                        term: "a periodic coefficient next to damping (damped Hill operators are not solved)".into(),
+                    });
+                }
                 let (x, method) = if op.is_parametric()
                     && self.options.parametric.is_none()
                     && let Some(h) = self.options.harmonic_balance
@@ -482,66 +506,99 @@ impl Hierarchy<'_> {
         resonances: &mut Vec<Resonance>,
     ) -> Result<Vec<Trig>, PerturbationError> {
         let b = op.rows.len();
+        if op.is_damped() {
+            return self.damped(op, g, k, bidx, dets, resonances);
+        }
         let harmonics: std::collections::BTreeSet<(u32, Kind)> =
             g.iter().flat_map(|t| t.terms.keys().copied()).collect();
         let mut sol = vec![Trig::zero(); b];
         // the free constant's operator is looked up even without a mean
         self.operator_at(op, bidx, 0, dets);
         for (h, kind) in harmonics {
-            let (a, d, singular) = self.operator_at(op, bidx, h, dets).clone();
-            let rhs: Vec<Atom> = g
-                .iter()
-                .map(|t| {
-                    t.terms
-                        .get(&(h, kind))
-                        .cloned()
-                        .unwrap_or_else(|| Atom::num(0))
-                })
-                .collect();
-            if singular {
-                if let Some((i, c)) = rhs
-                    .iter()
-                    .enumerate()
-                    .find(|(_, c)| !c.together().is_zero())
-                {
-                    return Err(PerturbationError::Secular {
-                        coordinate: self.coordinates[op.rows[i]].clone(),
-                        order: k,
-                        n: h,
-                        kind: kind.name().into(),
-                        time: self.time.to_string(),
-                        coefficient: Printer::default().print(&c.together(), Style::Plain),
-                    });
-                }
-                continue;
-            }
-            let mut forced = false;
-            for (si, num) in sol.iter_mut().zip(cramer_numerators(&a, &rhs)) {
-                let c = (num / &d).together();
-                if !c.is_zero() {
-                    forced = true;
-                    si.add_term(h as i64, kind, c);
-                }
-            }
-            if forced
-                && !symbols(&d).is_empty()
-                && !resonances
-                    .iter()
-                    .any(|r| r.harmonic == h && r.denominator == d)
-            {
-                resonances.push(Resonance {
-                    factored: d.factor(),
-                    denominator: d.clone(),
-                    harmonic: h,
-                    order: k,
-                });
-            }
+            let harmonic = self.operator_at(op, bidx, h, dets).clone();
+            self.solve_at(op, k, h, &[kind], &harmonic, g, &mut sol, resonances)?;
         }
         Ok(sol)
     }
 
-    /// −h² − K′ of a block, its determinant and whether it vanishes (cached).
-    fn operator_at<'d>(
+    /// Harmonic h of kinds `kinds` (cos, or cos and sin together) from its
+    /// operator: the coefficients into `sol`, the denominator into
+    /// `resonances`; where the operator is singular a forcing is secular.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn solve_at(
+        &self,
+        op: &Block,
+        k: i64,
+        h: u32,
+        kinds: &[Kind],
+        (a, d, singular): &Harmonic,
+        g: &[Trig],
+        sol: &mut [Trig],
+        resonances: &mut Vec<Resonance>,
+    ) -> Result<(), PerturbationError> {
+        let b = op.rows.len();
+        let rhs: Vec<Atom> = kinds
+            .iter()
+            .flat_map(|kind| {
+                g.iter().map(move |t| {
+                    t.terms
+                        .get(&(h, *kind))
+                        .cloned()
+                        .unwrap_or_else(|| Atom::num(0))
+                })
+            })
+            .collect();
+        if *singular {
+            if let Some((i, c)) = rhs
+                .iter()
+                .enumerate()
+                .find(|(_, c)| !c.together().is_zero())
+            {
+                return Err(PerturbationError::Secular {
+                    coordinate: self.coordinates[op.rows[i % b]].clone(),
+                    order: k,
+                    n: h,
+                    kind: kinds[i / b].name().into(),
+                    time: self.time.to_string(),
+                    coefficient: Printer::default().print(&c.together(), Style::Plain),
+                });
+            }
+            return Ok(());
+        }
+        let mut forced = false;
+        for (idx, num) in cramer_numerators(a, &rhs).into_iter().enumerate() {
+            let c = (num / d).together();
+            // cos and sin together (several parameters): the signs of numerator
+            // and denominator canonical, whatever order the process made them in
+            let c = if kinds.len() > 1 {
+                crate::symbolic::canonical(&c)
+            } else {
+                c
+            };
+            if !c.is_zero() {
+                forced = true;
+                sol[idx % b].add_term(h as i64, kinds[idx / b], c);
+            }
+        }
+        if forced
+            && !symbols(d).is_empty()
+            && !resonances
+                .iter()
+                .any(|r| r.harmonic == h && r.denominator == *d)
+        {
+            resonances.push(Resonance {
+                factored: d.factor(),
+                denominator: d.clone(),
+                harmonic: h,
+                order: k,
+            });
+        }
+        Ok(())
+    }
+
+    /// −h² − K′ of a block, its determinant and whether it vanishes (cached);
+    /// with damping and h > 0 the 2b × 2b operator on (cos, sin) coefficients.
+    pub(super) fn operator_at<'d>(
         &self,
         op: &Block,
         bidx: usize,
@@ -551,6 +608,9 @@ impl Hierarchy<'_> {
         dets.entry((bidx, h)).or_insert_with(|| {
             let b = op.rows.len();
             let w = Atom::num(-(h as i64) * (h as i64));
+            if h > 0 && op.is_damped() {
+                return super::damped::operator(op, h);
+            }
             let a: Vec<Vec<Atom>> = (0..b)
                 .map(|r| {
                     (0..b)

@@ -125,6 +125,7 @@ impl Hierarchy<'_> {
         let constant = Block {
             rows: op.rows.clone(),
             stiffness: op.stiffness.clone(),
+            damping: op.damping.clone(),
             periodic: vec![vec![Trig::zero(); b]; b],
         };
         let mut xs: Vec<Vec<Trig>> = Vec::new();

@@ -11,6 +11,7 @@
 //! restoring term is fixed by the next order's zero-mean condition.
 
 mod blocks;
+mod damped;
 pub mod fourier;
 pub mod hierarchy;
 pub mod hill;
@@ -361,6 +362,7 @@ fn solve_blocks(
         coordinates: &sys.coordinates,
         state: &state,
         stiffness: &quasi.stiffness,
+        damping: &quasi.damping,
         order0,
         higher,
         options,

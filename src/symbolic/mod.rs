@@ -306,3 +306,16 @@ pub fn trig_normal(a: &Atom) -> Atom {
     }
     out.expand()
 }
+
+/// An atom as our printer writes it, read back by our parser: `together`
+/// writes a fraction of several parameters as A/B or as (−A)/(−B) depending
+/// on the order in which the process created its symbols; this form does not
+/// depend on it (the printer's is canonical), so documents and generated code
+/// made from it are the same in every process.
+pub fn canonical(a: &Atom) -> Atom {
+    let text = Printer::default().print(a, Style::Plain);
+    match crate::expr::parse(&text) {
+        Ok(e) => atom(&e),
+        Err(_) => a.clone(),
+    }
+}

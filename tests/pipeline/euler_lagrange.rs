@@ -118,6 +118,8 @@ fn random_lagrangians_give_the_euler_lagrange_equations_of_exact_derivatives() {
             kinetic: atom.clone(),
             potential: symbolica::atom::Atom::num(0),
             lagrangian: atom,
+            dissipation: symbolica::atom::Atom::num(0),
+            forces: vec![symbolica::atom::Atom::num(0); 2],
         };
         let eom = euler_lagrange(&l);
         let names = ["q1", "q2", "q1_t", "q2_t", "q1_tt", "q2_tt", "t"].map(String::from);

@@ -2,6 +2,7 @@
 
 #[path = "../common/compiled.rs"]
 mod compiled;
+mod damping;
 mod euler_lagrange;
 mod evaluate;
 #[path = "../common/hand_written.rs"]

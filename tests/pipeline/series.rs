@@ -270,10 +270,17 @@ fn quasilinear_form_adds_back_up_to_the_series() {
                     .sum()
             };
             for i in 0..s.coordinates.len() {
+                // K q + C q' (C: the velocities' O(1) coefficients, dissipation)
+                let velocities: Vec<String> = s
+                    .coordinates
+                    .iter()
+                    .map(|q| pendula::symbolic::names::velocity(q))
+                    .collect();
                 let linear: f64 = s
                     .coordinates
                     .iter()
                     .zip(&d.quasilinear.stiffness[i])
+                    .chain(velocities.iter().zip(&d.quasilinear.damping[i]))
                     .map(|(q, k)| eval(k, &pt).unwrap() * pt[q])
                     .sum();
                 let (a, b) = (

@@ -103,6 +103,26 @@ fn periodic_solution_of_model_2() {
 }
 
 #[test]
+fn periodic_solutions_of_the_damped_models() {
+    // pinned here; the independent checks are in damping.rs: the textbook
+    // linear response (pendulum) and the periodic orbit by shooting (Duffing)
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path("../../snapshots");
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(|| {
+        for name in ["damped_driven_pendulum", "damped_duffing"] {
+            let m = crate::model(name);
+            let d = derive(&m, "exact", 2).unwrap();
+            let sol = pendula::solve::solve(&d.series, &d.quasilinear).unwrap();
+            insta::assert_snapshot!(
+                format!("{name}.exact.solution2.text"),
+                pendula::report::solution::text(&sol, &m.name, "exact")
+            );
+        }
+    });
+}
+
+#[test]
 fn exports_of_every_bundled_model() {
     // pinned here; the values are checked against direct substitution, the JIT,
     // rustc-compiled code and hand-written equations in evaluate.rs
