@@ -1763,3 +1763,83 @@ fn stability_of_a_damped_model_reports_liouvilles_determinant() {
     );
     assert_eq!(j["stable"], serde_json::Value::Bool(true));
 }
+
+#[test]
+fn a_model_without_scaling_derives_simulates_and_finds_orbits_in_physical_variables() {
+    let model = "tests/models/unscaled_damped_pendulum.toml";
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_pendula"))
+            .args(args)
+            .current_dir(root())
+            .output()
+            .unwrap()
+    };
+    // derive without --order: the exact equations, said to be physical
+    let o = run(&["derive", model, "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let j: serde_json::Value = serde_json::from_str(&text[text.find('{').unwrap()..]).unwrap();
+    assert_eq!(j["variables"], "physical");
+    assert!(j.get("large_parameter").is_none(), "{j}");
+    assert_eq!(j["time"], "t");
+    let acc = &j["accelerations"][0];
+    assert_eq!(acc["coordinate"], "theta");
+    assert_eq!(acc["series"].as_array().unwrap().len(), 0);
+    assert_eq!(
+        acc["exact"],
+        "F*cos(t*w)/(l^2*m) - c*theta_t/(l^2*m) - g*sin(theta)/l"
+    );
+    // a scaled model says so too
+    let o = run(&[
+        "derive",
+        "derivations/simple_pendulum.toml",
+        "--format",
+        "json",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    let j: serde_json::Value = serde_json::from_str(&text[text.find('{').unwrap()..]).unwrap();
+    assert_eq!(j["variables"], "scaled");
+    assert_eq!(j["order"], 3);
+    // an explicit --order, and solve, need a large parameter: one line, exit 2
+    for (args, needle) in [
+        (
+            vec!["derive", model, "--order", "2"],
+            "pendula: --order: tests/models/unscaled_damped_pendulum.toml has no [scaling]",
+        ),
+        (
+            vec!["solve", model],
+            "pendula: tests/models/unscaled_damped_pendulum.toml: scaling: the periodic solution is a series in 1/mu",
+        ),
+    ] {
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("pendula:")).collect();
+        assert!(lines.len() == 1 && lines[0].starts_with(needle), "{err}");
+    }
+    // stability in physical time (period 2 pi/w), Liouville: exp(-c T/(m l^2))
+    let set = "m=1,l=1,g=9.81,c=0.5,F=1,w=2";
+    let period = std::f64::consts::PI.to_string();
+    let o = run(&[
+        "stability",
+        model,
+        "--set",
+        set,
+        "--period",
+        &period,
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let j: serde_json::Value = serde_json::from_str(&text[text.find('{').unwrap()..]).unwrap();
+    let expected = (-0.5 * std::f64::consts::PI).exp();
+    let det = j["determinant"].as_f64().unwrap();
+    assert!((det - expected).abs() < 1e-9, "{det} vs {expected}");
+    // simulate from rest, in t
+    let o = run(&["simulate", model, "--set", set, "--t-end", "3"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let csv = &out[out.find("t,theta,theta_t").expect("the header")..];
+    assert!(csv.lines().count() > 10, "{csv}");
+}

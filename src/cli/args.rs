@@ -189,9 +189,10 @@ pub enum Command {
         /// Variant of the model (default: the base variant).
         #[arg(long)]
         variant: Option<String>,
-        /// Highest order of the series in 1/mu.
-        #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
-        order: i64,
+        /// Highest order of the series in 1/mu (default 3; a model without
+        /// `[scaling]` has no series: its exact equations, without --order).
+        #[arg(long, allow_negative_numbers = true)]
+        order: Option<i64>,
         /// Output format.
         #[arg(long, value_enum, default_value_t = DeriveFormat::Text)]
         format: DeriveFormat,

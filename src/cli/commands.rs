@@ -184,13 +184,26 @@ fn check(model: &Path, variant: Option<&str>, out: Option<&Path>) -> Result<()> 
 fn derive_command(
     model: &Path,
     variant: Option<&str>,
-    order: i64,
+    order: Option<i64>,
     format: Format,
     compare_paper: bool,
     out: Option<&Path>,
 ) -> Result<()> {
-    check_order(order)?;
     let m = Model::load(model)?;
+    let order = match (order, m.scaling.physical) {
+        (Some(_), true) => {
+            return Err(option_error(
+                "--order",
+                format!(
+                    "{} has no [scaling]: a series in 1/mu needs a large parameter (without --order, derive gives the exact equations in the physical variables)",
+                    model.display()
+                ),
+            ));
+        }
+        (None, true) => 0,
+        (o, false) => o.unwrap_or(DEFAULT_ORDER),
+    };
+    check_order(order)?;
     let variant = variant_of(&m, variant)?;
     let doc = if compare_paper {
         let refs = paper::equations::load_for(&m)?;
@@ -236,6 +249,14 @@ fn solve(
 ) -> Result<()> {
     check_order(order)?;
     let m = Model::load(model)?;
+    if m.scaling.physical {
+        return Err(crate::model::ModelError::whole_file(
+            model.display().to_string(),
+            "scaling",
+            "the periodic solution is a series in 1/mu, and this model has no [scaling] (no large parameter): see `derive`, `simulate` and `stability`",
+        )
+        .into());
+    }
     if compare_paper {
         let doc = paper::solutions::audit(&m, order)?.ok_or_else(|| {
             option_error(
@@ -323,6 +344,9 @@ fn solve(
     };
     emit(&doc, out)
 }
+
+/// The series order of `derive` and `solve` without `--order`.
+const DEFAULT_ORDER: i64 = 3;
 
 /// Harmonics of the harmonic balance of `solve --set` on a Hill operator.
 pub(super) const HARMONICS: u32 = 12;

@@ -15,6 +15,10 @@ pub(super) fn series_initial_state(
     d: &Derivation,
     params: &HashMap<String, f64>,
 ) -> Result<Option<Vec<f64>>> {
+    if d.model.scaling.physical {
+        // no large parameter: no series to start from
+        return Ok(None);
+    }
     let sol = match crate::solve::solve(&d.series, &d.quasilinear) {
         Ok(sol) => sol,
         // a Hill operator: harmonic balance at these values

@@ -220,6 +220,8 @@ pub fn derive_unchecked(
         .into());
     }
     let (m, truncate) = model.with_variant(variant)?;
+    // no [scaling]: no large parameter, the exact equations only
+    let order = if m.scaling.physical { 0 } else { order };
     let lagrangian = lagrangian::lagrangian(&m);
     let equations = euler_lagrange::euler_lagrange(&lagrangian);
     let accelerations = euler_lagrange::accelerations(&equations, &m)?;

@@ -2,8 +2,9 @@
 //! function R(q, q̇, t) and generalized forces Qᵢ(q, q̇, t), which enter the
 //! Euler–Lagrange equations as d/dt ∂L/∂q̇ᵢ − ∂L/∂qᵢ + ∂R/∂q̇ᵢ = Qᵢ.
 
+use super::sample_points;
 use super::schema::{RawDissipation, RawForce};
-use super::validate::{Ctx, sample_points};
+use super::validate::Ctx;
 use super::{Force, Located, ModelError};
 use crate::symbolic::names::{acceleration, velocity};
 use std::collections::BTreeSet;

@@ -91,6 +91,38 @@ pub struct Scaling {
     pub substitute: BTreeMap<String, Located>,
     /// Physical coordinate → (scaled name, expression in the scaled coordinate).
     pub coordinates: Vec<(String, String, Located)>,
+    /// No `[scaling]` in the file: the identity, the equations stay in the
+    /// physical variables, and there is no large parameter to expand in.
+    pub physical: bool,
+}
+
+/// The name of the large parameter of a model without `[scaling]`: reserved
+/// (no model may declare a `pendula_` name), it appears in no expression.
+pub const NO_LARGE_PARAMETER: &str = "pendula_no_large_parameter";
+
+impl Scaling {
+    /// The identity scaling of a model without `[scaling]`: the physical time
+    /// and parameters, no substitution, no large parameter.
+    pub fn physical(time: &str, coordinates: &[String], parameters: &[String]) -> Scaling {
+        let located = |text: &str, field: &str| Located {
+            expr: expr::parse(text).expect("a name or a number parses"),
+            field: field.into(),
+            offset: 0,
+            text: text.into(),
+        };
+        Scaling {
+            time: time.to_string(),
+            time_factor: located("1", "scaling.time_factor"),
+            large_parameter: NO_LARGE_PARAMETER.to_string(),
+            parameters: parameters.to_vec(),
+            substitute: BTreeMap::new(),
+            coordinates: coordinates
+                .iter()
+                .map(|q| (q.clone(), q.clone(), located(q, "scaling.coordinates")))
+                .collect(),
+            physical: true,
+        }
+    }
 }
 
 /// A named variant: overrides applied to the base model.
@@ -255,4 +287,22 @@ impl Model {
         }
         Ok((m, v.truncate))
     }
+}
+
+/// Seeded sample points for numeric checks of a model's expressions: every
+/// symbol of `exprs` gets a value in [0.6, 1.9] (a fixed sequence, so that the
+/// same file always gives the same verdict).
+fn sample_points<'a>(
+    exprs: impl IntoIterator<Item = &'a Expr>,
+    count: u64,
+) -> Vec<std::collections::HashMap<String, f64>> {
+    let names: Vec<String> = exprs
+        .into_iter()
+        .flat_map(|e| e.symbols().into_iter().map(|s| s.0))
+        .collect::<std::collections::BTreeSet<String>>()
+        .into_iter()
+        .collect();
+    (0..count)
+        .map(|seed| expr::sample_point(names.iter().cloned(), &names, seed + 101))
+        .collect()
 }

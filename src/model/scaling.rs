@@ -2,8 +2,9 @@
 //! physical coordinate an affine function of one scaled coordinate, the
 //! physical parameters substituted until only the scaled ones remain.
 
+use super::sample_points;
 use super::schema::*;
-use super::validate::{Ctx, sample_points};
+use super::validate::Ctx;
 use super::*;
 use std::collections::BTreeSet;
 use toml::Spanned;
@@ -163,5 +164,6 @@ pub(super) fn scaling(
         parameters: scaled_params,
         substitute,
         coordinates: coords,
+        physical: false,
     })
 }

@@ -17,7 +17,8 @@ pub(super) struct RawModel {
     pub(super) bodies: Spanned<Vec<RawBody>>,
     #[serde(default)]
     pub(super) potentials: Vec<RawPotential>,
-    pub(super) scaling: Spanned<RawScaling>,
+    #[serde(default)]
+    pub(super) scaling: Option<Spanned<RawScaling>>,
     #[serde(default)]
     pub(super) default_variant: Option<Spanned<String>>,
     #[serde(default)]

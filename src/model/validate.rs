@@ -3,10 +3,11 @@
 //! sample points (divisions by zero, unit gravity directions), without
 //! Symbolica.
 
+use super::sample_points;
 use super::schema::*;
 use super::*;
 use crate::expr::{BinOp, ExprKind};
-use std::collections::{BTreeSet, HashMap};
+use std::collections::BTreeSet;
 use toml::Spanned;
 
 /// Names no model may declare.
@@ -319,24 +320,6 @@ impl Ctx<'_> {
     }
 }
 
-/// Seeded sample points for numeric checks of a model's expressions: every
-/// symbol of `exprs` gets a value in [0.6, 1.9] (a fixed sequence, so that the
-/// same file always gives the same verdict).
-pub(super) fn sample_points<'a>(
-    exprs: impl IntoIterator<Item = &'a Expr>,
-    count: u64,
-) -> Vec<HashMap<String, f64>> {
-    let names: Vec<String> = exprs
-        .into_iter()
-        .flat_map(|e| e.symbols().into_iter().map(|s| s.0))
-        .collect::<BTreeSet<String>>()
-        .into_iter()
-        .collect();
-    (0..count)
-        .map(|seed| expr::sample_point(names.iter().cloned(), &names, seed + 101))
-        .collect()
-}
-
 /// The first divisor in `e` that is zero at every sample point.
 fn find_zero_divisor<'a>(e: &'a Expr, out: &mut Option<&'a Expr>) {
     if out.is_some() {
@@ -504,8 +487,12 @@ impl Model {
             }
         }
 
-        let scaling =
-            super::scaling::scaling(&cx, raw.scaling.get_ref(), &time, &coordinates, &parameters)?;
+        let scaling = match &raw.scaling {
+            Some(sc) => {
+                super::scaling::scaling(&cx, sc.get_ref(), &time, &coordinates, &parameters)?
+            }
+            None => Scaling::physical(&time, &coordinates, &parameters),
+        };
 
         let mut variants = BTreeMap::new();
         let default_variant = raw
@@ -587,7 +574,10 @@ impl Model {
             forces,
             sections: [
                 ("bodies".to_string(), raw.bodies.span().start),
-                ("scaling".to_string(), raw.scaling.span().start),
+                (
+                    "scaling".to_string(),
+                    raw.scaling.as_ref().map_or(0, |s| s.span().start),
+                ),
             ]
             .into(),
         })

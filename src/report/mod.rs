@@ -150,6 +150,15 @@ fn nonconservative(d: &Derivation) -> Vec<(String, &Atom)> {
     out
 }
 
+/// `physical` for a model without `[scaling]`, else `scaled`.
+pub fn variables(d: &Derivation) -> &'static str {
+    if d.model.scaling.physical {
+        "physical"
+    } else {
+        "scaled"
+    }
+}
+
 /// The whole derivation as plain text.
 pub fn text(d: &Derivation) -> String {
     let m = &d.model;
@@ -181,15 +190,19 @@ pub fn text(d: &Derivation) -> String {
         .iter()
         .map(|(o, _, e)| format!("{o} = {}", e.text))
         .collect();
-    o += &format!(
-        "scaling: {} = ({})*{}; {}; {}; large parameter {}\n\n",
-        s.time,
-        m.scaling.time_factor.text,
-        m.time,
-        coords.join(", "),
-        subs.join(", "),
-        s.large_parameter
-    );
+    if m.scaling.physical {
+        o += "variables: physical (no [scaling]: the exact equations, no series in 1/mu)\n\n";
+    } else {
+        o += &format!(
+            "scaling: {} = ({})*{}; {}; {}; large parameter {}\n\n",
+            s.time,
+            m.scaling.time_factor.text,
+            m.time,
+            coords.join(", "),
+            subs.join(", "),
+            s.large_parameter
+        );
+    }
     o += &format!(
         "Lagrangian:\n  T = {}\n  V = {}\n",
         pp.print(&d.lagrangian.kinetic, Style::Plain),
@@ -214,9 +227,12 @@ pub fn text(d: &Derivation) -> String {
             pp.print(&d.equations.forcing[i], Style::Plain)
         );
     }
-    o += "\nExact accelerations (scaled variables):\n";
+    o += &format!("\nExact accelerations ({} variables):\n", variables(d));
     for (q, a) in s.coordinates.iter().zip(&s.accelerations) {
         o += &format!("  {} = {}\n", acceleration(q), sp.print(a, Style::Plain));
+    }
+    if m.scaling.physical {
+        return o;
     }
     let upto = d.series_order();
     if let Some(note) = &d.series.note {
@@ -311,7 +327,12 @@ pub fn latex(d: &Derivation) -> String {
         }
     }
     let upto = d.series_order();
-    let n = s.coordinates.len();
+    // no [scaling]: the exact equations only
+    let n = if d.model.scaling.physical {
+        0
+    } else {
+        s.coordinates.len()
+    };
     for i in 0..n {
         o += &format!(
             "{} &= {} + O\\left({}^{{-{}}}\\right){}\n",
@@ -361,12 +382,15 @@ pub struct DerivationJson {
     pub model: String,
     /// The variant's name.
     pub variant: String,
+    /// `physical` (no `[scaling]`: the exact equations, no series) or `scaled`.
+    pub variables: String,
     /// Requested order of the series.
     pub order: i64,
     /// The scaled time.
     pub time: String,
-    /// The large parameter μ.
-    pub large_parameter: String,
+    /// The large parameter μ (absent for `physical` variables).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub large_parameter: Option<String>,
     /// Parameters of the scaled equations.
     pub parameters: Vec<String>,
     /// Scaled coordinates.
@@ -386,9 +410,10 @@ pub fn json(d: &Derivation) -> DerivationJson {
     DerivationJson {
         model: d.model.name.clone(),
         variant: d.variant.clone(),
+        variables: variables(d).to_string(),
         order: d.order,
         time: s.time.clone(),
-        large_parameter: s.large_parameter.clone(),
+        large_parameter: (!d.model.scaling.physical).then(|| s.large_parameter.clone()),
         parameters: s.parameters.clone(),
         coordinates: s.coordinates.clone(),
         accelerations: s
@@ -400,6 +425,7 @@ pub fn json(d: &Derivation) -> DerivationJson {
                 exact: sp.print(&s.accelerations[i], Style::Plain),
                 series: d.series.series[i]
                     .iter()
+                    .filter(|_| !d.model.scaling.physical)
                     .map(|(k, c)| TermJson {
                         order: *k,
                         expr: sp.print(c, Style::Plain),

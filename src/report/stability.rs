@@ -112,7 +112,7 @@ impl Stability {
             );
         }
         o += &format!(
-            "product of the multipliers {:.12}, Liouville's exp(∫ tr ∂f/∂y dτ) {:.12}\n",
+            "product of the multipliers {:.12}, Liouville's exp(∫₀ᵀ tr ∂f/∂y) {:.12}\n",
             self.determinant, self.liouville
         );
         o += &format!(

@@ -22,7 +22,6 @@ use super::blocks::{blocks, printed_monomial, settle, subs_trig};
 use super::fourier::{Kind, Trig};
 use super::powers::Powers;
 use super::{Monomial, PerturbationError, Resonance, evaluate, state_series};
-use crate::derive::euler_lagrange::{cramer_numerators, determinant};
 use crate::symbolic::{Printer, Style, symbols, var};
 use std::collections::BTreeMap;
 use symbolica::atom::{Atom, AtomCore};
@@ -134,7 +133,7 @@ impl Block {
     }
 
     /// Whether the velocities enter the operator (dissipation, gyroscopic terms).
-    fn is_damped(&self) -> bool {
+    pub(super) fn is_damped(&self) -> bool {
         self.damping.iter().flatten().any(|c| !c.is_zero())
     }
 }
@@ -492,138 +491,6 @@ impl Hierarchy<'_> {
             methods,
             resonances,
             notes,
-        })
-    }
-
-    /// Solve x'' − K′x = g harmonic by harmonic (no periodic part).
-    pub(super) fn harmonic(
-        &self,
-        op: &Block,
-        g: &[Trig],
-        k: i64,
-        bidx: usize,
-        dets: &mut Operators,
-        resonances: &mut Vec<Resonance>,
-    ) -> Result<Vec<Trig>, PerturbationError> {
-        let b = op.rows.len();
-        if op.is_damped() {
-            return self.damped(op, g, k, bidx, dets, resonances);
-        }
-        let harmonics: std::collections::BTreeSet<(u32, Kind)> =
-            g.iter().flat_map(|t| t.terms.keys().copied()).collect();
-        let mut sol = vec![Trig::zero(); b];
-        // the free constant's operator is looked up even without a mean
-        self.operator_at(op, bidx, 0, dets);
-        for (h, kind) in harmonics {
-            let harmonic = self.operator_at(op, bidx, h, dets).clone();
-            self.solve_at(op, k, h, &[kind], &harmonic, g, &mut sol, resonances)?;
-        }
-        Ok(sol)
-    }
-
-    /// Harmonic h of kinds `kinds` (cos, or cos and sin together) from its
-    /// operator: the coefficients into `sol`, the denominator into
-    /// `resonances`; where the operator is singular a forcing is secular.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn solve_at(
-        &self,
-        op: &Block,
-        k: i64,
-        h: u32,
-        kinds: &[Kind],
-        (a, d, singular): &Harmonic,
-        g: &[Trig],
-        sol: &mut [Trig],
-        resonances: &mut Vec<Resonance>,
-    ) -> Result<(), PerturbationError> {
-        let b = op.rows.len();
-        let rhs: Vec<Atom> = kinds
-            .iter()
-            .flat_map(|kind| {
-                g.iter().map(move |t| {
-                    t.terms
-                        .get(&(h, *kind))
-                        .cloned()
-                        .unwrap_or_else(|| Atom::num(0))
-                })
-            })
-            .collect();
-        if *singular {
-            if let Some((i, c)) = rhs
-                .iter()
-                .enumerate()
-                .find(|(_, c)| !c.together().is_zero())
-            {
-                return Err(PerturbationError::Secular {
-                    coordinate: self.coordinates[op.rows[i % b]].clone(),
-                    order: k,
-                    n: h,
-                    kind: kinds[i / b].name().into(),
-                    time: self.time.to_string(),
-                    coefficient: Printer::default().print(&c.together(), Style::Plain),
-                });
-            }
-            return Ok(());
-        }
-        let mut forced = false;
-        for (idx, num) in cramer_numerators(a, &rhs).into_iter().enumerate() {
-            let c = (num / d).together();
-            // cos and sin together (several parameters): the signs of numerator
-            // and denominator canonical, whatever order the process made them in
-            let c = if kinds.len() > 1 {
-                crate::symbolic::canonical(&c)
-            } else {
-                c
-            };
-            if !c.is_zero() {
-                forced = true;
-                sol[idx % b].add_term(h as i64, kinds[idx / b], c);
-            }
-        }
-        if forced
-            && !symbols(d).is_empty()
-            && !resonances
-                .iter()
-                .any(|r| r.harmonic == h && r.denominator == *d)
-        {
-            resonances.push(Resonance {
-                factored: d.factor(),
-                denominator: d.clone(),
-                harmonic: h,
-                order: k,
-            });
-        }
-        Ok(())
-    }
-
-    /// −h² − K′ of a block, its determinant and whether it vanishes (cached);
-    /// with damping and h > 0 the 2b × 2b operator on (cos, sin) coefficients.
-    pub(super) fn operator_at<'d>(
-        &self,
-        op: &Block,
-        bidx: usize,
-        h: u32,
-        dets: &'d mut Operators,
-    ) -> &'d Harmonic {
-        dets.entry((bidx, h)).or_insert_with(|| {
-            let b = op.rows.len();
-            let w = Atom::num(-(h as i64) * (h as i64));
-            if h > 0 && op.is_damped() {
-                return super::damped::operator(op, h);
-            }
-            let a: Vec<Vec<Atom>> = (0..b)
-                .map(|r| {
-                    (0..b)
-                        .map(|c| {
-                            let diag = if r == c { w.clone() } else { Atom::num(0) };
-                            (diag - &op.stiffness[r][c]).expand()
-                        })
-                        .collect()
-                })
-                .collect();
-            let d = determinant(&a);
-            let singular = d.together().is_zero();
-            (a, d, singular)
         })
     }
 }

@@ -11,8 +11,8 @@
 //! restoring term is fixed by the next order's zero-mean condition.
 
 mod blocks;
-mod damped;
 pub mod fourier;
+mod harmonics;
 pub mod hierarchy;
 pub mod hill;
 pub mod powers;
