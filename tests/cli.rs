@@ -1836,6 +1836,14 @@ fn a_model_without_scaling_derives_simulates_and_finds_orbits_in_physical_variab
     let expected = (-0.5 * std::f64::consts::PI).exp();
     let det = j["determinant"].as_f64().unwrap();
     assert!((det - expected).abs() < 1e-9, "{det} vs {expected}");
+    // the exported document says why it has no periodic solution
+    let o = run(&["export", model, "--to", "latex"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        String::from_utf8_lossy(&o.stdout)
+            .contains("No closed-form solution: the model has no [scaling]"),
+        "export"
+    );
     // simulate from rest, in t
     let o = run(&["simulate", model, "--set", set, "--t-end", "3"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

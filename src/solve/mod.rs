@@ -28,6 +28,11 @@ use symbolica::atom::{Atom, AtomCore};
 /// Errors of the perturbation solver.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum PerturbationError {
+    /// The model has no `[scaling]`: there is no series to solve.
+    #[error(
+        "the model has no [scaling]: the periodic solution is a series in 1/mu and needs a large parameter"
+    )]
+    NoLargeParameter,
     /// The series has orders below 0: there is no hierarchy starting at O(1).
     #[error("the series of {coordinate}'' starts at order {order} (mu^{}): the hierarchy needs orders >= 0", -order)]
     NegativeOrder {
@@ -330,6 +335,9 @@ fn solve_blocks(
     top_for_constants: bool,
 ) -> Result<PeriodicSolution, PerturbationError> {
     let sys = &series.system;
+    if sys.large_parameter == crate::model::NO_LARGE_PARAMETER {
+        return Err(PerturbationError::NoLargeParameter);
+    }
     let n = sys.coordinates.len();
     let state = crate::symbolic::names::interleaved_state(&sys.coordinates);
     // forcing monomials per coordinate: O(1), and the orders m ≥ 1

@@ -152,12 +152,23 @@ pub(in crate::paper) fn section(
                 },
             );
             if case.values.get("a") == Some(&0.0) {
+                // the paper's claim for a = 0: Theta = Phi = 0
+                let series_amp =
+                    |i: usize| run.series.iter().map(|p| p.1[i].abs()).fold(0.0, f64::max);
+                let largest = [series_amp(1), series_amp(2), amp(1), amp(2)]
+                    .into_iter()
+                    .fold(0.0, f64::max);
+                let verdict = if largest < 1e-12 {
+                    "Θ = Φ = 0 holds, as the paper says (the vertical motion of the suspension point leaves the body hanging straight)"
+                } else {
+                    "Θ = Φ = 0, as the paper says, does not hold"
+                };
                 findings += &format!(
-                    "- Case ({}) ({}), μ = {mu}: Θ = Φ = 0 holds, as the paper says: the largest |Θ|, |Φ| are {:.1e}, {:.1e} in the series and {:.1e}, {:.1e} on the periodic orbit (the vertical motion of the suspension point leaves the body hanging straight); that orbit is {} (|λ|max = {:.9}).\n",
+                    "- Case ({}) ({}), μ = {mu}: {verdict}: the largest |Θ|, |Φ| are {:.1e}, {:.1e} in the series and {:.1e}, {:.1e} on the periodic orbit; that orbit is {} (|λ|max = {:.9}).\n",
                     case.name,
                     case.shape,
-                    run.series.iter().map(|p| p.1[1].abs()).fold(0.0, f64::max),
-                    run.series.iter().map(|p| p.1[2].abs()).fold(0.0, f64::max),
+                    series_amp(1),
+                    series_amp(2),
                     amp(1),
                     amp(2),
                     if run.floquet.stable(1e-6) {
