@@ -44,7 +44,8 @@ pub(super) fn operator(op: &Block, h: u32) -> Harmonic {
 }
 
 impl Hierarchy<'_> {
-    /// Solve x'' − K′x = g harmonic by harmonic (no periodic part).
+    /// Solve x'' − C x' − K′x = g harmonic by harmonic (no periodic part):
+    /// cos and sin apart, or together where the velocities enter (C ≠ 0).
     pub(super) fn harmonic(
         &self,
         op: &Block,
@@ -55,17 +56,32 @@ impl Hierarchy<'_> {
         resonances: &mut Vec<Resonance>,
     ) -> Result<Vec<Trig>, PerturbationError> {
         let b = op.rows.len();
-        if op.is_damped() {
-            return self.damped(op, g, k, bidx, dets, resonances);
-        }
         let harmonics: std::collections::BTreeSet<(u32, Kind)> =
             g.iter().flat_map(|t| t.terms.keys().copied()).collect();
+        // the kinds solved together at each harmonic, in order
+        let mut groups: Vec<(u32, &[Kind])> = Vec::new();
+        for (h, kind) in harmonics {
+            if h > 0 && op.is_damped() {
+                if groups.last().is_none_or(|l| l.0 != h) {
+                    groups.push((h, &[Kind::Cos, Kind::Sin]));
+                }
+            } else {
+                groups.push((
+                    h,
+                    if kind == Kind::Cos {
+                        &[Kind::Cos]
+                    } else {
+                        &[Kind::Sin]
+                    },
+                ));
+            }
+        }
         let mut sol = vec![Trig::zero(); b];
         // the free constant's operator is looked up even without a mean
         self.operator_at(op, bidx, 0, dets);
-        for (h, kind) in harmonics {
+        for (h, kinds) in groups {
             let harmonic = self.operator_at(op, bidx, h, dets).clone();
-            self.solve_at(op, k, h, &[kind], &harmonic, g, &mut sol, resonances)?;
+            self.solve_at(op, k, h, kinds, &harmonic, g, &mut sol, resonances)?;
         }
         Ok(sol)
     }
@@ -174,35 +190,5 @@ impl Hierarchy<'_> {
             let singular = d.together().is_zero();
             (a, d, singular)
         })
-    }
-
-    /// Solve x'' − C x' − K′ x = g harmonic by harmonic, cos and sin together.
-    pub(super) fn damped(
-        &self,
-        op: &Block,
-        g: &[Trig],
-        k: i64,
-        bidx: usize,
-        dets: &mut Operators,
-        resonances: &mut Vec<Resonance>,
-    ) -> Result<Vec<Trig>, PerturbationError> {
-        let b = op.rows.len();
-        let harmonics: std::collections::BTreeSet<u32> = g
-            .iter()
-            .flat_map(|t| t.terms.keys().map(|(h, _)| *h))
-            .collect();
-        let mut sol = vec![Trig::zero(); b];
-        // the free constant's operator is looked up even without a mean
-        self.operator_at(op, bidx, 0, dets);
-        for h in harmonics {
-            let harmonic = self.operator_at(op, bidx, h, dets).clone();
-            let kinds: &[Kind] = if h == 0 {
-                &[Kind::Cos]
-            } else {
-                &[Kind::Cos, Kind::Sin]
-            };
-            self.solve_at(op, k, h, kinds, &harmonic, g, &mut sol, resonances)?;
-        }
-        Ok(sol)
     }
 }
