@@ -97,6 +97,7 @@ pub fn write_atomic_bytes(path: &Path, contents: &[u8]) -> Result<(), IoError> {
         .tempfile_in(&dir)
         .map_err(|e| err(e.to_string()))?;
     tmp.write_all(contents).map_err(|e| err(e.to_string()))?;
+    pause_for_tests();
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
@@ -106,6 +107,22 @@ pub fn write_atomic_bytes(path: &Path, contents: &[u8]) -> Result<(), IoError> {
     }
     tmp.persist(path).map_err(|e| err(e.to_string()))?;
     Ok(())
+}
+
+/// Fault injection for the tests: `PENDULA_TEST_PAUSE_IN_WRITE_MS` pauses
+/// every write while its temporary file exists (complete, not yet renamed),
+/// so that a test can kill a run at that moment.
+fn pause_for_tests() {
+    static PAUSE: std::sync::OnceLock<Option<std::time::Duration>> = std::sync::OnceLock::new();
+    let pause = PAUSE.get_or_init(|| {
+        std::env::var("PENDULA_TEST_PAUSE_IN_WRITE_MS")
+            .ok()
+            .and_then(|v| v.parse::<u64>().ok())
+            .map(std::time::Duration::from_millis)
+    });
+    if let Some(d) = pause {
+        std::thread::sleep(*d);
+    }
 }
 
 /// The checkout this binary belongs to: the folder above the executable (as in

@@ -21,6 +21,20 @@ fn pendula(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// Run `args` with `--out` a temporary file; it must succeed, and the file
+/// is the JSON document returned.
+fn json_document(args: &[&str]) -> serde_json::Value {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out.json");
+    let o = pendula(&[args, &["--out", out.to_str().unwrap()]].concat());
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap()
+}
+
 /// Run `args`, expect exit code 2, exactly one line on stderr equal to
 /// `pendula: {expected}` (the lock's waiting notice aside), and no `out` file.
 fn expect_error(args: &[&str], expected: &str, out: &Path) {
@@ -104,13 +118,13 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
     (
         &[
             "solve",
-            "derivations/spring_body_ellipse.toml",
+            "tests/models/forced_mathieu.toml",
             "--order",
             "1",
             "--out",
             "OUT",
         ],
-        "derivations/spring_body_ellipse.toml: the leading-order operator of Phi has time-dependent coefficients: term (b*omega_n^2*sigma^2*sin(tau)/((1 + omega_n)*(1 - omega_n)*(G + gamma)))*Phi (a Hill operator: give a parameter it vanishes with, --parametric NAME:ORDER) at order 0",
+        "tests/models/forced_mathieu.toml: the leading-order operator of X has time-dependent coefficients: term (-alpha*cos(tau))*X (a Hill operator: give a parameter it vanishes with, --parametric NAME:ORDER) at order 0",
     ),
     (
         &["derive", "derivations", "--out", "OUT"],
@@ -275,8 +289,16 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
         "--set: empty entry in 'Omega=2.5,,nu=1'",
     ),
     (
-        &["solve", "derivations/kapitza_pendulum.toml", "--out", "OUT"],
-        "derivations/kapitza_pendulum.toml: the leading-order operator of q has time-dependent coefficients: term (-alpha*cos(tau))*q (a Hill operator: give a parameter it vanishes with, --parametric NAME:ORDER) at order 0",
+        // the option overrides the model file's [solve] parametric = "alpha:2"
+        &[
+            "solve",
+            "derivations/kapitza_pendulum.toml",
+            "--parametric",
+            "Omega:1",
+            "--out",
+            "OUT",
+        ],
+        "derivations/kapitza_pendulum.toml: the operator of q with periodic coefficients: the periodic part of its operator does not vanish at Omega = 0: -alpha*cos(tau)",
     ),
     (
         &[
@@ -630,21 +652,14 @@ fn deep_input_is_an_error_not_a_crash() {
 
 #[test]
 fn derive_json_follows_the_schema() {
-    let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("d.json");
-    let o = pendula(&[
+    let v = json_document(&[
         "derive",
         "derivations/elliptic_pendulum.toml",
         "--variant",
         "paper",
         "--format",
         "json",
-        "--out",
-        out.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(v["model"], "elliptic_pendulum");
     assert_eq!(v["time"], "tau");
     assert_eq!(v["large_parameter"], "mu");
@@ -655,6 +670,70 @@ fn derive_json_follows_the_schema() {
         pendula::expr::parse(s["expr"].as_str().unwrap()).unwrap();
     }
     assert_eq!(acc["series"][2]["expr"], "-1/2*phi^2*sin(tau)");
+}
+
+/// `pendula derive` of the simple pendulum through mu^-2 as JSON into `out`,
+/// started in the background with its stderr piped.
+fn spawn_derive(out: &Path) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_pendula"))
+        .args([
+            "derive",
+            "derivations/simple_pendulum.toml",
+            "--order",
+            "2",
+            "--format",
+            "json",
+            "--out",
+        ])
+        .arg(out)
+        .current_dir(root())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// The lock as a user's other process holds it: a run started then says
+/// that it waits, writes nothing while it waits, and finishes once the lock
+/// is let go.
+#[test]
+fn a_run_waits_while_the_lock_is_held_and_finishes_once_it_is_free() {
+    use fs2::FileExt;
+    use std::io::BufRead;
+    let path = pendula::symbolic::session::lock_path();
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .read(true)
+        .write(true)
+        .open(&path)
+        .unwrap();
+    lock.lock_exclusive().unwrap();
+    // the holder's line names no live process: the run need not wait for an exit
+    lock.set_len(0).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("d.json");
+    let mut child = spawn_derive(&out);
+    let mut stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+    let mut first = String::new();
+    stderr.read_line(&mut first).unwrap();
+    assert!(
+        first.starts_with("pendula: another process is using Symbolica")
+            && first.contains("waiting for it to finish"),
+        "{first}"
+    );
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    assert!(child.try_wait().unwrap().is_none(), "it did not wait");
+    assert!(!out.exists(), "it wrote while waiting");
+    lock.unlock().unwrap();
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut stderr, &mut rest).unwrap();
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{rest}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["accelerations"][0]["series"][0]["expr"], "-q");
 }
 
 #[test]
@@ -681,22 +760,7 @@ fn runs_started_together_all_finish_with_complete_output() {
         let children: Vec<(PathBuf, std::process::Child)> = (0..8)
             .map(|i| {
                 let out = tmp.path().join(format!("r{round}_{i}.json"));
-                let child = Command::new(env!("CARGO_BIN_EXE_pendula"))
-                    .args([
-                        "derive",
-                        "derivations/simple_pendulum.toml",
-                        "--order",
-                        "2",
-                        "--format",
-                        "json",
-                        "--out",
-                    ])
-                    .arg(&out)
-                    .current_dir(root())
-                    .stdout(std::process::Stdio::null())
-                    .stderr(std::process::Stdio::piped())
-                    .spawn()
-                    .unwrap();
+                let child = spawn_derive(&out);
                 (out, child)
             })
             .collect();
@@ -979,7 +1043,7 @@ fn export_writes_the_generated_module_and_a_latex_document() {
 }
 
 #[test]
-fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index() {
+fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index_byte_for_byte_again() {
     // run from a folder outside the checkout, with a relative --out: the
     // bundled models and data are found from the executable
     let tmp = tempfile::tempdir().unwrap();
@@ -1072,11 +1136,28 @@ fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index() {
         assert!(index.contains(&needle), "{needle} not in the findings");
     }
     // nothing half-written is left behind
-    let leftovers: Vec<_> = walk(&out)
-        .into_iter()
-        .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with(".tmp"))
-        .collect();
+    let leftovers: Vec<_> = walk(&out).into_iter().filter(|p| is_temporary(p)).collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
+    // the whole output again, from the checkout with an absolute --out: the
+    // same files, byte for byte (the README's claim of determinism)
+    let again = tmp.path().join("again");
+    let o = pendula(&["reproduce", "--out", again.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (fa, fb) = (walk(&out), walk(&again));
+    let names = |files: &[PathBuf], base: &Path| -> Vec<PathBuf> {
+        files
+            .iter()
+            .map(|p| p.strip_prefix(base).unwrap().to_path_buf())
+            .collect()
+    };
+    assert_eq!(names(&fa, &out), names(&fb, &again));
+    for (x, y) in fa.iter().zip(&fb) {
+        assert!(
+            std::fs::read(x).unwrap() == std::fs::read(y).unwrap(),
+            "{} differs between two runs",
+            x.strip_prefix(&out).unwrap().display()
+        );
+    }
 }
 
 #[test]
@@ -1154,8 +1235,9 @@ fn walk(dir: &Path) -> Vec<PathBuf> {
 }
 
 #[test]
-fn reproduce_is_deterministic() {
-    // two runs over a small model directory give byte-identical files
+fn reproduce_of_a_folder_without_the_paper_says_why_and_repeats_itself() {
+    // two runs over a small model directory give byte-identical files (the
+    // whole bundled output is compared in reproduce_from_another_folder_…)
     let tmp = tempfile::tempdir().unwrap();
     let models = small_model_folder(tmp.path());
     let run = |name: &str| {
@@ -1213,27 +1295,57 @@ fn simulate_follows_the_series() {
         ]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     };
+    // the series' error: its first omitted term, mu^-4 q_4(tau), from `solve --order 4`
+    let sol = json_document(&[
+        "solve",
+        "derivations/elliptic_pendulum.toml",
+        "--order",
+        "4",
+        "--set",
+        "Omega=2.5,nu=0.8,mu=20",
+        "--format",
+        "json",
+    ]);
+    let q4: Vec<(bool, f64, f64)> = sol["values"]["solutions"][0]["orders"][4]["harmonics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|h| {
+            (
+                h["kind"] == "cos",
+                h["n"].as_f64().unwrap(),
+                h["value"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    assert!(!q4.is_empty());
+    let omitted = |t: f64| -> f64 {
+        q4.iter()
+            .map(|(cos, n, c)| c * if *cos { (n * t).cos() } else { (n * t).sin() })
+            .sum::<f64>()
+            / 20f64.powi(4)
+    };
     for method in ["dop853", "rk4"] {
         simulate(method, "csv", &csv);
         let text = std::fs::read_to_string(&csv).unwrap();
         let mut lines = text.lines();
         assert_eq!(lines.next(), Some("tau,phi,phi_t"));
-        let mut n = 0;
+        let (mut n, mut worst, mut size) = (0, 0.0f64, 0.0f64);
         for l in lines {
             let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
             let mut s = [0.0; 2];
             pendula::generated::elliptic_pendulum_exact::solution(v[0], &[2.5, 0.8, 20.0], &mut s);
-            // started on the series: the gap stays at the series' error, μ^-4 ≈ 6e-6
-            assert!(
-                (v[1] - s[0]).abs() < 1e-4,
-                "{method} t = {}: {} vs {}",
-                v[0],
-                v[1],
-                s[0]
-            );
+            worst = worst.max((v[1] - s[0]).abs());
+            size = size.max(omitted(v[0]).abs());
             n += 1;
         }
         assert_eq!(n, 1001);
+        // started on the series (through mu^-3), the motion stays within the
+        // series' error: at most 3 times its first omitted term
+        assert!(
+            worst < 3.0 * size,
+            "{method}: gap {worst:e} to the series, its mu^-4 term {size:e}"
+        );
         // the same run as JSON holds the same numbers
         simulate(method, "json", &json);
         let v: serde_json::Value =
@@ -1333,31 +1445,40 @@ fn a_killed_reproduce_leaves_no_partial_file_and_the_next_run_cleans_up() {
         "--out",
         out.to_str().unwrap(),
     ];
-    // a pause between files, so that the kill lands while files are being written
+    // every write pauses while its temporary exists, so the kill lands then
     let mut child = Command::new(env!("CARGO_BIN_EXE_pendula"))
         .args(args)
         .current_dir(root())
-        .env("PENDULA_TEST_PAUSE_BETWEEN_WRITES_MS", "40")
+        .env("PENDULA_TEST_PAUSE_IN_WRITE_MS", "400")
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
     let started = std::time::Instant::now();
-    while walk_if_exists(&out).len() < 3 {
+    // wait for the third file's temporary: two files are final by then
+    let temporary = loop {
+        let files = walk_if_exists(&out);
+        let finals = files.iter().filter(|p| !is_temporary(p)).count();
+        if let Some(t) = files.iter().find(|p| is_temporary(p))
+            && finals >= 2
+        {
+            break t.clone();
+        }
         assert!(
             child.try_wait().unwrap().is_none(),
             "finished before it was killed"
         );
         assert!(
             started.elapsed().as_secs() < 300,
-            "no file written in 300 s"
+            "no temporary seen in 300 s"
         );
         std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    // SIGKILL: no chance to clean up
+    };
+    // SIGKILL while the temporary exists: no chance to clean up
     child.kill().unwrap();
     let status = child.wait().unwrap();
     assert!(!status.success());
+    assert!(temporary.is_file(), "the killed run left its temporary");
     let before: Vec<(PathBuf, Vec<u8>)> = walk(&out)
         .into_iter()
         .map(|p| {
@@ -1367,12 +1488,23 @@ fn a_killed_reproduce_leaves_no_partial_file_and_the_next_run_cleans_up() {
         .collect();
     let finals: Vec<&(PathBuf, Vec<u8>)> =
         before.iter().filter(|(p, _)| !is_temporary(p)).collect();
-    assert!(!finals.is_empty());
-    // the next run completes, removes the temporaries of the killed one, and
-    // every file the killed run had put under its final name is complete:
-    // byte for byte what the finished run writes
+    assert!(finals.len() >= 2);
+    // a temporary of another dead process, planted where the next run writes
+    let mut gone = Command::new("true").spawn().unwrap();
+    let dead = gone.id();
+    gone.wait().unwrap();
+    let planted = out
+        .join("derivations")
+        .join(format!("{}{dead}-planted", pendula::io::TEMP_PREFIX));
+    std::fs::create_dir_all(planted.parent().unwrap()).unwrap();
+    std::fs::write(&planted, "half a file").unwrap();
+    // the next run completes, removes both temporaries, and every file the
+    // killed run had put under its final name is complete: byte for byte
+    // what the finished run writes
     let o = pendula(&args);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!temporary.exists(), "{} left", temporary.display());
+    assert!(!planted.exists(), "{} left", planted.display());
     let after = walk(&out);
     assert!(after.iter().all(|p| !is_temporary(p)), "{after:?}");
     assert!(
@@ -1490,8 +1622,25 @@ fn check_passes_on_every_bundled_model_and_fails_on_a_wrong_check() {
             verdict.starts_with("verdict: all ") && verdict.ends_with(" checks pass"),
             "{p}: {doc}"
         );
-        // one Euler–Lagrange check per coordinate at least
-        assert!(doc.matches("Euler–Lagrange: ").count() >= 1, "{doc}");
+        // one Euler–Lagrange check per coordinate, and one line per
+        // textbook check of the base variant, each passed
+        let model = pendula::Model::load(&path).unwrap();
+        let coordinates = model.coordinates.len();
+        assert_eq!(
+            doc.matches("Euler–Lagrange: ").count(),
+            coordinates,
+            "{doc}"
+        );
+        let checks = model.checks.len();
+        assert_eq!(
+            doc.matches(": ok (worst:").count(),
+            coordinates + checks,
+            "{doc}"
+        );
+        assert!(
+            verdict == format!("verdict: all {} checks pass", coordinates + checks),
+            "{p}: {verdict}"
+        );
         models += 1;
     }
     assert!(models >= 8);
@@ -1698,40 +1847,136 @@ fn the_tutorial_commands_run_and_print_what_it_says() {
         .lines()
         .filter(|l| l.starts_with("pendula "))
         .collect();
-    assert!(commands.len() >= 5, "{commands:?}");
-    for c in &commands {
-        let args: Vec<&str> = c.split_whitespace().skip(1).collect();
+    let verbs: Vec<&str> = commands
+        .iter()
+        .map(|c| c.split_whitespace().nth(1).unwrap())
+        .collect();
+    assert_eq!(verbs, ["check", "derive", "solve", "stability", "simulate"]);
+    let run = |args: &[&str]| {
         let o = Command::new(env!("CARGO_BIN_EXE_pendula"))
-            .args(&args)
+            .args(args)
             .current_dir(root())
             .output()
             .unwrap();
-        let out = String::from_utf8_lossy(&o.stdout);
         assert!(
             o.status.success(),
-            "{c}: {}",
+            "{args:?}: {}",
             String::from_utf8_lossy(&o.stderr)
         );
-        assert!(out.trim().len() > 20, "{c}: {out}");
-        if args[0] == "solve" {
-            // the numbers the tutorial quotes
-            for needle in ["7.8003120125e-1*cos(tau)", "1.2480499220e-1*sin(tau)"] {
-                assert!(
-                    out.contains(needle)
-                        && section.contains(
-                            &needle
-                                .replace("*cos(tau)", " cos τ")
-                                .replace("*sin(tau)", "")
-                        ),
-                    "{needle} in {out}"
-                );
+        String::from_utf8_lossy(&o.stdout).to_string()
+    };
+    let json = |text: &str| -> serde_json::Value {
+        serde_json::from_str(&text[text.find('{').expect("a JSON document")..]).unwrap()
+    };
+    // the parameters of the tutorial's commands, and the textbook linear response
+    let set = "Omega=1.5,delta=0.2,f=1,mu=5";
+    let (omega, delta, f, mu) = (1.5f64, 0.2f64, 1.0f64, 5.0f64);
+    let den = (omega * omega - 1.0).powi(2) + delta * delta;
+    let linear = |tau: f64| f * ((omega * omega - 1.0) * tau.cos() + delta * tau.sin()) / den;
+    // the mu^-2 term of the closed form at these values: (kind, coefficient)
+    let sol = json(&run(&[
+        "solve",
+        "derivations/damped_driven_pendulum.toml",
+        "--order",
+        "2",
+        "--set",
+        set,
+        "--format",
+        "json",
+    ]));
+    let second_order: Vec<(String, f64)> = sol["values"]["solutions"][0]["orders"][2]["harmonics"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|h| {
+            (
+                h["kind"].as_str().unwrap().to_string(),
+                h["value"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    assert!(!second_order.is_empty());
+    for c in &commands {
+        let args: Vec<&str> = c.split_whitespace().skip(1).collect();
+        let out = run(&args);
+        match args[0] {
+            "check" => {
+                // one textbook check and one Euler–Lagrange check, both ok
+                let oks = out.lines().filter(|l| l.contains(": ok (worst:")).count();
+                assert_eq!(oks, 2, "{out}");
+                assert!(out.contains("verdict: all 2 checks pass"), "{out}");
             }
-        }
-        if args[0] == "derive" {
-            assert!(
+            "derive" => assert!(
                 out.contains("R = 1/2*c*theta_t^2") && out.contains("Q[theta] = F*cos(omega*t)"),
                 "{out}"
-            );
+            ),
+            "solve" => {
+                // the numbers the tutorial quotes, and the textbook's formula
+                for needle in ["7.8003120125e-1*cos(tau)", "1.2480499220e-1*sin(tau)"] {
+                    assert!(
+                        out.contains(needle)
+                            && section.contains(
+                                &needle
+                                    .replace("*cos(tau)", " cos τ")
+                                    .replace("*sin(tau)", "")
+                            ),
+                        "{needle} in {out}"
+                    );
+                }
+                assert!((f * (omega * omega - 1.0) / den - 7.8003120125e-1).abs() < 1e-11);
+                assert!((f * delta / den - 1.2480499220e-1).abs() < 1e-11);
+                assert!(section.contains(&format!("amplitude {:.5}", f / den.sqrt())));
+            }
+            "stability" => {
+                let j = json(&run(&[args.as_slice(), &["--format", "json"]].concat()));
+                assert_eq!(j["stable"], serde_json::Value::Bool(true));
+                // Liouville: the trace of the Jacobian is -delta
+                let expected = (-std::f64::consts::TAU * delta).exp();
+                for key in ["determinant", "liouville"] {
+                    let v = j[key].as_f64().unwrap();
+                    assert!((v - expected).abs() < 1e-9, "{key} {v} vs {expected}");
+                }
+                // the orbit against the linear response: off by about the
+                // mu^-2 term of the closed form (from `solve --order 2`)
+                let second: f64 = second_order
+                    .iter()
+                    .filter(|(kind, _)| *kind == "cos")
+                    .map(|(_, v)| v)
+                    .sum::<f64>()
+                    / (mu * mu);
+                let theta0 = j["initial_state"][0].as_f64().unwrap();
+                let gap = theta0 - linear(0.0);
+                assert!(
+                    gap > 0.5 * second && gap < 1.5 * second,
+                    "orbit {theta0} - linear {} = {gap:e}, the mu^-2 term {second:e}",
+                    linear(0.0)
+                );
+                assert!(
+                    (gap - second).abs() < 0.1 * gap.abs(),
+                    "{gap:e} vs {second:e}"
+                );
+            }
+            "simulate" => {
+                // from the series' state the motion stays on the orbit: within
+                // twice the mu^-2 term's largest size of the linear response
+                let j = json(&run(&[args.as_slice(), &["--format", "json"]].concat()));
+                assert_eq!(j["columns"], serde_json::json!(["tau", "Theta", "Theta_t"]));
+                let rows = j["rows"].as_array().unwrap();
+                assert_eq!(rows.len(), 1001);
+                let bound =
+                    2.0 * second_order.iter().map(|(_, v)| v.abs()).sum::<f64>() / (mu * mu);
+                for r in rows {
+                    let tau = r[0].as_f64().unwrap();
+                    let theta = r[1].as_f64().unwrap();
+                    assert!(
+                        (theta - linear(tau)).abs() < bound,
+                        "tau = {tau}: {theta} vs {}",
+                        linear(tau)
+                    );
+                }
+                assert!((rows[1000][0].as_f64().unwrap() - 20.0).abs() < 1e-12);
+            }
+            other => panic!("unexpected command {other}"),
         }
     }
 }

@@ -120,7 +120,7 @@ impl Assignments {
 }
 
 /// `NAME:ORDER` of `--parametric` (the value parser of clap).
-pub fn parse_parametric(s: &str) -> Result<(String, u32), String> {
+pub fn parse_parametric(s: &str) -> Result<(String, u32), crate::model::ParametricError> {
     crate::solve::SolveOptions::parse_parametric(s)
 }
 

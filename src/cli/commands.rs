@@ -272,6 +272,14 @@ fn solve(
     }
     let variant = variant_of(&m, variant)?;
     let d = derive(&m, &variant, order)?;
+    // the option overrides the model file's [solve] parametric; with --set
+    // and no option a Hill operator is solved at the values by harmonic
+    // balance (exact in the parameter the key would cut)
+    let parametric = match (parametric, set) {
+        (Some(p), _) => Some(p),
+        (None, Some(_)) => None,
+        (None, None) => crate::solve::SolveOptions::of_model(&m).parametric,
+    };
     if let Some(t) = d.truncate.filter(|t| order > *t) {
         return Err(option_error(
             "--order",

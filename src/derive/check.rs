@@ -12,7 +12,7 @@
 use crate::derive::euler_lagrange::{Accelerations, EquationsOfMotion};
 use crate::expr::dual::{self, Md};
 use crate::expr::{Expr, sample_point};
-use crate::model::{Model, Potential, SpringLength};
+use crate::model::{CheckForm, Model, Potential, SpringLength};
 use crate::symbolic::names::{acceleration, velocity};
 use std::collections::HashMap;
 
@@ -87,7 +87,9 @@ fn points(m: &Model, count: u64) -> Vec<HashMap<String, f64>> {
         .collect()
 }
 
-/// Every `[[checks]]` entry of `m` against the derived accelerations.
+/// Every `[[checks]]` entry of `m` against the derived accelerations: an
+/// `acceleration` check compares q̈ᵢ with it; an `equation` check evaluates
+/// E(q, q̇, q̈, t) with every q̈ⱼ the derived one, which must give 0.
 pub fn textbook(m: &Model, acc: &Accelerations) -> Vec<Outcome> {
     let pts = points(m, 5);
     m.checks
@@ -99,16 +101,34 @@ pub fn textbook(m: &Model, acc: &Accelerations) -> Vec<Outcome> {
                 .iter()
                 .position(|q| *q == c.coordinate)
                 .expect("a check names a coordinate (validated)");
-            // the point as reported: the symbols the two expressions use
-            let used: std::collections::BTreeSet<String> = crate::symbolic::symbols(&acc.exprs[i])
-                .into_iter()
-                .chain(c.acceleration.expr.symbols().into_iter().map(|s| s.0))
+            // the point as reported: the symbols the expressions use
+            let derived_exprs: Vec<usize> = match c.form {
+                CheckForm::Acceleration => vec![i],
+                CheckForm::Equation => (0..acc.exprs.len()).collect(),
+            };
+            let used: std::collections::BTreeSet<String> = derived_exprs
+                .iter()
+                .flat_map(|j| crate::symbolic::symbols(&acc.exprs[*j]))
+                .chain(c.expr.expr.symbols().into_iter().map(|s| s.0))
+                .filter(|s| c.form == CheckForm::Acceleration || !s.ends_with("_tt"))
                 .collect();
             let samples: Vec<_> = pts
                 .iter()
                 .map(|p| {
-                    let derived = crate::symbolic::eval(&acc.exprs[i], p).unwrap_or(f64::NAN);
-                    let expected = c.acceleration.expr.eval(p).unwrap_or(f64::NAN);
+                    let (derived, expected) = match c.form {
+                        CheckForm::Acceleration => (
+                            crate::symbolic::eval(&acc.exprs[i], p).unwrap_or(f64::NAN),
+                            c.expr.expr.eval(p).unwrap_or(f64::NAN),
+                        ),
+                        CheckForm::Equation => {
+                            let mut at = p.clone();
+                            for (j, q) in acc.coordinates.iter().enumerate() {
+                                let a = crate::symbolic::eval(&acc.exprs[j], p).unwrap_or(f64::NAN);
+                                at.insert(acceleration(q), a);
+                            }
+                            (c.expr.expr.eval(&at).unwrap_or(f64::NAN), 0.0)
+                        }
+                    };
                     let shown = p.iter().filter(|(k, _)| used.contains(*k));
                     (
                         shown.map(|(k, v)| (k.clone(), *v)).collect(),
@@ -117,11 +137,11 @@ pub fn textbook(m: &Model, acc: &Accelerations) -> Vec<Outcome> {
                     )
                 })
                 .collect();
-            Outcome::new(
-                format!("checks[{k}]: {}", acceleration(&c.coordinate)),
-                &c.coordinate,
-                &samples,
-            )
+            let what = match c.form {
+                CheckForm::Acceleration => format!("checks[{k}]: {}", acceleration(&c.coordinate)),
+                CheckForm::Equation => format!("checks[{k}]: equation of {}", c.coordinate),
+            };
+            Outcome::new(what, &c.coordinate, &samples)
         })
         .collect()
 }

@@ -195,14 +195,18 @@ pub fn derive(model: &Model, variant: &str, order: i64) -> Result<Derivation, De
 
 /// The error of a failed `[[checks]]` entry `k`, at its acceleration.
 pub fn check_error(m: &Model, k: usize, o: &crate::derive::check::Outcome) -> ModelError {
-    m.error_at(
-        Some(&m.checks[k].acceleration),
-        "",
-        format!(
+    let c = &m.checks[k];
+    let message = match c.form {
+        crate::model::CheckForm::Acceleration => format!(
             "the derived {}_tt is {:e}, the check gives {:e} at {}",
             o.coordinate, o.derived, o.expected, o.point
         ),
-    )
+        crate::model::CheckForm::Equation => format!(
+            "with the derived accelerations the equation is {:e}, not 0, at {}",
+            o.derived, o.point
+        ),
+    };
+    m.error_at(Some(&c.expr), "", message)
 }
 
 /// Run the pipeline without the `[[checks]]` (`pendula check` reports them).

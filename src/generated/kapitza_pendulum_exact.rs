@@ -4,7 +4,7 @@
 #![allow(clippy::all, non_snake_case, unused)]
 
 /// 64-bit FNV-1a hash of the model file this module was generated from.
-pub const SOURCE_HASH: u64 = 0xaf262203cefba595;
+pub const SOURCE_HASH: u64 = 0xac3712f9c155958c;
 /// State variables, in the order `state` holds them: coordinates, then their derivatives.
 pub const STATE: &[&str] = &["q", "q_t"];
 /// Parameters, in the order `params` takes them.

@@ -4,13 +4,16 @@
 //! is parsed once; an error names the file, the field and the `line:column`
 //! of the offending text.
 
+mod checks;
 mod error;
 mod forces;
+mod parametric;
 mod scaling;
 mod schema;
 mod validate;
 
 pub use error::ModelError;
+pub use parametric::{MAX_PARAMETRIC_ORDER, Parametric, ParametricError};
 
 use crate::expr::{self, Expr};
 use std::collections::BTreeMap;
@@ -141,13 +144,27 @@ pub struct Variant {
     pub checks: Option<Vec<Check>>,
 }
 
-/// A known textbook acceleration to check the derivation against.
+/// A known textbook answer to check the derivation against.
 #[derive(Clone, Debug)]
 pub struct Check {
     /// Physical coordinate.
     pub coordinate: String,
-    /// Its acceleration (second time derivative) in physical variables.
-    pub acceleration: Located,
+    /// The expression, in physical variables: the coordinate's acceleration
+    /// q̈ᵢ(q, q̇, t), or an equation of motion E(q, q̇, q̈, t) = 0.
+    pub expr: Located,
+    /// Which of the two the expression is.
+    pub form: CheckForm,
+}
+
+/// What a [`Check`] states.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CheckForm {
+    /// `acceleration = "…"`: q̈ᵢ = expr (uncoupled answers).
+    Acceleration,
+    /// `equation = "…"`: expr = 0 once the derived accelerations are
+    /// substituted; it depends on some q̈ (coupled systems, where solving for
+    /// the accelerations by hand is impractical).
+    Equation,
 }
 
 /// A generalized force Qᵢ on one coordinate (non-conservative: driving, friction).
@@ -192,6 +209,10 @@ pub struct Model {
     pub dissipation: Option<Located>,
     /// Generalized forces, at most one per coordinate.
     pub forces: Vec<Force>,
+    /// `[solve] parametric = "NAME:ORDER"`: how `solve` treats an operator
+    /// with periodic coefficients (a Hill equation) by default, as a series
+    /// in the scaled parameter NAME cut after NAME^ORDER.
+    pub parametric: Option<Parametric>,
     /// Byte offsets of the top-level sections (`bodies`, `scaling`), for
     /// errors that concern a section as a whole.
     pub sections: BTreeMap<String, usize>,

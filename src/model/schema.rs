@@ -29,6 +29,14 @@ pub(super) struct RawModel {
     pub(super) dissipation: Option<Spanned<RawDissipation>>,
     #[serde(default)]
     pub(super) forces: Vec<RawForce>,
+    #[serde(default)]
+    pub(super) solve: Option<Spanned<RawSolve>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSolve {
+    pub(super) parametric: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -101,5 +109,6 @@ pub(super) struct RawVariant {
 #[serde(deny_unknown_fields)]
 pub(super) struct RawCheck {
     pub(super) coordinate: Spanned<String>,
-    pub(super) acceleration: Spanned<String>,
+    pub(super) acceleration: Option<Spanned<String>>,
+    pub(super) equation: Option<Spanned<String>>,
 }

@@ -151,42 +151,6 @@ impl Ctx<'_> {
     }
 
     /// `[[checks]]` entries (of the model, or of a variant under `prefix`).
-    pub(super) fn checks(
-        &self,
-        raw: &[RawCheck],
-        prefix: &str,
-        coordinates: &[String],
-        physical: &BTreeSet<String>,
-    ) -> Result<Vec<Check>, ModelError> {
-        let allowed: BTreeSet<String> = physical
-            .iter()
-            .cloned()
-            .chain(
-                coordinates
-                    .iter()
-                    .map(|q| crate::symbolic::names::velocity(q)),
-            )
-            .collect();
-        let mut checks = Vec::new();
-        for (i, c) in raw.iter().enumerate() {
-            let f = format!("{prefix}[{i}]");
-            if !coordinates.contains(c.coordinate.get_ref()) {
-                return Err(self.err(
-                    Some(c.coordinate.span().start),
-                    &format!("{f}.coordinate"),
-                    format!("'{}' is not a coordinate", c.coordinate.get_ref()),
-                ));
-            }
-            let a = self.expr(&c.acceleration, &format!("{f}.acceleration"))?;
-            self.check_symbols(&a, &allowed, "not a physical symbol or velocity")?;
-            checks.push(Check {
-                coordinate: c.coordinate.get_ref().clone(),
-                acceleration: a,
-            });
-        }
-        Ok(checks)
-    }
-
     pub(super) fn vector(
         &self,
         v: &Spanned<Vec<Spanned<String>>>,
@@ -556,6 +520,14 @@ impl Model {
 
         let dissipation = cx.dissipation(raw.dissipation.as_ref(), &coordinates, &physical)?;
         let forces = cx.forces(&raw.forces, &coordinates, &physical)?;
+        let parametric = match raw
+            .solve
+            .as_ref()
+            .and_then(|s| s.get_ref().parametric.as_ref())
+        {
+            Some(p) => Some(cx.parametric(p, &scaling)?),
+            None => None,
+        };
         Ok(Model {
             name,
             description: raw.description,
@@ -572,6 +544,7 @@ impl Model {
             checks,
             dissipation,
             forces,
+            parametric,
             sections: [
                 ("bodies".to_string(), raw.bodies.span().start),
                 (

@@ -252,6 +252,23 @@ pub fn perturbed_deviation(
     Ok(out)
 }
 
+/// The late growth per period of a perturbation, from the deviations |δ(kT)|
+/// of [`perturbed_deviation`]: (maxₙ₋w<j≤ₙ δⱼ / maxₙ₋ₖ₋w<j≤ₙ₋ₖ δⱼ)^(1/k), n the
+/// last period. On an orbit whose largest multiplier is λ it tends to |λ|
+/// once that mode dominates; a neutral mode (a Jordan block at λ = 1, e.g. a
+/// coordinate without restoring term) grows linearly and gives
+/// (n/(n − k))^(1/k) → 1; the windows of w periods smooth the beating of
+/// multipliers on the unit circle.
+pub fn late_growth(dev: &[f64], k: usize, w: usize) -> f64 {
+    assert!(
+        w >= 1 && k >= 1 && dev.len() >= k + w,
+        "late_growth needs k + w periods"
+    );
+    let n = dev.len();
+    let peak = |end: usize| dev[end - w..end].iter().fold(0.0, |a: f64, b| a.max(*b));
+    (peak(n) / peak(n - k)).powf(1.0 / k as f64)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -306,5 +323,35 @@ mod tests {
         // Hamiltonian: the product of the multipliers is 1 (Liouville)
         let p = stable.multipliers[0] * stable.multipliers[1];
         assert!((p.re - 1.0).abs() < 1e-9 && p.im.abs() < 1e-9);
+    }
+
+    /// x'' − 2ζx' + x = 0 over T = 2π has multipliers of modulus e^{2πζ}; x'' = 0
+    /// (a free particle) a Jordan block at 1. Over 1200 periods, the late growth
+    /// from 800 to 1200 tells 1.01 from a linear drift and from a rotation.
+    #[test]
+    fn late_growth_tells_a_multiplier_of_1_01_from_linear_and_neutral_motion() {
+        let growth = |zeta: f64, w2: f64| {
+            let mut sys = Closures {
+                n: 2,
+                f: move |_t: f64, y: &[f64], d: &mut [f64]| {
+                    d[0] = y[1];
+                    d[1] = 2.0 * zeta * y[1] - w2 * y[0];
+                },
+                j: move |_t: f64, _y: &[f64], j: &mut [f64]| {
+                    j.copy_from_slice(&[0.0, 1.0, -w2, 2.0 * zeta])
+                },
+            };
+            let dev =
+                perturbed_deviation(&mut sys, std::f64::consts::TAU, &[0.0, 0.0], 1e-12, 1200)
+                    .unwrap();
+            late_growth(&dev, 400, 100)
+        };
+        let zeta = 1.01f64.ln() / std::f64::consts::TAU;
+        let unstable = growth(zeta, 1.0 + zeta * zeta);
+        assert!((unstable - 1.01).abs() < 1e-4, "{unstable}");
+        let drift = growth(0.0, 0.0);
+        assert!(drift > 1.0 && drift < 1.002, "{drift}");
+        let rotation = growth(0.0, 2.0);
+        assert!((rotation - 1.0).abs() < 1e-3, "{rotation}");
     }
 }

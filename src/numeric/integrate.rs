@@ -158,17 +158,21 @@ mod tests {
             )
             .unwrap();
             let end = (y[0] - (-9f64).exp()).abs() / scale((-9f64).exp());
-            assert!(end < 5.0, "{rtol}: end error {end} × (rtol |y| + atol)");
-            // the interpolant is of order 7, one below the steps: a looser bound
+            // measured 0.70, 0.70, 1.13 at rtol 1e-6, 1e-9, 1e-12
+            assert!(end < 2.0, "{rtol}: end error {end} × (rtol |y| + atol)");
+            // the interpolant is of order 7, one below the steps (measured
+            // 1.6, 1.3, 2.6)
             assert!(
-                worst < 100.0,
+                worst < 4.0,
                 "{rtol}: dense error {worst} × (rtol max|y| + atol)"
             );
             assert!(stats.accepted > 0 && stats.evaluations > 12 * stats.accepted);
             let (y, _) = dop853(oscillator, 0.0, &[1.0, 0.0], 200.0, &opts, |_| {}).unwrap();
-            // over 32 periods the global error grows with the number of steps
+            // over 32 periods the global error grows with the number of
+            // steps: at most one tolerance unit per period (measured 15, 15, 14)
             let e = ((y[0] - 200f64.cos()).powi(2) + (y[1] + 200f64.sin()).powi(2)).sqrt();
-            assert!(e < 1e3 * scale(1.0), "{rtol}: oscillator error {e:e}");
+            let periods = 200.0 / std::f64::consts::TAU;
+            assert!(e < periods * scale(1.0), "{rtol}: oscillator error {e:e}");
         }
     }
 

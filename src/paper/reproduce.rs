@@ -391,16 +391,7 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
     o.text("report.md", index);
     pb.inc(1);
     let n = o.files.len();
-    // fault injection for the tests: a pause between files widens the window
-    // in which a kill lands in the middle of writing
-    let pause = std::env::var("PENDULA_TEST_PAUSE_BETWEEN_WRITES_MS")
-        .ok()
-        .and_then(|v| v.parse::<u64>().ok())
-        .map(std::time::Duration::from_millis);
     for (p, c) in &o.files {
-        if let Some(d) = pause {
-            std::thread::sleep(d);
-        }
         match c {
             Content::Text(s) => write_atomic(p, s)?,
             Content::Bytes(b) => write_atomic_bytes(p, b)?,

@@ -43,7 +43,7 @@ pub fn load_solutions_for(model: &Model) -> Result<Vec<PrintedSolution>, PaperEr
         let parametric = match &raw.parametric {
             Some(p) => Some(
                 crate::solve::SolveOptions::parse_parametric(p.get_ref())
-                    .map_err(|m| err(p.span().start, "parametric", m))?,
+                    .map_err(|m| err(p.span().start, "parametric", m.to_string()))?,
             ),
             None => None,
         };

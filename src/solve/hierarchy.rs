@@ -40,22 +40,17 @@ pub struct SolveOptions {
 
 impl SolveOptions {
     /// `NAME:ORDER` (ORDER a whole number, at most 12) as a `parametric`.
-    pub fn parse_parametric(s: &str) -> Result<(String, u32), String> {
-        let (name, order) = s
-            .split_once(':')
-            .ok_or_else(|| format!("'{s}' is not NAME:ORDER"))?;
-        let name = name.trim();
-        if name.is_empty() || !name.chars().all(|c| c.is_alphanumeric() || c == '_') {
-            return Err(format!("'{name}' is not a parameter name"));
+    pub fn parse_parametric(s: &str) -> Result<(String, u32), crate::model::ParametricError> {
+        let p: crate::model::Parametric = s.parse()?;
+        Ok((p.name, p.order))
+    }
+
+    /// The options of a model by default: its `[solve] parametric`.
+    pub fn of_model(m: &crate::model::Model) -> SolveOptions {
+        SolveOptions {
+            parametric: m.parametric.as_ref().map(|p| (p.name.clone(), p.order)),
+            ..Default::default()
         }
-        let order: u32 = order
-            .trim()
-            .parse()
-            .map_err(|_| format!("the order '{}' is not a whole number", order.trim()))?;
-        if order > 12 {
-            return Err(format!("the order {order} is above 12"));
-        }
-        Ok((name.to_string(), order))
     }
 }
 

@@ -139,9 +139,26 @@ fn run_model(src: &str) -> Result<String, String> {
             Ok(m) => format!("ok {}", m.coordinates.len()),
             Err(e) => {
                 assert_eq!(e.file, "fuzz.toml");
-                // a position, when given, lies inside the text
-                let lines = src.split('\n').count();
-                assert!(e.line <= lines, "line {} of {lines}: {e}", e.line);
+                // line 0 is the whole file and has column 0; any other
+                // position lies inside the text: a line of it, a column of
+                // that line or just past its end (columns count characters)
+                let lines: Vec<&str> = src.split('\n').collect();
+                if e.line == 0 {
+                    assert_eq!(e.column, 0, "whole-file error with a column: {e}");
+                } else {
+                    assert!(
+                        e.line <= lines.len(),
+                        "line {} of {}: {e}",
+                        e.line,
+                        lines.len()
+                    );
+                    let width = lines[e.line - 1].chars().count();
+                    assert!(
+                        e.column >= 1 && e.column <= width + 1,
+                        "column {} of a line of {width} characters: {e}",
+                        e.column
+                    );
+                }
                 format!(
                     "{} {}",
                     e.field.split(['[', '.']).next().unwrap_or(""),
@@ -170,11 +187,15 @@ fn run_expr(src: &str) -> Result<String, String> {
                 parse(&e.to_string()).unwrap_or_else(|err| panic!("{e} does not reparse: {err}"));
             let names: Vec<String> = e.symbols().into_iter().map(|s| s.0).collect();
             let env: HashMap<String, f64> = expr::sample_point(names.iter().cloned(), &names, 5);
-            if let (Ok(a), Ok(b)) = (e.eval(&env), again.eval(&env)) {
-                let same = a == b
-                    || (a.is_nan() && b.is_nan())
-                    || (a - b).abs() <= 1e-9 * a.abs().max(1.0);
-                assert!(same, "'{src}' = {a}, printed '{e}' = {b}");
+            match (e.eval(&env), again.eval(&env)) {
+                (Ok(a), Ok(b)) => {
+                    let same = a == b
+                        || (a.is_nan() && b.is_nan())
+                        || (a - b).abs() <= 1e-9 * a.abs().max(1.0);
+                    assert!(same, "'{src}' = {a}, printed '{e}' = {b}");
+                }
+                (Err(_), Err(_)) => {}
+                (a, b) => panic!("'{src}' gives {a:?}, printed '{e}' gives {b:?}"),
             }
             "ok".to_string()
         }

@@ -69,6 +69,23 @@ fn the_exact_derivative_check_catches_a_wrong_equation() {
         "{exact} vs {right}"
     );
     assert!((exact - wrong).abs() > 1.0);
+    // the library's check on a derived residual whose gravity term has the
+    // wrong sign: it fails, naming the coordinate; on the right one it passes
+    let mut eom = euler_lagrange(&lagrangian(&m));
+    let right = pendula::derive::check::euler_lagrange(&m, &eom);
+    assert_eq!(right.len(), 1);
+    assert!(right[0].passed, "{:?}", right[0]);
+    let gravity = pendula::symbolic::parse("m*g*l*sin(theta)");
+    eom.residuals[0] = eom.residuals[0].clone() - gravity.clone() - gravity;
+    let flipped = pendula::derive::check::euler_lagrange(&m, &eom);
+    assert_eq!(flipped.len(), 1);
+    assert!(
+        !flipped[0].passed,
+        "a flipped sign passed: {:?}",
+        flipped[0]
+    );
+    assert_eq!(flipped[0].what, "Euler–Lagrange: theta");
+    assert!((flipped[0].derived - flipped[0].expected).abs() > 1e-3);
 }
 
 /// A random Lagrangian in two coordinates: a sum of terms
@@ -172,9 +189,21 @@ fn classics_match_their_textbook_accelerations() {
                     .cloned()
                     .chain(m.coordinates.iter().flat_map(|q| [q.clone(), velocity(q)]))
                     .chain([m.time.clone()]);
-                let pt = sample_point(names, &m.parameters, seed);
-                let derived = eval(&acc.exprs[i], &pt).unwrap();
-                let textbook = c.acceleration.expr.eval(&pt).unwrap();
+                let mut pt = sample_point(names, &m.parameters, seed);
+                let (derived, textbook) = match c.form {
+                    pendula::model::CheckForm::Acceleration => (
+                        eval(&acc.exprs[i], &pt).unwrap(),
+                        c.expr.expr.eval(&pt).unwrap(),
+                    ),
+                    // the equation, with every derived acceleration substituted, is 0
+                    pendula::model::CheckForm::Equation => {
+                        for (j, q) in m.coordinates.iter().enumerate() {
+                            let a = eval(&acc.exprs[j], &pt).unwrap();
+                            pt.insert(pendula::symbolic::names::acceleration(q), a);
+                        }
+                        (c.expr.expr.eval(&pt).unwrap(), 0.0)
+                    }
+                };
                 assert!(
                     (derived - textbook).abs() < 1e-10 * (1.0 + textbook.abs()),
                     "{} {}: derived {derived}, textbook {textbook}",
@@ -229,7 +258,7 @@ fn symbolica_atoms_evaluate_like_the_model_expressions() {
                     .map(|l| l.expr.clone()),
             );
         }
-        exprs.extend(m.checks.iter().map(|c| c.acceleration.expr.clone()));
+        exprs.extend(m.checks.iter().map(|c| c.expr.expr.clone()));
     }
     for e in &exprs {
         let names = e.symbols().into_iter().map(|s| s.0);

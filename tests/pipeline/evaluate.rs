@@ -47,13 +47,19 @@ fn close(f: &Formulas, got: &[f64], env: &HashMap<String, f64>, rtol: f64, what:
 #[test]
 fn evaluators_match_direct_substitution_for_every_model() {
     let mut checked = 0;
+    let mut solutions = 0;
     for m in models() {
         for v in m.variant_names() {
             let d = derive(&m, &v, BUNDLED_ORDER).unwrap();
             let rhs = first_order(&d, d.rhs_truncation());
             let mut sets = vec![rhs.clone(), jacobian(&rhs)];
-            if let Ok(sol) = solve(&d.series, &d.quasilinear) {
+            // the solution `pendula solve` gives (a Hill operator through the
+            // model's [solve] parametric, at the lower order of its tests)
+            let low = derive(&m, &v, crate::test_order(&m)).unwrap();
+            let d_sol = if m.parametric.is_some() { &low } else { &d };
+            if let Some(sol) = crate::solution_of(d_sol) {
                 sets.push(solution(&sol, &rhs.params));
+                solutions += 1;
             }
             for f in &sets {
                 for backend in [Backend::Interpreted, Backend::Jit] {
@@ -69,6 +75,26 @@ fn evaluators_match_direct_substitution_for_every_model() {
             }
         }
     }
+    // and a Hill operator by harmonic balance (numeric coefficients)
+    let (d, sol) = crate::model2_by_harmonic_balance(1);
+    let f = solution(&sol, &d.scaled.parameters);
+    for backend in [Backend::Interpreted, Backend::Jit] {
+        let mut ev = Evaluator::new(&f, &HashMap::new(), backend).unwrap();
+        let mut out = vec![0.0; ev.outputs()];
+        for seed in 0..4 {
+            let (t, state, params, env) = point(&f, seed);
+            ev.call(t, &state, &params, &mut out);
+            close(
+                &f,
+                &out,
+                &env,
+                1e-11,
+                &format!("model 2 harmonic balance {backend:?}"),
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(solutions, 10, "every solution pendula solve gives");
     assert!(checked > 100, "{checked}");
 }
 

@@ -11,28 +11,127 @@ fn trig_value(t: &pendula::solve::fourier::Trig, tau: f64, env: &HashMap<String,
     pendula::solve::fourier::eval_harmonics(&t.numeric(env).unwrap(), tau)
 }
 
+/// What the hierarchy of each bundled model and variant gives.
+enum Expect {
+    /// A periodic solution with constant-coefficient operators (damped ones
+    /// with cos and sin together): its residual vanishes exactly.
+    Solves,
+    /// A Hill operator: certified as a series in a parameter in parametric.rs.
+    Parametric,
+    /// Refused, with this error.
+    Refused(&'static str),
+}
+
+/// Every bundled model and variant, and what its hierarchy gives.
+const HIERARCHIES: &[(&str, &str, Expect)] = &[
+    ("coupled_oscillators", "exact", Expect::Solves),
+    ("damped_driven_pendulum", "exact", Expect::Solves),
+    ("damped_duffing", "exact", Expect::Solves),
+    ("double_pendulum", "exact", Expect::Solves),
+    // its O(1) term q(lam - lam/(1 + x)^2) is not polynomial in x
+    (
+        "elastic_pendulum",
+        "exact",
+        Expect::Refused("not a polynomial"),
+    ),
+    (
+        "elliptic_pendulum",
+        "b_over_ell",
+        Expect::Refused("starts at order -2"),
+    ),
+    ("elliptic_pendulum", "exact", Expect::Solves),
+    ("elliptic_pendulum", "paper", Expect::Solves),
+    ("kapitza_pendulum", "exact", Expect::Parametric),
+    ("simple_pendulum", "exact", Expect::Solves),
+    ("spring_body_ellipse", "exact", Expect::Parametric),
+    (
+        "spring_body_ellipse",
+        "h_over_d",
+        Expect::Refused("starts at order -1"),
+    ),
+    ("spring_pendulum_xy", "exact", Expect::Solves),
+];
+
+/// The residual certificate of every bundled model and variant whose
+/// hierarchy solves with constant-coefficient operators, damped ones
+/// included: [μ⁻ᵏ](q'' − Σ μ⁻ᵐ aₘ(q, q', τ)) vanishes identically through
+/// order 3 (order 2 for three coordinates). The table above must name every
+/// bundled variant, so a new model is certified or said not to be.
 #[test]
 fn the_solution_satisfies_the_expanded_equations_exactly_through_its_order() {
-    for (model, variant, order) in [
-        ("elliptic_pendulum", "exact", 5),
-        ("elliptic_pendulum", "paper", 4),
-        ("simple_pendulum", "exact", 3),
-        ("double_pendulum", "exact", 2),
-    ] {
-        let m = crate::model(model);
-        let d = derive(&m, variant, order).unwrap();
-        let sol = solve(&d.series, &d.quasilinear).unwrap();
-        for (i, r) in residual(&sol, &d.series).unwrap().iter().enumerate() {
-            for (k, t) in r.iter().enumerate() {
-                assert!(
-                    t.is_zero(),
-                    "{model}/{variant}: residual of {} at order {k}: {:?}",
-                    sol.coordinates[i],
-                    t.terms
-                );
+    let mut listed = 0;
+    let mut certified = 0;
+    for m in crate::models() {
+        let variants: Vec<String> = std::iter::once(m.default_variant.clone())
+            .chain(m.variants.keys().cloned())
+            .collect();
+        for variant in variants {
+            let (_, _, expect) = HIERARCHIES
+                .iter()
+                .find(|(name, v, _)| *name == m.name && *v == variant)
+                .unwrap_or_else(|| panic!("{}/{variant} is not in HIERARCHIES", m.name));
+            listed += 1;
+            let order = if m.coordinates.len() > 2 { 2 } else { 3 };
+            let d = derive(&m, &variant, order).unwrap();
+            let sol = solve(&d.series, &d.quasilinear);
+            match (expect, sol) {
+                (Expect::Solves, Ok(sol)) => {
+                    assert_eq!(sol.order, order, "{}/{variant}", m.name);
+                    let r = residual(&sol, &d.series).unwrap();
+                    assert_eq!(r.len(), m.coordinates.len());
+                    for (i, rows) in r.iter().enumerate() {
+                        assert_eq!(rows.len(), order as usize + 1);
+                        for (k, t) in rows.iter().enumerate() {
+                            assert!(
+                                t.is_zero(),
+                                "{}/{variant}: residual of {} at order {k}: {:?}",
+                                m.name,
+                                sol.coordinates[i],
+                                t.terms
+                            );
+                        }
+                    }
+                    certified += 1;
+                }
+                (Expect::Parametric, Err(PerturbationError::TimeDependentOperator { .. })) => {}
+                (Expect::Refused(why), Err(e)) => {
+                    assert!(e.to_string().contains(why), "{}/{variant}: {e}", m.name)
+                }
+                (_, Ok(_)) => panic!("{}/{variant} solved, against the table", m.name),
+                (_, Err(e)) => panic!("{}/{variant}: {e}", m.name),
             }
         }
     }
+    assert_eq!(
+        listed,
+        HIERARCHIES.len(),
+        "a variant in the table is not bundled"
+    );
+    let solving = HIERARCHIES
+        .iter()
+        .filter(|e| matches!(e.2, Expect::Solves))
+        .count();
+    assert_eq!((certified, solving), (8, 8));
+}
+
+/// The damped harmonic solve (cos and sin of a harmonic together) leaves a
+/// residual when one of its coefficients is wrong: the certificate above is
+/// not blind to the velocity terms.
+#[test]
+fn a_wrong_damped_coefficient_leaves_a_residual() {
+    let m = crate::model("damped_duffing");
+    let d = derive(&m, "exact", 2).unwrap();
+    let mut sol = solve(&d.series, &d.quasilinear).unwrap();
+    assert!(
+        residual(&sol, &d.series).unwrap()[0]
+            .iter()
+            .all(|t| t.is_zero())
+    );
+    // the sin tau coefficient of X_0 is delta*f/(...): flip its sign
+    let c = sol.orders[0][0].terms[&(1, Kind::Sin)].clone();
+    sol.orders[0][0].add_term(1, Kind::Sin, -c.clone() - c);
+    let r = residual(&sol, &d.series).unwrap();
+    assert!(!r[0][0].is_zero());
 }
 
 #[test]
@@ -134,6 +233,7 @@ fn eq8_is_the_paper_variant_with_a_minus_between_the_order_3_fractions() {
         &solve(&d.series, &d.quasilinear).unwrap(),
         "exact",
     );
+    assert_eq!(exact.len(), 2, "both printed solutions compared");
     assert!(
         exact
             .iter()
@@ -343,264 +443,12 @@ fn floquet_verdicts_agree_with_long_integrations_of_a_perturbed_orbit() {
                 "{re:?}"
             );
         }
-        // the same question by brute force: 20 periods from a perturbed initial state
-        // brute force on the tree-walked exact acceleration (independent of the module)
-        let accel = d.scaled.accelerations[0].clone();
-        let mut env = params.clone();
-        let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
-            env.insert("tau".into(), t);
-            env.insert("phi".into(), y[0]);
-            env.insert("phi_t".into(), y[1]);
-            dy[0] = y[1];
-            dy[1] = eval(&accel, &env).unwrap();
-        };
-        let y0 = orbit.initial.clone();
-        let mut yp = y0.clone();
-        yp[0] += 1e-8;
-        let a = pendula::numeric::integrate::rk4(
-            &mut rhs,
-            0.0,
-            &y0,
-            20.0 * std::f64::consts::TAU,
-            20_000,
-            |_, _| {},
-        )
-        .unwrap();
-        let b = pendula::numeric::integrate::rk4(
-            &mut rhs,
-            0.0,
-            &yp,
-            20.0 * std::f64::consts::TAU,
-            20_000,
-            |_, _| {},
-        )
-        .unwrap();
-        let growth = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt() / 1e-8;
-        if expect_stable {
-            assert!(
-                growth < 50.0,
-                "Omega = {omega}: perturbation grew by {growth}"
-            );
-        } else {
-            // over 20 periods a perturbation grows like |λ|²⁰ of the largest multiplier
-            let rate = growth.ln() / 20.0;
-            assert!(
-                (rate - orbit.largest().ln()).abs() < 0.15,
-                "Omega = {omega}: perturbation grew by {growth}, |λ|^20 = {}",
-                orbit.largest().powi(20)
-            );
-        }
-    }
-}
-
-/// Model 2's parameters of these tests (h = G = 1, ω_n = 3.2, γ = 0.5, σ = 2.3).
-fn model2_params(a: f64, b: f64, mu: f64) -> HashMap<String, f64> {
-    [
-        ("a", a),
-        ("b", b),
-        ("h", 1.0),
-        ("G", 1.0),
-        ("omega_n", 3.2),
-        ("gamma", 0.5),
-        ("sigma", 2.3),
-        ("mu", mu),
-    ]
-    .iter()
-    .map(|(k, v)| (k.to_string(), *v))
-    .collect()
-}
-
-/// The largest gap, over the state components `which`, between the series'
-/// initial state and that of the 2π-periodic orbit of the exact equations
-/// found by shooting from it.
-fn shooting_gap(
-    d: &pendula::Derivation,
-    sol: &pendula::PeriodicSolution,
-    params: &HashMap<String, f64>,
-    which: &[usize],
-) -> f64 {
-    let guess = sol.state_at(0.0, params).unwrap();
-    let mut sys = pendula::compile::system::system_for(d, None, params).unwrap();
-    let (y0, _) =
-        pendula::numeric::floquet::periodic_orbit(sys.as_mut(), std::f64::consts::TAU, &guess)
-            .unwrap();
-    which
-        .iter()
-        .map(|&i| (y0[i] - guess[i]).abs())
-        .fold(0.0, f64::max)
-}
-
-/// Model 2 (rigid body on a spring): block by block. β and Θ have constant
-/// coefficients; Φ meets β₀(τ) in its O(1) operator (a Hill equation), solved
-/// as a series in b; Θ, without restoring term, gains a constant fixed by the
-/// zero mean of the next order. The residual certificate: the β and Θ rows
-/// vanish exactly, the Φ rows like b³ (the series in b is cut after b²).
-#[test]
-fn model2_is_solved_block_by_block_with_its_hill_operator_as_a_series_in_b() {
-    use pendula::solve::{Method, SolveOptions, solve_below_top};
-    let m = crate::model("spring_body_ellipse");
-    let d = derive(&m, "exact", 2).unwrap();
-    let options = SolveOptions {
-        parametric: Some(("b".into(), 2)),
-        ..Default::default()
-    };
-    let sol = solve_below_top(&d.series, &d.quasilinear, &options).unwrap();
-    assert_eq!(sol.order, 1);
-    let series = Method::ParametricSeries {
-        parameter: "b".into(),
-        order: 2,
-    };
-    assert_eq!(
-        sol.methods,
-        vec![
-            vec![Method::Harmonic; 2],
-            vec![Method::Harmonic; 2],
-            vec![series.clone(), series]
-        ]
-    );
-    assert!(sol.notes.is_empty(), "{:?}", sol.notes);
-    // without a parameter the Hill operator is an error naming it
-    let err = pendula::solve::solve(&d.series, &d.quasilinear).unwrap_err();
-    assert!(
-        matches!(&err, PerturbationError::TimeDependentOperator { coordinate, .. } if coordinate == "Phi"),
-        "{err}"
-    );
-    let r = residual(&sol, &d.series).unwrap();
-    for (i, q) in sol.coordinates.iter().enumerate() {
-        for (k, t) in r[i].iter().enumerate() {
-            if q != "Phi" {
-                assert!(t.is_zero(), "{q} order {k}: residual {t:?}");
-                continue;
-            }
-            // Φ: every coefficient falls like b³
-            for c in t.terms.values() {
-                let at = |b: f64| eval(c, &model2_params(0.1, b, 1.0)).unwrap();
-                let (r1, r2) = (at(0.02), at(0.01));
-                assert!(
-                    r1.abs() < 1e-4 && (r1 / r2).log2() > 2.6,
-                    "Phi order {k}: residual {r1:e} at b = 0.02, {r2:e} at 0.01"
-                );
-            }
-        }
-    }
-    // against the periodic orbit of the exact equations (shooting from the
-    // series): the gap in the initial state falls like μ⁻² for N = 1
-    let mus = [10.0, 20.0, 40.0];
-    let gaps: Vec<f64> = mus
-        .iter()
-        .map(|&mu| shooting_gap(&d, &sol, &model2_params(0.1, 0.02, mu), &[0, 1, 2, 3, 4, 5]))
-        .collect();
-    eprintln!("model 2 shooting gaps at mu = {mus:?}: {gaps:?}");
-    for w in gaps.windows(2) {
-        let slope = (w[0] / w[1]).log2();
-        assert!(slope > 1.6, "gaps {gaps:?}: slope {slope:.2} below 2");
-    }
-}
-
-/// The Kapitza pendulum's leading operator is a Mathieu operator; with the
-/// drive's amplitude as the parameter the hierarchy goes through (and the
-/// hanging state is the periodic solution).
-#[test]
-fn kapitza_goes_through_the_parametric_path() {
-    use pendula::solve::{Method, SolveOptions, solve_with};
-    let m = crate::model("kapitza_pendulum");
-    let d = derive(&m, "exact", 2).unwrap();
-    assert!(solve(&d.series, &d.quasilinear).is_err());
-    let sol = solve_with(
-        &d.series,
-        &d.quasilinear,
-        &SolveOptions {
-            parametric: Some(("alpha".into(), 2)),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    assert!(matches!(sol.methods[0][0], Method::ParametricSeries { .. }));
-    assert!(
-        residual(&sol, &d.series).unwrap()[0]
-            .iter()
-            .all(|t| t.is_zero())
-    );
-}
-
-/// The closed form of model 2 cut after b^K, against the periodic orbit of
-/// the exact equations at a large μ (where the error in 1/μ is far below the
-/// error in b): the gap falls like b^(K+1).
-#[test]
-fn model2_closed_form_error_falls_like_b_to_the_order_plus_one() {
-    use pendula::solve::{SolveOptions, solve_below_top};
-    let m = crate::model("spring_body_ellipse");
-    let d = derive(&m, "exact", 2).unwrap();
-    let mu = 400.0;
-    for k in [0u32, 1] {
-        let sol = solve_below_top(
-            &d.series,
-            &d.quasilinear,
-            &SolveOptions {
-                parametric: Some(("b".into(), k)),
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        let bs = [0.2, 0.1];
-        // Φ and Φ' carry the error in b (β and Θ are exact in b)
-        let gaps: Vec<f64> = bs
-            .iter()
-            .map(|&b| shooting_gap(&d, &sol, &model2_params(0.1, b, mu), &[2, 5]))
-            .collect();
-        let slope = (gaps[0] / gaps[1]).log2();
-        eprintln!("K = {k}: gaps {gaps:?} at b = {bs:?}, slope {slope:.2}");
-        assert!(
-            slope > k as f64 + 0.6,
-            "K = {k}: gaps {gaps:?}: slope {slope:.2} below {}",
-            k + 1
+        // the same question by a long integration of a perturbed orbit
+        crate::confirm_verdict(
+            sys.as_mut(),
+            std::f64::consts::TAU,
+            &orbit,
+            &format!("Omega = {omega}"),
         );
-    }
-}
-
-/// Harmonic balance (Hill's method) at numeric parameter values: the Hill
-/// block of model 2 solved on the equations with the values substituted; its
-/// error estimate is tiny, and the series through μ⁻¹ meets the periodic
-/// orbit of the exact equations found by shooting with a gap falling like μ⁻².
-#[test]
-fn model2_by_harmonic_balance_matches_shooting() {
-    use pendula::solve::{Method, SolveOptions, solve_below_top};
-    let m = crate::model("spring_body_ellipse");
-    let values: Vec<(String, symbolica::atom::Atom)> = [
-        ("a", "1/10"),
-        ("b", "1/10"),
-        ("h", "1"),
-        ("G", "1"),
-        ("omega_n", "16/5"),
-        ("gamma", "1/2"),
-        ("sigma", "23/10"),
-    ]
-    .iter()
-    .map(|(k, v)| (k.to_string(), pendula::symbolic::parse(v)))
-    .collect();
-    let d = derive(&m, "exact", 2).unwrap().at_values(&values);
-    let options = SolveOptions {
-        harmonic_balance: Some(12),
-        ..Default::default()
-    };
-    let sol = solve_below_top(&d.series, &d.quasilinear, &options).unwrap();
-    for k in 0..2 {
-        match &sol.methods[2][k] {
-            Method::HarmonicBalance { harmonics, change } => {
-                assert_eq!(*harmonics, 12);
-                assert!(*change < 1e-12, "{change}");
-            }
-            other => panic!("Phi order {k}: {other:?}"),
-        }
-    }
-    let mus = [10.0, 20.0, 40.0];
-    let gaps: Vec<f64> = mus
-        .iter()
-        .map(|&mu| shooting_gap(&d, &sol, &model2_params(0.1, 0.1, mu), &[0, 1, 2, 3, 4, 5]))
-        .collect();
-    eprintln!("harmonic balance: shooting gaps at mu = {mus:?}: {gaps:?}");
-    for w in gaps.windows(2) {
-        let slope = (w[0] / w[1]).log2();
-        assert!(slope > 1.6, "gaps {gaps:?}: slope {slope:.2} below 2");
     }
 }

@@ -6,7 +6,6 @@
 use pendula::derive::{Derivation, derive};
 use pendula::expr::{Expr, parse, sample_point};
 use pendula::report::{Format, render};
-use pendula::solve::solve;
 use pendula::symbolic::{eval, magnitude, symbols};
 use std::collections::{BTreeSet, HashMap};
 use symbolica::atom::Atom;
@@ -99,9 +98,14 @@ fn derivation_documents(d: &Derivation) -> usize {
 }
 
 fn solution_documents(d: &Derivation) -> usize {
-    let Ok(sol) = solve(&d.series, &d.quasilinear) else {
-        return 0;
-    };
+    match crate::solution_of(d) {
+        Some(sol) => solution_document(d, &sol),
+        None => 0,
+    }
+}
+
+fn solution_document(d: &Derivation, sol: &pendula::PeriodicSolution) -> usize {
+    let sol = sol.clone();
     let what = format!("{}.{} solution", d.model.name, d.variant);
     let mut n = 0;
     let json = serde_json::to_value(pendula::report::solution::json(
@@ -142,18 +146,39 @@ fn solution_documents(d: &Derivation) -> usize {
 #[test]
 fn every_printed_expression_reads_back_to_its_value() {
     let (mut derived, mut solved) = (0, 0);
+    let mut with_solution = Vec::new();
     for m in crate::models() {
         for v in m.variant_names() {
             let d = derive(&m, &v, crate::test_order(&m)).unwrap();
             derived += derivation_documents(&d);
-            solved += solution_documents(&d);
+            let n = solution_documents(&d);
+            if n > 0 {
+                with_solution.push(format!("{}.{v}", m.name));
+            }
+            solved += n;
         }
     }
-    // every bundled model took part (spring_pendulum_xy prints square roots)
+    // a Hill operator solved by harmonic balance: numbers as exact rationals
+    let (d, sol) = crate::model2_by_harmonic_balance(1);
+    let hb = solution_document(&d, &sol);
+    assert!(hb > 10, "{hb}");
+    // every bundled model took part (spring_pendulum_xy prints square roots),
+    // and every solution `pendula solve` gives, the parametric ones included
     assert!(
         derived >= 150 && solved >= 50,
         "{derived} / {solved} expressions"
     );
+    for name in [
+        "kapitza_pendulum.exact",
+        "spring_body_ellipse.exact",
+        "damped_duffing.exact",
+    ] {
+        assert!(
+            with_solution.iter().any(|s| s == name),
+            "{name}: {with_solution:?}"
+        );
+    }
+    assert_eq!(with_solution.len(), 10, "{with_solution:?}");
 }
 
 #[test]

@@ -3,27 +3,10 @@
 //! the drawing of the motion against the model's geometry.
 
 use pendula::compile::system::Native;
-use pendula::numeric::floquet::{floquet, perturbed_deviation};
+use pendula::numeric::floquet::floquet;
 use pendula::paper::model2::{ClosedForm, ORDER, PARAMETRIC, exact_module, load_cases, run_case};
 use std::collections::HashMap;
 use std::f64::consts::TAU;
-
-/// Model 2's scaled parameters: h = G = 1, omega_n = 3.2, gamma = 0.5 and these.
-fn params(a: f64, b: f64, sigma: f64, mu: f64) -> HashMap<String, f64> {
-    [
-        ("a", a),
-        ("b", b),
-        ("h", 1.0),
-        ("G", 1.0),
-        ("omega_n", 3.2),
-        ("gamma", 0.5),
-        ("sigma", sigma),
-        ("mu", mu),
-    ]
-    .iter()
-    .map(|(k, v)| (k.to_string(), *v))
-    .collect()
-}
 
 #[test]
 fn model2_cases_verdicts_hold_over_long_integrations() {
@@ -34,20 +17,28 @@ fn model2_cases_verdicts_hold_over_long_integrations() {
     assert_eq!(cases.list.len(), 4, "cases (i)-(iv)");
     let mut cf = ClosedForm::new(&m, ORDER, PARAMETRIC).unwrap();
     let exact = exact_module(&m).unwrap();
-    let mu = 20.0;
-    for case in &cases.list {
+    assert_eq!(
+        cases.mu,
+        [2500.0, 20.0],
+        "the values of mu the cases are run at"
+    );
+    for (mu, case) in cases
+        .mu
+        .iter()
+        .flat_map(|mu| cases.list.iter().map(move |c| (*mu, c)))
+    {
         let run = run_case(&mut cf, exact, case, mu, "mu").unwrap();
-        // the orbit continues from the series: close to it (the series' error
-        // at mu = 20, b <= 0.2 is below 1e-2)
+        // the orbit continues from the series: close to it (at mu = 20 the
+        // series' error in 1/mu, at mu = 2500 its cut after b^2, are below 1e-2)
         assert!(
             run.gap.iter().all(|g| *g < 1e-2),
-            "case {}: {:?}",
+            "case {}, mu = {mu}: {:?}",
             case.name,
             run.gap
         );
         assert!(
             run.floquet.stable(1e-6),
-            "case {}: {:?}",
+            "case {}, mu = {mu}: {:?}",
             case.name,
             run.floquet.multipliers
         );
@@ -63,15 +54,22 @@ fn model2_cases_verdicts_hold_over_long_integrations() {
             compiled: exact,
             params: exact.param_vector(&params).unwrap(),
         };
-        let eps = 1e-8;
-        let dev = perturbed_deviation(&mut sys, TAU, &run.floquet.initial, eps, 200).unwrap();
-        let worst = dev.iter().fold(0.0f64, |a, b| a.max(*b));
-        assert!(worst < 1e3 * eps, "case {}: deviation {worst:e}", case.name);
+        crate::confirm_verdict(
+            &mut sys,
+            TAU,
+            &run.floquet,
+            &format!("case {}, mu = {mu}", case.name),
+        );
         if case.values["a"] == 0.0 {
             // case (iv): the body hangs straight, Theta = Phi = 0
             for p in run.series.iter().chain(&run.orbit).chain(&run.rk4) {
                 for k in [1, 2, 4, 5] {
-                    assert!(p.1[k].abs() < 1e-12, "case {}: {:?}", case.name, p.1);
+                    assert!(
+                        p.1[k].abs() < 1e-12,
+                        "case {}, mu = {mu}: {:?}",
+                        case.name,
+                        p.1
+                    );
                 }
             }
         } else {
@@ -85,7 +83,7 @@ fn model2_orbit_in_the_principal_tongue_is_unstable_and_a_perturbation_grows_lik
     let m = crate::model("spring_body_ellipse");
     let mut cf = ClosedForm::new(&m, ORDER, PARAMETRIC).unwrap();
     let exact = exact_module(&m).unwrap();
-    let p = params(0.1, 0.3, 0.6, 20.0);
+    let p = crate::model2_params(0.1, 0.3, 0.6, 20.0);
     let guess = cf.state(0.0, &p).unwrap();
     let mut sys = Native {
         compiled: exact,
@@ -101,16 +99,13 @@ fn model2_orbit_in_the_principal_tongue_is_unstable_and_a_perturbation_grows_lik
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
     assert!(d < 0.05, "the orbit continues from the series: {d}");
-    let dev = perturbed_deviation(&mut sys, TAU, &orbit.initial, 1e-12, 80).unwrap();
-    let rate = (dev[79] / dev[59]).powf(1.0 / 20.0);
-    assert!((rate / lambda - 1.0).abs() < 0.02, "{rate} vs {lambda}");
-    assert!(dev[79] > 1e4 * dev[0], "{dev:?}");
+    crate::confirm_verdict(&mut sys, TAU, &orbit, "sigma = 0.6, b = 0.3");
 }
 
 #[test]
 fn motion_drawing_of_model2_keeps_the_spring_and_arm_lengths() {
     let m = crate::model("spring_body_ellipse");
-    let scaled = params(0.2, 0.1, 2.3, 20.0);
+    let scaled = crate::model2_params(0.2, 0.1, 2.3, 20.0);
     let phys = pendula::paper::motion::physical_values(&m, &scaled, &[("omega", 1.0), ("M", 1.0)])
         .unwrap();
     assert!((phys["d"] - 20.0).abs() < 1e-12, "d = mu h");
@@ -146,7 +141,7 @@ fn model2_newton_from_rest_and_from_the_series_at_mu_10() {
     let m = crate::model("spring_body_ellipse");
     let mut cf = ClosedForm::new(&m, ORDER, PARAMETRIC).unwrap();
     let exact = exact_module(&m).unwrap();
-    let p = params(0.1, 0.1, 2.3, 10.0);
+    let p = crate::model2_params(0.1, 0.1, 2.3, 10.0);
     let guess = cf.state(0.0, &p).unwrap();
     let mut sys = Native {
         compiled: exact,

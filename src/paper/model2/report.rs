@@ -52,7 +52,6 @@ pub(in crate::paper) fn section(
     m: &Model,
     cases: &Cases,
 ) -> Result<Section, PaperError> {
-    let started = std::time::Instant::now();
     let mut cf = ClosedForm::new(m, ORDER, PARAMETRIC)?;
     let v = &m.default_variant;
     let stem = format!("solutions/{}.{v}.{}{}", m.name, PARAMETRIC.0, PARAMETRIC.1);
@@ -74,12 +73,11 @@ pub(in crate::paper) fn section(
     let state: Vec<String> = exact.state.iter().map(|s| s.to_string()).collect();
     let state: Vec<&str> = state.iter().map(|s| s.as_str()).collect();
     let mut text = format!(
-        "### Model 2: periodic solution\n\nThe closed form through {mu_name}^-{ORDER}, with Φ's Hill operator (it meets β₀(τ), which holds b sin τ) as a series in {} through {}^{} ([txt]({stem}.txt) [tex]({stem}.tex) [json]({stem}.json)); {} resonant denominators named. Computed in {:.1} s.\n\n",
+        "### Model 2: periodic solution\n\nThe closed form through {mu_name}^-{ORDER}, with Φ's Hill operator (it meets β₀(τ), which holds b sin τ) as a series in {} through {}^{} ([txt]({stem}.txt) [tex]({stem}.tex) [json]({stem}.json)); {} resonant denominators named.\n\n",
         PARAMETRIC.0,
         PARAMETRIC.0,
         PARAMETRIC.1,
         sol.resonances.len(),
-        started.elapsed().as_secs_f64()
     );
     text += &format!(
         "### Model 2: the four cases of section 4.2\n\nThe paper gives the shape of each ellipse and μ = 2500 only; the other values are chosen here and recorded in `{}`: {} (lengths in units of h). Each case is computed at μ = {}. Curves: the closed-form series (line), RK4 on the exact equations from the series' state at τ = 0 ({} steps per period, the paper's check; dots), and the 2π-periodic orbit of the exact equations found by shooting from the series (DOP853; dashed). The verdict is that of the orbit's Floquet multipliers, confirmed by integrating the orbit moved by 1e-8 in every component over {LONG} periods.\n\n| case | shape | μ | series − orbit: β, Θ, Φ | RK4 − orbit: β, Θ, Φ | max \\|Θ\\|, \\|Φ\\| on the orbit | \\|λ\\|max | verdict | deviation after {LONG} periods / 1e-8 |\n|---|---|---|---|---|---|---|---|---|\n",
