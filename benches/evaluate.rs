@@ -58,6 +58,40 @@ fn group(
     g.finish();
 }
 
+/// The portable form (tapes compiled from the formulas' text, the route of
+/// `pendula chart` for a model without a generated module) side by side with
+/// the generated module: right-hand side and Jacobian.
+fn portable_group(
+    c: &mut Criterion,
+    name: &str,
+    d: &pendula::Derivation,
+    y: &[f64],
+    p: &[f64],
+    generated: (Native, Native),
+) {
+    use pendula::System;
+    let compiled = pendula::compile::portable::PortableModel::new(d, None, None)
+        .compile()
+        .unwrap();
+    let mut sys = compiled.system(p);
+    let n = y.len();
+    let mut out = vec![0.0; n * n];
+    let mut g = c.benchmark_group(name);
+    g.bench_function("rhs_generated", |b| {
+        b.iter(|| generated.0(black_box(0.3), black_box(y), black_box(p), &mut out[..n]))
+    });
+    g.bench_function("rhs_portable", |b| {
+        b.iter(|| sys.rhs(black_box(0.3), black_box(y), &mut out[..n]))
+    });
+    g.bench_function("jacobian_generated", |b| {
+        b.iter(|| generated.1(black_box(0.3), black_box(y), black_box(p), &mut out))
+    });
+    g.bench_function("jacobian_portable", |b| {
+        b.iter(|| sys.jacobian(black_box(0.3), black_box(y), &mut out))
+    });
+    g.finish();
+}
+
 fn bench(c: &mut Criterion) {
     let m1 = model("elliptic_pendulum");
     let d1 = derive(&m1, "paper", 3).unwrap();
@@ -81,6 +115,29 @@ fn bench(c: &mut Criterion) {
         &[0.3, 0.5, 1.1, 2.0, 1.7, 0.4, 1.3, 6.0],
         generated::spring_body_ellipse_exact::rhs,
         Some(hand_written::model2_exact_rhs),
+    );
+    let d1x = derive(&m1, "exact", 3).unwrap();
+    portable_group(
+        c,
+        "portable_model1_exact",
+        &d1x,
+        &[0.3, -0.2],
+        &p1,
+        (
+            generated::elliptic_pendulum_exact::rhs,
+            generated::elliptic_pendulum_exact::jacobian,
+        ),
+    );
+    portable_group(
+        c,
+        "portable_model2_exact",
+        &d2,
+        &[0.1, 0.3, -0.2, 0.05, -0.1, 0.2],
+        &[0.3, 0.5, 1.1, 2.0, 1.7, 0.4, 1.3, 6.0],
+        (
+            generated::spring_body_ellipse_exact::rhs,
+            generated::spring_body_ellipse_exact::jacobian,
+        ),
     );
     let s1 = solve(&d1.series, &d1.quasilinear).unwrap();
     let sf = solution(&s1, &d1.scaled.parameters);

@@ -660,6 +660,7 @@ fn derive_json_follows_the_schema() {
         "--format",
         "json",
     ]);
+    assert_documented("derive --format json", &v);
     assert_eq!(v["model"], "elliptic_pendulum");
     assert_eq!(v["time"], "tau");
     assert_eq!(v["large_parameter"], "mu");
@@ -893,6 +894,118 @@ fn exported_rust_solution_compiles_alone_and_matches_the_evaluated_coefficients(
     }
 }
 
+/// The documented shape of a command's JSON document: the `shape` column of
+/// its row in derivations/README.md's table of documents, as the ordered
+/// keys of each object level by path (`accelerations[].series[]`).
+fn documented_keys(command: &str) -> std::collections::BTreeMap<String, Vec<String>> {
+    let guide = std::fs::read_to_string(root().join("derivations/README.md")).unwrap();
+    let row = guide
+        .lines()
+        .find(|l| l.starts_with(&format!("| `{command}` |")))
+        .unwrap_or_else(|| panic!("no documented row for `{command}`"));
+    let column = row.split(" | ").nth(2).expect("a shape column");
+    let shape = column.split('`').nth(1).expect("the shape in backticks");
+    let mut out: std::collections::BTreeMap<String, Vec<String>> = Default::default();
+    let join = |base: &str, k: &str| {
+        if base.is_empty() {
+            k.to_string()
+        } else {
+            format!("{base}.{k}")
+        }
+    };
+    // open containers: ('{' or '[', path of what they hold)
+    let mut open: Vec<(char, String)> = Vec::new();
+    let mut pending: Option<String> = None;
+    let object = |open: &[(char, String)]| {
+        open.iter()
+            .rev()
+            .find(|c| c.0 == '{')
+            .map(|c| c.1.clone())
+            .unwrap_or_default()
+    };
+    let mut chars = shape.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' => {
+                let key: String = chars.by_ref().take_while(|c| *c != '"').collect();
+                out.entry(object(&open)).or_default().push(key.clone());
+                pending = Some(key);
+            }
+            '[' => {
+                let base = object(&open);
+                let path = match pending.take() {
+                    Some(k) => format!("{}[]", join(&base, &k)),
+                    None => format!("{base}[]"),
+                };
+                open.push(('[', path));
+            }
+            '{' => {
+                let path = match (open.last(), pending.take()) {
+                    (Some(('[', p)), _) => p.clone(),
+                    (_, Some(k)) => join(&object(&open), &k),
+                    _ => String::new(),
+                };
+                open.push(('{', path));
+            }
+            '}' | ']' => {
+                open.pop();
+            }
+            ',' => pending = None,
+            _ => {}
+        }
+    }
+    out
+}
+
+/// The ordered keys of each object level of a JSON value, by path (the
+/// first object seen at a path; every other must have the same keys).
+fn actual_keys(v: &serde_json::Value) -> std::collections::BTreeMap<String, Vec<String>> {
+    fn walk(
+        v: &serde_json::Value,
+        path: &str,
+        out: &mut std::collections::BTreeMap<String, Vec<String>>,
+    ) {
+        match v {
+            serde_json::Value::Object(m) => {
+                let keys: Vec<String> = m.keys().cloned().collect();
+                let seen = out.entry(path.to_string()).or_insert_with(|| keys.clone());
+                assert_eq!(*seen, keys, "two objects at {path} differ in their keys");
+                for (k, child) in m {
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    walk(child, &p, out);
+                }
+            }
+            serde_json::Value::Array(a) => {
+                for e in a {
+                    walk(e, &format!("{path}[]"), out);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut out = Default::default();
+    walk(v, "", &mut out);
+    out
+}
+
+/// A document's keys, every object level in order, are the documented ones.
+fn assert_documented(command: &str, v: &serde_json::Value) {
+    let want = documented_keys(command);
+    assert!(
+        want.contains_key("") || want.contains_key("[]"),
+        "{command}: {want:?}"
+    );
+    assert_eq!(
+        actual_keys(v),
+        want,
+        "{command}: keys against derivations/README.md"
+    );
+}
+
 #[test]
 fn tables_json_has_the_documented_fields() {
     let tmp = tempfile::tempdir().unwrap();
@@ -911,21 +1024,9 @@ fn tables_json_has_the_documented_fields() {
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let rows = v.as_array().unwrap();
     assert_eq!(rows.len(), 2);
-    for key in [
-        "table",
-        "Omega",
-        "nu",
-        "mu",
-        "analytic",
-        "numeric",
-        "paper_analytic",
-        "paper_numeric",
-        "rk4",
-        "analytic_difference",
-        "numeric_difference",
-    ] {
-        assert!(rows.iter().all(|r| !r[key].is_null()), "missing {key}");
-    }
+    // every key documented, in the documented order, none more
+    assert_documented("tables --format json", &v);
+    assert_eq!(actual_keys(&v)["[]"].len(), 16);
     for r in rows {
         let d = r["paper_numeric"].as_f64().unwrap() - r["numeric"].as_f64().unwrap();
         assert!((r["numeric_difference"].as_f64().unwrap() - d).abs() < 1e-15);
@@ -951,17 +1052,8 @@ fn stability_json_follows_the_schema() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
-    for key in [
-        "model",
-        "variant",
-        "parameters",
-        "period",
-        "initial_state",
-        "multipliers",
-        "stable",
-    ] {
-        assert!(!v[key].is_null(), "missing {key}");
-    }
+    assert_documented("stability --format json", &v);
+    assert_eq!(actual_keys(&v)[""].len(), 9);
     assert_eq!(v["stable"], true);
     // a conservative system: the two multipliers multiply to 1; at Omega = 2.5 they sit near -1
     let z: Vec<(f64, f64)> = v["multipliers"]

@@ -181,6 +181,67 @@ fn generated_modules_match_the_evaluators() {
     }
 }
 
+/// The portable form (formulas as text, compiled to tapes without
+/// Symbolica), written to JSON and read back, against direct substitution
+/// for every bundled model and variant: right-hand side, Jacobian and the
+/// closed-form solution, by the same route as the generated modules (the
+/// mass-matrix form solved numerically for coupled systems).
+#[test]
+fn portable_form_matches_direct_substitution_for_every_model() {
+    use pendula::System;
+    use pendula::compile::portable::PortableModel;
+    let mut checked = 0;
+    for m in models() {
+        for v in m.variant_names() {
+            let d = derive(&m, &v, BUNDLED_ORDER).unwrap();
+            let sol = solve(&d.series, &d.quasilinear).ok();
+            let portable = PortableModel::new(&d, d.rhs_truncation(), sol.as_ref());
+            let text = serde_json::to_string(&portable).unwrap();
+            let back: PortableModel = serde_json::from_str(&text).unwrap();
+            assert_eq!(back, portable);
+            let compiled = back.compile().unwrap();
+            assert_eq!(compiled.has_solution(), sol.is_some());
+            let f = first_order(&d, d.rhs_truncation());
+            let j = jacobian(&f);
+            for seed in 20..24 {
+                let (t, state, params, env) = point(&f, seed);
+                let mut sys = compiled.system(&params);
+                let mut out = vec![0.0; f.exprs.len()];
+                sys.rhs(t, &state, &mut out);
+                close(
+                    &f,
+                    &out,
+                    &env,
+                    1e-11,
+                    &format!("{} {v} portable rhs", m.name),
+                );
+                let mut jo = vec![0.0; j.exprs.len()];
+                sys.jacobian(t, &state, &mut jo);
+                close(
+                    &j,
+                    &jo,
+                    &env,
+                    1e-11,
+                    &format!("{} {v} portable jacobian", m.name),
+                );
+                if let Some(s) = &sol {
+                    let sf = solution(s, &f.params);
+                    let got = compiled.solution(t, &params).unwrap();
+                    close(
+                        &sf,
+                        &got,
+                        &env,
+                        1e-11,
+                        &format!("{} {v} portable solution", m.name),
+                    );
+                }
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 4 * 13, "every bundled variant");
+}
+
 #[test]
 fn exported_module_compiles_alone_with_rustc_and_matches_the_jit() {
     let tmp = tempfile::tempdir().unwrap();

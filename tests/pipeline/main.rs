@@ -1,5 +1,6 @@
 //! Library-level tests, in pipeline order. One binary (Symbolica: one thread).
 
+mod charts;
 #[path = "../common/compiled.rs"]
 mod compiled;
 mod damping;

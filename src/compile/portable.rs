@@ -1,0 +1,415 @@
+//! The portable compiled form of a model: its first-order system, the
+//! Jacobian and the closed-form solution as straight-line programs in the
+//! model-file syntax, common subexpressions named ([`crate::compile::cse`]).
+//!
+//! A [`PortableModel`] is built once from a derivation (Symbolica, one
+//! thread), can be written to a file as JSON and read back, and compiles to
+//! [`Tape`]s without Symbolica: [`CompiledModel::system`] then gives a
+//! [`System`] for any parameter values that any thread can run. It evaluates
+//! what the generated Rust module of the same derivation evaluates, by the
+//! same route: a coupled system's mass-matrix form M(Q, τ) Q'' = f is
+//! assembled and solved numerically (Gaussian elimination with partial
+//! pivoting), its Jacobian M⁻¹(∂f/∂yⱼ − ∂M/∂yⱼ Q'').
+
+use super::cse::cse;
+use super::evaluate::{Formulas, first_order, jacobian, solution};
+use super::horner::{Dialect, horner};
+use super::system::System;
+use super::tape::{Registers, Tape, TapeError};
+use crate::derive::Derivation;
+use crate::solve::PeriodicSolution;
+use crate::symbolic::diff;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+use symbolica::atom::Atom;
+
+/// Formulas as text: temporaries `(name, formula)` in dependency order, then
+/// the outputs; every formula in the model-file syntax.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Program {
+    /// The named common subexpressions.
+    pub temps: Vec<(String, String)>,
+    /// The outputs.
+    pub outputs: Vec<String>,
+}
+
+impl Program {
+    /// The program of `exprs` with repeated subexpressions named.
+    pub fn of(exprs: &[Atom]) -> Program {
+        let prog = cse(exprs);
+        let print = |e: &Atom| horner(e, Dialect::Plain);
+        Program {
+            temps: prog
+                .temps
+                .iter()
+                .map(|(n, e)| (n.clone(), print(e)))
+                .collect(),
+            outputs: prog.outputs.iter().map(print).collect(),
+        }
+    }
+
+    fn compile(&self, inputs: &[String]) -> Result<Tape, TapeError> {
+        Tape::compile(inputs, &self.temps, &self.outputs)
+    }
+}
+
+/// How the right-hand side is computed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum RhsForm {
+    /// y' = f(t, y) and ∂f/∂y written out.
+    Explicit {
+        /// f.
+        rhs: Program,
+        /// ∂fᵢ/∂yⱼ, row-major.
+        jacobian: Program,
+    },
+    /// The mass-matrix form of `coordinates` unknowns: `rhs` computes
+    /// w = (M row-major, f), `jacobian` w and then ∂w/∂yⱼ for every j.
+    MassMatrix {
+        /// Number of coordinates n (the state has 2n entries).
+        coordinates: usize,
+        /// w.
+        rhs: Program,
+        /// w, ∂w/∂y₀, …, ∂w/∂y₂ₙ₋₁.
+        jacobian: Program,
+    },
+}
+
+/// A model's equations and closed form, portable: see the module doc.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PortableModel {
+    /// The time symbol.
+    pub time: String,
+    /// State names: coordinates, then velocities.
+    pub state: Vec<String>,
+    /// Parameter names in the order [`CompiledModel::system`] takes them.
+    pub params: Vec<String>,
+    /// Series order of the right-hand side (`None`: the exact equations).
+    pub rhs_order: Option<i64>,
+    /// The right-hand side.
+    pub rhs: RhsForm,
+    /// The closed-form solution (coordinates, then velocities) at (t,
+    /// params), when there is one.
+    pub solution: Option<Program>,
+}
+
+impl PortableModel {
+    /// The portable form of a derivation's right-hand side (the exact
+    /// equations, or their series through μ⁻ᴺ for `truncate = Some(N)`) and
+    /// of `sol`.
+    pub fn new(
+        d: &Derivation,
+        truncate: Option<i64>,
+        sol: Option<&PeriodicSolution>,
+    ) -> PortableModel {
+        let f = first_order(d, truncate);
+        let mass = match truncate {
+            None => d.scaled.mass_form.as_ref(),
+            Some(_) => None,
+        };
+        let rhs = match mass {
+            Some(form) => {
+                let w: Vec<Atom> = form
+                    .mass_matrix
+                    .iter()
+                    .flatten()
+                    .chain(&form.forcing)
+                    .cloned()
+                    .collect();
+                let mut all = w.clone();
+                for y in &f.state {
+                    all.extend(w.iter().map(|e| diff(e, y)));
+                }
+                RhsForm::MassMatrix {
+                    coordinates: form.forcing.len(),
+                    rhs: Program::of(&w),
+                    jacobian: Program::of(&all),
+                }
+            }
+            None => RhsForm::Explicit {
+                rhs: Program::of(&f.exprs),
+                jacobian: Program::of(&jacobian(&f).exprs),
+            },
+        };
+        PortableModel {
+            time: f.time.clone(),
+            state: f.state.clone(),
+            params: f.params.clone(),
+            rhs_order: truncate,
+            rhs,
+            solution: sol.map(|s| Program::of(&solution(s, &f.params).exprs)),
+        }
+    }
+
+    /// The portable form of explicit formulas (tests, benches).
+    pub fn explicit(f: &Formulas) -> PortableModel {
+        PortableModel {
+            time: f.time.clone(),
+            state: f.state.clone(),
+            params: f.params.clone(),
+            rhs_order: None,
+            rhs: RhsForm::Explicit {
+                rhs: Program::of(&f.exprs),
+                jacobian: Program::of(&jacobian(f).exprs),
+            },
+            solution: None,
+        }
+    }
+
+    /// Compile every program to a tape (no Symbolica).
+    pub fn compile(&self) -> Result<CompiledModel, TapeError> {
+        let inputs: Vec<String> = std::iter::once(self.time.clone())
+            .chain(self.state.iter().cloned())
+            .chain(self.params.iter().cloned())
+            .collect();
+        let rhs = match &self.rhs {
+            RhsForm::Explicit { rhs, jacobian } => CompiledRhs::Explicit {
+                rhs: rhs.compile(&inputs)?,
+                jacobian: jacobian.compile(&inputs)?,
+            },
+            RhsForm::MassMatrix {
+                coordinates,
+                rhs,
+                jacobian,
+            } => CompiledRhs::MassMatrix {
+                n: *coordinates,
+                rhs: rhs.compile(&inputs)?,
+                jacobian: jacobian.compile(&inputs)?,
+            },
+        };
+        // the solution takes (t, params): its state inputs are left at zero
+        let solution = match &self.solution {
+            Some(p) => Some(p.compile(&inputs)?),
+            None => None,
+        };
+        Ok(CompiledModel(Arc::new(Inner {
+            state: self.state.len(),
+            params: self.params.clone(),
+            rhs,
+            solution,
+        })))
+    }
+}
+
+enum CompiledRhs {
+    Explicit { rhs: Tape, jacobian: Tape },
+    MassMatrix { n: usize, rhs: Tape, jacobian: Tape },
+}
+
+struct Inner {
+    state: usize,
+    params: Vec<String>,
+    rhs: CompiledRhs,
+    solution: Option<Tape>,
+}
+
+/// A [`PortableModel`] compiled: cheap to clone, shared by threads.
+#[derive(Clone)]
+pub struct CompiledModel(Arc<Inner>);
+
+impl std::fmt::Debug for CompiledModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "CompiledModel({} state, {:?})",
+            self.0.state, self.0.params
+        )
+    }
+}
+
+impl CompiledModel {
+    /// The parameter names, in the order [`CompiledModel::system`] takes them.
+    pub fn params(&self) -> &[String] {
+        &self.0.params
+    }
+
+    /// Whether a closed-form solution was compiled.
+    pub fn has_solution(&self) -> bool {
+        self.0.solution.is_some()
+    }
+
+    /// The system at parameter values `params` (in [`Self::params`] order).
+    pub fn system(&self, params: &[f64]) -> TapeSystem {
+        let (rhs, jac) = match &self.0.rhs {
+            CompiledRhs::Explicit { rhs, jacobian }
+            | CompiledRhs::MassMatrix { rhs, jacobian, .. } => (rhs, jacobian),
+        };
+        let n = self.0.state;
+        let q = match &self.0.rhs {
+            CompiledRhs::MassMatrix { n, .. } => *n,
+            CompiledRhs::Explicit { .. } => 0,
+        };
+        let mut rr = rhs.registers();
+        let mut rj = jac.registers();
+        rhs.set_inputs(&mut rr, 1 + n, params);
+        jac.set_inputs(&mut rj, 1 + n, params);
+        TapeSystem {
+            model: self.clone(),
+            rhs_regs: rr,
+            jac_regs: rj,
+            w: vec![0.0; rhs.outputs()],
+            dw: vec![0.0; jac.outputs()],
+            m: vec![0.0; q * q],
+            a: vec![0.0; q],
+            r: vec![0.0; q],
+        }
+    }
+
+    /// The closed-form solution's state at τ = `t` (`None`: no solution).
+    pub fn solution(&self, t: f64, params: &[f64]) -> Option<Vec<f64>> {
+        let tape = self.0.solution.as_ref()?;
+        let n = self.0.state;
+        let mut regs = tape.registers();
+        tape.set_inputs(&mut regs, 0, &[t]);
+        tape.set_inputs(&mut regs, 1 + n, params);
+        let mut out = vec![0.0; tape.outputs()];
+        tape.run(&mut regs, &mut out);
+        Some(out)
+    }
+}
+
+/// A [`CompiledModel`] at fixed parameter values, with its own registers.
+#[derive(Clone)]
+pub struct TapeSystem {
+    model: CompiledModel,
+    rhs_regs: Registers,
+    jac_regs: Registers,
+    w: Vec<f64>,
+    dw: Vec<f64>,
+    // scratch of the mass-matrix solves: M (overwritten), Q'', a column
+    m: Vec<f64>,
+    a: Vec<f64>,
+    r: Vec<f64>,
+}
+
+impl TapeSystem {
+    fn inputs(tape: &Tape, regs: &mut Registers, t: f64, y: &[f64]) {
+        tape.set_inputs(regs, 0, &[t]);
+        tape.set_inputs(regs, 1, y);
+    }
+}
+
+impl System for TapeSystem {
+    fn dim(&self) -> usize {
+        self.model.0.state
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        match &self.model.0.rhs {
+            CompiledRhs::Explicit { rhs, .. } => {
+                Self::inputs(rhs, &mut self.rhs_regs, t, y);
+                rhs.run(&mut self.rhs_regs, dy);
+            }
+            CompiledRhs::MassMatrix { n, rhs, .. } => {
+                let n = *n;
+                Self::inputs(rhs, &mut self.rhs_regs, t, y);
+                rhs.run(&mut self.rhs_regs, &mut self.w);
+                self.m.copy_from_slice(&self.w[..n * n]);
+                dy[..n].copy_from_slice(&y[n..]);
+                dy[n..].copy_from_slice(&self.w[n * n..]);
+                solve_in_place(&mut self.m, &mut dy[n..], n);
+            }
+        }
+    }
+
+    fn jacobian(&mut self, t: f64, y: &[f64], jac: &mut [f64]) {
+        match &self.model.0.rhs {
+            CompiledRhs::Explicit { jacobian, .. } => {
+                Self::inputs(jacobian, &mut self.jac_regs, t, y);
+                jacobian.run(&mut self.jac_regs, jac);
+            }
+            CompiledRhs::MassMatrix { n, jacobian, .. } => {
+                let n = *n;
+                let ny = 2 * n;
+                let block = n * n + n;
+                Self::inputs(jacobian, &mut self.jac_regs, t, y);
+                jacobian.run(&mut self.jac_regs, &mut self.dw);
+                let w = &self.dw;
+                // Q'' = M⁻¹ f, then ∂Q''/∂yⱼ = M⁻¹(∂f/∂yⱼ − ∂M/∂yⱼ Q'')
+                self.a.copy_from_slice(&w[n * n..block]);
+                self.m.copy_from_slice(&w[..n * n]);
+                solve_in_place(&mut self.m, &mut self.a, n);
+                jac.fill(0.0);
+                for i in 0..n {
+                    jac[i * ny + n + i] = 1.0;
+                }
+                for j in 0..ny {
+                    let off = block * (j + 1);
+                    for i in 0..n {
+                        self.r[i] = w[off + n * n + i]
+                            - (0..n).map(|k| w[off + i * n + k] * self.a[k]).sum::<f64>();
+                    }
+                    self.m.copy_from_slice(&w[..n * n]);
+                    solve_in_place(&mut self.m, &mut self.r, n);
+                    for i in 0..n {
+                        jac[(n + i) * ny + j] = self.r[i];
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Solve m x = b (m row-major n×n, may be overwritten); b becomes x. As the
+/// generated modules do: Cramer's rule with the adjugate for n = 2 and 3
+/// (one division, no branch), Gaussian elimination with partial pivoting
+/// beyond.
+fn solve_in_place(m: &mut [f64], b: &mut [f64], n: usize) {
+    match n {
+        2 => {
+            let inv = 1.0 / (m[0] * m[3] - m[1] * m[2]);
+            let (x, y) = (
+                (m[3] * b[0] - m[1] * b[1]) * inv,
+                (m[0] * b[1] - m[2] * b[0]) * inv,
+            );
+            b[0] = x;
+            b[1] = y;
+        }
+        3 => {
+            let c00 = m[4] * m[8] - m[5] * m[7];
+            let c01 = m[5] * m[6] - m[3] * m[8];
+            let c02 = m[3] * m[7] - m[4] * m[6];
+            let inv = 1.0 / (m[0] * c00 + m[1] * c01 + m[2] * c02);
+            let c10 = m[2] * m[7] - m[1] * m[8];
+            let c11 = m[0] * m[8] - m[2] * m[6];
+            let c12 = m[1] * m[6] - m[0] * m[7];
+            let c20 = m[1] * m[5] - m[2] * m[4];
+            let c21 = m[2] * m[3] - m[0] * m[5];
+            let c22 = m[0] * m[4] - m[1] * m[3];
+            let x = [
+                (c00 * b[0] + c10 * b[1] + c20 * b[2]) * inv,
+                (c01 * b[0] + c11 * b[1] + c21 * b[2]) * inv,
+                (c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv,
+            ];
+            b.copy_from_slice(&x);
+        }
+        _ => eliminate(m, b, n),
+    }
+}
+
+/// Gaussian elimination with partial pivoting (m overwritten, b becomes x).
+fn eliminate(m: &mut [f64], b: &mut [f64], n: usize) {
+    for c in 0..n {
+        let p = (c..n)
+            .max_by(|&i, &j| m[i * n + c].abs().total_cmp(&m[j * n + c].abs()))
+            .unwrap_or(c);
+        if p != c {
+            for k in 0..n {
+                m.swap(c * n + k, p * n + k);
+            }
+            b.swap(c, p);
+        }
+        for r in c + 1..n {
+            let l = m[r * n + c] / m[c * n + c];
+            for k in c..n {
+                m[r * n + k] -= l * m[c * n + k];
+            }
+            b[r] -= l * b[c];
+        }
+    }
+    for c in (0..n).rev() {
+        let s = b[c] - (c + 1..n).map(|k| m[c * n + k] * b[k]).sum::<f64>();
+        b[c] = s / m[c * n + c];
+    }
+}

@@ -1,0 +1,211 @@
+//! Compiling an expression tree to tape operations: hash-consing, constant
+//! folding, integer powers as multiplications or `powi`, square roots.
+
+use super::{Op, Tape, TapeError};
+use crate::expr::{BinOp, Expr, ExprKind, FUNCTIONS};
+use num_traits::{Signed, ToPrimitive};
+use std::collections::HashMap;
+
+pub(super) struct Builder {
+    pub(super) names: HashMap<String, u32>,
+    pub(super) consts: Vec<f64>,
+    pub(super) const_index: HashMap<u64, u32>,
+    pub(super) ops: Vec<Op>,
+    pub(super) op_index: HashMap<Op, u32>,
+    pub(super) inputs: usize,
+    pub(super) what: String,
+}
+
+impl Builder {
+    /// The register of a constant (consts come after the inputs).
+    fn constant(&mut self, v: f64) -> Reg {
+        Reg::Const(v)
+    }
+
+    pub(super) fn reg(&mut self, r: Reg) -> u32 {
+        match r {
+            Reg::At(i) => i,
+            Reg::Const(v) => {
+                if let Some(i) = self.const_index.get(&v.to_bits()) {
+                    return *i;
+                }
+                let i = self.consts.len() as u32;
+                self.consts.push(v);
+                // provisional: consts are renumbered after the inputs at the end
+                let id = CONST_FLAG | i;
+                self.const_index.insert(v.to_bits(), id);
+                id
+            }
+        }
+    }
+
+    fn push(&mut self, op: Op) -> Reg {
+        if let Some(i) = self.op_index.get(&op) {
+            return Reg::At(*i);
+        }
+        let i = OP_FLAG | self.ops.len() as u32;
+        self.ops.push(op);
+        self.op_index.insert(op, i);
+        Reg::At(i)
+    }
+
+    fn unary(&mut self, a: Reg, f: fn(f64) -> f64, op: fn(u32) -> Op) -> Reg {
+        match a {
+            Reg::Const(x) => self.constant(f(x)),
+            _ => {
+                let a = self.reg(a);
+                self.push(op(a))
+            }
+        }
+    }
+
+    fn binary(&mut self, a: Reg, b: Reg, f: fn(f64, f64) -> f64, op: fn(u32, u32) -> Op) -> Reg {
+        match (a, b) {
+            (Reg::Const(x), Reg::Const(y)) => self.constant(f(x, y)),
+            _ => {
+                let (a, b) = (self.reg(a), self.reg(b));
+                self.push(op(a, b))
+            }
+        }
+    }
+
+    fn power(&mut self, base: Reg, e: &Expr) -> Result<Reg, TapeError> {
+        // a rational exponent known at compile time: integer powers and square roots
+        let exact = match &e.kind {
+            ExprKind::Number(r) => Some(r.clone()),
+            ExprKind::Neg(inner) => match &inner.kind {
+                ExprKind::Number(r) => Some(-r.clone()),
+                _ => None,
+            },
+            _ => None,
+        };
+        if let Some(r) = exact {
+            if r.is_integer()
+                && let Some(k) = r.to_integer().to_i32()
+            {
+                return Ok(match k {
+                    0 => self.constant(1.0),
+                    1 => base,
+                    2 => self.binary(base, base, |x, y| x * y, Op::Mul),
+                    k => self.unary_powi(base, k),
+                });
+            }
+            if r.abs() == num_rational::BigRational::new(1.into(), 2.into()) {
+                let s = self.unary(base, f64::sqrt, Op::Sqrt);
+                return Ok(if r.is_positive() {
+                    s
+                } else {
+                    let one = self.constant(1.0);
+                    self.binary(one, s, |x, y| x / y, Op::Div)
+                });
+            }
+        }
+        let e = self.expr(e)?;
+        Ok(self.binary(base, e, crate::expr::pow_f64, Op::Pow))
+    }
+
+    fn unary_powi(&mut self, base: Reg, k: i32) -> Reg {
+        match base {
+            Reg::Const(x) => self.constant(x.powi(k)),
+            _ => {
+                let a = self.reg(base);
+                self.push(Op::Powi(a, k))
+            }
+        }
+    }
+
+    pub(super) fn expr(&mut self, e: &Expr) -> Result<Reg, TapeError> {
+        Ok(match &e.kind {
+            ExprKind::Number(r) => self.constant(r.to_f64().unwrap_or(f64::NAN)),
+            ExprKind::Symbol(s) => match self.names.get(s) {
+                Some(i) => Reg::At(*i),
+                None if s == "pi" => self.constant(std::f64::consts::PI),
+                None => {
+                    return Err(TapeError::UnknownSymbol {
+                        what: self.what.clone(),
+                        symbol: s.clone(),
+                    });
+                }
+            },
+            ExprKind::Neg(a) => {
+                let a = self.expr(a)?;
+                self.unary(a, |x| -x, Op::Neg)
+            }
+            ExprKind::Binary(BinOp::Pow, a, b) => {
+                let a = self.expr(a)?;
+                self.power(a, b)?
+            }
+            ExprKind::Binary(op, a, b) => {
+                let (a, b) = (self.expr(a)?, self.expr(b)?);
+                match op {
+                    BinOp::Add => self.binary(a, b, |x, y| x + y, Op::Add),
+                    BinOp::Sub => self.binary(a, b, |x, y| x - y, Op::Sub),
+                    BinOp::Mul => self.binary(a, b, |x, y| x * y, Op::Mul),
+                    BinOp::Div => self.binary(a, b, |x, y| x / y, Op::Div),
+                    BinOp::Pow => unreachable!("handled above"),
+                }
+            }
+            ExprKind::Call(f, a) => {
+                let a = self.expr(a)?;
+                let (g, op): Unary = match f.as_str() {
+                    "sin" => (f64::sin, Op::Sin),
+                    "cos" => (f64::cos, Op::Cos),
+                    "tan" => (f64::tan, Op::Tan),
+                    "exp" => (f64::exp, Op::Exp),
+                    "log" => (f64::ln, Op::Log),
+                    "sqrt" => (f64::sqrt, Op::Sqrt),
+                    _ => {
+                        debug_assert!(!FUNCTIONS.contains(&f.as_str()));
+                        return Err(TapeError::UnknownFunction {
+                            what: self.what.clone(),
+                            name: f.clone(),
+                        });
+                    }
+                };
+                self.unary(a, g, op)
+            }
+        })
+    }
+}
+
+/// A function of one argument: its value at a constant, and its operation.
+type Unary = (fn(f64) -> f64, fn(u32) -> Op);
+
+/// A value during compilation: a register, or a constant not yet placed.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Reg {
+    At(u32),
+    Const(f64),
+}
+
+const CONST_FLAG: u32 = 1 << 30;
+const OP_FLAG: u32 = 1 << 31;
+
+impl Builder {
+    /// Renumber: inputs, then constants, then operations.
+    pub(super) fn finish(self, outputs: Vec<u32>) -> Tape {
+        let (ni, nc) = (self.inputs as u32, self.consts.len() as u32);
+        let place = |r: u32| -> u32 {
+            if r & OP_FLAG != 0 {
+                ni + nc + (r & !OP_FLAG)
+            } else if r & CONST_FLAG != 0 {
+                ni + (r & !CONST_FLAG)
+            } else {
+                r
+            }
+        };
+        let ops = self
+            .ops
+            .iter()
+            .map(|op| super::fuse::remap(*op, place))
+            .collect();
+        let base = ni + nc;
+        let (ops, outputs) = super::fuse::fuse(base, ops, outputs.into_iter().map(place).collect());
+        Tape {
+            inputs: self.inputs,
+            consts: self.consts,
+            ops,
+            outputs,
+        }
+    }
+}
