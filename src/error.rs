@@ -46,6 +46,14 @@ pub enum Error {
         /// What went wrong, as the failing stage says it.
         source: NumericError,
     },
+    /// An orbit or a chart could not be computed.
+    #[error("{file}: {source}")]
+    Analysis {
+        /// The model file.
+        file: String,
+        /// What went wrong, as the analysis says it.
+        source: crate::analysis::AnalysisError,
+    },
     /// A derived equation fails a check against exact derivatives.
     #[error(
         "{context}: the derived residual is {derived:e}, exact derivatives give {expected:e} at {point}"

@@ -28,10 +28,13 @@
 //!    y = (q, q'): Symbolica's evaluator and JIT, or the generated modules.
 //! 5. [`numeric`]: RK4 and DOP853, sampled trajectories, periodic orbits by
 //!    shooting, Floquet multipliers (eigenvalues of the monodromy matrix).
-//! 6. [`report`]: documents of all of it (text, LaTeX, JSON structs) and figures.
-//! 7. [`export`]: self-contained Rust modules and LaTeX documents that need
+//! 6. [`analysis`]: periodic orbits of any model at parameter values, from
+//!    a chosen start, and stability charts over one or two parameters on
+//!    every core, without Symbolica in the worker threads.
+//! 7. [`report`]: documents of all of it (text, LaTeX, JSON structs) and figures.
+//! 8. [`export`]: self-contained Rust modules and LaTeX documents that need
 //!    neither pendula nor Symbolica.
-//! 8. [`paper`]: everything specific to the seed paper (audit, Tables 1–5,
+//! 9. [`paper`]: everything specific to the seed paper (audit, Tables 1–5,
 //!    figures, `reproduce`); then [`cli`], the command line.
 //!
 //! Helpers below every stage: [`expr`] (the model-file expression syntax,
@@ -57,6 +60,7 @@
 //! Symbolica is used under its own licence, which the user holds; exported
 //! artefacts (Rust, LaTeX, JSON) do not depend on it.
 
+pub mod analysis;
 pub mod cli;
 pub mod compile;
 pub mod derive;

@@ -84,6 +84,129 @@ fn bad_model_files() -> Vec<(String, String)> {
 const BAD_OPTIONS: &[(&[&str], &str)] = &[
     (
         &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "zz=0:1:3",
+            "--set",
+            "q=0.5",
+            "--out",
+            "OUT",
+        ],
+        "--x: 'zz' is not a parameter of the equations (a, q)",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=0:1:3",
+            "--y",
+            "a=0:1:3",
+            "--out",
+            "OUT",
+        ],
+        "--y: 'a' is swept by --x already",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=1:1:3",
+            "--set",
+            "q=0.5",
+            "--out",
+            "OUT",
+        ],
+        "--x: 'a=1:1:3': FROM and TO are equal",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=0:1:1",
+            "--set",
+            "q=0.5",
+            "--out",
+            "OUT",
+        ],
+        "--x: 'a=0:1:1': a sweep needs N >= 2 values",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=0:1:1001",
+            "--y",
+            "q=0:1:1001",
+            "--out",
+            "OUT",
+        ],
+        "--y: 1002001 cells: at most 1000000 in one run (split the sweep)",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=0:1:3",
+            "--set",
+            "q=0.5",
+            "--initial",
+            "1,2,3",
+            "--out",
+            "OUT",
+        ],
+        "--initial: 3 values given, the state has 2 (w, w_t)",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=0:1:3",
+            "--set",
+            "q=0.5",
+            "--threads",
+            "0",
+            "--out",
+            "OUT",
+        ],
+        "--threads: must be at least 1",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=0:1:3",
+            "--set",
+            "q=0.5",
+            "--period",
+            "2*pi/zz",
+            "--out",
+            "OUT",
+        ],
+        "--period: 'zz' is not a parameter (a, q)",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=0:1:3",
+            "--set",
+            "a=1,q=0.5",
+            "--out",
+            "OUT",
+        ],
+        "--set: 'a' is swept: it cannot be set too",
+    ),
+    (
+        &[
             "solve",
             "derivations/spring_body_ellipse.toml",
             "--parametric",
@@ -1286,7 +1409,10 @@ fn reproduce_names_a_bad_value_in_the_cases_file_and_writes_nothing() {
         String::from_utf8_lossy(&o.stderr)
     );
     let err = String::from_utf8_lossy(&o.stderr);
-    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("pendula:")).collect();
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("pendula:") && !l.contains("waiting for it"))
+        .collect();
     assert_eq!(lines.len(), 1, "{err}");
     assert!(
         lines[0].contains(&format!("cases_model2.toml:{line}:"))
@@ -1457,6 +1583,91 @@ fn simulate_follows_the_series() {
             assert_eq!(from_csv, from_json, "{method}");
         }
     }
+}
+
+/// `pendula chart` as a user runs it: JSON with its header, the same cells
+/// as CSV, the same bytes on one thread and on two (the result does not
+/// depend on scheduling), a figure, and exit code 3 with nothing written
+/// where no cell has an orbit.
+#[test]
+fn chart_writes_the_same_cells_on_any_number_of_threads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let args = [
+        "chart",
+        "derivations/mathieu.toml",
+        "--x",
+        "a=-0.5:1.5:9",
+        "--y",
+        "q=0.2:1:3",
+        "--initial",
+        "zero",
+    ];
+    let run = |extra: &[&str], out: &Path| {
+        let o = pendula(&[&args[..], extra, &["--out", out.to_str().unwrap()]].concat());
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out).unwrap()
+    };
+    let plot = tmp.path().join("chart.png");
+    let one = run(
+        &["--threads", "1", "--plot", plot.to_str().unwrap()],
+        &tmp.path().join("1.json"),
+    );
+    let two = run(&["--threads", "2"], &tmp.path().join("2.json"));
+    assert_eq!(one, two, "one thread and two give the same document");
+    let png = std::fs::read(&plot).unwrap();
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 5000);
+    let v: serde_json::Value = serde_json::from_str(&one).unwrap();
+    assert_documented("chart --format json", &v);
+    let header = &v["header"];
+    assert_eq!(header["model"], "mathieu");
+    assert!(
+        header["command"]
+            .as_str()
+            .unwrap()
+            .starts_with("pendula chart derivations/mathieu.toml --x a=-0.5:1.5:9 --y q=0.2:1:3")
+    );
+    let cells = v["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 27);
+    // the unforced equation's orbit is rest; at a = -0.5 it is unstable, at
+    // a = 0.5, q = 0.2 (between a0 and b1) stable
+    assert_eq!(cells[0]["class"], "unstable");
+    assert_eq!(cells[4]["class"], "stable");
+    assert_eq!(cells[4]["state"], serde_json::json!([0.0, 0.0]));
+    let csv = run(&["--format", "csv"], &tmp.path().join("c.csv"));
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("a,q,max_modulus,class,start,w,w_t"));
+    for (line, cell) in lines.zip(cells) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f[3], cell["class"].as_str().unwrap());
+        let m: f64 = f[2].parse().unwrap();
+        assert_eq!(m, cell["max_modulus"].as_f64().unwrap());
+    }
+    // no orbit anywhere: from a state far out Newton fails at every cell
+    let out = tmp.path().join("none.json");
+    let o = pendula(&[
+        "chart",
+        "derivations/damped_duffing.toml",
+        "--x",
+        "Omega=0.5:1.5:3",
+        "--set",
+        "delta=0.2,beta3=1,f=1,mu=1",
+        "--initial",
+        "1e8,0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(!out.exists());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no cell of the chart has an orbit (3 cells failed)"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -1767,6 +1978,7 @@ fn stages_import_only_stages_below_them() {
         "solve",
         "compile",
         "numeric",
+        "analysis",
         "report",
         "export",
         "paper",
@@ -2151,7 +2363,10 @@ fn a_model_without_scaling_derives_simulates_and_finds_orbits_in_physical_variab
         let o = run(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
         let err = String::from_utf8_lossy(&o.stderr);
-        let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("pendula:")).collect();
+        let lines: Vec<&str> = err
+            .lines()
+            .filter(|l| l.starts_with("pendula:") && !l.contains("waiting for it"))
+            .collect();
         assert!(lines.len() == 1 && lines[0].starts_with(needle), "{err}");
     }
     // stability in physical time (period 2 pi/w), Liouville: exp(-c T/(m l^2))

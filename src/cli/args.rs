@@ -80,6 +80,51 @@ pub enum RhsKind {
     Series,
 }
 
+/// Formats of `chart`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ChartFormat {
+    /// `{"header": {..}, "cells": [..]}`.
+    Json,
+    /// One row per cell.
+    Csv,
+}
+
+/// Parse `NAME=FROM:TO:N` (the value parser of `--x` and `--y`).
+pub fn parse_axis(s: &str) -> Result<crate::analysis::Axis, String> {
+    let (name, range) = s
+        .split_once('=')
+        .ok_or_else(|| format!("'{s}' is not NAME=FROM:TO:N"))?;
+    let parts: Vec<&str> = range.split(':').collect();
+    if parts.len() != 3 {
+        return Err(format!("'{s}' is not NAME=FROM:TO:N"));
+    }
+    let num = |t: &str| -> Result<f64, String> {
+        match t.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(format!("'{}' in '{s}' is not a finite number", t.trim())),
+        }
+    };
+    let (from, to) = (num(parts[0])?, num(parts[1])?);
+    let n: usize = parts[2].trim().parse().map_err(|_| {
+        format!(
+            "the count '{}' in '{s}' is not a whole number",
+            parts[2].trim()
+        )
+    })?;
+    if n < 2 {
+        return Err(format!("'{s}': a sweep needs N >= 2 values"));
+    }
+    if from == to {
+        return Err(format!("'{s}': FROM and TO are equal"));
+    }
+    Ok(crate::analysis::Axis {
+        name: name.trim().to_string(),
+        from,
+        to,
+        n,
+    })
+}
+
 /// Integrators of `simulate`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum MethodArg {
@@ -264,6 +309,41 @@ pub enum Command {
         /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
         #[arg(long)]
         out: Option<PathBuf>,
+    },
+    /// A stability chart over one or two parameters: the periodic orbit and its largest Floquet modulus at every cell, on every core.
+    Chart {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// The horizontal parameter, NAME=FROM:TO:N (N >= 2 values).
+        #[arg(long, value_parser = parse_axis, allow_hyphen_values = true)]
+        x: crate::analysis::Axis,
+        /// The vertical parameter, NAME=FROM:TO:M (omitted: a one-parameter sweep).
+        #[arg(long, value_parser = parse_axis, allow_hyphen_values = true)]
+        y: Option<crate::analysis::Axis>,
+        /// Every other parameter's value, NAME=VALUE,...
+        #[arg(long, value_parser = parse_set)]
+        set: Option<Assignments>,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// The period of the orbits: an expression of the parameters (`pi` allowed, e.g. 2*pi/w); default: the forcing period.
+        #[arg(long, allow_hyphen_values = true)]
+        period: Option<String>,
+        /// Where Newton starts at every cell: `series` (the closed form, default), `zero`, or a state a,b,...
+        #[arg(long, allow_hyphen_values = true)]
+        initial: Option<String>,
+        /// Threads (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = ChartFormat::Json)]
+        format: ChartFormat,
+        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Draw the chart to FILE.png or FILE.svg.
+        #[arg(long)]
+        plot: Option<PathBuf>,
     },
     /// Recompute the paper's Tables 1-5 (phi_max of model 1).
     Tables {

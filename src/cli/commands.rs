@@ -132,6 +132,7 @@ pub fn run(command: Command) -> Result<()> {
                 out.as_deref(),
             )
         }
+        c @ Command::Chart { .. } => super::chart::run(c),
         Command::Reproduce {
             out,
             derivations,

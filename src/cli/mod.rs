@@ -7,6 +7,7 @@
 //! an unlicensed Symbolica prints its notice on standard output.
 
 pub mod args;
+mod chart;
 mod commands;
 mod start;
 
@@ -26,7 +27,16 @@ pub fn main() {
     };
     if let Err(e) = run(args.command) {
         eprintln!("pendula: {e}");
-        std::process::exit(2);
+        // a chart whose every cell failed has its own code: the input was
+        // good, no orbit was found
+        let code = match e {
+            Error::Analysis {
+                source: crate::analysis::AnalysisError::AllFailed { .. },
+                ..
+            } => 3,
+            _ => 2,
+        };
+        std::process::exit(code);
     }
 }
 
@@ -178,7 +188,7 @@ pub fn bundled_path(given: Option<&Path>, option: &'static str, relative: &str) 
 }
 
 /// The document to `--out` (atomically) or to standard output.
-fn emit(doc: &str, out: Option<&Path>) -> Result<()> {
+pub(super) fn emit(doc: &str, out: Option<&Path>) -> Result<()> {
     match out {
         Some(p) => Ok(crate::io::write_atomic(p, doc)?),
         None => {

@@ -114,6 +114,49 @@ impl Derivation {
     pub fn forcing(&self) -> Forcing {
         forcing_period(&self.scaled.accelerations, &self.scaled.time)
     }
+
+    /// The forcing's frequency as an expression of the parameters, where
+    /// every harmonic's rate kᵢ = ∂argᵢ/∂τ is a rational multiple rᵢ of one
+    /// expression B (e.g. `omega`, `2*omega`): gcd(rᵢ)·B, so that the period
+    /// is 2π/(gcd(rᵢ)·B) at any values (`None`: no such common rate).
+    pub fn forcing_rate(&self) -> Option<symbolica::atom::Atom> {
+        use crate::symbolic::{calls_of, diff, name_of, rational};
+        use num_integer::Integer;
+        let time = &self.scaled.time;
+        let mut rates: Vec<symbolica::atom::Atom> = Vec::new();
+        for e in &self.scaled.accelerations {
+            for call in calls_of(e, time) {
+                let symbolica::atom::AtomView::Fun(c) = call.as_view() else {
+                    continue;
+                };
+                if !matches!(name_of(c.get_symbol()).as_str(), "sin" | "cos") {
+                    continue;
+                }
+                if let Some(arg) = c.iter().next().map(|a| a.to_owned()) {
+                    rates.push(diff(&arg, time));
+                }
+            }
+        }
+        let base = rates.first()?.clone();
+        let mut g: Option<num_rational::BigRational> = None;
+        for k in &rates {
+            let ratio = symbolica::atom::AtomCore::together(&(k.clone() / base.clone()));
+            let r = num_traits::Signed::abs(&rational(ratio.as_view())?);
+            g = Some(match g {
+                None => r,
+                Some(g) => num_rational::BigRational::new(
+                    g.numer().gcd(r.numer()),
+                    g.denom().lcm(r.denom()),
+                ),
+            });
+        }
+        let g = g?;
+        let (p, q) = (
+            num_traits::ToPrimitive::to_i64(g.numer())?,
+            num_traits::ToPrimitive::to_i64(g.denom())?,
+        );
+        Some(symbolica::atom::Atom::num(p) * base / symbolica::atom::Atom::num(q))
+    }
 }
 
 /// See [`Derivation::forcing`].

@@ -20,6 +20,8 @@ pub mod elliptic_pendulum_paper;
 #[rustfmt::skip]
 pub mod kapitza_pendulum_exact;
 #[rustfmt::skip]
+pub mod mathieu_exact;
+#[rustfmt::skip]
 pub mod simple_pendulum_exact;
 #[rustfmt::skip]
 pub mod spring_body_ellipse_exact;
@@ -155,6 +157,17 @@ pub const ALL: &[Compiled] = &[
         rhs_order: kapitza_pendulum_exact::RHS_ORDER,
         rhs: kapitza_pendulum_exact::rhs,
         jacobian: kapitza_pendulum_exact::jacobian,
+        solution: None,
+    },
+    Compiled {
+        model: "mathieu",
+        variant: "exact",
+        source_hash: mathieu_exact::SOURCE_HASH,
+        state: mathieu_exact::STATE,
+        params: mathieu_exact::PARAMS,
+        rhs_order: mathieu_exact::RHS_ORDER,
+        rhs: mathieu_exact::rhs,
+        jacobian: mathieu_exact::jacobian,
         solution: None,
     },
     Compiled {

@@ -3,6 +3,7 @@
 //! and a trajectory — and the figures ([`figures`]). Every JSON document is a
 //! `Serialize` struct; the shapes are listed in `derivations/README.md`.
 
+pub mod chart;
 pub mod check;
 pub mod figures;
 pub mod solution;

@@ -8,7 +8,7 @@ use pendula::compile::system::Native;
 use pendula::numeric::floquet::periodic_orbit;
 use pendula::report::figures::StabilityCell;
 use std::collections::BTreeMap;
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 /// The unstable intervals of a chart row: (first, last) unstable x.
 fn unstable_runs(xs: &[f64], row: &[StabilityCell]) -> Vec<(f64, f64)> {
@@ -150,4 +150,148 @@ fn model2_chart_tongues_have_the_edges_the_report_names() {
     let edge = bisect(0.5375, 0.55, 1e-5, unstable);
     eprintln!("model 2: the principal tongue's left edge at sigma = {edge:.5}");
     assert!(edge > 0.5375 && edge < 0.55, "{edge}");
+}
+
+/// Characteristic values of Mathieu's equation by Hill's method, written
+/// here: the eigenvalues of the tridiagonal recurrences of the Fourier
+/// coefficients (DLMF 28.4), truncated at 40 terms. `even` (cos) or odd
+/// (sin), `period_pi` (harmonics 2r) or 2π (harmonics 2r + 1); ascending.
+fn characteristic(q: f64, cos: bool, period_pi: bool) -> Vec<f64> {
+    let n = 40;
+    let mut m = nalgebra::DMatrix::<f64>::zeros(n, n);
+    for r in 0..n {
+        let k = if period_pi { 2 * r } else { 2 * r + 1 } as f64;
+        m[(r, r)] = k * k;
+        if r + 1 < n {
+            m[(r, r + 1)] = q;
+            m[(r + 1, r)] = q;
+        }
+    }
+    match (cos, period_pi) {
+        // ce_2n: A0 couples to A2 with weight 2: symmetrised by sqrt(2)
+        (true, true) => {
+            m[(0, 1)] = 2f64.sqrt() * q;
+            m[(1, 0)] = 2f64.sqrt() * q;
+        }
+        // se_2n: harmonics 2, 4, ...: drop the r = 0 row
+        (false, true) => {
+            m = m.remove_row(0).remove_column(0);
+        }
+        (true, false) => m[(0, 0)] += q,
+        (false, false) => m[(0, 0)] -= q,
+    }
+    let mut e: Vec<f64> = m.symmetric_eigenvalues().iter().copied().collect();
+    e.sort_by(f64::total_cmp);
+    e
+}
+
+/// The chart of Mathieu's equation over (a, q) is the Ince–Strutt diagram.
+/// Hill's method here agrees with DLMF's power series (28.6.1–28.6.5) at
+/// q = 0.1; at q = 0.5, 1, 2 each boundary a₀, b₁, a₁, b₂, a₂, located by
+/// bisection on tr M ∓ 2 of the library's monodromy matrix over the period
+/// π, agrees with Hill's method to 1e-6; and every cell of `pendula
+/// chart`'s grid farther than one step from a boundary is stable exactly
+/// where a lies in (a₀, b₁) ∪ (a₁, b₂) ∪ (a₂, b₃).
+#[test]
+fn mathieu_chart_is_the_ince_strutt_diagram() {
+    use pendula::analysis::orbit::Period;
+    use pendula::analysis::{Axis, CellClass, ChartRequest, OrbitProblem, Start};
+    let values = |q: f64| {
+        (
+            characteristic(q, true, true),
+            characteristic(q, false, false),
+            characteristic(q, true, false),
+            characteristic(q, false, true),
+        )
+    };
+    // DLMF 28.6.1-28.6.5 at q = 0.1
+    let q = 0.1f64;
+    let series = [
+        -q * q / 2.0 + 7.0 * q.powi(4) / 128.0 - 29.0 * q.powi(6) / 2304.0,
+        1.0 - q - q * q / 8.0 + q.powi(3) / 64.0 - q.powi(4) / 1536.0 - 11.0 * q.powi(5) / 36864.0,
+        1.0 + q - q * q / 8.0 - q.powi(3) / 64.0 - q.powi(4) / 1536.0 + 11.0 * q.powi(5) / 36864.0,
+        4.0 - q * q / 12.0 + 5.0 * q.powi(4) / 13824.0,
+        4.0 + 5.0 * q * q / 12.0 - 763.0 * q.powi(4) / 13824.0 + 1002401.0 * q.powi(6) / 79626240.0,
+    ];
+    let (a_even, b_odd, a_odd, b_even) = values(q);
+    let hill = [a_even[0], b_odd[0], a_odd[0], b_even[0], a_even[1]];
+    for (h, s) in hill.iter().zip(series) {
+        assert!((h - s).abs() < 1e-8, "Hill {h} vs DLMF series {s}");
+    }
+    // the library's monodromy matrix: bisection on tr M - 2 (period pi) or + 2 (2 pi)
+    let m = crate::model("mathieu");
+    let d = pendula::derive::derive(&m, "exact", 0).unwrap();
+    let problem = OrbitProblem::new(&d).unwrap();
+    let trace = |a: f64, q: f64| {
+        let p = problem
+            .param_vector(&[("a".to_string(), a), ("q".to_string(), q)].into())
+            .unwrap();
+        let mut sys = problem.system(&p);
+        let opts = pendula::numeric::floquet::shooting_options();
+        let (_, mm) =
+            pendula::numeric::floquet::monodromy(sys.as_mut(), PI, &[0.0, 0.0], &opts).unwrap();
+        mm.trace()
+    };
+    for q in [0.5, 1.0, 2.0] {
+        let (a_even, b_odd, a_odd, b_even) = values(q);
+        for (want, sign) in [
+            (a_even[0], 2.0),
+            (b_odd[0], -2.0),
+            (a_odd[0], -2.0),
+            (b_even[0], 2.0),
+            (a_even[1], 2.0),
+        ] {
+            let got = bisect(want - 0.05, want + 0.05, 1e-9, |a| trace(a, q) - sign);
+            assert!(
+                (got - want).abs() < 1e-6,
+                "q = {q}: boundary {got} vs Hill {want}"
+            );
+        }
+    }
+    // the chart's cells against the diagram
+    let request = ChartRequest {
+        x: Axis {
+            name: "a".into(),
+            from: -1.0,
+            to: 6.0,
+            n: 141,
+        },
+        y: Some(Axis {
+            name: "q".into(),
+            from: 0.25,
+            to: 2.0,
+            n: 8,
+        }),
+        fixed: Default::default(),
+        period: Period::Forcing,
+        start: Start::Zero,
+        threads: None,
+    };
+    let chart = pendula::analysis::chart(&problem, &request).unwrap();
+    let step = 0.05;
+    let mut judged = 0;
+    for c in &chart.cells {
+        let (a_even, b_odd, a_odd, b_even) = values(c.y.unwrap());
+        let bounds = [
+            a_even[0], b_odd[0], a_odd[0], b_even[0], a_even[1], b_odd[1],
+        ];
+        if bounds.iter().any(|b| (c.x - b).abs() < step) {
+            continue;
+        }
+        let stable = (c.x > bounds[0] && c.x < bounds[1])
+            || (c.x > bounds[2] && c.x < bounds[3])
+            || (c.x > bounds[4] && c.x < bounds[5]);
+        let want = if stable {
+            CellClass::Stable
+        } else {
+            CellClass::Unstable
+        };
+        assert_eq!(
+            c.class, want,
+            "a = {}, q = {:?}: bounds {bounds:?}",
+            c.x, c.y
+        );
+        judged += 1;
+    }
+    assert!(judged > 900, "{judged} cells judged");
 }

@@ -239,7 +239,7 @@ fn portable_form_matches_direct_substitution_for_every_model() {
             }
         }
     }
-    assert_eq!(checked, 4 * 13, "every bundled variant");
+    assert_eq!(checked, 4 * 14, "every bundled variant");
 }
 
 #[test]

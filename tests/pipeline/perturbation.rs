@@ -42,6 +42,8 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
     ("elliptic_pendulum", "exact", Expect::Solves),
     ("elliptic_pendulum", "paper", Expect::Solves),
     ("kapitza_pendulum", "exact", Expect::Parametric),
+    // no [scaling]: no series, no hierarchy
+    ("mathieu", "exact", Expect::Refused("no [scaling]")),
     ("simple_pendulum", "exact", Expect::Solves),
     ("spring_body_ellipse", "exact", Expect::Parametric),
     (

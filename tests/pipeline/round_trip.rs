@@ -56,7 +56,13 @@ fn derivation_documents(d: &Derivation) -> usize {
             &d.scaled.accelerations[i],
         );
         let series = a["series"].as_array().unwrap();
-        assert_eq!(series.len(), d.series.series[i].len());
+        // a model without [scaling] has no series to print
+        let printed = if d.model.scaling.physical {
+            0
+        } else {
+            d.series.series[i].len()
+        };
+        assert_eq!(series.len(), printed);
         for (s, (k, c)) in series.iter().zip(&d.series.series[i]) {
             assert_eq!(s["order"].as_i64().unwrap(), *k);
             reads_back(&what, s["expr"].as_str().unwrap(), c);

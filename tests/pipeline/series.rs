@@ -320,11 +320,13 @@ fn the_forcing_period_is_read_from_the_equations() {
             }
             Forcing::Periodic(t) => {
                 assert!(uses_time, "{}", m.name);
-                assert!(
-                    (t - std::f64::consts::TAU).abs() < 1e-12,
-                    "{}: T = {t}",
-                    m.name
-                );
+                // Mathieu's equation has cos 2z: period pi; the driven models 2 pi
+                let want = if m.name == "mathieu" {
+                    std::f64::consts::PI
+                } else {
+                    std::f64::consts::TAU
+                };
+                assert!((t - want).abs() < 1e-12, "{}: T = {t}", m.name);
                 let mut half_differs = false;
                 for a in &s.accelerations {
                     let mut env: std::collections::HashMap<String, f64> =

@@ -1,0 +1,203 @@
+//! A stability chart: the periodic orbit and its largest Floquet modulus at
+//! every cell of a grid over one or two parameters, on every core.
+//!
+//! Pass 1 solves every cell from the requested start; pass 2 gives each
+//! failed cell a second try from the orbit of its left neighbour in the same
+//! row, rows in parallel and each row left to right, so the result does not
+//! depend on the number of threads or their scheduling. Newton's limits are
+//! [`super::orbit::SURVEY`]: 12 iterations of at most 20 000 steps each.
+
+use super::AnalysisError;
+use super::orbit::{OrbitProblem, Period, SURVEY, Start};
+use serde::Serialize;
+use std::collections::HashMap;
+
+/// The most cells a chart may have (10⁶: split larger sweeps).
+pub const MAX_CELLS: usize = 1_000_000;
+
+/// One swept parameter: its name and values (increasing).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Axis {
+    /// The parameter.
+    pub name: String,
+    /// From.
+    pub from: f64,
+    /// To.
+    pub to: f64,
+    /// Number of values, ≥ 2.
+    pub n: usize,
+}
+
+impl Axis {
+    /// The values from `from` to `to`, `n` of them, equally spaced.
+    pub fn values(&self) -> Vec<f64> {
+        (0..self.n)
+            .map(|i| self.from + (self.to - self.from) * i as f64 / (self.n - 1) as f64)
+            .collect()
+    }
+}
+
+/// What a chart asks for.
+#[derive(Clone, Debug)]
+pub struct ChartRequest {
+    /// The horizontal axis.
+    pub x: Axis,
+    /// The vertical axis (`None`: a one-parameter sweep).
+    pub y: Option<Axis>,
+    /// Every other parameter's value.
+    pub fixed: HashMap<String, f64>,
+    /// The period of the orbits.
+    pub period: Period,
+    /// Where Newton starts at every cell.
+    pub start: Start,
+    /// Threads (`None`: one per core).
+    pub threads: Option<usize>,
+}
+
+/// A cell's verdict.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CellClass {
+    /// No multiplier outside the unit circle (to 1e-6).
+    Stable,
+    /// A multiplier outside it.
+    Unstable,
+    /// No orbit found from either start.
+    Failed,
+}
+
+/// One cell of a chart.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Cell {
+    /// The horizontal parameter's value.
+    pub x: f64,
+    /// The vertical one's (absent in a one-parameter sweep).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub y: Option<f64>,
+    /// The largest Floquet modulus (absent where the cell failed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_modulus: Option<f64>,
+    /// The verdict.
+    pub class: CellClass,
+    /// The start that converged: `series`, `zero`, `given` or `neighbour`
+    /// (`none` where the cell failed).
+    pub start: String,
+    /// The orbit's state at τ = 0 (empty where the cell failed).
+    pub state: Vec<f64>,
+}
+
+/// A chart: its cells, rows of x at each y.
+#[derive(Clone, Debug)]
+pub struct Chart {
+    /// The horizontal axis.
+    pub x: Axis,
+    /// The vertical axis.
+    pub y: Option<Axis>,
+    /// `cells[j * nx + i]` at (xᵢ, yⱼ).
+    pub cells: Vec<Cell>,
+}
+
+fn start_name(s: &Start) -> &'static str {
+    match s {
+        Start::Series => "series",
+        Start::Zero => "zero",
+        Start::State(_) => "given",
+    }
+}
+
+/// One cell from `start`.
+fn solve_cell(
+    problem: &OrbitProblem,
+    req: &ChartRequest,
+    (x, y): (f64, Option<f64>),
+    start: &Start,
+    label: &str,
+) -> Cell {
+    let mut values = req.fixed.clone();
+    values.insert(req.x.name.clone(), x);
+    if let (Some(a), Some(v)) = (&req.y, y) {
+        values.insert(a.name.clone(), v);
+    }
+    let failed = Cell {
+        x,
+        y,
+        max_modulus: None,
+        class: CellClass::Failed,
+        start: "none".into(),
+        state: Vec::new(),
+    };
+    let run = || -> Result<Cell, AnalysisError> {
+        let p = problem.param_vector(&values)?;
+        let period = problem.period(&req.period, &values)?;
+        let guess = problem.guess(start, &p, period)?;
+        if !guess.iter().all(|g| g.is_finite()) {
+            return Err(crate::numeric::NumericError::NotFinite("start".into()).into());
+        }
+        let o = problem.orbit(&p, period, &guess, SURVEY)?;
+        Ok(Cell {
+            x,
+            y,
+            max_modulus: Some(o.largest()),
+            class: if o.stable(1e-6) {
+                CellClass::Stable
+            } else {
+                CellClass::Unstable
+            },
+            start: label.to_string(),
+            state: o.initial,
+        })
+    };
+    run().unwrap_or(failed)
+}
+
+/// The chart of `req` (see the module doc). Every cell failed is an error.
+pub fn chart(problem: &OrbitProblem, req: &ChartRequest) -> Result<Chart, AnalysisError> {
+    let xs = req.x.values();
+    let ys: Vec<Option<f64>> = match &req.y {
+        Some(a) => a.values().into_iter().map(Some).collect(),
+        None => vec![None],
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(req.threads.unwrap_or(0))
+        .thread_name(|i| format!("pendula-chart-{i}"))
+        .build()
+        .expect("a thread pool for the chart");
+    let points: Vec<(f64, Option<f64>)> = ys
+        .iter()
+        .flat_map(|y| xs.iter().map(move |x| (*x, *y)))
+        .collect();
+    use rayon::prelude::*;
+    let label = start_name(&req.start);
+    let first: Vec<Cell> = pool.install(|| {
+        points
+            .par_iter()
+            .map(|pt| solve_cell(problem, req, *pt, &req.start, label))
+            .collect()
+    });
+    // pass 2: failed cells from their left neighbour's orbit, row by row
+    let nx = xs.len();
+    let rows: Vec<Vec<Cell>> = pool.install(|| {
+        first
+            .par_chunks(nx)
+            .map(|row| {
+                let mut row = row.to_vec();
+                for i in 1..row.len() {
+                    if row[i].class == CellClass::Failed && row[i - 1].class != CellClass::Failed {
+                        let from = Start::State(row[i - 1].state.clone());
+                        row[i] = solve_cell(problem, req, (row[i].x, row[i].y), &from, "neighbour");
+                    }
+                }
+                row
+            })
+            .collect()
+    });
+    let cells: Vec<Cell> = rows.into_iter().flatten().collect();
+    if cells.iter().all(|c| c.class == CellClass::Failed) {
+        return Err(AnalysisError::AllFailed { cells: cells.len() });
+    }
+    Ok(Chart {
+        x: req.x.clone(),
+        y: req.y.clone(),
+        cells,
+    })
+}

@@ -1,0 +1,46 @@
+//! Stage 6: questions asked of the numbers, on top of [`crate::numeric`]:
+//! the periodic orbit of a model at parameter values, from a chosen start,
+//! with its Floquet multipliers ([`orbit`]), and stability charts of any
+//! model over one or two parameters on every core ([`mod@chart`]). What needs
+//! Symbolica is done once, on the calling thread ([`orbit::OrbitProblem::new`]);
+//! the orbits themselves run on generated modules or on the portable form
+//! ([`crate::compile::portable`]), from any number of threads.
+
+pub mod chart;
+pub mod orbit;
+
+pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, chart};
+pub use orbit::{Orbit, OrbitProblem, Start};
+
+/// Why an orbit or a chart could not be computed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum AnalysisError {
+    /// The portable form could not be compiled.
+    #[error(transparent)]
+    Tape(#[from] crate::compile::tape::TapeError),
+    /// A parameter has no value, or one is not finite.
+    #[error(transparent)]
+    Evaluate(#[from] crate::compile::evaluate::EvaluateError),
+    /// The period could not be found or evaluated.
+    #[error("{0}")]
+    Period(String),
+    /// A given initial state has the wrong length.
+    #[error("an initial state needs {expected} values (the state is {state}), got {given}")]
+    InitialLength {
+        /// The state's length.
+        expected: usize,
+        /// Its names.
+        state: String,
+        /// How many were given.
+        given: usize,
+    },
+    /// Shooting found no orbit.
+    #[error(transparent)]
+    Numeric(#[from] crate::numeric::NumericError),
+    /// Every cell of a chart failed.
+    #[error("no cell of the chart has an orbit ({cells} cells failed)")]
+    AllFailed {
+        /// The number of cells.
+        cells: usize,
+    },
+}

@@ -1,0 +1,259 @@
+//! The periodic orbit of a model at parameter values: the period (the
+//! forcing's, or an expression of the parameters), a start (the closed-form
+//! series, rest, or a given state), Newton shooting and the Floquet
+//! multipliers.
+//!
+//! [`OrbitProblem::new`] does the symbolic work once (the system in the form
+//! threads can run, the closed-form start compiled); [`OrbitProblem::orbit`]
+//! needs no Symbolica. Where the hierarchy meets an operator with periodic
+//! coefficients and the model names no `[solve] parametric`, the series
+//! start is its leading order computed numerically: the periodic orbit of
+//! the O(1) equations q'' = a₀(q, q', τ) by shooting from rest (they are
+//! linear block by block, so Newton converges in a step or two).
+
+use super::AnalysisError;
+use crate::compile::native::Compiled;
+use crate::compile::portable::{CompiledModel, PortableModel};
+use crate::compile::system::{Native, System};
+use crate::derive::{Derivation, Forcing};
+use crate::expr::Expr;
+use crate::numeric::floquet::{FloquetOrbit, Limits, floquet_within};
+use std::collections::HashMap;
+
+/// Where Newton starts.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Start {
+    /// The closed-form series at τ = 0 (its numeric leading order where the
+    /// hierarchy meets a Hill operator); rest where there is none.
+    Series,
+    /// The state at rest, all zero.
+    Zero,
+    /// A given state: coordinates, then velocities.
+    State(Vec<f64>),
+}
+
+/// The period of the orbit.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Period {
+    /// 2π/ν, ν the forcing's frequency: a number, or an expression of the
+    /// parameters evaluated at each value set.
+    Forcing,
+    /// An expression of the parameters (`pi` allowed), e.g. `2*pi/w`.
+    Given(Expr),
+}
+
+enum Rhs {
+    Native(&'static Compiled),
+    Portable(CompiledModel),
+}
+
+enum SeriesStart {
+    Native(crate::compile::native::TimeFn),
+    Portable(CompiledModel),
+    /// The O(1) equations, shot from rest.
+    Leading(CompiledModel),
+}
+
+/// A model's orbit problem, ready for any number of threads.
+pub struct OrbitProblem {
+    /// The time symbol.
+    pub time: String,
+    /// State names: coordinates, then velocities.
+    pub state: Vec<String>,
+    /// The parameters of the equations, in the order systems take them.
+    pub params: Vec<String>,
+    rhs: Rhs,
+    series: Option<SeriesStart>,
+    /// The forcing period when it is a number, else the forcing's frequency.
+    forcing: Result<f64, Option<Expr>>,
+}
+
+/// An orbit found.
+#[derive(Clone, Debug)]
+pub struct Orbit {
+    /// Its period.
+    pub period: f64,
+    /// Where Newton started.
+    pub guess: Vec<f64>,
+    /// The orbit and its multipliers.
+    pub floquet: FloquetOrbit,
+}
+
+impl OrbitProblem {
+    /// Build the problem of a derivation's exact equations: the generated
+    /// module where it is current, else the portable form; the closed form
+    /// as `solve` gives it (the model's `[solve] parametric` for a Hill
+    /// operator), else the O(1) equations' orbit as the series start.
+    pub fn new(d: &Derivation) -> Result<OrbitProblem, AnalysisError> {
+        let native =
+            crate::compile::native::find(&d.model, &d.variant).filter(|c| c.rhs_order.is_none());
+        let closed = (!d.model.scaling.physical)
+            .then(|| closed_form(d))
+            .flatten();
+        let rhs = match native {
+            Some(c) => Rhs::Native(c),
+            None => Rhs::Portable(PortableModel::new(d, None, None).compile()?),
+        };
+        let series = match (native.and_then(|c| c.solution), &closed) {
+            (Some((_, f)), _) => Some(SeriesStart::Native(f)),
+            (None, Some(sol)) => Some(SeriesStart::Portable(
+                PortableModel::new(d, None, Some(sol)).compile()?,
+            )),
+            (None, None) if !d.model.scaling.physical => Some(SeriesStart::Leading(
+                PortableModel::new(d, Some(0), None).compile()?,
+            )),
+            (None, None) => None,
+        };
+        let forcing = match d.forcing() {
+            Forcing::Periodic(p) => Ok(p),
+            _ => Err(d.forcing_rate().and_then(|rate| {
+                let text =
+                    crate::symbolic::Printer::default().print(&rate, crate::symbolic::Style::Plain);
+                crate::expr::parse(&format!("2*pi/({text})")).ok()
+            })),
+        };
+        let f = crate::compile::evaluate::first_order(d, None);
+        Ok(OrbitProblem {
+            time: f.time,
+            state: f.state,
+            params: f.params,
+            rhs,
+            series,
+            forcing,
+        })
+    }
+
+    /// The parameter vector of `values` in [`Self::params`] order.
+    pub fn param_vector(&self, values: &HashMap<String, f64>) -> Result<Vec<f64>, AnalysisError> {
+        Ok(crate::compile::evaluate::values_in_order(
+            &self.params,
+            values,
+        )?)
+    }
+
+    /// The system at `values` (no Symbolica; `Send`).
+    pub fn system(&self, p: &[f64]) -> Box<dyn System + Send> {
+        match &self.rhs {
+            Rhs::Native(c) => Box::new(Native {
+                compiled: c,
+                params: p.to_vec(),
+            }),
+            Rhs::Portable(m) => Box::new(m.system(p)),
+        }
+    }
+
+    /// The period at `values`.
+    pub fn period(
+        &self,
+        period: &Period,
+        values: &HashMap<String, f64>,
+    ) -> Result<f64, AnalysisError> {
+        let expr = match (period, &self.forcing) {
+            (Period::Given(e), _) => e,
+            (Period::Forcing, Ok(p)) => return Ok(*p),
+            (Period::Forcing, Err(Some(e))) => e,
+            (Period::Forcing, Err(None)) => {
+                return Err(AnalysisError::Period(format!(
+                    "the equations have no forcing period pendula can find (they do not depend on {} periodically): give the period",
+                    self.time
+                )));
+            }
+        };
+        let mut env = values.clone();
+        env.insert("pi".into(), std::f64::consts::PI);
+        match expr.eval(&env) {
+            Ok(t) if t.is_finite() && t > 0.0 => Ok(t),
+            Ok(t) => Err(AnalysisError::Period(format!(
+                "the period {expr} is {t} here, not a positive number"
+            ))),
+            Err(e) => Err(AnalysisError::Period(format!("the period {expr}: {e}"))),
+        }
+    }
+
+    /// The guess of `start` at the parameter vector `p` (and its period).
+    pub fn guess(&self, start: &Start, p: &[f64], period: f64) -> Result<Vec<f64>, AnalysisError> {
+        let n = self.state.len();
+        let zero = vec![0.0; n];
+        Ok(match (start, &self.series) {
+            (Start::Zero, _) | (Start::Series, None) => zero,
+            (Start::State(y), _) => {
+                if y.len() != n {
+                    return Err(AnalysisError::InitialLength {
+                        expected: n,
+                        state: self.state.join(", "),
+                        given: y.len(),
+                    });
+                }
+                y.clone()
+            }
+            (Start::Series, Some(SeriesStart::Native(f))) => {
+                let mut out = zero;
+                f(0.0, p, &mut out);
+                out
+            }
+            (Start::Series, Some(SeriesStart::Portable(m))) => m.solution(0.0, p).unwrap_or(zero),
+            (Start::Series, Some(SeriesStart::Leading(m))) => {
+                let mut sys = m.system(p);
+                match crate::numeric::floquet::periodic_orbit_within(
+                    &mut sys, period, &zero, SURVEY,
+                ) {
+                    Ok((y, _)) => y,
+                    Err(_) => zero,
+                }
+            }
+        })
+    }
+
+    /// The orbit at parameter vector `p` from `guess`, within `limits`.
+    pub fn orbit(
+        &self,
+        p: &[f64],
+        period: f64,
+        guess: &[f64],
+        limits: Limits,
+    ) -> Result<FloquetOrbit, AnalysisError> {
+        let mut sys = self.system(p);
+        let o = floquet_within(sys.as_mut(), period, guess, limits)
+            .map_err(crate::numeric::NumericError::from)?;
+        let finite = o.initial.iter().all(|x| x.is_finite())
+            && o.multipliers
+                .iter()
+                .all(|z| z.re.is_finite() && z.im.is_finite());
+        if !finite {
+            return Err(crate::numeric::NumericError::NotFinite(
+                "the orbit or its Floquet multipliers are not finite".into(),
+            )
+            .into());
+        }
+        Ok(o)
+    }
+}
+
+/// Newton's limits in a survey (charts, the numeric leading order): an orbit
+/// near its start needs a few iterations; where there is none, give up early.
+pub const SURVEY: Limits = Limits {
+    iterations: 12,
+    steps: 20_000,
+};
+
+/// The order of the closed-form start (that of the bundled modules'
+/// solutions; order 1 with a parametric Hill operator, whose cost grows fast).
+const SERIES_ORDER: i64 = 3;
+
+/// The closed form `pendula solve` gives (the model's `[solve] parametric`
+/// for a Hill operator, free constants fixed one order up), through the
+/// order the bundled modules use, or `None`.
+fn closed_form(d: &Derivation) -> Option<crate::solve::PeriodicSolution> {
+    let order = SERIES_ORDER.min(d.series_order());
+    let options = crate::solve::SolveOptions::of_model(&d.model);
+    let order = if options.parametric.is_some() {
+        order.min(1)
+    } else {
+        order
+    };
+    let d0 = crate::derive::derive(&d.model, &d.variant, order).ok()?;
+    let next = || crate::derive::derive(&d.model, &d.variant, order + 1);
+    crate::solve::solve_fixing_constants(&d0, &options, None, next)
+        .ok()?
+        .ok()
+}

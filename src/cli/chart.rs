@@ -1,0 +1,255 @@
+//! `pendula chart`: options checked by name, the orbit problem built once,
+//! the chart on every core, one document (and a figure) written.
+
+use super::args::{Assignments, ChartFormat};
+use super::{emit, option_error, variant_of};
+use crate::analysis::orbit::Period;
+use crate::analysis::{Axis, ChartRequest, OrbitProblem, Start};
+use crate::error::{Error, Result};
+use crate::model::Model;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// The options of `pendula chart`.
+struct ChartOptions {
+    x: Axis,
+    y: Option<Axis>,
+    set: Option<Assignments>,
+    variant: Option<String>,
+    period: Option<String>,
+    initial: Option<String>,
+    threads: Option<usize>,
+    format: ChartFormat,
+    out: Option<PathBuf>,
+    plot: Option<PathBuf>,
+}
+
+/// Dispatch `Command::Chart`.
+pub(super) fn run(c: super::args::Command) -> Result<()> {
+    let super::args::Command::Chart {
+        model,
+        x,
+        y,
+        set,
+        variant,
+        period,
+        initial,
+        threads,
+        format,
+        out,
+        plot,
+    } = c
+    else {
+        unreachable!("called for `pendula chart` only")
+    };
+    let o = ChartOptions {
+        x,
+        y,
+        set,
+        variant,
+        period,
+        initial,
+        threads,
+        format,
+        out,
+        plot,
+    };
+    chart(&model, o)
+}
+
+/// `--initial`: `series`, `zero` or a state.
+fn start(text: Option<&str>, state: &[String]) -> Result<Start> {
+    match text.map(str::trim) {
+        None | Some("series") => Ok(Start::Series),
+        Some("zero") => Ok(Start::Zero),
+        Some(t) => {
+            let v = super::args::parse_numbers(t).map_err(|m| option_error("--initial", m))?;
+            if v.0.len() != state.len() {
+                return Err(option_error(
+                    "--initial",
+                    format!(
+                        "{} values given, the state has {} ({})",
+                        v.0.len(),
+                        state.len(),
+                        state.join(", ")
+                    ),
+                ));
+            }
+            Ok(Start::State(v.0))
+        }
+    }
+}
+
+/// `--period` as an expression of the parameters.
+fn period(text: Option<&str>, params: &[String]) -> Result<Period> {
+    let Some(t) = text else {
+        return Ok(Period::Forcing);
+    };
+    let e = crate::expr::parse(t)
+        .map_err(|e| option_error("--period", format!("'{t}': {}", e.message)))?;
+    if let Some((s, _)) = e
+        .symbols()
+        .into_iter()
+        .find(|(s, _)| s != "pi" && !params.contains(s))
+    {
+        return Err(option_error(
+            "--period",
+            format!("'{s}' is not a parameter ({})", params.join(", ")),
+        ));
+    }
+    Ok(Period::Given(e))
+}
+
+/// Run `pendula chart`.
+fn chart(model: &Path, o: ChartOptions) -> Result<()> {
+    if o.threads == Some(0) {
+        return Err(option_error("--threads", "must be at least 1"));
+    }
+    let m = Model::load(model)?;
+    let variant = variant_of(&m, o.variant.as_deref())?;
+    let order = if m.scaling.physical {
+        0
+    } else {
+        crate::export::BUNDLED_ORDER
+    };
+    let d = crate::derive::derive(&m, &variant, order)?;
+    let params = d.scaled.parameters.clone();
+    let swept: Vec<&Axis> = std::iter::once(&o.x).chain(o.y.as_ref()).collect();
+    for (a, option) in swept.iter().zip(["--x", "--y"]) {
+        if !params.contains(&a.name) {
+            return Err(option_error(
+                option,
+                format!(
+                    "'{}' is not a parameter of the equations ({})",
+                    a.name,
+                    params.join(", ")
+                ),
+            ));
+        }
+    }
+    if let Some(y) = &o.y
+        && y.name == o.x.name
+    {
+        return Err(option_error(
+            "--y",
+            format!("'{}' is swept by --x already", y.name),
+        ));
+    }
+    let cells = o.x.n * o.y.as_ref().map_or(1, |y| y.n);
+    if cells > crate::analysis::chart::MAX_CELLS {
+        return Err(option_error(
+            "--y",
+            format!(
+                "{cells} cells: at most {} in one run (split the sweep)",
+                crate::analysis::chart::MAX_CELLS
+            ),
+        ));
+    }
+    let given: Vec<(String, f64)> = o.set.as_ref().map_or(Vec::new(), |s| s.values.clone());
+    let mut fixed: HashMap<String, f64> = HashMap::new();
+    for (k, v) in &given {
+        if swept.iter().any(|a| a.name == *k) {
+            return Err(option_error(
+                "--set",
+                format!("'{k}' is swept: it cannot be set too"),
+            ));
+        }
+        if !params.contains(k) {
+            return Err(option_error(
+                "--set",
+                format!(
+                    "'{k}' is not a parameter of the equations ({})",
+                    params.join(", ")
+                ),
+            ));
+        }
+        fixed.insert(k.clone(), *v);
+    }
+    if let Some(p) = params
+        .iter()
+        .find(|p| !fixed.contains_key(*p) && !swept.iter().any(|a| a.name == **p))
+    {
+        return Err(option_error(
+            "--set",
+            format!("no value for the parameter '{p}' ({})", params.join(", ")),
+        ));
+    }
+    let state = crate::symbolic::names::state_names(&d.scaled.coordinates);
+    let request = ChartRequest {
+        x: o.x.clone(),
+        y: o.y.clone(),
+        fixed,
+        period: period(o.period.as_deref(), &params)?,
+        start: start(o.initial.as_deref(), &state)?,
+        threads: o.threads,
+    };
+    let problem = OrbitProblem::new(&d).map_err(|e| analysis_error(model, e))?;
+    let chart = crate::analysis::chart(&problem, &request).map_err(|e| analysis_error(model, e))?;
+    let header = crate::report::chart::ChartHeader {
+        command: command_line(model, &o),
+        model: m.name.clone(),
+        variant: variant.clone(),
+        grid: crate::report::chart::Grid {
+            x: o.x.clone(),
+            y: o.y.clone(),
+        },
+        model_hash: format!("{:016x}", crate::compile::native::source_hash(&m.source)),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+    };
+    let doc = match o.format {
+        ChartFormat::Json => crate::report::json_text(&crate::report::chart::ChartJson {
+            header,
+            cells: &chart.cells,
+        }),
+        ChartFormat::Csv => crate::report::chart::csv(&chart, &state),
+    };
+    if let Some(plot) = &o.plot {
+        let fig = crate::report::chart::figure(
+            &chart,
+            format!(
+                "{}, variant {variant}: largest Floquet modulus of the periodic orbit",
+                m.name
+            ),
+        );
+        let (svg, png) =
+            crate::report::figures::render(&fig).map_err(|e| option_error("--plot", e.0))?;
+        match plot.extension().and_then(|e| e.to_str()) {
+            Some("svg") => crate::io::write_atomic(plot, &svg)?,
+            Some("png") => crate::io::write_atomic_bytes(plot, &png)?,
+            _ => {
+                return Err(option_error(
+                    "--plot",
+                    format!("{}: give a .png or .svg file", plot.display()),
+                ));
+            }
+        }
+    }
+    emit(&doc, o.out.as_deref())
+}
+
+fn analysis_error(model: &Path, e: crate::analysis::AnalysisError) -> Error {
+    Error::Analysis {
+        file: model.display().to_string(),
+        source: e,
+    }
+}
+
+/// The command as given, less the options that only say where it goes.
+fn command_line(model: &Path, o: &ChartOptions) -> String {
+    let axis = |a: &Axis| format!("{}={}:{}:{}", a.name, a.from, a.to, a.n);
+    let mut c = format!("pendula chart {} --x {}", model.display(), axis(&o.x));
+    if let Some(y) = &o.y {
+        c += &format!(" --y {}", axis(y));
+    }
+    for (flag, v) in [
+        ("--set", o.set.as_ref().map(|s| s.text.clone())),
+        ("--variant", o.variant.clone()),
+        ("--period", o.period.clone()),
+        ("--initial", o.initial.clone()),
+    ] {
+        if let Some(v) = v {
+            c += &format!(" {flag} {v}");
+        }
+    }
+    c
+}
