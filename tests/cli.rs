@@ -1642,6 +1642,43 @@ fn chart_writes_the_same_cells_on_any_number_of_threads() {
         let m: f64 = f[2].parse().unwrap();
         assert_eq!(m, cell["max_modulus"].as_f64().unwrap());
     }
+    // a one-parameter sweep: no y in the cells, its figure |lambda|max against a
+    let svg = tmp.path().join("sweep.svg");
+    let sweep: serde_json::Value = serde_json::from_str(&run(
+        &["--plot", svg.to_str().unwrap()][..],
+        &tmp.path().join("s.json"),
+    ))
+    .unwrap();
+    assert_eq!(sweep["cells"].as_array().unwrap().len(), 27);
+    let o = pendula(&[
+        "chart",
+        "derivations/mathieu.toml",
+        "--x",
+        "a=-0.5:1.5:5",
+        "--set",
+        "q=0.2",
+        "--plot",
+        svg.to_str().unwrap(),
+        "--out",
+        tmp.path().join("one.json").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let one_d: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("one.json")).unwrap())
+            .unwrap();
+    assert!(
+        one_d["cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c.get("y").is_none())
+    );
+    assert!(one_d["header"]["grid"].get("y").is_none());
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("<svg") && text.contains("largest Floquet modulus"),
+        "sweep figure"
+    );
     // no orbit anywhere: from a state far out Newton fails at every cell
     let out = tmp.path().join("none.json");
     let o = pendula(&[

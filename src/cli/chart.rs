@@ -204,15 +204,19 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
         ChartFormat::Csv => crate::report::chart::csv(&chart, &state),
     };
     if let Some(plot) = &o.plot {
-        let fig = crate::report::chart::figure(
-            &chart,
-            format!(
-                "{}, variant {variant}: largest Floquet modulus of the periodic orbit",
-                m.name
-            ),
+        let title = format!(
+            "{}, variant {variant}: largest Floquet modulus of the periodic orbit",
+            m.name
         );
-        let (svg, png) =
-            crate::report::figures::render(&fig).map_err(|e| option_error("--plot", e.0))?;
+        let (svg, png) = match &chart.y {
+            Some(_) => crate::report::figures::render(&crate::report::chart::figure(&chart, title)),
+            None => crate::report::figures::render(&crate::report::figures::SweepFigure {
+                title,
+                axis: chart.x.name.clone(),
+                points: chart.cells.iter().map(|c| (c.x, c.max_modulus)).collect(),
+            }),
+        }
+        .map_err(|e| option_error("--plot", e.0))?;
         match plot.extension().and_then(|e| e.to_str()) {
             Some("svg") => crate::io::write_atomic(plot, &svg)?,
             Some("png") => crate::io::write_atomic_bytes(plot, &png)?,

@@ -155,3 +155,83 @@ impl Figure for StabilityChart {
         Ok(())
     }
 }
+
+/// A one-parameter sweep: the largest Floquet modulus against the parameter
+/// (log scale), stable cells blue, unstable red, failed ones marked at the
+/// bottom, a line at |λ| = 1.
+#[derive(Clone, Debug)]
+pub struct SweepFigure {
+    /// The title printed above the figure.
+    pub title: String,
+    /// The horizontal axis' description.
+    pub axis: String,
+    /// (x, |λ|max) of each cell, `None` where it failed.
+    pub points: Vec<(f64, Option<f64>)>,
+}
+
+impl Figure for SweepFigure {
+    fn size(&self) -> (u32, u32) {
+        (1100, 560)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), FigureError>
+    where
+        DB::ErrorType: 'static,
+    {
+        area.fill(&WHITE).map_err(err)?;
+        let xs = super::range(self.points.iter().map(|p| p.0));
+        let (mut lo, mut hi) = (1.0f64, 1.0f64);
+        for m in self.points.iter().filter_map(|p| p.1) {
+            lo = lo.min(m);
+            hi = hi.max(m);
+        }
+        let (lo, hi) = (lo / 1.5, hi * 1.5);
+        let mut c = ChartBuilder::on(area)
+            .caption(&self.title, ("sans-serif", 20))
+            .margin(16)
+            .x_label_area_size(50)
+            .y_label_area_size(70)
+            .build_cartesian_2d(xs.0..xs.1, (lo..hi).log_scale())
+            .map_err(err)?;
+        c.configure_mesh()
+            .x_desc(self.axis.as_str())
+            .y_desc("largest Floquet modulus |λ|max")
+            .draw()
+            .map_err(err)?;
+        c.draw_series(std::iter::once(PathElement::new(
+            vec![(xs.0, 1.0), (xs.1, 1.0)],
+            BLACK.stroke_width(1),
+        )))
+        .map_err(err)?;
+        let stable = RGBColor(40, 90, 200);
+        let unstable = RGBColor(200, 40, 30);
+        for (color, label, pick) in [(stable, "stable", true), (unstable, "unstable", false)] {
+            c.draw_series(
+                self.points
+                    .iter()
+                    .filter_map(|(x, m)| m.map(|m| (*x, m)))
+                    .filter(|(_, m)| (*m <= 1.0 + 1e-6) == pick)
+                    .map(|p| Circle::new(p, 4, color.filled())),
+            )
+            .map_err(err)?
+            .label(label)
+            .legend(move |(x, y)| Circle::new((x, y), 4, color.filled()));
+        }
+        let failed = self.points.iter().filter(|p| p.1.is_none()).count();
+        c.draw_series(
+            self.points
+                .iter()
+                .filter(|p| p.1.is_none())
+                .map(|(x, _)| Cross::new((*x, lo * 1.2), 5, FAILED.stroke_width(2))),
+        )
+        .map_err(err)?
+        .label(format!("no orbit (shooting failed): {failed} cells"))
+        .legend(|(x, y)| Cross::new((x, y), 5, FAILED.stroke_width(2)));
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        Ok(())
+    }
+}

@@ -93,6 +93,6 @@ mod motion;
 mod state;
 
 pub use case::{CaseFigure, ConvergenceFigure, ConvergenceLine};
-pub use chart::{StabilityCell, StabilityChart};
+pub use chart::{StabilityCell, StabilityChart, SweepFigure};
 pub use motion::{MotionFigure, Snapshot};
 pub use state::{Curve, CurveStyle, StateFigure, StatePanel};
