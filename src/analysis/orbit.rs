@@ -251,7 +251,12 @@ fn closed_form(d: &Derivation) -> Option<crate::solve::PeriodicSolution> {
     } else {
         order
     };
-    let d0 = crate::derive::derive(&d.model, &d.variant, order).ok()?;
+    // the caller's derivation when it has that order: no second derivation
+    let d0 = if d.order == order {
+        d.clone()
+    } else {
+        crate::derive::derive(&d.model, &d.variant, order).ok()?
+    };
     let next = || crate::derive::derive(&d.model, &d.variant, order + 1);
     crate::solve::solve_fixing_constants(&d0, &options, None, next)
         .ok()?

@@ -12,7 +12,7 @@
 //! pivoting), its Jacobian M⁻¹(∂f/∂yⱼ − ∂M/∂yⱼ Q'').
 
 use super::cse::cse;
-use super::evaluate::{Formulas, first_order, jacobian, solution};
+use super::evaluate::{first_order, jacobian, solution};
 use super::horner::{Dialect, horner};
 use super::system::System;
 use super::tape::{Registers, Tape, TapeError};
@@ -139,21 +139,6 @@ impl PortableModel {
             rhs_order: truncate,
             rhs,
             solution: sol.map(|s| Program::of(&solution(s, &f.params).exprs)),
-        }
-    }
-
-    /// The portable form of explicit formulas (tests, benches).
-    pub fn explicit(f: &Formulas) -> PortableModel {
-        PortableModel {
-            time: f.time.clone(),
-            state: f.state.clone(),
-            params: f.params.clone(),
-            rhs_order: None,
-            rhs: RhsForm::Explicit {
-                rhs: Program::of(&f.exprs),
-                jacobian: Program::of(&jacobian(f).exprs),
-            },
-            solution: None,
         }
     }
 

@@ -137,8 +137,7 @@ fn model2_chart_tongues_have_the_edges_the_report_names() {
     // the principal tongue's left edge: a multiplier of the 6x6 map through
     // -1; bisection on the stability verdict of the orbit from the series
     let unstable = move |sigma: f64| {
-        let mut p = crate::model2_params(0.1, 0.3, sigma, 20.0);
-        p.insert("sigma".into(), sigma);
+        let p = crate::model2_params(0.1, 0.3, sigma, 20.0);
         let guess = cf.state(0.0, &p).unwrap();
         let mut sys = Native {
             compiled: exact,

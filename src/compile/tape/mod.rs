@@ -148,17 +148,6 @@ impl Tape {
         self.ops.is_empty()
     }
 
-    /// How many operations of each kind (a profile for tuning).
-    pub fn census(&self) -> std::collections::BTreeMap<String, usize> {
-        let mut m = std::collections::BTreeMap::new();
-        for op in &self.ops {
-            let name = format!("{op:?}");
-            let kind = name.split('(').next().unwrap_or("").to_string();
-            *m.entry(kind).or_insert(0) += 1;
-        }
-        m
-    }
-
     /// A register file for this tape, constants in place, inputs zero.
     pub fn registers(&self) -> Registers {
         let mut r = vec![0.0; self.inputs + self.consts.len() + self.ops.len()];
