@@ -7,10 +7,21 @@ use crate::export::ExportError;
 use crate::io::IoError;
 use crate::model::ModelError;
 use crate::numeric::NumericError;
+#[cfg(feature = "paper")]
 use crate::paper::PaperError;
 use crate::solve::PerturbationError;
 
 /// Every way pendula can fail.
+///
+/// ```
+/// // each stage's error converts into it, worded as the stage words it
+/// fn load(file: &str) -> pendula::Result<pendula::Model> {
+///     Ok(pendula::Model::load(file.as_ref())?)
+/// }
+/// let e = load("tests/bad_input/02_expression_syntax.toml").unwrap_err();
+/// assert!(matches!(e, pendula::Error::Model(_)));
+/// assert!(e.to_string().starts_with("tests/bad_input/02_expression_syntax.toml:"));
+/// ```
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A model file or variant is wrong (names file, field and line:column).
@@ -21,12 +32,16 @@ pub enum Error {
     Derive(#[from] DeriveError),
     /// The perturbation hierarchy of a model file has no periodic solution
     /// (or the parameter values are resonant).
-    #[error("{file}: {source}")]
+    #[error("{file}: {source}{hint}")]
     Solve {
         /// The model file.
         file: String,
         /// What went wrong, as the failing stage says it.
         source: Box<PerturbationError>,
+        /// What the caller can do about it in its own words (the command
+        /// line names its options here), e.g. ` (give it with --set nu=...)`;
+        /// empty when there is nothing to add.
+        hint: String,
     },
     /// An evaluator could not be built (a symbol without a value, a division
     /// by zero at fixed parameters).
@@ -36,6 +51,7 @@ pub enum Error {
     #[error(transparent)]
     Export(#[from] ExportError),
     /// The paper's audit, tables, figures or report failed.
+    #[cfg(feature = "paper")]
     #[error(transparent)]
     Paper(#[from] PaperError),
     /// Numeric work failed: an integration, a shooting or a Floquet analysis.

@@ -34,12 +34,13 @@
 //! 7. [`report`]: documents of all of it (text, LaTeX, JSON structs) and figures.
 //! 8. [`export`]: self-contained Rust modules and LaTeX documents that need
 //!    neither pendula nor Symbolica.
-//! 9. [`paper`]: everything specific to the seed paper (audit, Tables 1–5,
-//!    figures, `reproduce`); then [`cli`], the command line.
+//! 9. `paper`: everything specific to the seed paper (audit, Tables 1–5,
+//!    figures, `reproduce`; feature `paper`); then `cli`, the command line.
 //!
 //! Helpers below every stage: [`expr`] (the model-file expression syntax,
 //! no Symbolica), [`symbolic`] (glue to Symbolica, canonical printing,
-//! [`symbolic::names`]), [`io`] (atomic writes), [`error`] (one [`Error`]).
+//! [`symbolic::names`]), [`io`] (atomic writes). Above them, [`error`]: one
+//! [`Error`] that composes every stage's own error without rewording it.
 //!
 //! # Example: the simple pendulum
 //!
@@ -57,10 +58,34 @@
 //! assert_eq!(series, [(0, "-q"), (2, "1/6*q^3")]);
 //! ```
 //!
+//! # The API
+//!
+//! The items re-exported at the crate root are the library's surface; each
+//! has an example on its page:
+//!
+//! | step | items |
+//! |---|---|
+//! | read a model file | [`Model`], [`ModelError`] |
+//! | derive | [`derive()`], [`Derivation`] |
+//! | solve in closed form | [`solve()`], [`solve_with`], [`SolveOptions`], [`PeriodicSolution`] |
+//! | evaluate | [`Formulas`], [`Evaluator`], [`Backend`], [`System`], [`PortableModel`] (no Symbolica) |
+//! | orbits and charts | [`OrbitProblem`], [`ChartRequest`], [`Axis`], [`chart()`] |
+//! | export | [`rust_module`], [`latex_document`] |
+//! | errors | [`Error`], [`Result`] |
+//!
+//! The stage modules stay public for what the items above return (and for
+//! the tests and benches); the command line (`cli`) and the generated modules
+//! (`generated`) are not part of the API. Features: `figures` (plotters),
+//! `paper` (the seed paper's module) and `cli` (the binary), all on by
+//! default; with `default-features = false` the crate compiles none of clap,
+//! indicatif, plotters or image.
+//!
 //! Symbolica is used under its own licence, which the user holds; exported
 //! artefacts (Rust, LaTeX, JSON) do not depend on it.
 
 pub mod analysis;
+#[cfg(feature = "cli")]
+#[doc(hidden)]
 pub mod cli;
 pub mod compile;
 pub mod derive;
@@ -69,18 +94,28 @@ pub mod export;
 pub mod expr;
 #[allow(missing_docs)]
 #[rustfmt::skip]
+#[doc(hidden)]
 pub mod generated;
 pub mod io;
 pub mod model;
 pub mod numeric;
+#[cfg(feature = "paper")]
 pub mod paper;
 pub mod report;
 pub mod solve;
 pub mod symbolic;
 
+/// The README's code blocks, run as doctests (its library example).
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
+pub use analysis::{Axis, ChartRequest, OrbitProblem, chart};
 pub use compile::evaluate::{Backend, Evaluator, Formulas};
+pub use compile::portable::PortableModel;
 pub use compile::system::System;
 pub use derive::{Derivation, derive};
 pub use error::{Error, Result};
+pub use export::{latex_document, rust_module};
 pub use model::{Model, ModelError};
 pub use solve::{PeriodicSolution, SolveOptions, solve, solve_with};

@@ -247,7 +247,7 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
             "--out",
             "OUT",
         ],
-        "tests/models/forced_mathieu.toml: the leading-order operator of X has time-dependent coefficients: term (-alpha*cos(tau))*X (a Hill operator: give a parameter it vanishes with, --parametric NAME:ORDER) at order 0",
+        "tests/models/forced_mathieu.toml: the leading-order operator of X has time-dependent coefficients: term (-alpha*cos(tau))*X (a Hill operator: solve it as a series in a parameter it vanishes with, or at given parameter values) at order 0: give --parametric NAME:ORDER or the model's [solve] parametric key, or --set for harmonic balance",
     ),
     (
         &["derive", "derivations", "--out", "OUT"],
@@ -783,7 +783,7 @@ fn derive_json_follows_the_schema() {
         "--format",
         "json",
     ]);
-    assert_documented("derive --format json", &v);
+    assert_follows_schema("derivation.schema.json", &v);
     assert_eq!(v["model"], "elliptic_pendulum");
     assert_eq!(v["time"], "tau");
     assert_eq!(v["large_parameter"], "mu");
@@ -938,6 +938,26 @@ fn near_a_resonance_solve_warns_and_still_writes() {
         .as_f64()
         .unwrap();
     assert!((c0 - 1.0 / (3.01f64.powi(2) - 1.0)).abs() < 1e-12);
+    // the warning's rule, |D_n| < 0.05 (1 + n^2), from both sides: at harmonic
+    // 3, D_3 = Omega^2 - 9 warns at Omega = 3.08 (0.4864 < 0.5) and not at
+    // Omega = 3.09 (0.5481)
+    for (omega, warns) in [("3.08", true), ("3.09", false)] {
+        let r = pendula(&[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            &format!("Omega={omega},nu=1"),
+            "--out",
+            o,
+        ]);
+        assert!(r.status.success());
+        let stderr = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(
+            stderr.contains("warning: near the resonance Omega^2 - 9 = 0"),
+            warns,
+            "Omega = {omega}: {stderr}"
+        );
+    }
     assert_eq!(v["resonances"].as_array().unwrap().len(), 4);
 }
 
@@ -1017,67 +1037,102 @@ fn exported_rust_solution_compiles_alone_and_matches_the_evaluated_coefficients(
     }
 }
 
-/// The documented shape of a command's JSON document: the `shape` column of
-/// its row in derivations/README.md's table of documents, as the ordered
-/// keys of each object level by path (`accelerations[].series[]`).
-fn documented_keys(command: &str) -> std::collections::BTreeMap<String, Vec<String>> {
-    let guide = std::fs::read_to_string(root().join("derivations/README.md")).unwrap();
-    let row = guide
-        .lines()
-        .find(|l| l.starts_with(&format!("| `{command}` |")))
-        .unwrap_or_else(|| panic!("no documented row for `{command}`"));
-    let column = row.split(" | ").nth(2).expect("a shape column");
-    let shape = column.split('`').nth(1).expect("the shape in backticks");
-    let mut out: std::collections::BTreeMap<String, Vec<String>> = Default::default();
-    let join = |base: &str, k: &str| {
-        if base.is_empty() {
-            k.to_string()
-        } else {
-            format!("{base}.{k}")
-        }
-    };
-    // open containers: ('{' or '[', path of what they hold)
-    let mut open: Vec<(char, String)> = Vec::new();
-    let mut pending: Option<String> = None;
-    let object = |open: &[(char, String)]| {
-        open.iter()
-            .rev()
-            .find(|c| c.0 == '{')
-            .map(|c| c.1.clone())
-            .unwrap_or_default()
-    };
-    let mut chars = shape.chars();
-    while let Some(c) = chars.next() {
-        match c {
-            '"' => {
-                let key: String = chars.by_ref().take_while(|c| *c != '"').collect();
-                out.entry(object(&open)).or_default().push(key.clone());
-                pending = Some(key);
-            }
-            '[' => {
-                let base = object(&open);
-                let path = match pending.take() {
-                    Some(k) => format!("{}[]", join(&base, &k)),
-                    None => format!("{base}[]"),
-                };
-                open.push(('[', path));
-            }
-            '{' => {
-                let path = match (open.last(), pending.take()) {
-                    (Some(('[', p)), _) => p.clone(),
-                    (_, Some(k)) => join(&object(&open), &k),
-                    _ => String::new(),
-                };
-                open.push(('{', path));
-            }
-            '}' | ']' => {
-                open.pop();
-            }
-            ',' => pending = None,
-            _ => {}
+/// A schema in schemas/ (written by `pendula schemas` from the structs).
+fn schema(file: &str) -> serde_json::Value {
+    let text = std::fs::read_to_string(root().join("schemas").join(file))
+        .unwrap_or_else(|e| panic!("schemas/{file}: {e}"));
+    serde_json::from_str(&text).unwrap()
+}
+
+/// `s` with a `$ref` into `$defs` followed and an optional value's `anyOf`
+/// reduced to its non-null branch.
+fn resolve<'a>(root: &'a serde_json::Value, s: &'a serde_json::Value) -> &'a serde_json::Value {
+    if let Some(r) = s.get("$ref").and_then(|r| r.as_str()) {
+        let name = r.strip_prefix("#/$defs/").expect("a local reference");
+        return resolve(root, &root["$defs"][name]);
+    }
+    if let Some(branches) = s.get("anyOf").and_then(|a| a.as_array()) {
+        let some: Vec<&serde_json::Value> = branches
+            .iter()
+            .filter(|b| b.get("type").and_then(|t| t.as_str()) != Some("null"))
+            .collect();
+        if let [one] = some[..] {
+            return resolve(root, one);
         }
     }
-    out
+    s
+}
+
+/// The keys of every object of `v` come in the order of its schema's
+/// `properties` (JSON Schema cannot say that; the structs' field order is
+/// the documented order).
+fn assert_key_order(
+    root: &serde_json::Value,
+    s: &serde_json::Value,
+    v: &serde_json::Value,
+    path: &str,
+) {
+    let s = resolve(root, s);
+    match v {
+        serde_json::Value::Object(m) => {
+            let props = s["properties"]
+                .as_object()
+                .unwrap_or_else(|| panic!("{path}: an object where the schema has none"));
+            let order: Vec<&String> = props.keys().collect();
+            let at: Vec<usize> = m
+                .keys()
+                .map(|k| {
+                    order
+                        .iter()
+                        .position(|o| *o == k)
+                        .unwrap_or_else(|| panic!("{path}.{k}: not in the schema"))
+                })
+                .collect();
+            assert!(
+                at.windows(2).all(|w| w[0] < w[1]),
+                "{path}: keys {:?} are not in the schema's order {order:?}",
+                m.keys().collect::<Vec<_>>()
+            );
+            for (k, child) in m {
+                assert_key_order(root, &props[k], child, &format!("{path}.{k}"));
+            }
+        }
+        serde_json::Value::Array(a) => {
+            let items = s.get("items").expect("an array schema has items");
+            for (i, e) in a.iter().enumerate() {
+                assert_key_order(root, items, e, &format!("{path}[{i}]"));
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Why `v` does not follow schemas/`file`: validation errors (jsonschema)
+/// and, if it validates, a key out of the schema's order. `None` if it follows.
+fn schema_violation(file: &str, v: &serde_json::Value) -> Option<String> {
+    let root = schema(file);
+    let validator = jsonschema::validator_for(&root).expect("a valid schema");
+    let errors: Vec<String> = validator
+        .iter_errors(v)
+        .map(|e| format!("{e} at '{}'", e.instance_path()))
+        .collect();
+    if !errors.is_empty() {
+        return Some(errors.join("; "));
+    }
+    std::panic::catch_unwind(|| assert_key_order(&root, &root, v, ""))
+        .err()
+        .map(|p| {
+            p.downcast_ref::<String>()
+                .cloned()
+                .unwrap_or_else(|| "key order".into())
+        })
+}
+
+/// A document follows its schema: valid, and keys in the documented order.
+fn assert_follows_schema(file: &str, v: &serde_json::Value) {
+    if let Some(why) = schema_violation(file, v) {
+        panic!("schemas/{file}: {why}");
+    }
 }
 
 /// The ordered keys of each object level of a JSON value, by path (the
@@ -1115,20 +1170,6 @@ fn actual_keys(v: &serde_json::Value) -> std::collections::BTreeMap<String, Vec<
     out
 }
 
-/// A document's keys, every object level in order, are the documented ones.
-fn assert_documented(command: &str, v: &serde_json::Value) {
-    let want = documented_keys(command);
-    assert!(
-        want.contains_key("") || want.contains_key("[]"),
-        "{command}: {want:?}"
-    );
-    assert_eq!(
-        actual_keys(v),
-        want,
-        "{command}: keys against derivations/README.md"
-    );
-}
-
 #[test]
 fn tables_json_has_the_documented_fields() {
     let tmp = tempfile::tempdir().unwrap();
@@ -1148,7 +1189,7 @@ fn tables_json_has_the_documented_fields() {
     let rows = v.as_array().unwrap();
     assert_eq!(rows.len(), 2);
     // every key documented, in the documented order, none more
-    assert_documented("tables --format json", &v);
+    assert_follows_schema("tables.schema.json", &v);
     assert_eq!(actual_keys(&v)["[]"].len(), 16);
     for r in rows {
         let d = r["paper_numeric"].as_f64().unwrap() - r["numeric"].as_f64().unwrap();
@@ -1175,7 +1216,7 @@ fn stability_json_follows_the_schema() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
-    assert_documented("stability --format json", &v);
+    assert_follows_schema("stability.schema.json", &v);
     assert_eq!(actual_keys(&v)[""].len(), 9);
     assert_eq!(v["stable"], true);
     // a conservative system: the two multipliers multiply to 1; at Omega = 2.5 they sit near -1
@@ -1333,6 +1374,7 @@ fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index_byte_f
         }
     }
     let index = std::fs::read_to_string(out.join("report.md")).unwrap();
+
     assert!(index.contains("## Findings") && index.contains("figures/stability.png"));
     assert!(index.contains("## Model 2") && index.contains("figures/model2_stability.png"));
     assert!(
@@ -1345,10 +1387,24 @@ fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index_byte_f
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
-    // the convergence slopes reported are those of the method: −(N + 1)
-    for n in 0..4 {
-        let needle = format!("N = {n}: -{}.0", n + 1);
-        assert!(index.contains(&needle), "{needle} not in the findings");
+    // the convergence slopes reported are those of the method: −(N + 1) for
+    // N = 0..=4, each to 0.05 (a slope of −N, the order before, fails)
+    for n in 0..=4 {
+        let needle = format!("N = {n}: ");
+        let at = index
+            .find(&needle)
+            .unwrap_or_else(|| panic!("{needle} not in the findings"));
+        let slope: f64 = index[at + needle.len()..]
+            .split([',', ' ', ')'])
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap_or_else(|e| panic!("the slope after '{needle}': {e}"));
+        assert!(
+            (slope + (n as f64 + 1.0)).abs() < 0.05,
+            "N = {n}: slope {slope}, not -{}",
+            n + 1
+        );
     }
     // nothing half-written is left behind
     let leftovers: Vec<_> = walk(&out).into_iter().filter(|p| is_temporary(p)).collect();
@@ -1617,7 +1673,7 @@ fn chart_writes_the_same_cells_on_any_number_of_threads() {
     let png = std::fs::read(&plot).unwrap();
     assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 5000);
     let v: serde_json::Value = serde_json::from_str(&one).unwrap();
-    assert_documented("chart --format json", &v);
+    assert_follows_schema("chart.schema.json", &v);
     let header = &v["header"];
     assert_eq!(header["model"], "mathieu");
     assert!(
@@ -2439,4 +2495,393 @@ fn a_model_without_scaling_derives_simulates_and_finds_orbits_in_physical_variab
     let out = String::from_utf8_lossy(&o.stdout);
     let csv = &out[out.find("t,theta,theta_t").expect("the header")..];
     assert!(csv.lines().count() > 10, "{csv}");
+}
+
+#[test]
+fn the_schemas_in_the_repository_are_what_pendula_schemas_writes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = pendula(&["schemas", "--out", tmp.path().to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let names = |dir: &Path| -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    let written = names(tmp.path());
+    assert_eq!(
+        written,
+        names(&root().join("schemas")),
+        "run `pendula schemas`"
+    );
+    assert_eq!(written.len(), 7);
+    for n in &written {
+        assert_eq!(
+            std::fs::read_to_string(tmp.path().join(n)).unwrap(),
+            std::fs::read_to_string(root().join("schemas").join(n)).unwrap(),
+            "schemas/{n} is stale: run `pendula schemas`"
+        );
+    }
+}
+
+#[test]
+fn the_schema_check_rejects_an_extra_key_a_missing_key_and_a_swapped_order() {
+    let v = json_document(&[
+        "derive",
+        "derivations/simple_pendulum.toml",
+        "--order",
+        "2",
+        "--format",
+        "json",
+    ]);
+    let file = "derivation.schema.json";
+    assert_eq!(schema_violation(file, &v), None);
+    let mut extra = v.clone();
+    extra["accelerations"][0]["undocumented"] = 1.into();
+    let why = schema_violation(file, &extra).expect("an extra key is a violation");
+    assert!(why.contains("undocumented"), "{why}");
+    let mut missing = v.clone();
+    missing.as_object_mut().unwrap().shift_remove("model");
+    let why = schema_violation(file, &missing).expect("a missing key is a violation");
+    assert!(why.contains("model"), "{why}");
+    let m = v.as_object().unwrap();
+    let mut swapped = serde_json::Map::new();
+    let keys: Vec<&String> = m.keys().collect();
+    swapped.insert(keys[1].clone(), m[keys[1]].clone());
+    for k in keys.iter().filter(|k| **k != keys[1]) {
+        swapped.insert((*k).clone(), m[*k].clone());
+    }
+    let why = schema_violation(file, &serde_json::Value::Object(swapped))
+        .expect("a swapped key order is a violation");
+    assert!(why.contains("schema's order"), "{why}");
+}
+
+#[test]
+fn every_json_document_follows_its_schema() {
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["derive", "derivations/mathieu.toml", "--format", "json"],
+            "derivation.schema.json",
+        ),
+        (
+            &[
+                "derive",
+                "derivations/elliptic_pendulum.toml",
+                "--compare-paper",
+                "--format",
+                "json",
+            ],
+            "comparison.schema.json",
+        ),
+        (
+            &[
+                "solve",
+                "derivations/elliptic_pendulum.toml",
+                "--order",
+                "2",
+                "--format",
+                "json",
+            ],
+            "solution.schema.json",
+        ),
+        (
+            &[
+                "solve",
+                "derivations/spring_body_ellipse.toml",
+                "--order",
+                "0",
+                "--set",
+                "a=0.1,b=0.1,sigma=2.3,omega_n=3.2,gamma=0.5,h=1,G=1,mu=20",
+                "--format",
+                "json",
+            ],
+            "solution.schema.json",
+        ),
+        (
+            &[
+                "simulate",
+                "derivations/damped_driven_pendulum.toml",
+                "--set",
+                "Omega=1.5,delta=0.2,f=1,mu=5",
+                "--t-end",
+                "2",
+                "--samples",
+                "5",
+                "--format",
+                "json",
+            ],
+            "trajectory.schema.json",
+        ),
+        (
+            &[
+                "chart",
+                "derivations/mathieu.toml",
+                "--x",
+                "a=0.1:0.4:2",
+                "--set",
+                "q=0.2",
+            ],
+            "chart.schema.json",
+        ),
+    ];
+    for (args, file) in cases {
+        let v = json_document(args);
+        if let Some(why) = schema_violation(file, &v) {
+            panic!("{args:?} against schemas/{file}: {why}");
+        }
+    }
+    // the solve document with --set carries its values, the one without does not
+    let with = json_document(cases[3].0);
+    assert!(with.get("values").is_some());
+    assert!(json_document(cases[2].0).get("values").is_none());
+}
+
+#[test]
+fn tables_refuse_a_stale_generated_module_and_write_nothing() {
+    // a copy of the bundled models with model 1's file edited after
+    // `pendula generate`: the tables (on all cores, generated code only) stop
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("derivations");
+    std::fs::create_dir(&dir).unwrap();
+    for e in std::fs::read_dir(root().join("derivations")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            std::fs::copy(&p, dir.join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    let file = dir.join("elliptic_pendulum.toml");
+    let text = std::fs::read_to_string(&file).unwrap() + "\n# edited\n";
+    std::fs::write(&file, text).unwrap();
+    let out = tmp.path().join("t.md");
+    let args = [
+        "tables",
+        "--derivations",
+        dir.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let o = pendula(&args);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("is stale: run `pendula generate` and rebuild"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+}
+
+/// The fenced code blocks of a markdown text: (info string, body).
+fn fenced_blocks(text: &str) -> Vec<(String, String)> {
+    let mut blocks = Vec::new();
+    let mut open: Option<(String, String)> = None;
+    for line in text.lines() {
+        match (&mut open, line.strip_prefix("```")) {
+            (None, Some(info)) => open = Some((info.trim().to_string(), String::new())),
+            (Some(_), Some("")) => blocks.push(open.take().unwrap()),
+            (Some((_, body)), _) => {
+                body.push_str(line);
+                body.push('\n');
+            }
+            (None, None) => {}
+        }
+    }
+    assert!(open.is_none(), "an unclosed code block");
+    blocks
+}
+
+/// The text outside fenced code blocks.
+fn prose(text: &str) -> String {
+    let mut out = String::new();
+    let mut fenced = false;
+    for line in text.lines() {
+        if line.starts_with("```") {
+            fenced = !fenced;
+        } else if !fenced {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
+#[test]
+fn the_front_page_runs_as_written() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    assert!(
+        readme.lines().count() <= 200,
+        "the front page is read in five minutes"
+    );
+    let blocks = fenced_blocks(&readme);
+    // the two commands, and CI runs the second
+    let first = blocks.iter().find(|b| b.0 == "sh").unwrap();
+    let commands: Vec<&str> = first
+        .1
+        .lines()
+        .map(|l| l.split('#').next().unwrap().trim())
+        .collect();
+    assert_eq!(commands, ["cargo run --release -- reproduce", "cargo test"]);
+    let ci = std::fs::read_to_string(root().join(".ci/run")).unwrap();
+    assert!(ci.lines().any(|l| l.trim() == "INSTA_UPDATE=no cargo test"));
+    // the model file, and what derive and solve print for it, from its folder
+    let tmp = tempfile::tempdir().unwrap();
+    let model = blocks.iter().find(|b| b.0 == "toml").unwrap();
+    std::fs::write(tmp.path().join("shaken.toml"), &model.1).unwrap();
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_pendula"))
+            .args(args)
+            .current_dir(tmp.path())
+            .output()
+            .unwrap()
+    };
+    let mut printed = 0;
+    for pair in blocks.windows(2) {
+        let (command, output) = (&pair[0], &pair[1]);
+        if command.0 != "sh" || !command.1.starts_with("pendula ") || output.0 != "text" {
+            continue;
+        }
+        let args: Vec<&str> = command.1.split_whitespace().skip(1).collect();
+        let o = run(&[&args[..], &["--out", "out.txt"]].concat());
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let got = std::fs::read_to_string(tmp.path().join("out.txt")).unwrap();
+        assert_eq!(got, output.1, "README: what `{}` prints", command.1.trim());
+        printed += 1;
+    }
+    assert_eq!(printed, 2, "derive and solve with their output");
+    // every command quoted in the prose runs (the model's folder as working folder)
+    let text = prose(&readme);
+    let quoted: Vec<String> = text
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(|span| span.split_whitespace().collect::<Vec<_>>().join(" "))
+        .filter(|span| span.starts_with("pendula ") && span.contains("shaken.toml"))
+        .collect();
+    assert!(quoted.len() >= 4, "{quoted:?}");
+    for c in &quoted {
+        let args: Vec<&str> = c.split(' ').skip(1).collect();
+        let o = run(&args);
+        assert!(
+            o.status.success(),
+            "`{c}`: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    // the printed phi_2, evaluated at Omega = 2 against the hand computation:
+    // the mu^-2 forcing -phi_0^2 cos(tau)/2 + Omega^2 phi_0^3/6 with
+    // phi_0 = A cos(tau), A = 1/3, over the operator -n^2 + Omega^2:
+    // cos(tau): A^3 (3 - 2 Omega^2)/8 / 3 = -5/648; cos(3 tau): A^3 (3 - 2 Omega^2)/24 / (-5) = 1/648
+    let o = run(&[
+        "solve",
+        "shaken.toml",
+        "--order",
+        "2",
+        "--set",
+        "Omega=2,mu=20",
+        "--format",
+        "json",
+        "--out",
+        "s.json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("s.json")).unwrap()).unwrap();
+    let phi2 = &v["values"]["solutions"][0]["orders"][2]["harmonics"];
+    let value = |kind: &str, n: u64| {
+        phi2.as_array()
+            .unwrap()
+            .iter()
+            .find(|h| h["kind"] == kind && h["n"] == n)
+            .unwrap_or_else(|| panic!("{kind} {n} in {phi2}"))["value"]
+            .as_f64()
+            .unwrap()
+    };
+    assert!((value("cos", 1) + 5.0 / 648.0).abs() < 1e-14);
+    assert!((value("cos", 3) - 1.0 / 648.0).abs() < 1e-14);
+}
+
+/// GitHub's anchor of a heading: lower case, punctuation dropped, spaces as `-`.
+fn anchor(heading: &str) -> String {
+    heading
+        .trim()
+        .to_lowercase()
+        .chars()
+        .filter(|c| c.is_alphanumeric() || *c == ' ' || *c == '-' || *c == '_')
+        .map(|c| if c == ' ' { '-' } else { c })
+        .collect()
+}
+
+#[test]
+fn every_relative_link_in_the_documents_resolves() {
+    let mut files = vec![
+        root().join("README.md"),
+        root().join("derivations/README.md"),
+        root().join("derivations/paper/README.md"),
+    ];
+    for e in std::fs::read_dir(root().join("docs")).unwrap() {
+        files.push(e.unwrap().path());
+    }
+    let anchors = |file: &Path| -> Vec<String> {
+        let text = std::fs::read_to_string(file).unwrap();
+        prose(&text)
+            .lines()
+            .filter_map(|l| {
+                l.trim_start_matches('#')
+                    .strip_prefix(' ')
+                    .filter(|_| l.starts_with('#'))
+            })
+            .map(anchor)
+            .collect()
+    };
+    let mut links = 0;
+    for file in &files {
+        let text = prose(&std::fs::read_to_string(file).unwrap());
+        for piece in text.split("](").skip(1) {
+            let target = piece.split(')').next().unwrap();
+            if target.starts_with("http://") || target.starts_with("https://") {
+                continue;
+            }
+            let (path, fragment) = target.split_once('#').unwrap_or((target, ""));
+            let resolved = if path.is_empty() {
+                file.clone()
+            } else {
+                file.parent().unwrap().join(path)
+            };
+            assert!(
+                resolved.exists(),
+                "{}: the link ({target}) leads nowhere",
+                file.display()
+            );
+            if !fragment.is_empty() {
+                assert!(
+                    anchors(&resolved).iter().any(|a| a == fragment),
+                    "{}: no heading #{fragment} in {}",
+                    file.display(),
+                    resolved.display()
+                );
+            }
+            links += 1;
+        }
+    }
+    assert!(links >= 15, "only {links} links found");
+}
+
+#[test]
+fn on_every_printed_row_the_series_and_the_orbit_agree_to_5e_10() {
+    // Tables 1-5 (mu = 1250 or 5000): the closed-form series and the periodic
+    // orbit found by shooting, of eq. (6) and of the exact equation
+    let rows = json_document(&["tables", "--format", "json"]);
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 67, "the printed rows of Tables 1-5");
+    for r in rows {
+        for (series, orbit) in [("analytic", "numeric"), ("analytic_exact", "numeric_exact")] {
+            let gap = (r[series].as_f64().unwrap() - r[orbit].as_f64().unwrap()).abs();
+            assert!(gap < 5e-10, "{r}: {series} against {orbit}: {gap:e}");
+        }
+    }
 }

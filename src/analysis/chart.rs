@@ -16,7 +16,7 @@ use std::collections::HashMap;
 pub const MAX_CELLS: usize = 1_000_000;
 
 /// One swept parameter: its name and values (increasing).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Axis {
     /// The parameter.
     pub name: String,
@@ -55,7 +55,7 @@ pub struct ChartRequest {
 }
 
 /// A cell's verdict.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum CellClass {
     /// No multiplier outside the unit circle (to 1e-6).
@@ -67,7 +67,7 @@ pub enum CellClass {
 }
 
 /// One cell of a chart.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Cell {
     /// The horizontal parameter's value.
     pub x: f64,
@@ -151,6 +151,25 @@ fn solve_cell(
 }
 
 /// The chart of `req` (see the module doc). Every cell failed is an error.
+///
+/// ```
+/// use pendula::analysis::{Axis, CellClass, ChartRequest, OrbitProblem, Period, Start, chart};
+/// // Mathieu's x'' + (a - 2q cos 2t) x = 0: at q = 0.2, a = 0.1 and 0.4 lie
+/// // between the tongues of a = 0 and a = 1 (stable), a = 1 inside (unstable)
+/// let m = pendula::Model::load("derivations/mathieu.toml".as_ref()).unwrap();
+/// let problem = OrbitProblem::new(&pendula::derive(&m, "exact", 0).unwrap()).unwrap();
+/// let req = ChartRequest {
+///     x: Axis { name: "a".into(), from: 0.1, to: 1.0, n: 4 },
+///     y: None,
+///     fixed: [("q".to_string(), 0.2)].into(),
+///     period: Period::Forcing,
+///     start: Start::Series,
+///     threads: Some(1),
+/// };
+/// let c = chart(&problem, &req).unwrap();
+/// let classes: Vec<CellClass> = c.cells.iter().map(|cell| cell.class).collect();
+/// assert_eq!(classes, [CellClass::Stable, CellClass::Stable, CellClass::Stable, CellClass::Unstable]);
+/// ```
 pub fn chart(problem: &OrbitProblem, req: &ChartRequest) -> Result<Chart, AnalysisError> {
     let xs = req.x.values();
     let ys: Vec<Option<f64>> = match &req.y {

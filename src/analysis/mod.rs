@@ -10,7 +10,7 @@ pub mod chart;
 pub mod orbit;
 
 pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, chart};
-pub use orbit::{Orbit, OrbitProblem, Start};
+pub use orbit::{Orbit, OrbitProblem, Period, SURVEY, Start};
 
 /// Why an orbit or a chart could not be computed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

@@ -55,6 +55,22 @@ enum SeriesStart {
 }
 
 /// A model's orbit problem, ready for any number of threads.
+///
+/// ```
+/// use pendula::analysis::{OrbitProblem, Period, SURVEY, Start};
+/// use std::collections::HashMap;
+/// let m = pendula::Model::load("derivations/elliptic_pendulum.toml".as_ref()).unwrap();
+/// let problem = OrbitProblem::new(&pendula::derive(&m, "exact", 0).unwrap()).unwrap();
+/// let values: HashMap<String, f64> =
+///     [("Omega", 0.5), ("nu", 1.0), ("mu", 5.0)].map(|(k, v)| (k.to_string(), v)).into();
+/// let p = problem.param_vector(&values).unwrap();
+/// let period = problem.period(&Period::Forcing, &values).unwrap();
+/// let guess = problem.guess(&Start::Series, &p, period).unwrap();
+/// let orbit = problem.orbit(&p, period, &guess, SURVEY).unwrap();
+/// // in the first parametric tongue: a real multiplier beyond -1, and det M = 1
+/// let (a, b) = (orbit.multipliers[0], orbit.multipliers[1]);
+/// assert!(a.re < -1.0 && a.im.abs() < 1e-9 && ((a * b).re - 1.0).abs() < 1e-6);
+/// ```
 pub struct OrbitProblem {
     /// The time symbol.
     pub time: String,

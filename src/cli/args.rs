@@ -10,7 +10,8 @@ use std::path::PathBuf;
 #[command(
     name = "pendula",
     version,
-    about = "Symbolic-numeric derivations for Lagrangian mechanics"
+    about = "Symbolic-numeric derivations for Lagrangian mechanics",
+    after_help = "What each command computes, its documents and its errors: docs/commands.md in the pendula checkout; the model-file language: derivations/README.md."
 )]
 pub struct Args {
     /// What to do.
@@ -387,6 +388,12 @@ pub enum Command {
         #[arg(long)]
         derivations: Option<PathBuf>,
         /// Output directory (default: src/generated/ of the checkout; created if missing).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Rewrite the JSON Schemas of pendula's documents (schemas/).
+    Schemas {
+        /// Output directory (default: schemas/ of the checkout; created if missing).
         #[arg(long)]
         out: Option<PathBuf>,
     },

@@ -216,7 +216,7 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
                 points: chart.cells.iter().map(|c| (c.x, c.max_modulus)).collect(),
             }),
         }
-        .map_err(|e| option_error("--plot", e.0))?;
+        .map_err(|e| option_error("--plot", e.to_string()))?;
         match plot.extension().and_then(|e| e.to_str()) {
             Some("svg") => crate::io::write_atomic(plot, &svg)?,
             Some("png") => crate::io::write_atomic_bytes(plot, &png)?,

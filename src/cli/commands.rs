@@ -133,6 +133,7 @@ pub fn run(command: Command) -> Result<()> {
             )
         }
         c @ Command::Chart { .. } => super::chart::run(c),
+        Command::Schemas { out } => super::schemas(out.as_deref()),
         Command::Reproduce {
             out,
             derivations,
@@ -148,9 +149,18 @@ pub fn run(command: Command) -> Result<()> {
 }
 
 pub(super) fn solve_error(model: &Path, source: crate::solve::PerturbationError) -> Error {
+    use crate::solve::PerturbationError as P;
+    let hint = match &source {
+        P::TimeDependentOperator { term, .. } if term.contains("a Hill operator: solve") => {
+            ": give --parametric NAME:ORDER or the model's [solve] parametric key, or --set for harmonic balance".to_string()
+        }
+        P::MissingParameter(p) => format!(" (give it with --set {p}=...)"),
+        _ => String::new(),
+    };
     Error::Solve {
         file: model.display().to_string(),
         source: Box::new(source),
+        hint,
     }
 }
 

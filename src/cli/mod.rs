@@ -40,6 +40,28 @@ pub fn main() {
     }
 }
 
+/// `pendula schemas`: every document's JSON Schema into `schemas/` of the
+/// checkout (or `--out`), generated from the structs.
+fn schemas(out: Option<&Path>) -> Result<()> {
+    let out = match out {
+        Some(o) => o.to_path_buf(),
+        None => crate::io::checkout_root()
+            .ok_or_else(|| crate::io::IoError::Locate {
+                path: "schemas".into(),
+                message: "cannot find the pendula checkout that holds it (the executable is outside one); pass --out".into(),
+            })?
+            .join("schemas"),
+    };
+    let docs = crate::report::schema::documents()
+        .into_iter()
+        .chain(crate::paper::schema_documents());
+    for doc in docs {
+        crate::io::write_atomic(&out.join(doc.file), &doc.text())?;
+        eprintln!("pendula: wrote {}", out.join(doc.file).display());
+    }
+    Ok(())
+}
+
 /// Help and version go to stdout (exit 0); a usage error is one line,
 /// `pendula: --set: 'x' in 'Omega=x' is not a number`, and exit code 2.
 fn exit_on_clap_error(e: clap::Error) -> ! {

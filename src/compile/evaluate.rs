@@ -61,7 +61,20 @@ pub enum EvaluateError {
     Build(String),
 }
 
-/// Which engine evaluates.
+/// Which engine evaluates (both give the same numbers: see [`Evaluator`]).
+///
+/// ```
+/// use pendula::{Backend, Evaluator, compile::evaluate::first_order};
+/// let m = pendula::Model::load("derivations/simple_pendulum.toml".as_ref()).unwrap();
+/// let f = first_order(&pendula::derive(&m, "exact", 0).unwrap(), None);
+/// // q'' = -mu sin(q/mu) at q = 1, mu = 2
+/// let mut out = [[0.0; 2]; 2];
+/// for (i, b) in [Backend::Interpreted, Backend::Jit].into_iter().enumerate() {
+///     let mut e = Evaluator::new(&f, &Default::default(), b).unwrap();
+///     e.call(0.0, &[1.0, 0.0], &[2.0], &mut out[i]);
+/// }
+/// assert!((out[0][1] + 2.0 * 0.5f64.sin()).abs() < 1e-15 && out[0] == out[1]);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Backend {
     /// Symbolica's optimised instruction evaluator (Horner schemes, shared
@@ -73,6 +86,14 @@ pub enum Backend {
 
 /// A vector of formulas over (time, state, parameters), the common input of
 /// evaluators and code export.
+///
+/// ```
+/// let m = pendula::Model::load("derivations/double_pendulum.toml".as_ref()).unwrap();
+/// let f = pendula::compile::evaluate::first_order(&pendula::derive(&m, "exact", 0).unwrap(), None);
+/// // y' = (q', q''): one formula per state component
+/// assert_eq!(f.state.len(), 4);
+/// assert_eq!(f.exprs.len(), 4);
+/// ```
 #[derive(Clone, Debug)]
 pub struct Formulas {
     /// Time symbol.
@@ -247,6 +268,27 @@ enum Engine {
 }
 
 /// A compiled vector function `out = f(t, state, params)`; no allocation per call.
+///
+/// ```
+/// use pendula::{Backend, Evaluator, compile::evaluate::first_order};
+/// use std::collections::HashMap;
+/// let m = pendula::Model::load("derivations/elliptic_pendulum.toml".as_ref()).unwrap();
+/// let f = first_order(&pendula::derive(&m, "exact", 0).unwrap(), None);
+/// assert_eq!((f.state.clone(), f.params.clone()), (vec!["phi".into(), "phi_t".into()], vec!["Omega".into(), "nu".into(), "mu".into()]));
+/// // phi'' = -Omega^2 mu sin(phi/mu) + cos(phi/mu) sin(tau) - nu cos(tau) sin(phi/mu)
+/// let rhs = |t: f64, y: [f64; 2], (om, nu, mu): (f64, f64, f64)| {
+///     [y[1], -om * om * mu * (y[0] / mu).sin() + (y[0] / mu).cos() * t.sin()
+///         - nu * t.cos() * (y[0] / mu).sin()]
+/// };
+/// let (t, y) = (0.7, [0.3, -0.2]);
+/// let want = rhs(t, y, (2.5, 0.8, 5.0));
+/// for backend in [Backend::Interpreted, Backend::Jit] {
+///     let mut e = Evaluator::new(&f, &HashMap::new(), backend).unwrap();
+///     let mut out = [0.0; 2];
+///     e.call(t, &y, &[2.5, 0.8, 5.0], &mut out);
+///     assert!((out[1] - want[1]).abs() < 1e-13, "{backend:?}");
+/// }
+/// ```
 pub struct Evaluator {
     engine: Engine,
     input: Vec<f64>,

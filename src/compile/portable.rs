@@ -77,6 +77,26 @@ pub enum RhsForm {
 }
 
 /// A model's equations and closed form, portable: see the module doc.
+///
+/// ```
+/// use pendula::{System, compile::portable::PortableModel};
+/// let m = pendula::Model::load("derivations/elliptic_pendulum.toml".as_ref()).unwrap();
+/// let portable = PortableModel::new(&pendula::derive(&m, "exact", 0).unwrap(), None, None);
+/// // the JSON round trip, then compiled without Symbolica
+/// let back: PortableModel = serde_json::from_str(&serde_json::to_string(&portable).unwrap()).unwrap();
+/// let compiled = back.compile().unwrap();
+/// assert_eq!(compiled.params(), ["Omega", "nu", "mu"]);
+/// // phi'' = -Omega^2 mu sin(phi/mu) + cos(phi/mu) sin(tau) - nu cos(tau) sin(phi/mu)
+/// let rhs = |t: f64, y: [f64; 2], (om, nu, mu): (f64, f64, f64)| {
+///     [y[1], -om * om * mu * (y[0] / mu).sin() + (y[0] / mu).cos() * t.sin()
+///         - nu * t.cos() * (y[0] / mu).sin()]
+/// };
+/// let (t, y) = (0.7, [0.3, -0.2]);
+/// let mut dy = [0.0; 2];
+/// compiled.system(&[2.5, 0.8, 5.0]).rhs(t, &y, &mut dy);
+/// let want = rhs(t, y, (2.5, 0.8, 5.0));
+/// assert!((dy[0] - want[0]).abs() < 1e-14 && (dy[1] - want[1]).abs() < 1e-13);
+/// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PortableModel {
     /// The time symbol.

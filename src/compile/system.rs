@@ -11,6 +11,30 @@ use crate::derive::Derivation;
 use std::collections::HashMap;
 
 /// y' = f(t, y) and ∂f/∂y.
+///
+/// ```
+/// use pendula::System;
+/// use pendula::numeric::floquet::floquet;
+/// // the forced oscillator y'' + 2 y = cos t: its 2 pi-periodic orbit is
+/// // y = cos t, and the multipliers exp(+-2 pi i sqrt 2) lie on the unit circle
+/// struct Forced;
+/// impl System for Forced {
+///     fn dim(&self) -> usize { 2 }
+///     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+///         dy[0] = y[1];
+///         dy[1] = t.cos() - 2.0 * y[0];
+///     }
+///     fn jacobian(&mut self, _t: f64, _y: &[f64], jac: &mut [f64]) {
+///         jac.copy_from_slice(&[0.0, 1.0, -2.0, 0.0]);
+///     }
+/// }
+/// let o = floquet(&mut Forced, 2.0 * std::f64::consts::PI, &[0.0, 0.0]).unwrap();
+/// assert!((o.initial[0] - 1.0).abs() < 1e-9 && o.initial[1].abs() < 1e-9);
+/// let phase = 2.0 * std::f64::consts::PI * 2f64.sqrt();
+/// for z in &o.multipliers {
+///     assert!((z.re - phase.cos()).abs() < 1e-8 && (z.im.abs() - phase.sin().abs()).abs() < 1e-8);
+/// }
+/// ```
 pub trait System {
     /// Dimension of y.
     fn dim(&self) -> usize;

@@ -29,6 +29,16 @@ pub enum DeriveError {
 }
 
 /// Everything derived for one model, variant and order.
+///
+/// ```
+/// use pendula::derive::Forcing;
+/// let m = pendula::Model::load("derivations/elliptic_pendulum.toml".as_ref()).unwrap();
+/// let d = pendula::derive(&m, "exact", 1).unwrap();
+/// // phi'' + Omega^2 phi = sin(tau) - nu phi cos(tau)/mu + ...: period 2 pi
+/// let Forcing::Periodic(t) = d.forcing() else { panic!("periodic") };
+/// assert!((t - 2.0 * std::f64::consts::PI).abs() < 1e-12);
+/// assert_eq!(d.scaled.coordinates, ["phi"]);
+/// ```
 #[derive(Clone, Debug)]
 pub struct Derivation {
     /// The model with the variant applied.
@@ -226,6 +236,16 @@ pub fn forcing_period(exprs: &[symbolica::atom::Atom], time: &str) -> Forcing {
 /// Run the pipeline, and check it against the `[[checks]]` bound to the
 /// variant (the base variant's, unless a variant declares its own; a mismatch
 /// is an error at the check, naming the coordinate, the point and both values).
+///
+/// ```
+/// use pendula::{Model, derive};
+/// let m = Model::load("derivations/simple_pendulum.toml".as_ref()).unwrap();
+/// // q'' = -mu sin(q/mu) = -q + q^3/(6 mu^2) + O(mu^-4)
+/// let d = derive(&m, "exact", 3).unwrap();
+/// let series = &pendula::report::json(&d).accelerations[0].series;
+/// let terms: Vec<(i64, &str)> = series.iter().map(|t| (t.order, t.expr.as_str())).collect();
+/// assert_eq!(terms, [(0, "-q"), (2, "1/6*q^3")]);
+/// ```
 pub fn derive(model: &Model, variant: &str, order: i64) -> Result<Derivation, DeriveError> {
     let d = derive_unchecked(model, variant, order)?;
     // `d.model` carries the checks bound to this variant (the base's, or its own)

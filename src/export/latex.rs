@@ -26,6 +26,14 @@ fn tex_text(s: &str) -> String {
 /// A standalone LaTeX document (amsmath): the model, its Lagrangian, the
 /// exact scaled equations, their series, and the periodic solution with its
 /// resonances, in the paper's notation.
+///
+/// ```
+/// let m = pendula::Model::load("derivations/elliptic_pendulum.toml".as_ref()).unwrap();
+/// let d = pendula::derive(&m, "exact", 1).unwrap();
+/// let tex = pendula::export::latex_document(&d, pendula::solve(&d.series, &d.quasilinear).as_ref());
+/// assert!(tex.starts_with("\\documentclass") && tex.trim_end().ends_with("\\end{document}"));
+/// assert!(tex.contains("\\Omega"));
+/// ```
 pub fn latex_document(
     d: &Derivation,
     sol: Result<&PeriodicSolution, &PerturbationError>,

@@ -203,6 +203,17 @@ pub fn rhs_description(d: &Derivation, truncate: Option<i64>) -> String {
 
 /// The Rust module of a derivation: `STATE`, `PARAMS`, `rhs`, `jacobian`, and
 /// `solution` when the perturbation hierarchy was solved (`Err` says why not).
+///
+/// ```
+/// let m = pendula::Model::load("derivations/elliptic_pendulum.toml".as_ref()).unwrap();
+/// let d = pendula::derive(&m, "exact", 2).unwrap();
+/// let sol = pendula::solve(&d.series, &d.quasilinear);
+/// let code = pendula::export::rust_module(&d, None, sol.as_ref()).unwrap();
+/// for f in ["pub fn rhs(", "pub fn jacobian(", "pub fn solution("] {
+///     assert!(code.contains(f), "{f}");
+/// }
+/// assert!(!code.contains("symbolica") && !code.contains("use "));
+/// ```
 pub fn rust_module(
     d: &Derivation,
     truncate: Option<i64>,

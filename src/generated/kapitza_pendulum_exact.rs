@@ -44,4 +44,4 @@ pub fn jacobian(t: f64, state: &[f64], params: &[f64], jac: &mut [f64]) {
     jac[3] = 0.0_f64;
 }
 
-// No closed-form solution: the leading-order operator of q has time-dependent coefficients: term (-alpha*cos(tau))*q (a Hill operator: give a parameter it vanishes with, --parametric NAME:ORDER) at order 0
+// No closed-form solution: the leading-order operator of q has time-dependent coefficients: term (-alpha*cos(tau))*q (a Hill operator: solve it as a series in a parameter it vanishes with, or at given parameter values) at order 0

@@ -238,4 +238,4 @@ fn solve(m: [[f64; 3]; 3], b: &mut [f64; 3]) {
         (c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv,
     ];
 }
-// No closed-form solution: the leading-order operator of Phi has time-dependent coefficients: term (b*omega_n^2*sigma^2*sin(tau)/((1 + omega_n)*(1 - omega_n)*(G + gamma)))*Phi (a Hill operator: give a parameter it vanishes with, --parametric NAME:ORDER) at order 0
+// No closed-form solution: the leading-order operator of Phi has time-dependent coefficients: term (b*omega_n^2*sigma^2*sin(tau)/((1 + omega_n)*(1 - omega_n)*(G + gamma)))*Phi (a Hill operator: solve it as a series in a parameter it vanishes with, or at given parameter values) at order 0

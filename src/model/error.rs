@@ -3,6 +3,15 @@
 use crate::expr;
 
 /// An error in a model file: one line, with file, field and position.
+///
+/// ```
+/// let file = "tests/bad_input/03_unknown_symbol.toml";
+/// let e = pendula::Model::load(file.as_ref()).unwrap_err();
+/// // the line the file's first comment expects, after `# expect: `
+/// let text = std::fs::read_to_string(file).unwrap();
+/// let expected = text.lines().next().unwrap().strip_prefix("# expect: ").unwrap();
+/// assert_eq!(e.to_string(), expected);
+/// ```
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("{}: {field}: {message}", self.place())]
 pub struct ModelError {

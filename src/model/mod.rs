@@ -177,6 +177,12 @@ pub struct Force {
 }
 
 /// A validated model.
+///
+/// ```
+/// let m = pendula::Model::load("derivations/simple_pendulum.toml".as_ref()).unwrap();
+/// assert_eq!(m.coordinates, ["theta"]);
+/// assert_eq!(m.scaling.large_parameter, "mu");
+/// ```
 #[derive(Clone, Debug)]
 pub struct Model {
     /// Model name.

@@ -133,7 +133,7 @@ pub fn load_for(model: &Model) -> Result<Vec<PrintedEquation>, PaperError> {
 }
 
 /// One differing term.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct TermDifference {
     /// Order k (coefficient of μ⁻ᵏ).
     pub order: i64,
@@ -463,7 +463,7 @@ pub fn text(cmp: &[Comparison]) -> String {
 }
 
 /// One comparison in the audit's JSON.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct ComparisonJson<'a> {
     /// Equation label.
     pub equation: &'a str,

@@ -14,12 +14,25 @@ pub mod solutions;
 pub mod study;
 pub mod tables;
 
+/// The JSON documents of the paper's commands: `derive --compare-paper` and
+/// `tables` (see [`crate::report::schema`]).
+pub fn schema_documents() -> Vec<crate::report::schema::Document> {
+    use crate::report::schema::Document;
+    vec![
+        Document::of::<Vec<equations::ComparisonJson<'static>>>(
+            "comparison.schema.json",
+            "derive --compare-paper --format json",
+        ),
+        Document::of::<Vec<tables::RowJson>>("tables.schema.json", "tables --format json"),
+    ]
+}
+
 use crate::model::{Model, ModelError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 /// Errors of the paper's audit, tables, figures and report.
-#[derive(Clone, Debug, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 pub enum PaperError {
     /// The printed tables' data file is malformed.
     #[error("{file}:{line}: {message}")]
@@ -60,6 +73,18 @@ pub enum PaperError {
         context: String,
         /// What went wrong, as the failing stage says it.
         source: crate::numeric::NumericError,
+    },
+    /// A drawing of the motion cannot be made from the model: a position
+    /// that cannot be evaluated, a parameter without a value, no body.
+    #[error("drawing: {0}")]
+    Sketch(String),
+    /// A drawing's expression (written in the paper's sketches) does not parse.
+    #[error("drawing: '{text}': {source}")]
+    SketchSyntax {
+        /// The expression.
+        text: String,
+        /// The parser's error.
+        source: crate::expr::SyntaxError,
     },
     /// A figure could not be computed.
     #[error("figure {name}: {source}")]

@@ -25,9 +25,9 @@ pub struct Sketch<'a> {
 }
 
 fn parse(s: &str) -> Result<Expr, PaperError> {
-    expr::parse(s).map_err(|e| PaperError::Numeric {
-        context: format!("drawing: '{s}'"),
-        source: crate::numeric::NumericError::NotFinite(e.message),
+    expr::parse(s).map_err(|source| PaperError::SketchSyntax {
+        text: s.to_string(),
+        source,
     })
 }
 
@@ -35,12 +35,7 @@ fn eval(e: &Expr, env: &HashMap<String, f64>, what: &str) -> Result<f64, PaperEr
     e.eval(env)
         .ok()
         .filter(|v| v.is_finite())
-        .ok_or_else(|| PaperError::Numeric {
-            context: format!("drawing: {what}"),
-            source: crate::numeric::NumericError::NotFinite(format!(
-                "cannot evaluate {what} from the scaled values"
-            )),
-        })
+        .ok_or_else(|| PaperError::Sketch(format!("cannot evaluate {what} from the scaled values")))
 }
 
 /// Physical parameter values from scaled ones: the scaling's substitutions
@@ -70,12 +65,9 @@ pub fn physical_values(
     }
     for p in &model.parameters {
         if !env.contains_key(p) {
-            return Err(PaperError::Numeric {
-                context: "drawing".into(),
-                source: crate::numeric::NumericError::NotFinite(format!(
-                    "no value of {p} follows from the scaled parameters"
-                )),
-            });
+            return Err(PaperError::Sketch(format!(
+                "no value of {p} follows from the scaled parameters"
+            )));
         }
     }
     Ok(env)
@@ -117,10 +109,10 @@ pub fn motion_figure(
         .iter()
         .map(|l| Ok([parse(l[0])?, parse(l[1])?]))
         .collect::<Result<_, PaperError>>()?;
-    let body = model.bodies.first().ok_or_else(|| PaperError::Numeric {
-        context: "drawing".into(),
-        source: crate::numeric::NumericError::NotFinite("the model has no body".into()),
-    })?;
+    let body = model
+        .bodies
+        .first()
+        .ok_or_else(|| PaperError::Sketch("the model has no body".into()))?;
     let (dx, dy) = down(model, &env0);
     // picture coordinates: horizontal ⟂ gravity, vertical against it
     let picture = |x: f64, y: f64| (x * dy - y * dx, -(x * dx + y * dy));

@@ -532,7 +532,7 @@ pub fn csv(rows: &[Row]) -> String {
 
 /// One row of `pendula tables --format json`: the printed row, our values
 /// and the verdicts.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct RowJson {
     /// The paper's table.
     pub table: u32,

@@ -2,11 +2,12 @@
 //! per cell, and the heat map of the largest Floquet modulus.
 
 use crate::analysis::{Axis, CellClass, Chart};
+#[cfg(feature = "figures")]
 use crate::report::figures::{StabilityCell, StabilityChart};
 use serde::Serialize;
 
 /// What a chart was computed from.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct ChartHeader {
     /// The command line that computed it (without `--out`, `--plot`, `--format`).
     pub command: String,
@@ -23,7 +24,7 @@ pub struct ChartHeader {
 }
 
 /// The swept parameters of a chart.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Grid {
     /// Horizontal.
     pub x: Axis,
@@ -33,7 +34,7 @@ pub struct Grid {
 }
 
 /// The JSON document of a chart.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct ChartJson<'a> {
     /// What it was computed from.
     pub header: ChartHeader,
@@ -77,6 +78,7 @@ pub fn csv(chart: &Chart, state: &[String]) -> String {
 }
 
 /// The chart as a figure: the largest modulus per cell, failed cells dark.
+#[cfg(feature = "figures")]
 pub fn figure(chart: &Chart, title: String) -> StabilityChart {
     let xs = chart.x.values();
     let ys = chart.y.as_ref().map_or(vec![0.0], |a| a.values());

@@ -1,11 +1,14 @@
 //! Stage 6: documents — of a derivation (text, LaTeX, JSON: [`DerivationJson`]),
 //! of a periodic solution ([`solution`]), of the checks, a stability analysis
 //! and a trajectory — and the figures ([`figures`]). Every JSON document is a
-//! `Serialize` struct; the shapes are listed in `derivations/README.md`.
+//! `Serialize` struct whose JSON Schema is generated from it ([`schema`],
+//! files in `schemas/`).
 
 pub mod chart;
 pub mod check;
+#[cfg(feature = "figures")]
 pub mod figures;
+pub mod schema;
 pub mod solution;
 pub mod stability;
 pub mod trajectory;
@@ -167,9 +170,12 @@ pub fn text(d: &Derivation) -> String {
     let (pp, sp) = printers(d);
     let mut o = String::new();
     o += &format!(
-        "# {} — variant {}, order {}\n\n{}\n\n",
-        m.name, d.variant, d.order, m.description
+        "# {} — variant {}, order {}\n\n",
+        m.name, d.variant, d.order
     );
+    if !m.description.is_empty() {
+        o += &format!("{}\n\n", m.description);
+    }
     if let Some(v) = m.variants.get(&d.variant) {
         o += &format!("variant: {}\n", v.description);
     }
@@ -357,7 +363,7 @@ pub fn latex(d: &Derivation) -> String {
 }
 
 /// One term μ⁻ᵏ expr of a series.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct TermJson {
     /// k.
     pub order: i64,
@@ -366,7 +372,7 @@ pub struct TermJson {
 }
 
 /// The acceleration of one scaled coordinate.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct AccelerationJson {
     /// The scaled coordinate q.
     pub coordinate: String,
@@ -377,7 +383,7 @@ pub struct AccelerationJson {
 }
 
 /// The document of `pendula derive --format json`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct DerivationJson {
     /// Model name.
     pub model: String,

@@ -186,7 +186,7 @@ pub fn latex(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
 }
 
 /// A harmonic `kind(n τ)` with its exact coefficient.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct HarmonicJson {
     /// `cos` or `sin`.
     pub kind: &'static str,
@@ -197,7 +197,7 @@ pub struct HarmonicJson {
 }
 
 /// One order qₖ(τ) of a coordinate.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct OrderJson {
     /// k.
     pub order: usize,
@@ -211,7 +211,7 @@ pub struct OrderJson {
 }
 
 /// The series of one coordinate.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct CoordinateJson {
     /// The scaled coordinate.
     pub coordinate: String,
@@ -220,7 +220,7 @@ pub struct CoordinateJson {
 }
 
 /// A resonant denominator.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct ResonanceJson {
     /// The harmonic n whose operator vanishes.
     pub harmonic: u32,
@@ -233,7 +233,7 @@ pub struct ResonanceJson {
 }
 
 /// The document of `pendula solve --format json`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct SolutionJson {
     /// Model name.
     pub model: String,
@@ -250,7 +250,7 @@ pub struct SolutionJson {
     /// Every resonant denominator.
     pub resonances: Vec<ResonanceJson>,
     /// What the reader must know (constants the hierarchy leaves open).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<String>,
     /// The coefficients at `--set` values, when given.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -420,7 +420,7 @@ pub fn values_text(
 }
 
 /// A harmonic's numeric coefficient.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct HarmonicValue {
     /// `cos` or `sin`.
     pub kind: &'static str,
@@ -431,7 +431,7 @@ pub struct HarmonicValue {
 }
 
 /// One order's numeric coefficients.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct OrderValues {
     /// k.
     pub order: usize,
@@ -440,7 +440,7 @@ pub struct OrderValues {
 }
 
 /// One coordinate's numeric coefficients.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct CoordinateValues {
     /// The scaled coordinate.
     pub coordinate: String,
@@ -449,7 +449,7 @@ pub struct CoordinateValues {
 }
 
 /// The coefficients at given parameter values (`values` of [`SolutionJson`]).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct ValuesJson {
     /// The values, sorted by name.
     pub parameters: Vec<crate::report::stability::Value>,

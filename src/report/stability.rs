@@ -7,7 +7,7 @@ use serde::Serialize;
 use std::collections::HashMap;
 
 /// A parameter and its value.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Value {
     /// Parameter name.
     pub name: String,
@@ -16,7 +16,7 @@ pub struct Value {
 }
 
 /// A complex number.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, Serialize, schemars::JsonSchema)]
 pub struct Complex {
     /// Real part.
     pub re: f64,
@@ -25,7 +25,7 @@ pub struct Complex {
 }
 
 /// The stability document (JSON: these fields, in this order).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Stability {
     /// Model name.
     pub model: String,

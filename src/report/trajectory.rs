@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 /// A sampled trajectory.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Trajectory {
     /// Column names: the time, then the state variables.
     pub columns: Vec<String>,

@@ -27,6 +27,15 @@ use std::collections::BTreeMap;
 use symbolica::atom::{Atom, AtomCore};
 
 /// Options of the solver.
+///
+/// ```
+/// use pendula::SolveOptions;
+/// // a model's `[solve] parametric = "b:2"` is its default
+/// let m = pendula::Model::load("derivations/spring_body_ellipse.toml".as_ref()).unwrap();
+/// assert_eq!(SolveOptions::of_model(&m).parametric, Some(("b".into(), 2)));
+/// assert_eq!(SolveOptions::parse_parametric("alpha:3").unwrap(), ("alpha".into(), 3));
+/// assert!(SolveOptions::parse_parametric("alpha:x").is_err());
+/// ```
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct SolveOptions {
     /// A parameter p and an order K: operators with periodic coefficients
@@ -375,7 +384,7 @@ impl Hierarchy<'_> {
                         return Err(PerturbationError::TimeDependentOperator {
                             coordinate: self.coordinates[rows[bi]].clone(),
                             term: format!(
-                                "({term})*{} (a Hill operator: give a parameter it vanishes with, --parametric NAME:ORDER)",
+                                "({term})*{} (a Hill operator: solve it as a series in a parameter it vanishes with, or at given parameter values)",
                                 self.coordinates[rows[bj]]
                             ),
                         });

@@ -11,145 +11,21 @@
 //! restoring term is fixed by the next order's zero-mean condition.
 
 mod blocks;
+mod error;
 pub mod fourier;
 mod harmonics;
 pub mod hierarchy;
 pub mod hill;
 pub mod powers;
 
+pub use error::PerturbationError;
 pub use hierarchy::{Method, Note, SolveOptions};
 
 use crate::derive::expansion::{QuasiLinear, SeriesSystem};
-use crate::solve::fourier::{NotTrig, Trig};
+use crate::solve::fourier::Trig;
 use crate::symbolic::{Printer, Style, symbols, var};
 use std::collections::{BTreeSet, HashMap};
 use symbolica::atom::{Atom, AtomCore};
-
-/// Errors of the perturbation solver.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum PerturbationError {
-    /// The model has no `[scaling]`: there is no series to solve.
-    #[error(
-        "the model has no [scaling]: the periodic solution is a series in 1/mu and needs a large parameter"
-    )]
-    NoLargeParameter,
-    /// The series has orders below 0: there is no hierarchy starting at O(1).
-    #[error("the series of {coordinate}'' starts at order {order} (mu^{}): the hierarchy needs orders >= 0", -order)]
-    NegativeOrder {
-        /// The coordinate whose equation is concerned.
-        coordinate: String,
-        /// Lowest order.
-        order: i64,
-    },
-    /// A product of two unknowns of the same block at O(1): the leading
-    /// order is genuinely nonlinear.
-    #[error(
-        "the leading-order equation of {coordinate} is nonlinear in the unknowns it is solved with: term {term} at order 0"
-    )]
-    NonlinearCoupling {
-        /// The coordinate whose equation is concerned.
-        coordinate: String,
-        /// The term.
-        term: String,
-    },
-    /// A Hill operator cannot be expanded in its parameter.
-    #[error("the operator of {coordinate} with periodic coefficients: {why}")]
-    Parametric {
-        /// The coordinate whose equation is concerned.
-        coordinate: String,
-        /// Why.
-        why: String,
-    },
-    /// The O(1) operator has time-dependent coefficients and no parameter
-    /// to expand in was given.
-    #[error(
-        "the leading-order operator of {coordinate} has time-dependent coefficients: term {term} at order 0"
-    )]
-    TimeDependentOperator {
-        /// The coordinate whose equation is concerned.
-        coordinate: String,
-        /// The term.
-        term: String,
-    },
-    /// A coefficient is not polynomial in the state.
-    #[error(
-        "the order-{order} term of {coordinate}'' is not a polynomial in the coordinates and velocities: {term}"
-    )]
-    NotPolynomial {
-        /// The coordinate whose equation is concerned.
-        coordinate: String,
-        /// The order k of the term μ⁻ᵏ.
-        order: i64,
-        /// The term.
-        term: String,
-    },
-    /// A coefficient is not a trigonometric polynomial in τ.
-    #[error("order {order} of {coordinate}'': {source}")]
-    NotTrig {
-        /// The coordinate whose equation is concerned.
-        coordinate: String,
-        /// The order k of the term μ⁻ᵏ.
-        order: i64,
-        /// Why the coefficient is not a trigonometric polynomial in τ.
-        source: NotTrig,
-    },
-    /// Parameter values at which a resonant denominator vanishes.
-    #[error(
-        "{values} is resonant: harmonic {harmonic}, {denominator} = 0 (enters at order {order}); the periodic solution does not exist there"
-    )]
-    Resonant {
-        /// The values, `Omega=2, nu=1`.
-        values: String,
-        /// The denominator.
-        denominator: String,
-        /// Harmonic n.
-        harmonic: u32,
-        /// Order where it enters.
-        order: i64,
-    },
-    /// A coefficient cannot be evaluated at the given values.
-    #[error(transparent)]
-    Evaluate(#[from] crate::expr::EvalError),
-    /// A coefficient is not finite at the given values.
-    #[error("the coefficient of {kind}({n}*{time}) in {coordinate}_{order} is {value} at {at}")]
-    NotFiniteCoefficient {
-        /// Harmonic kind, `cos` or `sin`.
-        kind: String,
-        /// Harmonic n.
-        n: u32,
-        /// The time name.
-        time: String,
-        /// The coordinate whose equation is concerned.
-        coordinate: String,
-        /// The order k of the term μ⁻ᵏ.
-        order: usize,
-        /// The value.
-        value: f64,
-        /// The values, `Omega=2, nu=1`.
-        at: String,
-    },
-    /// A parameter value is missing.
-    #[error("no value for the parameter '{0}' (give it with --set {0}=...)")]
-    MissingParameter(String),
-    /// A harmonic of the forcing meets a vanishing operator: no periodic solution.
-    #[error(
-        "secular term: at order {order} the forcing of {coordinate} has the harmonic {kind}({n} {time}) with coefficient {coefficient}, but the operator vanishes there (no periodic solution)"
-    )]
-    Secular {
-        /// The coordinate whose equation is concerned.
-        coordinate: String,
-        /// The order k of the term μ⁻ᵏ.
-        order: i64,
-        /// The harmonic n of the forcing term.
-        n: u32,
-        /// `cos` or `sin`.
-        kind: String,
-        /// The time name.
-        time: String,
-        /// Forcing coefficient.
-        coefficient: String,
-    },
-}
 
 /// A resonant denominator: where it vanishes, the periodic solution does not exist.
 #[derive(Clone, Debug)]
@@ -165,6 +41,19 @@ pub struct Resonance {
 }
 
 /// The periodic, non-resonant solution qᵢ = Σₖ μ⁻ᵏ qᵢₖ(τ).
+///
+/// ```
+/// use pendula::{Model, derive, solve};
+/// use std::collections::HashMap;
+/// let m = Model::load("derivations/elliptic_pendulum.toml".as_ref()).unwrap();
+/// let d = derive(&m, "exact", 0).unwrap();
+/// let sol = solve(&d.series, &d.quasilinear).unwrap();
+/// let at: HashMap<String, f64> =
+///     [("Omega", 2.5), ("nu", 0.8), ("mu", 50.0)].map(|(k, v)| (k.to_string(), v)).into();
+/// // (phi, phi') at tau = 0 of phi_0 = sin(tau)/(Omega^2 - 1)
+/// let y = sol.state_at(0.0, &at).unwrap();
+/// assert!(y[0].abs() < 1e-15 && (y[1] - 1.0 / (2.5f64.powi(2) - 1.0)).abs() < 1e-15);
+/// ```
 #[derive(Clone, Debug)]
 pub struct PeriodicSolution {
     /// τ.
@@ -271,6 +160,19 @@ fn state_series(orders: &[Vec<Trig>]) -> Vec<TrigSeries> {
 }
 
 /// Solve the hierarchy through the series' order (no parametric expansion).
+///
+/// ```
+/// use pendula::{Model, derive, solve};
+/// let m = Model::load("derivations/elliptic_pendulum.toml".as_ref()).unwrap();
+/// let d = derive(&m, "exact", 1).unwrap();
+/// let sol = solve(&d.series, &d.quasilinear).unwrap();
+/// // phi_0 = sin(tau)/(Omega^2 - 1), and Omega^2 = 1 is resonant from order 0
+/// let doc = pendula::report::solution::json(&sol, &m.name, "exact");
+/// let h = &doc.solutions[0].orders[0].harmonics;
+/// assert_eq!((h.len(), h[0].kind, h[0].n), (1, "sin", 1));
+/// assert_eq!(h[0].coefficient, "1/(Omega^2 - 1)");
+/// assert!(doc.resonances.iter().any(|r| r.harmonic == 1 && r.order == 0));
+/// ```
 pub fn solve(
     series: &SeriesSystem,
     quasi: &QuasiLinear,
@@ -280,6 +182,26 @@ pub fn solve(
 
 /// Solve the hierarchy through the series' order, block by block
 /// ([`hierarchy`]), Hill operators as series in `options.parametric`.
+///
+/// ```
+/// use pendula::{Model, SolveOptions, derive, solve_with};
+/// use std::collections::HashMap;
+/// // X'' + (Omega^2 + alpha cos(tau)) X + ... = f cos(tau): a Hill operator
+/// let m = Model::load("tests/models/forced_mathieu.toml".as_ref()).unwrap();
+/// let d = derive(&m, "exact", 0).unwrap();
+/// let options = SolveOptions { parametric: Some(("alpha".into(), 1)), ..Default::default() };
+/// let sol = solve_with(&d.series, &d.quasilinear, &options).unwrap();
+/// // through alpha^1: X_0 = f cos(tau)/(W - 1) - alpha f/(2 (W - 1)) (1/W + cos(2 tau)/(W - 4)),
+/// // W = Omega^2; at tau = pi/2
+/// let (w, alpha, f) = (2.5f64 * 2.5, 0.1, 1.0);
+/// let at: HashMap<String, f64> =
+///     [("Omega", 2.5), ("alpha", alpha), ("beta3", 0.3), ("f", f), ("mu", 1e3)]
+///         .map(|(k, v)| (k.to_string(), v))
+///         .into();
+/// let x = sol.state_at(std::f64::consts::FRAC_PI_2, &at).unwrap()[0];
+/// let want = -alpha * f / (2.0 * (w - 1.0)) * (1.0 / w - 1.0 / (w - 4.0));
+/// assert!((x - want).abs() < 1e-12, "{x} {want}");
+/// ```
 pub fn solve_with(
     series: &SeriesSystem,
     quasi: &QuasiLinear,

@@ -371,3 +371,41 @@ fn hand_written_equations_agree_with_the_generated_modules() {
         }
     }
 }
+
+/// A generated module whose model file has changed is never used: the
+/// registry finds none for the edited text, and the system falls back to
+/// Symbolica's JIT with the same values.
+#[test]
+fn a_stale_generated_module_is_not_used_and_the_jit_takes_over() {
+    use pendula::compile::native::find;
+    use pendula::compile::system::system_for;
+    let current = model("elliptic_pendulum");
+    let mut edited = current.clone();
+    edited
+        .source
+        .push_str("\n# an edit after `pendula generate`\n");
+    assert!(find(&current, "exact").is_some());
+    assert!(find(&edited, "exact").is_none());
+    let params: HashMap<String, f64> = [("Omega", 2.5), ("nu", 0.8), ("mu", 5.0)]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
+    let (d, e) = (
+        derive(&current, "exact", 0).unwrap(),
+        derive(&edited, "exact", 0).unwrap(),
+    );
+    let (mut native, mut jit) = (
+        system_for(&d, None, &params).unwrap(),
+        system_for(&e, None, &params).unwrap(),
+    );
+    let y = [0.3, -0.2];
+    let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+    native.rhs(0.7, &y, &mut a);
+    jit.rhs(0.7, &y, &mut b);
+    for i in 0..2 {
+        assert!(
+            (a[i] - b[i]).abs() < 1e-12 * (1.0 + a[i].abs()),
+            "{a:?} {b:?}"
+        );
+    }
+}

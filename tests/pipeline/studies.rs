@@ -36,6 +36,15 @@ fn model2_cases_verdicts_hold_over_long_integrations() {
             case.name,
             run.gap
         );
+        // at mu = 2500 the error in 1/mu is negligible and what is left is
+        // the cut of Phi's Hill operator after b^2: below 1e-8 at b = 0
+        // (case i, nothing cut), of order b^3 = 8e-3 at b = 0.2 (case ii)
+        let largest = run.gap.iter().cloned().fold(0.0, f64::max);
+        match (mu, case.name.as_str()) {
+            (2500.0, "i") => assert!(largest < 1e-8, "case i: {:?}", run.gap),
+            (2500.0, "ii") => assert!((1e-3..1e-2).contains(&run.gap[2]), "case ii: {:?}", run.gap),
+            _ => {}
+        }
         assert!(
             run.floquet.stable(1e-6),
             "case {}, mu = {mu}: {:?}",

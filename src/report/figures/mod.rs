@@ -33,13 +33,20 @@ fn register_font() {
     });
 }
 
-/// A figure could not be drawn or encoded: the drawing library's message.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{0}")]
-pub struct FigureError(pub String);
+/// A figure could not be drawn or encoded.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    /// The drawing backend (SVG or bitmap) failed: plotters' error, whose
+    /// type depends on the backend.
+    #[error("drawing failed: {0}")]
+    Drawing(#[source] Box<dyn std::error::Error + Send + Sync>),
+    /// The bitmap could not be encoded as PNG.
+    #[error("PNG encoding failed: {0}")]
+    Png(#[from] image::ImageError),
+}
 
-pub(crate) fn err<E: std::fmt::Debug>(e: E) -> FigureError {
-    FigureError(format!("{e:?}"))
+pub(crate) fn err<E: std::error::Error + Send + Sync + 'static>(e: E) -> FigureError {
+    FigureError::Drawing(Box::new(e))
 }
 
 /// The figure as SVG text and PNG bytes.
@@ -61,9 +68,12 @@ pub fn render<F: Figure>(fig: &F) -> Result<(String, Vec<u8>), FigureError> {
     let mut png = Vec::new();
     {
         use image::ImageEncoder;
-        image::codecs::png::PngEncoder::new(&mut png)
-            .write_image(&rgb, w, h, image::ColorType::Rgb8)
-            .map_err(err)?;
+        image::codecs::png::PngEncoder::new(&mut png).write_image(
+            &rgb,
+            w,
+            h,
+            image::ColorType::Rgb8,
+        )?;
     }
     Ok((svg, png))
 }

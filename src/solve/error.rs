@@ -1,0 +1,129 @@
+//! The one error type of the perturbation solver.
+
+use crate::solve::fourier::NotTrig;
+
+/// Errors of the perturbation solver.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PerturbationError {
+    /// The model has no `[scaling]`: there is no series to solve.
+    #[error(
+        "the model has no [scaling]: the periodic solution is a series in 1/mu and needs a large parameter"
+    )]
+    NoLargeParameter,
+    /// The series has orders below 0: there is no hierarchy starting at O(1).
+    #[error("the series of {coordinate}'' starts at order {order} (mu^{}): the hierarchy needs orders >= 0", -order)]
+    NegativeOrder {
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// Lowest order.
+        order: i64,
+    },
+    /// A product of two unknowns of the same block at O(1): the leading
+    /// order is genuinely nonlinear.
+    #[error(
+        "the leading-order equation of {coordinate} is nonlinear in the unknowns it is solved with: term {term} at order 0"
+    )]
+    NonlinearCoupling {
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// The term.
+        term: String,
+    },
+    /// A Hill operator cannot be expanded in its parameter.
+    #[error("the operator of {coordinate} with periodic coefficients: {why}")]
+    Parametric {
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// Why.
+        why: String,
+    },
+    /// The O(1) operator has time-dependent coefficients and no parameter
+    /// to expand in was given.
+    #[error(
+        "the leading-order operator of {coordinate} has time-dependent coefficients: term {term} at order 0"
+    )]
+    TimeDependentOperator {
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// The term.
+        term: String,
+    },
+    /// A coefficient is not polynomial in the state.
+    #[error(
+        "the order-{order} term of {coordinate}'' is not a polynomial in the coordinates and velocities: {term}"
+    )]
+    NotPolynomial {
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// The order k of the term μ⁻ᵏ.
+        order: i64,
+        /// The term.
+        term: String,
+    },
+    /// A coefficient is not a trigonometric polynomial in τ.
+    #[error("order {order} of {coordinate}'': {source}")]
+    NotTrig {
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// The order k of the term μ⁻ᵏ.
+        order: i64,
+        /// Why the coefficient is not a trigonometric polynomial in τ.
+        source: NotTrig,
+    },
+    /// Parameter values at which a resonant denominator vanishes.
+    #[error(
+        "{values} is resonant: harmonic {harmonic}, {denominator} = 0 (enters at order {order}); the periodic solution does not exist there"
+    )]
+    Resonant {
+        /// The values, `Omega=2, nu=1`.
+        values: String,
+        /// The denominator.
+        denominator: String,
+        /// Harmonic n.
+        harmonic: u32,
+        /// Order where it enters.
+        order: i64,
+    },
+    /// A coefficient cannot be evaluated at the given values.
+    #[error(transparent)]
+    Evaluate(#[from] crate::expr::EvalError),
+    /// A coefficient is not finite at the given values.
+    #[error("the coefficient of {kind}({n}*{time}) in {coordinate}_{order} is {value} at {at}")]
+    NotFiniteCoefficient {
+        /// Harmonic kind, `cos` or `sin`.
+        kind: String,
+        /// Harmonic n.
+        n: u32,
+        /// The time name.
+        time: String,
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// The order k of the term μ⁻ᵏ.
+        order: usize,
+        /// The value.
+        value: f64,
+        /// The values, `Omega=2, nu=1`.
+        at: String,
+    },
+    /// A parameter value is missing.
+    #[error("no value for the parameter '{0}'")]
+    MissingParameter(String),
+    /// A harmonic of the forcing meets a vanishing operator: no periodic solution.
+    #[error(
+        "secular term: at order {order} the forcing of {coordinate} has the harmonic {kind}({n} {time}) with coefficient {coefficient}, but the operator vanishes there (no periodic solution)"
+    )]
+    Secular {
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// The order k of the term μ⁻ᵏ.
+        order: i64,
+        /// The harmonic n of the forcing term.
+        n: u32,
+        /// `cos` or `sin`.
+        kind: String,
+        /// The time name.
+        time: String,
+        /// Forcing coefficient.
+        coefficient: String,
+    },
+}
