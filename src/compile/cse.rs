@@ -280,23 +280,6 @@ pub fn rust_body(prog: &Program, target: &str, indent: &str) -> String {
     o
 }
 
-/// Number of arithmetic nodes in an atom (a size measure for reports).
-pub fn size(a: &Atom) -> usize {
-    fn go(v: AtomView<'_>) -> usize {
-        match v {
-            AtomView::Num(_) | AtomView::Var(_) => 1,
-            AtomView::Add(s) => 1 + s.iter().map(go).sum::<usize>(),
-            AtomView::Mul(m) => 1 + m.iter().map(go).sum::<usize>(),
-            AtomView::Fun(f) => 1 + f.iter().map(go).sum::<usize>(),
-            AtomView::Pow(p) => {
-                let (b, e) = p.get_base_exp();
-                1 + go(b) + go(e)
-            }
-        }
-    }
-    go(a.as_view())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

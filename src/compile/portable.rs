@@ -1,10 +1,10 @@
 //! The portable compiled form of a model: its first-order system, the
 //! Jacobian and the closed-form solution as straight-line programs in the
-//! model-file syntax, common subexpressions named ([`crate::compile::cse`]).
+//! model-file syntax, common subexpressions named (`compile::cse`).
 //!
 //! A [`PortableModel`] is built once from a derivation (Symbolica, one
 //! thread), can be written to a file as JSON and read back, and compiles to
-//! [`Tape`]s without Symbolica: [`CompiledModel::system`] then gives a
+//! tapes (`compile::tape`) without Symbolica: [`CompiledModel::system`] then gives a
 //! [`System`] for any parameter values that any thread can run. It evaluates
 //! what the generated Rust module of the same derivation evaluates, by the
 //! same route: a coupled system's mass-matrix form M(Q, τ) Q'' = f is

@@ -1,5 +1,5 @@
 //! Rust source of derived formulas: one function per formula set, its common
-//! subexpressions bound once (`let` chains from [`crate::compile::cse`]),
+//! subexpressions bound once (`let` chains from `compile::cse`),
 //! literals as `f64`. A coupled system's exact right-hand side assembles the
 //! mass-matrix form M(Q, τ) Q'' = f and solves it by Gaussian elimination
 //! instead of writing out M⁻¹f.

@@ -1,13 +1,13 @@
 //! Stage 5: numbers in time. Integrators of y' = f(t, y) ([`integrate`]: the
 //! paper's RK4 and DOP853 with dense output), sampled trajectories
-//! ([`simulate`]), and T-periodic orbits by shooting with their Floquet
+//! (`simulate`), and T-periodic orbits by shooting with their Floquet
 //! multipliers, the eigenvalues of the monodromy matrix ([`floquet`]). Every
 //! right-hand side is a [`crate::compile::system::System`]; no Symbolica call.
 
 pub mod dop853;
 pub mod floquet;
 pub mod integrate;
-pub mod simulate;
+pub(crate) mod simulate;
 
 use crate::compile::evaluate::EvaluateError;
 

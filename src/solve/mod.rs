@@ -16,7 +16,7 @@ pub mod fourier;
 mod harmonics;
 pub mod hierarchy;
 pub mod hill;
-pub mod powers;
+pub(crate) mod powers;
 
 pub use error::PerturbationError;
 pub use hierarchy::{Method, Note, SolveOptions};

@@ -138,16 +138,6 @@ impl Tape {
         self.outputs.len()
     }
 
-    /// Number of operations (a size measure).
-    pub fn len(&self) -> usize {
-        self.ops.len()
-    }
-
-    /// Whether the tape has no operation (every output an input or a constant).
-    pub fn is_empty(&self) -> bool {
-        self.ops.is_empty()
-    }
-
     /// A register file for this tape, constants in place, inputs zero.
     pub fn registers(&self) -> Registers {
         let mut r = vec![0.0; self.inputs + self.consts.len() + self.ops.len()];
