@@ -13,6 +13,9 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+#[path = "cli/shards.rs"]
+mod shards;
+
 fn pendula(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_pendula"))
         .args(args)
@@ -1044,20 +1047,39 @@ fn schema(file: &str) -> serde_json::Value {
     serde_json::from_str(&text).unwrap()
 }
 
-/// `s` with a `$ref` into `$defs` followed and an optional value's `anyOf`
-/// reduced to its non-null branch.
-fn resolve<'a>(root: &'a serde_json::Value, s: &'a serde_json::Value) -> &'a serde_json::Value {
+/// The schema `s` that applies to `v`: a `$ref` into `$defs` followed, and
+/// of `anyOf`/`oneOf` branches (an optional value, an enum with data) the
+/// first that is not null and, for an object, has every key of `v`.
+fn resolve<'a>(
+    root: &'a serde_json::Value,
+    s: &'a serde_json::Value,
+    v: &serde_json::Value,
+) -> &'a serde_json::Value {
     if let Some(r) = s.get("$ref").and_then(|r| r.as_str()) {
         let name = r.strip_prefix("#/$defs/").expect("a local reference");
-        return resolve(root, &root["$defs"][name]);
+        return resolve(root, &root["$defs"][name], v);
     }
-    if let Some(branches) = s.get("anyOf").and_then(|a| a.as_array()) {
-        let some: Vec<&serde_json::Value> = branches
-            .iter()
-            .filter(|b| b.get("type").and_then(|t| t.as_str()) != Some("null"))
-            .collect();
-        if let [one] = some[..] {
-            return resolve(root, one);
+    let branches = s
+        .get("anyOf")
+        .or_else(|| s.get("oneOf"))
+        .and_then(|a| a.as_array());
+    if let Some(branches) = branches {
+        let fits = |b: &&serde_json::Value| {
+            let b = resolve(root, b, v);
+            if b.get("type").and_then(|t| t.as_str()) == Some("null") {
+                return false;
+            }
+            match (
+                v.as_object(),
+                b.get("properties").and_then(|p| p.as_object()),
+            ) {
+                (Some(m), Some(props)) => m.keys().all(|k| props.contains_key(k)),
+                (Some(_), None) => false,
+                _ => true,
+            }
+        };
+        if let Some(b) = branches.iter().find(fits) {
+            return resolve(root, b, v);
         }
     }
     s
@@ -1072,7 +1094,7 @@ fn assert_key_order(
     v: &serde_json::Value,
     path: &str,
 ) {
-    let s = resolve(root, s);
+    let s = resolve(root, s, v);
     match v {
         serde_json::Value::Object(m) => {
             let props = s["properties"]
@@ -1098,9 +1120,13 @@ fn assert_key_order(
             }
         }
         serde_json::Value::Array(a) => {
-            let items = s.get("items").expect("an array schema has items");
             for (i, e) in a.iter().enumerate() {
-                assert_key_order(root, items, e, &format!("{path}[{i}]"));
+                // a list's `items`, or a tuple's `prefixItems`
+                let item = s
+                    .get("items")
+                    .or_else(|| s.get("prefixItems").and_then(|p| p.get(i)))
+                    .unwrap_or_else(|| panic!("{path}: an array schema has items"));
+                assert_key_order(root, item, e, &format!("{path}[{i}]"));
             }
         }
         _ => {}
@@ -2516,7 +2542,7 @@ fn the_schemas_in_the_repository_are_what_pendula_schemas_writes() {
         names(&root().join("schemas")),
         "run `pendula schemas`"
     );
-    assert_eq!(written.len(), 7);
+    assert_eq!(written.len(), 9);
     for n in &written {
         assert_eq!(
             std::fs::read_to_string(tmp.path().join(n)).unwrap(),

@@ -9,14 +9,14 @@
 
 use super::AnalysisError;
 use super::orbit::{OrbitProblem, Period, SURVEY, Start};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
 /// The most cells a chart may have (10⁶: split larger sweeps).
 pub const MAX_CELLS: usize = 1_000_000;
 
 /// One swept parameter: its name and values (increasing).
-#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Axis {
     /// The parameter.
     pub name: String,
@@ -55,7 +55,7 @@ pub struct ChartRequest {
 }
 
 /// A cell's verdict.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum CellClass {
     /// No multiplier outside the unit circle (to 1e-6).
@@ -67,7 +67,7 @@ pub enum CellClass {
 }
 
 /// One cell of a chart.
-#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Cell {
     /// The horizontal parameter's value.
     pub x: f64,
@@ -171,6 +171,23 @@ fn solve_cell(
 /// assert_eq!(classes, [CellClass::Stable, CellClass::Stable, CellClass::Stable, CellClass::Unstable]);
 /// ```
 pub fn chart(problem: &OrbitProblem, req: &ChartRequest) -> Result<Chart, AnalysisError> {
+    let rows: Vec<usize> = (0..req.y.as_ref().map_or(1, |a| a.n)).collect();
+    let cells = chart_rows(problem, req, &rows);
+    if cells.iter().all(|c| c.class == CellClass::Failed) {
+        return Err(AnalysisError::AllFailed { cells: cells.len() });
+    }
+    Ok(Chart {
+        x: req.x.clone(),
+        y: req.y.clone(),
+        cells,
+    })
+}
+
+/// The cells of the rows `rows` (indices of y values; 0 for a
+/// one-parameter sweep), row after row in the order given: exactly the cells
+/// [`chart`] gives for them, since both passes work within a row. A shard of
+/// a chart computes some rows, and the rows of all shards are the chart.
+pub fn chart_rows(problem: &OrbitProblem, req: &ChartRequest, rows: &[usize]) -> Vec<Cell> {
     let xs = req.x.values();
     let ys: Vec<Option<f64>> = match &req.y {
         Some(a) => a.values().into_iter().map(Some).collect(),
@@ -181,9 +198,12 @@ pub fn chart(problem: &OrbitProblem, req: &ChartRequest) -> Result<Chart, Analys
         .thread_name(|i| format!("pendula-chart-{i}"))
         .build()
         .expect("a thread pool for the chart");
-    let points: Vec<(f64, Option<f64>)> = ys
+    let points: Vec<(f64, Option<f64>)> = rows
         .iter()
-        .flat_map(|y| xs.iter().map(move |x| (*x, *y)))
+        .flat_map(|j| {
+            let y = ys[*j];
+            xs.iter().map(move |x| (*x, y))
+        })
         .collect();
     use rayon::prelude::*;
     let label = start_name(&req.start);
@@ -210,13 +230,5 @@ pub fn chart(problem: &OrbitProblem, req: &ChartRequest) -> Result<Chart, Analys
             })
             .collect()
     });
-    let cells: Vec<Cell> = rows.into_iter().flatten().collect();
-    if cells.iter().all(|c| c.class == CellClass::Failed) {
-        return Err(AnalysisError::AllFailed { cells: cells.len() });
-    }
-    Ok(Chart {
-        x: req.x.clone(),
-        y: req.y.clone(),
-        cells,
-    })
+    rows.into_iter().flatten().collect()
 }

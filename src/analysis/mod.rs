@@ -8,9 +8,11 @@
 
 pub mod chart;
 pub mod orbit;
+pub mod plan;
 
-pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, chart};
+pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, chart, chart_rows};
 pub use orbit::{Orbit, OrbitProblem, Period, SURVEY, Start};
+pub use plan::PortableProblem;
 
 /// Why an orbit or a chart could not be computed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -37,6 +39,10 @@ pub enum AnalysisError {
     /// Shooting found no orbit.
     #[error(transparent)]
     Numeric(#[from] crate::numeric::NumericError),
+    /// A portable problem lacks what this binary needs (its right-hand side,
+    /// left out for a generated module this binary does not hold).
+    #[error("{0}")]
+    Incomplete(String),
     /// Every cell of a chart failed.
     #[error("no cell of the chart has an orbit ({cells} cells failed)")]
     AllFailed {

@@ -12,16 +12,18 @@
 //! linear block by block, so Newton converges in a step or two).
 
 use super::AnalysisError;
+pub use super::plan::{PortableForcing, PortableProblem, PortableSeries};
 use crate::compile::native::Compiled;
-use crate::compile::portable::{CompiledModel, PortableModel};
+use crate::compile::portable::CompiledModel;
 use crate::compile::system::{Native, System};
-use crate::derive::{Derivation, Forcing};
+use crate::derive::Derivation;
 use crate::expr::Expr;
 use crate::numeric::floquet::{FloquetOrbit, Limits, floquet_within};
 use std::collections::HashMap;
 
 /// Where Newton starts.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
 pub enum Start {
     /// The closed-form series at τ = 0 (its numeric leading order where the
     /// hierarchy meets a Hill operator); rest where there is none.
@@ -99,40 +101,43 @@ impl OrbitProblem {
     /// Build the problem of a derivation's exact equations: the generated
     /// module where it is current, else the portable form; the closed form
     /// as `solve` gives it (the model's `[solve] parametric` for a Hill
-    /// operator), else the O(1) equations' orbit as the series start.
+    /// operator), else the O(1) equations' orbit as the series start. The
+    /// same problem as [`OrbitProblem::from_portable`] of
+    /// [`PortableProblem::of`].
     pub fn new(d: &Derivation) -> Result<OrbitProblem, AnalysisError> {
-        let native =
-            crate::compile::native::find(&d.model, &d.variant).filter(|c| c.rhs_order.is_none());
-        let closed = (!d.model.scaling.physical)
-            .then(|| closed_form(d))
-            .flatten();
-        let rhs = match native {
-            Some(c) => Rhs::Native(c),
-            None => Rhs::Portable(PortableModel::new(d, None, None).compile()?),
+        OrbitProblem::from_portable(&PortableProblem::of(d)?)
+    }
+
+    /// The problem of a portable description, without Symbolica: the
+    /// generated module of its model, variant and model-file hash where this
+    /// binary holds one, else its portable forms compiled.
+    pub fn from_portable(p: &PortableProblem) -> Result<OrbitProblem, AnalysisError> {
+        let native = p.native();
+        let rhs = match (native, &p.rhs) {
+            (Some(c), _) => Rhs::Native(c),
+            (None, Some(m)) => Rhs::Portable(m.compile()?),
+            (None, None) => {
+                return Err(AnalysisError::Incomplete(format!(
+                    "the description of {} ({}) holds no right-hand side, and this pendula has no generated module of that model file",
+                    p.model, p.variant
+                )));
+            }
         };
-        let series = match (native.and_then(|c| c.solution), &closed) {
+        let series = match (native.and_then(|c| c.solution), &p.series) {
             (Some((_, f)), _) => Some(SeriesStart::Native(f)),
-            (None, Some(sol)) => Some(SeriesStart::Portable(
-                PortableModel::new(d, None, Some(sol)).compile()?,
-            )),
-            (None, None) if !d.model.scaling.physical => Some(SeriesStart::Leading(
-                PortableModel::new(d, Some(0), None).compile()?,
-            )),
+            (None, Some(PortableSeries::Closed(m))) => Some(SeriesStart::Portable(m.compile()?)),
+            (None, Some(PortableSeries::Leading(m))) => Some(SeriesStart::Leading(m.compile()?)),
             (None, None) => None,
         };
-        let forcing = match d.forcing() {
-            Forcing::Periodic(p) => Ok(p),
-            _ => Err(d.forcing_rate().and_then(|rate| {
-                let text =
-                    crate::symbolic::Printer::default().print(&rate, crate::symbolic::Style::Plain);
-                crate::expr::parse(&format!("2*pi/({text})")).ok()
-            })),
+        let forcing = match &p.forcing {
+            PortableForcing::Period(t) => Ok(*t),
+            PortableForcing::Rate(text) => Err(crate::expr::parse(&format!("2*pi/({text})")).ok()),
+            PortableForcing::None => Err(None),
         };
-        let f = crate::compile::evaluate::first_order(d, None);
         Ok(OrbitProblem {
-            time: f.time,
-            state: f.state,
-            params: f.params,
+            time: p.time.clone(),
+            state: p.state.clone(),
+            params: p.params.clone(),
             rhs,
             series,
             forcing,
@@ -259,7 +264,7 @@ const SERIES_ORDER: i64 = 3;
 /// The closed form `pendula solve` gives (the model's `[solve] parametric`
 /// for a Hill operator, free constants fixed one order up), through the
 /// order the bundled modules use, or `None`.
-fn closed_form(d: &Derivation) -> Option<crate::solve::PeriodicSolution> {
+pub(super) fn closed_form(d: &Derivation) -> Option<crate::solve::PeriodicSolution> {
     let order = SERIES_ORDER.min(d.series_order());
     let options = crate::solve::SolveOptions::of_model(&d.model);
     let order = if options.parametric.is_some() {

@@ -90,6 +90,34 @@ pub enum ChartFormat {
     Csv,
 }
 
+/// Where a chart goes: its format, file and figure (`chart` and `merge`).
+#[derive(clap::Args, Debug)]
+pub struct ChartOutput {
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ChartFormat::Json)]
+    pub format: ChartFormat,
+    /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Draw the chart to FILE.png or FILE.svg.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+/// `I/N` with 1 ≤ I ≤ N: shard I of N (the value parser of `--shard`).
+pub fn parse_shard(s: &str) -> Result<crate::report::chart::Shard, String> {
+    let bad = || format!("'{s}' is not I/N (shard I of N, e.g. 2/8)");
+    let (i, n) = s.split_once('/').ok_or_else(bad)?;
+    let (index, count): (usize, usize) = (
+        i.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if count == 0 || index == 0 || index > count {
+        return Err(format!("'{s}': shards are numbered 1 to N"));
+    }
+    Ok(crate::report::chart::Shard { index, count })
+}
+
 /// Parse `NAME=FROM:TO:N` (the value parser of `--x` and `--y`).
 pub fn parse_axis(s: &str) -> Result<crate::analysis::Axis, String> {
     let (name, range) = s
@@ -313,11 +341,11 @@ pub enum Command {
     },
     /// A stability chart over one or two parameters: the periodic orbit and its largest Floquet modulus at every cell, on every core.
     Chart {
-        /// Model file (derivations/*.toml).
-        model: PathBuf,
+        /// Model file (derivations/*.toml); none with --plan.
+        model: Option<PathBuf>,
         /// The horizontal parameter, NAME=FROM:TO:N (N >= 2 values).
         #[arg(long, value_parser = parse_axis, allow_hyphen_values = true)]
-        x: crate::analysis::Axis,
+        x: Option<crate::analysis::Axis>,
         /// The vertical parameter, NAME=FROM:TO:M (omitted: a one-parameter sweep).
         #[arg(long, value_parser = parse_axis, allow_hyphen_values = true)]
         y: Option<crate::analysis::Axis>,
@@ -336,15 +364,27 @@ pub enum Command {
         /// Threads (default: one per core).
         #[arg(long)]
         threads: Option<usize>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = ChartFormat::Json)]
-        format: ChartFormat,
-        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+        /// Where the chart goes.
+        #[command(flatten)]
+        output: ChartOutput,
+        /// Derive once and write the chart's plan to PLAN (for --plan ... --shard I/N on any machine) instead of computing it.
         #[arg(long)]
-        out: Option<PathBuf>,
-        /// Draw the chart to FILE.png or FILE.svg.
+        prepare: Option<PathBuf>,
+        /// Compute the chart of a plan written by --prepare, without Symbolica (all of it, or one shard).
         #[arg(long)]
-        plot: Option<PathBuf>,
+        plan: Option<PathBuf>,
+        /// With --plan: compute shard I of N (rows I, I + N, ... of y values) and write a part for `pendula merge`.
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<crate::report::chart::Shard>,
+    },
+    /// Join the parts of a sharded chart into the chart an unsharded run writes.
+    Merge {
+        /// The parts (`pendula chart --plan PLAN --shard I/N --out PART`), every shard once.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// Where the chart goes.
+        #[command(flatten)]
+        output: ChartOutput,
     },
     /// Recompute the paper's Tables 1-5 (phi_max of model 1).
     Tables {

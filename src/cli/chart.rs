@@ -1,12 +1,16 @@
 //! `pendula chart`: options checked by name, the orbit problem built once,
-//! the chart on every core, one document (and a figure) written.
+//! the chart on every core, one document (and a figure) written. With
+//! `--prepare PLAN` the problem is written instead (the plan); with `--plan
+//! PLAN` it is read back and the chart (or one `--shard`) computed without
+//! Symbolica; `pendula merge` joins the shards' parts.
 
-use super::args::{Assignments, ChartFormat};
+use super::args::{Assignments, ChartFormat, ChartOutput as Output};
 use super::{emit, option_error, variant_of};
 use crate::analysis::orbit::Period;
-use crate::analysis::{Axis, ChartRequest, OrbitProblem, Start};
+use crate::analysis::{Axis, Chart, ChartRequest, PortableProblem, Start};
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::report::chart::{ChartHeader, Fixed, PlanJson};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -19,9 +23,8 @@ struct ChartOptions {
     period: Option<String>,
     initial: Option<String>,
     threads: Option<usize>,
-    format: ChartFormat,
-    out: Option<PathBuf>,
-    plot: Option<PathBuf>,
+    output: Output,
+    prepare: Option<PathBuf>,
 }
 
 /// Dispatch `Command::Chart`.
@@ -35,13 +38,50 @@ pub(super) fn run(c: super::args::Command) -> Result<()> {
         period,
         initial,
         threads,
-        format,
-        out,
-        plot,
+        output,
+        prepare,
+        plan,
+        shard,
     } = c
     else {
         unreachable!("called for `pendula chart` only")
     };
+    if threads == Some(0) {
+        return Err(option_error("--threads", "must be at least 1"));
+    }
+    if let Some(plan) = plan {
+        let given = [
+            model.is_some(),
+            x.is_some(),
+            y.is_some(),
+            set.is_some(),
+            variant.is_some(),
+            period.is_some(),
+            initial.is_some(),
+            prepare.is_some(),
+        ];
+        if given.iter().any(|g| *g) {
+            return Err(option_error(
+                "--plan",
+                "the plan holds the model, the grid and the values: give only --shard, --threads, --format, --out and --plot",
+            ));
+        }
+        return super::shard::run(&plan, shard, threads, output);
+    }
+    if shard.is_some() {
+        return Err(option_error(
+            "--shard",
+            "needs --plan PLAN (written by `pendula chart MODEL ... --prepare PLAN`)",
+        ));
+    }
+    let model = model.ok_or_else(|| option_error("MODEL", "give a model file, or --plan PLAN"))?;
+    let x = x.ok_or_else(|| option_error("--x", "missing: the swept parameter NAME=FROM:TO:N"))?;
+    if prepare.is_some() && (output.out.is_some() || output.plot.is_some()) {
+        return Err(option_error(
+            "--prepare",
+            "writes the plan only: give --out and --plot to the shards or to `pendula merge`",
+        ));
+    }
     let o = ChartOptions {
         x,
         y,
@@ -50,9 +90,8 @@ pub(super) fn run(c: super::args::Command) -> Result<()> {
         period,
         initial,
         threads,
-        format,
-        out,
-        plot,
+        output,
+        prepare,
     };
     chart(&model, o)
 }
@@ -81,7 +120,7 @@ fn start(text: Option<&str>, state: &[String]) -> Result<Start> {
 }
 
 /// `--period` as an expression of the parameters.
-fn period(text: Option<&str>, params: &[String]) -> Result<Period> {
+pub(super) fn period(text: Option<&str>, params: &[String]) -> Result<Period> {
     let Some(t) = text else {
         return Ok(Period::Forcing);
     };
@@ -102,9 +141,6 @@ fn period(text: Option<&str>, params: &[String]) -> Result<Period> {
 
 /// Run `pendula chart`.
 fn chart(model: &Path, o: ChartOptions) -> Result<()> {
-    if o.threads == Some(0) {
-        return Err(option_error("--threads", "must be at least 1"));
-    }
     let m = Model::load(model)?;
     let variant = variant_of(&m, o.variant.as_deref())?;
     let order = if m.scaling.physical {
@@ -183,8 +219,6 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
         start: start(o.initial.as_deref(), &state)?,
         threads: o.threads,
     };
-    let problem = OrbitProblem::new(&d).map_err(|e| analysis_error(model, e))?;
-    let chart = crate::analysis::chart(&problem, &request).map_err(|e| analysis_error(model, e))?;
     let header = crate::report::chart::ChartHeader {
         command: command_line(model, &o),
         model: m.name.clone(),
@@ -196,20 +230,62 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
         model_hash: format!("{:016x}", crate::compile::native::source_hash(&m.source)),
         version: env!("CARGO_PKG_VERSION").to_string(),
     };
+    let problem = PortableProblem::of(&d).map_err(|e| analysis_error(model, e))?;
+    if let Some(plan) = &o.prepare {
+        let mut fixed: Vec<Fixed> = request
+            .fixed
+            .iter()
+            .map(|(name, value)| Fixed {
+                name: name.clone(),
+                value: *value,
+            })
+            .collect();
+        fixed.sort_by(|a, b| a.name.cmp(&b.name));
+        let doc = PlanJson {
+            header,
+            model_file: std::path::absolute(model)
+                .unwrap_or_else(|_| model.to_path_buf())
+                .display()
+                .to_string(),
+            fixed,
+            period: o.period.clone(),
+            start: request.start.clone(),
+            problem,
+        };
+        crate::io::write_atomic(plan, &crate::report::json_text(&doc))?;
+        eprintln!(
+            "pendula: wrote the plan {}: run `pendula chart --plan {} --shard I/N --out PART` for I = 1..N, then `pendula merge PART...`",
+            plan.display(),
+            plan.display()
+        );
+        return Ok(());
+    }
+    let problem = problem.problem().map_err(|e| analysis_error(model, e))?;
+    let chart = crate::analysis::chart(&problem, &request).map_err(|e| analysis_error(model, e))?;
+    write(&header, &chart, &state, &o.output)
+}
+
+/// Write a chart's document (JSON or CSV) and its figure (`--plot`).
+pub(super) fn write(
+    header: &ChartHeader,
+    chart: &Chart,
+    state: &[String],
+    o: &Output,
+) -> Result<()> {
     let doc = match o.format {
         ChartFormat::Json => crate::report::json_text(&crate::report::chart::ChartJson {
-            header,
+            header: header.clone(),
             cells: &chart.cells,
         }),
-        ChartFormat::Csv => crate::report::chart::csv(&chart, &state),
+        ChartFormat::Csv => crate::report::chart::csv(chart, state),
     };
     if let Some(plot) = &o.plot {
         let title = format!(
-            "{}, variant {variant}: largest Floquet modulus of the periodic orbit",
-            m.name
+            "{}, variant {}: largest Floquet modulus of the periodic orbit",
+            header.model, header.variant
         );
         let (svg, png) = match &chart.y {
-            Some(_) => crate::report::figures::render(&crate::report::chart::figure(&chart, title)),
+            Some(_) => crate::report::figures::render(&crate::report::chart::figure(chart, title)),
             None => crate::report::figures::render(&crate::report::figures::SweepFigure {
                 title,
                 axis: chart.x.name.clone(),
@@ -231,7 +307,7 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
     emit(&doc, o.out.as_deref())
 }
 
-fn analysis_error(model: &Path, e: crate::analysis::AnalysisError) -> Error {
+pub(super) fn analysis_error(model: &Path, e: crate::analysis::AnalysisError) -> Error {
     Error::Analysis {
         file: model.display().to_string(),
         source: e,

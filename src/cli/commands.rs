@@ -133,6 +133,7 @@ pub fn run(command: Command) -> Result<()> {
             )
         }
         c @ Command::Chart { .. } => super::chart::run(c),
+        Command::Merge { parts, output } => super::shard::merge(&parts, output),
         Command::Schemas { out } => super::schemas(out.as_deref()),
         Command::Reproduce {
             out,

@@ -9,6 +9,7 @@
 pub mod args;
 mod chart;
 mod commands;
+mod shard;
 mod start;
 
 use crate::error::{Error, Result};

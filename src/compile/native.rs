@@ -10,10 +10,15 @@ pub use crate::generated::{Compiled, StateFn, TimeFn};
 /// The generated module of a model's variant, if one exists and was generated
 /// from the model file as it is now.
 pub fn find(model: &Model, variant: &str) -> Option<&'static Compiled> {
-    let hash = source_hash(&model.source);
+    find_by(&model.name, variant, source_hash(&model.source))
+}
+
+/// The generated module of a model's variant generated from the model file
+/// whose [`source_hash`] is `hash`, if this binary holds one.
+pub fn find_by(model: &str, variant: &str, hash: u64) -> Option<&'static Compiled> {
     crate::generated::ALL
         .iter()
-        .find(|c| c.model == model.name && c.variant == variant && c.source_hash == hash)
+        .find(|c| c.model == model && c.variant == variant && c.source_hash == hash)
 }
 
 impl Compiled {

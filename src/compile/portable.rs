@@ -25,7 +25,7 @@ use symbolica::atom::Atom;
 
 /// Formulas as text: temporaries `(name, formula)` in dependency order, then
 /// the outputs; every formula in the model-file syntax.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Program {
     /// The named common subexpressions.
     pub temps: Vec<(String, String)>,
@@ -54,7 +54,7 @@ impl Program {
 }
 
 /// How the right-hand side is computed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum RhsForm {
     /// y' = f(t, y) and ∂f/∂y written out.
@@ -97,7 +97,7 @@ pub enum RhsForm {
 /// let want = rhs(t, y, (2.5, 0.8, 5.0));
 /// assert!((dy[0] - want[0]).abs() < 1e-14 && (dy[1] - want[1]).abs() < 1e-13);
 /// ```
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct PortableModel {
     /// The time symbol.
     pub time: String,

@@ -4,10 +4,10 @@
 use crate::analysis::{Axis, CellClass, Chart};
 #[cfg(feature = "figures")]
 use crate::report::figures::{StabilityCell, StabilityChart};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// What a chart was computed from.
-#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ChartHeader {
     /// The command line that computed it (without `--out`, `--plot`, `--format`).
     pub command: String,
@@ -24,7 +24,7 @@ pub struct ChartHeader {
 }
 
 /// The swept parameters of a chart.
-#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Grid {
     /// Horizontal.
     pub x: Axis,
@@ -40,6 +40,71 @@ pub struct ChartJson<'a> {
     pub header: ChartHeader,
     /// Every cell, rows of x at each y.
     pub cells: &'a [crate::analysis::Cell],
+}
+
+/// A parameter held fixed over the chart.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct Fixed {
+    /// The parameter.
+    pub name: String,
+    /// Its value.
+    pub value: f64,
+}
+
+/// The plan of a chart (`pendula chart … --prepare PLAN`): everything a
+/// shard needs to compute its rows without Symbolica, on any machine.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct PlanJson {
+    /// The chart's header: the command (without `--prepare`), the grid, the
+    /// model's hash and the pendula version the plan needs.
+    pub header: ChartHeader,
+    /// The model file's absolute path when the plan was written (a shard
+    /// that finds it changed refuses to run).
+    pub model_file: String,
+    /// Every parameter that is not swept, by name.
+    pub fixed: Vec<Fixed>,
+    /// `--period` as given (absent: the forcing period).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<String>,
+    /// Where Newton starts at every cell.
+    pub start: crate::analysis::Start,
+    /// The orbit problem: the right-hand side and the series start in the
+    /// portable form, the forcing period.
+    pub problem: crate::analysis::PortableProblem,
+}
+
+/// Shard `index` of `count`: the rows (y values, from 0) `index - 1`,
+/// `index - 1 + count`, ….
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct Shard {
+    /// From 1 to `count`.
+    pub index: usize,
+    /// The number of shards.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The rows of this shard among `rows` rows.
+    pub fn rows(&self, rows: usize) -> Vec<usize> {
+        (self.index - 1..rows).step_by(self.count).collect()
+    }
+}
+
+/// The part a shard writes (`pendula chart --plan PLAN --shard I/N`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct PartJson {
+    /// FNV-1a hash of the plan file (hex): parts of one plan share it.
+    pub plan: String,
+    /// The chart's header, as in the plan.
+    pub header: ChartHeader,
+    /// The model's state names (the columns of the CSV).
+    pub state: Vec<String>,
+    /// Which shard this is.
+    pub shard: Shard,
+    /// The rows computed, in order.
+    pub rows: Vec<usize>,
+    /// Their cells, row after row.
+    pub cells: Vec<crate::analysis::Cell>,
 }
 
 /// The CSV: the swept names, `max_modulus`, `class`, `start`, then the state

@@ -58,7 +58,7 @@ fn closed(v: &mut serde_json::Value) {
 }
 
 /// The documents of the stages below the paper: derive, solve, stability,
-/// simulate and chart.
+/// simulate, chart (and a sharded chart's plan and parts).
 pub fn documents() -> Vec<Document> {
     vec![
         Document::of::<super::DerivationJson>("derivation.schema.json", "derive --format json"),
@@ -74,6 +74,14 @@ pub fn documents() -> Vec<Document> {
             "trajectory.schema.json",
             "simulate --format json",
         ),
-        Document::of::<super::chart::ChartJson>("chart.schema.json", "chart --format json"),
+        Document::of::<super::chart::ChartJson>(
+            "chart.schema.json",
+            "chart --format json` and `pendula merge --format json",
+        ),
+        Document::of::<super::chart::PlanJson>(
+            "plan.schema.json",
+            "chart MODEL ... --prepare PLAN",
+        ),
+        Document::of::<super::chart::PartJson>("part.schema.json", "chart --plan PLAN --shard I/N"),
     ]
 }
