@@ -79,34 +79,90 @@ pub fn write_atomic(path: &Path, contents: &str) -> Result<(), IoError> {
 
 /// [`write_atomic`] for bytes.
 pub fn write_atomic_bytes(path: &Path, contents: &[u8]) -> Result<(), IoError> {
-    let err = |m: String| IoError::Write {
-        path: path.display().to_string(),
-        message: m,
-    };
-    if path.is_dir() {
-        return Err(err("is a directory".into()));
-    }
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    std::fs::create_dir_all(&dir).map_err(|e| err(e.to_string()))?;
-    remove_stale_temporaries(&dir);
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&format!("{TEMP_PREFIX}{}-", std::process::id()))
-        .tempfile_in(&dir)
-        .map_err(|e| err(e.to_string()))?;
-    tmp.write_all(contents).map_err(|e| err(e.to_string()))?;
-    pause_for_tests();
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        tmp.as_file()
-            .set_permissions(std::fs::Permissions::from_mode(0o644))
+    let mut f = AtomicFile::create(path)?;
+    f.write(contents)?;
+    f.commit()
+}
+
+/// A file written piece by piece and put in place atomically: a temporary
+/// file in the target's folder, renamed over the target by
+/// [`AtomicFile::commit`]; dropped without a commit, it is removed and the
+/// target is untouched. Documents too large to hold in memory (a chart of
+/// 10⁶ cells) stream through it.
+pub struct AtomicFile {
+    path: PathBuf,
+    tmp: tempfile::NamedTempFile,
+    buffer: Vec<u8>,
+}
+
+impl AtomicFile {
+    /// Start writing `path` (missing folders are created; stale
+    /// temporaries of killed runs in that folder are removed).
+    pub fn create(path: &Path) -> Result<AtomicFile, IoError> {
+        let err = |m: String| IoError::Write {
+            path: path.display().to_string(),
+            message: m,
+        };
+        if path.is_dir() {
+            return Err(err("is a directory".into()));
+        }
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        std::fs::create_dir_all(&dir).map_err(|e| err(e.to_string()))?;
+        remove_stale_temporaries(&dir);
+        let tmp = tempfile::Builder::new()
+            .prefix(&format!("{TEMP_PREFIX}{}-", std::process::id()))
+            .tempfile_in(&dir)
             .map_err(|e| err(e.to_string()))?;
+        Ok(AtomicFile {
+            path: path.to_path_buf(),
+            tmp,
+            buffer: Vec::new(),
+        })
     }
-    tmp.persist(path).map_err(|e| err(e.to_string()))?;
-    Ok(())
+
+    fn error(&self, e: std::io::Error) -> IoError {
+        IoError::Write {
+            path: self.path.display().to_string(),
+            message: e.to_string(),
+        }
+    }
+
+    /// Append `bytes` (buffered; written out in blocks of 1 MiB).
+    pub fn write(&mut self, bytes: &[u8]) -> Result<(), IoError> {
+        self.buffer.extend_from_slice(bytes);
+        if self.buffer.len() >= 1 << 20 {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<(), IoError> {
+        let buffer = std::mem::take(&mut self.buffer);
+        self.tmp.write_all(&buffer).map_err(|e| self.error(e))
+    }
+
+    /// Put the file in place under its name.
+    pub fn commit(mut self) -> Result<(), IoError> {
+        self.flush()?;
+        pause_for_tests();
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            self.tmp
+                .as_file()
+                .set_permissions(std::fs::Permissions::from_mode(0o644))
+                .map_err(|e| self.error(e))?;
+        }
+        let path = self.path.clone();
+        self.tmp.persist(&path).map_err(|e| IoError::Write {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Ok(())
+    }
 }
 
 /// Fault injection for the tests: `PENDULA_TEST_PAUSE_IN_WRITE_MS` pauses

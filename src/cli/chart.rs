@@ -4,13 +4,14 @@
 //! PLAN` it is read back and the chart (or one `--shard`) computed without
 //! Symbolica; `pendula merge` joins the shards' parts.
 
-use super::args::{Assignments, ChartFormat, ChartOutput as Output};
-use super::{emit, option_error, variant_of};
+use super::args::{Assignments, ChartOutput as Output};
+use super::sink::{Sink, axes, stream_rows};
+use super::{option_error, variant_of};
 use crate::analysis::orbit::Period;
-use crate::analysis::{Axis, Chart, ChartRequest, PortableProblem, Start};
+use crate::analysis::{Axis, ChartRequest, PortableProblem, Start};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::report::chart::{ChartHeader, Fixed, PlanJson};
+use crate::report::chart::{ChartHeader, ChartJson, Fixed, PlanJson, cells_json_open, csv_head};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -261,50 +262,20 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
         return Ok(());
     }
     let problem = problem.problem().map_err(|e| analysis_error(model, e))?;
-    let chart = crate::analysis::chart(&problem, &request).map_err(|e| analysis_error(model, e))?;
-    write(&header, &chart, &state, &o.output)
+    let rows: Vec<usize> = (0..o.y.as_ref().map_or(1, |a| a.n)).collect();
+    let mut sink = open(&header, &state, &o.output)?;
+    stream_rows(&problem, &request, &rows, &mut sink)?;
+    sink.finish(&header, &o.output, Some(&model.display().to_string()))
 }
 
-/// Write a chart's document (JSON or CSV) and its figure (`--plot`).
-pub(super) fn write(
-    header: &ChartHeader,
-    chart: &Chart,
-    state: &[String],
-    o: &Output,
-) -> Result<()> {
-    let doc = match o.format {
-        ChartFormat::Json => crate::report::json_text(&crate::report::chart::ChartJson {
-            header: header.clone(),
-            cells: &chart.cells,
-        }),
-        ChartFormat::Csv => crate::report::chart::csv(chart, state),
-    };
-    if let Some(plot) = &o.plot {
-        let title = format!(
-            "{}, variant {}: largest Floquet modulus of the periodic orbit",
-            header.model, header.variant
-        );
-        let (svg, png) = match &chart.y {
-            Some(_) => crate::report::figures::render(&crate::report::chart::figure(chart, title)),
-            None => crate::report::figures::render(&crate::report::figures::SweepFigure {
-                title,
-                axis: chart.x.name.clone(),
-                points: chart.cells.iter().map(|c| (c.x, c.max_modulus)).collect(),
-            }),
-        }
-        .map_err(|e| option_error("--plot", e.to_string()))?;
-        match plot.extension().and_then(|e| e.to_str()) {
-            Some("svg") => crate::io::write_atomic(plot, &svg)?,
-            Some("png") => crate::io::write_atomic_bytes(plot, &png)?,
-            _ => {
-                return Err(option_error(
-                    "--plot",
-                    format!("{}: give a .png or .svg file", plot.display()),
-                ));
-            }
-        }
-    }
-    emit(&doc, o.out.as_deref())
+/// The document of a whole chart, open for its cells.
+pub(super) fn open(header: &ChartHeader, state: &[String], o: &Output) -> Result<Sink> {
+    let json = cells_json_open(&ChartJson {
+        header: header.clone(),
+        cells: &[],
+    });
+    let (x, y) = axes(header);
+    Sink::open(json, csv_head(x, y, state), state.len(), o)
 }
 
 pub(super) fn analysis_error(model: &Path, e: crate::analysis::AnalysisError) -> Error {

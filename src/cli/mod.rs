@@ -10,6 +10,7 @@ pub mod args;
 mod chart;
 mod commands;
 mod shard;
+mod sink;
 mod start;
 
 use crate::error::{Error, Result};

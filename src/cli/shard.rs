@@ -4,11 +4,12 @@
 
 use super::args::ChartFormat;
 use super::args::ChartOutput as Output;
-use super::chart::{analysis_error, period, write};
+use super::chart::{analysis_error, open, period};
 use super::option_error;
-use crate::analysis::{Chart, ChartRequest, chart_rows};
-use crate::error::{Error, Result};
-use crate::report::chart::{PartJson, PlanJson, Shard};
+use super::sink::{Sink, stream_rows};
+use crate::analysis::ChartRequest;
+use crate::error::Result;
+use crate::report::chart::{PartJson, PlanJson, Shard, cells_json_open};
 use std::path::{Path, PathBuf};
 
 /// Read a plan and check that this pendula and the model file fit it.
@@ -80,9 +81,9 @@ pub(super) fn run(
     };
     let ny = request.y.as_ref().map_or(1, |a| a.n);
     let Some(shard) = shard else {
-        let chart =
-            crate::analysis::chart(&problem, &request).map_err(|e| analysis_error(path, e))?;
-        return write(&plan.header, &chart, &problem.state, &output);
+        let mut sink = open(&plan.header, &problem.state, &output)?;
+        stream_rows(&problem, &request, &(0..ny).collect::<Vec<_>>(), &mut sink)?;
+        return sink.finish(&plan.header, &output, Some(&path.display().to_string()));
     };
     if output.plot.is_some() {
         return Err(option_error(
@@ -97,16 +98,22 @@ pub(super) fn run(
         ));
     }
     let rows = shard.rows(ny);
-    let cells = chart_rows(&problem, &request, &rows);
     let part = PartJson {
         plan: hash,
-        header: plan.header,
+        header: plan.header.clone(),
         state: problem.state.clone(),
         shard,
-        rows,
-        cells,
+        rows: rows.clone(),
+        cells: Vec::new(),
     };
-    super::emit(&crate::report::json_text(&part), output.out.as_deref())
+    let mut sink = Sink::open(
+        cells_json_open(&part),
+        String::new(),
+        problem.state.len(),
+        &output,
+    )?;
+    stream_rows(&problem, &request, &rows, &mut sink)?;
+    sink.finish(&plan.header, &output, None)
 }
 
 /// `pendula merge PART...`: the parts of one plan, every shard once, joined.
@@ -180,9 +187,8 @@ pub(super) fn merge(parts: &[PathBuf], output: Output) -> Result<()> {
         ));
     }
     let header = &first.header;
-    let (x, y) = (header.grid.x.clone(), header.grid.y.clone());
-    let (nx, ny) = (x.n, y.as_ref().map_or(1, |a| a.n));
-    let mut cells = Vec::with_capacity(nx * ny);
+    let (nx, ny) = (header.grid.x.n, header.grid.y.as_ref().map_or(1, |a| a.n));
+    let mut sink = open(header, &first.state, &output)?;
     for j in 0..ny {
         let (p, part) = &read[by_index[j % count].expect("every shard is there")];
         let r = j / count;
@@ -196,16 +202,7 @@ pub(super) fn merge(parts: &[PathBuf], output: Output) -> Result<()> {
                 ),
             ));
         }
-        cells.extend_from_slice(&part.cells[r * nx..(r + 1) * nx]);
+        sink.push(&part.cells[r * nx..(r + 1) * nx])?;
     }
-    if cells
-        .iter()
-        .all(|c| c.class == crate::analysis::CellClass::Failed)
-    {
-        return Err(Error::Analysis {
-            file: first_path.display().to_string(),
-            source: crate::analysis::AnalysisError::AllFailed { cells: cells.len() },
-        });
-    }
-    write(header, &Chart { x, y, cells }, &first.state, &output)
+    sink.finish(header, &output, Some(&first_path.display().to_string()))
 }

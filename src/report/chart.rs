@@ -110,37 +110,78 @@ pub struct PartJson {
 /// The CSV: the swept names, `max_modulus`, `class`, `start`, then the state
 /// by the model's state names (empty fields where a cell failed).
 pub fn csv(chart: &Chart, state: &[String]) -> String {
-    let mut head = vec![chart.x.name.clone()];
-    if let Some(y) = &chart.y {
+    let mut o = csv_head(&chart.x, chart.y.as_ref(), state);
+    for c in &chart.cells {
+        o += &csv_row(c, state.len());
+    }
+    o
+}
+
+/// The CSV's header line.
+pub fn csv_head(x: &Axis, y: Option<&Axis>, state: &[String]) -> String {
+    let mut head = vec![x.name.clone()];
+    if let Some(y) = y {
         head.push(y.name.clone());
     }
     head.extend(["max_modulus", "class", "start"].map(String::from));
     head.extend(state.iter().cloned());
-    let mut o = head.join(",") + "\n";
-    for c in &chart.cells {
-        let mut row = vec![format!("{:e}", c.x)];
-        if let Some(y) = c.y {
-            row.push(format!("{y:e}"));
+    head.join(",") + "\n"
+}
+
+/// One cell's CSV line (`state` values of a model with `n` of them).
+pub fn csv_row(c: &crate::analysis::Cell, n: usize) -> String {
+    let mut row = vec![format!("{:e}", c.x)];
+    if let Some(y) = c.y {
+        row.push(format!("{y:e}"));
+    }
+    row.push(c.max_modulus.map_or(String::new(), |m| format!("{m:e}")));
+    row.push(
+        match c.class {
+            CellClass::Stable => "stable",
+            CellClass::Unstable => "unstable",
+            CellClass::Failed => "failed",
         }
-        row.push(c.max_modulus.map_or(String::new(), |m| format!("{m:e}")));
-        row.push(
-            match c.class {
-                CellClass::Stable => "stable",
-                CellClass::Unstable => "unstable",
-                CellClass::Failed => "failed",
-            }
-            .into(),
-        );
-        row.push(c.start.clone());
-        if c.state.is_empty() {
-            row.extend(std::iter::repeat_n(String::new(), state.len()));
-        } else {
-            row.extend(c.state.iter().map(|v| format!("{v:e}")));
+        .into(),
+    );
+    row.push(c.start.clone());
+    if c.state.is_empty() {
+        row.extend(std::iter::repeat_n(String::new(), n));
+    } else {
+        row.extend(c.state.iter().map(|v| format!("{v:e}")));
+    }
+    row.join(",") + "\n"
+}
+
+/// A JSON document whose last field is `cells`, written cell by cell: the
+/// text of `doc` (whose `cells` is empty) up to the opening bracket. Then
+/// [`cells_json_item`] for each cell and [`CELLS_JSON_END`]; together they
+/// are [`crate::report::json_text`] of the document with its cells, byte for
+/// byte.
+pub fn cells_json_open<T: Serialize>(doc: &T) -> String {
+    let text = crate::report::json_text(doc);
+    let open = text
+        .strip_suffix("[]\n}\n")
+        .expect("a document ending with an empty `cells`");
+    open.to_string() + "["
+}
+
+/// One cell of a streamed document (see [`cells_json_open`]); `first` for
+/// the first cell.
+pub fn cells_json_item(c: &crate::analysis::Cell, first: bool) -> String {
+    let text = serde_json::to_string_pretty(c).expect("cells serialize");
+    let mut o = String::from(if first { "\n" } else { ",\n" });
+    for (k, line) in text.lines().enumerate() {
+        if k > 0 {
+            o.push('\n');
         }
-        o += &(row.join(",") + "\n");
+        o += "    ";
+        o += line;
     }
     o
 }
+
+/// The end of a streamed document after its last cell.
+pub const CELLS_JSON_END: &str = "\n  ]\n}\n";
 
 /// The chart as a figure: the largest modulus per cell, failed cells dark.
 #[cfg(feature = "figures")]
@@ -173,5 +214,105 @@ pub fn figure(chart: &Chart, title: String) -> StabilityChart {
         marks: Vec::new(),
         values,
         filtered_means: "filtered (none in a chart)".into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::Cell;
+
+    fn cells() -> Vec<Cell> {
+        let cell = |x: f64, y: Option<f64>, m: Option<f64>, state: Vec<f64>| Cell {
+            x,
+            y,
+            max_modulus: m,
+            class: if m.is_some() {
+                CellClass::Stable
+            } else {
+                CellClass::Failed
+            },
+            start: if m.is_some() { "series" } else { "none" }.into(),
+            state,
+        };
+        vec![
+            cell(0.1, Some(2.0), Some(1.0), vec![0.25, -1e-300]),
+            cell(0.2, Some(2.0), None, vec![]),
+            cell(0.3, None, Some(1.5), vec![3.0, 4.5]),
+        ]
+    }
+
+    fn header() -> ChartHeader {
+        let axis = |name: &str| Axis {
+            name: name.into(),
+            from: 0.0,
+            to: 1.0,
+            n: 2,
+        };
+        ChartHeader {
+            command: "pendula chart m.toml --x a=0:1:2".into(),
+            model: "m".into(),
+            variant: "exact".into(),
+            grid: Grid {
+                x: axis("a"),
+                y: Some(axis("b")),
+            },
+            model_hash: "0123456789abcdef".into(),
+            version: "0.1.0".into(),
+        }
+    }
+
+    /// The streamed text of a document, cell by cell.
+    fn streamed(open: String, cells: &[Cell]) -> String {
+        let mut o = open;
+        for (i, c) in cells.iter().enumerate() {
+            o += &cells_json_item(c, i == 0);
+        }
+        o + CELLS_JSON_END
+    }
+
+    #[test]
+    fn a_streamed_chart_is_the_serialised_chart_byte_for_byte() {
+        let cells = cells();
+        let whole = crate::report::json_text(&ChartJson {
+            header: header(),
+            cells: &cells,
+        });
+        let open = cells_json_open(&ChartJson {
+            header: header(),
+            cells: &[],
+        });
+        assert_eq!(streamed(open, &cells), whole);
+    }
+
+    #[test]
+    fn a_streamed_part_is_the_serialised_part_byte_for_byte() {
+        let part = |cells: Vec<Cell>| PartJson {
+            plan: "00ff".into(),
+            header: header(),
+            state: vec!["q".into(), "q_t".into()],
+            shard: Shard { index: 2, count: 3 },
+            rows: vec![1, 4],
+            cells,
+        };
+        let whole = crate::report::json_text(&part(cells()));
+        assert_eq!(
+            streamed(cells_json_open(&part(Vec::new())), &cells()),
+            whole
+        );
+    }
+
+    #[test]
+    fn the_csv_is_its_head_and_one_row_per_cell() {
+        let chart = Chart {
+            x: header().grid.x,
+            y: header().grid.y,
+            cells: cells()[..2].to_vec(),
+        };
+        let state = ["q".to_string(), "q_t".to_string()];
+        assert_eq!(
+            csv(&chart, &state),
+            "a,b,max_modulus,class,start,q,q_t\n1e-1,2e0,1e0,stable,series,2.5e-1,-1e-300\n2e-1,2e0,,failed,none,,\n"
+        );
     }
 }
