@@ -13,6 +13,8 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+#[path = "cli/orbits.rs"]
+mod orbits;
 #[path = "cli/shards.rs"]
 mod shards;
 
@@ -607,7 +609,7 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
             "--out",
             "OUT",
         ],
-        "--period: the equations of derivations/double_pendulum.toml do not depend on tau: give the period of the orbit",
+        "--amplitude: the equations of derivations/double_pendulum.toml are autonomous and conservative: their orbits come in families; pick one by --amplitude NAME=A (a turning point) or --period T",
     ),
     (
         &[
@@ -1243,7 +1245,9 @@ fn stability_json_follows_the_schema() {
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_follows_schema("stability.schema.json", &v);
-    assert_eq!(actual_keys(&v)[""].len(), 9);
+    assert_eq!(actual_keys(&v)[""].len(), 11);
+    assert_eq!(v["period_source"], "forcing");
+    assert!(v["trivial_multipliers"].as_array().unwrap().is_empty());
     assert_eq!(v["stable"], true);
     // a conservative system: the two multipliers multiply to 1; at Omega = 2.5 they sit near -1
     let z: Vec<(f64, f64)> = v["multipliers"]
@@ -2850,7 +2854,10 @@ fn every_relative_link_in_the_documents_resolves() {
         root().join("derivations/paper/README.md"),
     ];
     for e in std::fs::read_dir(root().join("docs")).unwrap() {
-        files.push(e.unwrap().path());
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "md") {
+            files.push(p);
+        }
     }
     let anchors = |file: &Path| -> Vec<String> {
         let text = std::fs::read_to_string(file).unwrap();

@@ -329,9 +329,22 @@ pub enum Command {
         #[arg(long)]
         variant: Option<String>,
         /// Period of the orbit in the scaled time (default: the forcing period
-        /// of the equations; required for autonomous equations).
+        /// of the equations; of autonomous ones, found). For a conservative
+        /// autonomous model it picks the family member of that period.
         #[arg(long, allow_negative_numbers = true)]
         period: Option<f64>,
+        /// Autonomous conservative models: the family member with this
+        /// turning point, NAME=A (q(0) = A, q'(0) = 0; NAME a scaled coordinate).
+        #[arg(long, allow_hyphen_values = true)]
+        amplitude: Option<String>,
+        /// Autonomous models: where Newton starts for the unknown period
+        /// (default: 2 pi over the lowest frequency of the equations linearised at rest).
+        #[arg(long, allow_negative_numbers = true)]
+        period_guess: Option<f64>,
+        /// The start of Newton, a,b,... (coordinates, then velocities; default:
+        /// the closed-form series, or rest).
+        #[arg(long, value_parser = parse_numbers, allow_hyphen_values = true)]
+        initial: Option<Numbers>,
         /// Output format.
         #[arg(long, value_enum, default_value_t = StabilityFormat::Text)]
         format: StabilityFormat,

@@ -2,7 +2,7 @@
 
 use super::args::{
     Assignments, Command, DeriveFormat, ExportTarget, MethodArg, Numbers, RhsKind, SimulateFormat,
-    SolveFormat, StabilityFormat, TablesFormat,
+    SolveFormat, TablesFormat,
 };
 use super::start::series_initial_state;
 use super::{bundled_path, check_order, emit, option_error, parameter_values, variant_of};
@@ -64,21 +64,7 @@ pub fn run(command: Command) -> Result<()> {
             parametric,
             out.as_deref(),
         ),
-        Command::Stability {
-            model,
-            set,
-            variant,
-            period,
-            format,
-            out,
-        } => stability(
-            &model,
-            variant.as_deref(),
-            &set,
-            period,
-            format,
-            out.as_deref(),
-        ),
+        c @ Command::Stability { .. } => super::stability::run(c),
         Command::Tables {
             format,
             derivations,
@@ -387,83 +373,6 @@ fn tables(
         TablesFormat::Csv => paper::tables::csv(&computed),
         TablesFormat::Json => report::json_text(&paper::tables::json(&computed)),
         TablesFormat::Md => paper::tables::markdown(&computed),
-    };
-    emit(&doc, out)
-}
-
-/// `pendula stability`: the periodic orbit of the exact scaled equations by
-/// shooting (started from the series where the hierarchy solves), and its
-/// Floquet multipliers. The period is the forcing period of the equations,
-/// or `--period` (required when the equations are autonomous).
-fn stability(
-    model: &Path,
-    variant: Option<&str>,
-    set: &Assignments,
-    period: Option<f64>,
-    format: StabilityFormat,
-    out: Option<&Path>,
-) -> Result<()> {
-    if let Some(p) = period.filter(|p| !(p.is_finite() && *p > 0.0)) {
-        return Err(option_error(
-            "--period",
-            format!("must be a positive number, got {p}"),
-        ));
-    }
-    let m = Model::load(model)?;
-    let variant = variant_of(&m, variant)?;
-    let d = derive(&m, &variant, crate::export::BUNDLED_ORDER)?;
-    let params = parameter_values(set, &d.scaled.parameters, &d.scaled.large_parameter, true)?;
-    let period = match (period, d.forcing()) {
-        (Some(p), _) => p,
-        (None, crate::derive::Forcing::Periodic(p)) => p,
-        (None, crate::derive::Forcing::Autonomous) => {
-            return Err(option_error(
-                "--period",
-                format!(
-                    "the equations of {} do not depend on {}: give the period of the orbit",
-                    model.display(),
-                    d.scaled.time
-                ),
-            ));
-        }
-        (None, crate::derive::Forcing::NotPeriodic) => {
-            return Err(option_error(
-                "--period",
-                format!(
-                    "the equations of {} are not periodic in {} with a period pendula can find: give the period of the orbit",
-                    model.display(),
-                    d.scaled.time
-                ),
-            ));
-        }
-    };
-    let guess = series_initial_state(model, &d, &params)?
-        .unwrap_or_else(|| vec![0.0; 2 * d.scaled.coordinates.len()]);
-    let numeric = |source: NumericError| Error::Numeric {
-        context: format!("{} at {set}", model.display()),
-        source,
-    };
-    let mut sys =
-        crate::compile::system::system_for(&d, None, &params).map_err(|e| numeric(e.into()))?;
-    let orbit = crate::numeric::floquet::floquet(sys.as_mut(), period, &guess)
-        .map_err(|e| numeric(e.into()))?;
-    let finite = orbit.initial.iter().all(|x| x.is_finite())
-        && orbit
-            .multipliers
-            .iter()
-            .all(|z| z.re.is_finite() && z.im.is_finite());
-    if !finite {
-        return Err(numeric(NumericError::NotFinite(
-            "the orbit or its Floquet multipliers are not finite".into(),
-        )));
-    }
-    let liouville = crate::numeric::floquet::liouville(sys.as_mut(), period, &orbit.initial)
-        .map_err(|e| numeric(e.into()))?;
-    let doc =
-        report::stability::Stability::new(&d, &params, &set.to_string(), period, &orbit, liouville);
-    let doc = match format {
-        StabilityFormat::Json => report::json_text(&doc),
-        StabilityFormat::Text => doc.text(),
     };
     emit(&doc, out)
 }

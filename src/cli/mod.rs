@@ -11,6 +11,7 @@ mod chart;
 mod commands;
 mod shard;
 mod sink;
+mod stability;
 mod start;
 
 use crate::error::{Error, Result};

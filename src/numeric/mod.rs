@@ -6,6 +6,7 @@
 
 pub mod dop853;
 pub mod floquet;
+pub mod free;
 pub mod integrate;
 pub(crate) mod simulate;
 

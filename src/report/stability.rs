@@ -2,7 +2,6 @@
 //! its Floquet multipliers and the verdict. The struct is the JSON schema.
 
 use crate::derive::Derivation;
-use crate::numeric::floquet::FloquetOrbit;
 use serde::Serialize;
 use std::collections::HashMap;
 
@@ -24,6 +23,32 @@ pub struct Complex {
     pub im: f64,
 }
 
+/// A multiplier equal to 1 by the orbit's symmetry, and how far it is.
+#[derive(Clone, Copy, Debug, Serialize, schemars::JsonSchema)]
+pub struct Trivial {
+    /// Real part.
+    pub re: f64,
+    /// Imaginary part.
+    pub im: f64,
+    /// |λ − 1|.
+    pub distance: f64,
+}
+
+/// An orbit to report: its period and where it comes from, its state at
+/// time 0, its multipliers and the trivial ones.
+pub struct Orbit<'a> {
+    /// The period.
+    pub period: f64,
+    /// `forcing`, `given` or `found`.
+    pub source: &'static str,
+    /// The state at time 0.
+    pub initial: &'a [f64],
+    /// The multipliers that decide stability.
+    pub multipliers: &'a [nalgebra::Complex<f64>],
+    /// The trivial multipliers.
+    pub trivial: &'a [nalgebra::Complex<f64>],
+}
+
 /// The stability document (JSON: these fields, in this order).
 #[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Stability {
@@ -35,13 +60,24 @@ pub struct Stability {
     pub parameters: Vec<Value>,
     /// Period of the orbit in the scaled time.
     pub period: f64,
+    /// Where the period comes from: `forcing` (the equations'), `given`
+    /// (`--period`) or `found` (an unknown of the shooting: an autonomous
+    /// orbit).
+    pub period_source: String,
     /// The orbit's state at time 0: coordinates, then velocities.
     pub initial_state: Vec<f64>,
-    /// Eigenvalues of the monodromy matrix.
+    /// Eigenvalues of the monodromy matrix, the trivial ones left out.
     pub multipliers: Vec<Complex>,
-    /// No multiplier outside the unit circle (tolerance 1e-6).
+    /// The multipliers that equal 1 whatever the orbit (once for an
+    /// autonomous orbit, twice for a member of a conservative family; none
+    /// for a forced one), with their distance from 1, a measure of the
+    /// accuracy; they are left out of the verdict.
+    pub trivial_multipliers: Vec<Trivial>,
+    /// No multiplier outside the unit circle (tolerance 1e-6), the trivial
+    /// ones left out.
     pub stable: bool,
-    /// The product of the multipliers (the monodromy's determinant, real).
+    /// The product of all the multipliers, trivial ones included (the
+    /// monodromy's determinant, real).
     pub determinant: f64,
     /// Liouville's exp(∫₀ᵀ tr ∂f/∂y dτ) along the orbit: equals `determinant`.
     pub liouville: f64,
@@ -57,8 +93,7 @@ impl Stability {
         d: &Derivation,
         params: &HashMap<String, f64>,
         at: &str,
-        period: f64,
-        orbit: &FloquetOrbit,
+        orbit: Orbit<'_>,
         liouville: f64,
     ) -> Stability {
         let mut parameters: Vec<Value> = params
@@ -69,21 +104,33 @@ impl Stability {
             })
             .collect();
         parameters.sort_by(|a, b| a.name.cmp(&b.name));
+        let stable = orbit.multipliers.iter().all(|z| z.norm() <= 1.0 + 1e-6);
         Stability {
             model: d.model.name.clone(),
             variant: d.variant.clone(),
             parameters,
-            period,
-            initial_state: orbit.initial.clone(),
+            period: orbit.period,
+            period_source: orbit.source.to_string(),
+            initial_state: orbit.initial.to_vec(),
             multipliers: orbit
                 .multipliers
                 .iter()
                 .map(|z| Complex { re: z.re, im: z.im })
                 .collect(),
-            stable: orbit.stable(1e-6),
+            trivial_multipliers: orbit
+                .trivial
+                .iter()
+                .map(|z| Trivial {
+                    re: z.re,
+                    im: z.im,
+                    distance: (z - nalgebra::Complex::new(1.0, 0.0)).norm(),
+                })
+                .collect(),
+            stable,
             determinant: orbit
                 .multipliers
                 .iter()
+                .chain(orbit.trivial)
                 .fold(nalgebra::Complex::new(1.0, 0.0), |a, z| a * z)
                 .re,
             liouville,
@@ -109,6 +156,15 @@ impl Stability {
                 z.re,
                 z.im,
                 z.re.hypot(z.im)
+            );
+        }
+        if !self.trivial_multipliers.is_empty() {
+            o += &format!("period {:.12} (found)\n", self.period);
+        }
+        for z in &self.trivial_multipliers {
+            o += &format!(
+                "trivial multiplier {:+.12} {:+.12}i  |λ − 1| = {:.3e} (not in the verdict)\n",
+                z.re, z.im, z.distance
             );
         }
         o += &format!(
