@@ -10,6 +10,8 @@ pub mod damped_duffing_exact;
 #[rustfmt::skip]
 pub mod double_pendulum_exact;
 #[rustfmt::skip]
+pub mod duffing_free_exact;
+#[rustfmt::skip]
 pub mod elastic_pendulum_exact;
 #[rustfmt::skip]
 pub mod elliptic_pendulum_exact;
@@ -29,6 +31,8 @@ pub mod spring_body_ellipse_exact;
 pub mod spring_body_ellipse_h_over_d;
 #[rustfmt::skip]
 pub mod spring_pendulum_xy_exact;
+#[rustfmt::skip]
+pub mod van_der_pol_exact;
 
 /// `f(t, state, params, out)`.
 pub type StateFn = fn(f64, &[f64], &[f64], &mut [f64]);
@@ -103,6 +107,17 @@ pub const ALL: &[Compiled] = &[
         rhs: double_pendulum_exact::rhs,
         jacobian: double_pendulum_exact::jacobian,
         solution: Some((double_pendulum_exact::SOLUTION_ORDER, double_pendulum_exact::solution)),
+    },
+    Compiled {
+        model: "duffing_free",
+        variant: "exact",
+        source_hash: duffing_free_exact::SOURCE_HASH,
+        state: duffing_free_exact::STATE,
+        params: duffing_free_exact::PARAMS,
+        rhs_order: duffing_free_exact::RHS_ORDER,
+        rhs: duffing_free_exact::rhs,
+        jacobian: duffing_free_exact::jacobian,
+        solution: None,
     },
     Compiled {
         model: "elastic_pendulum",
@@ -213,5 +228,16 @@ pub const ALL: &[Compiled] = &[
         rhs: spring_pendulum_xy_exact::rhs,
         jacobian: spring_pendulum_xy_exact::jacobian,
         solution: Some((spring_pendulum_xy_exact::SOLUTION_ORDER, spring_pendulum_xy_exact::solution)),
+    },
+    Compiled {
+        model: "van_der_pol",
+        variant: "exact",
+        source_hash: van_der_pol_exact::SOURCE_HASH,
+        state: van_der_pol_exact::STATE,
+        params: van_der_pol_exact::PARAMS,
+        rhs_order: van_der_pol_exact::RHS_ORDER,
+        rhs: van_der_pol_exact::rhs,
+        jacobian: van_der_pol_exact::jacobian,
+        solution: None,
     },
 ];

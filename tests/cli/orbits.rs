@@ -53,7 +53,7 @@ fn the_undamped_duffing_oscillator_has_the_period_of_its_cnoidal_wave() {
     let b = 0.7;
     for a in [0.5, 2.0] {
         let v = stability(&[
-            "tests/models/duffing_free.toml",
+            "derivations/duffing_free.toml",
             "--set",
             &format!("b={b}"),
             "--amplitude",
@@ -75,7 +75,7 @@ fn the_undamped_duffing_oscillator_has_the_period_of_its_cnoidal_wave() {
 fn long_run(eps: f64) -> (f64, f64) {
     let v = json_document(&[
         "simulate",
-        "tests/models/van_der_pol.toml",
+        "derivations/van_der_pol.toml",
         "--set",
         &format!("eps={eps}"),
         "--initial",
@@ -108,7 +108,7 @@ fn long_run(eps: f64) -> (f64, f64) {
 fn van_der_pols_limit_cycle_agrees_with_a_long_integration() {
     for eps in [0.1, 2.0] {
         let v = stability(&[
-            "tests/models/van_der_pol.toml",
+            "derivations/van_der_pol.toml",
             "--set",
             &format!("eps={eps}"),
             "--initial",
@@ -138,7 +138,7 @@ fn van_der_pols_limit_cycle_agrees_with_a_long_integration() {
     }
     // the weak-nonlinearity expansion: T = 2 pi (1 + eps^2/16) + O(eps^4)
     let t = stability(&[
-        "tests/models/van_der_pol.toml",
+        "derivations/van_der_pol.toml",
         "--set",
         "eps=0.1",
         "--initial",
@@ -210,17 +210,17 @@ fn orbit_options_that_do_not_fit_the_model_are_refused() {
         ),
         (
             &[
-                "tests/models/van_der_pol.toml",
+                "derivations/van_der_pol.toml",
                 "--set",
                 "eps=1",
                 "--amplitude",
                 "x=2",
             ],
-            "--amplitude: tests/models/van_der_pol.toml is not conservative (it has [dissipation] or [[forces]]): its periodic orbits are isolated, not a family; give --initial near one (and --period-guess)",
+            "--amplitude: derivations/van_der_pol.toml is not conservative (it has [dissipation] or [[forces]]): its periodic orbits are isolated, not a family; give --initial near one (and --period-guess)",
         ),
         (
             &[
-                "tests/models/van_der_pol.toml",
+                "derivations/van_der_pol.toml",
                 "--set",
                 "eps=1",
                 "--initial",
@@ -243,8 +243,8 @@ fn orbit_options_that_do_not_fit_the_model_are_refused() {
             "--amplitude: give --amplitude or --period, not both: each picks one member of a family",
         ),
         (
-            &["tests/models/van_der_pol.toml", "--set", "eps=1"],
-            "--initial: tests/models/van_der_pol.toml: an isolated orbit (a limit cycle) needs a start near it: give --initial a,b,...",
+            &["derivations/van_der_pol.toml", "--set", "eps=1"],
+            "--initial: derivations/van_der_pol.toml: an isolated orbit (a limit cycle) needs a start near it: give --initial a,b,...",
         ),
     ];
     for (args, expected) in cases {

@@ -239,7 +239,9 @@ fn portable_form_matches_direct_substitution_for_every_model() {
             }
         }
     }
-    assert_eq!(checked, 4 * 14, "every bundled variant");
+    let variants: usize = models().iter().map(|m| m.variant_names().len()).sum();
+    assert!(variants >= 16, "{variants} bundled variants");
+    assert_eq!(checked, 4 * variants, "every bundled variant");
 }
 
 #[test]

@@ -28,6 +28,8 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
     ("damped_driven_pendulum", "exact", Expect::Solves),
     ("damped_duffing", "exact", Expect::Solves),
     ("double_pendulum", "exact", Expect::Solves),
+    // no [scaling]: no series, no hierarchy
+    ("duffing_free", "exact", Expect::Refused("no [scaling]")),
     // its O(1) term q(lam - lam/(1 + x)^2) is not polynomial in x
     (
         "elastic_pendulum",
@@ -52,6 +54,7 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
         Expect::Refused("starts at order -1"),
     ),
     ("spring_pendulum_xy", "exact", Expect::Solves),
+    ("van_der_pol", "exact", Expect::Refused("no [scaling]")),
 ];
 
 /// The residual certificate of every bundled model and variant whose
