@@ -328,11 +328,12 @@ pub enum Command {
         /// Variant of the model (default: the base variant).
         #[arg(long)]
         variant: Option<String>,
-        /// Period of the orbit in the scaled time (default: the forcing period
-        /// of the equations; of autonomous ones, found). For a conservative
+        /// Period of the orbit in the scaled time, a number or an expression of
+        /// the parameters (`pi` allowed; default: the forcing period of the
+        /// equations; of autonomous ones, found). For a conservative
         /// autonomous model it picks the family member of that period.
-        #[arg(long, allow_negative_numbers = true)]
-        period: Option<f64>,
+        #[arg(long, allow_hyphen_values = true)]
+        period: Option<String>,
         /// Autonomous conservative models: the family member with this
         /// turning point, NAME=A (q(0) = A, q'(0) = 0; NAME a scaled coordinate).
         #[arg(long, allow_hyphen_values = true)]

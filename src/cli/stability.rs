@@ -33,13 +33,11 @@ pub(super) fn run(c: Command) -> Result<()> {
     else {
         unreachable!("called for `pendula stability` only")
     };
-    for (option, v) in [("--period", period), ("--period-guess", period_guess)] {
-        if let Some(p) = v.filter(|p| !(p.is_finite() && *p > 0.0)) {
-            return Err(option_error(
-                option,
-                format!("must be a positive number, got {p}"),
-            ));
-        }
+    if let Some(p) = period_guess.filter(|p| !(p.is_finite() && *p > 0.0)) {
+        return Err(option_error(
+            "--period-guess",
+            format!("must be a positive number, got {p}"),
+        ));
     }
     if amplitude.is_some() && period.is_some() {
         return Err(option_error(
@@ -51,6 +49,10 @@ pub(super) fn run(c: Command) -> Result<()> {
     let variant = variant_of(&m, variant.as_deref())?;
     let d = derive(&m, &variant, crate::export::BUNDLED_ORDER)?;
     let params = parameter_values(&set, &d.scaled.parameters, &d.scaled.large_parameter, true)?;
+    let period = period
+        .as_deref()
+        .map(|text| period_value(text, &d.scaled.parameters, &params))
+        .transpose()?;
     let n = d.scaled.coordinates.len();
     if let Some(y) = initial.as_ref().filter(|y| y.0.len() != 2 * n) {
         return Err(option_error(
@@ -149,6 +151,24 @@ impl Context<'_> {
             orbit,
             liouville,
         ))
+    }
+}
+
+/// `--period`: a number or an expression of the parameters (`pi` allowed),
+/// evaluated at the values given; it must be positive.
+fn period_value(text: &str, names: &[String], params: &HashMap<String, f64>) -> Result<f64> {
+    let crate::analysis::Period::Given(e) = super::chart::period(Some(text), names)? else {
+        unreachable!("a period given is Period::Given")
+    };
+    let mut env = params.clone();
+    env.insert("pi".into(), std::f64::consts::PI);
+    match e.eval(&env) {
+        Ok(p) if p.is_finite() && p > 0.0 => Ok(p),
+        Ok(p) => Err(option_error(
+            "--period",
+            format!("must be a positive number, got {p}"),
+        )),
+        Err(err) => Err(option_error("--period", format!("'{text}': {err}"))),
     }
 }
 

@@ -253,3 +253,49 @@ fn orbit_options_that_do_not_fit_the_model_are_refused() {
         check_error(&args, &r, expected, &out);
     }
 }
+
+#[test]
+fn a_pendulum_of_a_given_period_has_the_amplitude_the_elliptic_integral_says() {
+    // --period picks the member of the family: T = 2 pi * 1.1 (an expression),
+    // and the amplitude found must satisfy 4 K(sin^2(theta_0/2)) = T
+    let v = stability(&[
+        "derivations/simple_pendulum.toml",
+        "--set",
+        "mu=1",
+        "--period",
+        "2*pi*1.1",
+        "--initial",
+        "1,0",
+    ]);
+    let t = 2.0 * std::f64::consts::PI * 1.1;
+    assert!((v["period"].as_f64().unwrap() - t).abs() < 1e-12);
+    assert_eq!(v["period_source"], "given");
+    let (q, dq) = (
+        v["initial_state"][0].as_f64().unwrap(),
+        v["initial_state"][1].as_f64().unwrap(),
+    );
+    assert!(dq.abs() < 1e-10, "a turning point: q' = {dq}");
+    let k = 4.0 * elliptic_k((q / 2.0).sin().powi(2));
+    assert!(
+        ((k - t) / t).abs() < 1e-9,
+        "theta_0 = {q}: 4K = {k}, T = {t}"
+    );
+    // a forced model's period given as an expression of its parameters is
+    // the forcing period's orbit again
+    let args = [
+        "derivations/elliptic_pendulum.toml",
+        "--set",
+        "Omega=2.5,nu=0.8,mu=50",
+    ];
+    let given = stability(&[&args[..], &["--period", "2*pi*Omega/Omega"]].concat());
+    let forcing = stability(&args);
+    assert_eq!(given["period_source"], "given");
+    assert_eq!(forcing["period_source"], "forcing");
+    for i in 0..2 {
+        let (a, b) = (
+            given["initial_state"][i].as_f64().unwrap(),
+            forcing["initial_state"][i].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() < 1e-10, "{a} {b}");
+    }
+}

@@ -312,3 +312,40 @@ fn the_slurm_script_runs_the_shards_of_a_job_array() {
         std::fs::read(dir.join("whole.json")).unwrap()
     );
 }
+
+#[test]
+fn the_gnu_parallel_script_runs_the_shards_and_they_merge() {
+    // scripts/chart-parallel.sh on this machine (CI installs GNU parallel)
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let model = model(dir);
+    prepare(dir, &model, "plan.json");
+    let o = Command::new("bash")
+        .args([
+            root().join("scripts/chart-parallel.sh").to_str().unwrap(),
+            "plan.json",
+            "parts",
+            "3",
+        ])
+        .current_dir(dir)
+        .env("PENDULA", env!("CARGO_BIN_EXE_pendula"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let parts: Vec<String> = (1..=3).map(|i| format!("parts/part-{i:05}.json")).collect();
+    let parts: Vec<&str> = parts.iter().map(String::as_str).collect();
+    let o = run_in(
+        dir,
+        &[&["merge"], &parts[..], &["--out", "merged.json"]].concat(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = run_in(
+        dir,
+        &["chart", "--plan", "plan.json", "--out", "whole.json"],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read(dir.join("merged.json")).unwrap(),
+        std::fs::read(dir.join("whole.json")).unwrap()
+    );
+}
