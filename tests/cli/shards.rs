@@ -295,22 +295,7 @@ fn the_slurm_script_runs_the_shards_of_a_job_array() {
             String::from_utf8_lossy(&o.stderr)
         );
     }
-    let parts: Vec<String> = (1..=3).map(|i| format!("parts/part-{i:05}.json")).collect();
-    let parts: Vec<&str> = parts.iter().map(String::as_str).collect();
-    let o = run_in(
-        dir,
-        &[&["merge"], &parts[..], &["--out", "merged.json"]].concat(),
-    );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let o = run_in(
-        dir,
-        &["chart", "--plan", "plan.json", "--out", "whole.json"],
-    );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(
-        std::fs::read(dir.join("merged.json")).unwrap(),
-        std::fs::read(dir.join("whole.json")).unwrap()
-    );
+    assert_three_parts_merge_into_the_plans_chart(dir);
 }
 
 #[test]
@@ -332,6 +317,11 @@ fn the_gnu_parallel_script_runs_the_shards_and_they_merge() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_three_parts_merge_into_the_plans_chart(dir);
+}
+
+/// parts/part-0000{1,2,3}.json in `dir` merge into the chart of plan.json.
+fn assert_three_parts_merge_into_the_plans_chart(dir: &Path) {
     let parts: Vec<String> = (1..=3).map(|i| format!("parts/part-{i:05}.json")).collect();
     let parts: Vec<&str> = parts.iter().map(String::as_str).collect();
     let o = run_in(
