@@ -339,7 +339,7 @@ pub enum Command {
         #[arg(long, allow_hyphen_values = true)]
         amplitude: Option<String>,
         /// Autonomous models: where Newton starts for the unknown period
-        /// (default: 2 pi over the lowest frequency of the equations linearised at rest).
+        /// (default: the time the flow from the start takes to come round).
         #[arg(long, allow_negative_numbers = true)]
         period_guess: Option<f64>,
         /// The start of Newton, a,b,... (coordinates, then velocities; default:
