@@ -609,7 +609,7 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
             "--out",
             "OUT",
         ],
-        "--amplitude: the equations of derivations/double_pendulum.toml are autonomous and conservative: their orbits come in families; pick one by --amplitude NAME=A (a turning point) or --period T",
+        "--amplitude: the equations of derivations/double_pendulum.toml are autonomous and conservative: their orbits come in families; pick one by --amplitude NAME=A (a turning point), --energy E or --period T",
     ),
     (
         &[

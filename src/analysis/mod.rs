@@ -7,6 +7,7 @@
 //! ([`crate::compile::portable`]), from any number of threads.
 
 pub mod chart;
+pub mod energy;
 pub mod orbit;
 pub mod plan;
 
@@ -43,6 +44,9 @@ pub enum AnalysisError {
     /// left out for a generated module this binary does not hold).
     #[error("{0}")]
     Incomplete(String),
+    /// The energy of a model could not be formed or evaluated.
+    #[error("{0}")]
+    Energy(String),
     /// Every cell of a chart failed.
     #[error("no cell of the chart has an orbit ({cells} cells failed)")]
     AllFailed {

@@ -338,6 +338,11 @@ pub enum Command {
         /// turning point, NAME=A (q(0) = A, q'(0) = 0; NAME a scaled coordinate).
         #[arg(long, allow_hyphen_values = true)]
         amplitude: Option<String>,
+        /// Autonomous conservative models: the family member of this energy,
+        /// E = (h - h(rest)) / (d^2 h / dq0'^2 at rest), h the scaled energy
+        /// function (zero at rest; 1/2 q0'^2 + ... for the first coordinate).
+        #[arg(long, allow_negative_numbers = true)]
+        energy: Option<f64>,
         /// Autonomous models: where Newton starts for the unknown period
         /// (default: the time the flow from the start takes to come round).
         #[arg(long, allow_negative_numbers = true)]

@@ -3,7 +3,7 @@
 //! forcing period (or `--period`), started from the closed-form series
 //! where the hierarchy solves; an autonomous model's period is an unknown
 //! ([`crate::numeric::free`]): a limit cycle from `--initial`, a member of a
-//! conservative family by `--amplitude` or `--period`.
+//! conservative family by `--amplitude`, `--energy` or `--period`.
 
 use super::args::{Command, Numbers, StabilityFormat};
 use super::start::series_initial_state;
@@ -25,6 +25,7 @@ pub(super) fn run(c: Command) -> Result<()> {
         variant,
         period,
         amplitude,
+        energy,
         period_guess,
         initial,
         format,
@@ -39,10 +40,21 @@ pub(super) fn run(c: Command) -> Result<()> {
             format!("must be a positive number, got {p}"),
         ));
     }
-    if amplitude.is_some() && period.is_some() {
+    let picks = [amplitude.is_some(), energy.is_some(), period.is_some()];
+    if picks.iter().filter(|p| **p).count() > 1 {
         return Err(option_error(
-            "--amplitude",
-            "give --amplitude or --period, not both: each picks one member of a family",
+            if amplitude.is_some() {
+                "--amplitude"
+            } else {
+                "--energy"
+            },
+            "give one of --amplitude, --energy and --period: each picks one member of a family",
+        ));
+    }
+    if let Some(e) = energy.filter(|e| !e.is_finite()) {
+        return Err(option_error(
+            "--energy",
+            format!("must be a finite number, got {e}"),
         ));
     }
     let m = Model::load(&model)?;
@@ -77,12 +89,19 @@ pub(super) fn run(c: Command) -> Result<()> {
     };
     let doc = match d.forcing() {
         Forcing::Autonomous if period.is_none() || conservative(&m) => {
-            autonomous(&ctx, amplitude, period, period_guess, initial.as_ref())?
+            let pick = Pick {
+                amplitude,
+                energy,
+                period,
+            };
+            autonomous(&ctx, pick, period_guess, initial.as_ref())?
         }
         forcing => {
-            if amplitude.is_some() || period_guess.is_some() {
+            if amplitude.is_some() || energy.is_some() || period_guess.is_some() {
                 let option = if amplitude.is_some() {
                     "--amplitude"
+                } else if energy.is_some() {
+                    "--energy"
                 } else {
                     "--period-guess"
                 };
@@ -241,42 +260,91 @@ fn forced(
     })
 }
 
+/// How a member of a conservative family is picked (at most one is given).
+struct Pick {
+    amplitude: Option<(usize, f64)>,
+    energy: Option<f64>,
+    period: Option<f64>,
+}
+
 /// An autonomous orbit with its period found (or, for a conservative
 /// family, given to pick the member).
 fn autonomous(
     ctx: &Context<'_>,
-    amplitude: Option<(usize, f64)>,
-    period: Option<f64>,
+    pick: Pick,
     period_guess: Option<f64>,
     initial: Option<&Numbers>,
 ) -> Result<Stability> {
     let m = &ctx.d.model;
     let n = 2 * ctx.d.scaled.coordinates.len();
     let name = ctx.model.display();
-    let cond = match (amplitude, period, conservative(m)) {
-        (Some((coordinate, value)), None, true) => Condition::Amplitude { coordinate, value },
-        (None, Some(period), true) => Condition::Period {
-            coordinate: 0,
-            period,
+    let cond = match (&pick, conservative(m)) {
+        (
+            Pick {
+                amplitude: Some((coordinate, value)),
+                ..
+            },
+            true,
+        ) => Condition::Amplitude {
+            coordinate: *coordinate,
+            value: *value,
         },
-        (Some(_), _, false) => {
+        (
+            Pick {
+                energy: Some(value),
+                ..
+            },
+            true,
+        ) => Condition::Energy {
+            coordinate: 0,
+            value: *value,
+        },
+        (
+            Pick {
+                period: Some(period),
+                ..
+            },
+            true,
+        ) => Condition::Period {
+            coordinate: 0,
+            period: *period,
+        },
+        (
+            Pick {
+                amplitude: None,
+                energy: None,
+                ..
+            },
+            false,
+        ) => Condition::Isolated { coordinate: 0 },
+        (_, false) => {
+            let option = if pick.amplitude.is_some() {
+                "--amplitude"
+            } else {
+                "--energy"
+            };
             return Err(option_error(
-                "--amplitude",
+                option,
                 format!(
                     "{name} is not conservative (it has [dissipation] or [[forces]]): its periodic orbits are isolated, not a family; give --initial near one (and --period-guess)"
                 ),
             ));
         }
-        (None, None, true) => {
+        (_, true) => {
             return Err(option_error(
                 "--amplitude",
                 format!(
-                    "the equations of {name} are autonomous and conservative: their orbits come in families; pick one by --amplitude NAME=A (a turning point) or --period T"
+                    "the equations of {name} are autonomous and conservative: their orbits come in families; pick one by --amplitude NAME=A (a turning point), --energy E or --period T"
                 ),
             ));
         }
-        (None, _, false) => Condition::Isolated { coordinate: 0 },
-        (Some(_), Some(_), true) => unreachable!("--amplitude with --period is refused first"),
+    };
+    let mut energy = match cond {
+        Condition::Energy { .. } => Some(
+            crate::analysis::energy::Energy::new(ctx.d, ctx.params)
+                .map_err(|e| option_error("--energy", e.to_string()))?,
+        ),
+        _ => None,
     };
     let mut sys = ctx.system()?;
     let guess = match (initial, cond) {
@@ -286,6 +354,13 @@ fn autonomous(
             y[coordinate] = value;
             y
         }
+        (None, Condition::Energy { coordinate, value }) => turning_point(
+            energy.as_mut().expect("the energy"),
+            n,
+            coordinate,
+            value,
+            &ctx.d.scaled.coordinates[coordinate],
+        )?,
         (None, _) => {
             return Err(option_error(
                 "--initial",
@@ -311,8 +386,12 @@ fn autonomous(
             })?
         }
     };
-    let orbit =
-        free_orbit(sys.as_mut(), &guess, period_guess, cond).map_err(|e| ctx.numeric(e.into()))?;
+    let mut energy_fn = energy.as_mut().map(|e| move |y: &[f64]| e.at(y));
+    let energy_dyn: Option<crate::numeric::free::EnergyFn<'_>> = energy_fn
+        .as_mut()
+        .map(|f| f as &mut dyn FnMut(&[f64]) -> (f64, Vec<f64>));
+    let orbit = free_orbit(sys.as_mut(), &guess, period_guess, cond, energy_dyn)
+        .map_err(|e| ctx.numeric(e.into()))?;
     ctx.document(Orbit {
         period: orbit.period,
         source: if matches!(cond, Condition::Period { .. }) {
@@ -324,6 +403,69 @@ fn autonomous(
         multipliers: &orbit.multipliers,
         trivial: &orbit.trivial,
     })
+}
+
+/// The state at rest but for coordinate k, where E(q e_k, 0) = `value`:
+/// bracketed outwards from rest (E = 0 there), then bisected.
+fn turning_point(
+    energy: &mut crate::analysis::energy::Energy,
+    n: usize,
+    k: usize,
+    value: f64,
+    name: &str,
+) -> Result<Vec<f64>> {
+    let at = |energy: &mut crate::analysis::energy::Energy, q: f64| {
+        let mut y = vec![0.0; n];
+        y[k] = q;
+        energy.at(&y).0
+    };
+    if value <= 0.0 {
+        return Err(option_error(
+            "--energy",
+            format!(
+                "{value} is not above the energy at rest, 0 (the minimum of the potential there): no oscillation has it"
+            ),
+        ));
+    }
+    // outwards in steps of 10 %: E must rise to the value before it falls
+    // (past a maximum of the potential the motion does not turn back)
+    let none = || {
+        option_error(
+            "--energy",
+            format!(
+                "no turning point of {name} has the energy {value} (the motion does not turn back)"
+            ),
+        )
+    };
+    let (mut lo, mut hi) = (0.0, 1e-3);
+    while at(energy, hi) < value {
+        let (e_lo, e_hi) = (at(energy, lo), at(energy, hi));
+        if hi > 1e6 || !e_hi.is_finite() {
+            return Err(none());
+        }
+        if e_hi < e_lo {
+            // past a maximum: look for the value between, finely
+            let step = (hi - lo) / 1000.0;
+            let q = (1..=1000)
+                .map(|i| lo + step * i as f64)
+                .find(|q| at(energy, *q) >= value)
+                .ok_or_else(none)?;
+            (lo, hi) = (q - step, q);
+            break;
+        }
+        (lo, hi) = (hi, 1.1 * hi);
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if at(energy, mid) < value {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let mut y = vec![0.0; n];
+    y[k] = 0.5 * (lo + hi);
+    Ok(y)
 }
 
 /// The time scale of the equations: 2π over their lowest frequency

@@ -10,7 +10,8 @@
 //!   starts at a turning point of coordinate k);
 //! - a member of a conservative family by its amplitude: qₖ(0) = A and
 //!   q̇ₖ(0) = 0;
-//! - a member of a conservative family by its period: T fixed, q̇ₖ(0) = 0.
+//! - a member of a conservative family by its period: T fixed, q̇ₖ(0) = 0;
+//! - a member of a conservative family by its energy: E(y₀) = E, q̇ₖ(0) = 0.
 //!
 //! An autonomous orbit has the multiplier 1 (along f), a conservative family
 //! a second one (across the family); they are reported apart, with their
@@ -42,6 +43,14 @@ pub enum Condition {
         /// T.
         period: f64,
     },
+    /// A conservative family member of energy E (the `energy` function of
+    /// [`free_orbit`]), q̇ₖ(0) = 0.
+    Energy {
+        /// The coordinate k.
+        coordinate: usize,
+        /// E.
+        value: f64,
+    },
 }
 
 impl Condition {
@@ -69,13 +78,18 @@ pub struct FreeOrbit {
     pub trivial: Vec<Complex<f64>>,
 }
 
+/// E(y) and ∂E/∂y, for [`Condition::Energy`].
+pub type EnergyFn<'a> = &'a mut dyn FnMut(&[f64]) -> (f64, Vec<f64>);
+
 /// The orbit near (`guess`, `period_guess`) under `cond` (Gauss–Newton, at
-/// most 40 iterations; the shooting tolerances rtol 1e-12, atol 1e-14).
+/// most 40 iterations; the shooting tolerances rtol 1e-12, atol 1e-14);
+/// `energy` is needed by [`Condition::Energy`] only.
 pub fn free_orbit(
     sys: &mut dyn System,
     guess: &[f64],
     period_guess: f64,
     cond: Condition,
+    mut energy: Option<EnergyFn<'_>>,
 ) -> Result<FreeOrbit, ShootingError> {
     let n = guess.len();
     let half = n / 2;
@@ -119,6 +133,17 @@ pub fn free_orbit(
                 unit(coordinate, y[coordinate] - value, &mut rows);
                 unit(half + coordinate, y[half + coordinate], &mut rows);
             }
+            Condition::Energy { coordinate, value } => {
+                unit(half + coordinate, y[half + coordinate], &mut rows);
+                let f = energy
+                    .as_mut()
+                    .expect("an energy function for Condition::Energy");
+                let (e, grad) = f(&y);
+                let mut row = grad;
+                row.resize(unknowns, 0.0);
+                rows.push(row);
+                r.push(e - value);
+            }
         }
         let scale = 1.0 + y.iter().map(|x| x.abs()).fold(0.0, f64::max);
         residual = r.iter().map(|x| x.abs()).fold(0.0, f64::max);
@@ -138,8 +163,20 @@ pub fn free_orbit(
             .svd(true, true)
             .solve(&b, 1e-13)
             .map_err(|_| ShootingError::Singular)?;
+        // a step below the integration's resolution: converged as far as it goes
+        let tiny = step.iter().map(|x| x.abs()).fold(0.0, f64::max) < 1e-10 * scale;
         for j in 0..n {
             y[j] += step[j];
+        }
+        if tiny && residual < 1e-9 * scale {
+            let all = multipliers(&m);
+            let (trivial, rest) = split_trivial(all, cond.trivial());
+            return Ok(FreeOrbit {
+                initial: y,
+                period: t,
+                multipliers: rest,
+                trivial,
+            });
         }
         if free_t {
             // a step may not reverse or collapse the period

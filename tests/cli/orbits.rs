@@ -187,7 +187,49 @@ fn orbit_options_that_do_not_fit_the_model_are_refused() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("s.json");
     let o = out.to_str().unwrap();
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 10] = [
+        (
+            &[
+                "derivations/simple_pendulum.toml",
+                "--set",
+                "mu=1",
+                "--energy",
+                "-1",
+            ],
+            "--energy: -1 is not above the energy at rest, 0 (the minimum of the potential there): no oscillation has it",
+        ),
+        (
+            &[
+                "derivations/simple_pendulum.toml",
+                "--set",
+                "mu=1",
+                "--energy",
+                "2.5",
+            ],
+            "--energy: no turning point of q has the energy 2.5 (the motion does not turn back)",
+        ),
+        (
+            &[
+                "derivations/simple_pendulum.toml",
+                "--set",
+                "mu=1",
+                "--energy",
+                "1",
+                "--period",
+                "7",
+            ],
+            "--energy: give one of --amplitude, --energy and --period: each picks one member of a family",
+        ),
+        (
+            &[
+                "derivations/van_der_pol.toml",
+                "--set",
+                "eps=1",
+                "--energy",
+                "1",
+            ],
+            "--energy: derivations/van_der_pol.toml is not conservative (it has [dissipation] or [[forces]]): its periodic orbits are isolated, not a family; give --initial near one (and --period-guess)",
+        ),
         (
             &[
                 "derivations/simple_pendulum.toml",
@@ -240,7 +282,7 @@ fn orbit_options_that_do_not_fit_the_model_are_refused() {
                 "--period",
                 "7",
             ],
-            "--amplitude: give --amplitude or --period, not both: each picks one member of a family",
+            "--amplitude: give one of --amplitude, --energy and --period: each picks one member of a family",
         ),
         (
             &["derivations/van_der_pol.toml", "--set", "eps=1"],
@@ -298,4 +340,43 @@ fn a_pendulum_of_a_given_period_has_the_amplitude_the_elliptic_integral_says() {
         );
         assert!((a - b).abs() < 1e-10, "{a} {b}");
     }
+}
+
+#[test]
+fn a_pendulum_and_a_duffing_oscillator_of_a_given_energy_have_the_elliptic_periods() {
+    // the pendulum: E = 1/2 q'^2 + mu^2 (1 - cos(q/mu)); at mu = 1 a turning
+    // point has 1 - cos(theta_0) = E; E = 1.99 is close to the separatrix (2)
+    for e in [0.5, 1.99] {
+        let v = stability(&[
+            "derivations/simple_pendulum.toml",
+            "--set",
+            "mu=1",
+            "--energy",
+            &e.to_string(),
+        ]);
+        let theta = (1.0f64 - e).acos();
+        assert!((v["initial_state"][0].as_f64().unwrap() - theta).abs() < 1e-9);
+        let want = 4.0 * elliptic_k((theta / 2.0).sin().powi(2));
+        let t = v["period"].as_f64().unwrap();
+        assert!(
+            ((t - want) / want).abs() < 1e-9,
+            "E = {e}: {t} against {want}"
+        );
+    }
+    // Duffing (mass 1): E = x'^2/2 + x^2/2 + b x^4/4, so the amplitude solves
+    // b A^4/4 + A^2/2 = E: A^2 = (-1 + sqrt(1 + 4 b E))/b
+    let (b, e) = (0.7, 1.0);
+    let v = stability(&[
+        "derivations/duffing_free.toml",
+        "--set",
+        "b=0.7",
+        "--energy",
+        "1",
+    ]);
+    let a2: f64 = (-1.0 + (1.0f64 + 4.0 * b * e).sqrt()) / b;
+    assert!((v["initial_state"][0].as_f64().unwrap() - a2.sqrt()).abs() < 1e-9);
+    let w = (1.0 + b * a2).sqrt();
+    let want = 4.0 * elliptic_k(b * a2 / (2.0 * w * w)) / w;
+    let t = v["period"].as_f64().unwrap();
+    assert!(((t - want) / want).abs() < 1e-9, "{t} against {want}");
 }
