@@ -148,14 +148,7 @@ pub fn free_orbit(
         let scale = 1.0 + y.iter().map(|x| x.abs()).fold(0.0, f64::max);
         residual = r.iter().map(|x| x.abs()).fold(0.0, f64::max);
         if residual < 1e-11 * scale {
-            let all = multipliers(&m);
-            let (trivial, rest) = split_trivial(all, cond.trivial());
-            return Ok(FreeOrbit {
-                initial: y,
-                period: t,
-                multipliers: rest,
-                trivial,
-            });
+            return Ok(found(y, t, &m, cond));
         }
         let jac = DMatrix::from_fn(rows.len(), unknowns, |i, j| rows[i][j]);
         let b = DVector::from_iterator(r.len(), r.iter().map(|x| -x));
@@ -169,14 +162,7 @@ pub fn free_orbit(
             y[j] += step[j];
         }
         if tiny && residual < 1e-9 * scale {
-            let all = multipliers(&m);
-            let (trivial, rest) = split_trivial(all, cond.trivial());
-            return Ok(FreeOrbit {
-                initial: y,
-                period: t,
-                multipliers: rest,
-                trivial,
-            });
+            return Ok(found(y, t, &m, cond));
         }
         if free_t {
             // a step may not reverse or collapse the period
@@ -187,6 +173,18 @@ pub fn free_orbit(
         iterations: 40,
         residual,
     })
+}
+
+/// The orbit at (y, t) with monodromy `m`: its multipliers, the trivial
+/// ones of `cond` apart.
+fn found(initial: Vec<f64>, period: f64, m: &DMatrix<f64>, cond: Condition) -> FreeOrbit {
+    let (trivial, multipliers) = split_trivial(multipliers(m), cond.trivial());
+    FreeOrbit {
+        initial,
+        period,
+        multipliers,
+        trivial,
+    }
 }
 
 /// The `k` multipliers closest to 1, and the others (largest modulus first).
