@@ -420,12 +420,18 @@ fn turning_point(
         energy.at(&y).0
     };
     if value <= 0.0 {
-        return Err(option_error(
-            "--energy",
+        // rest a minimum (along q_k): no orbit below it; else the search,
+        // which goes outwards from rest, cannot start there
+        let message = if at(energy, 1e-3) > 0.0 && at(energy, -1e-3) > 0.0 {
             format!(
                 "{value} is not above the energy at rest, 0 (the minimum of the potential there): no oscillation has it"
-            ),
-        ));
+            )
+        } else {
+            format!(
+                "{value} is not above the energy at rest, 0, where the search for a turning point starts: give --initial near the orbit"
+            )
+        };
+        return Err(option_error("--energy", message));
     }
     // outwards in steps of 10 %: E must rise to the value before it falls
     // (past a maximum of the potential the motion does not turn back)
