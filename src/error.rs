@@ -98,4 +98,13 @@ pub enum Error {
 }
 
 /// `Result` with the crate's [`Error`].
+///
+/// ```
+/// fn order_of(file: &str) -> pendula::Result<usize> {
+///     let m = pendula::Model::load(file.as_ref())?;
+///     Ok(m.coordinates.len())
+/// }
+/// assert_eq!(order_of("derivations/double_pendulum.toml").unwrap(), 2);
+/// assert!(order_of("derivations/no_such_model.toml").is_err());
+/// ```
 pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -16,6 +16,11 @@ use std::collections::HashMap;
 pub const MAX_CELLS: usize = 1_000_000;
 
 /// One swept parameter: its name and values (increasing).
+///
+/// ```
+/// let a = pendula::Axis { name: "Omega".into(), from: 0.5, to: 2.0, n: 4 };
+/// assert_eq!(a.values(), [0.5, 1.0, 1.5, 2.0]);
+/// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Axis {
     /// The parameter.
@@ -38,6 +43,21 @@ impl Axis {
 }
 
 /// What a chart asks for.
+///
+/// ```
+/// use pendula::analysis::{Period, Start};
+/// use pendula::{Axis, ChartRequest};
+/// // Mathieu's equation over a at q = 0.3, from rest, the forcing's period, two threads
+/// let req = ChartRequest {
+///     x: Axis { name: "a".into(), from: 0.0, to: 2.0, n: 5 },
+///     y: None,
+///     fixed: [("q".to_string(), 0.3)].into(),
+///     period: Period::Forcing,
+///     start: Start::Zero,
+///     threads: Some(2),
+/// };
+/// assert_eq!(req.x.values()[2], 1.0);
+/// ```
 #[derive(Clone, Debug)]
 pub struct ChartRequest {
     /// The horizontal axis.
