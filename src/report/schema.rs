@@ -43,12 +43,18 @@ impl Document {
     }
 }
 
-/// Every object schema (one with `properties`) admits no other property.
+/// Every object schema (one with `properties`) admits no other property;
+/// descriptions keep a doc comment's text, not its code examples.
 fn closed(v: &mut serde_json::Value) {
     match v {
         serde_json::Value::Object(m) => {
             if m.contains_key("properties") && !m.contains_key("additionalProperties") {
                 m.insert("additionalProperties".into(), false.into());
+            }
+            if let Some(serde_json::Value::String(d)) = m.get_mut("description")
+                && let Some(at) = d.find("\n\n```")
+            {
+                d.truncate(at);
             }
             m.values_mut().for_each(closed);
         }
