@@ -208,16 +208,31 @@ pub fn chart(problem: &OrbitProblem, req: &ChartRequest) -> Result<Chart, Analys
 /// [`chart`] gives for them, since both passes work within a row. A shard of
 /// a chart computes some rows, and the rows of all shards are the chart.
 pub fn chart_rows(problem: &OrbitProblem, req: &ChartRequest, rows: &[usize]) -> Vec<Cell> {
+    chart_rows_in(&pool(req), problem, req, rows)
+}
+
+/// The thread pool of a chart: `req.threads` threads (`None`: one per core).
+pub fn pool(req: &ChartRequest) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(req.threads.unwrap_or(0))
+        .thread_name(|i| format!("pendula-chart-{i}"))
+        .build()
+        .expect("a thread pool for the chart")
+}
+
+/// [`chart_rows`] on a given pool (a caller computing rows batch after
+/// batch builds its pool once).
+pub fn chart_rows_in(
+    pool: &rayon::ThreadPool,
+    problem: &OrbitProblem,
+    req: &ChartRequest,
+    rows: &[usize],
+) -> Vec<Cell> {
     let xs = req.x.values();
     let ys: Vec<Option<f64>> = match &req.y {
         Some(a) => a.values().into_iter().map(Some).collect(),
         None => vec![None],
     };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(req.threads.unwrap_or(0))
-        .thread_name(|i| format!("pendula-chart-{i}"))
-        .build()
-        .expect("a thread pool for the chart");
     let points: Vec<(f64, Option<f64>)> = rows
         .iter()
         .flat_map(|j| {

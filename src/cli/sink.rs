@@ -157,8 +157,11 @@ pub(super) fn stream_rows(
     sink: &mut Sink,
 ) -> Result<()> {
     let per_batch = (8192 / req.x.n).max(1);
+    let pool = crate::analysis::chart::pool(req);
     for batch in rows.chunks(per_batch) {
-        sink.push(&crate::analysis::chart_rows(problem, req, batch))?;
+        sink.push(&crate::analysis::chart::chart_rows_in(
+            &pool, problem, req, batch,
+        ))?;
     }
     Ok(())
 }
