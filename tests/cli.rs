@@ -13,6 +13,8 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+#[path = "cli/charts.rs"]
+mod charts;
 #[path = "cli/orbits.rs"]
 mod orbits;
 #[path = "cli/shards.rs"]
@@ -181,6 +183,66 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
             "OUT",
         ],
         "--threads: must be at least 1",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=0:1:3",
+            "--set",
+            "q=0.5",
+            "--initial",
+            "0,1/zz",
+            "--out",
+            "OUT",
+        ],
+        "--initial: 'zz' in '1/zz' is not a parameter (a, q)",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=0:1:3",
+            "--set",
+            "q=0.5",
+            "--rtol",
+            "0.5",
+            "--out",
+            "OUT",
+        ],
+        "--rtol: must lie in [1e-14, 1e-3], got 0.5",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=0:1:3",
+            "--set",
+            "q=0.5",
+            "--max-shift",
+            "-1",
+            "--out",
+            "OUT",
+        ],
+        "--max-shift: must be a positive number, got -1",
+    ),
+    (
+        &[
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=0:1:3",
+            "--set",
+            "q=0.5",
+            "--max-state",
+            "10*zz",
+            "--out",
+            "OUT",
+        ],
+        "--max-state: 'zz' is not a parameter (a, q)",
     ),
     (
         &[
@@ -483,7 +545,7 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
             "--out",
             "OUT",
         ],
-        "--initial: needs 2 values (phi, phi_t), got 1",
+        "--initial: 1 values given, the state has 2 (phi, phi_t)",
     ),
     (
         &[
@@ -2170,12 +2232,12 @@ fn stages_import_only_stages_below_them() {
 }
 
 /// Model 2: `solve --set` reaches its Hill operator by harmonic balance, and
-/// `stability` starts Newton from that series, so the orbit it finds is the
-/// one the series describes (through μ⁻¹ at μ = 10: within 10 % of Φ's
-/// amplitude), not a larger coexisting orbit; a conservative system's
-/// multipliers lie on the unit circle.
+/// the orbit `stability` finds (Newton from the closed form in b, the
+/// model's `[solve] parametric`) is the one that series describes (through
+/// μ⁻¹ at μ = 10: within 10 % of Φ's amplitude), not a larger coexisting
+/// orbit; a conservative system's multipliers lie on the unit circle.
 #[test]
-fn model2_stability_starts_from_the_harmonic_balance_series() {
+fn model2_stability_finds_the_orbit_the_harmonic_balance_series_describes() {
     let tmp = tempfile::tempdir().unwrap();
     // (1e-1: every number syntax --set takes reaches the exact substitution)
     let set = "a=1e-1,b=0.1,h=1,G=1,omega_n=3.2,gamma=0.5,sigma=2.3,mu=10";

@@ -5,10 +5,15 @@
 //! failed cell a second try from the orbit of its left neighbour in the same
 //! row, rows in parallel and each row left to right, so the result does not
 //! depend on the number of threads or their scheduling. Newton's limits are
-//! [`super::orbit::SURVEY`]: 12 iterations of at most 20 000 steps each.
+//! the request's ([`super::orbit::SURVEY`], 12 iterations of at most 20 000
+//! steps each at rtol 1e-12, unless given). A filter of the request marks
+//! orbits found but left out (`filtered`); they get no second try, and a
+//! filtered neighbour gives none.
 
 use super::AnalysisError;
-use super::orbit::{OrbitProblem, Period, SURVEY, Start};
+use super::orbit::{OrbitProblem, Period, Start};
+use crate::expr::Expr;
+use crate::numeric::floquet::Limits;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
@@ -54,6 +59,8 @@ impl Axis {
 ///     fixed: [("q".to_string(), 0.3)].into(),
 ///     period: Period::Forcing,
 ///     start: Start::Zero,
+///     limits: pendula::analysis::SURVEY,
+///     filters: Vec::new(),
 ///     threads: Some(2),
 /// };
 /// assert_eq!(req.x.values()[2], 1.0);
@@ -70,8 +77,48 @@ pub struct ChartRequest {
     pub period: Period,
     /// Where Newton starts at every cell.
     pub start: Start,
+    /// Newton's limits and the integration's tolerance ([`super::orbit::SURVEY`] by default).
+    pub limits: Limits,
+    /// Orbits left out (`filtered`): none unless given.
+    pub filters: Vec<Filter>,
     /// Threads (`None`: one per core).
     pub threads: Option<usize>,
+}
+
+/// Which orbits a chart leaves out: found, but not the orbit the chart is
+/// about (a coexisting one that the start fell onto).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Filter {
+    /// An orbit with a state component at τ = 0 beyond this bound in
+    /// modulus, an expression of the parameters (`--max-state`).
+    MaxState(Expr),
+    /// An orbit farther than this from its start at τ = 0, max norm
+    /// (`--max-shift`).
+    MaxShift(f64),
+}
+
+impl Filter {
+    /// Whether the orbit `state` found from `guess` at `values` is left out.
+    fn leaves_out(&self, values: &HashMap<String, f64>, guess: &[f64], state: &[f64]) -> bool {
+        match self {
+            Filter::MaxState(bound) => {
+                let mut env = values.clone();
+                env.insert("pi".into(), std::f64::consts::PI);
+                let bound = bound.eval(&env).unwrap_or(f64::NAN);
+                // a bound that cannot be evaluated leaves nothing in
+                !state.iter().all(|y| y.abs() < bound)
+            }
+            Filter::MaxShift(d) => {
+                let shift = state
+                    .iter()
+                    .zip(guess)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                shift.is_nan() || shift > *d
+            }
+        }
+    }
 }
 
 /// A cell's verdict.
@@ -82,6 +129,8 @@ pub enum CellClass {
     Stable,
     /// A multiplier outside it.
     Unstable,
+    /// An orbit found, but left out by a filter of the request.
+    Filtered,
     /// No orbit found from either start.
     Failed,
 }
@@ -121,7 +170,7 @@ fn start_name(s: &Start) -> &'static str {
     match s {
         Start::Series => "series",
         Start::Zero => "zero",
-        Start::State(_) => "given",
+        Start::State(_) | Start::Expressions(_) => "given",
     }
 }
 
@@ -147,24 +196,26 @@ fn solve_cell(
         state: Vec::new(),
     };
     let run = || -> Result<Cell, AnalysisError> {
-        let p = problem.param_vector(&values)?;
-        let period = problem.period(&req.period, &values)?;
-        let guess = problem.guess(start, &p, period)?;
-        if !guess.iter().all(|g| g.is_finite()) {
-            return Err(crate::numeric::NumericError::NotFinite("start".into()).into());
-        }
-        let o = problem.orbit(&p, period, &guess, SURVEY)?;
+        let o = problem.solve(&values, &req.period, start, req.limits)?;
+        let f = o.floquet;
+        let class = if req
+            .filters
+            .iter()
+            .any(|filter| filter.leaves_out(&values, &o.guess, &f.initial))
+        {
+            CellClass::Filtered
+        } else if f.stable(1e-6) {
+            CellClass::Stable
+        } else {
+            CellClass::Unstable
+        };
         Ok(Cell {
             x,
             y,
-            max_modulus: Some(o.largest()),
-            class: if o.stable(1e-6) {
-                CellClass::Stable
-            } else {
-                CellClass::Unstable
-            },
+            max_modulus: Some(f.largest()),
+            class,
             start: label.to_string(),
-            state: o.initial,
+            state: f.initial,
         })
     };
     run().unwrap_or(failed)
@@ -184,6 +235,8 @@ fn solve_cell(
 ///     fixed: [("q".to_string(), 0.2)].into(),
 ///     period: Period::Forcing,
 ///     start: Start::Series,
+///     limits: pendula::analysis::SURVEY,
+///     filters: Vec::new(),
 ///     threads: Some(1),
 /// };
 /// let c = chart(&problem, &req).unwrap();
@@ -256,7 +309,9 @@ pub fn chart_rows_in(
             .map(|row| {
                 let mut row = row.to_vec();
                 for i in 1..row.len() {
-                    if row[i].class == CellClass::Failed && row[i - 1].class != CellClass::Failed {
+                    if row[i].class == CellClass::Failed
+                        && matches!(row[i - 1].class, CellClass::Stable | CellClass::Unstable)
+                    {
                         let from = Start::State(row[i - 1].state.clone());
                         row[i] = solve_cell(problem, req, (row[i].x, row[i].y), &from, "neighbour");
                     }

@@ -11,7 +11,7 @@ pub mod energy;
 pub mod orbit;
 pub mod plan;
 
-pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, chart, chart_rows};
+pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, Filter, chart, chart_rows};
 pub use orbit::{Orbit, OrbitProblem, Period, SURVEY, Start};
 pub use plan::PortableProblem;
 
@@ -37,6 +37,9 @@ pub enum AnalysisError {
         /// How many were given.
         given: usize,
     },
+    /// A start given as expressions could not be evaluated.
+    #[error("the initial state {0}")]
+    Start(String),
     /// Shooting found no orbit.
     #[error(transparent)]
     Numeric(#[from] crate::numeric::NumericError),

@@ -12,7 +12,7 @@
 //! linear block by block, so Newton converges in a step or two).
 
 use super::AnalysisError;
-pub use super::plan::{PortableForcing, PortableProblem, PortableSeries};
+pub use super::plan::{Denominator, PortableForcing, PortableProblem, PortableSeries};
 use crate::compile::native::Compiled;
 use crate::compile::portable::CompiledModel;
 use crate::compile::system::{Native, System};
@@ -32,6 +32,9 @@ pub enum Start {
     Zero,
     /// A given state: coordinates, then velocities.
     State(Vec<f64>),
+    /// A state given as expressions of the parameters (`pi` allowed), e.g.
+    /// `[0, 1/(Omega^2 - 1)]`, evaluated at each value set.
+    Expressions(Vec<Expr>),
 }
 
 /// The period of the orbit.
@@ -84,6 +87,8 @@ pub struct OrbitProblem {
     series: Option<SeriesStart>,
     /// The forcing period when it is a number, else the forcing's frequency.
     forcing: Result<f64, Option<Expr>>,
+    /// The series' resonant denominators, parsed.
+    resonances: Vec<(Denominator, Expr)>,
 }
 
 /// An orbit found.
@@ -134,6 +139,16 @@ impl OrbitProblem {
             PortableForcing::Rate(text) => Err(crate::expr::parse(&format!("2*pi/({text})")).ok()),
             PortableForcing::None => Err(None),
         };
+        let mut resonances = Vec::new();
+        for r in &p.resonances {
+            let e = crate::expr::parse(&r.denominator).map_err(|e| {
+                AnalysisError::Incomplete(format!(
+                    "the resonant denominator '{}' does not parse: {}",
+                    r.denominator, e.message
+                ))
+            })?;
+            resonances.push((r.clone(), e));
+        }
         Ok(OrbitProblem {
             time: p.time.clone(),
             state: p.state.clone(),
@@ -141,7 +156,48 @@ impl OrbitProblem {
             rhs,
             series,
             forcing,
+            resonances,
         })
+    }
+
+    /// The series' resonant denominators with their expressions.
+    pub fn resonances(&self) -> &[(Denominator, Expr)] {
+        &self.resonances
+    }
+
+    /// Check values against every resonance of the series, as
+    /// [`crate::solve::PeriodicSolution::check_parameters`] does: an error
+    /// where a denominator vanishes (|Dₙ| ≤ 1e-9 (1 + n²)), a warning for
+    /// each within 5 % of vanishing (|Dₙ| < 0.05 (1 + n²)).
+    pub fn check_resonances(
+        &self,
+        values: &HashMap<String, f64>,
+    ) -> Result<Vec<String>, crate::solve::PerturbationError> {
+        let text = {
+            let mut v: Vec<String> = values.iter().map(|(k, x)| format!("{k}={x}")).collect();
+            v.sort();
+            v.join(", ")
+        };
+        let mut warnings = Vec::new();
+        for (r, e) in &self.resonances {
+            let d = e.eval(values).unwrap_or(f64::NAN);
+            let scale = 1.0 + (r.harmonic as f64).powi(2);
+            if d.abs() <= 1e-9 * scale {
+                return Err(crate::solve::PerturbationError::Resonant {
+                    values: text,
+                    denominator: r.denominator.clone(),
+                    harmonic: r.harmonic,
+                    order: r.order,
+                });
+            }
+            if d.abs() < 0.05 * scale {
+                warnings.push(format!(
+                    "near the resonance {} = 0 (harmonic {}, order {}): it is {d:.3e} at {text}",
+                    r.denominator, r.harmonic, r.order
+                ));
+            }
+        }
+        Ok(warnings)
     }
 
     /// The parameter vector of `values` in [`Self::params`] order.
@@ -198,14 +254,20 @@ impl OrbitProblem {
         Ok(match (start, &self.series) {
             (Start::Zero, _) | (Start::Series, None) => zero,
             (Start::State(y), _) => {
-                if y.len() != n {
-                    return Err(AnalysisError::InitialLength {
-                        expected: n,
-                        state: self.state.join(", "),
-                        given: y.len(),
-                    });
-                }
+                self.check_length(y.len())?;
                 y.clone()
+            }
+            (Start::Expressions(es), _) => {
+                self.check_length(es.len())?;
+                let mut env: HashMap<String, f64> =
+                    self.params.iter().cloned().zip(p.iter().copied()).collect();
+                env.insert("pi".into(), std::f64::consts::PI);
+                es.iter()
+                    .map(|e| {
+                        e.eval(&env)
+                            .map_err(|err| AnalysisError::Start(format!("{e}: {err}")))
+                    })
+                    .collect::<Result<Vec<f64>, _>>()?
             }
             (Start::Series, Some(SeriesStart::Native(f))) => {
                 let mut out = zero;
@@ -222,6 +284,47 @@ impl OrbitProblem {
                     Err(_) => zero,
                 }
             }
+        })
+    }
+
+    /// The orbit at `values`: its period, the guess of `start` and Newton
+    /// from it within `limits` (no Symbolica; any thread).
+    pub fn solve(
+        &self,
+        values: &HashMap<String, f64>,
+        period: &Period,
+        start: &Start,
+        limits: Limits,
+    ) -> Result<Orbit, AnalysisError> {
+        let p = self.param_vector(values)?;
+        let period = self.period(period, values)?;
+        let guess = self.guess(start, &p, period)?;
+        if !guess.iter().all(|g| g.is_finite()) {
+            return Err(AnalysisError::Start(format!(
+                "[{}] is not finite",
+                guess
+                    .iter()
+                    .map(|g| g.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+        let floquet = self.orbit(&p, period, &guess, limits)?;
+        Ok(Orbit {
+            period,
+            guess,
+            floquet,
+        })
+    }
+
+    fn check_length(&self, given: usize) -> Result<(), AnalysisError> {
+        if given == self.state.len() {
+            return Ok(());
+        }
+        Err(AnalysisError::InitialLength {
+            expected: self.state.len(),
+            state: self.state.join(", "),
+            given,
         })
     }
 
@@ -255,6 +358,7 @@ impl OrbitProblem {
 pub const SURVEY: Limits = Limits {
     iterations: 12,
     steps: 20_000,
+    rtol: crate::numeric::floquet::RTOL,
 };
 
 /// The order of the closed-form start (that of the bundled modules'

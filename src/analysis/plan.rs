@@ -33,6 +33,18 @@ pub enum PortableForcing {
     None,
 }
 
+/// A resonant denominator of the series start: where it vanishes the closed
+/// form has a pole (`pendula solve` refuses those values).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct Denominator {
+    /// Dₙ, an expression of the parameters (as `pendula solve` prints it).
+    pub denominator: String,
+    /// The harmonic n.
+    pub harmonic: u32,
+    /// The first order at which it divides a coefficient.
+    pub order: i64,
+}
+
 /// A model's orbit problem as data (see the module doc).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct PortableProblem {
@@ -56,6 +68,9 @@ pub struct PortableProblem {
     pub series: Option<PortableSeries>,
     /// The forcing period.
     pub forcing: PortableForcing,
+    /// The resonant denominators of the closed-form series (none where it
+    /// does not solve in closed form).
+    pub resonances: Vec<Denominator>,
 }
 
 impl PortableProblem {
@@ -68,14 +83,19 @@ impl PortableProblem {
             Some(_) => None,
             None => Some(PortableModel::new(d, None, None)),
         };
+        let closed = match d.model.scaling.physical {
+            true => None,
+            false => closed_form(d),
+        };
         let series = match native.and_then(|c| c.solution) {
             Some(_) => None,
             None if d.model.scaling.physical => None,
-            None => Some(match closed_form(d) {
-                Some(sol) => PortableSeries::Closed(PortableModel::new(d, None, Some(&sol))),
+            None => Some(match &closed {
+                Some(sol) => PortableSeries::Closed(PortableModel::new(d, None, Some(sol))),
                 None => PortableSeries::Leading(PortableModel::new(d, Some(0), None)),
             }),
         };
+        let resonances = closed.map_or(Vec::new(), |sol| denominators(&sol));
         let forcing = match d.forcing() {
             Forcing::Periodic(p) => PortableForcing::Period(p),
             _ => match d.forcing_rate() {
@@ -96,6 +116,7 @@ impl PortableProblem {
             rhs,
             series,
             forcing,
+            resonances,
         })
     }
 
@@ -111,4 +132,23 @@ impl PortableProblem {
     pub fn problem(&self) -> Result<OrbitProblem, AnalysisError> {
         OrbitProblem::from_portable(self)
     }
+}
+
+/// The resonant denominators of a solution, in its order, printed plain
+/// (model-file syntax).
+fn denominators(sol: &crate::solve::PeriodicSolution) -> Vec<Denominator> {
+    let printer = crate::symbolic::Printer {
+        descending: true,
+        ..crate::symbolic::Printer::new(sol.parameters.iter().cloned())
+    };
+    let mut out: Vec<Denominator> = Vec::new();
+    for r in &sol.resonances {
+        let text = printer.print(&r.denominator, crate::symbolic::Style::Plain);
+        out.push(Denominator {
+            denominator: text,
+            harmonic: r.harmonic,
+            order: r.order,
+        });
+    }
+    out
 }

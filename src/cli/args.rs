@@ -1,5 +1,5 @@
 //! The command line's grammar (clap): subcommands, typed options and the value
-//! parsers of `--set` and `--initial`, so that a malformed value is rejected
+//! parsers of `--set` and the axes, so that a malformed value is rejected
 //! before any work, by the option's name.
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -233,27 +233,9 @@ impl std::fmt::Display for Assignments {
     }
 }
 
-/// A comma-separated list of finite numbers (the value parser of `--initial`;
-/// its length is checked against the state once the model is known).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Numbers(pub Vec<f64>);
-
-/// Parse the value of `--initial`.
-pub fn parse_numbers(s: &str) -> Result<Numbers, String> {
-    s.split(',')
-        .map(|x| {
-            let x = x.trim();
-            match x.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                Ok(_) => Err(format!("'{x}' is not finite")),
-                Err(_) => Err(format!("'{x}' is not a number")),
-            }
-        })
-        .collect::<Result<Vec<f64>, String>>()
-        .map(Numbers)
-}
-
 /// The subcommands.
+// parsed once per process: the size of its largest variant costs nothing
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Derive the equations of motion and their series in 1/mu.
@@ -347,10 +329,11 @@ pub enum Command {
         /// (default: the time the flow from the start takes to come round).
         #[arg(long, allow_negative_numbers = true)]
         period_guess: Option<f64>,
-        /// The start of Newton, a,b,... (coordinates, then velocities; default:
-        /// the closed-form series, or rest).
-        #[arg(long, value_parser = parse_numbers, allow_hyphen_values = true)]
-        initial: Option<Numbers>,
+        /// The start of Newton: `series` (the closed form, or rest where there
+        /// is none; the default), `zero`, or a state a,b,... (coordinates, then
+        /// velocities) of numbers or expressions of the parameters.
+        #[arg(long, allow_hyphen_values = true)]
+        initial: Option<String>,
         /// Output format.
         #[arg(long, value_enum, default_value_t = StabilityFormat::Text)]
         format: StabilityFormat,
@@ -377,9 +360,18 @@ pub enum Command {
         /// The period of the orbits: an expression of the parameters (`pi` allowed, e.g. 2*pi/w); default: the forcing period.
         #[arg(long, allow_hyphen_values = true)]
         period: Option<String>,
-        /// Where Newton starts at every cell: `series` (the closed form, default), `zero`, or a state a,b,...
+        /// Where Newton starts at every cell: `series` (the closed form, default), `zero`, or a state a,b,... of numbers or expressions of the parameters (e.g. 0,1/(Omega^2-1)).
         #[arg(long, allow_hyphen_values = true)]
         initial: Option<String>,
+        /// The shooting integration's relative tolerance (default 1e-12; Newton stops at 10 rtol).
+        #[arg(long)]
+        rtol: Option<f64>,
+        /// Leave out (class `filtered`) orbits with a state component beyond this bound, an expression of the parameters (e.g. 10*mu).
+        #[arg(long, allow_hyphen_values = true)]
+        max_state: Option<String>,
+        /// Leave out (class `filtered`) orbits farther than this from their start (max norm): another orbit than the start's.
+        #[arg(long, allow_negative_numbers = true)]
+        max_shift: Option<f64>,
         /// Threads (default: one per core).
         #[arg(long)]
         threads: Option<usize>,
@@ -481,10 +473,11 @@ pub enum Command {
         /// Number of output intervals.
         #[arg(long, default_value_t = 1000)]
         samples: usize,
-        /// Initial state (coordinates, then velocities); default: the closed-form
-        /// series at t = 0 where the hierarchy solves, else zero.
-        #[arg(long, allow_hyphen_values = true, value_parser = parse_numbers)]
-        initial: Option<Numbers>,
+        /// Initial state: `series` (the closed-form series at t = 0 where the
+        /// hierarchy solves, else zero; the default), `zero`, or a state a,b,...
+        /// (coordinates, then velocities) of numbers or expressions of the parameters.
+        #[arg(long, allow_hyphen_values = true)]
+        initial: Option<String>,
         /// Output format.
         #[arg(long, value_enum, default_value_t = SimulateFormat::Csv)]
         format: SimulateFormat,

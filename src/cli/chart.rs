@@ -8,7 +8,7 @@ use super::args::{Assignments, ChartOutput as Output};
 use super::sink::{Sink, axes, stream_rows};
 use super::{option_error, variant_of};
 use crate::analysis::orbit::Period;
-use crate::analysis::{Axis, ChartRequest, PortableProblem, Start};
+use crate::analysis::{Axis, ChartRequest, Filter, PortableProblem};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::report::chart::{ChartHeader, ChartJson, Fixed, PlanJson, cells_json_open, csv_head};
@@ -23,6 +23,9 @@ struct ChartOptions {
     variant: Option<String>,
     period: Option<String>,
     initial: Option<String>,
+    rtol: Option<f64>,
+    max_state: Option<String>,
+    max_shift: Option<f64>,
     threads: Option<usize>,
     output: Output,
     prepare: Option<PathBuf>,
@@ -38,6 +41,9 @@ pub(super) fn run(c: super::args::Command) -> Result<()> {
         variant,
         period,
         initial,
+        rtol,
+        max_state,
+        max_shift,
         threads,
         output,
         prepare,
@@ -59,6 +65,9 @@ pub(super) fn run(c: super::args::Command) -> Result<()> {
             variant.is_some(),
             period.is_some(),
             initial.is_some(),
+            rtol.is_some(),
+            max_state.is_some(),
+            max_shift.is_some(),
             prepare.is_some(),
         ];
         if given.iter().any(|g| *g) {
@@ -90,6 +99,9 @@ pub(super) fn run(c: super::args::Command) -> Result<()> {
         variant,
         period,
         initial,
+        rtol,
+        max_state,
+        max_shift,
         threads,
         output,
         prepare,
@@ -97,47 +109,67 @@ pub(super) fn run(c: super::args::Command) -> Result<()> {
     chart(&model, o)
 }
 
-/// `--initial`: `series`, `zero` or a state.
-fn start(text: Option<&str>, state: &[String]) -> Result<Start> {
-    match text.map(str::trim) {
-        None | Some("series") => Ok(Start::Series),
-        Some("zero") => Ok(Start::Zero),
-        Some(t) => {
-            let v = super::args::parse_numbers(t).map_err(|m| option_error("--initial", m))?;
-            if v.0.len() != state.len() {
-                return Err(option_error(
-                    "--initial",
-                    format!(
-                        "{} values given, the state has {} ({})",
-                        v.0.len(),
-                        state.len(),
-                        state.join(", ")
-                    ),
-                ));
-            }
-            Ok(Start::State(v.0))
-        }
+/// `--max-state` and `--max-shift` as the chart's filters.
+fn filters(
+    max_state: Option<&str>,
+    max_shift: Option<f64>,
+    params: &[String],
+) -> Result<Vec<Filter>> {
+    let mut out = Vec::new();
+    if let Some(t) = max_state {
+        out.push(Filter::MaxState(of_parameters("--max-state", t, params)?));
     }
+    if let Some(d) = max_shift {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(option_error(
+                "--max-shift",
+                format!("must be a positive number, got {d}"),
+            ));
+        }
+        out.push(Filter::MaxShift(d));
+    }
+    Ok(out)
+}
+
+/// `--rtol` as Newton's limits: [`crate::analysis::SURVEY`] at that tolerance.
+fn limits(rtol: Option<f64>) -> Result<crate::numeric::floquet::Limits> {
+    let mut l = crate::analysis::SURVEY;
+    if let Some(r) = rtol {
+        if !(r.is_finite() && (1e-14..=1e-3).contains(&r)) {
+            return Err(option_error(
+                "--rtol",
+                format!("must lie in [1e-14, 1e-3], got {r}"),
+            ));
+        }
+        l.rtol = r;
+    }
+    Ok(l)
 }
 
 /// `--period` as an expression of the parameters.
 pub(super) fn period(text: Option<&str>, params: &[String]) -> Result<Period> {
-    let Some(t) = text else {
-        return Ok(Period::Forcing);
-    };
-    let e = crate::expr::parse(t)
-        .map_err(|e| option_error("--period", format!("'{t}': {}", e.message)))?;
-    if let Some((s, _)) = e
+    match text {
+        None => Ok(Period::Forcing),
+        Some(t) => Ok(Period::Given(of_parameters("--period", t, params)?)),
+    }
+}
+
+/// The value of `option`, an expression of the parameters `params` (`pi`
+/// allowed).
+fn of_parameters(option: &'static str, text: &str, params: &[String]) -> Result<crate::expr::Expr> {
+    let e = crate::expr::parse(text)
+        .map_err(|e| option_error(option, format!("'{text}': {}", e.message)))?;
+    match e
         .symbols()
         .into_iter()
         .find(|(s, _)| s != "pi" && !params.contains(s))
     {
-        return Err(option_error(
-            "--period",
+        Some((s, _)) => Err(option_error(
+            option,
             format!("'{s}' is not a parameter ({})", params.join(", ")),
-        ));
+        )),
+        None => Ok(e),
     }
-    Ok(Period::Given(e))
 }
 
 /// Run `pendula chart`.
@@ -217,9 +249,21 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
         y: o.y.clone(),
         fixed,
         period: period(o.period.as_deref(), &params)?,
-        start: start(o.initial.as_deref(), &state)?,
+        start: super::start::parse(o.initial.as_deref(), &state, &params)?,
+        limits: limits(o.rtol)?,
+        filters: filters(o.max_state.as_deref(), o.max_shift, &params)?,
         threads: o.threads,
     };
+    let problem = PortableProblem::of(&d).map_err(|e| analysis_error(model, e))?;
+    let mut fixed: Vec<Fixed> = request
+        .fixed
+        .iter()
+        .map(|(name, value)| Fixed {
+            name: name.clone(),
+            value: *value,
+        })
+        .collect();
+    fixed.sort_by(|a, b| a.name.cmp(&b.name));
     let header = crate::report::chart::ChartHeader {
         command: command_line(model, &o),
         model: m.name.clone(),
@@ -228,29 +272,22 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
             x: o.x.clone(),
             y: o.y.clone(),
         },
+        fixed,
+        filters: request.filters.clone(),
+        resonances: problem.resonances.clone(),
         model_hash: format!("{:016x}", crate::compile::native::source_hash(&m.source)),
         version: env!("CARGO_PKG_VERSION").to_string(),
     };
-    let problem = PortableProblem::of(&d).map_err(|e| analysis_error(model, e))?;
     if let Some(plan) = &o.prepare {
-        let mut fixed: Vec<Fixed> = request
-            .fixed
-            .iter()
-            .map(|(name, value)| Fixed {
-                name: name.clone(),
-                value: *value,
-            })
-            .collect();
-        fixed.sort_by(|a, b| a.name.cmp(&b.name));
         let doc = PlanJson {
             header,
             model_file: std::path::absolute(model)
                 .unwrap_or_else(|_| model.to_path_buf())
                 .display()
                 .to_string(),
-            fixed,
             period: o.period.clone(),
             start: request.start.clone(),
+            limits: request.limits,
             problem,
         };
         crate::io::write_atomic(plan, &crate::report::json_text(&doc))?;
@@ -297,6 +334,9 @@ fn command_line(model: &Path, o: &ChartOptions) -> String {
         ("--variant", o.variant.clone()),
         ("--period", o.period.clone()),
         ("--initial", o.initial.clone()),
+        ("--rtol", o.rtol.map(|r| r.to_string())),
+        ("--max-state", o.max_state.clone()),
+        ("--max-shift", o.max_shift.map(|d| d.to_string())),
     ] {
         if let Some(v) = v {
             c += &format!(" {flag} {v}");

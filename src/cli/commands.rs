@@ -1,10 +1,9 @@
 //! One function per subcommand: load, call the stages, write one document.
 
 use super::args::{
-    Assignments, Command, DeriveFormat, ExportTarget, MethodArg, Numbers, RhsKind, SimulateFormat,
+    Assignments, Command, DeriveFormat, ExportTarget, MethodArg, RhsKind, SimulateFormat,
     SolveFormat, TablesFormat,
 };
-use super::start::series_initial_state;
 use super::{bundled_path, check_order, emit, option_error, parameter_values, variant_of};
 use crate::derive::derive;
 use crate::error::{Error, Result};
@@ -424,7 +423,7 @@ struct SimulateOptions<'a> {
     method: Method,
     t_end: f64,
     samples: usize,
-    initial: Option<&'a Numbers>,
+    initial: Option<&'a String>,
     format: SimulateFormat,
 }
 
@@ -464,23 +463,10 @@ fn simulate(
         }
         _ => {}
     }
-    let y0: Vec<f64> = match opts.initial {
-        Some(Numbers(v)) if v.len() != f.state.len() => {
-            return Err(option_error(
-                "--initial",
-                format!(
-                    "needs {} values ({}), got {}",
-                    f.state.len(),
-                    f.state.join(", "),
-                    v.len()
-                ),
-            ));
-        }
-        Some(Numbers(v)) => v.clone(),
-        None => {
-            series_initial_state(model, &d, &params)?.unwrap_or_else(|| vec![0.0; f.state.len()])
-        }
-    };
+    let start = super::start::parse(opts.initial.map(String::as_str), &f.state, &f.params)?;
+    let problem = super::start::problem(model, &d)?;
+    let at = (model, d.scaled.time.as_str());
+    let y0 = super::start::initial_state(at, &problem, &params, &start, None)?;
     let numeric = |source: NumericError| Error::Numeric {
         context: format!("{} at {set}", model.display()),
         source,

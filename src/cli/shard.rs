@@ -71,12 +71,15 @@ pub(super) fn run(
         x: plan.header.grid.x.clone(),
         y: plan.header.grid.y.clone(),
         fixed: plan
+            .header
             .fixed
             .iter()
             .map(|f| (f.name.clone(), f.value))
             .collect(),
         period: period(plan.period.as_deref(), &problem.params)?,
         start: plan.start.clone(),
+        limits: plan.limits,
+        filters: plan.header.filters.clone(),
         threads,
     };
     let ny = request.y.as_ref().map_or(1, |a| a.n);

@@ -129,13 +129,43 @@ fn draw(header: &ChartHeader, chart: &Chart, plot: &std::path::Path) -> Result<(
         "{}, variant {}: largest Floquet modulus of the periodic orbit",
         header.model, header.variant
     );
+    let zeros = crate::report::chart::resonance_zeros(header);
+    let label = |d: &str| format!("resonance of the series: {d} = 0");
+    let left_out = crate::report::chart::filtered_means(&header.filters);
     let (svg, png) = match &chart.y {
-        Some(_) => crate::report::figures::render(&crate::report::chart::figure(chart, title)),
-        None => crate::report::figures::render(&crate::report::figures::SweepFigure {
-            title,
-            axis: chart.x.name.clone(),
-            points: chart.cells.iter().map(|c| (c.x, c.max_modulus)).collect(),
-        }),
+        Some(_) => {
+            let mut f = crate::report::chart::figure(chart, title);
+            f.curves = zeros.into_iter().map(|(d, p)| (label(&d), p)).collect();
+            f.filtered_means = left_out;
+            crate::report::figures::render(&f)
+        }
+        None => {
+            let filtered =
+                |c: &&crate::analysis::Cell| c.class == crate::analysis::CellClass::Filtered;
+            crate::report::figures::render(&crate::report::figures::SweepFigure {
+                title,
+                axis: chart.x.name.clone(),
+                points: chart
+                    .cells
+                    .iter()
+                    .filter(|c| !filtered(c))
+                    .map(|c| (c.x, c.max_modulus))
+                    .collect(),
+                filtered: (
+                    chart
+                        .cells
+                        .iter()
+                        .filter(filtered)
+                        .filter_map(|c| c.max_modulus.map(|m| (c.x, m)))
+                        .collect(),
+                    left_out,
+                ),
+                marks: zeros
+                    .into_iter()
+                    .flat_map(|(d, p)| p.into_iter().map(move |(x, _)| (x, label(&d))))
+                    .collect(),
+            })
+        }
     }
     .map_err(|e| option_error("--plot", e.to_string()))?;
     match plot.extension().and_then(|e| e.to_str()) {

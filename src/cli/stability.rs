@@ -5,9 +5,9 @@
 //! ([`crate::numeric::free`]): a limit cycle from `--initial`, a member of a
 //! conservative family by `--amplitude`, `--energy` or `--period`.
 
-use super::args::{Command, Numbers, StabilityFormat};
-use super::start::series_initial_state;
+use super::args::{Command, StabilityFormat};
 use super::{emit, option_error, parameter_values, variant_of};
+use crate::analysis::{Period, Start};
 use crate::derive::{Derivation, Forcing, derive};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -65,18 +65,8 @@ pub(super) fn run(c: Command) -> Result<()> {
         .as_deref()
         .map(|text| period_value(text, &d.scaled.parameters, &params))
         .transpose()?;
-    let n = d.scaled.coordinates.len();
-    if let Some(y) = initial.as_ref().filter(|y| y.0.len() != 2 * n) {
-        return Err(option_error(
-            "--initial",
-            format!(
-                "{} values given, the state has {} ({})",
-                y.0.len(),
-                2 * n,
-                crate::symbolic::names::state_names(&d.scaled.coordinates).join(", ")
-            ),
-        ));
-    }
+    let state = crate::symbolic::names::state_names(&d.scaled.coordinates);
+    let start = super::start::parse(initial.as_deref(), &state, &d.scaled.parameters)?;
     let amplitude = amplitude
         .as_deref()
         .map(|a| parse_amplitude(a, &d.scaled.coordinates))
@@ -94,7 +84,7 @@ pub(super) fn run(c: Command) -> Result<()> {
                 energy,
                 period,
             };
-            autonomous(&ctx, pick, period_guess, initial.as_ref())?
+            autonomous(&ctx, pick, period_guess, &start)?
         }
         forcing => {
             if amplitude.is_some() || energy.is_some() || period_guess.is_some() {
@@ -115,7 +105,7 @@ pub(super) fn run(c: Command) -> Result<()> {
                 };
                 return Err(option_error(option, format!("{}: {why}", model.display())));
             }
-            forced(&ctx, forcing, period, initial.as_ref())?
+            forced(&ctx, forcing, period, &start)?
         }
     };
     let text = match format {
@@ -222,16 +212,25 @@ fn conservative(m: &Model) -> bool {
     m.dissipation.is_none() && m.forces.is_empty()
 }
 
-/// A forced orbit: the forcing period or `--period`, from `--initial` or the series.
+/// A forced orbit: the forcing period or `--period`, from `--initial` or the
+/// series (see [`super::start::initial_state`]).
 fn forced(
     ctx: &Context<'_>,
     forcing: Forcing,
     period: Option<f64>,
-    initial: Option<&Numbers>,
+    start: &Start,
 ) -> Result<Stability> {
+    let problem = super::start::problem(ctx.model, ctx.d)?;
     let (period, source) = match (period, forcing) {
         (Some(p), _) => (p, "given"),
         (None, Forcing::Periodic(p)) => (p, "forcing"),
+        // a forcing period of the parameters, 2π/ω in physical variables
+        (None, _) if problem.period(&Period::Forcing, ctx.params).is_ok() => (
+            problem
+                .period(&Period::Forcing, ctx.params)
+                .expect("checked"),
+            "forcing",
+        ),
         (None, _) => {
             return Err(option_error(
                 "--period",
@@ -243,11 +242,8 @@ fn forced(
             ));
         }
     };
-    let guess = match initial {
-        Some(y) => y.0.clone(),
-        None => series_initial_state(ctx.model, ctx.d, ctx.params)?
-            .unwrap_or_else(|| vec![0.0; 2 * ctx.d.scaled.coordinates.len()]),
-    };
+    let at = (ctx.model, ctx.d.scaled.time.as_str());
+    let guess = super::start::initial_state(at, &problem, ctx.params, start, Some(period))?;
     let mut sys = ctx.system()?;
     let orbit = crate::numeric::floquet::floquet(sys.as_mut(), period, &guess)
         .map_err(|e| ctx.numeric(e.into()))?;
@@ -273,7 +269,7 @@ fn autonomous(
     ctx: &Context<'_>,
     pick: Pick,
     period_guess: Option<f64>,
-    initial: Option<&Numbers>,
+    start: &Start,
 ) -> Result<Stability> {
     let m = &ctx.d.model;
     let n = 2 * ctx.d.scaled.coordinates.len();
@@ -347,8 +343,23 @@ fn autonomous(
         _ => None,
     };
     let mut sys = ctx.system()?;
+    let initial = match start {
+        Start::Series => None,
+        Start::Zero => Some(vec![0.0; n]),
+        Start::State(y) => Some(y.clone()),
+        Start::Expressions(es) => {
+            let mut env = ctx.params.clone();
+            env.insert("pi".into(), std::f64::consts::PI);
+            let y = es
+                .iter()
+                .map(|e| e.eval(&env))
+                .collect::<std::result::Result<Vec<f64>, _>>()
+                .map_err(|e| option_error("--initial", e.to_string()))?;
+            Some(y)
+        }
+    };
     let guess = match (initial, cond) {
-        (Some(y), _) => y.0.clone(),
+        (Some(y), _) => y,
         (None, Condition::Amplitude { coordinate, value }) => {
             let mut y = vec![0.0; n];
             y[coordinate] = value;

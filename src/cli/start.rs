@@ -1,59 +1,126 @@
-//! Where shooting starts: the closed-form series at τ = 0 (by harmonic
-//! balance where the hierarchy meets a Hill operator).
+//! `--initial` in every command: `series` (the closed-form series at τ = 0,
+//! through the library's orbit problem), `zero`, or a state whose entries
+//! are numbers or expressions of the parameters.
 
-use super::commands::{HARMONICS, solve_error};
+use super::option_error;
+use crate::analysis::{OrbitProblem, Period, Start};
 use crate::derive::Derivation;
 use crate::error::{Error, Result};
 use crate::numeric::NumericError;
 use std::collections::HashMap;
 use std::path::Path;
 
-/// The closed-form series at τ = 0 as an initial state (a warning near a
-/// resonance, an error at one), or `None` where the hierarchy does not solve.
-pub(super) fn series_initial_state(
-    model: &Path,
-    d: &Derivation,
-    params: &HashMap<String, f64>,
-) -> Result<Option<Vec<f64>>> {
-    if d.model.scaling.physical {
-        // no large parameter: no series to start from
-        return Ok(None);
-    }
-    let sol = match crate::solve::solve(&d.series, &d.quasilinear) {
-        Ok(sol) => sol,
-        // a Hill operator: harmonic balance at these values
-        Err(crate::solve::PerturbationError::TimeDependentOperator { .. }) => {
-            let values: Vec<(String, symbolica::atom::Atom)> = params
-                .iter()
-                .filter(|(k, _)| **k != d.scaled.large_parameter)
-                .map(|(k, v)| (k.clone(), crate::solve::hill::decimal(*v)))
-                .collect();
-            let dv = d.clone().at_values(&values);
-            let options = crate::solve::SolveOptions {
-                harmonic_balance: Some(HARMONICS),
-                ..Default::default()
-            };
-            match crate::solve::solve_with(&dv.series, &dv.quasilinear, &options) {
-                Ok(sol) => sol,
-                Err(_) => return Ok(None),
-            }
-        }
-        Err(_) => return Ok(None),
+/// `--initial`: `series`, `zero`, or a state `a,b,…` whose entries are
+/// numbers or expressions of the parameters (`pi` allowed).
+pub(super) fn parse(text: Option<&str>, state: &[String], params: &[String]) -> Result<Start> {
+    let bad = |m: String| option_error("--initial", m);
+    let t = match text.map(str::trim) {
+        None | Some("series") => return Ok(Start::Series),
+        Some("zero") => return Ok(Start::Zero),
+        Some(t) => t,
     };
-    for w in sol
-        .check_parameters(params)
-        .map_err(|e| solve_error(model, e))?
-    {
-        eprintln!("pendula: warning: {w}");
+    let entries = split_top_level(t);
+    if entries.len() != state.len() {
+        return Err(bad(format!(
+            "{} values given, the state has {} ({})",
+            entries.len(),
+            state.len(),
+            state.join(", ")
+        )));
     }
-    let y = sol
-        .state_at(0.0, params)
-        .map_err(|e| solve_error(model, e))?;
+    let mut numbers = Vec::new();
+    let mut exprs = Vec::new();
+    for e in entries.iter().map(|e| e.trim()) {
+        if let Ok(v) = e.parse::<f64>() {
+            if !v.is_finite() {
+                return Err(bad(format!("'{e}' is not finite")));
+            }
+            numbers.push(v);
+            // the number as an expression too, in case others are not numbers
+            let exact = crate::expr::parse(&v.to_string()).expect("a decimal parses");
+            exprs.push(exact);
+            continue;
+        }
+        let parsed = crate::expr::parse(e).map_err(|err| {
+            bad(format!(
+                "'{e}' is neither a number nor an expression: {}",
+                err.message
+            ))
+        })?;
+        if let Some((s, _)) = parsed
+            .symbols()
+            .into_iter()
+            .find(|(s, _)| s != "pi" && !params.contains(s))
+        {
+            return Err(bad(format!(
+                "'{s}' in '{e}' is not a parameter ({})",
+                params.join(", ")
+            )));
+        }
+        exprs.push(parsed);
+    }
+    if numbers.len() == entries.len() {
+        return Ok(Start::State(numbers));
+    }
+    Ok(Start::Expressions(exprs))
+}
+
+/// `text` split at the commas outside parentheses.
+fn split_top_level(text: &str) -> Vec<&str> {
+    let (mut depth, mut from, mut out) = (0i32, 0, Vec::new());
+    for (i, c) in text.char_indices() {
+        match c {
+            '(' => depth += 1,
+            ')' => depth -= 1,
+            ',' if depth == 0 => {
+                out.push(&text[from..i]);
+                from = i + 1;
+            }
+            _ => {}
+        }
+    }
+    out.push(&text[from..]);
+    out
+}
+
+/// The orbit problem of `d` (Symbolica, this thread), errors located at `model`.
+pub(super) fn problem(model: &Path, d: &Derivation) -> Result<OrbitProblem> {
+    OrbitProblem::new(d).map_err(|e| super::chart::analysis_error(model, e))
+}
+
+/// The state `start` gives at `params` (`period` the orbit's, for a series
+/// start that is the O(1) orbit; default the forcing's, else 2π), with a
+/// warning for each resonance of the series near these values and an error
+/// at one (a series start only).
+pub(super) fn initial_state(
+    (model, time): (&Path, &str),
+    problem: &OrbitProblem,
+    params: &HashMap<String, f64>,
+    start: &Start,
+    period: Option<f64>,
+) -> Result<Vec<f64>> {
+    let analysis = |e| super::chart::analysis_error(model, e);
+    if *start == Start::Series {
+        let warnings = problem
+            .check_resonances(params)
+            .map_err(|e| super::commands::solve_error(model, e))?;
+        for w in warnings {
+            eprintln!("pendula: warning: {w}");
+        }
+    }
+    let period = match period {
+        Some(t) => t,
+        None => problem
+            .period(&Period::Forcing, params)
+            .unwrap_or(std::f64::consts::TAU),
+    };
+    let p = problem.param_vector(params).map_err(analysis)?;
+    let y = problem.guess(start, &p, period).map_err(analysis)?;
     if let Some(i) = y.iter().position(|v| !v.is_finite()) {
         return Err(Error::Numeric {
-            context: format!("{}: the series at {} = 0", model.display(), sol.time),
+            context: format!("{}: the start at {time} = 0", model.display()),
             source: NumericError::NotFinite(format!("state component {i} is {}", y[i])),
         });
     }
-    Ok(Some(y))
+    Ok(y)
 }

@@ -331,10 +331,15 @@ impl System for TapeSystem {
                 Self::inputs(jacobian, &mut self.jac_regs, t, y);
                 jacobian.run(&mut self.jac_regs, &mut self.dw);
                 let w = &self.dw;
-                // Q'' = M⁻¹ f, then ∂Q''/∂yⱼ = M⁻¹(∂f/∂yⱼ − ∂M/∂yⱼ Q'')
-                self.a.copy_from_slice(&w[n * n..block]);
-                self.m.copy_from_slice(&w[..n * n]);
-                solve_in_place(&mut self.m, &mut self.a, n);
+                // M⁻¹ once; Q'' = M⁻¹ f, then ∂Q''/∂yⱼ = M⁻¹(∂f/∂yⱼ − ∂M/∂yⱼ Q'')
+                invert(&w[..n * n], &mut self.m, n);
+                let minv = &self.m;
+                let times =
+                    |v: &[f64], i: usize| (0..n).map(|k| minv[i * n + k] * v[k]).sum::<f64>();
+                for i in 0..n {
+                    self.r[i] = times(&w[n * n..block], i);
+                }
+                self.a.copy_from_slice(&self.r);
                 jac.fill(0.0);
                 for i in 0..n {
                     jac[i * ny + n + i] = 1.0;
@@ -345,15 +350,60 @@ impl System for TapeSystem {
                         self.r[i] = w[off + n * n + i]
                             - (0..n).map(|k| w[off + i * n + k] * self.a[k]).sum::<f64>();
                     }
-                    self.m.copy_from_slice(&w[..n * n]);
-                    solve_in_place(&mut self.m, &mut self.r, n);
                     for i in 0..n {
-                        jac[(n + i) * ny + j] = self.r[i];
+                        jac[(n + i) * ny + j] = times(&self.r, i);
                     }
                 }
             }
         }
     }
+}
+
+/// The inverse of m (row-major n×n) into `out`: the adjugate over the
+/// determinant for n = 2 and 3 (as the generated modules solve), Gaussian
+/// elimination of the identity's columns beyond.
+fn invert(m: &[f64], out: &mut [f64], n: usize) {
+    match n {
+        2 => {
+            let inv = 1.0 / (m[0] * m[3] - m[1] * m[2]);
+            out.copy_from_slice(&[m[3] * inv, -m[1] * inv, -m[2] * inv, m[0] * inv]);
+        }
+        3 => {
+            let (c, inv) = adjugate3(m);
+            for (o, x) in out.iter_mut().zip(c) {
+                *o = x * inv;
+            }
+        }
+        _ => {
+            let mut work = m.to_vec();
+            let mut col = vec![0.0; n];
+            for k in 0..n {
+                col.fill(0.0);
+                col[k] = 1.0;
+                work.copy_from_slice(m);
+                eliminate(&mut work, &mut col, n);
+                for i in 0..n {
+                    out[i * n + k] = col[i];
+                }
+            }
+        }
+    }
+}
+
+/// The adjugate of a 3×3 matrix (row-major: entry (i, k) is the cofactor
+/// of (k, i)) and 1/det.
+fn adjugate3(m: &[f64]) -> ([f64; 9], f64) {
+    let c00 = m[4] * m[8] - m[5] * m[7];
+    let c01 = m[5] * m[6] - m[3] * m[8];
+    let c02 = m[3] * m[7] - m[4] * m[6];
+    let inv = 1.0 / (m[0] * c00 + m[1] * c01 + m[2] * c02);
+    let c10 = m[2] * m[7] - m[1] * m[8];
+    let c11 = m[0] * m[8] - m[2] * m[6];
+    let c12 = m[1] * m[6] - m[0] * m[7];
+    let c20 = m[1] * m[5] - m[2] * m[4];
+    let c21 = m[2] * m[3] - m[0] * m[5];
+    let c22 = m[0] * m[4] - m[1] * m[3];
+    ([c00, c10, c20, c01, c11, c21, c02, c12, c22], inv)
 }
 
 /// Solve m x = b (m row-major n×n, may be overwritten); b becomes x. As the
@@ -372,20 +422,11 @@ fn solve_in_place(m: &mut [f64], b: &mut [f64], n: usize) {
             b[1] = y;
         }
         3 => {
-            let c00 = m[4] * m[8] - m[5] * m[7];
-            let c01 = m[5] * m[6] - m[3] * m[8];
-            let c02 = m[3] * m[7] - m[4] * m[6];
-            let inv = 1.0 / (m[0] * c00 + m[1] * c01 + m[2] * c02);
-            let c10 = m[2] * m[7] - m[1] * m[8];
-            let c11 = m[0] * m[8] - m[2] * m[6];
-            let c12 = m[1] * m[6] - m[0] * m[7];
-            let c20 = m[1] * m[5] - m[2] * m[4];
-            let c21 = m[2] * m[3] - m[0] * m[5];
-            let c22 = m[0] * m[4] - m[1] * m[3];
+            let (c, inv) = adjugate3(m);
             let x = [
-                (c00 * b[0] + c10 * b[1] + c20 * b[2]) * inv,
-                (c01 * b[0] + c11 * b[1] + c21 * b[2]) * inv,
-                (c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv,
+                (c[0] * b[0] + c[1] * b[1] + c[2] * b[2]) * inv,
+                (c[3] * b[0] + c[4] * b[1] + c[5] * b[2]) * inv,
+                (c[6] * b[0] + c[7] * b[1] + c[8] * b[2]) * inv,
             ];
             b.copy_from_slice(&x);
         }

@@ -235,6 +235,34 @@ impl fmt::Display for Expr {
     }
 }
 
+/// An expression is written as its text ([`fmt::Display`], which parses
+/// back to the same value) in JSON documents.
+impl serde::Serialize for Expr {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Expr {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Expr, D::Error> {
+        let text = String::deserialize(d)?;
+        parse(&text).map_err(|e| serde::de::Error::custom(format!("'{text}': {}", e.message)))
+    }
+}
+
+impl schemars::JsonSchema for Expr {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Expr".into()
+    }
+
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "type": "string",
+            "description": "An expression in model-file syntax (numbers, parameter names, + - * / ^, sin cos tan exp log sqrt, pi)."
+        })
+    }
+}
+
 /// Random but reproducible sample values for the symbols `names` (seeded):
 /// parameters in [0.6, 1.9], everything else in [−0.9, 0.9].
 pub fn sample_point(

@@ -20,6 +20,8 @@ pub mod elliptic_pendulum_b_over_ell;
 #[rustfmt::skip]
 pub mod elliptic_pendulum_paper;
 #[rustfmt::skip]
+pub mod kapitza_inverted_exact;
+#[rustfmt::skip]
 pub mod kapitza_pendulum_exact;
 #[rustfmt::skip]
 pub mod mathieu_exact;
@@ -162,6 +164,17 @@ pub const ALL: &[Compiled] = &[
         rhs: elliptic_pendulum_paper::rhs,
         jacobian: elliptic_pendulum_paper::jacobian,
         solution: Some((elliptic_pendulum_paper::SOLUTION_ORDER, elliptic_pendulum_paper::solution)),
+    },
+    Compiled {
+        model: "kapitza_inverted",
+        variant: "exact",
+        source_hash: kapitza_inverted_exact::SOURCE_HASH,
+        state: kapitza_inverted_exact::STATE,
+        params: kapitza_inverted_exact::PARAMS,
+        rhs_order: kapitza_inverted_exact::RHS_ORDER,
+        rhs: kapitza_inverted_exact::rhs,
+        jacobian: kapitza_inverted_exact::jacobian,
+        solution: None,
     },
     Compiled {
         model: "kapitza_pendulum",

@@ -33,8 +33,8 @@ pub enum ShootingError {
 /// Tolerances of the shooting integrations.
 pub fn shooting_options() -> Options {
     Options {
-        rtol: 1e-12,
-        atol: 1e-14,
+        rtol: RTOL,
+        atol: RTOL * 1e-2,
         dense: false,
         ..Options::default()
     }
@@ -76,20 +76,31 @@ pub fn monodromy(
     Ok((z[..n].to_vec(), m))
 }
 
-/// Limits of the Newton iteration of [`periodic_orbit_within`].
-#[derive(Clone, Copy, Debug)]
+/// Limits of the Newton iteration of [`periodic_orbit_within`]: its
+/// iterations, the integration's steps per period and relative tolerance
+/// (absolute tolerance `rtol`/100). Newton stops when |Φ_T(y) − y| <
+/// 10 rtol (1 + |y|) in the max norm.
+#[derive(
+    Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 pub struct Limits {
     /// Most Newton iterations.
     pub iterations: usize,
     /// Most integration steps per period.
     pub steps: usize,
+    /// The integration's relative tolerance (DOP853).
+    pub rtol: f64,
 }
+
+/// The shooting tolerance: rtol 1e-12 (atol 1e-14).
+pub const RTOL: f64 = 1e-12;
 
 impl Default for Limits {
     fn default() -> Limits {
         Limits {
             iterations: 30,
             steps: shooting_options().max_steps,
+            rtol: RTOL,
         }
     }
 }
@@ -115,6 +126,8 @@ pub fn periodic_orbit_within(
     let n = guess.len();
     let opts = Options {
         max_steps: limits.steps,
+        rtol: limits.rtol,
+        atol: limits.rtol * 1e-2,
         ..shooting_options()
     };
     let mut y = guess.to_vec();
@@ -123,7 +136,7 @@ pub fn periodic_orbit_within(
         let (end, m) = monodromy(sys, period, &y, &opts)?;
         let g: Vec<f64> = end.iter().zip(&y).map(|(a, b)| a - b).collect();
         residual = g.iter().map(|x| x.abs()).fold(0.0, f64::max);
-        if residual < 1e-11 * (1.0 + y.iter().map(|x| x.abs()).fold(0.0, f64::max)) {
+        if residual < 10.0 * limits.rtol * (1.0 + y.iter().map(|x| x.abs()).fold(0.0, f64::max)) {
             return Ok((y, m));
         }
         let jac = m - DMatrix::<f64>::identity(n, n);

@@ -74,6 +74,9 @@ pub enum PaperError {
         /// What went wrong, as the failing stage says it.
         source: crate::numeric::NumericError,
     },
+    /// An orbit problem or a chart failed.
+    #[error(transparent)]
+    Analysis(#[from] crate::analysis::AnalysisError),
     /// A drawing of the motion cannot be made from the model: a position
     /// that cannot be evaluated, a parameter without a value, no body.
     #[error("drawing: {0}")]

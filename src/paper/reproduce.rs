@@ -309,9 +309,15 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
         pb.inc(1);
         pb.set_message("figure: stability chart (all cores)");
         let mu = 5.0;
-        let omegas: Vec<f64> = (0..100).map(|i| 0.05 + 0.025 * i as f64).collect();
-        let nus: Vec<f64> = (0..41).map(|j| 0.05 * j as f64).collect();
-        let chart = study::stability_grid(&m, mu, &omegas, &nus)
+        let axis = |name: &str, from, to, n| crate::analysis::Axis {
+            name: name.into(),
+            from,
+            to,
+            n,
+        };
+        // Ω = 0.05, 0.075, …, 2.525; ν = 0, 0.05, …, 2
+        let (omegas, nus) = (axis("Omega", 0.05, 2.525, 100), axis("nu", 0.0, 2.0, 41));
+        let chart = study::stability_grid(&m, mu, omegas, nus)
             .map_err(|e| figure_error("figures/stability", e))?;
         o.figure("figures/stability", &chart)?;
         let list = tongues(&chart, 1.0);
@@ -321,7 +327,7 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
             "stability",
             "figures/stability",
             &format!(
-                "At μ = {mu}, ν = 1 the 2π-periodic orbit is unstable for Ω in {} (grid step 0.025). Of the {} cells, {filtered} hold an orbit far from rest (|y| > 10 μ, left out, light grey) and in {failed} shooting found no orbit (dark grey).",
+                "At μ = {mu}, ν = 1 the 2π-periodic orbit is unstable for Ω in {} (grid step 0.025). Of the {} cells, {filtered} hold an orbit far from rest (|y| ≥ 10 μ, left out, light grey) and in {failed} shooting found no orbit (dark grey); a cell whose start failed was tried again from its left neighbour's orbit.",
                 list.join(", "),
                 chart.x.len() * chart.y.len()
             ),

@@ -3,12 +3,13 @@
 //! integrations run on the generated modules, the grid on all cores.
 
 use super::{PaperError, generated_module, model1_parameters};
+use crate::analysis::{Axis, ChartRequest, Filter, OrbitProblem, Period, Start};
 use crate::compile::system::Native;
 use crate::model::Model;
 use crate::numeric::NumericError;
-use crate::numeric::floquet::floquet;
+use crate::numeric::floquet::{Limits, floquet};
 use crate::numeric::simulate::{Method, simulate};
-use crate::report::figures::{CaseFigure, ConvergenceFigure, StabilityCell, StabilityChart};
+use crate::report::figures::{CaseFigure, ConvergenceFigure, StabilityChart};
 use std::collections::HashMap;
 
 /// One of the paper's model-1 cases (its Tables 1–5).
@@ -192,59 +193,43 @@ pub fn convergence(
 }
 
 /// The largest Floquet modulus of the 2π-periodic orbit of the exact model-1
-/// equation on an (Ω, ν) grid at μ, computed on all cores through the
-/// generated module (the cells do not depend on the number of threads).
+/// equation on an (Ω, ν) grid at μ: the library's chart
+/// ([`crate::analysis::chart()`], all cores, the cells independent of the
+/// number of threads) with the paper's choices: Newton from the leading
+/// order φ₀ = sin τ/(Ω² − 1) within the default limits, orbits with
+/// |y| ≥ 10 μ (far from rest) filtered.
 pub fn stability_grid(
     model: &Model,
     mu: f64,
-    omegas: &[f64],
-    nus: &[f64],
+    omega: Axis,
+    nu: Axis,
 ) -> Result<StabilityChart, PaperError> {
-    let exact = generated_module(model, &model.default_variant)?;
-    let cells: Vec<(usize, usize)> = (0..nus.len())
-        .flat_map(|j| (0..omegas.len()).map(move |i| (i, j)))
-        .collect();
-    let results = crate::numeric::parallel_map(&cells, |&(i, j)| {
-        let (om, nu) = (omegas[i], nus[j]);
-        let params = model1_parameters(om, nu, mu);
-        let v = match exact.param_vector(&params) {
-            Err(_) => StabilityCell::Failed,
-            Ok(p) => {
-                let mut sys = Native {
-                    compiled: exact,
-                    params: p,
-                };
-                // leading order φ₀ = sin τ/(Ω² − 1) as the guess
-                let guess = [0.0, 1.0 / (om * om - 1.0)];
-                match floquet(&mut sys, std::f64::consts::TAU, &guess) {
-                    Err(_) => StabilityCell::Failed,
-                    Ok(o) if o.initial.iter().all(|x| x.abs() < 10.0 * mu) => {
-                        StabilityCell::Modulus(o.largest())
-                    }
-                    Ok(_) => StabilityCell::Filtered,
-                }
-            }
-        };
-        (i, j, v)
-    });
-    let mut values = vec![vec![StabilityCell::Failed; omegas.len()]; nus.len()];
-    for (i, j, v) in results {
-        values[j][i] = v;
-    }
-    Ok(StabilityChart {
-        title: format!(
+    let d = crate::derive::derive(model, &model.default_variant, 0)?;
+    let problem = OrbitProblem::new(&d)?;
+    let parse = |t: &str| crate::expr::parse(t).expect("the chart's expressions parse");
+    let request = ChartRequest {
+        x: omega,
+        y: Some(nu),
+        fixed: [("mu".to_string(), mu)].into(),
+        period: Period::Forcing,
+        start: Start::Expressions(vec![parse("0"), parse("1/(Omega^2 - 1)")]),
+        limits: Limits::default(),
+        filters: vec![Filter::MaxState(parse("10*mu"))],
+        threads: None,
+    };
+    let chart = crate::analysis::chart(&problem, &request)?;
+    let mut figure = crate::report::chart::figure(
+        &chart,
+        format!(
             "Model 1, exact equation, μ = {mu}: largest Floquet modulus of the 2π-periodic orbit"
         ),
-        x: omegas.to_vec(),
-        y: nus.to_vec(),
-        axes: (
-            "Ω (natural over driving frequency, dimensionless)".into(),
-            "ν = a/b (ellipse aspect, dimensionless)".into(),
-        ),
-        marks: Vec::new(),
-        values,
-        filtered_means: "orbit far from rest (|y| > 10 μ), left out".into(),
-    })
+    );
+    figure.axes = (
+        "Ω (natural over driving frequency, dimensionless)".into(),
+        "ν = a/b (ellipse aspect, dimensionless)".into(),
+    );
+    figure.filtered_means = "far from rest (|y| ≥ 10 μ), left out".into();
+    Ok(figure)
 }
 
 /// The drawing of model 1's motion: the periodic orbit of the exact equation

@@ -17,6 +17,15 @@ pub struct ChartHeader {
     pub variant: String,
     /// The grid: the swept parameters.
     pub grid: Grid,
+    /// Every parameter that is not swept, by name.
+    pub fixed: Vec<Fixed>,
+    /// The orbits left out (class `filtered`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub filters: Vec<crate::analysis::Filter>,
+    /// The resonant denominators of the closed-form series (the start):
+    /// where one vanishes the series has a pole (marked on the figure).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub resonances: Vec<crate::analysis::orbit::Denominator>,
     /// FNV-1a hash of the model file (hex).
     pub model_hash: String,
     /// The pendula version.
@@ -61,13 +70,13 @@ pub struct PlanJson {
     /// The model file's absolute path when the plan was written (a shard
     /// that finds it changed refuses to run).
     pub model_file: String,
-    /// Every parameter that is not swept, by name.
-    pub fixed: Vec<Fixed>,
     /// `--period` as given (absent: the forcing period).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub period: Option<String>,
     /// Where Newton starts at every cell.
     pub start: crate::analysis::Start,
+    /// Newton's limits and the integration's tolerance.
+    pub limits: crate::numeric::floquet::Limits,
     /// The orbit problem: the right-hand side and the series start in the
     /// portable form, the forcing period.
     pub problem: crate::analysis::PortableProblem,
@@ -139,6 +148,7 @@ pub fn csv_row(c: &crate::analysis::Cell, n: usize) -> String {
         match c.class {
             CellClass::Stable => "stable",
             CellClass::Unstable => "unstable",
+            CellClass::Filtered => "filtered",
             CellClass::Failed => "failed",
         }
         .into(),
@@ -183,7 +193,8 @@ pub fn cells_json_item(c: &crate::analysis::Cell, first: bool) -> String {
 /// The end of a streamed document after its last cell.
 pub const CELLS_JSON_END: &str = "\n  ]\n}\n";
 
-/// The chart as a figure: the largest modulus per cell, failed cells dark.
+/// The chart as a figure: the largest modulus per cell, filtered cells
+/// light, failed cells dark (no marks or curves: see [`resonance_zeros`]).
 #[cfg(feature = "figures")]
 pub fn figure(chart: &Chart, title: String) -> StabilityChart {
     let xs = chart.x.values();
@@ -193,9 +204,10 @@ pub fn figure(chart: &Chart, title: String) -> StabilityChart {
         .chunks(xs.len())
         .map(|row| {
             row.iter()
-                .map(|c| match c.max_modulus {
-                    Some(m) => StabilityCell::Modulus(m),
-                    None => StabilityCell::Failed,
+                .map(|c| match (c.class, c.max_modulus) {
+                    (CellClass::Filtered, _) => StabilityCell::Filtered,
+                    (_, Some(m)) => StabilityCell::Modulus(m),
+                    (_, None) => StabilityCell::Failed,
                 })
                 .collect()
         })
@@ -212,9 +224,92 @@ pub fn figure(chart: &Chart, title: String) -> StabilityChart {
                 .map_or("(one-parameter sweep)".into(), |a| a.name.clone()),
         ),
         marks: Vec::new(),
+        curves: Vec::new(),
         values,
-        filtered_means: "filtered (none in a chart)".into(),
+        filtered_means: "filtered".into(),
     }
+}
+
+/// What the filters leave out, for a legend (empty without filters).
+pub fn filtered_means(filters: &[crate::analysis::Filter]) -> String {
+    use crate::analysis::Filter;
+    let parts: Vec<String> = filters
+        .iter()
+        .map(|f| match f {
+            Filter::MaxState(e) => format!("a state component beyond {e}"),
+            Filter::MaxShift(d) => format!("farther than {d} from its start"),
+        })
+        .collect();
+    match parts.is_empty() {
+        true => String::new(),
+        false => format!("left out: {}", parts.join(" or ")),
+    }
+}
+
+/// Where each distinct resonant denominator of `header` vanishes on the
+/// chart's plane: the sign changes of Dₙ between neighbouring points of a
+/// grid four times finer than the chart's, along its rows and its columns,
+/// placed by linear interpolation (a one-parameter sweep: the points on its
+/// axis, at y = 0). A denominator without a zero in the chart is left out.
+pub fn resonance_zeros(header: &ChartHeader) -> Vec<(String, Vec<(f64, f64)>)> {
+    let fine = |a: &Axis| {
+        Axis {
+            n: 4 * (a.n - 1) + 1,
+            ..a.clone()
+        }
+        .values()
+    };
+    let xs = fine(&header.grid.x);
+    let ys = header.grid.y.as_ref().map_or(vec![0.0], fine);
+    let mut env: std::collections::HashMap<String, f64> = header
+        .fixed
+        .iter()
+        .map(|f| (f.name.clone(), f.value))
+        .collect();
+    env.insert("pi".into(), std::f64::consts::PI);
+    let mut out: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for r in &header.resonances {
+        if out.iter().any(|(t, _)| *t == r.denominator) {
+            continue;
+        }
+        let Ok(e) = crate::expr::parse(&r.denominator) else {
+            continue;
+        };
+        let mut at = |x: f64, y: f64| {
+            env.insert(header.grid.x.name.clone(), x);
+            if let Some(a) = &header.grid.y {
+                env.insert(a.name.clone(), y);
+            }
+            e.eval(&env).unwrap_or(f64::NAN)
+        };
+        let d: Vec<Vec<f64>> = ys
+            .iter()
+            .map(|y| xs.iter().map(|x| at(*x, *y)).collect())
+            .collect();
+        let mut points = Vec::new();
+        let cross = |a: f64, b: f64| a.is_finite() && b.is_finite() && (a == 0.0 || a * b < 0.0);
+        for (j, row) in d.iter().enumerate() {
+            for i in 1..xs.len() {
+                if cross(row[i - 1], row[i]) {
+                    let t = row[i - 1] / (row[i - 1] - row[i]);
+                    points.push((xs[i - 1] + t * (xs[i] - xs[i - 1]), ys[j]));
+                }
+            }
+        }
+        for i in 0..xs.len() {
+            for j in 1..ys.len() {
+                let (a, b) = (d[j - 1][i], d[j][i]);
+                if cross(a, b) {
+                    let t = a / (a - b);
+                    points.push((xs[i], ys[j - 1] + t * (ys[j] - ys[j - 1])));
+                }
+            }
+        }
+        if !points.is_empty() {
+            out.push((r.denominator.clone(), points));
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -257,6 +352,12 @@ mod tests {
                 x: axis("a"),
                 y: Some(axis("b")),
             },
+            fixed: vec![Fixed {
+                name: "c".into(),
+                value: 0.5,
+            }],
+            filters: Vec::new(),
+            resonances: Vec::new(),
             model_hash: "0123456789abcdef".into(),
             version: "0.1.0".into(),
         }

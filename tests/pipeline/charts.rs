@@ -57,9 +57,17 @@ fn close(a: f64, b: f64) -> bool {
 #[test]
 fn model1_chart_tongues_have_the_edges_the_report_names() {
     let m = crate::model("elliptic_pendulum");
-    let omegas: Vec<f64> = (0..100).map(|i| 0.05 + 0.025 * i as f64).collect();
-    let chart = pendula::paper::study::stability_grid(&m, 5.0, &omegas, &[1.0]).unwrap();
-    let runs = unstable_runs(&chart.x, &chart.values[0]);
+    let axis = |name: &str, from, to, n| pendula::Axis {
+        name: name.into(),
+        from,
+        to,
+        n,
+    };
+    // Omega = 0.05 + 0.025 i, i < 100; nu = 0.95 and 1
+    let (omegas, nus) = (axis("Omega", 0.05, 2.525, 100), axis("nu", 0.95, 1.0, 2));
+    let chart = pendula::paper::study::stability_grid(&m, 5.0, omegas, nus).unwrap();
+    assert_eq!(chart.y[1], 1.0);
+    let runs = unstable_runs(&chart.x, &chart.values[1]);
     eprintln!("model 1, nu = 1: unstable {runs:?}");
     let first = runs
         .iter()
@@ -95,17 +103,24 @@ fn model1_chart_tongues_have_the_edges_the_report_names() {
 /// bisection lies between the grid's last stable and first unstable cell.
 #[test]
 fn model2_chart_tongues_have_the_edges_the_report_names() {
-    use pendula::paper::model2::{ClosedForm, ORDER, PARAMETRIC, exact_module, stability_grid};
+    use pendula::paper::model2::{ClosedForm, ORDER, PARAMETRIC, exact_module, stability_chart};
     let m = crate::model("spring_body_ellipse");
     let mut cf = ClosedForm::new(&m, ORDER, PARAMETRIC).unwrap();
     let exact = exact_module(&m).unwrap();
     let base: BTreeMap<String, f64> = crate::model2_params(0.1, 0.3, 2.3, 20.0)
         .into_iter()
         .collect();
-    let sigmas: Vec<f64> = (0..225).map(|i| 0.2 + 0.0125 * i as f64).collect();
-    let bs = [0.22, 0.24, 0.26, 0.28, 0.30];
-    let values =
-        stability_grid(&mut cf, exact, &base, ("sigma", &sigmas), ("b", &bs), 0.5).unwrap();
+    let axis = |name: &str, from, to, n| pendula::Axis {
+        name: name.into(),
+        from,
+        to,
+        n,
+    };
+    // sigma = 0.2 + 0.0125 i, i < 225; b = 0.22, 0.24, ..., 0.30
+    let grid = (axis("sigma", 0.2, 3.0, 225), axis("b", 0.22, 0.30, 5));
+    let figure = (String::new(), (String::new(), String::new()), Vec::new());
+    let chart = stability_chart(&m, &base, grid, 0.5, figure).unwrap();
+    let (sigmas, bs, values) = (chart.x, chart.y, chart.values);
     let runs: Vec<Vec<(f64, f64)>> = values
         .iter()
         .map(|row| unstable_runs(&sigmas, row))
@@ -264,6 +279,8 @@ fn mathieu_chart_is_the_ince_strutt_diagram() {
         fixed: Default::default(),
         period: Period::Forcing,
         start: Start::Zero,
+        limits: pendula::analysis::SURVEY,
+        filters: Vec::new(),
         threads: None,
     };
     let chart = pendula::analysis::chart(&problem, &request).unwrap();
@@ -293,4 +310,113 @@ fn mathieu_chart_is_the_ince_strutt_diagram() {
         judged += 1;
     }
     assert!(judged > 900, "{judged} cells judged");
+}
+
+/// Kapitza's inverted pendulum (physical variables, l = g = 1): its chart
+/// over (support amplitude A, drive frequency ω) shows the upright
+/// stabilised above a boundary ω*(A). In z = ωt/2 the linearised equation
+/// is Mathieu's with a = −4g/(lω²), q = 2A/l, so ω*² = −4g/(l a₀(q)), a₀ by
+/// Hill's method here. Bisection on tr M − 2 of the library's monodromy
+/// matrix finds ω* to 1e-6; every column of the chart changes from unstable
+/// to stable once, between the two cells around ω*; and the boundary tends
+/// to Kapitza's classical A²ω² = 2gl, lying above it by the factor
+/// (ω*/ω_c)² = 1 + 7A²/16 + O(A⁴) that DLMF 28.6.1 gives.
+#[test]
+fn kapitza_chart_stabilises_the_upright_above_the_classical_bound() {
+    use pendula::analysis::{Axis, CellClass, ChartRequest, OrbitProblem, Period, Start};
+    let m = crate::model("kapitza_inverted");
+    let d = pendula::derive::derive(&m, "exact", 0).unwrap();
+    let problem = OrbitProblem::new(&d).unwrap();
+    let values = |a: f64, w: f64| -> std::collections::HashMap<String, f64> {
+        [("m", 1.0), ("l", 1.0), ("g", 1.0), ("A", a), ("omega", w)]
+            .map(|(k, v)| (k.to_string(), v))
+            .into()
+    };
+    let boundary = |a: f64| (-4.0 / characteristic(2.0 * a, true, true)[0]).sqrt();
+    let trace = |a: f64, w: f64| {
+        let v = values(a, w);
+        let p = problem.param_vector(&v).unwrap();
+        let period = problem.period(&Period::Forcing, &v).unwrap();
+        assert!(
+            (period - TAU / w).abs() < 1e-12,
+            "the forcing period 2 pi/omega"
+        );
+        let mut sys = problem.system(&p);
+        let opts = pendula::numeric::floquet::shooting_options();
+        let (_, mm) =
+            pendula::numeric::floquet::monodromy(sys.as_mut(), period, &[0.0, 0.0], &opts).unwrap();
+        mm.trace()
+    };
+    let classical = |a: f64| 2f64.sqrt() / a;
+    let mut excess = Vec::new();
+    for a in [0.02, 0.05, 0.1, 0.2] {
+        let want = boundary(a);
+        let got = bisect(0.9 * want, 1.1 * want, 1e-8, |w| trace(a, w) - 2.0);
+        assert!(
+            (got / want - 1.0).abs() < 1e-6,
+            "A = {a}: {got} vs Hill {want}"
+        );
+        let ratio = (want / classical(a)).powi(2) - 1.0;
+        eprintln!(
+            "A = {a}: omega* = {want:.6}, classical sqrt(2gl)/A = {:.6}, (omega*/omega_c)^2 - 1 = {ratio:.3e}, 7A^2/16 = {:.3e}",
+            classical(a),
+            7.0 * a * a / 16.0
+        );
+        excess.push((a, ratio));
+    }
+    for (a, r) in &excess {
+        let predicted = 7.0 * a * a / 16.0;
+        // the next term is O(A^4): relative error of the A^2 law below 3 A^2 here
+        assert!(
+            (r / predicted - 1.0).abs() < 3.0 * a * a,
+            "A = {a}: excess {r} vs 7A^2/16 = {predicted}"
+        );
+    }
+    // the chart: each column unstable below the boundary, stable above it
+    let request = ChartRequest {
+        x: Axis {
+            name: "A".into(),
+            from: 0.05,
+            to: 0.2,
+            n: 4,
+        },
+        y: Some(Axis {
+            name: "omega".into(),
+            from: 5.0,
+            to: 35.0,
+            n: 61,
+        }),
+        fixed: [("m", 1.0), ("l", 1.0), ("g", 1.0)]
+            .map(|(k, v)| (k.to_string(), v))
+            .into(),
+        period: Period::Forcing,
+        start: Start::Zero,
+        limits: pendula::analysis::SURVEY,
+        filters: Vec::new(),
+        threads: None,
+    };
+    let chart = pendula::analysis::chart(&problem, &request).unwrap();
+    let (xs, ws) = (request.x.values(), request.y.as_ref().unwrap().values());
+    for (i, a) in xs.iter().enumerate() {
+        let column: Vec<CellClass> = (0..ws.len())
+            .map(|j| chart.cells[j * xs.len() + i].class)
+            .collect();
+        let first = column
+            .iter()
+            .position(|c| *c == CellClass::Stable)
+            .expect("a stable cell in every column");
+        assert!(first > 0, "A = {a}: stable at the lowest frequency");
+        assert!(
+            column[..first].iter().all(|c| *c == CellClass::Unstable)
+                && column[first..].iter().all(|c| *c == CellClass::Stable),
+            "A = {a}: {column:?}"
+        );
+        let want = boundary(*a);
+        assert!(
+            ws[first - 1] < want && want <= ws[first],
+            "A = {a}: the chart's boundary lies in ({}, {}], omega* = {want}",
+            ws[first - 1],
+            ws[first]
+        );
+    }
 }

@@ -43,6 +43,8 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
     ),
     ("elliptic_pendulum", "exact", Expect::Solves),
     ("elliptic_pendulum", "paper", Expect::Solves),
+    // no [scaling]: no series, no hierarchy
+    ("kapitza_inverted", "exact", Expect::Refused("no [scaling]")),
     ("kapitza_pendulum", "exact", Expect::Parametric),
     // no [scaling]: no series, no hierarchy
     ("mathieu", "exact", Expect::Refused("no [scaling]")),

@@ -299,13 +299,14 @@ fn quasilinear_form_adds_back_up_to_the_series() {
 }
 
 /// The forcing period comes from the equations: 2π for every model driven
-/// by sin τ, cos τ; none for the autonomous ones. Checked independently: the
-/// accelerations repeat after T and not after T/2 (forced), or do not
-/// contain τ at all (autonomous).
+/// by sin τ, cos τ (π for Mathieu's cos 2z); 2π over a parameter, 2π/ω, for
+/// one driven at a frequency of its own in physical variables; none for the
+/// autonomous ones. Checked independently: the accelerations repeat after T
+/// and not after T/2 (forced), or do not contain τ at all (autonomous).
 #[test]
 fn the_forcing_period_is_read_from_the_equations() {
     use pendula::derive::Forcing;
-    let mut seen = (0, 0);
+    let mut seen = (0, 0, 0);
     for m in crate::models() {
         let d = derive(&m, &m.default_variant, 1).unwrap();
         let s = &d.scaled;
@@ -313,6 +314,30 @@ fn the_forcing_period_is_read_from_the_equations() {
             .accelerations
             .iter()
             .any(|a| pendula::symbolic::symbols(a).contains(&s.time));
+        // the accelerations repeat after T(values) and not after T/2
+        let repeats = |period: &dyn Fn(&std::collections::HashMap<String, f64>) -> f64| {
+            let mut half_differs = false;
+            for a in &s.accelerations {
+                let mut env: std::collections::HashMap<String, f64> = pendula::symbolic::symbols(a)
+                    .into_iter()
+                    .enumerate()
+                    .map(|(j, n)| (n, 0.37 + 0.29 * j as f64))
+                    .collect();
+                let t = period(&env);
+                let at = |env: &mut std::collections::HashMap<String, f64>, tau: f64| {
+                    env.insert(s.time.clone(), tau);
+                    eval(a, env).unwrap()
+                };
+                let (x0, x1, xh) = (
+                    at(&mut env, 0.7),
+                    at(&mut env, 0.7 + t),
+                    at(&mut env, 0.7 + t / 2.0),
+                );
+                assert!((x0 - x1).abs() <= 1e-9 * (1.0 + x0.abs()), "{}", m.name);
+                half_differs |= (x0 - xh).abs() > 1e-6;
+            }
+            assert!(half_differs, "{}: T/2 is a period too", m.name);
+        };
         match d.forcing() {
             Forcing::Autonomous => {
                 assert!(!uses_time, "{}", m.name);
@@ -327,33 +352,25 @@ fn the_forcing_period_is_read_from_the_equations() {
                     std::f64::consts::TAU
                 };
                 assert!((t - want).abs() < 1e-12, "{}: T = {t}", m.name);
-                let mut half_differs = false;
-                for a in &s.accelerations {
-                    let mut env: std::collections::HashMap<String, f64> =
-                        pendula::symbolic::symbols(a)
-                            .into_iter()
-                            .enumerate()
-                            .map(|(j, n)| (n, 0.37 + 0.29 * j as f64))
-                            .collect();
-                    let at = |env: &mut std::collections::HashMap<String, f64>, tau: f64| {
-                        env.insert(s.time.clone(), tau);
-                        eval(a, env).unwrap()
-                    };
-                    let (x0, x1, xh) = (
-                        at(&mut env, 0.7),
-                        at(&mut env, 0.7 + t),
-                        at(&mut env, 0.7 + t / 2.0),
-                    );
-                    assert!((x0 - x1).abs() <= 1e-9 * (1.0 + x0.abs()), "{}", m.name);
-                    half_differs |= (x0 - xh).abs() > 1e-6;
-                }
-                assert!(half_differs, "{}: T/2 is a period too", m.name);
+                repeats(&|_| t);
                 seen.1 += 1;
             }
-            Forcing::NotPeriodic => panic!("{}: not periodic", m.name),
+            Forcing::NotPeriodic => {
+                let rate = d
+                    .forcing_rate()
+                    .unwrap_or_else(|| panic!("{}: not periodic", m.name));
+                let names: Vec<String> = pendula::symbolic::symbols(&rate).into_iter().collect();
+                assert_eq!(names, ["omega"], "{}", m.name);
+                repeats(&|env| {
+                    let mut env = env.clone();
+                    env.entry("omega".into()).or_insert(1.3);
+                    std::f64::consts::TAU / eval(&rate, &env).unwrap()
+                });
+                seen.2 += 1;
+            }
         }
     }
-    assert!(seen.0 >= 3 && seen.1 >= 3, "{seen:?}");
+    assert!(seen.0 >= 3 && seen.1 >= 3 && seen.2 >= 1, "{seen:?}");
 }
 
 /// Series first (the mass-matrix route) gives the series of the exact route,

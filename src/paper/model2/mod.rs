@@ -11,14 +11,15 @@
 pub mod report;
 
 use super::{PaperError, generated_module, reference_files};
+use crate::analysis::{Axis, ChartRequest, Filter, Period, Start};
 use crate::compile::evaluate::{Backend, Evaluator, solution};
 use crate::compile::native::Compiled;
 use crate::compile::system::Native;
 use crate::model::{Model, ModelError};
 use crate::numeric::NumericError;
-use crate::numeric::floquet::{FloquetOrbit, Limits, floquet, floquet_within};
+use crate::numeric::floquet::{FloquetOrbit, Limits, floquet};
 use crate::numeric::simulate::{Method, simulate};
-use crate::report::figures::{Curve, CurveStyle, StabilityCell, StabilityChart, StatePanel};
+use crate::report::figures::{Curve, CurveStyle, StabilityChart, StatePanel};
 use crate::solve::{PeriodicSolution, SolveOptions};
 use serde::Deserialize;
 use std::collections::{BTreeMap, HashMap};
@@ -344,86 +345,44 @@ pub fn case_csv(runs: &[CaseRun], state: &[&str], mu_name: &str) -> String {
 const SURVEY: Limits = Limits {
     iterations: 12,
     steps: 3000,
+    rtol: crate::numeric::floquet::RTOL,
 };
 
-/// The largest Floquet modulus of the 2π-periodic orbit on a (σ-like `x`,
-/// b-like `y`) grid, the other parameters at `base`: Newton from the closed
-/// form at each cell (evaluated here, on this thread), the orbits on all
-/// cores through the generated module. An orbit farther than `far` (max norm)
-/// from the series is another, coexisting orbit and is filtered.
-#[allow(clippy::too_many_arguments)]
-pub fn stability_grid(
-    cf: &mut ClosedForm,
-    exact: &'static Compiled,
+/// The stability chart over (σ-like `x`, b-like `y`), the other parameters at
+/// `base`: the library's chart ([`crate::analysis::chart()`], all cores) from
+/// the closed form at each cell (the model's `[solve] parametric`, through
+/// μ⁻¹), within at most 12 Newton iterations of 3000 steps; an orbit farther than `far` (max norm) from the
+/// series is another, coexisting orbit and is filtered. `title`, `axes` and
+/// `marks` are the figure's.
+pub fn stability_chart(
+    model: &Model,
     base: &BTreeMap<String, f64>,
-    (x_name, xs): (&str, &[f64]),
-    (y_name, ys): (&str, &[f64]),
+    (x, y): (Axis, Axis),
     far: f64,
-) -> Result<Vec<Vec<StabilityCell>>, PaperError> {
-    let mut cells = Vec::new();
-    for (j, y) in ys.iter().enumerate() {
-        for (i, x) in xs.iter().enumerate() {
-            let mut p: HashMap<String, f64> = base.clone().into_iter().collect();
-            p.insert(x_name.to_string(), *x);
-            p.insert(y_name.to_string(), *y);
-            let guess = cf.state(0.0, &p)?;
-            cells.push((i, j, p, guess));
-        }
-    }
-    let results = crate::numeric::parallel_map(&cells, |(i, j, p, guess)| {
-        let v = match exact.param_vector(p) {
-            Err(_) => StabilityCell::Failed,
-            Ok(pv) if guess.iter().all(|g| g.is_finite()) => {
-                let mut sys = Native {
-                    compiled: exact,
-                    params: pv,
-                };
-                match floquet_within(&mut sys, TAU, guess, SURVEY) {
-                    Err(_) => StabilityCell::Failed,
-                    Ok(o) => {
-                        let d = o
-                            .initial
-                            .iter()
-                            .zip(guess)
-                            .map(|(a, b)| (a - b).abs())
-                            .fold(0.0, f64::max);
-                        if d > far {
-                            StabilityCell::Filtered
-                        } else {
-                            StabilityCell::Modulus(o.largest())
-                        }
-                    }
-                }
-            }
-            Ok(_) => StabilityCell::Failed,
-        };
-        (*i, *j, v)
-    });
-    let mut values = vec![vec![StabilityCell::Failed; xs.len()]; ys.len()];
-    for (i, j, v) in results {
-        values[j][i] = v;
-    }
-    Ok(values)
-}
-
-/// The chart of [`stability_grid`] as a figure, with marks at `marks`.
-pub fn chart(
-    title: String,
-    axes: (String, String),
-    xs: &[f64],
-    ys: &[f64],
-    values: Vec<Vec<StabilityCell>>,
-    marks: Vec<(f64, String)>,
-) -> StabilityChart {
-    StabilityChart {
-        title,
-        x: xs.to_vec(),
-        y: ys.to_vec(),
-        axes,
-        marks,
-        values,
-        filtered_means: "another orbit, far from the series".into(),
-    }
+    (title, axes, marks): (String, (String, String), Vec<(f64, String)>),
+) -> Result<StabilityChart, PaperError> {
+    let d = crate::derive::derive(model, &model.default_variant, ORDER)?;
+    let problem = crate::analysis::OrbitProblem::new(&d)?;
+    let request = ChartRequest {
+        fixed: base
+            .iter()
+            .filter(|(k, _)| **k != x.name && **k != y.name)
+            .map(|(k, v)| (k.clone(), *v))
+            .collect(),
+        x,
+        y: Some(y),
+        period: Period::Forcing,
+        start: Start::Series,
+        limits: SURVEY,
+        filters: vec![Filter::MaxShift(far)],
+        threads: None,
+    };
+    let chart = crate::analysis::chart(&problem, &request)?;
+    let mut figure = crate::report::chart::figure(&chart, title);
+    figure.axes = axes;
+    figure.marks = marks;
+    figure.filtered_means = "another orbit, far from the series".into();
+    Ok(figure)
 }
 
 /// The generated module of model 2's default variant.

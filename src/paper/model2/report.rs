@@ -2,7 +2,8 @@
 //! cases with their figures and data, the stability chart over (σ, b), the
 //! drawing of the motion, and the report's paragraphs.
 
-use super::{Cases, ClosedForm, ORDER, PARAMETRIC, exact_module, run_case, stability_grid};
+use super::{Cases, ClosedForm, ORDER, PARAMETRIC, exact_module, run_case, stability_chart};
+use crate::analysis::Axis;
 use crate::compile::system::Native;
 use crate::model::Model;
 use crate::numeric::floquet::{floquet, perturbed_deviation};
@@ -227,10 +228,6 @@ pub(in crate::paper) fn section(
     let mu_chart = cases.mu.iter().copied().fold(f64::INFINITY, f64::min);
     base.insert(mu_name.clone(), mu_chart);
     base.insert("a".into(), 0.1);
-    let sigmas: Vec<f64> = (0..225).map(|i| 0.2 + 0.0125 * i as f64).collect();
-    let bs: Vec<f64> = (0..16).map(|j| 0.02 * j as f64).collect();
-    let values = stability_grid(&mut cf, exact, &base, ("sigma", &sigmas), ("b", &bs), 0.5)
-        .map_err(|e| figure_error(chart_stem, e))?;
     let (g, gamma) = (base["G"], base["gamma"]);
     // Φ's parametric resonances 2σ₀ = n, σ₀² = σ² G/(G + γ)
     let marks: Vec<(f64, String)> = (1..=4)
@@ -249,7 +246,15 @@ pub(in crate::paper) fn section(
         .filter(|(k, _)| *k != "sigma" && *k != "b")
         .map(|(k, v)| (k.clone(), *v))
         .collect();
-    let chart = super::chart(
+    let axis = |name: &str, from, to, n| Axis {
+        name: name.into(),
+        from,
+        to,
+        n,
+    };
+    // σ = 0.2, 0.2125, …, 3; b = 0, 0.02, …, 0.3
+    let grid = (axis("sigma", 0.2, 3.0, 225), axis("b", 0.0, 0.3, 16));
+    let figure = (
         format!(
             "Model 2, exact equations, {mu_name} = {mu_chart}, a = {}: largest Floquet modulus of the 2π-periodic orbit",
             base["a"]
@@ -258,11 +263,11 @@ pub(in crate::paper) fn section(
             "σ (body-rotation frequency parameter, J σ² = M h (G + γ), dimensionless)".into(),
             "b (vertical half-axis of the ellipse, units of h)".into(),
         ),
-        &sigmas,
-        &bs,
-        values,
         marks.clone(),
     );
+    let chart =
+        stability_chart(m, &base, grid, 0.5, figure).map_err(|e| figure_error(chart_stem, e))?;
+    let (sigmas, bs) = (chart.x.clone(), chart.y.clone());
     o.figure(chart_stem, &chart)?;
     let top = bs[bs.len() - 1];
     let list = tongues(&chart, top);

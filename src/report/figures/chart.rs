@@ -29,9 +29,13 @@ pub struct StabilityChart {
     pub axes: (String, String),
     /// Vertical marks with a label, e.g. where a tongue is expected to start.
     pub marks: Vec<(f64, String)>,
+    /// Curves drawn as dots with a legend entry each, e.g. where a resonant
+    /// denominator of the series vanishes: (label, points).
+    pub curves: Vec<(String, Vec<(f64, f64)>)>,
     /// `values[j][i]` at `(x[i], y[j])`.
     pub values: Vec<Vec<StabilityCell>>,
-    /// What [`StabilityCell::Filtered`] means for this chart (for the legend).
+    /// What [`StabilityCell::Filtered`] means for this chart (for the
+    /// legend; empty: no filter, no legend entry).
     pub filtered_means: String,
 }
 
@@ -44,6 +48,16 @@ impl StabilityChart {
 }
 
 const FILTERED: RGBColor = RGBColor(200, 200, 200);
+
+/// Colours of curves over a chart (none of the heat map's).
+const CURVES: [RGBColor; 6] = [
+    RGBColor(0, 90, 255),
+    RGBColor(0, 150, 60),
+    RGBColor(150, 0, 200),
+    RGBColor(0, 170, 190),
+    RGBColor(230, 0, 140),
+    RGBColor(110, 110, 0),
+];
 const FAILED: RGBColor = RGBColor(40, 40, 40);
 
 /// Colour classes of the chart: (upper bound of |λ|max, colour, label).
@@ -123,28 +137,44 @@ impl Figure for StabilityChart {
             )))
             .map_err(err)?;
         }
+        for (k, (_, points)) in self.curves.iter().enumerate() {
+            let color = CURVES[k % CURVES.len()];
+            c.draw_series(points.iter().map(|p| Circle::new(*p, 2, color.filled())))
+                .map_err(err)?;
+        }
         let (filtered, failed) = self.counts();
         let mut entries: Vec<(String, RGBColor)> = CLASSES
             .iter()
             .map(|(_, color, label)| (label.to_string(), *color))
             .collect();
-        entries.push((
-            format!("{}: {filtered} cells", self.filtered_means),
-            FILTERED,
-        ));
+        if !self.filtered_means.is_empty() {
+            entries.push((
+                format!("{}: {filtered} cells", self.filtered_means),
+                FILTERED,
+            ));
+        }
         entries.push((
             format!("no orbit (shooting failed): {failed} cells"),
             FAILED,
         ));
+        let boxes = entries.len();
+        for (k, (label, _)) in self.curves.iter().enumerate() {
+            entries.push((label.clone(), CURVES[k % CURVES.len()]));
+        }
         for (k, (label, color)) in entries.iter().enumerate() {
             let y = 60 + 26 * k as i32;
-            side.draw(&Rectangle::new([(10, y - 7), (26, y + 7)], color.filled()))
+            if k >= boxes {
+                side.draw(&Circle::new((18, y), 4, color.filled()))
+                    .map_err(err)?;
+            } else {
+                side.draw(&Rectangle::new([(10, y - 7), (26, y + 7)], color.filled()))
+                    .map_err(err)?;
+                side.draw(&Rectangle::new(
+                    [(10, y - 7), (26, y + 7)],
+                    BLACK.stroke_width(1),
+                ))
                 .map_err(err)?;
-            side.draw(&Rectangle::new(
-                [(10, y - 7), (26, y + 7)],
-                BLACK.stroke_width(1),
-            ))
-            .map_err(err)?;
+            }
             side.draw(&Text::new(
                 label.clone(),
                 (34, y - 7),
@@ -167,6 +197,10 @@ pub struct SweepFigure {
     pub axis: String,
     /// (x, |λ|max) of each cell, `None` where it failed.
     pub points: Vec<(f64, Option<f64>)>,
+    /// (x, |λ|max) of the cells left out by a filter, with what they are.
+    pub filtered: (Vec<(f64, f64)>, String),
+    /// Vertical marks with a label (where a resonant denominator vanishes).
+    pub marks: Vec<(f64, String)>,
 }
 
 impl Figure for SweepFigure {
@@ -181,7 +215,8 @@ impl Figure for SweepFigure {
         area.fill(&WHITE).map_err(err)?;
         let xs = super::range(self.points.iter().map(|p| p.0));
         let (mut lo, mut hi) = (1.0f64, 1.0f64);
-        for m in self.points.iter().filter_map(|p| p.1) {
+        let filtered = self.filtered.0.iter().map(|p| p.1);
+        for m in self.points.iter().filter_map(|p| p.1).chain(filtered) {
             lo = lo.min(m);
             hi = hi.max(m);
         }
@@ -216,6 +251,30 @@ impl Figure for SweepFigure {
             .map_err(err)?
             .label(label)
             .legend(move |(x, y)| Circle::new((x, y), 4, color.filled()));
+        }
+        if !self.filtered.0.is_empty() {
+            let n = self.filtered.0.len();
+            c.draw_series(
+                self.filtered
+                    .0
+                    .iter()
+                    .map(|p| Circle::new(*p, 4, FILTERED.filled())),
+            )
+            .map_err(err)?
+            .label(format!("{}: {n} cells", self.filtered.1))
+            .legend(|(x, y)| Circle::new((x, y), 4, FILTERED.filled()));
+        }
+        for (k, (x, label)) in self.marks.iter().enumerate() {
+            let color = CURVES[k % CURVES.len()];
+            c.draw_series(std::iter::once(PathElement::new(
+                vec![(*x, lo), (*x, hi)],
+                color.stroke_width(1),
+            )))
+            .map_err(err)?
+            .label(label.clone())
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x - 8, y), (x + 8, y)], color.stroke_width(2))
+            });
         }
         let failed = self.points.iter().filter(|p| p.1.is_none()).count();
         c.draw_series(

@@ -1,0 +1,137 @@
+//! What a chart takes beyond a grid: a start given as expressions of the
+//! parameters, filters, Newton's tolerance; and the resonant denominators
+//! of the series it records and draws.
+
+use super::{assert_follows_schema, json_document, pendula};
+
+/// Model 1 at μ = 5: the header records the series' resonant denominators,
+/// Ω² − n² for n = 1 … 4 (the order-3 series: harmonics up to 4), and
+/// the filter given; every cell is `filtered` exactly where its orbit has a
+/// state component of modulus ≥ μ/10, as the filter says; the figure marks
+/// the zeros inside the sweep (Ω = 1 and 2) and no other.
+#[test]
+fn a_chart_records_its_filters_and_marks_the_resonances_of_the_series() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (json, svg) = (tmp.path().join("c.json"), tmp.path().join("c.svg"));
+    let o = pendula(&[
+        "chart",
+        "derivations/elliptic_pendulum.toml",
+        "--x",
+        "Omega=0.7:2.3:9",
+        "--y",
+        "nu=0:2:3",
+        "--set",
+        "mu=5",
+        "--initial",
+        "0,1/(Omega^2 - 1)",
+        "--max-state",
+        "mu/10",
+        "--out",
+        json.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_follows_schema("chart.schema.json", &v);
+    let header = &v["header"];
+    let denominators: Vec<&str> = header["resonances"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["denominator"].as_str().unwrap())
+        .collect();
+    let want: Vec<String> = (1..=4).map(|n| format!("Omega^2 - {}", n * n)).collect();
+    assert_eq!(denominators, want);
+    assert_eq!(
+        header["filters"],
+        serde_json::json!([{"max_state": "mu/10"}])
+    );
+    assert_eq!(
+        header["fixed"],
+        serde_json::json!([{"name": "mu", "value": 5.0}])
+    );
+    let mut filtered = 0;
+    for c in v["cells"].as_array().unwrap() {
+        let state: Vec<f64> = c["state"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        if c["class"] == "failed" {
+            assert!(state.is_empty());
+            continue;
+        }
+        let beyond = state.iter().any(|y| y.abs() >= 0.5);
+        assert_eq!(c["class"] == "filtered", beyond, "{c}");
+        filtered += beyond as usize;
+    }
+    assert!(filtered > 0, "the filter left out no cell");
+    let figure = std::fs::read_to_string(&svg).unwrap();
+    for (label, drawn) in [
+        ("Omega^2 - 1 = 0", true),
+        ("Omega^2 - 4 = 0", true),
+        ("Omega^2 - 9 = 0", false),
+        ("Omega^2 - 16 = 0", false),
+    ] {
+        assert_eq!(figure.contains(label), drawn, "{label}");
+    }
+    assert!(figure.contains("left out: a state component beyond"));
+}
+
+/// `--initial` as expressions of the parameters is the state they evaluate
+/// to: `stability` from 0,1/(Omega^2 - 1) at Ω = 2.5 writes the document it
+/// writes from 0,0.19047619047619047 (= 1/5.25).
+#[test]
+fn an_initial_state_of_expressions_is_the_state_they_evaluate_to() {
+    let run = |initial: &str| {
+        json_document(&[
+            "stability",
+            "derivations/elliptic_pendulum.toml",
+            "--set",
+            "Omega=2.5,nu=1,mu=5",
+            "--initial",
+            initial,
+            "--format",
+            "json",
+        ])
+    };
+    assert_eq!(1.0 / 5.25, 0.19047619047619047);
+    assert_eq!(run("0,1/(Omega^2 - 1)"), run("0,0.19047619047619047"));
+}
+
+/// `--rtol` loosens the shooting: at rtol 1e-8 each cell's modulus is the
+/// one at the default 1e-12 to within 1e-5 relative (the integration error
+/// of the monodromy matrix), and the class the same away from |λ| = 1.
+#[test]
+fn a_looser_rtol_gives_the_same_chart_to_its_tolerance() {
+    let run = |extra: &[&str]| {
+        let args = [
+            "chart",
+            "derivations/mathieu.toml",
+            "--x",
+            "a=-0.5:1.5:9",
+            "--set",
+            "q=0.6",
+            "--initial",
+            "zero",
+        ];
+        json_document(&[&args[..], extra].concat())["cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| (c["class"].clone(), c["max_modulus"].as_f64().unwrap()))
+            .collect::<Vec<_>>()
+    };
+    let (fine, loose) = (run(&[]), run(&["--rtol", "1e-8"]));
+    assert_eq!(fine.len(), 9);
+    for (a, b) in fine.iter().zip(&loose) {
+        assert!((a.1 - b.1).abs() < 1e-5 * a.1, "{a:?} vs {b:?}");
+        // away from a boundary (|lambda| not within 1e-4 of 1) the class is the same
+        if (a.1 - 1.0).abs() > 1e-4 {
+            assert_eq!(a.0, b.0);
+        }
+    }
+}
