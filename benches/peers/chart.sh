@@ -59,7 +59,8 @@ m1_1, m1_n, ma_1, ma_n, cold = (float(x) * 1e-9 for x in v[:5])
 wall, s1, n1, sm, nm, cores = float(v[5]), float(v[6]), int(v[7]), float(v[8]), int(v[9]), v[10]
 c1, p1, cm, pm = v[11:15]
 def us(t, n):
-    return f"{t / n * 1e6:.3g} µs"
+    t = t / n
+    return f"{t * 1e3:.3g} ms" if t >= 1e-3 else f"{t * 1e6:.3g} µs"
 def agree(a, b):
     return f"{sum(x == y for x, y in zip(a, b))}/{len(a)}" if len(a) == len(b) else f"lengths {len(a)}, {len(b)}"
 print("| chart | cells | pendula, 1 thread, per cell | pendula, all cores, per cell | SciPy, per cell | SciPy / pendula per core | classes equal |")
