@@ -320,7 +320,8 @@ fn mathieu_chart_is_the_ince_strutt_diagram() {
 /// matrix finds ω* to 1e-6; every column of the chart changes from unstable
 /// to stable once, between the two cells around ω*; and the boundary tends
 /// to Kapitza's classical A²ω² = 2gl, lying above it by the factor
-/// (ω*/ω_c)² = 1 + 7A²/16 + O(A⁴) that DLMF 28.6.1 gives.
+/// (ω*/ω_c)² = 1 + 7A²/16 + (49/256 − 29/72)A⁴ + O(A⁶) that DLMF 28.6.1
+/// gives (asserted to A⁶ at A = 0.02 … 0.2).
 #[test]
 fn kapitza_chart_stabilises_the_upright_above_the_classical_bound() {
     use pendula::analysis::{Axis, CellClass, ChartRequest, OrbitProblem, Period, Start};
@@ -365,12 +366,16 @@ fn kapitza_chart_stabilises_the_upright_above_the_classical_bound() {
         excess.push((a, ratio));
     }
     for (a, r) in &excess {
-        let predicted = 7.0 * a * a / 16.0;
-        // the next term is O(A^4): relative error of the A^2 law below 3 A^2 here
+        // (omega*/omega_c)^2 = 1/(1 - 7q^2/64 + 29q^4/2304 - ...) at q = 2A
+        // = 1 + 7A^2/16 + (49/256 - 29/72) A^4 + O(A^6)
+        let (a2, a4) = (a * a, a.powi(4));
+        let two_terms = 7.0 * a2 / 16.0 + (49.0 / 256.0 - 29.0 / 72.0) * a4;
         assert!(
-            (r / predicted - 1.0).abs() < 3.0 * a * a,
-            "A = {a}: excess {r} vs 7A^2/16 = {predicted}"
+            (r - two_terms).abs() < a.powi(6),
+            "A = {a}: excess {r} vs 7A^2/16 + (49/256 - 29/72) A^4 = {two_terms}"
         );
+        // the leading term alone misses by the A^4 term
+        assert!((r - 7.0 * a2 / 16.0).abs() > 0.1 * a4, "A = {a}");
     }
     // the chart: each column unstable below the boundary, stable above it
     let request = ChartRequest {
