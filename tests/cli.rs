@@ -8,6 +8,8 @@ use std::process::Command;
 mod compiled;
 #[path = "fuzz/fuzz.rs"]
 mod fuzz;
+#[path = "common/labels.rs"]
+mod labels;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -1451,6 +1453,14 @@ fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index_byte_f
         );
         let svg = std::fs::read_to_string(out.join(format!("figures/{stem}.svg"))).unwrap();
         assert!(svg.contains("<svg") && svg.contains("Model"), "{stem}.svg");
+    }
+    // no label of any figure runs into another
+    for f in walk(&out) {
+        if f.extension().is_some_and(|e| e == "svg") {
+            let svg = std::fs::read_to_string(&f).unwrap();
+            let clashes = labels::overlaps(&svg);
+            assert!(clashes.is_empty(), "{}: {clashes:?}", f.display());
+        }
     }
     for k in 1..=4 {
         let csv = std::fs::read_to_string(out.join(format!("figures/model2_case{k}.csv"))).unwrap();
@@ -2979,4 +2989,25 @@ fn on_every_printed_row_the_series_and_the_orbit_agree_to_5e_10() {
             assert!(gap < 5e-10, "{r}: {series} against {orbit}: {gap:e}");
         }
     }
+}
+
+/// The label check of `reproduce`'s figures fails for the axis the old
+/// true-scale panel had: `-10.000` and `-8.000` at 9.68 px, 43 px apart
+/// (0.9 em between them), and passes at 60 px.
+#[test]
+fn the_label_check_catches_labels_that_run_into_each_other() {
+    let axis = |step: f64| {
+        let text = |x: f64, s: &str| {
+            format!(
+                r#"<text x="{x}" y="500" dy="0.76em" text-anchor="middle" font-family="sans-serif" font-size="9.67741935483871">{s}</text>"#
+            )
+        };
+        format!(
+            "<svg>{}{}</svg>",
+            text(100.0, "-10.000"),
+            text(100.0 + step, "-8.000")
+        )
+    };
+    assert_eq!(labels::overlaps(&axis(43.0)).len(), 1);
+    assert!(labels::overlaps(&axis(60.0)).is_empty());
 }

@@ -355,7 +355,14 @@ pub(in crate::paper) fn section(
             "Model 2, the motion",
             "model 2 motion",
             mstem,
-            "The suspension point O₁ on its ellipse, the spring to its end and the rigid arm h to the body's centre at eight instants of one period, to true scale (d = μh: the spring is μ times the arm), and magnified views of O₁'s and the centre's paths. Positions from the model file's expressions (eqs. 10–11) on the periodic orbit of the exact equations. The paper has no such figure for model 2.",
+            &format!(
+                "{} Positions from the model file's expressions (eqs. 10–11) on the periodic orbit of the exact equations. The paper has no such figure for model 2.",
+                if fig.true_scale_shown() {
+                    "The suspension point O₁ on its ellipse, the spring to its end and the rigid arm h to the body's centre at eight instants of one period, to true scale (d = μh: the spring is μ times the arm), and magnified views of O₁'s and the centre's paths."
+                } else {
+                    "The paths of the suspension point O₁ on its ellipse and of the body's centre over one period, magnified, with their positions at eight instants. The true-scale view is left out: with d = μh the spring is μ times the arm and the ellipse is a few per cent of the spring, so that view would be a vertical line."
+                }
+            ),
         );
     }
     text += "\n";

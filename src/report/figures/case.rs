@@ -62,12 +62,7 @@ impl Figure for CaseFigure {
         .map_err(err)?
         .label(self.numeric_label.as_str())
         .legend(|(x, y)| Circle::new((x + 10, y), 3, RED.filled()));
-        c.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(err)?;
+        super::legend(&mut c, SeriesLabelPosition::UpperRight)?;
         // the difference
         let diff: Vec<(f64, f64)> = self
             .analytic
@@ -100,9 +95,13 @@ impl Figure for CaseFigure {
             .caption("phase portrait", ("sans-serif", 16))
             .build_cartesian_2d(p0..p1, v0..v1)
             .map_err(err)?;
+        let (fp, fv) = (super::tick_label(p1 - p0), super::tick_label(v1 - v0));
         c.configure_mesh()
             .x_desc("φ (dimensionless)")
             .y_desc("φ' = dφ/dτ (dimensionless)")
+            .x_labels(6)
+            .x_label_formatter(&fp)
+            .y_label_formatter(&fv)
             .draw()
             .map_err(err)?;
         c.draw_series(LineSeries::new(
@@ -160,6 +159,8 @@ impl Figure for ConvergenceFigure {
             .map_err(err)?;
         c.configure_mesh()
             .x_desc("μ (large parameter, dimensionless)")
+            .x_labels(6)
+            .x_label_formatter(&|v| super::tick_label(*v)(v))
             .y_desc("max over τ of |series through μ^-N − periodic orbit|")
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .draw()
@@ -176,12 +177,7 @@ impl Figure for ConvergenceFigure {
             c.draw_series(good.iter().map(|p| Circle::new(*p, 3, color.filled())))
                 .map_err(err)?;
         }
-        c.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::LowerLeft)
-            .draw()
-            .map_err(err)?;
+        super::legend(&mut c, SeriesLabelPosition::LowerLeft)?;
         Ok(())
     }
 }

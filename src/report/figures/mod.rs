@@ -106,3 +106,62 @@ pub use case::{CaseFigure, ConvergenceFigure, ConvergenceLine};
 pub use chart::{StabilityCell, StabilityChart, SweepFigure};
 pub use motion::{MotionFigure, Snapshot};
 pub use state::{Curve, CurveStyle, StateFigure, StatePanel};
+
+/// The series legend of a chart at `position`: a light box, black border.
+pub(crate) fn legend<'a, DB, CT>(
+    c: &mut plotters::chart::ChartContext<'a, DB, CT>,
+    position: plotters::chart::SeriesLabelPosition,
+) -> Result<(), FigureError>
+where
+    DB: plotters::prelude::DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    CT: plotters::coord::CoordTranslate,
+{
+    use plotters::style::{BLACK, Color, WHITE};
+    c.configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(position)
+        .draw()
+        .map_err(err)
+}
+
+/// Tick labels for an axis spanning `span`: enough decimals that ticks
+/// down to span/100 apart print distinctly, trailing zeros trimmed, no
+/// "-0" (`-10`, `0.25`, `-0.05`, not `-10.000`, `0.250`, `-0.050`).
+pub(crate) fn tick_label(span: f64) -> impl Fn(&f64) -> String {
+    let decimals = if span.is_finite() && span > 0.0 {
+        (2.0 - span.log10().floor()).clamp(0.0, 12.0) as usize
+    } else {
+        3
+    };
+    move |v: &f64| {
+        let s = format!("{v:.decimals$}");
+        let s = match s.contains('.') {
+            true => s.trim_end_matches('0').trim_end_matches('.').to_string(),
+            false => s,
+        };
+        match s.as_str() {
+            "-0" => "0".to_string(),
+            _ => s,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn tick_labels_have_the_decimals_their_span_needs() {
+        let f = super::tick_label(22.0);
+        let labels: Vec<String> = [-10.0, -8.0, 0.0, 2.5, -0.0001].iter().map(&f).collect();
+        assert_eq!(labels, ["-10", "-8", "0", "2.5", "0"]);
+        let g = super::tick_label(0.45);
+        let labels: Vec<String> = [-0.2, 0.05, 0.15000000000000002, 0.025]
+            .iter()
+            .map(&g)
+            .collect();
+        assert_eq!(labels, ["-0.2", "0.05", "0.15", "0.025"]);
+        let h = super::tick_label(0.45);
+        assert_eq!(h(&-20.725), "-20.725");
+    }
+}

@@ -35,6 +35,31 @@ pub struct MotionFigure {
     pub snapshots: Vec<Snapshot>,
 }
 
+impl MotionFigure {
+    /// Whether the true-scale panel is drawn: not where the whole system's
+    /// extent in one direction is below 5 % of the other (the drawing would
+    /// be a line, as model 2's spring 20 times its ellipse is).
+    pub fn true_scale_shown(&self) -> bool {
+        let mut all: Vec<(f64, f64)> = self.anchor_path.clone();
+        all.extend(&self.body_path);
+        for s in &self.snapshots {
+            all.extend(&s.links);
+            all.push(s.body);
+        }
+        let extent = |v: &mut dyn Iterator<Item = f64>| {
+            let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x), hi.max(x))
+            });
+            hi - lo
+        };
+        let (w, h) = (
+            extent(&mut all.iter().map(|p| p.0)),
+            extent(&mut all.iter().map(|p| p.1)),
+        );
+        w >= 0.05 * h && h >= 0.05 * w
+    }
+}
+
 /// Ranges around `pts` with equal scales on both axes for a `w`×`h` pixel area.
 fn equal_aspect(pts: &[(f64, f64)], w: f64, h: f64) -> ((f64, f64), (f64, f64)) {
     let (mut x0, mut x1, mut y0, mut y1) = (
@@ -93,11 +118,19 @@ where
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
+    let (fx, fy) = (super::tick_label(x1 - x0), super::tick_label(y1 - y0));
+    // about one label per 90 pixels: none runs into the next
+    let (nx, ny) = (
+        (w / 90).clamp(2, 10) as usize,
+        (h / 60).clamp(2, 10) as usize,
+    );
     c.configure_mesh()
         .x_desc(format!("horizontal ({unit})"))
         .y_desc(format!("vertical, up ({unit})"))
-        .x_label_formatter(&|v| format!("{v:.3}"))
-        .y_label_formatter(&|v| format!("{v:.3}"))
+        .x_labels(nx)
+        .y_labels(ny)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
         .draw()
         .map_err(err)?;
     Ok(c)
@@ -114,7 +147,6 @@ impl Figure for MotionFigure {
     {
         area.fill(&WHITE).map_err(err)?;
         let titled = area.titled(&self.title, ("sans-serif", 20)).map_err(err)?;
-        let panels = titled.split_evenly((1, 3));
         // true scale: everything
         let mut all: Vec<(f64, f64)> = self.anchor_path.clone();
         all.extend(&self.body_path);
@@ -122,7 +154,10 @@ impl Figure for MotionFigure {
             all.extend(&s.links);
             all.push(s.body);
         }
-        {
+        let shown = self.true_scale_shown();
+        let panels = titled.split_evenly((1, if shown { 3 } else { 2 }));
+        let (anchor_panel, body_panel) = if shown { (1, 2) } else { (0, 1) };
+        if shown {
             let mut c = panel(&panels[0], "true scale", &self.unit, &all)?;
             c.draw_series(LineSeries::new(
                 self.anchor_path.iter().copied(),
@@ -148,40 +183,44 @@ impl Figure for MotionFigure {
                 c.draw_series(std::iter::once(Circle::new(s.body, 6, col.filled())))
                     .map_err(err)?;
             }
-            c.configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::LowerLeft)
-                .draw()
-                .map_err(err)?;
+            super::legend(&mut c, SeriesLabelPosition::LowerLeft)?;
         }
         // the suspension point, magnified, with the first link's direction
         {
             let mut c = panel(
-                &panels[1],
+                &panels[anchor_panel],
                 "suspension point (magnified)",
                 &self.unit,
                 &self.anchor_path,
             )?;
-            {
-                c.draw_series(LineSeries::new(
-                    self.anchor_path.iter().copied(),
-                    BLACK.stroke_width(1),
-                ))
-                .map_err(err)?;
-                for (k, s) in self.snapshots.iter().enumerate() {
-                    c.draw_series(std::iter::once(Circle::new(
-                        s.anchor,
-                        5,
-                        colour(k).filled(),
-                    )))
+            c.draw_series(LineSeries::new(
+                self.anchor_path.iter().copied(),
+                BLACK.stroke_width(1),
+            ))
+            .map_err(err)?;
+            for (k, s) in self.snapshots.iter().enumerate() {
+                let col = colour(k);
+                let dot = c
+                    .draw_series(std::iter::once(Circle::new(s.anchor, 5, col.filled())))
                     .map_err(err)?;
+                if !shown {
+                    // the instants' legend, which the true-scale panel holds otherwise
+                    dot.label(s.label.as_str())
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 5, col.filled()));
                 }
+            }
+            if !shown {
+                super::legend(&mut c, SeriesLabelPosition::UpperRight)?;
             }
         }
         // the body, magnified
         {
-            let mut c = panel(&panels[2], "body (magnified)", &self.unit, &self.body_path)?;
+            let mut c = panel(
+                &panels[body_panel],
+                "body (magnified)",
+                &self.unit,
+                &self.body_path,
+            )?;
             c.draw_series(LineSeries::new(
                 self.body_path.iter().copied(),
                 BLACK.stroke_width(1),

@@ -116,10 +116,12 @@ impl Figure for StateFigure {
                 .y_label_area_size(75)
                 .build_cartesian_2d(0.0..tmax, y0..y1)
                 .map_err(err)?;
+            let fy = super::tick_label(y1 - y0);
             c.configure_mesh()
                 .x_desc(self.time.as_str())
                 .y_desc(q)
-                .y_label_formatter(&|v| format!("{v:.3}"))
+                .y_labels(5)
+                .y_label_formatter(&fy)
                 .draw()
                 .map_err(err)?;
             for curve in &panel.curves {
@@ -127,12 +129,7 @@ impl Figure for StateFigure {
                 draw_curve(&mut c, curve, pts, k == 0)?;
             }
             if k == 0 {
-                c.configure_series_labels()
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .position(SeriesLabelPosition::UpperRight)
-                    .draw()
-                    .map_err(err)?;
+                super::legend(&mut c, SeriesLabelPosition::UpperRight)?;
             }
             let (v0, v1) = range(all().map(|p| p.2));
             let mut c = ChartBuilder::on(&right)
@@ -142,11 +139,15 @@ impl Figure for StateFigure {
                 .y_label_area_size(75)
                 .build_cartesian_2d(y0..y1, v0..v1)
                 .map_err(err)?;
+            let (fx, fv) = (super::tick_label(y1 - y0), super::tick_label(v1 - v0));
+            // the narrow panel: about one label per 90 pixels
             c.configure_mesh()
                 .x_desc(q)
                 .y_desc(format!("{q}' = d{q}/dτ"))
-                .x_label_formatter(&|v| format!("{v:.3}"))
-                .y_label_formatter(&|v| format!("{v:.3}"))
+                .x_labels(5)
+                .y_labels(5)
+                .x_label_formatter(&fx)
+                .y_label_formatter(&fv)
                 .draw()
                 .map_err(err)?;
             for curve in &panel.curves {
