@@ -103,9 +103,9 @@ impl Filter {
     fn leaves_out(&self, values: &HashMap<String, f64>, guess: &[f64], state: &[f64]) -> bool {
         match self {
             Filter::MaxState(bound) => {
-                let mut env = values.clone();
-                env.insert("pi".into(), std::f64::consts::PI);
-                let bound = bound.eval(&env).unwrap_or(f64::NAN);
+                let bound = bound
+                    .eval(&super::orbit::with_pi(values))
+                    .unwrap_or(f64::NAN);
                 // a bound that cannot be evaluated leaves nothing in
                 !state.iter().all(|y| y.abs() < bound)
             }

@@ -37,6 +37,50 @@ pub enum Start {
     Expressions(Vec<Expr>),
 }
 
+impl Start {
+    /// The state this start gives without a series, at `values` (the
+    /// parameters by name): `None` for [`Start::Series`]; rest; the state;
+    /// the expressions evaluated (`pi` allowed). `state` names the state.
+    pub fn given(
+        &self,
+        values: &HashMap<String, f64>,
+        state: &[String],
+    ) -> Result<Option<Vec<f64>>, AnalysisError> {
+        let n = state.len();
+        let length = |given: usize, y: Vec<f64>| match given == n {
+            true => Ok(Some(y)),
+            false => Err(AnalysisError::InitialLength {
+                expected: n,
+                state: state.join(", "),
+                given,
+            }),
+        };
+        match self {
+            Start::Series => Ok(None),
+            Start::Zero => Ok(Some(vec![0.0; n])),
+            Start::State(y) => length(y.len(), y.clone()),
+            Start::Expressions(es) => {
+                let env = with_pi(values);
+                let y = es
+                    .iter()
+                    .map(|e| {
+                        e.eval(&env)
+                            .map_err(|err| AnalysisError::Start(format!("{e}: {err}")))
+                    })
+                    .collect::<Result<Vec<f64>, _>>()?;
+                length(es.len(), y)
+            }
+        }
+    }
+}
+
+/// `values` with `pi`: the environment of an expression of the parameters.
+pub(crate) fn with_pi(values: &HashMap<String, f64>) -> HashMap<String, f64> {
+    let mut env = values.clone();
+    env.insert("pi".into(), std::f64::consts::PI);
+    env
+}
+
 /// The period of the orbit.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Period {
@@ -160,11 +204,6 @@ impl OrbitProblem {
         })
     }
 
-    /// The series' resonant denominators with their expressions.
-    pub fn resonances(&self) -> &[(Denominator, Expr)] {
-        &self.resonances
-    }
-
     /// Check values against every resonance of the series, as
     /// [`crate::solve::PeriodicSolution::check_parameters`] does: an error
     /// where a denominator vanishes (|Dₙ| ≤ 1e-9 (1 + n²)), a warning for
@@ -236,9 +275,7 @@ impl OrbitProblem {
                 )));
             }
         };
-        let mut env = values.clone();
-        env.insert("pi".into(), std::f64::consts::PI);
-        match expr.eval(&env) {
+        match expr.eval(&with_pi(values)) {
             Ok(t) if t.is_finite() && t > 0.0 => Ok(t),
             Ok(t) => Err(AnalysisError::Period(format!(
                 "the period {expr} is {t} here, not a positive number"
@@ -251,31 +288,21 @@ impl OrbitProblem {
     pub fn guess(&self, start: &Start, p: &[f64], period: f64) -> Result<Vec<f64>, AnalysisError> {
         let n = self.state.len();
         let zero = vec![0.0; n];
-        Ok(match (start, &self.series) {
-            (Start::Zero, _) | (Start::Series, None) => zero,
-            (Start::State(y), _) => {
-                self.check_length(y.len())?;
-                y.clone()
-            }
-            (Start::Expressions(es), _) => {
-                self.check_length(es.len())?;
-                let mut env: HashMap<String, f64> =
-                    self.params.iter().cloned().zip(p.iter().copied()).collect();
-                env.insert("pi".into(), std::f64::consts::PI);
-                es.iter()
-                    .map(|e| {
-                        e.eval(&env)
-                            .map_err(|err| AnalysisError::Start(format!("{e}: {err}")))
-                    })
-                    .collect::<Result<Vec<f64>, _>>()?
-            }
-            (Start::Series, Some(SeriesStart::Native(f))) => {
+        if *start != Start::Series {
+            let values: HashMap<String, f64> =
+                self.params.iter().cloned().zip(p.iter().copied()).collect();
+            let given = start.given(&values, &self.state)?;
+            return Ok(given.expect("a start other than the series"));
+        }
+        Ok(match &self.series {
+            None => zero,
+            Some(SeriesStart::Native(f)) => {
                 let mut out = zero;
                 f(0.0, p, &mut out);
                 out
             }
-            (Start::Series, Some(SeriesStart::Portable(m))) => m.solution(0.0, p).unwrap_or(zero),
-            (Start::Series, Some(SeriesStart::Leading(m))) => {
+            Some(SeriesStart::Portable(m)) => m.solution(0.0, p).unwrap_or(zero),
+            Some(SeriesStart::Leading(m)) => {
                 let mut sys = m.system(p);
                 match crate::numeric::floquet::periodic_orbit_within(
                     &mut sys, period, &zero, SURVEY,
@@ -314,17 +341,6 @@ impl OrbitProblem {
             period,
             guess,
             floquet,
-        })
-    }
-
-    fn check_length(&self, given: usize) -> Result<(), AnalysisError> {
-        if given == self.state.len() {
-            return Ok(());
-        }
-        Err(AnalysisError::InitialLength {
-            expected: self.state.len(),
-            state: self.state.join(", "),
-            given,
         })
     }
 

@@ -464,9 +464,18 @@ fn simulate(
         _ => {}
     }
     let start = super::start::parse(opts.initial.map(String::as_str), &f.state, &f.params)?;
-    let problem = super::start::problem(model, &d)?;
     let at = (model, d.scaled.time.as_str());
-    let y0 = super::start::initial_state(at, &problem, &params, &start, None)?;
+    // the orbit problem (Symbolica work) only for a series start
+    let given = start
+        .given(&params, &f.state)
+        .map_err(|e| option_error("--initial", e.to_string()))?;
+    let y0 = match given {
+        Some(y) => super::start::finite(at, y)?,
+        None => {
+            let problem = super::start::problem(model, &d)?;
+            super::start::initial_state(at, &problem, &params, &start, None)?
+        }
+    };
     let numeric = |source: NumericError| Error::Numeric {
         context: format!("{} at {set}", model.display()),
         source,

@@ -225,22 +225,19 @@ fn forced(
         (Some(p), _) => (p, "given"),
         (None, Forcing::Periodic(p)) => (p, "forcing"),
         // a forcing period of the parameters, 2π/ω in physical variables
-        (None, _) if problem.period(&Period::Forcing, ctx.params).is_ok() => (
-            problem
-                .period(&Period::Forcing, ctx.params)
-                .expect("checked"),
-            "forcing",
-        ),
-        (None, _) => {
-            return Err(option_error(
-                "--period",
-                format!(
-                    "the equations of {} are not periodic in {} with a period pendula can find: give the period of the orbit",
-                    ctx.model.display(),
-                    ctx.d.scaled.time
-                ),
-            ));
-        }
+        (None, _) => match problem.period(&Period::Forcing, ctx.params) {
+            Ok(p) => (p, "forcing"),
+            Err(_) => {
+                return Err(option_error(
+                    "--period",
+                    format!(
+                        "the equations of {} are not periodic in {} with a period pendula can find: give the period of the orbit",
+                        ctx.model.display(),
+                        ctx.d.scaled.time
+                    ),
+                ));
+            }
+        },
     };
     let at = (ctx.model, ctx.d.scaled.time.as_str());
     let guess = super::start::initial_state(at, &problem, ctx.params, start, Some(period))?;
@@ -343,21 +340,12 @@ fn autonomous(
         _ => None,
     };
     let mut sys = ctx.system()?;
-    let initial = match start {
-        Start::Series => None,
-        Start::Zero => Some(vec![0.0; n]),
-        Start::State(y) => Some(y.clone()),
-        Start::Expressions(es) => {
-            let mut env = ctx.params.clone();
-            env.insert("pi".into(), std::f64::consts::PI);
-            let y = es
-                .iter()
-                .map(|e| e.eval(&env))
-                .collect::<std::result::Result<Vec<f64>, _>>()
-                .map_err(|e| option_error("--initial", e.to_string()))?;
-            Some(y)
-        }
-    };
+    let initial = start
+        .given(
+            ctx.params,
+            &crate::symbolic::names::state_names(&ctx.d.scaled.coordinates),
+        )
+        .map_err(|e| option_error("--initial", e.to_string()))?;
     let guess = match (initial, cond) {
         (Some(y), _) => y,
         (None, Condition::Amplitude { coordinate, value }) => {

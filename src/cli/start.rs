@@ -116,11 +116,16 @@ pub(super) fn initial_state(
     };
     let p = problem.param_vector(params).map_err(analysis)?;
     let y = problem.guess(start, &p, period).map_err(analysis)?;
-    if let Some(i) = y.iter().position(|v| !v.is_finite()) {
-        return Err(Error::Numeric {
+    finite((model, time), y)
+}
+
+/// `y` if every component is finite, else the error naming the first that is not.
+pub(super) fn finite((model, time): (&Path, &str), y: Vec<f64>) -> Result<Vec<f64>> {
+    match y.iter().position(|v| !v.is_finite()) {
+        None => Ok(y),
+        Some(i) => Err(Error::Numeric {
             context: format!("{}: the start at {time} = 0", model.display()),
             source: NumericError::NotFinite(format!("state component {i} is {}", y[i])),
-        });
+        }),
     }
-    Ok(y)
 }
