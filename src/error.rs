@@ -92,6 +92,10 @@ pub enum Error {
         /// What is wrong with its value.
         message: String,
     },
+    /// A computation that stopped before its end, its partial result
+    /// written: exit code 4.
+    #[error("{0}")]
+    Unfinished(String),
     /// A file could not be written or found.
     #[error(transparent)]
     Io(#[from] IoError),

@@ -17,6 +17,8 @@ fn root() -> PathBuf {
 
 #[path = "cli/charts.rs"]
 mod charts;
+#[path = "cli/continuation.rs"]
+mod continuation;
 #[path = "cli/orbits.rs"]
 mod orbits;
 #[path = "cli/shards.rs"]
@@ -91,6 +93,171 @@ fn bad_model_files() -> Vec<(String, String)> {
 /// Bad command-line options: the arguments and the whole line expected.
 /// `OUT` stands for the output file, which must not be written.
 const BAD_OPTIONS: &[(&[&str], &str)] = &[
+    (
+        &[
+            "continue",
+            "derivations/damped_duffing.toml",
+            "--vary",
+            "zz=0:1",
+            "--set",
+            "delta=0.1,beta3=1,f=0.1,mu=1",
+            "--out",
+            "OUT",
+        ],
+        "--vary: 'zz' is neither a parameter (Omega, delta, beta3, f, mu) nor a coordinate (X) of the equations",
+    ),
+    (
+        &[
+            "continue",
+            "derivations/damped_duffing.toml",
+            "--vary",
+            "Omega=0:1",
+            "--set",
+            "delta=0.1,beta3=1,f=0.1,mu=1,Omega=2",
+            "--out",
+            "OUT",
+        ],
+        "--set: 'Omega' is varied by --vary: it cannot be set too",
+    ),
+    (
+        &[
+            "continue",
+            "derivations/damped_duffing.toml",
+            "--vary",
+            "Omega=1:1",
+            "--set",
+            "delta=0.1,beta3=1,f=0.1,mu=1",
+            "--out",
+            "OUT",
+        ],
+        "--vary: 'Omega=1:1': FROM and TO are equal",
+    ),
+    (
+        &[
+            "continue",
+            "derivations/damped_duffing.toml",
+            "--vary",
+            "Omega=0.5:1",
+            "--set",
+            "delta=0.1,beta3=1,f=0.1,mu=1",
+            "--amplitude",
+            "X=1",
+            "--out",
+            "OUT",
+        ],
+        "--amplitude: derivations/damped_duffing.toml is forced: its orbits have the forcing's period and are isolated, not a family picked by an amplitude",
+    ),
+    (
+        &[
+            "continue",
+            "derivations/van_der_pol.toml",
+            "--vary",
+            "eps=0.1:1",
+            "--amplitude",
+            "x=1",
+            "--out",
+            "OUT",
+        ],
+        "--amplitude: derivations/van_der_pol.toml is not conservative (it has [dissipation] or [[forces]]): its periodic orbits are isolated, not a family",
+    ),
+    (
+        &[
+            "continue",
+            "derivations/damped_duffing.toml",
+            "--vary",
+            "Omega=1.5:1.6",
+            "--set",
+            "delta=0.1,beta3=1,f=0.1,mu=1",
+            "--switch",
+            "--out",
+            "OUT",
+        ],
+        "--switch: no period doubling was found on the branch from Omega = 1.5: nothing to switch to",
+    ),
+    (
+        &[
+            "continue",
+            "derivations/damped_duffing.toml",
+            "--vary",
+            "Omega=1.5:1.6",
+            "--set",
+            "delta=0.1,beta3=1,f=0.1,mu=1",
+            "--period",
+            "-1",
+            "--out",
+            "OUT",
+        ],
+        "--period: the period (-1) is -1 here, not a positive number",
+    ),
+    (
+        &[
+            "continue",
+            "derivations/simple_pendulum.toml",
+            "--vary",
+            "q=0.1:1",
+            "--set",
+            "mu=1",
+            "--period",
+            "0",
+            "--out",
+            "OUT",
+        ],
+        "--period: the period guess is 0, not a positive number",
+    ),
+    (
+        &[
+            "continue",
+            "derivations/damped_duffing.toml",
+            "--vary",
+            "Omega=1.5:1.6",
+            "--set",
+            "delta=0.1,beta3=1,f=0.1,mu=1",
+            "--initial",
+            "1,2,3",
+            "--out",
+            "OUT",
+        ],
+        "--initial: 3 values given, the state has 2 (X, X_t)",
+    ),
+    (
+        &[
+            "continue",
+            "derivations/damped_duffing.toml",
+            "--vary",
+            "Omega=1.5:1.6",
+            "--set",
+            "delta=0.1,beta3=1,f=0.1,mu=1",
+            "--step",
+            "0",
+            "--out",
+            "OUT",
+        ],
+        "--step: must be a positive number, got 0",
+    ),
+    (
+        &[
+            "continue",
+            "derivations/damped_duffing.toml",
+            "--vary",
+            "X=1:2",
+            "--set",
+            "delta=0.1,beta3=1,f=0.1,mu=1",
+            "--out",
+            "OUT",
+        ],
+        "--vary: 'X' is a coordinate: only a conservative autonomous model's family has an amplitude to vary, and derivations/damped_duffing.toml is forced",
+    ),
+    (
+        &[
+            "continue",
+            "derivations/simple_pendulum.toml",
+            "--vary",
+            "mu=1:2",
+            "--out",
+            "OUT",
+        ],
+        "--amplitude: the equations of derivations/simple_pendulum.toml are autonomous and conservative: their orbits come in families; pick the members by --amplitude NAME=A, or vary the amplitude itself (--vary q=FROM:TO)",
+    ),
     (
         &[
             "chart",
@@ -2618,7 +2785,7 @@ fn the_schemas_in_the_repository_are_what_pendula_schemas_writes() {
         names(&root().join("schemas")),
         "run `pendula schemas`"
     );
-    assert_eq!(written.len(), 9);
+    assert_eq!(written.len(), 10);
     for n in &written {
         assert_eq!(
             std::fs::read_to_string(tmp.path().join(n)).unwrap(),
@@ -2662,7 +2829,7 @@ fn the_schema_check_rejects_an_extra_key_a_missing_key_and_a_swapped_order() {
 
 #[test]
 fn every_json_document_follows_its_schema() {
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 7] = [
         (
             &["derive", "derivations/mathieu.toml", "--format", "json"],
             "derivation.schema.json",
@@ -2726,6 +2893,19 @@ fn every_json_document_follows_its_schema() {
                 "q=0.2",
             ],
             "chart.schema.json",
+        ),
+        (
+            &[
+                "continue",
+                "derivations/damped_driven_pendulum.toml",
+                "--vary",
+                "f=0.5:1",
+                "--set",
+                "Omega=2,delta=0.2,mu=1",
+                "--initial",
+                "zero",
+            ],
+            "continuation.schema.json",
         ),
     ];
     for (args, file) in cases {

@@ -7,11 +7,13 @@
 //! ([`crate::compile::portable`]), from any number of threads.
 
 pub mod chart;
+pub mod continuation;
 pub mod energy;
 pub mod orbit;
 pub mod plan;
 
 pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, Filter, chart, chart_rows};
+pub use continuation::{Continuation, ContinuationRequest, Family, continuation};
 pub use orbit::{Orbit, OrbitProblem, Period, SURVEY, Start};
 pub use plan::PortableProblem;
 

@@ -154,6 +154,24 @@ pub fn parse_axis(s: &str) -> Result<crate::analysis::Axis, String> {
     })
 }
 
+/// `NAME=FROM:TO` with FROM ≠ TO, finite (the value parser of `--vary`).
+pub fn parse_range(s: &str) -> Result<(String, f64, f64), String> {
+    let bad = || format!("'{s}' is not NAME=FROM:TO");
+    let (name, range) = s.split_once('=').ok_or_else(bad)?;
+    let (a, b) = range.split_once(':').ok_or_else(bad)?;
+    let num = |t: &str| -> Result<f64, String> {
+        match t.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(format!("'{}' in '{s}' is not a finite number", t.trim())),
+        }
+    };
+    let (from, to) = (num(a)?, num(b)?);
+    if from == to {
+        return Err(format!("'{s}': FROM and TO are equal"));
+    }
+    Ok((name.trim().to_string(), from, to))
+}
+
 /// Integrators of `simulate`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum MethodArg {
@@ -387,6 +405,44 @@ pub enum Command {
         /// With --plan: compute shard I of N (rows I, I + N, ... of y values) and write a part for `pendula merge`.
         #[arg(long, value_parser = parse_shard)]
         shard: Option<crate::report::chart::Shard>,
+    },
+    /// Follow a branch of periodic orbits in one parameter (pseudo-arclength), folds, period doublings, Neimark-Sacker and branch points located
+    Continue {
+        /// Model file (derivations/*.toml).
+        model: PathBuf,
+        /// The parameter varied and its range, NAME=FROM:TO (a coordinate's name for a conservative family's backbone, e.g. q=0.05:3).
+        #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
+        vary: (String, f64, f64),
+        /// Every other parameter's value, NAME=VALUE,...
+        #[arg(long, value_parser = parse_set)]
+        set: Option<Assignments>,
+        /// Variant of the model (default: the base variant).
+        #[arg(long)]
+        variant: Option<String>,
+        /// Where Newton starts at FROM: `series` (default), `zero`, or a state a,b,... of numbers or expressions of the parameters.
+        #[arg(long, allow_hyphen_values = true)]
+        initial: Option<String>,
+        /// A conservative autonomous model: follow the members at the turning point NAME=A (NAME a coordinate) as the parameter varies.
+        #[arg(long, allow_hyphen_values = true)]
+        amplitude: Option<String>,
+        /// Forced models: the period, an expression of the parameters (default: the forcing period); autonomous ones: a guess of the first orbit's period.
+        #[arg(long, allow_hyphen_values = true)]
+        period: Option<String>,
+        /// Most points on a branch.
+        #[arg(long, default_value_t = 400)]
+        max_points: usize,
+        /// The first step in arclength, in the units of (state at time 0, period, parameter); steps stay within H/1e4 and 4 H (default |TO - FROM|/50).
+        #[arg(long, allow_negative_numbers = true)]
+        step: Option<f64>,
+        /// At the first period doubling found, switch to the period-2 branch and follow it too.
+        #[arg(long)]
+        switch: bool,
+        /// The shooting integration's relative tolerance (default 1e-12; Newton stops at 10 rtol).
+        #[arg(long)]
+        rtol: Option<f64>,
+        /// Where the branch goes.
+        #[command(flatten)]
+        output: ChartOutput,
     },
     /// Join the parts of a sharded chart into the chart an unsharded run writes.
     Merge {

@@ -133,17 +133,23 @@ fn filters(
 
 /// `--rtol` as Newton's limits: [`crate::analysis::SURVEY`] at that tolerance.
 fn limits(rtol: Option<f64>) -> Result<crate::numeric::floquet::Limits> {
-    let mut l = crate::analysis::SURVEY;
-    if let Some(r) = rtol {
-        if !(r.is_finite() && (1e-14..=1e-3).contains(&r)) {
-            return Err(option_error(
-                "--rtol",
-                format!("must lie in [1e-14, 1e-3], got {r}"),
-            ));
-        }
-        l.rtol = r;
+    Ok(crate::numeric::floquet::Limits {
+        rtol: self::rtol(rtol)?,
+        ..crate::analysis::SURVEY
+    })
+}
+
+/// `--rtol` checked to lie in [1e-14, 1e-3]; default
+/// [`crate::numeric::floquet::RTOL`].
+pub(super) fn rtol(rtol: Option<f64>) -> Result<f64> {
+    match rtol {
+        None => Ok(crate::numeric::floquet::RTOL),
+        Some(r) if r.is_finite() && (1e-14..=1e-3).contains(&r) => Ok(r),
+        Some(r) => Err(option_error(
+            "--rtol",
+            format!("must lie in [1e-14, 1e-3], got {r}"),
+        )),
     }
-    Ok(l)
 }
 
 /// `--period` as an expression of the parameters.
@@ -156,7 +162,11 @@ pub(super) fn period(text: Option<&str>, params: &[String]) -> Result<Period> {
 
 /// The value of `option`, an expression of the parameters `params` (`pi`
 /// allowed).
-fn of_parameters(option: &'static str, text: &str, params: &[String]) -> Result<crate::expr::Expr> {
+pub(super) fn of_parameters(
+    option: &'static str,
+    text: &str,
+    params: &[String],
+) -> Result<crate::expr::Expr> {
     let e = crate::expr::parse(text)
         .map_err(|e| option_error(option, format!("'{text}': {}", e.message)))?;
     match e
@@ -170,6 +180,45 @@ fn of_parameters(option: &'static str, text: &str, params: &[String]) -> Result<
         )),
         None => Ok(e),
     }
+}
+
+/// `--set` checked against the equations' parameters: none of the
+/// `varied` ones (each refused as "'k' {phrase}: it cannot be set too"),
+/// every other one exactly once.
+pub(super) fn fixed_values(
+    set: Option<&Assignments>,
+    (varied, phrase): (&[&str], &str),
+    params: &[String],
+) -> Result<HashMap<String, f64>> {
+    let mut fixed = HashMap::new();
+    for (k, v) in set.map_or(&[][..], |s| &s.values[..]) {
+        if varied.contains(&k.as_str()) {
+            return Err(option_error(
+                "--set",
+                format!("'{k}' {phrase}: it cannot be set too"),
+            ));
+        }
+        if !params.contains(k) {
+            return Err(option_error(
+                "--set",
+                format!(
+                    "'{k}' is not a parameter of the equations ({})",
+                    params.join(", ")
+                ),
+            ));
+        }
+        fixed.insert(k.clone(), *v);
+    }
+    let unset = params
+        .iter()
+        .find(|p| !fixed.contains_key(*p) && !varied.contains(&p.as_str()));
+    if let Some(p) = unset {
+        return Err(option_error(
+            "--set",
+            format!("no value for the parameter '{p}' ({})", params.join(", ")),
+        ));
+    }
+    Ok(fixed)
 }
 
 /// Run `pendula chart`.
@@ -214,35 +263,8 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
             ),
         ));
     }
-    let given: Vec<(String, f64)> = o.set.as_ref().map_or(Vec::new(), |s| s.values.clone());
-    let mut fixed: HashMap<String, f64> = HashMap::new();
-    for (k, v) in &given {
-        if swept.iter().any(|a| a.name == *k) {
-            return Err(option_error(
-                "--set",
-                format!("'{k}' is swept: it cannot be set too"),
-            ));
-        }
-        if !params.contains(k) {
-            return Err(option_error(
-                "--set",
-                format!(
-                    "'{k}' is not a parameter of the equations ({})",
-                    params.join(", ")
-                ),
-            ));
-        }
-        fixed.insert(k.clone(), *v);
-    }
-    if let Some(p) = params
-        .iter()
-        .find(|p| !fixed.contains_key(*p) && !swept.iter().any(|a| a.name == **p))
-    {
-        return Err(option_error(
-            "--set",
-            format!("no value for the parameter '{p}' ({})", params.join(", ")),
-        ));
-    }
+    let names: Vec<&str> = swept.iter().map(|a| a.name.as_str()).collect();
+    let fixed = fixed_values(o.set.as_ref(), (&names, "is swept"), &params)?;
     let state = crate::symbolic::names::state_names(&d.scaled.coordinates);
     let request = ChartRequest {
         x: o.x.clone(),

@@ -9,6 +9,7 @@
 pub mod args;
 mod chart;
 mod commands;
+mod continuation;
 mod shard;
 mod sink;
 mod stability;
@@ -37,6 +38,8 @@ pub fn main() {
                 source: crate::analysis::AnalysisError::AllFailed { .. },
                 ..
             } => 3,
+            // a continuation that stopped early: its points are written
+            Error::Unfinished(_) => 4,
             _ => 2,
         };
         std::process::exit(code);

@@ -182,7 +182,7 @@ fn period_value(text: &str, names: &[String], params: &HashMap<String, f64>) -> 
 }
 
 /// `NAME=A` with NAME a scaled coordinate: its index and A.
-fn parse_amplitude(text: &str, coordinates: &[String]) -> Result<(usize, f64)> {
+pub(super) fn parse_amplitude(text: &str, coordinates: &[String]) -> Result<(usize, f64)> {
     let bad = |m: String| option_error("--amplitude", m);
     let (name, value) = text
         .split_once('=')
@@ -208,7 +208,7 @@ fn parse_amplitude(text: &str, coordinates: &[String]) -> Result<(usize, f64)> {
 
 /// Conservative, as the model file says: no `[dissipation]` and no
 /// `[[forces]]` (a force may do work; a potential may not).
-fn conservative(m: &Model) -> bool {
+pub(super) fn conservative(m: &Model) -> bool {
     m.dissipation.is_none() && m.forces.is_empty()
 }
 
@@ -375,7 +375,7 @@ fn autonomous(
         (None, _) => {
             // the flow's return time from the start, on the scale of the
             // linearisation at rest
-            let scale = time_scale(sys.as_mut());
+            let scale = crate::numeric::free::time_scale(sys.as_mut());
             let guessed = return_period(sys.as_mut(), &guess, 0, scale);
             guessed.ok_or_else(|| {
                 option_error(
@@ -471,32 +471,4 @@ fn turning_point(
     let mut y = vec![0.0; n];
     y[k] = 0.5 * (lo + hi);
     Ok(y)
-}
-
-/// The time scale of the equations: 2π over their lowest frequency
-/// linearised at rest, when rest is an equilibrium and they oscillate there;
-/// else 2π over the linearisation's spectral radius; else 2π.
-fn time_scale(sys: &mut dyn crate::compile::system::System) -> f64 {
-    let n = sys.dim();
-    let rest = vec![0.0; n];
-    let mut f = vec![0.0; n];
-    sys.rhs(0.0, &rest, &mut f);
-    let tau = 2.0 * std::f64::consts::PI;
-    if f.iter().any(|v| v.abs() > 1e-9) {
-        return tau;
-    }
-    let mut jac = vec![0.0; n * n];
-    sys.jacobian(0.0, &rest, &mut jac);
-    let eig = nalgebra::DMatrix::from_row_slice(n, n, &jac).complex_eigenvalues();
-    let lowest = eig
-        .iter()
-        .map(|z| z.im.abs())
-        .filter(|w| *w > 1e-9)
-        .min_by(f64::total_cmp);
-    let radius = eig.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    match lowest {
-        Some(w) => tau / w,
-        None if radius > 1e-9 => tau / radius,
-        None => tau,
-    }
 }

@@ -25,6 +25,10 @@ pub enum ShootingError {
         /// Last residual.
         residual: f64,
     },
+    /// The orbit cannot be formed at these values (a period or a parameter
+    /// that cannot be evaluated, a period that is not positive).
+    #[error("{0}")]
+    Outside(String),
     /// The Jacobian of G is singular (a multiplier equal to 1).
     #[error("the shooting Jacobian is singular (a Floquet multiplier equals 1)")]
     Singular,
@@ -74,6 +78,24 @@ pub fn monodromy(
     )?;
     let m = DMatrix::from_row_slice(n, n, &z[n..]);
     Ok((z[..n].to_vec(), m))
+}
+
+/// Φ_T(y₀) alone (DOP853, no variational equations).
+pub fn flow(
+    sys: &mut dyn System,
+    period: f64,
+    y0: &[f64],
+    opts: &Options,
+) -> Result<Vec<f64>, ShootingError> {
+    let (y, _) = dop853(
+        |t, y: &[f64], dy: &mut [f64]| sys.rhs(t, y, dy),
+        0.0,
+        y0,
+        period,
+        opts,
+        |_| {},
+    )?;
+    Ok(y)
 }
 
 /// Limits of the Newton iteration of [`periodic_orbit_within`]: its

@@ -240,3 +240,31 @@ pub fn return_period(
         _ => None,
     }
 }
+
+/// The time scale of the equations: 2π over their lowest frequency
+/// linearised at rest, when rest is an equilibrium and they oscillate there;
+/// else 2π over the linearisation's spectral radius; else 2π.
+pub fn time_scale(sys: &mut dyn crate::compile::system::System) -> f64 {
+    let n = sys.dim();
+    let rest = vec![0.0; n];
+    let mut f = vec![0.0; n];
+    sys.rhs(0.0, &rest, &mut f);
+    let tau = 2.0 * std::f64::consts::PI;
+    if f.iter().any(|v| v.abs() > 1e-9) {
+        return tau;
+    }
+    let mut jac = vec![0.0; n * n];
+    sys.jacobian(0.0, &rest, &mut jac);
+    let eig = nalgebra::DMatrix::from_row_slice(n, n, &jac).complex_eigenvalues();
+    let lowest = eig
+        .iter()
+        .map(|z| z.im.abs())
+        .filter(|w| *w > 1e-9)
+        .min_by(f64::total_cmp);
+    let radius = eig.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    match lowest {
+        Some(w) => tau / w,
+        None if radius > 1e-9 => tau / radius,
+        None => tau,
+    }
+}

@@ -10,6 +10,7 @@ pub mod equations;
 pub mod model2;
 pub mod motion;
 pub mod reproduce;
+pub mod response;
 pub mod solutions;
 pub mod study;
 pub mod tables;

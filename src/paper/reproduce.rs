@@ -110,7 +110,7 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
     let model1 = derivations.join(super::MODEL1_FILE);
     let model2 = derivations.join(super::MODEL2_FILE);
     let with_paper = model1.is_file();
-    let steps = models.len() as u64 + if with_paper { 5 + 4 } else { 0 } + 2;
+    let steps = models.len() as u64 + if with_paper { 5 + 5 } else { 0 } + 2;
     let pb = ProgressBar::new(steps);
     pb.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
@@ -335,6 +335,39 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
         findings += &format!(
             "- Stability is not a property of the amplitude alone: at μ = {mu} the periodic orbit of the exact equation has Floquet multipliers outside the unit circle in parametric-resonance tongues (at ν = 1: Ω in {}), which the paper's phase diagrams cannot show.\n",
             list.join(", ")
+        );
+        pb.inc(1);
+        pb.set_message("figure: response of model 1 (continuation)");
+        let stem = "figures/response_model1";
+        let r = super::response::response(&m, mu, 1.0).map_err(|e| figure_error(stem, e))?;
+        o.figure(stem, &r.figure)?;
+        let list = |v: Vec<f64>| {
+            let v: Vec<String> = v.iter().map(|x| format!("{x:.5}")).collect();
+            match v.is_empty() {
+                true => "none".to_string(),
+                false => v.join(", "),
+            }
+        };
+        use crate::numeric::continuation::Tag;
+        let (doublings, folds, above) = (
+            list(r.located(0, Tag::PeriodDoubling)),
+            list(r.located(1, Tag::Fold)),
+            list(r.located(1, Tag::PeriodDoubling)),
+        );
+        figures += &figure_paragraph(
+            "Model 1, the response through the primary resonance",
+            "model 1 response",
+            stem,
+            &format!(
+                "Pseudo-arclength continuation in Ω of the 2π-periodic orbit of the exact equation at μ = {mu}, ν = 1 (`pendula continue`), stable solid, unstable dashed, with the closed-form series through μ⁻³ away from its poles. The branch from Ω = 0.3 has period doublings at Ω = {doublings} (the edges of the tongue the chart shows at ν = 1, {}) and ends: {}. The branch from Ω = 1.9 has period doublings at Ω = {above} (the narrow tongue of the chart's cell Ω = 1.5) and folds at Ω = {folds}, and ends: {}.",
+                tongues(&chart, 1.0).join(", "),
+                r.branches[0].reason,
+                r.branches[1].reason
+            ),
+        );
+        findings += &format!(
+            "- Through the resonance Ω = 1 the exact equation has no pole: at μ = {mu}, ν = 1 the branch continued from Ω = 0.3 bends along the pendulum's softening backbone and passes Ω = 1 ({}); the branch from Ω = 1.9 folds at Ω = {folds}. The period-doubling tongue's edges, located: Ω = {doublings}.\n",
+            r.branches[0].reason
         );
         pb.inc(1);
         pb.set_message("figure: motion of model 1");

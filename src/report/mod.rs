@@ -6,6 +6,7 @@
 
 pub mod chart;
 pub mod check;
+pub mod continuation;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod schema;

@@ -64,7 +64,7 @@ fn closed(v: &mut serde_json::Value) {
 }
 
 /// The documents of the stages below the paper: derive, solve, stability,
-/// simulate, chart (and a sharded chart's plan and parts).
+/// simulate, chart (and a sharded chart's plan and parts), continue.
 pub fn documents() -> Vec<Document> {
     vec![
         Document::of::<super::DerivationJson>("derivation.schema.json", "derive --format json"),
@@ -89,5 +89,9 @@ pub fn documents() -> Vec<Document> {
             "chart MODEL ... --prepare PLAN",
         ),
         Document::of::<super::chart::PartJson>("part.schema.json", "chart --plan PLAN --shard I/N"),
+        Document::of::<super::continuation::ContinuationJson>(
+            "continuation.schema.json",
+            "continue --format json",
+        ),
     ]
 }

@@ -15,7 +15,7 @@ pub struct Value {
 }
 
 /// A complex number.
-#[derive(Clone, Copy, Debug, Serialize, schemars::JsonSchema)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize, schemars::JsonSchema)]
 pub struct Complex {
     /// Real part.
     pub re: f64,

@@ -8,7 +8,8 @@
 //! - [`ConvergenceFigure`]: series error against μ, log–log, one line per order;
 //! - [`StabilityChart`]: the largest Floquet modulus over a grid of two parameters;
 //! - [`StateFigure`]: several coordinates against time and their phase portraits;
-//! - [`MotionFigure`]: a drawing of the motion at several instants.
+//! - [`MotionFigure`]: a drawing of the motion at several instants;
+//! - [`ResponseFigure`]: a branch of periodic orbits against a parameter.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -100,11 +101,13 @@ pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 mod case;
 mod chart;
 mod motion;
+mod response;
 mod state;
 
 pub use case::{CaseFigure, ConvergenceFigure, ConvergenceLine};
 pub use chart::{StabilityCell, StabilityChart, SweepFigure};
 pub use motion::{MotionFigure, Snapshot};
+pub use response::ResponseFigure;
 pub use state::{Curve, CurveStyle, StateFigure, StatePanel};
 
 /// The series legend of a chart at `position`: a light box, black border.

@@ -1,0 +1,350 @@
+//! `pendula continue`: options checked by name, the orbit problem built
+//! once, the branch followed from FROM toward TO (and, with `--switch`, the
+//! period-2 branch from its first period doubling), one document and a
+//! figure written. A branch that stops early is written too, and the exit
+//! code is 4.
+
+use super::args::{Assignments, ChartFormat, ChartOutput, Command};
+use super::{option_error, variant_of};
+use crate::analysis::continuation::{self, Continuation, ContinuationRequest, Family};
+use crate::derive::Forcing;
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::report::chart::Fixed;
+use crate::report::continuation::{ContinuationHeader, ContinuationJson};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Dispatch `Command::Continue`.
+pub(super) fn run(c: Command) -> Result<()> {
+    let Command::Continue {
+        model,
+        vary,
+        set,
+        variant,
+        initial,
+        amplitude,
+        period,
+        max_points,
+        step,
+        switch,
+        rtol,
+        output,
+    } = c
+    else {
+        unreachable!("called for `pendula continue` only")
+    };
+    if let Some(h) = step
+        && !(h.is_finite() && h > 0.0)
+    {
+        return Err(option_error(
+            "--step",
+            format!("must be a positive number, got {h}"),
+        ));
+    }
+    if max_points < 2 {
+        return Err(option_error("--max-points", "must be at least 2"));
+    }
+    let rtol = super::chart::rtol(rtol)?;
+    if let Some(p) = &output.plot {
+        figure_kind(p)?;
+    }
+    let m = Model::load(&model)?;
+    let variant = variant_of(&m, variant.as_deref())?;
+    let order = if m.scaling.physical {
+        0
+    } else {
+        crate::export::BUNDLED_ORDER
+    };
+    let d = crate::derive::derive(&m, &variant, order)?;
+    let params = d.scaled.parameters.clone();
+    let coordinates = d.scaled.coordinates.clone();
+    let (name, from, to) = vary.clone();
+    let autonomous = d.forcing() == Forcing::Autonomous;
+    let conservative = super::stability::conservative(&m);
+    let family = family(
+        &model,
+        (&name, &params, &coordinates),
+        (autonomous, conservative),
+        amplitude.as_deref(),
+    )?;
+    let fixed = super::chart::fixed_values(
+        set.as_ref(),
+        (&[name.as_str()], "is varied by --vary"),
+        &params,
+    )?;
+    let state = crate::symbolic::names::state_names(&coordinates);
+    let start = super::start::parse(initial.as_deref(), &state, &params)?;
+    let mut at_from = crate::analysis::orbit::with_pi(&fixed);
+    if params.contains(&name) {
+        at_from.insert(name.clone(), from);
+    }
+    let (family, period_guess) = match family {
+        Family::Forced(_) => {
+            let p = super::chart::period(period.as_deref(), &params)?;
+            (Family::Forced(p), None)
+        }
+        f => {
+            let guess = period
+                .as_deref()
+                .map(|t| {
+                    let e = super::chart::of_parameters("--period", t, &params)?;
+                    e.eval(&at_from)
+                        .map_err(|err| option_error("--period", format!("'{t}': {err}")))
+                })
+                .transpose()?;
+            (f, guess)
+        }
+    };
+    let problem = super::start::problem(&model, &d)?;
+    if let Family::Forced(p) = &family {
+        // the period at the start: positive, or refused before any work
+        problem
+            .period(p, &at_from)
+            .map_err(|e| option_error("--period", e.to_string()))?;
+        if start == crate::analysis::Start::Series {
+            for w in problem
+                .check_resonances(&at_from)
+                .map_err(|e| super::commands::solve_error(&model, e))?
+            {
+                eprintln!("pendula: warning: {w}");
+            }
+        }
+    }
+    if let Some(t) = period_guess
+        && !(t.is_finite() && t > 0.0)
+    {
+        return Err(option_error(
+            "--period",
+            format!("the period guess is {t}, not a positive number"),
+        ));
+    }
+    let request = ContinuationRequest {
+        vary: name.clone(),
+        from,
+        to,
+        fixed: fixed.clone(),
+        family: family.clone(),
+        start,
+        period_guess,
+        step,
+        max_points,
+        rtol,
+        dissipative: !conservative,
+    };
+    let analysis = |e| super::chart::analysis_error(&model, e);
+    let first = continuation::continuation(&problem, &request).map_err(analysis)?;
+    let mut branches = vec![first];
+    if switch {
+        match continuation::switch(&problem, &request, &branches[0]).map_err(analysis)? {
+            Some(b) => branches.push(b),
+            None => {
+                return Err(option_error(
+                    "--switch",
+                    format!(
+                        "no period doubling was found on the branch from {name} = {from}: nothing to switch to"
+                    ),
+                ));
+            }
+        }
+    }
+    let header = ContinuationHeader {
+        command: command_line(
+            &model,
+            &vary,
+            set.as_ref(),
+            [
+                ("--variant", variant_given(&m, &variant)),
+                ("--initial", initial.clone()),
+                ("--amplitude", amplitude.clone()),
+                ("--period", period.clone()),
+                ("--max-points", Some(max_points.to_string())),
+                ("--step", step.map(|h| h.to_string())),
+                ("--rtol", Some(rtol.to_string())),
+            ],
+            switch,
+        ),
+        model: m.name.clone(),
+        variant,
+        vary: name,
+        from,
+        to,
+        fixed: sorted(&fixed),
+        family: family_name(&family, &coordinates),
+        state,
+        model_hash: format!("{:016x}", crate::compile::native::source_hash(&m.source)),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+    };
+    write(&model, &branches, header, &output)
+}
+
+/// The variant for the command line: given only when it is not the base one.
+fn variant_given(m: &Model, variant: &str) -> Option<String> {
+    (variant != m.default_variant).then(|| variant.to_string())
+}
+
+/// The family the options and the model ask for.
+fn family(
+    model: &Path,
+    (name, params, coordinates): (&str, &[String], &[String]),
+    (autonomous, conservative): (bool, bool),
+    amplitude: Option<&str>,
+) -> Result<Family> {
+    let file = model.display();
+    let coordinate = coordinates.iter().position(|q| q == name);
+    if coordinate.is_none() && !params.iter().any(|p| p == name) {
+        return Err(option_error(
+            "--vary",
+            format!(
+                "'{name}' is neither a parameter ({}) nor a coordinate ({}) of the equations",
+                params.join(", "),
+                coordinates.join(", ")
+            ),
+        ));
+    }
+    let amplitude = amplitude
+        .map(|a| super::stability::parse_amplitude(a, coordinates))
+        .transpose()?;
+    match (autonomous, conservative, coordinate, amplitude) {
+        (false, _, Some(_), _) | (true, false, Some(_), _) => Err(option_error(
+            "--vary",
+            format!(
+                "'{name}' is a coordinate: only a conservative autonomous model's family has an amplitude to vary, and {file} is {}",
+                if autonomous {
+                    "not conservative"
+                } else {
+                    "forced"
+                }
+            ),
+        )),
+        (false, _, None, Some(_)) => Err(option_error(
+            "--amplitude",
+            format!(
+                "{file} is forced: its orbits have the forcing's period and are isolated, not a family picked by an amplitude"
+            ),
+        )),
+        (true, false, None, Some(_)) => Err(option_error(
+            "--amplitude",
+            format!(
+                "{file} is not conservative (it has [dissipation] or [[forces]]): its periodic orbits are isolated, not a family"
+            ),
+        )),
+        (false, _, None, None) => Ok(Family::Forced(crate::analysis::Period::Forcing)),
+        (true, false, None, None) => Ok(Family::Isolated { coordinate: 0 }),
+        (true, true, Some(k), None) => Ok(Family::Backbone { coordinate: k }),
+        (true, true, Some(_), Some(_)) => Err(option_error(
+            "--amplitude",
+            format!("--vary {name} varies the amplitude itself: give no --amplitude"),
+        )),
+        (true, true, None, Some((coordinate, value))) => {
+            Ok(Family::Amplitude { coordinate, value })
+        }
+        (true, true, None, None) => Err(option_error(
+            "--amplitude",
+            format!(
+                "the equations of {file} are autonomous and conservative: their orbits come in families; pick the members by --amplitude NAME=A, or vary the amplitude itself (--vary {}=FROM:TO)",
+                coordinates[0]
+            ),
+        )),
+    }
+}
+
+fn family_name(f: &Family, coordinates: &[String]) -> String {
+    match f {
+        Family::Forced(_) => "forced".into(),
+        Family::Isolated { .. } => "isolated".into(),
+        Family::Amplitude { coordinate, value } => {
+            format!("amplitude {}={value}", coordinates[*coordinate])
+        }
+        Family::Backbone { coordinate } => format!("backbone {}", coordinates[*coordinate]),
+    }
+}
+
+fn sorted(values: &HashMap<String, f64>) -> Vec<Fixed> {
+    let mut v: Vec<Fixed> = values
+        .iter()
+        .map(|(name, value)| Fixed {
+            name: name.clone(),
+            value: *value,
+        })
+        .collect();
+    v.sort_by(|a, b| a.name.cmp(&b.name));
+    v
+}
+
+/// The command as given, less the options that only say where it goes.
+fn command_line<const N: usize>(
+    model: &Path,
+    vary: &(String, f64, f64),
+    set: Option<&Assignments>,
+    options: [(&str, Option<String>); N],
+    switch: bool,
+) -> String {
+    let mut c = format!(
+        "pendula continue {} --vary {}={}:{}",
+        model.display(),
+        vary.0,
+        vary.1,
+        vary.2
+    );
+    if let Some(s) = set {
+        c += &format!(" --set {}", s.text);
+    }
+    for (flag, v) in options {
+        if let Some(v) = v {
+            c += &format!(" {flag} {v}");
+        }
+    }
+    if switch {
+        c += " --switch";
+    }
+    c
+}
+
+/// `svg` or `png`, by the figure file's extension.
+pub(super) fn figure_kind(plot: &Path) -> Result<&'static str> {
+    match plot.extension().and_then(|e| e.to_str()) {
+        Some("svg") => Ok("svg"),
+        Some("png") => Ok("png"),
+        _ => Err(option_error(
+            "--plot",
+            format!("{}: give a .png or .svg file", plot.display()),
+        )),
+    }
+}
+
+/// The document and the figure; exit code 4 where a branch stopped early.
+fn write(
+    model: &Path,
+    branches: &[Continuation],
+    header: ContinuationHeader,
+    o: &ChartOutput,
+) -> Result<()> {
+    let doc: ContinuationJson = crate::report::continuation::json(header, branches);
+    let text = match o.format {
+        ChartFormat::Json => crate::report::json_text(&doc),
+        ChartFormat::Csv => crate::report::continuation::csv(&doc),
+    };
+    if let Some(plot) = &o.plot {
+        let fig = crate::report::continuation::figure(&doc);
+        let (svg, png) = crate::report::figures::render(&fig)
+            .map_err(|e| option_error("--plot", e.to_string()))?;
+        match figure_kind(plot)? {
+            "svg" => crate::io::write_atomic(plot, &svg)?,
+            _ => crate::io::write_atomic_bytes(plot, &png)?,
+        }
+    }
+    super::emit(&text, o.out.as_deref())?;
+    if !doc.complete {
+        let points: usize = doc.branches.iter().map(|b| b.points.len()).sum();
+        return Err(Error::Unfinished(format!(
+            "{}: the continuation stopped before its end ({}); the {points} points found are written",
+            model.display(),
+            doc.branches
+                .iter()
+                .find(|b| !b.complete)
+                .map_or("", |b| b.reason.as_str())
+        )));
+    }
+    Ok(())
+}

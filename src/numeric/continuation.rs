@@ -1,0 +1,574 @@
+//! Pseudo-arclength continuation of the zeros of F(x, λ) = 0, x ∈ ℝᵐ, with
+//! F: ℝᵐ⁺¹ → ℝʳ (r ≥ m: a conservative family's shooting has one redundant
+//! row), through turning points, with the bifurcations of periodic orbits
+//! located on the way.
+//!
+//! A point is z = (x, λ); the tangent t solves [J; t₋ᵀ] t = (0, 1) for the
+//! Jacobian J = (∂F/∂x | ∂F/∂λ) (∂F/∂λ by central differences of F) and the
+//! previous tangent t₋, normalised (so the direction never reverses). A step
+//! of arclength h predicts z + h t and corrects by Gauss–Newton on
+//! (F(z), tᵀ(z − z_pred)) = 0 (least squares through the SVD). Arclength is
+//! the Euclidean norm of z: the unknowns as they are (the state at τ = 0,
+//! the period where it is one) and the parameter.
+//!
+//! Test functions, each watched for a change of sign between two points and
+//! then located by the Illinois method on the arclength of the step:
+//! - fold: t_λ, the parameter's component of the tangent;
+//! - branch point: det [J; tᵀ] (square problems only);
+//! - period doubling: det(M + I), M the monodromy matrix (a real multiplier
+//!   through −1);
+//! - Neimark–Sacker: Π (|μ|² − 1) over the complex pairs of multipliers
+//!   (dissipative problems only: in conservative ones stable multipliers lie
+//!   on the unit circle, and leaving it at ±1 is a PD, a fold or a BP).
+//!
+//! A narrow period-doubling tongue can lie within one step, both edges at
+//! once, so that det(M + I) has the same sign at both ends: where the
+//! parabola through it at the last three points dips through zero between
+//! the last two, the step is halved until the edges are bracketed one by
+//! one (or the step is 8 times its minimum).
+
+use super::floquet::{ShootingError, multipliers};
+use nalgebra::{Complex, DMatrix, DVector};
+
+/// F at (x, λ), with ∂F/∂x and the monodromy matrix of the orbit.
+#[derive(Clone, Debug)]
+pub struct Evaluation {
+    /// F(x, λ), r rows.
+    pub f: Vec<f64>,
+    /// ∂F/∂x, r × m.
+    pub fx: DMatrix<f64>,
+    /// The monodromy matrix of the orbit from x.
+    pub monodromy: DMatrix<f64>,
+}
+
+/// The problem continued: F and its Jacobian in x.
+pub trait Branch {
+    /// m, the number of unknowns besides λ.
+    fn unknowns(&self) -> usize;
+    /// F, ∂F/∂x and the monodromy matrix at (x, λ).
+    fn evaluate(&mut self, x: &[f64], lambda: f64) -> Result<Evaluation, ShootingError>;
+    /// F alone at (x, λ) (for ∂F/∂λ).
+    fn value(&mut self, x: &[f64], lambda: f64) -> Result<Vec<f64>, ShootingError>;
+}
+
+/// How a continuation runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// λ at the start.
+    pub from: f64,
+    /// λ toward which the run sets out.
+    pub to: f64,
+    /// The interval of λ the run stays in: it ends where the branch leaves
+    /// it (from and to, or wider for a branch that starts inside).
+    pub bounds: (f64, f64),
+    /// The first step's arclength.
+    pub step: f64,
+    /// The smallest step: below it the run stops, incomplete.
+    pub min_step: f64,
+    /// The largest step.
+    pub max_step: f64,
+    /// Most points.
+    pub max_points: usize,
+    /// Newton's tolerance: |F| < tolerance (1 + |x|) in the max norm.
+    pub tolerance: f64,
+    /// How many multipliers equal 1 whatever the orbit (left out of the
+    /// multipliers reported).
+    pub trivial: usize,
+    /// Whether Neimark–Sacker points are looked for.
+    pub dissipative: bool,
+}
+
+/// A bifurcation found between two points and located.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Tag {
+    /// A turning point of λ.
+    Fold,
+    /// A real multiplier through −1.
+    PeriodDoubling,
+    /// A complex pair through the unit circle.
+    NeimarkSacker,
+    /// A branch point (another branch crosses).
+    BranchPoint,
+}
+
+impl Tag {
+    /// The short name: `fold`, `PD`, `NS`, `BP`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Tag::Fold => "fold",
+            Tag::PeriodDoubling => "PD",
+            Tag::NeimarkSacker => "NS",
+            Tag::BranchPoint => "BP",
+        }
+    }
+}
+
+/// A point of the branch.
+#[derive(Clone, Debug)]
+pub struct Point {
+    /// λ.
+    pub lambda: f64,
+    /// x.
+    pub x: Vec<f64>,
+    /// The unit tangent (x, λ).
+    pub tangent: Vec<f64>,
+    /// The multipliers, the trivial ones left out, largest modulus first.
+    pub multipliers: Vec<Complex<f64>>,
+    /// The monodromy matrix.
+    pub monodromy: DMatrix<f64>,
+    /// The bifurcation located here, if any.
+    pub tag: Option<Tag>,
+    tests: Tests,
+}
+
+/// The values of the test functions at a point.
+#[derive(Clone, Copy, Debug)]
+struct Tests {
+    fold: f64,
+    branch: Option<f64>,
+    doubling: f64,
+    torus: Option<(f64, usize)>,
+}
+
+/// A continuation run: its points, and whether it got where it was asked.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// The points in order of arclength.
+    pub points: Vec<Point>,
+    /// Whether it reached `to`, the start's λ again or `max_points`.
+    pub complete: bool,
+    /// Why it ended.
+    pub reason: String,
+}
+
+/// Continue the branch through (x₀, λ₀ = `settings.from`), a zero of F (the
+/// corrector makes it one), toward `settings.to`.
+pub fn continuation(
+    branch: &mut dyn Branch,
+    x0: &[f64],
+    settings: &Settings,
+) -> Result<Run, ShootingError> {
+    let m = branch.unknowns();
+    let mut seed = vec![0.0; m + 1];
+    seed[m] = (settings.to - settings.from).signum();
+    continuation_along(branch, x0, &seed, settings)
+}
+
+/// [`continuation`] setting out along `seed` (z = (x, λ)): the first point
+/// is corrected on the hyperplane seedᵀ(z − z₀) = 0 and its tangent
+/// oriented along `seed`.
+pub fn continuation_along(
+    branch: &mut dyn Branch,
+    x0: &[f64],
+    seed: &[f64],
+    settings: &Settings,
+) -> Result<Run, ShootingError> {
+    let mut z0 = x0.to_vec();
+    z0.push(settings.from);
+    let first = correct(branch, &z0, seed, settings)?;
+    let mut points = vec![point(first, seed, settings)?];
+    let mut h = settings.step;
+    let end = |reason: String, complete: bool, points: Vec<Point>| Run {
+        points,
+        complete,
+        reason,
+    };
+    loop {
+        if points.len() >= settings.max_points {
+            let reason = format!("{} points, the most asked for", points.len());
+            return Ok(end(reason, true, points));
+        }
+        let a = points.last().expect("a point").clone();
+        let za = z_of(&a);
+        let pred: Vec<f64> = za.iter().zip(&a.tangent).map(|(z, t)| z + h * t).collect();
+        let next = correct(branch, &pred, &a.tangent, settings)
+            .and_then(|c| Ok((c.iterations, point(c, &a.tangent, settings)?)));
+        let (iterations, b) = match next {
+            Ok((k, b)) if dot(&a.tangent, &b.tangent) > 0.9 => (k, b),
+            _ => {
+                h *= 0.5;
+                if h < settings.min_step {
+                    let reason = format!(
+                        "the step fell below its minimum {:e} at λ = {} (no orbit near the prediction)",
+                        settings.min_step, a.lambda
+                    );
+                    return Ok(end(reason, false, points));
+                }
+                continue;
+            }
+        };
+        let (lo, hi) = settings.bounds;
+        let (b, bound) = if b.lambda > hi {
+            (at_lambda(branch, &a, &b, hi, settings)?, Some(hi))
+        } else if b.lambda < lo {
+            (at_lambda(branch, &a, &b, lo, settings)?, Some(lo))
+        } else {
+            (b, None)
+        };
+        // a narrow doubling tongue crossed whole: det(M + I) dips through
+        // zero and back within the step; a shorter step resolves it
+        if bound.is_none()
+            && h > 8.0 * settings.min_step
+            && points.len() >= 2
+            && dips_through_zero(&points[points.len() - 2], &a, &b)
+        {
+            h *= 0.5;
+            continue;
+        }
+        let Some(found) = locate_all(branch, &a, &b, h, settings) else {
+            // a bifurcation passed but not located: a shorter step
+            h *= 0.5;
+            if h < settings.min_step {
+                let reason = format!(
+                    "a bifurcation between λ = {} and λ = {} could not be located (the step fell below its minimum {:e})",
+                    a.lambda, b.lambda, settings.min_step
+                );
+                return Ok(end(reason, false, points));
+            }
+            continue;
+        };
+        points.extend(found);
+        // easy steps grow, hard ones shrink
+        h = match iterations {
+            0..=3 => (h * 1.5).min(settings.max_step),
+            4..=6 => h,
+            _ => (h * 0.7).max(settings.min_step),
+        };
+        let lambda = b.lambda;
+        points.push(b);
+        if let Some(bound) = bound {
+            let reason = match bound == settings.from {
+                true => format!("the branch turned back to the start's λ = {lambda}"),
+                false => format!("reached λ = {lambda}"),
+            };
+            return Ok(end(reason, true, points));
+        }
+    }
+}
+
+/// (x, λ) of a point.
+fn z_of(p: &Point) -> Vec<f64> {
+    let mut z = p.x.clone();
+    z.push(p.lambda);
+    z
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// A corrected point: z, J and the monodromy matrix there.
+struct Corrected {
+    z: Vec<f64>,
+    iterations: usize,
+    jacobian: DMatrix<f64>,
+    monodromy: DMatrix<f64>,
+}
+
+/// J = (∂F/∂x | ∂F/∂λ) at z, ∂F/∂λ by central differences.
+fn jacobian(
+    branch: &mut dyn Branch,
+    z: &[f64],
+    e: &Evaluation,
+) -> Result<DMatrix<f64>, ShootingError> {
+    let m = z.len() - 1;
+    let (x, l) = (&z[..m], z[m]);
+    let d = 1e-6 * (1.0 + l.abs());
+    let (up, down) = (branch.value(x, l + d)?, branch.value(x, l - d)?);
+    let r = e.f.len();
+    Ok(DMatrix::from_fn(r, m + 1, |i, j| match j < m {
+        true => e.fx[(i, j)],
+        false => (up[i] - down[i]) / (2.0 * d),
+    }))
+}
+
+/// Gauss–Newton on (F(z), tᵀ(z − pred)) = 0 from `pred`, at most 12
+/// iterations; stops where |F| < tolerance (1 + |x|) after a step below
+/// 1e-9 (1 + |z|), or on a tiny residual.
+fn correct(
+    branch: &mut dyn Branch,
+    pred: &[f64],
+    t: &[f64],
+    s: &Settings,
+) -> Result<Corrected, ShootingError> {
+    let m = pred.len() - 1;
+    let mut z = pred.to_vec();
+    let mut residual = f64::INFINITY;
+    for iterations in 0..12 {
+        let e = branch.evaluate(&z[..m], z[m])?;
+        let scale = 1.0 + z[..m].iter().map(|v| v.abs()).fold(0.0, f64::max);
+        residual = e.f.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        if !residual.is_finite() {
+            break;
+        }
+        let j = jacobian(branch, &z, &e)?;
+        let r = e.f.len();
+        let mut a = j.clone().insert_row(r, 0.0);
+        for k in 0..=m {
+            a[(r, k)] = t[k];
+        }
+        let mut b = DVector::from_iterator(r + 1, e.f.iter().map(|v| -v).chain([0.0]));
+        b[r] = -dot(
+            t,
+            &z.iter().zip(pred).map(|(x, p)| x - p).collect::<Vec<_>>(),
+        );
+        if residual < s.tolerance * scale && b[r].abs() < 1e-9 * (1.0 + dot(&z, &z).sqrt()) {
+            return Ok(Corrected {
+                z,
+                iterations,
+                jacobian: j,
+                monodromy: e.monodromy,
+            });
+        }
+        let dz = solve(a, b)?;
+        for k in 0..=m {
+            z[k] += dz[k];
+        }
+    }
+    Err(ShootingError::NoConvergence {
+        iterations: 12,
+        residual,
+    })
+}
+
+/// The least-squares solution of a x = b through the SVD.
+fn solve(a: DMatrix<f64>, b: DVector<f64>) -> Result<DVector<f64>, ShootingError> {
+    let svd = a.svd(true, true);
+    let eps = 1e-13 * svd.singular_values.max();
+    svd.solve(&b, eps).map_err(|_| ShootingError::Singular)
+}
+
+/// The unit tangent at J oriented along `previous`.
+fn tangent(j: &DMatrix<f64>, previous: &[f64]) -> Result<Vec<f64>, ShootingError> {
+    let (r, n) = j.shape();
+    let mut a = j.clone().insert_row(r, 0.0);
+    for k in 0..n {
+        a[(r, k)] = previous[k];
+    }
+    let mut b = DVector::zeros(r + 1);
+    b[r] = 1.0;
+    let t = solve(a, b)?;
+    let norm = t.norm();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(ShootingError::Singular);
+    }
+    Ok(t.iter().map(|v| v / norm).collect())
+}
+
+/// The point of a corrected z: its tangent, multipliers and tests.
+fn point(c: Corrected, previous: &[f64], s: &Settings) -> Result<Point, ShootingError> {
+    let m = c.z.len() - 1;
+    let t = tangent(&c.jacobian, previous)?;
+    let all = multipliers(&c.monodromy);
+    let kept = without_trivial(all, s.trivial);
+    let n = c.monodromy.nrows();
+    let doubling = (c.monodromy.clone() + DMatrix::<f64>::identity(n, n)).determinant();
+    let branch_test = (c.jacobian.nrows() == m).then(|| {
+        let mut a = c.jacobian.clone().insert_row(m, 0.0);
+        for k in 0..=m {
+            a[(m, k)] = t[k];
+        }
+        a.determinant()
+    });
+    let torus = s.dissipative.then(|| {
+        let pairs: Vec<&Complex<f64>> = kept.iter().filter(|z| z.im > 1e-7).collect();
+        let product = pairs.iter().map(|z| z.norm_sqr() - 1.0).product();
+        (product, pairs.len())
+    });
+    Ok(Point {
+        lambda: c.z[m],
+        x: c.z[..m].to_vec(),
+        tests: Tests {
+            fold: t[m],
+            branch: branch_test,
+            doubling,
+            torus,
+        },
+        tangent: t,
+        multipliers: kept,
+        monodromy: c.monodromy,
+        tag: None,
+    })
+}
+
+/// The multipliers without the `k` closest to 1.
+fn without_trivial(mut all: Vec<Complex<f64>>, k: usize) -> Vec<Complex<f64>> {
+    let one = Complex::new(1.0, 0.0);
+    for _ in 0..k.min(all.len()) {
+        let i = (0..all.len())
+            .min_by(|&a, &b| (all[a] - one).norm().total_cmp(&(all[b] - one).norm()))
+            .expect("a multiplier");
+        all.remove(i);
+    }
+    all
+}
+
+/// Whether the parabola through det(M + I) at `p`, `a`, `b` (on their
+/// chord lengths) has its vertex between `a` and `b` on the other side of
+/// zero than both: a real multiplier through −1 and back within the step.
+fn dips_through_zero(p: &Point, a: &Point, b: &Point) -> bool {
+    let (g0, g1, g2) = (p.tests.doubling, a.tests.doubling, b.tests.doubling);
+    if g1 * g2 <= 0.0 || g0 * g1 <= 0.0 {
+        return false;
+    }
+    let (za, zb) = (z_of(a), z_of(b));
+    let chord = |x: &[f64], y: &[f64]| {
+        x.iter()
+            .zip(y)
+            .map(|(u, v)| (u - v).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    };
+    let (s0, s1, s2) = (-chord(&z_of(p), &za), 0.0, chord(&za, &zb));
+    // Newton's divided differences: g = g0 + d1 (s − s0) + d2 (s − s0)(s − s1)
+    let d01 = (g1 - g0) / (s1 - s0);
+    let d12 = (g2 - g1) / (s2 - s1);
+    let d2 = (d12 - d01) / (s2 - s0);
+    if d2 == 0.0 || !d2.is_finite() {
+        return false;
+    }
+    let vertex = 0.5 * (s0 + s1) - d01 / (2.0 * d2);
+    if !(vertex > s1 && vertex < s2) {
+        return false;
+    }
+    let at = g0 + d01 * (vertex - s0) + d2 * (vertex - s0) * (vertex - s1);
+    at * g1 < 0.0
+}
+
+/// The test functions that change sign from `a` to `b`.
+fn changes(a: &Tests, b: &Tests) -> Vec<Tag> {
+    let flips = |x: f64, y: f64| x * y < 0.0;
+    let mut out = Vec::new();
+    if flips(a.fold, b.fold) {
+        out.push(Tag::Fold);
+    }
+    if let (Some(x), Some(y)) = (a.branch, b.branch)
+        && flips(x, y)
+        && !flips(a.fold, b.fold)
+    {
+        out.push(Tag::BranchPoint);
+    }
+    if flips(a.doubling, b.doubling) {
+        out.push(Tag::PeriodDoubling);
+    }
+    if let (Some((x, n)), Some((y, k))) = (a.torus, b.torus)
+        && n == k
+        && n > 0
+        && flips(x, y)
+    {
+        out.push(Tag::NeimarkSacker);
+    }
+    out
+}
+
+fn test_of(t: &Tests, tag: Tag) -> f64 {
+    match tag {
+        Tag::Fold => t.fold,
+        Tag::BranchPoint => t.branch.unwrap_or(f64::NAN),
+        Tag::PeriodDoubling => t.doubling,
+        Tag::NeimarkSacker => t.torus.map_or(f64::NAN, |(v, _)| v),
+    }
+}
+
+/// Every bifurcation between `a` and `b` (a step of arclength `h` from `a`),
+/// located, in order of arclength; `None` where one could not be located.
+fn locate_all(
+    branch: &mut dyn Branch,
+    a: &Point,
+    b: &Point,
+    h: f64,
+    s: &Settings,
+) -> Option<Vec<Point>> {
+    let mut found = Vec::new();
+    for tag in changes(&a.tests, &b.tests) {
+        found.push(locate(branch, a, b, h, tag, s)?);
+    }
+    found.sort_by(|x, y| x.0.total_cmp(&y.0));
+    Some(found.into_iter().map(|(_, p)| p).collect())
+}
+
+/// The zero of the test function of `tag` on the step from `a`, by the
+/// Illinois method on the step's arclength, to 1e-10 (1 + h) in arclength:
+/// (its arclength, the point tagged), or `None` where a corrector fails.
+fn locate(
+    branch: &mut dyn Branch,
+    a: &Point,
+    b: &Point,
+    h: f64,
+    tag: Tag,
+    s: &Settings,
+) -> Option<(f64, Point)> {
+    let za = z_of(a);
+    let (mut lo, mut hi) = ((0.0, test_of(&a.tests, tag)), (h, test_of(&b.tests, tag)));
+    let mut best: Option<(f64, Point)> = None;
+    let mut side = 0i32;
+    for _ in 0..40 {
+        if (hi.0 - lo.0).abs() < 1e-10 * (1.0 + h) {
+            break;
+        }
+        let mut at = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
+        if !(at > lo.0.min(hi.0) && at < lo.0.max(hi.0)) {
+            at = 0.5 * (lo.0 + hi.0);
+        }
+        let pred: Vec<f64> = za.iter().zip(&a.tangent).map(|(z, t)| z + at * t).collect();
+        let p = correct(branch, &pred, &a.tangent, s)
+            .and_then(|c| point(c, &a.tangent, s))
+            .ok()?;
+        let g = test_of(&p.tests, tag);
+        if g * lo.1 > 0.0 {
+            lo = (at, g);
+            if side == -1 {
+                hi.1 *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = (at, g);
+            if side == 1 {
+                lo.1 *= 0.5;
+            }
+            side = 1;
+        }
+        best = Some((at, p));
+        if g == 0.0 {
+            break;
+        }
+    }
+    best.map(|(at, mut p)| {
+        p.tag = Some(tag);
+        (at, p)
+    })
+}
+
+/// The point where the branch from `a` to `b` crosses λ = `bound`: the
+/// corrector with λ fixed there, from the chord's interpolation.
+fn at_lambda(
+    branch: &mut dyn Branch,
+    a: &Point,
+    b: &Point,
+    bound: f64,
+    s: &Settings,
+) -> Result<Point, ShootingError> {
+    let w = (bound - a.lambda) / (b.lambda - a.lambda);
+    let pred: Vec<f64> = z_of(a)
+        .iter()
+        .zip(z_of(b))
+        .map(|(x, y)| x + w * (y - x))
+        .collect();
+    let m = pred.len() - 1;
+    let mut natural = vec![0.0; m + 1];
+    natural[m] = 1.0;
+    let c = correct(branch, &pred, &natural, s)?;
+    point(c, &a.tangent, s)
+}
+
+/// A zero z = (x, λ) of F near `pred` on the hyperplane nᵀ(z − pred) = 0
+/// (Gauss–Newton as in a step): a branch switched to, by a predictor off
+/// the branch and a hyperplane the branch does not meet.
+pub fn zero_near(
+    branch: &mut dyn Branch,
+    pred: &[f64],
+    normal: &[f64],
+    settings: &Settings,
+) -> Result<Vec<f64>, ShootingError> {
+    Ok(correct(branch, pred, normal, settings)?.z)
+}

@@ -1,0 +1,195 @@
+//! The documents of `pendula continue`: JSON `{"header", "complete",
+//! "reason", "branches"}`, CSV one row per point, and the figure of the
+//! amplitude (or, for a backbone, the period) against the parameter.
+
+use crate::analysis::continuation::{BranchPoint, Continuation};
+use crate::report::chart::Fixed;
+use crate::report::stability::Complex;
+use serde::{Deserialize, Serialize};
+
+/// What a continuation was computed from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct ContinuationHeader {
+    /// The command line (without `--out`, `--plot`, `--format`).
+    pub command: String,
+    /// The model's name.
+    pub model: String,
+    /// The variant.
+    pub variant: String,
+    /// The parameter varied (a coordinate's name for a backbone).
+    pub vary: String,
+    /// Its value at the start.
+    pub from: f64,
+    /// Its value where the run was asked to end.
+    pub to: f64,
+    /// Every other parameter, by name.
+    pub fixed: Vec<Fixed>,
+    /// The orbits followed: `forced`, `isolated`, `amplitude q=A` or `backbone q`.
+    pub family: String,
+    /// The state's names: coordinates, then velocities.
+    pub state: Vec<String>,
+    /// FNV-1a hash of the model file (hex).
+    pub model_hash: String,
+    /// The pendula version.
+    pub version: String,
+}
+
+/// A point of a branch.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct PointJson {
+    /// The varied parameter's value.
+    pub value: f64,
+    /// The orbit's period.
+    pub period: f64,
+    /// The state at time 0, by the header's state names.
+    pub state: Vec<f64>,
+    /// max |qᵢ| over the orbit, per coordinate.
+    pub max: Vec<f64>,
+    /// The Floquet multipliers (those equal to 1 whatever the orbit left
+    /// out), largest modulus first.
+    pub multipliers: Vec<Complex>,
+    /// No multiplier outside the unit circle (to 1e-6).
+    pub stable: bool,
+    /// The bifurcation located at this point: `fold`, `PD`, `NS` or `BP`,
+    /// or empty.
+    pub tag: String,
+}
+
+/// A branch followed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct BranchJson {
+    /// Forcing periods per orbit period: 1, or 2 on the branch switched to
+    /// at a period doubling (`--switch`).
+    pub multiple: usize,
+    /// Whether it got where it was asked (`to`, the start's value again, or
+    /// `--max-points`).
+    pub complete: bool,
+    /// Why it ended.
+    pub reason: String,
+    /// Its points in order of arclength.
+    pub points: Vec<PointJson>,
+}
+
+/// The JSON document of a continuation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct ContinuationJson {
+    /// What it was computed from.
+    pub header: ContinuationHeader,
+    /// Whether every branch is complete (else the exit code is 4).
+    pub complete: bool,
+    /// Why the first branch ended.
+    pub reason: String,
+    /// The branch from the start, then the one switched to.
+    pub branches: Vec<BranchJson>,
+}
+
+fn point(p: &BranchPoint) -> PointJson {
+    PointJson {
+        value: p.value,
+        period: p.period,
+        state: p.state.clone(),
+        max: p.max.clone(),
+        multipliers: p
+            .multipliers
+            .iter()
+            .map(|z| Complex { re: z.re, im: z.im })
+            .collect(),
+        stable: p.stable,
+        tag: p.tag.map_or(String::new(), |t| t.name().to_string()),
+    }
+}
+
+/// The document of `branches` under `header`.
+pub fn json(header: ContinuationHeader, branches: &[Continuation]) -> ContinuationJson {
+    let branches: Vec<BranchJson> = branches
+        .iter()
+        .map(|b| BranchJson {
+            multiple: b.multiple,
+            complete: b.complete,
+            reason: b.reason.clone(),
+            points: b.points.iter().map(point).collect(),
+        })
+        .collect();
+    ContinuationJson {
+        header,
+        complete: branches.iter().all(|b| b.complete),
+        reason: branches.first().map_or(String::new(), |b| b.reason.clone()),
+        branches,
+    }
+}
+
+/// The CSV: the varied name, `period`, `max_<coordinate>` for each
+/// coordinate, `stable`, `tag`, the state by its names, then `multiple`
+/// (1, or 2 on a switched branch).
+pub fn csv(doc: &ContinuationJson) -> String {
+    let h = &doc.header;
+    let half = h.state.len() / 2;
+    let mut head = vec![h.vary.clone(), "period".into()];
+    head.extend(h.state[..half].iter().map(|q| format!("max_{q}")));
+    head.extend(["stable".into(), "tag".into()]);
+    head.extend(h.state.iter().cloned());
+    head.push("multiple".into());
+    let mut out = head.join(",") + "\n";
+    for b in &doc.branches {
+        for p in &b.points {
+            let mut row = vec![p.value.to_string(), p.period.to_string()];
+            row.extend(p.max.iter().map(|v| v.to_string()));
+            row.extend([p.stable.to_string(), p.tag.clone()]);
+            row.extend(p.state.iter().map(|v| v.to_string()));
+            row.push(b.multiple.to_string());
+            out += &(row.join(",") + "\n");
+        }
+    }
+    out
+}
+
+/// The figure: max |q₀| (a backbone: the period) against the varied
+/// parameter, every branch, its bifurcations named.
+#[cfg(feature = "figures")]
+pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure {
+    let h = &doc.header;
+    let backbone = h.family.starts_with("backbone");
+    let y = |p: &PointJson| if backbone { p.period } else { p.max[0] };
+    let q = &h.state[0];
+    let branches = doc
+        .branches
+        .iter()
+        .map(|b| {
+            let name = match b.multiple {
+                1 => "period-1 orbits".to_string(),
+                k => format!("period-{k} orbits"),
+            };
+            (
+                name,
+                b.points.iter().map(|p| (p.value, y(p), p.stable)).collect(),
+            )
+        })
+        .collect();
+    let marks = doc
+        .branches
+        .iter()
+        .flat_map(|b| b.points.iter())
+        .filter(|p| !p.tag.is_empty())
+        .map(|p| {
+            (
+                p.value,
+                y(p),
+                format!("{} {} = {:.5}", p.tag, h.vary, p.value),
+            )
+        })
+        .collect();
+    crate::report::figures::ResponseFigure {
+        title: format!("{} ({}): {}", h.model, h.variant, h.family),
+        x_axis: match backbone {
+            true => format!("amplitude {q}(0)"),
+            false => h.vary.clone(),
+        },
+        y_axis: match backbone {
+            true => "period".into(),
+            false => format!("max |{q}| over the orbit"),
+        },
+        branches,
+        marks,
+        curves: vec![],
+    }
+}

@@ -1,0 +1,517 @@
+//! `pendula continue` as a user runs it: the damped Duffing oscillator's
+//! hysteresis loop against long integrations, the free pendulum's backbone
+//! against its exact period, a period doubling of the driven pendulum and
+//! its period-2 orbit, model 1 through its resonance against its chart and
+//! its series, and the exit code of a run that stops early.
+
+use super::{json_document, pendula};
+use serde_json::Value;
+use std::f64::consts::{PI, TAU};
+
+fn points(doc: &Value, branch: usize) -> &Vec<Value> {
+    doc["branches"][branch]["points"].as_array().unwrap()
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap()
+}
+
+fn tagged(doc: &Value, branch: usize, tag: &str) -> Vec<f64> {
+    points(doc, branch)
+        .iter()
+        .filter(|p| p["tag"] == tag)
+        .map(|p| num(&p["value"]))
+        .collect()
+}
+
+fn state(p: &Value) -> Vec<f64> {
+    p["state"].as_array().unwrap().iter().map(num).collect()
+}
+
+fn csv_list(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| format!("{x:e}"))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// max |X| over the last `periods` forcing periods of a long integration
+/// (`simulate`, DOP853) from `start` at Ω.
+fn late_amplitude(set: &str, start: &[f64], t_end: f64, periods: f64) -> f64 {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("sim.csv");
+    let samples = (t_end / TAU * 64.0) as usize;
+    let o = pendula(&[
+        "simulate",
+        "derivations/damped_duffing.toml",
+        "--set",
+        set,
+        "--initial",
+        &csv_list(start),
+        "--t-end",
+        &t_end.to_string(),
+        "--samples",
+        &samples.to_string(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    rows.iter()
+        .filter(|r| r[0] >= t_end - periods * TAU)
+        .map(|r| r[1].abs())
+        .fold(0.0, f64::max)
+}
+
+/// max |X| of the stable points of `run` between its indices `range`, at Ω
+/// by linear interpolation (the run monotone in Ω there).
+fn branch_amplitude(run: &[Value], range: std::ops::Range<usize>, omega: f64) -> f64 {
+    let pts: Vec<(f64, f64)> = run[range]
+        .iter()
+        .map(|p| (num(&p["value"]), num(&p["max"][0])))
+        .collect();
+    for w in pts.windows(2) {
+        let ((a, fa), (b, fb)) = (w[0], w[1]);
+        if (a - omega) * (b - omega) <= 0.0 {
+            return fa + (fb - fa) * (omega - a) / (b - a);
+        }
+    }
+    panic!("Ω = {omega} is not on the branch piece");
+}
+
+/// The damped Duffing oscillator X'' + δX' + Ω²X + β₃X³ = f cos τ through
+/// its primary resonance: two folds bound the hysteresis loop, and long
+/// integrations started on a branch just past each fold jump to the other
+/// branch, while just before it they stay: the folds lie where the jumps
+/// happen, to the sweep's resolution (0.01 in Ω).
+#[test]
+fn duffing_folds_are_where_long_integrations_jump_between_branches() {
+    let set = "delta=0.1,beta3=1,f=0.1,mu=1";
+    let doc = json_document(&[
+        "continue",
+        "derivations/damped_duffing.toml",
+        "--vary",
+        "Omega=1.6:0.2",
+        "--set",
+        set,
+        "--initial",
+        "zero",
+    ]);
+    assert_eq!(doc["complete"], true);
+    let run = points(&doc, 0);
+    let folds: Vec<usize> = (0..run.len())
+        .filter(|&i| run[i]["tag"] == "fold")
+        .collect();
+    assert_eq!(folds.len(), 2, "the hysteresis loop has two folds");
+    let (upper, lower) = (num(&run[folds[0]]["value"]), num(&run[folds[1]]["value"]));
+    assert!(
+        upper < lower,
+        "the upper branch's fold {upper} lies left of the lower's {lower}"
+    );
+    // between the folds the branch is unstable, outside them stable
+    for (i, p) in run.iter().enumerate() {
+        if p["tag"] == "fold" {
+            continue;
+        }
+        let middle = i > folds[0] && i < folds[1];
+        assert_eq!(p["stable"] == false, middle, "point {i}: {p}");
+    }
+    let with = |omega: f64| format!("Omega={omega},{set}");
+    let upper_branch = 0..folds[0] + 1;
+    let lower_branch = folds[1]..run.len();
+    // on the branch of `pieces[0]` (true) or of `pieces[1]` (false): nearer
+    // one than the other by a factor 4 (the branches lie far apart, and the
+    // interpolation between the points is good to a few %)
+    let on_first = |omega: f64, amplitude: f64, pieces: [&std::ops::Range<usize>; 2]| {
+        let a = branch_amplitude(run, pieces[0].clone(), omega);
+        let b = branch_amplitude(run, pieces[1].clone(), omega);
+        let (da, db) = ((amplitude - a).abs(), (amplitude - b).abs());
+        assert!(
+            da < db / 4.0 || db < da / 4.0,
+            "Ω = {omega}: late amplitude {amplitude}, branches {a}, {b}"
+        );
+        da < db
+    };
+    let start_of = |i: usize| state(&run[i]);
+    let (t_end, periods) = (3000.0, 5.0);
+    let pieces = [&upper_branch, &lower_branch];
+    // just inside the loop from each fold: the run started on the branch stays
+    let a = late_amplitude(&with(upper + 0.01), &start_of(folds[0] - 1), t_end, periods);
+    assert!(
+        on_first(upper + 0.01, a, pieces),
+        "stays on the upper branch"
+    );
+    let b = late_amplitude(&with(lower - 0.01), &start_of(folds[1] + 1), t_end, periods);
+    assert!(
+        !on_first(lower - 0.01, b, pieces),
+        "stays on the lower branch"
+    );
+    // just past each fold the branch started on has no orbit: the run ends
+    // on the other branch, to 5 % of its amplitude there
+    let near = |omega: f64, amplitude: f64, piece: &std::ops::Range<usize>| {
+        let x = branch_amplitude(run, piece.clone(), omega);
+        let close = (amplitude - x).abs() < 0.05 * x;
+        assert!(
+            close,
+            "Ω = {omega}: late amplitude {amplitude}, the branch's {x}"
+        );
+    };
+    let a = late_amplitude(&with(upper - 0.01), &start_of(folds[0]), t_end, periods);
+    near(upper - 0.01, a, &lower_branch);
+    let b = late_amplitude(&with(lower + 0.01), &start_of(folds[1]), t_end, periods);
+    near(lower + 0.01, b, &upper_branch);
+}
+
+/// K(m) by the arithmetic–geometric mean: K = π / (2 AGM(1, √(1 − m))).
+fn elliptic_k(m: f64) -> f64 {
+    let (mut a, mut b) = (1.0f64, (1.0 - m).sqrt());
+    // quadratic convergence: 40 steps reach rounding from any m < 1
+    for _ in 0..40 {
+        (a, b) = (0.5 * (a + b), (a * b).sqrt());
+    }
+    PI / (2.0 * a)
+}
+
+/// The free pendulum q'' = −μ sin(q/μ) (μ = 1: q is the angle, τ = √(g/l) t):
+/// its backbone from θ₀ = 0.05 to 3.0 has the exact period 4K(sin²(θ₀/2))
+/// at every point, to 1e-9.
+#[test]
+fn the_pendulum_backbone_has_the_exact_period_from_0_05_to_3() {
+    let doc = json_document(&[
+        "continue",
+        "derivations/simple_pendulum.toml",
+        "--vary",
+        "q=0.05:3.0",
+        "--set",
+        "mu=1",
+    ]);
+    assert_eq!(doc["header"]["family"], "backbone q");
+    let run = points(&doc, 0);
+    assert!(run.len() >= 20, "{} points", run.len());
+    assert_eq!(num(&run[0]["value"]), 0.05);
+    assert!((num(&run[run.len() - 1]["value"]) - 3.0).abs() < 1e-12);
+    for p in run {
+        let theta0 = num(&p["value"]);
+        let exact = 4.0 * elliptic_k((theta0 / 2.0).sin().powi(2));
+        let period = num(&p["period"]);
+        assert!(
+            (period - exact).abs() < 1e-9 * exact,
+            "θ₀ = {theta0}: period {period}, 4K = {exact}"
+        );
+        // the amplitude is the turning point: q(0) = θ₀, q'(0) = 0
+        assert!((state(p)[0] - theta0).abs() < 1e-12 && state(p)[1].abs() < 1e-9);
+    }
+}
+
+/// The damped driven pendulum θ'' + δθ' + Ω² sin θ = f cos τ (Ω = 2, δ =
+/// 0.2) on its large-amplitude branch (max |θ| ≈ 3, past two folds): a
+/// period doubling near f = 0.79 where a real multiplier is −1; `--switch`
+/// finds the period-2 orbit, of period 4π, that closes after two forcing
+/// periods and not after one, with the multipliers' product Liouville's
+/// e^(−4πδ).
+#[test]
+fn a_period_doubling_of_the_driven_pendulum_switches_to_its_period_2_orbit() {
+    let set = "Omega=2,delta=0.2,mu=1";
+    let model = "derivations/damped_driven_pendulum.toml";
+    let whole = json_document(&[
+        "continue",
+        model,
+        "--vary",
+        "f=0.5:8",
+        "--set",
+        set,
+        "--initial",
+        "zero",
+    ]);
+    let run = points(&whole, 0);
+    let folds: Vec<usize> = (0..run.len())
+        .filter(|&i| run[i]["tag"] == "fold")
+        .collect();
+    assert!(folds.len() >= 2, "{folds:?}");
+    let pd = (folds[1]..run.len())
+        .find(|&i| run[i]["tag"] == "PD")
+        .expect("a period doubling after the second fold");
+    assert!(num(&run[pd]["max"][0]) > 2.5, "{}", run[pd]);
+    // a start between the fold and the doubling
+    let before = (folds[1] + 1..pd)
+        .rev()
+        .find(|&i| num(&run[i]["value"]) < num(&run[pd]["value"]) - 0.02)
+        .expect("a point between the fold and the doubling");
+    let from = num(&run[before]["value"]);
+    let doc = json_document(&[
+        "continue",
+        model,
+        "--vary",
+        &format!("f={from}:1.2"),
+        "--set",
+        set,
+        "--initial",
+        &csv_list(&state(&run[before])),
+        "--switch",
+    ]);
+    let first = tagged(&doc, 0, "PD");
+    assert!(
+        (first[0] - num(&run[pd]["value"])).abs() < 1e-6,
+        "{first:?}"
+    );
+    let at_pd = points(&doc, 0).iter().find(|p| p["tag"] == "PD").unwrap();
+    let m = &at_pd["multipliers"];
+    let minus_one =
+        (0..2).any(|k| (num(&m[k]["re"]) + 1.0).abs() < 1e-6 && num(&m[k]["im"]) == 0.0);
+    assert!(minus_one, "multipliers at the doubling: {m}");
+    let doubled = &doc["branches"][1];
+    assert_eq!(doubled["multiple"], 2);
+    let delta = 0.2;
+    for p in points(&doc, 1).iter().take(10) {
+        assert!((num(&p["period"]) - 2.0 * TAU).abs() < 1e-12);
+        let m = &p["multipliers"];
+        let product = num(&m[0]["re"]) * num(&m[1]["re"]) - num(&m[0]["im"]) * num(&m[1]["im"]);
+        let liouville = (-delta * 2.0 * TAU).exp();
+        assert!(
+            (product - liouville).abs() < 1e-6 * liouville,
+            "{product} against {liouville}"
+        );
+    }
+    // a point of the period-2 branch away from the doubling: it closes
+    // after 4π, not after 2π
+    let p = &points(&doc, 1)[5];
+    let y0 = state(p);
+    let f = num(&p["value"]);
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("sim.csv");
+    let o = pendula(&[
+        "simulate",
+        model,
+        "--set",
+        &format!("{set},f={f}"),
+        "--initial",
+        &csv_list(&y0),
+        "--t-end",
+        &(2.0 * TAU).to_string(),
+        "--samples",
+        "2",
+        "--rtol",
+        "1e-12",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows: Vec<Vec<f64>> = std::fs::read_to_string(&out)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let gap = |r: &[f64]| (r[1] - y0[0]).abs().max((r[2] - y0[1]).abs());
+    assert!(gap(&rows[1]) > 1e-3, "one period closes it: {:?}", rows[1]);
+    assert!(gap(&rows[2]) < 1e-8, "two periods do not: {:?}", rows[2]);
+}
+
+/// Model 1 at μ = 5, ν = 1: the continuation from Ω = 0.3 locates the
+/// period doublings at the edges of the tongue the chart shows, each
+/// between the chart's last stable and first unstable cell, and more
+/// precisely: the orbit 1e-5 outside each is stable, 1e-5 inside unstable.
+#[test]
+fn model1_period_doublings_are_the_chart_tongue_edges_located() {
+    let model = "derivations/elliptic_pendulum.toml";
+    let doc = json_document(&[
+        "continue",
+        model,
+        "--vary",
+        "Omega=0.3:0.99",
+        "--set",
+        "nu=1,mu=5",
+    ]);
+    let pd = tagged(&doc, 0, "PD");
+    assert_eq!(pd.len(), 2, "{pd:?}");
+    let chart = json_document(&[
+        "chart",
+        model,
+        "--x",
+        "Omega=0.05:2.525:100",
+        "--set",
+        "nu=1,mu=5",
+        "--initial",
+        "0,1/(Omega^2-1)",
+        "--max-state",
+        "10*mu",
+    ]);
+    let cells: Vec<(f64, String)> = chart["cells"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| (num(&c["x"]), c["class"].as_str().unwrap().to_string()))
+        .collect();
+    for (k, edge) in pd.iter().enumerate() {
+        let i = cells.iter().position(|c| c.0 > *edge).unwrap();
+        let (left, right) = (&cells[i - 1], &cells[i]);
+        let expect = if k == 0 {
+            ("stable", "unstable")
+        } else {
+            ("unstable", "stable")
+        };
+        assert_eq!(
+            (left.1.as_str(), right.1.as_str()),
+            expect,
+            "edge {edge} between {left:?} and {right:?}"
+        );
+        for (shift, stable) in [(-1e-5, k == 0), (1e-5, k == 1)] {
+            let s = json_document(&[
+                "stability",
+                model,
+                "--set",
+                &format!("Omega={},nu=1,mu=5", edge + shift),
+                "--format",
+                "json",
+            ]);
+            assert_eq!(
+                s["stable"],
+                stable,
+                "Ω = {} ({edge} {shift:+e})",
+                edge + shift
+            );
+        }
+    }
+}
+
+/// The branch from Ω = 1.9 at μ = 5, ν = 1 crosses the chart's one-cell
+/// tongue at Ω = 1.5 (the third parametric resonance): its two period
+/// doublings bracket the chart's unstable cell, within 10⁻³ of it, and the
+/// orbit between them is unstable.
+#[test]
+fn model1_narrow_tongue_at_1_5_is_found_from_above() {
+    let model = "derivations/elliptic_pendulum.toml";
+    let doc = json_document(&[
+        "continue",
+        model,
+        "--vary",
+        "Omega=1.9:1.01",
+        "--set",
+        "nu=1,mu=5",
+    ]);
+    let pd = tagged(&doc, 0, "PD");
+    assert_eq!(pd.len(), 2, "{pd:?}");
+    let (lo, hi) = (pd[0].min(pd[1]), pd[0].max(pd[1]));
+    assert!(lo < 1.5 && hi > 1.5 && hi - lo < 1e-3, "{pd:?}");
+    let s = json_document(&[
+        "stability",
+        model,
+        "--set",
+        &format!("Omega={},nu=1,mu=5", 0.5 * (lo + hi)),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(s["stable"], false);
+    assert_eq!(tagged(&doc, 0, "fold").len(), 1);
+}
+
+/// Away from the resonances the branch is the closed-form series: at Ω =
+/// 0.7, 1.3 and 1.5 (branches from Ω = 0.3 and from Ω = 1.9) the orbit's
+/// φ'(0) differs from the series through μ⁻³ by about its first omitted
+/// term μ⁻⁴ q₄'(0) (between half and twice it), and adding that term
+/// brings it at least 2.5 times closer.
+#[test]
+fn model1_branches_are_the_closed_form_series_within_its_error() {
+    let model = "derivations/elliptic_pendulum.toml";
+    let mu: f64 = 5.0;
+    for (range, omega) in [("0.3:0.7", 0.7), ("1.9:1.3", 1.3), ("1.9:1.5", 1.5)] {
+        let doc = json_document(&[
+            "continue",
+            model,
+            "--vary",
+            &format!("Omega={range}"),
+            "--set",
+            "nu=1,mu=5",
+        ]);
+        let run = points(&doc, 0);
+        let end = &run[run.len() - 1];
+        assert!((num(&end["value"]) - omega).abs() < 1e-12);
+        let orbit = state(end)[1];
+        let sol = json_document(&[
+            "solve",
+            model,
+            "--order",
+            "4",
+            "--set",
+            &format!("Omega={omega},nu=1,mu=5"),
+            "--format",
+            "json",
+        ]);
+        // φ'(0) of order k: Σ n s_n over its sine harmonics, times μ⁻ᵏ
+        let terms: Vec<f64> = sol["values"]["solutions"][0]["orders"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .enumerate()
+            .map(|(k, o)| {
+                let slope: f64 = o["harmonics"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .filter(|h| h["kind"] == "sin")
+                    .map(|h| num(&h["n"]) * num(&h["value"]))
+                    .sum();
+                slope * mu.powi(-(k as i32))
+            })
+            .collect();
+        assert_eq!(terms.len(), 5);
+        let through3: f64 = terms[..4].iter().sum();
+        let (error, omitted) = (orbit - through3, terms[4]);
+        assert!(
+            error.abs() > 0.5 * omitted.abs() && error.abs() < 2.0 * omitted.abs(),
+            "Ω = {omega}: error {error:e}, first omitted term {omitted:e}"
+        );
+        assert!(
+            (orbit - through3 - omitted).abs() < error.abs() / 2.5,
+            "Ω = {omega}"
+        );
+    }
+}
+
+/// A run that cannot go on writes the points it found with "complete":
+/// false and exits with code 4: the period-2 branch of the driven pendulum
+/// from its doubling near f = 0.79, whose multipliers grow past 10⁴ where
+/// single shooting loses the orbit.
+#[test]
+fn a_continuation_that_stops_early_writes_its_points_and_exits_4() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("c.json");
+    let o = pendula(&[
+        "continue",
+        "derivations/damped_driven_pendulum.toml",
+        "--vary",
+        "f=0.5:8",
+        "--set",
+        "Omega=2,delta=0.2,mu=1",
+        "--initial",
+        "zero",
+        "--switch",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(4), "{stderr}");
+    assert!(
+        stderr.contains("the continuation stopped before its end"),
+        "{stderr}"
+    );
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(doc["complete"], false);
+    assert_eq!(doc["branches"][0]["complete"], true);
+    let doubled = &doc["branches"][1];
+    assert_eq!(doubled["complete"], false);
+    assert!(
+        doubled["reason"]
+            .as_str()
+            .unwrap()
+            .contains("the step fell below its minimum")
+    );
+    let last = points(&doc, 1).last().unwrap();
+    let largest = num(&last["multipliers"][0]["re"]).abs();
+    assert!(largest > 1e3, "{last}");
+}
