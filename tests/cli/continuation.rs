@@ -515,3 +515,38 @@ fn a_continuation_that_stops_early_writes_its_points_and_exits_4() {
     let largest = num(&last["multipliers"][0]["re"]).abs();
     assert!(largest > 1e3, "{last}");
 }
+
+/// A model nobody bundled (the Mathieu copy in `benches/models/`, on the
+/// portable form): along the rest solution at q = 0.5 the continuation in a
+/// finds the branch point at a₀(q) (a multiplier through +1: a family of
+/// periodic solutions crosses) and the period doublings at b₁(q) and a₁(q)
+/// (period 2π against the forcing's π), against DLMF 28.6.1–3 through q⁵
+/// (the next terms below 10⁻⁵ at q = 0.5).
+#[test]
+fn a_user_models_continuation_locates_the_mathieu_characteristic_values() {
+    let doc = json_document(&[
+        "continue",
+        "benches/models/mathieu.toml",
+        "--vary",
+        "a=-0.5:2",
+        "--set",
+        "q=0.5",
+        "--initial",
+        "zero",
+    ]);
+    let q: f64 = 0.5;
+    let a0 = -q.powi(2) / 2.0 + 7.0 * q.powi(4) / 128.0 - 29.0 * q.powi(6) / 2304.0
+        + 68687.0 * q.powi(8) / 18874368.0;
+    let b1 = 1.0 - q - q.powi(2) / 8.0 + q.powi(3) / 64.0
+        - q.powi(4) / 1536.0
+        - 11.0 * q.powi(5) / 36864.0;
+    let a1 = 1.0 + q - q.powi(2) / 8.0 - q.powi(3) / 64.0 - q.powi(4) / 1536.0
+        + 11.0 * q.powi(5) / 36864.0;
+    let bp = tagged(&doc, 0, "BP");
+    let pd = tagged(&doc, 0, "PD");
+    assert_eq!(bp.len(), 1, "{bp:?}");
+    assert_eq!(pd.len(), 2, "{pd:?}");
+    assert!((bp[0] - a0).abs() < 1e-5, "a0: {} against {a0}", bp[0]);
+    assert!((pd[0] - b1).abs() < 1e-5, "b1: {} against {b1}", pd[0]);
+    assert!((pd[1] - a1).abs() < 1e-5, "a1: {} against {a1}", pd[1]);
+}
