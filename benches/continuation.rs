@@ -33,6 +33,7 @@ fn duffing() -> ContinuationRequest {
         max_points: 200,
         rtol: 1e-12,
         dissipative: true,
+        segments: 1,
     }
 }
 
@@ -50,6 +51,7 @@ fn backbone() -> ContinuationRequest {
         max_points: 100,
         rtol: 1e-12,
         dissipative: false,
+        segments: 1,
     }
 }
 

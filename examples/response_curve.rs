@@ -30,6 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         max_points: 400,
         rtol: 1e-10,
         dissipative: true,
+        segments: 1,
     };
     let branch = continuation(&problem, &request)?;
     println!("Omega          max|X|        stable  tag");

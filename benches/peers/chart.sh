@@ -10,21 +10,10 @@
 # table, the date, the machine and this command.
 #
 #   bash benches/peers/chart.sh        (from the checkout; about 2 minutes after the build)
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-here=benches/peers
-python3 -c "import scipy, numpy" 2>/dev/null || pip install -q scipy numpy
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cargo build --release -q --bin pendula
-bin=target/release/pendula
+PEERS="scipy numpy" source "$(dirname "$0")/setup.sh"
 echo "criterion: chart ..." >&2
 cargo bench -q --bench chart -- --warm-up-time 1 --measurement-time 5 > "$tmp/chart.log" 2>&1
 all=$(nproc)
-median() {
-  python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['median']['point_estimate'])" \
-    "target/criterion/$1/new/estimates.json"
-}
 m1_1=$(median chart_model1_generated/threads_1)
 m1_n=$(median "chart_model1_generated/threads_$all")
 ma_1=$(median chart_mathieu_portable/threads_1)

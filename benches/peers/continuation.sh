@@ -9,20 +9,9 @@
 # Markdown table, the date, the machine and this command.
 #
 #   bash benches/peers/continuation.sh     (from the checkout; a few minutes after the build)
-set -euo pipefail
-cd "$(dirname "$0")/../.."
-here=benches/peers
-python3 -c "import scipy, numpy" 2>/dev/null || pip install -q scipy numpy
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-cargo build --release -q --bin pendula
-bin=target/release/pendula
+PEERS="scipy numpy" source "$(dirname "$0")/setup.sh"
 echo "criterion: continuation ..." >&2
 cargo bench -q --bench continuation -- --warm-up-time 1 --measurement-time 5 > "$tmp/bench.log" 2>&1
-median() {
-  python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['median']['point_estimate'])" \
-    "target/criterion/$1/new/estimates.json"
-}
 duf=$(median continuation_duffing/points_200)
 bb=$(median continuation_backbone/points_100)
 # the whole pendula processes (median of 5) and the bifurcations they locate

@@ -12,17 +12,22 @@
 //!   T), F = (Φ_T(y₀) − y₀, q̇ₖ(0), qₖ(0) − A), one row redundant; with λ = A
 //!   itself this is the family's backbone.
 //!
-//! Single shooting throughout: the models here have a few degrees of freedom
-//! and periods of a few natural periods, where M is far from overflow. A
-//! branch whose multipliers grow past 1e8 (strongly unstable orbits, long
-//! periods) makes the corrector's Jacobian ill-conditioned; the step then
-//! shrinks until the run stops, incomplete, saying where.
+//! Single shooting by default: the models here have a few degrees of
+//! freedom and periods of a few natural periods. Where an orbit is strongly
+//! unstable (multipliers beyond about 10⁴) single shooting loses it and the
+//! step shrinks until the run stops, saying where; a forced orbit can then
+//! be shot on K segments (`segments`, multiple shooting: the unknowns are
+//! the K segment starts, each integrated over T/K), which divides the
+//! exponent of the growth by K.
 
 use super::AnalysisError;
 use super::orbit::{OrbitProblem, Period, Start};
+pub use super::switch::switch;
 use crate::compile::system::System;
 use crate::numeric::continuation::{self as numeric, Branch, Evaluation, Run, Settings, Tag};
-use crate::numeric::floquet::{ShootingError, flow, monodromy, shooting_options};
+use crate::numeric::floquet::{
+    ShootingError, flow, flow_over, monodromy, monodromy_over, shooting_options,
+};
 use crate::numeric::integrate::{Options, dop853};
 use nalgebra::{Complex, DMatrix};
 use std::collections::HashMap;
@@ -91,6 +96,10 @@ pub struct ContinuationRequest {
     pub rtol: f64,
     /// Whether the model dissipates (Neimark–Sacker points are looked for).
     pub dissipative: bool,
+    /// Shooting segments of a forced orbit: 1, single shooting; K > 1,
+    /// multiple shooting on K equal segments of the period (the unknowns
+    /// the K segment starts).
+    pub segments: usize,
 }
 
 /// A point of a branch.
@@ -125,16 +134,17 @@ pub struct Continuation {
     pub complete: bool,
     /// Why it ended.
     pub reason: String,
-    run: Run,
+    pub(super) run: Run,
 }
 
 /// The shooting residual of a family at parameter values.
-struct Orbits<'a> {
+pub(super) struct Orbits<'a> {
     problem: &'a OrbitProblem,
     values: HashMap<String, f64>,
     vary: String,
     family: Family,
     multiple: usize,
+    segments: usize,
     opts: Options,
 }
 
@@ -178,6 +188,51 @@ impl Orbits<'_> {
         }
     }
 
+    /// The forced residual on K segments of the period, h = T/K: Fᵢ =
+    /// Φ_(ih, (i+1)h)(yᵢ) − y₍ᵢ₊₁₎ mod K, ∂Fᵢ/∂yᵢ = Mᵢ, ∂Fᵢ/∂yᵢ₊₁ = −I, the
+    /// orbit's monodromy M₍K−1₎⋯M₀ (with `jacobian`; else F alone).
+    fn segments(
+        &self,
+        x: &[f64],
+        lambda: f64,
+        jacobian: bool,
+    ) -> Result<Evaluation, ShootingError> {
+        let (mut sys, t) = self.system(lambda)?;
+        let t = t.expect("a forced period");
+        let n = self.problem.state.len();
+        let k = self.segments;
+        let h = t / k as f64;
+        let mut f = vec![0.0; n * k];
+        let size = if jacobian { n * k } else { 0 };
+        let mut fx = DMatrix::zeros(size, size);
+        let mut mono = DMatrix::<f64>::identity(n, n);
+        for i in 0..k {
+            let (y, next) = (&x[i * n..(i + 1) * n], (i + 1) % k * n);
+            let span = (i as f64 * h, (i + 1) as f64 * h);
+            let end = if jacobian {
+                let (end, m) = monodromy_over(sys.as_mut(), span, y, &self.opts)?;
+                for r in 0..n {
+                    for c in 0..n {
+                        fx[(i * n + r, i * n + c)] += m[(r, c)];
+                    }
+                    fx[(i * n + r, next + r)] -= 1.0;
+                }
+                mono = m * mono;
+                end
+            } else {
+                flow_over(sys.as_mut(), span, y, &self.opts)?
+            };
+            for r in 0..n {
+                f[i * n + r] = end[r] - x[next + r];
+            }
+        }
+        Ok(Evaluation {
+            f,
+            fx,
+            monodromy: mono,
+        })
+    }
+
     fn split<'x>(&self, x: &'x [f64]) -> Result<(&'x [f64], Option<f64>), ShootingError> {
         match self.family {
             Family::Forced(_) => Ok((x, None)),
@@ -199,12 +254,15 @@ impl Branch for Orbits<'_> {
     fn unknowns(&self) -> usize {
         let n = self.problem.state.len();
         match self.family {
-            Family::Forced(_) => n,
+            Family::Forced(_) => n * self.segments,
             _ => n + 1,
         }
     }
 
     fn evaluate(&mut self, x: &[f64], lambda: f64) -> Result<Evaluation, ShootingError> {
+        if let Family::Forced(_) = self.family {
+            return self.segments(x, lambda, true);
+        }
         let (y, free_t) = self.split(x)?;
         let (mut sys, forced_t) = self.system(lambda)?;
         let t = free_t.or(forced_t).expect("a period");
@@ -238,6 +296,9 @@ impl Branch for Orbits<'_> {
     }
 
     fn value(&mut self, x: &[f64], lambda: f64) -> Result<Vec<f64>, ShootingError> {
+        if let Family::Forced(_) = self.family {
+            return Ok(self.segments(x, lambda, false)?.f);
+        }
         let (y, free_t) = self.split(x)?;
         let (mut sys, forced_t) = self.system(lambda)?;
         let t = free_t.or(forced_t).expect("a period");
@@ -261,7 +322,7 @@ pub fn continuation(
     finish(&mut orbits, run)
 }
 
-fn orbits<'a>(
+pub(super) fn orbits<'a>(
     problem: &'a OrbitProblem,
     request: &ContinuationRequest,
     multiple: usize,
@@ -272,6 +333,7 @@ fn orbits<'a>(
         vary: request.vary.clone(),
         family: request.family.clone(),
         multiple,
+        segments: request.segments.max(1),
         opts: Options {
             rtol: request.rtol,
             atol: request.rtol * 1e-2,
@@ -280,7 +342,7 @@ fn orbits<'a>(
     }
 }
 
-fn settings(request: &ContinuationRequest, from: f64, to: f64) -> Settings {
+pub(super) fn settings(request: &ContinuationRequest, from: f64, to: f64) -> Settings {
     let step = request
         .step
         .unwrap_or((request.to - request.from).abs() / 50.0);
@@ -314,7 +376,7 @@ fn first_orbit(
                 ..Default::default()
             };
             let orbit = problem.solve(&values, period, &request.start, limits)?;
-            return Ok(orbit.floquet.initial);
+            return segment_starts(problem, request, orbit.period, orbit.floquet.initial);
         }
         Family::Isolated { coordinate } => (coordinate, None),
         Family::Amplitude { coordinate, value } => (coordinate, Some(value)),
@@ -361,8 +423,31 @@ fn first_orbit(
     Ok(x)
 }
 
+/// The starts of the request's segments along the orbit from `y0`.
+fn segment_starts(
+    problem: &OrbitProblem,
+    request: &ContinuationRequest,
+    period: f64,
+    y0: Vec<f64>,
+) -> Result<Vec<f64>, AnalysisError> {
+    let mut values = request.fixed.clone();
+    values.insert(request.vary.clone(), request.from);
+    let mut sys = problem.system(&problem.param_vector(&values)?);
+    let opts = orbits(problem, request, 1).opts;
+    let k = request.segments.max(1);
+    let h = period / k as f64;
+    let mut x = y0.clone();
+    let mut y = y0;
+    for i in 1..k {
+        let span = ((i - 1) as f64 * h, i as f64 * h);
+        y = flow_over(sys.as_mut(), span, &y, &opts).map_err(crate::numeric::NumericError::from)?;
+        x.extend_from_slice(&y);
+    }
+    Ok(x)
+}
+
 /// The points of a run, with their periods and extents.
-fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, AnalysisError> {
+pub(super) fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, AnalysisError> {
     let n = orbits.problem.state.len();
     let mut points = Vec::with_capacity(run.points.len());
     for p in &run.points {
@@ -400,7 +485,13 @@ fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, AnalysisErr
         multiple: orbits.multiple,
         complete: run.complete,
         // the numeric layer's λ by its name
-        reason: run.reason.replace('λ', &orbits.vary),
+        reason: {
+            let mut r = run.reason.replace('λ', &orbits.vary);
+            if !run.complete && orbits.segments == 1 && matches!(orbits.family, Family::Forced(_)) {
+                r += "; an orbit this unstable may need multiple shooting (segments K > 1)";
+            }
+            r
+        },
         run,
     })
 }
@@ -436,129 +527,4 @@ fn extent(
     )
     .map_err(|e| crate::numeric::NumericError::from(ShootingError::from(e)))?;
     Ok(max)
-}
-
-/// The period-2 branch from the first period doubling of `branch`: the
-/// doubled problem's zero off the period-1 branch along the eigenvector of
-/// the multiplier −1, then followed away from the doubling, toward the end
-/// of `request` on that side.
-pub fn switch(
-    problem: &OrbitProblem,
-    request: &ContinuationRequest,
-    branch: &Continuation,
-) -> Result<Option<Continuation>, AnalysisError> {
-    let Some(pd) = branch
-        .run
-        .points
-        .iter()
-        .find(|p| p.tag == Some(Tag::PeriodDoubling))
-    else {
-        return Ok(None);
-    };
-    let mut doubled = orbits(problem, request, 2);
-    let n = pd.monodromy.nrows();
-    let plus = pd.monodromy.clone() + DMatrix::<f64>::identity(n, n);
-    let svd = plus.svd(false, true);
-    let smallest = svd.singular_values.argmin().0;
-    let v: Vec<f64> = svd
-        .v_t
-        .expect("v_t")
-        .row(smallest)
-        .iter()
-        .copied()
-        .collect();
-    let m = pd.x.len();
-    let mut d = v.clone();
-    d.resize(m + 1, 0.0);
-    let along = d.iter().zip(&pd.tangent).map(|(a, b)| a * b).sum::<f64>();
-    for (dk, tk) in d.iter_mut().zip(&pd.tangent) {
-        *dk -= along * tk;
-    }
-    let mut z = pd.x.clone();
-    z.push(pd.lambda);
-    let scale = 1.0 + pd.x.iter().map(|x| x.abs()).fold(0.0, f64::max);
-    let settings = settings(request, request.from, request.to);
-    // a genuine period-2 orbit: one period does not close it
-    let is_doubled = |zs: &[f64]| {
-        let period_one = orbits(problem, request, 1).value(&zs[..m], zs[m]);
-        let gap = period_one
-            .map(|f| f.iter().map(|x| x.abs()).fold(0.0, f64::max))
-            .unwrap_or(0.0);
-        gap > 1e-6 * scale
-    };
-    let mut found = None;
-    for eps in [1e-2, 3e-3, 3e-2, 1e-3] {
-        let pred: Vec<f64> = z.iter().zip(&d).map(|(a, b)| a + eps * scale * b).collect();
-        if let Ok(zs) = numeric::zero_near(&mut doubled, &pred, &d, &settings)
-            && is_doubled(&zs)
-        {
-            found = Some(zs);
-            break;
-        }
-    }
-    if found.is_none() {
-        found = at_fixed_parameter(&mut doubled, pd, &v, scale, &settings, &is_doubled);
-    }
-    let zs = found.ok_or_else(|| {
-        AnalysisError::Numeric(crate::numeric::NumericError::Shooting(
-            ShootingError::Outside(format!(
-                "no period-2 orbit found next to the period doubling at {} = {}",
-                request.vary, pd.lambda
-            )),
-        ))
-    })?;
-    // off the period-1 branch, away from it, within the request's interval
-    let settings = Settings {
-        from: zs[m],
-        ..settings
-    };
-    let sign = if zs
-        .iter()
-        .zip(&z)
-        .zip(&d)
-        .map(|((a, b), dk)| (a - b) * dk)
-        .sum::<f64>()
-        < 0.0
-    {
-        -1.0
-    } else {
-        1.0
-    };
-    let seed: Vec<f64> = d.iter().map(|v| sign * v).collect();
-    let run = numeric::continuation_along(&mut doubled, &zs[..m], &seed, &settings)
-        .map_err(crate::numeric::NumericError::from)?;
-    finish(&mut doubled, run).map(Some)
-}
-
-/// The period-2 orbit by Newton at a fixed parameter next to the doubling
-/// `pd`, on either side (λ* ± δ, δ = 10⁻⁴…10⁻² (1 + |λ*|)), from the
-/// period-1 orbit moved along the eigenvector `v` by ε = √δ/10…√δ
-/// (1 + |y*|): where the branch bends sharply and the hyperplane corrector
-/// does not converge.
-fn at_fixed_parameter(
-    doubled: &mut Orbits<'_>,
-    pd: &crate::numeric::continuation::Point,
-    v: &[f64],
-    scale: f64,
-    settings: &Settings,
-    is_doubled: &dyn Fn(&[f64]) -> bool,
-) -> Option<Vec<f64>> {
-    let m = pd.x.len();
-    let mut natural = vec![0.0; m + 1];
-    natural[m] = 1.0;
-    for delta in [1e-4, 1e-3, 1e-2] {
-        for side in [1.0, -1.0] {
-            for k in [1.0, 0.3, 0.1] {
-                let eps = k * f64::sqrt(delta) * scale;
-                let mut pred: Vec<f64> = pd.x.iter().zip(v).map(|(x, vk)| x + eps * vk).collect();
-                pred.push(pd.lambda + side * delta * (1.0 + pd.lambda.abs()));
-                if let Ok(zs) = numeric::zero_near(doubled, &pred, &natural, settings)
-                    && is_doubled(&zs)
-                {
-                    return Some(zs);
-                }
-            }
-        }
-    }
-    None
 }

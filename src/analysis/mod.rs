@@ -11,6 +11,7 @@ pub mod continuation;
 pub mod energy;
 pub mod orbit;
 pub mod plan;
+mod switch;
 
 pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, Filter, chart, chart_rows};
 pub use continuation::{Continuation, ContinuationRequest, Family, continuation};

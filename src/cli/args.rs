@@ -437,6 +437,9 @@ pub enum Command {
         /// At the first period doubling found, switch to the period-2 branch and follow it too.
         #[arg(long)]
         switch: bool,
+        /// Forced models: shoot each orbit on K equal segments of its period (multiple shooting, for strongly unstable orbits; default 1, single shooting).
+        #[arg(long, default_value_t = 1)]
+        segments: usize,
         /// The shooting integration's relative tolerance (default 1e-12; Newton stops at 10 rtol).
         #[arg(long)]
         rtol: Option<f64>,

@@ -28,6 +28,7 @@ pub(super) fn run(c: Command) -> Result<()> {
         max_points,
         step,
         switch,
+        segments,
         rtol,
         output,
     } = c
@@ -40,6 +41,12 @@ pub(super) fn run(c: Command) -> Result<()> {
         return Err(option_error(
             "--step",
             format!("must be a positive number, got {h}"),
+        ));
+    }
+    if !(1..=64).contains(&segments) {
+        return Err(option_error(
+            "--segments",
+            format!("must lie in 1..=64, got {segments}"),
         ));
     }
     if max_points < 2 {
@@ -78,6 +85,15 @@ pub(super) fn run(c: Command) -> Result<()> {
     let mut at_from = crate::analysis::orbit::with_pi(&fixed);
     if params.contains(&name) {
         at_from.insert(name.clone(), from);
+    }
+    if segments > 1 && !matches!(family, Family::Forced(_)) {
+        return Err(option_error(
+            "--segments",
+            format!(
+                "{} is autonomous: multiple shooting is for forced orbits (their period known)",
+                model.display()
+            ),
+        ));
     }
     let (family, period_guess) = match family {
         Family::Forced(_) => {
@@ -131,6 +147,7 @@ pub(super) fn run(c: Command) -> Result<()> {
         max_points,
         rtol,
         dissipative: !conservative,
+        segments,
     };
     let analysis = |e| super::chart::analysis_error(&model, e);
     let first = continuation::continuation(&problem, &request).map_err(analysis)?;
@@ -160,6 +177,7 @@ pub(super) fn run(c: Command) -> Result<()> {
                 ("--period", period.clone()),
                 ("--max-points", Some(max_points.to_string())),
                 ("--step", step.map(|h| h.to_string())),
+                ("--segments", (segments > 1).then(|| segments.to_string())),
                 ("--rtol", Some(rtol.to_string())),
             ],
             switch,

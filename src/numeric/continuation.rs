@@ -184,7 +184,11 @@ pub fn continuation_along(
         let next = correct(branch, &pred, &a.tangent, settings)
             .and_then(|c| Ok((c.iterations, point(c, &a.tangent, settings)?)));
         let (iterations, b) = match next {
-            Ok((k, b)) if dot(&a.tangent, &b.tangent) > 0.9 => (k, b),
+            // the corrector kept near the prediction (no hop to another
+            // branch) and the tangent turned by less than about 26°
+            Ok((k, b)) if dot(&a.tangent, &b.tangent) > 0.9 && dist(&z_of(&b), &pred) < 0.5 * h => {
+                (k, b)
+            }
             _ => {
                 h *= 0.5;
                 if h < settings.min_step {
@@ -251,6 +255,14 @@ fn z_of(p: &Point) -> Vec<f64> {
     let mut z = p.x.clone();
     z.push(p.lambda);
     z
+}
+
+fn dist(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {

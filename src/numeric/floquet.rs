@@ -52,6 +52,17 @@ pub fn monodromy(
     y0: &[f64],
     opts: &Options,
 ) -> Result<(Vec<f64>, DMatrix<f64>), ShootingError> {
+    monodromy_over(sys, (0.0, period), y0, opts)
+}
+
+/// [`monodromy`] over the interval (t₀, t₁) from y(t₀) = `y0`: a segment of
+/// multiple shooting.
+pub fn monodromy_over(
+    sys: &mut dyn System,
+    (t0, t1): (f64, f64),
+    y0: &[f64],
+    opts: &Options,
+) -> Result<(Vec<f64>, DMatrix<f64>), ShootingError> {
     let n = sys.dim();
     let mut z0 = vec![0.0; n + n * n];
     z0[..n].copy_from_slice(y0);
@@ -70,9 +81,9 @@ pub fn monodromy(
                 }
             }
         },
-        0.0,
+        t0,
         &z0,
-        period,
+        t1,
         opts,
         |_| {},
     )?;
@@ -87,14 +98,18 @@ pub fn flow(
     y0: &[f64],
     opts: &Options,
 ) -> Result<Vec<f64>, ShootingError> {
-    let (y, _) = dop853(
-        |t, y: &[f64], dy: &mut [f64]| sys.rhs(t, y, dy),
-        0.0,
-        y0,
-        period,
-        opts,
-        |_| {},
-    )?;
+    flow_over(sys, (0.0, period), y0, opts)
+}
+
+/// [`flow`] over the interval (t₀, t₁) from y(t₀) = `y0`.
+pub fn flow_over(
+    sys: &mut dyn System,
+    (t0, t1): (f64, f64),
+    y0: &[f64],
+    opts: &Options,
+) -> Result<Vec<f64>, ShootingError> {
+    let rhs = |t, y: &[f64], dy: &mut [f64]| sys.rhs(t, y, dy);
+    let (y, _) = dop853(rhs, t0, y0, t1, opts, |_| {})?;
     Ok(y)
 }
 

@@ -49,6 +49,7 @@ pub fn response(model: &Model, mu: f64, nu: f64) -> Result<Response, PaperError>
             max_points: 400,
             rtol: crate::numeric::floquet::RTOL,
             dissipative: false,
+            segments: 1,
         };
         continuation(&problem, &request)
     };

@@ -35,6 +35,38 @@ fn csv_list(v: &[f64]) -> String {
         .join(",")
 }
 
+/// |y(2π) − y₀| and |y(4π) − y₀| (max norm) from `y0` under `set`, by
+/// `simulate` (DOP853, rtol 1e-12): one and two forcing periods.
+fn gaps_after_one_and_two_periods(model: &str, set: &str, y0: &[f64]) -> (f64, f64) {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("sim.csv");
+    let o = pendula(&[
+        "simulate",
+        model,
+        "--set",
+        set,
+        "--initial",
+        &csv_list(y0),
+        "--t-end",
+        &(2.0 * TAU).to_string(),
+        "--samples",
+        "2",
+        "--rtol",
+        "1e-12",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows: Vec<Vec<f64>> = std::fs::read_to_string(&out)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let gap = |r: &[f64]| (r[1] - y0[0]).abs().max((r[2] - y0[1]).abs());
+    (gap(&rows[1]), gap(&rows[2]))
+}
+
 /// max |X| over the last `periods` forcing periods of a long integration
 /// (`simulate`, DOP853) from `start` at Ω.
 fn late_amplitude(set: &str, start: &[f64], t_end: f64, periods: f64) -> f64 {
@@ -282,34 +314,9 @@ fn a_period_doubling_of_the_driven_pendulum_switches_to_its_period_2_orbit() {
     let p = &points(&doc, 1)[5];
     let y0 = state(p);
     let f = num(&p["value"]);
-    let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("sim.csv");
-    let o = pendula(&[
-        "simulate",
-        model,
-        "--set",
-        &format!("{set},f={f}"),
-        "--initial",
-        &csv_list(&y0),
-        "--t-end",
-        &(2.0 * TAU).to_string(),
-        "--samples",
-        "2",
-        "--rtol",
-        "1e-12",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let rows: Vec<Vec<f64>> = std::fs::read_to_string(&out)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
-    let gap = |r: &[f64]| (r[1] - y0[0]).abs().max((r[2] - y0[1]).abs());
-    assert!(gap(&rows[1]) > 1e-3, "one period closes it: {:?}", rows[1]);
-    assert!(gap(&rows[2]) < 1e-8, "two periods do not: {:?}", rows[2]);
+    let (one, two) = gaps_after_one_and_two_periods(model, &format!("{set},f={f}"), &y0);
+    assert!(one > 1e-3, "one period closes it: {one:e}");
+    assert!(two < 1e-8, "two periods do not: {two:e}");
 }
 
 /// Model 1 at μ = 5, ν = 1: the continuation from Ω = 0.3 locates the
@@ -549,4 +556,181 @@ fn a_user_models_continuation_locates_the_mathieu_characteristic_values() {
     assert!((bp[0] - a0).abs() < 1e-5, "a0: {} against {a0}", bp[0]);
     assert!((pd[0] - b1).abs() < 1e-5, "b1: {} against {b1}", pd[0]);
     assert!((pd[1] - a1).abs() < 1e-5, "a1: {} against {a1}", pd[1]);
+}
+
+/// Where single shooting loses a strongly unstable orbit, multiple shooting
+/// follows it: the driven pendulum's period-2 branch from f = 1.3 (a
+/// multiplier near −6·10³) stops before f = 1.6 with one segment (exit 4)
+/// and reaches f = 2.5 with 4 and with 8, where the two agree on the largest
+/// multiplier (beyond 10⁵) to 1e-8, the product of the multipliers is
+/// Liouville's e^(−4πδ) to 1e-3, and the state comes back after 4π.
+#[test]
+fn multiple_shooting_follows_the_period_2_branch_where_single_shooting_stops() {
+    let model = "derivations/damped_driven_pendulum.toml";
+    let set = "Omega=2,delta=0.2,mu=1";
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |args: &[&str], out: &str| {
+        let path = tmp.path().join(out);
+        let o = pendula(&[args, &["--out", path.to_str().unwrap()]].concat());
+        let doc: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        (o.status.code(), doc)
+    };
+    let base = [
+        "continue",
+        model,
+        "--vary",
+        "f=0.5:8",
+        "--set",
+        set,
+        "--initial",
+        "zero",
+    ];
+    let (_, whole) = run(&[&base[..], &["--switch"]].concat(), "whole.json");
+    let doubled = points(&whole, 1);
+    let p = doubled
+        .iter()
+        .min_by(|a, b| {
+            (num(&a["value"]) - 1.3)
+                .abs()
+                .total_cmp(&(num(&b["value"]) - 1.3).abs())
+        })
+        .unwrap();
+    assert!(num(&p["multipliers"][0]["re"]).abs() > 1e3, "{p}");
+    let from = num(&p["value"]);
+    let start = csv_list(&state(p));
+    let vary = format!("f={from}:2.5");
+    let args = |k: &'static str| -> Vec<String> {
+        [
+            "continue",
+            model,
+            "--vary",
+            &vary,
+            "--set",
+            set,
+            "--period",
+            "4*pi",
+            "--initial",
+            &start,
+            "--segments",
+            k,
+        ]
+        .map(str::to_string)
+        .to_vec()
+    };
+    let call = |k: &'static str, out: &str| {
+        let a = args(k);
+        run(&a.iter().map(String::as_str).collect::<Vec<_>>(), out)
+    };
+    let (code, single) = call("1", "k1.json");
+    assert_eq!(code, Some(4));
+    let last = num(&points(&single, 0).last().unwrap()["value"]);
+    assert!(last < 1.6, "single shooting went to f = {last}");
+    let (c4, four) = call("4", "k4.json");
+    let (c8, eight) = call("8", "k8.json");
+    assert_eq!((c4, c8), (Some(0), Some(0)));
+    let end = |d: &Value| points(d, 0).last().unwrap().clone();
+    let (e4, e8) = (end(&four), end(&eight));
+    assert!((num(&e4["value"]) - 2.5).abs() < 1e-12);
+    let (m4, m8) = (
+        num(&e4["multipliers"][0]["re"]),
+        num(&e8["multipliers"][0]["re"]),
+    );
+    assert!(
+        m4.abs() > 1e5 && (m4 - m8).abs() < 1e-8 * m4.abs(),
+        "{m4} against {m8}"
+    );
+    let product = m4 * num(&e4["multipliers"][1]["re"]);
+    let liouville = (-0.2 * 2.0 * TAU).exp();
+    assert!(
+        (product - liouville).abs() < 1e-3 * liouville,
+        "{product} against {liouville}"
+    );
+    // the state at the end comes back after 4π
+    let y0 = state(&e4);
+    let (_, two) = gaps_after_one_and_two_periods(model, &format!("{set},f=2.5"), &y0);
+    assert!(two < 1e-4, "after 4π the state is {two:e} away");
+}
+
+/// The driven pendulum's period doubling near f = 6.48, on an orbit that
+/// swings over the top (max |θ| ≈ 5.2): single shooting finds no period-2
+/// orbit next to it (the flow over 4π from near the orbit is too sensitive
+/// for Newton), multiple shooting on 4 segments does: its period is 4π, the
+/// product of its multipliers Liouville's e^(−4πδ), and it closes after 4π
+/// and not after 2π.
+#[test]
+fn multiple_shooting_switches_at_the_doubling_single_shooting_cannot() {
+    let set = "Omega=2,delta=0.2,mu=1";
+    let model = "derivations/damped_driven_pendulum.toml";
+    let whole = json_document(&[
+        "continue",
+        model,
+        "--vary",
+        "f=0.5:8",
+        "--set",
+        set,
+        "--initial",
+        "zero",
+    ]);
+    let run = points(&whole, 0);
+    let pd = run
+        .iter()
+        .position(|p| p["tag"] == "PD" && num(&p["value"]) > 5.0)
+        .expect("a period doubling near f = 6.48");
+    assert!(num(&run[pd]["max"][0]) > 5.0, "{}", run[pd]);
+    let before = (0..pd)
+        .rev()
+        .find(|&i| (num(&run[i]["value"]) - 6.2).abs() < 0.3)
+        .expect("a point near f = 6.2 before the doubling");
+    let vary = format!("f={}:7.5", num(&run[before]["value"]));
+    let start = csv_list(&state(&run[before]));
+    let args = |k: &'static str| {
+        let a = [
+            "continue",
+            model,
+            "--vary",
+            &vary,
+            "--set",
+            set,
+            "--initial",
+            &start,
+            "--switch",
+            "--segments",
+            k,
+        ];
+        a.map(str::to_string)
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("one.json");
+    let one: Vec<String> = args("1").to_vec();
+    let o = pendula(
+        &[
+            one.iter().map(String::as_str).collect::<Vec<_>>(),
+            vec!["--out", out.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("no period-2 orbit found next to the period doubling at f = 6.479"),
+        "{stderr}"
+    );
+    let four: Vec<String> = args("4").to_vec();
+    let doc = json_document(&four.iter().map(String::as_str).collect::<Vec<_>>());
+    let doubled = points(&doc, 1);
+    assert_eq!(doc["branches"][1]["multiple"], 2);
+    let p = &doubled[doubled.len() / 2];
+    assert!((num(&p["period"]) - 2.0 * TAU).abs() < 1e-12);
+    let m = &p["multipliers"];
+    let product = num(&m[0]["re"]) * num(&m[1]["re"]) - num(&m[0]["im"]) * num(&m[1]["im"]);
+    let liouville = (-0.2 * 2.0 * TAU).exp();
+    assert!(
+        (product - liouville).abs() < 1e-6 * liouville,
+        "{product} against {liouville}"
+    );
+    let y0 = state(p);
+    let set_f = format!("{set},f={}", num(&p["value"]));
+    let (one, two) = gaps_after_one_and_two_periods(model, &set_f, &y0);
+    assert!(one > 1e-3, "one period closes it: {one:e}");
+    assert!(two < 1e-6, "two periods do not: {two:e}");
 }
