@@ -67,6 +67,31 @@ fn gaps_after_one_and_two_periods(model: &str, set: &str, y0: &[f64]) -> (f64, f
     (gap(&rows[1]), gap(&rows[2]))
 }
 
+/// The damped driven pendulum of the doubling tests, Ω = 2, δ = 0.2.
+const DRIVEN: &str = "derivations/damped_driven_pendulum.toml";
+const DRIVEN_SET: &str = "Omega=2,delta=0.2,mu=1";
+
+/// Its branch from rest at f = 0.5 to f = 8 (with `extra` options): the
+/// process's output and the document it wrote.
+fn driven_branch(extra: &[&str]) -> (std::process::Output, Value) {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("branch.json");
+    let base = [
+        "continue",
+        DRIVEN,
+        "--vary",
+        "f=0.5:8",
+        "--set",
+        DRIVEN_SET,
+        "--initial",
+        "zero",
+    ];
+    let o = pendula(&[&base[..], extra, &["--out", out.to_str().unwrap()]].concat());
+    let text = std::fs::read_to_string(&out)
+        .unwrap_or_else(|_| panic!("no document: {}", String::from_utf8_lossy(&o.stderr)));
+    (o, serde_json::from_str(&text).unwrap())
+}
+
 /// max |X| over the last `periods` forcing periods of a long integration
 /// (`simulate`, DOP853) from `start` at Ω.
 fn late_amplitude(set: &str, start: &[f64], t_end: f64, periods: f64) -> f64 {
@@ -248,18 +273,9 @@ fn the_pendulum_backbone_has_the_exact_period_from_0_05_to_3() {
 /// e^(−4πδ).
 #[test]
 fn a_period_doubling_of_the_driven_pendulum_switches_to_its_period_2_orbit() {
-    let set = "Omega=2,delta=0.2,mu=1";
-    let model = "derivations/damped_driven_pendulum.toml";
-    let whole = json_document(&[
-        "continue",
-        model,
-        "--vary",
-        "f=0.5:8",
-        "--set",
-        set,
-        "--initial",
-        "zero",
-    ]);
+    let (model, set) = (DRIVEN, DRIVEN_SET);
+    let (o, whole) = driven_branch(&[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let run = points(&whole, 0);
     let folds: Vec<usize> = (0..run.len())
         .filter(|&i| run[i]["tag"] == "fold")
@@ -486,28 +502,13 @@ fn model1_branches_are_the_closed_form_series_within_its_error() {
 /// single shooting loses the orbit.
 #[test]
 fn a_continuation_that_stops_early_writes_its_points_and_exits_4() {
-    let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("c.json");
-    let o = pendula(&[
-        "continue",
-        "derivations/damped_driven_pendulum.toml",
-        "--vary",
-        "f=0.5:8",
-        "--set",
-        "Omega=2,delta=0.2,mu=1",
-        "--initial",
-        "zero",
-        "--switch",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (o, doc) = driven_branch(&["--switch"]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(4), "{stderr}");
     assert!(
         stderr.contains("the continuation stopped before its end"),
         "{stderr}"
     );
-    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(doc["complete"], false);
     assert_eq!(doc["branches"][0]["complete"], true);
     let doubled = &doc["branches"][1];
@@ -566,8 +567,7 @@ fn a_user_models_continuation_locates_the_mathieu_characteristic_values() {
 /// Liouville's e^(−4πδ) to 1e-3, and the state comes back after 4π.
 #[test]
 fn multiple_shooting_follows_the_period_2_branch_where_single_shooting_stops() {
-    let model = "derivations/damped_driven_pendulum.toml";
-    let set = "Omega=2,delta=0.2,mu=1";
+    let (model, set) = (DRIVEN, DRIVEN_SET);
     let tmp = tempfile::tempdir().unwrap();
     let run = |args: &[&str], out: &str| {
         let path = tmp.path().join(out);
@@ -575,17 +575,7 @@ fn multiple_shooting_follows_the_period_2_branch_where_single_shooting_stops() {
         let doc: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         (o.status.code(), doc)
     };
-    let base = [
-        "continue",
-        model,
-        "--vary",
-        "f=0.5:8",
-        "--set",
-        set,
-        "--initial",
-        "zero",
-    ];
-    let (_, whole) = run(&[&base[..], &["--switch"]].concat(), "whole.json");
+    let (_, whole) = driven_branch(&["--switch"]);
     let doubled = points(&whole, 1);
     let p = doubled
         .iter()
@@ -659,18 +649,9 @@ fn multiple_shooting_follows_the_period_2_branch_where_single_shooting_stops() {
 /// and not after 2π.
 #[test]
 fn multiple_shooting_switches_at_the_doubling_single_shooting_cannot() {
-    let set = "Omega=2,delta=0.2,mu=1";
-    let model = "derivations/damped_driven_pendulum.toml";
-    let whole = json_document(&[
-        "continue",
-        model,
-        "--vary",
-        "f=0.5:8",
-        "--set",
-        set,
-        "--initial",
-        "zero",
-    ]);
+    let (model, set) = (DRIVEN, DRIVEN_SET);
+    let (o, whole) = driven_branch(&[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let run = points(&whole, 0);
     let pd = run
         .iter()
