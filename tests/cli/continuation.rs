@@ -715,3 +715,33 @@ fn multiple_shooting_switches_at_the_doubling_single_shooting_cannot() {
     assert!(one > 1e-3, "one period closes it: {one:e}");
     assert!(two < 1e-6, "two periods do not: {two:e}");
 }
+
+/// A conservative family's members at a fixed turning point as a parameter
+/// varies (`--amplitude`): the undamped Duffing oscillator x'' + x + b x³ = 0
+/// at x(0) = 1 from b = 0 to 2 has the period 4K(m)/√(1 + b), m = b/(2(1 +
+/// b)), at every point, to 1e-9.
+#[test]
+fn duffing_periods_at_a_fixed_amplitude_follow_the_elliptic_law() {
+    let doc = json_document(&[
+        "continue",
+        "derivations/duffing_free.toml",
+        "--vary",
+        "b=0:2",
+        "--amplitude",
+        "x=1",
+    ]);
+    assert_eq!(doc["header"]["family"], "amplitude x=1");
+    let run = points(&doc, 0);
+    assert!(run.len() >= 10, "{} points", run.len());
+    assert!((num(&run[run.len() - 1]["value"]) - 2.0).abs() < 1e-12);
+    for p in run {
+        let b = num(&p["value"]);
+        let exact = 4.0 * elliptic_k(b / (2.0 * (1.0 + b))) / (1.0 + b).sqrt();
+        let period = num(&p["period"]);
+        assert!(
+            (period - exact).abs() < 1e-9 * exact,
+            "b = {b}: {period} against {exact}"
+        );
+        assert!((state(p)[0] - 1.0).abs() < 1e-12);
+    }
+}
