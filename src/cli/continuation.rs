@@ -82,7 +82,9 @@ pub(super) fn run(c: Command) -> Result<()> {
     )?;
     let state = crate::symbolic::names::state_names(&coordinates);
     let start = super::start::parse(initial.as_deref(), &state, &params)?;
-    let mut at_from = crate::analysis::orbit::with_pi(&fixed);
+    // the parameters at the start (`pi` is added where an expression is
+    // evaluated, not listed among them in messages)
+    let mut at_from = fixed.clone();
     if params.contains(&name) {
         at_from.insert(name.clone(), from);
     }
@@ -105,7 +107,7 @@ pub(super) fn run(c: Command) -> Result<()> {
                 .as_deref()
                 .map(|t| {
                     let e = super::chart::of_parameters("--period", t, &params)?;
-                    e.eval(&at_from)
+                    e.eval(&crate::analysis::orbit::with_pi(&at_from))
                         .map_err(|err| option_error("--period", format!("'{t}': {err}")))
                 })
                 .transpose()?;

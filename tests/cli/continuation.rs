@@ -335,21 +335,23 @@ fn a_period_doubling_of_the_driven_pendulum_switches_to_its_period_2_orbit() {
     assert!(two < 1e-8, "two periods do not: {two:e}");
 }
 
+/// Model 1 (exact equation) at μ = 5, ν = 1.
+const MODEL1: &str = "derivations/elliptic_pendulum.toml";
+
+/// Its branch over Ω = `range` (FROM:TO), from the series.
+fn model1_branch(range: &str) -> Value {
+    let vary = format!("Omega={range}");
+    json_document(&["continue", MODEL1, "--vary", &vary, "--set", "nu=1,mu=5"])
+}
+
 /// Model 1 at μ = 5, ν = 1: the continuation from Ω = 0.3 locates the
 /// period doublings at the edges of the tongue the chart shows, each
 /// between the chart's last stable and first unstable cell, and more
 /// precisely: the orbit 1e-5 outside each is stable, 1e-5 inside unstable.
 #[test]
 fn model1_period_doublings_are_the_chart_tongue_edges_located() {
-    let model = "derivations/elliptic_pendulum.toml";
-    let doc = json_document(&[
-        "continue",
-        model,
-        "--vary",
-        "Omega=0.3:0.99",
-        "--set",
-        "nu=1,mu=5",
-    ]);
+    let model = MODEL1;
+    let doc = model1_branch("0.3:0.99");
     let pd = tagged(&doc, 0, "PD");
     assert_eq!(pd.len(), 2, "{pd:?}");
     let chart = json_document(&[
@@ -408,15 +410,8 @@ fn model1_period_doublings_are_the_chart_tongue_edges_located() {
 /// orbit between them is unstable.
 #[test]
 fn model1_narrow_tongue_at_1_5_is_found_from_above() {
-    let model = "derivations/elliptic_pendulum.toml";
-    let doc = json_document(&[
-        "continue",
-        model,
-        "--vary",
-        "Omega=1.9:1.01",
-        "--set",
-        "nu=1,mu=5",
-    ]);
+    let model = MODEL1;
+    let doc = model1_branch("1.9:1.01");
     let pd = tagged(&doc, 0, "PD");
     assert_eq!(pd.len(), 2, "{pd:?}");
     let (lo, hi) = (pd[0].min(pd[1]), pd[0].max(pd[1]));
@@ -440,17 +435,10 @@ fn model1_narrow_tongue_at_1_5_is_found_from_above() {
 /// brings it at least 2.5 times closer.
 #[test]
 fn model1_branches_are_the_closed_form_series_within_its_error() {
-    let model = "derivations/elliptic_pendulum.toml";
+    let model = MODEL1;
     let mu: f64 = 5.0;
     for (range, omega) in [("0.3:0.7", 0.7), ("1.9:1.3", 1.3), ("1.9:1.5", 1.5)] {
-        let doc = json_document(&[
-            "continue",
-            model,
-            "--vary",
-            &format!("Omega={range}"),
-            "--set",
-            "nu=1,mu=5",
-        ]);
+        let doc = model1_branch(range);
         let run = points(&doc, 0);
         let end = &run[run.len() - 1];
         assert!((num(&end["value"]) - omega).abs() < 1e-12);
