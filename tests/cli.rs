@@ -19,6 +19,8 @@ fn root() -> PathBuf {
 mod charts;
 #[path = "cli/continuation.rs"]
 mod continuation;
+#[path = "cli/lindstedt.rs"]
+mod lindstedt;
 #[path = "cli/orbits.rs"]
 mod orbits;
 #[path = "cli/shards.rs"]
@@ -93,6 +95,124 @@ fn bad_model_files() -> Vec<(String, String)> {
 /// Bad command-line options: the arguments and the whole line expected.
 /// `OUT` stands for the output file, which must not be written.
 const BAD_OPTIONS: &[(&[&str], &str)] = &[
+    (
+        &[
+            "solve",
+            "derivations/damped_driven_pendulum.toml",
+            "--lindstedt",
+            "Theta:A",
+            "--out",
+            "OUT",
+        ],
+        "derivations/damped_driven_pendulum.toml: the equation of Theta depends on the time tau (term f*cos(tau) at order 0): Lindstedt-Poincare is for autonomous models",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/simple_pendulum.toml",
+            "--lindstedt",
+            "x:A",
+            "--out",
+            "OUT",
+        ],
+        "--lindstedt: 'x' is not a scaled coordinate of derivations/simple_pendulum.toml (scaled coordinates: q)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/simple_pendulum.toml",
+            "--lindstedt",
+            "q:mu",
+            "--out",
+            "OUT",
+        ],
+        "--lindstedt: the amplitude name 'mu' is already a name of derivations/simple_pendulum.toml (choose another, e.g. mu_amp)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/simple_pendulum.toml",
+            "--lindstedt",
+            "q:A",
+            "--parametric",
+            "mu:2",
+            "--out",
+            "OUT",
+        ],
+        "the argument '--lindstedt <Q:A>' cannot be used with '--parametric <NAME:ORDER>'",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elastic_pendulum.toml",
+            "--lindstedt",
+            "x:A",
+            "--out",
+            "OUT",
+        ],
+        "derivations/elastic_pendulum.toml: the O(1) equation of x is not an oscillator (x'' = -w0^2 x): a constant force at O(1) (lam): its equilibrium is not at x = 0 (shift the coordinate)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/double_pendulum.toml",
+            "--lindstedt",
+            "q1:A",
+            "--out",
+            "OUT",
+        ],
+        "derivations/double_pendulum.toml: the O(1) equation of q1 is not an oscillator (q1'' = -w0^2 q1): it is coupled at O(1) to q2 (q1'' = ... + (kappa)*q2): its normal modes mix the coordinates (rewrite the model in modal coordinates)",
+    ),
+    (
+        &[
+            "solve",
+            "tests/models/internal_resonance.toml",
+            "--lindstedt",
+            "q:A",
+            "--out",
+            "OUT",
+        ],
+        "tests/models/internal_resonance.toml: internal resonance: at order 1 the harmonic 2 of the oscillation of q forces r at its own O(1) frequency 2 (the O(1) frequencies are commensurate: no periodic solution with r slaved)",
+    ),
+    (
+        &[
+            "solve",
+            "tests/models/slaved_pair.toml",
+            "--lindstedt",
+            "q:A",
+            "--set",
+            "W=4,c=1,mu=3,A=1",
+            "--out",
+            "OUT",
+        ],
+        "tests/models/slaved_pair.toml: A=1, W=4, c=1, mu=3 is resonant: harmonic 2, W - 4 = 0 (enters at order 1); the periodic solution does not exist there",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/simple_pendulum.toml",
+            "--lindstedt",
+            "q:2A",
+            "--out",
+            "OUT",
+        ],
+        "--lindstedt: 'q:2A' is not COORDINATE:AMPLITUDE (two names, e.g. q:A)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/simple_pendulum.toml",
+            "--lindstedt",
+            "q:A",
+            "--order",
+            "2",
+            "--set",
+            "mu=1,A=20",
+            "--out",
+            "OUT",
+        ],
+        "--set: the series gives the frequency -24 at these values: not a frequency (the amplitude is too large for the series)",
+    ),
     (
         &[
             "continue",
@@ -2859,7 +2979,7 @@ fn the_schema_check_rejects_an_extra_key_a_missing_key_and_a_swapped_order() {
 
 #[test]
 fn every_json_document_follows_its_schema() {
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 8] = [
         (
             &["derive", "derivations/mathieu.toml", "--format", "json"],
             "derivation.schema.json",
@@ -2936,6 +3056,21 @@ fn every_json_document_follows_its_schema() {
                 "zero",
             ],
             "continuation.schema.json",
+        ),
+        (
+            &[
+                "solve",
+                "tests/models/van_der_pol_scaled.toml",
+                "--lindstedt",
+                "q:A",
+                "--order",
+                "2",
+                "--set",
+                "mu=4",
+                "--format",
+                "json",
+            ],
+            "free_oscillation.schema.json",
         ),
     ];
     for (args, file) in cases {

@@ -216,6 +216,30 @@ pub fn parse_parametric(s: &str) -> Result<(String, u32), crate::model::Parametr
     crate::solve::SolveOptions::parse_parametric(s)
 }
 
+/// `Q:A` of `--lindstedt`: two names (the value parser of clap).
+pub fn parse_lindstedt(s: &str) -> Result<(String, String), String> {
+    let name = |n: &str| {
+        let mut c = n.chars();
+        c.next().is_some_and(|f| f.is_ascii_alphabetic())
+            && c.all(|x| x.is_ascii_alphanumeric() || x == '_')
+    };
+    match s.split_once(':') {
+        Some((q, a)) if name(q) && name(a) => Ok((q.to_string(), a.to_string())),
+        _ => Err(format!(
+            "'{s}' is not COORDINATE:AMPLITUDE (two names, e.g. q:A)"
+        )),
+    }
+}
+
+/// Which amplitude the `--lindstedt` amplitude is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Convention {
+    /// The amplitude of the first harmonic: q = A cos(theta) + no cos(theta) at orders >= 1.
+    FirstHarmonic,
+    /// The turning point: q(0) = A, q'(0) = 0.
+    Initial,
+}
+
 /// Parse the value of `--set` (the value parser of clap).
 pub fn parse_set(s: &str) -> Result<Assignments, String> {
     let mut out: Vec<(String, f64)> = Vec::new();
@@ -314,6 +338,14 @@ pub enum Command {
         /// with the parameter NAME as series in it through NAME^ORDER.
         #[arg(long, value_parser = parse_parametric, value_name = "NAME:ORDER")]
         parametric: Option<(String, u32)>,
+        /// The free oscillation of the scaled coordinate Q of an autonomous model
+        /// by Lindstedt-Poincare, with amplitude A (a new name): the frequency
+        /// omega(A) and the solution in the strained time theta = omega*tau.
+        #[arg(long, value_parser = parse_lindstedt, value_name = "Q:A", conflicts_with_all = ["parametric", "compare_paper"])]
+        lindstedt: Option<(String, String)>,
+        /// Which amplitude A of --lindstedt is: the first harmonic's, or the turning point q(0).
+        #[arg(long, value_enum, default_value_t = Convention::FirstHarmonic, requires = "lindstedt")]
+        convention: Convention,
         /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
         #[arg(long)]
         out: Option<PathBuf>,

@@ -44,6 +44,9 @@ pub fn run(command: Command) -> Result<()> {
             variant,
             out,
         } => check(&model, variant.as_deref(), out.as_deref()),
+        c @ Command::Solve {
+            lindstedt: Some(_), ..
+        } => super::free::run(c),
         Command::Solve {
             model,
             variant,
@@ -53,6 +56,7 @@ pub fn run(command: Command) -> Result<()> {
             set,
             parametric,
             out,
+            ..
         } => solve(
             &model,
             variant.as_deref(),

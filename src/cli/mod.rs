@@ -10,6 +10,7 @@ pub mod args;
 mod chart;
 mod commands;
 mod continuation;
+mod free;
 mod shard;
 mod sink;
 mod stability;

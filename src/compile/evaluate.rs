@@ -164,21 +164,9 @@ pub fn jacobian(f: &Formulas) -> Formulas {
 /// The closed-form series q = Σₖ μ⁻ᵏ qₖ(τ) and q' (no state; the outputs are
 /// the coordinates then their derivatives), over the parameters `params`.
 pub fn solution(sol: &PeriodicSolution, params: &[String]) -> Formulas {
-    let mu = var(&sol.large_parameter);
-    let series = |derivative: bool, i: usize| -> Atom {
-        sol.orders[i]
-            .iter()
-            .enumerate()
-            .fold(Atom::num(0), |acc, (k, t)| {
-                let t = if derivative {
-                    t.derivative()
-                } else {
-                    t.clone()
-                };
-                acc + t.to_atom(&sol.time) * mu.clone().pow(Atom::num(-(k as i64)))
-            })
-    };
     let n = sol.coordinates.len();
+    let series =
+        |d: bool, i: usize| series_atom(&sol.orders[i], &sol.time, &sol.large_parameter, d);
     let exprs = (0..n)
         .map(|i| series(false, i))
         .chain((0..n).map(|i| series(true, i)))
@@ -189,6 +177,55 @@ pub fn solution(sol: &PeriodicSolution, params: &[String]) -> Formulas {
         params: params.to_vec(),
         exprs,
     }
+}
+
+/// Σₖ μ⁻ᵏ qₖ(t) (or its t-derivative) as one atom.
+fn series_atom(
+    orders: &[crate::solve::fourier::Trig],
+    time: &str,
+    mu: &str,
+    derivative: bool,
+) -> Atom {
+    let mu = var(mu);
+    orders.iter().enumerate().fold(Atom::num(0), |acc, (k, t)| {
+        let t = if derivative {
+            t.derivative()
+        } else {
+            t.clone()
+        };
+        acc + t.to_atom(time) * mu.clone().pow(Atom::num(-(k as i64)))
+    })
+}
+
+/// The frequency ω = Σₖ μ⁻ᵏ ωₖ (one formula), and the free oscillation's
+/// state at the strained time θ (the formulas' time): qᵢ(θ), then
+/// dqᵢ/dτ = ω dqᵢ/dθ.
+pub fn free_oscillation(
+    sol: &crate::solve::lindstedt::FreeOscillation,
+    params: &[String],
+) -> (Formulas, Formulas) {
+    let mu = var(&sol.large_parameter);
+    let omega = sol
+        .frequency
+        .iter()
+        .enumerate()
+        .fold(Atom::num(0), |acc, (k, w)| {
+            acc + w * mu.clone().pow(Atom::num(-(k as i64)))
+        });
+    let series =
+        |d: bool, i: usize| series_atom(&sol.orders[i], &sol.phase, &sol.large_parameter, d);
+    let n = sol.coordinates.len();
+    let exprs = (0..n)
+        .map(|i| series(false, i))
+        .chain((0..n).map(|i| &omega * series(true, i)))
+        .collect();
+    let formulas = |exprs| Formulas {
+        time: sol.phase.clone(),
+        state: vec![],
+        params: params.to_vec(),
+        exprs,
+    };
+    (formulas(vec![omega.clone()]), formulas(exprs))
 }
 
 /// An exact rational atom of an `f64` (every finite double is a dyadic rational).

@@ -8,7 +8,9 @@ pub mod latex;
 pub mod rust;
 
 pub use latex::{break_long_rows, latex_document};
-pub use rust::{rhs_description, rust_function, rust_module, solution_module};
+pub use rust::{
+    free_oscillation_module, rhs_description, rust_function, rust_module, solution_module,
+};
 
 use crate::derive::Derivation;
 use symbolica::atom::Atom;

@@ -9,6 +9,7 @@ pub mod check;
 pub mod continuation;
 #[cfg(feature = "figures")]
 pub mod figures;
+pub mod free;
 pub mod schema;
 pub mod solution;
 pub mod stability;

@@ -93,5 +93,9 @@ pub fn documents() -> Vec<Document> {
             "continuation.schema.json",
             "continue --format json",
         ),
+        Document::of::<super::free::FreeOscillationJson>(
+            "free_oscillation.schema.json",
+            "solve --lindstedt Q:A --format json",
+        ),
     ]
 }

@@ -260,55 +260,68 @@ pub struct SolutionJson {
 /// The solution as JSON (the schema is [`SolutionJson`]).
 pub fn json(sol: &PeriodicSolution, model: &str, variant: &str) -> SolutionJson {
     let p = printer(sol);
-    let descending = Printer {
-        descending: true,
-        ..p.clone()
-    };
     SolutionJson {
         model: model.to_string(),
         variant: variant.to_string(),
         order: sol.order,
         time: sol.time.clone(),
         large_parameter: sol.large_parameter.clone(),
-        solutions: sol
-            .coordinates
-            .iter()
-            .enumerate()
-            .map(|(i, q)| CoordinateJson {
-                coordinate: q.clone(),
-                orders: sol.orders[i]
-                    .iter()
-                    .enumerate()
-                    .map(|(k, t)| OrderJson {
-                        order: k,
-                        expr: p.print(&t.to_atom(&sol.time), Style::Plain),
-                        method: sol.methods[i][k].describe(),
-                        harmonics: t
-                            .terms
-                            .iter()
-                            .map(|(&(n, kind), c)| HarmonicJson {
-                                kind: kind.name(),
-                                n,
-                                coefficient: coefficient_text(c, sol, &p, Style::Plain),
-                            })
-                            .collect(),
-                    })
-                    .collect(),
-            })
-            .collect(),
-        resonances: sol
-            .resonances
-            .iter()
-            .map(|r| ResonanceJson {
-                harmonic: r.harmonic,
-                denominator: descending.print(&r.denominator, Style::Plain),
-                factored: p.print(&r.factored, Style::Plain),
-                order: r.order,
-            })
-            .collect(),
+        solutions: coordinates_json(sol, &p, |i, k| sol.methods[i][k].describe()),
+        resonances: resonances_json(sol, &p),
         notes: sol.notes.iter().map(|n| n.text.clone()).collect(),
         values: None,
     }
+}
+
+/// Per coordinate, per order: the expression and its harmonics, with the
+/// method of order k of coordinate i from `method(i, k)`.
+pub fn coordinates_json(
+    sol: &PeriodicSolution,
+    p: &Printer,
+    method: impl Fn(usize, usize) -> String,
+) -> Vec<CoordinateJson> {
+    sol.coordinates
+        .iter()
+        .enumerate()
+        .map(|(i, q)| CoordinateJson {
+            coordinate: q.clone(),
+            orders: sol.orders[i]
+                .iter()
+                .enumerate()
+                .map(|(k, t)| OrderJson {
+                    order: k,
+                    expr: p.print(&t.to_atom(&sol.time), Style::Plain),
+                    method: method(i, k),
+                    harmonics: t
+                        .terms
+                        .iter()
+                        .map(|(&(n, kind), c)| HarmonicJson {
+                            kind: kind.name(),
+                            n,
+                            coefficient: coefficient_text(c, sol, p, Style::Plain),
+                        })
+                        .collect(),
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+/// The resonant denominators, expanded (highest degree first) and factored.
+pub fn resonances_json(sol: &PeriodicSolution, p: &Printer) -> Vec<ResonanceJson> {
+    let descending = Printer {
+        descending: true,
+        ..p.clone()
+    };
+    sol.resonances
+        .iter()
+        .map(|r| ResonanceJson {
+            harmonic: r.harmonic,
+            denominator: descending.print(&r.denominator, Style::Plain),
+            factored: p.print(&r.factored, Style::Plain),
+            order: r.order,
+        })
+        .collect()
 }
 
 /// The methods of a coordinate's orders that are not `harmonic`, as one

@@ -108,6 +108,78 @@ pub enum PerturbationError {
     /// A parameter value is missing.
     #[error("no value for the parameter '{0}'")]
     MissingParameter(String),
+    /// Lindstedt–Poincaré on a model whose equations depend on the time.
+    #[error(
+        "the equation of {coordinate} depends on the time {time} (term {term}): Lindstedt-Poincare is for autonomous models"
+    )]
+    Forced {
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// The time name.
+        time: String,
+        /// The term.
+        term: String,
+    },
+    /// The O(1) equation of the oscillating coordinate is not q'' = −ω₀² q.
+    #[error(
+        "the O(1) equation of {coordinate} is not an oscillator ({coordinate}'' = -w0^2 {coordinate}): {what}"
+    )]
+    NotOscillator {
+        /// The coordinate named for the free oscillation.
+        coordinate: String,
+        /// What the O(1) equation is instead.
+        what: String,
+    },
+    /// Another coordinate cannot follow the oscillation (slaved).
+    #[error("{coordinate} cannot be slaved to the oscillation of {oscillator}: {why}")]
+    NotSlaved {
+        /// The other coordinate.
+        coordinate: String,
+        /// The oscillating coordinate.
+        oscillator: String,
+        /// Why.
+        why: String,
+    },
+    /// An O(1) frequency of another coordinate is a multiple of ω₀.
+    #[error(
+        "internal resonance: at order {order} the harmonic {n} of the oscillation of {oscillator} forces {coordinate} at its own O(1) frequency {frequency} (the O(1) frequencies are commensurate: no periodic solution with {coordinate} slaved)"
+    )]
+    InternalResonance {
+        /// The oscillating coordinate.
+        oscillator: String,
+        /// The coordinate forced at its own frequency.
+        coordinate: String,
+        /// The harmonic n of the strained time.
+        n: u32,
+        /// The order k.
+        order: i64,
+        /// n ω₀, a frequency of the coordinate's O(1) operator.
+        frequency: String,
+    },
+    /// The solvability condition of a limit cycle has no usable root.
+    #[error(
+        "the limit cycle's amplitude {amplitude} solves {condition} = 0 (order {order}), which has no positive root rational in the parameters: not solved in closed form"
+    )]
+    AmplitudeCondition {
+        /// The amplitude symbol.
+        amplitude: String,
+        /// The condition S(A), model-file syntax.
+        condition: String,
+        /// The order where it appears.
+        order: i64,
+    },
+    /// A solution that fails its own certificate (a defect of the solver).
+    #[error(
+        "the solution leaves the residual {residual} at order {order} of the equation of {coordinate} (a defect of pendula's solver: please report it)"
+    )]
+    Uncertified {
+        /// The coordinate whose equation is concerned.
+        coordinate: String,
+        /// The order k.
+        order: usize,
+        /// The residual, model-file syntax.
+        residual: String,
+    },
     /// A harmonic of the forcing meets a vanishing operator: no periodic solution.
     #[error(
         "secular term: at order {order} the forcing of {coordinate} has the harmonic {kind}({n} {time}) with coefficient {coefficient}, but the operator vanishes there (no periodic solution)"

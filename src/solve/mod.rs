@@ -16,6 +16,7 @@ pub mod fourier;
 mod harmonics;
 pub mod hierarchy;
 pub mod hill;
+pub mod lindstedt;
 pub(crate) mod powers;
 
 pub use error::PerturbationError;
@@ -320,21 +321,56 @@ pub fn residual(
     sol: &PeriodicSolution,
     series: &SeriesSystem,
 ) -> Result<Vec<Vec<Trig>>, PerturbationError> {
-    let state = crate::symbolic::names::interleaved_state(&sol.coordinates);
-    let known = state_series(&sol.orders);
-    let top = sol.order as usize;
+    let one = [Atom::num(1)];
+    strained_residual(
+        &sol.orders,
+        &one,
+        &sol.coordinates,
+        &sol.time,
+        series,
+        sol.order,
+    )
+}
+
+/// [μ⁻ᵏ] (ω² qᵢ'' − Σₘ μ⁻ᵐ aᵢₘ(q, ω q', t)) for k ≤ `top`, with
+/// ω = Σₖ μ⁻ᵏ `omega`ₖ the time's strain (ω = 1: the unstrained equations)
+/// and the series coefficients aᵢₘ (t-dependent ones read with t the
+/// orders' variable).
+fn strained_residual(
+    orders: &[Vec<Trig>],
+    omega: &[Atom],
+    coordinates: &[String],
+    time: &str,
+    series: &SeriesSystem,
+    top: i64,
+) -> Result<Vec<Vec<Trig>>, PerturbationError> {
+    let state = crate::symbolic::names::interleaved_state(coordinates);
+    let top = top as usize;
+    let omega: Vec<Trig> = omega.iter().map(|w| Trig::constant(w.clone())).collect();
+    let known: Vec<TrigSeries> = orders
+        .iter()
+        .flat_map(|o| {
+            let d: Vec<Trig> = o.iter().map(Trig::derivative).collect();
+            [o.clone(), series_mul(&omega, &d, top)]
+        })
+        .collect();
+    let omega2 = series_mul(&omega, &omega, top);
     let mut out = Vec::new();
     for (i, ser) in series.series.iter().enumerate() {
-        let q = &sol.coordinates[i];
-        let mut r: Vec<Trig> = (0..=top)
-            .map(|k| sol.orders[i][k].derivative().derivative())
+        let q = &coordinates[i];
+        let acc: Vec<Trig> = orders[i]
+            .iter()
+            .take(top + 1)
+            .map(|t| t.derivative().derivative())
             .collect();
+        let mut r = series_mul(&omega2, &acc, top);
+        r.resize(top + 1, Trig::zero());
         for (m, a) in ser {
             if *m < 0 || *m as usize > top {
                 continue;
             }
             let d = top - *m as usize;
-            let val = evaluate(&monomials(a, &state, &sol.time, q, *m)?, &known, d);
+            let val = evaluate(&monomials(a, &state, time, q, *m)?, &known, d);
             for (j, t) in val.iter().enumerate() {
                 r[j + *m as usize] = r[j + *m as usize].add(&t.scale(&Atom::num(-1)));
             }
@@ -390,39 +426,58 @@ impl PeriodicSolution {
         &self,
         params: &std::collections::HashMap<String, f64>,
     ) -> Result<Vec<String>, PerturbationError> {
-        for p in &self.parameters {
-            if *p != self.large_parameter && !params.contains_key(p) {
-                return Err(PerturbationError::MissingParameter(p.clone()));
-            }
-        }
-        let printer = Printer {
-            descending: true,
-            ..Printer::new(self.parameters.iter().cloned())
-        };
-        let values = {
-            let mut v: Vec<String> = params.iter().map(|(k, x)| format!("{k}={x}")).collect();
-            v.sort();
-            v.join(", ")
-        };
-        let mut warnings = Vec::new();
-        for r in &self.resonances {
-            let d = crate::symbolic::eval(&r.denominator, params)?;
-            let scale = 1.0 + (r.harmonic as f64).powi(2);
-            let text = printer.print(&r.denominator, Style::Plain);
-            if d.abs() <= 1e-9 * scale {
-                return Err(PerturbationError::Resonant {
-                    values,
-                    denominator: text,
-                    harmonic: r.harmonic,
-                    order: r.order,
-                });
-            }
-            if d.abs() < 0.05 * scale {
-                warnings.push(format!("near the resonance {text} = 0 (harmonic {}, order {}): it is {d:.3e} at {values}", r.harmonic, r.order));
-            }
-        }
-        Ok(warnings)
+        check_resonances(
+            &self.resonances,
+            &self.parameters,
+            &self.large_parameter,
+            params,
+        )
     }
+}
+
+/// Parameter values against resonant denominators: an error where one
+/// vanishes (|Dₙ| ≤ 1e-9 (1 + n²)), a warning within 5 % (|Dₙ| < 0.05 (1 + n²)).
+fn check_resonances(
+    resonances: &[Resonance],
+    parameters: &[String],
+    large_parameter: &str,
+    params: &std::collections::HashMap<String, f64>,
+) -> Result<Vec<String>, PerturbationError> {
+    for p in parameters {
+        if *p != large_parameter && !params.contains_key(p) {
+            return Err(PerturbationError::MissingParameter(p.clone()));
+        }
+    }
+    let printer = Printer {
+        descending: true,
+        ..Printer::new(parameters.iter().cloned())
+    };
+    let values = {
+        let mut v: Vec<String> = params.iter().map(|(k, x)| format!("{k}={x}")).collect();
+        v.sort();
+        v.join(", ")
+    };
+    let mut warnings = Vec::new();
+    for r in resonances {
+        let d = crate::symbolic::eval(&r.denominator, params)?;
+        let scale = 1.0 + (r.harmonic as f64).powi(2);
+        let text = printer.print(&r.denominator, Style::Plain);
+        if d.abs() <= 1e-9 * scale {
+            return Err(PerturbationError::Resonant {
+                values,
+                denominator: text,
+                harmonic: r.harmonic,
+                order: r.order,
+            });
+        }
+        if d.abs() < 0.05 * scale {
+            warnings.push(format!(
+                "near the resonance {text} = 0 (harmonic {}, order {}): it is {d:.3e} at {values}",
+                r.harmonic, r.order
+            ));
+        }
+    }
+    Ok(warnings)
 }
 
 /// Write a coefficient as numerator / Π Dₙ^eₙ over the resonant denominators

@@ -8,6 +8,7 @@ mod euler_lagrange;
 mod evaluate;
 #[path = "../common/hand_written.rs"]
 mod hand_written;
+mod lindstedt;
 mod parametric;
 mod perturbation;
 mod properties;

@@ -1,0 +1,464 @@
+//! The strained hierarchy solved order by order (the maths in [`super`]).
+
+use super::slaved::Slaved;
+use super::{Amplitude, FreeOscillation, LimitCycle, LindstedtOptions};
+use crate::derive::expansion::{QuasiLinear, SeriesSystem};
+use crate::solve::blocks::subs_trig;
+use crate::solve::fourier::{Kind, Trig};
+use crate::solve::{Monomial, Note, PerturbationError, evaluate, monomials, series_mul};
+use crate::symbolic::{Printer, Style, diff, rational, subs, symbols, var};
+use symbolica::atom::{Atom, AtomCore, AtomView};
+
+/// The symbol of the first-harmonic amplitude correction of order j.
+fn correction(j: usize) -> String {
+    format!("pendula_amplitude_{j}")
+}
+
+/// The pieces of the strained equations every order uses.
+struct Strained<'a> {
+    coordinates: &'a [String],
+    /// Cᵢⱼ of the O(1) velocities.
+    damping: &'a [Vec<Atom>],
+    /// Per coordinate: (m, monomials of Fₘ), m ≥ 1.
+    higher: Vec<Vec<(i64, Vec<Monomial>)>>,
+}
+
+impl Strained<'_> {
+    /// rₖ = −[εᵏ](ω² x'' − C ω x' − Σₘ εᵐ Fₘ(x, ω x')) with the order-k
+    /// unknowns (qₖ, ωₖ) set to zero; K x contributes only through qₖ.
+    fn forcing(&self, x: &[Vec<Trig>], omega: &[Atom], k: usize) -> Vec<Trig> {
+        let pad = |s: &[Trig]| {
+            let mut s = s.to_vec();
+            s.resize(k + 1, Trig::zero());
+            s
+        };
+        let om = pad(&omega
+            .iter()
+            .map(|w| Trig::constant(w.clone()))
+            .collect::<Vec<_>>());
+        let om2 = series_mul(&om, &om, k);
+        let xs: Vec<Vec<Trig>> = x.iter().map(|o| pad(o)).collect();
+        let velocities: Vec<Vec<Trig>> = xs
+            .iter()
+            .map(|o| series_mul(&om, &o.iter().map(Trig::derivative).collect(), k))
+            .collect();
+        let state: Vec<Vec<Trig>> = xs
+            .iter()
+            .zip(&velocities)
+            .flat_map(|(a, b)| [a.clone(), b.clone()])
+            .collect();
+        (0..self.coordinates.len())
+            .map(|i| {
+                let acc: Vec<Trig> = xs[i].iter().map(|t| t.derivative().derivative()).collect();
+                let mut e = series_mul(&om2, &acc, k).swap_remove(k);
+                for (j, v) in velocities.iter().enumerate() {
+                    if !self.damping[i][j].is_zero() {
+                        e = e.add(&v[k].scale(&-&self.damping[i][j]));
+                    }
+                }
+                for (m, monos) in &self.higher[i] {
+                    if *m as usize <= k {
+                        let d = k - *m as usize;
+                        let f = evaluate(monos, &state, d).swap_remove(d);
+                        e = e.add(&f.scale(&Atom::num(-1)));
+                    }
+                }
+                e.scale(&Atom::num(-1)).together()
+            })
+            .collect()
+    }
+}
+
+/// Solve the strained hierarchy through the series' order.
+pub fn lindstedt(
+    series: &SeriesSystem,
+    quasi: &QuasiLinear,
+    options: &LindstedtOptions,
+) -> Result<FreeOscillation, PerturbationError> {
+    let sys = &series.system;
+    if sys.large_parameter == crate::model::NO_LARGE_PARAMETER {
+        return Err(PerturbationError::NoLargeParameter);
+    }
+    let n = sys.coordinates.len();
+    let p = sys
+        .coordinates
+        .iter()
+        .position(|q| *q == options.coordinate)
+        .ok_or_else(|| PerturbationError::NotOscillator {
+            coordinate: options.coordinate.clone(),
+            what: format!(
+                "it is not a scaled coordinate (those are {})",
+                sys.coordinates.join(", ")
+            ),
+        })?;
+    let state = crate::symbolic::names::interleaved_state(&sys.coordinates);
+    let a_name = &options.amplitude;
+    let taken: Vec<&String> = state
+        .iter()
+        .chain(&sys.parameters)
+        .chain(std::iter::once(&sys.time))
+        .collect();
+    let phase = ["theta", "vartheta", "phase"]
+        .into_iter()
+        .find(|c| !taken.iter().any(|t| t == c) && a_name != c)
+        .expect("three distinct names")
+        .to_string();
+    let printer = Printer::new(state.iter().cloned());
+    let w0 = check_leading(sys, quasi, p, &printer)?;
+    let mut higher = Vec::with_capacity(n);
+    for (i, f) in quasi.forcing.iter().enumerate() {
+        let q = &sys.coordinates[i];
+        let mut per = Vec::new();
+        for (k, a) in f.iter().filter(|(k, _)| *k >= 1) {
+            per.push((*k, monomials(a, &state, &sys.time, q, *k)?));
+        }
+        higher.push(per);
+    }
+    // time reversal τ → −τ maps the equations to themselves: no limit cycle
+    let reversible = quasi.damping.iter().flatten().all(Atom::is_zero)
+        && higher.iter().flatten().all(|(_, monos)| {
+            monos.iter().all(|m| {
+                m.exponents
+                    .iter()
+                    .skip(1)
+                    .step_by(2)
+                    .sum::<u32>()
+                    .is_multiple_of(2)
+            })
+        });
+    let strained = Strained {
+        coordinates: &sys.coordinates,
+        damping: &quasi.damping,
+        higher,
+    };
+    let mut slaved = Slaved::new(sys, quasi, p, &w0);
+    let a = var(a_name);
+    let mut amp = a.clone();
+    let mut x: Vec<Vec<Trig>> = (0..n)
+        .map(|i| {
+            vec![if i == p {
+                Trig::single(1, Kind::Cos, a.clone())
+            } else {
+                Trig::zero()
+            }]
+        })
+        .collect();
+    let mut omega = vec![w0.clone()];
+    let mut pending: Vec<usize> = Vec::new();
+    let mut cycle: Option<LimitCycle> = None;
+    let mut notes = Vec::new();
+    let w02 = (&w0 * &w0).expand();
+    for k in 1..=series.order.max(0) as usize {
+        let mut r = strained.forcing(&x, &omega, k);
+        let sin1 = coefficient(&r[p], Kind::Sin);
+        if !sin1.is_zero() {
+            let fixed = match &cycle {
+                None => {
+                    let root = amplitude_root(&sin1, a_name).ok_or_else(|| {
+                        PerturbationError::AmplitudeCondition {
+                            amplitude: a_name.clone(),
+                            condition: printer.print(&sin1, Style::Plain),
+                            order: k as i64,
+                        }
+                    })?;
+                    cycle = Some(LimitCycle {
+                        condition: sin1.clone(),
+                        order: k as i64,
+                        amplitude: vec![root.clone()],
+                    });
+                    amp = root.clone();
+                    (a_name.clone(), root)
+                }
+                Some(c) => {
+                    let j = k - c.order as usize;
+                    let s = correction(j);
+                    let value = linear_root(&sin1, &s).ok_or_else(|| {
+                        PerturbationError::NotOscillator {
+                            coordinate: sys.coordinates[p].clone(),
+                            what: format!(
+                                "the limit cycle is not hyperbolic: the amplitude correction of order {j} is not fixed by order {k} ({} = 0)",
+                                printer.print(&sin1, Style::Plain)
+                            ),
+                        }
+                    })?;
+                    (s, value)
+                }
+            };
+            substitute(&fixed, &mut x, &mut omega, &mut r);
+            if fixed.0 != *a_name {
+                pending.retain(|j| correction(*j) != fixed.0);
+                if let Some(c) = cycle.as_mut() {
+                    c.amplitude.push(fixed.1.clone());
+                }
+            }
+        }
+        let cos1 = coefficient(&r[p], Kind::Cos);
+        let wk = (-(&cos1) / (Atom::num(2) * &w0 * &amp)).together();
+        r[p].terms.remove(&(1, Kind::Cos));
+        r[p].terms.remove(&(1, Kind::Sin));
+        let mut qk = Trig::zero();
+        for (&(h, kind), c) in &r[p].terms {
+            let nn = Atom::num(1 - (h as i64) * (h as i64));
+            qk.add_term(h as i64, kind, (c / (&w02 * nn)).together());
+        }
+        if !reversible {
+            qk.add_term(1, Kind::Cos, var(&correction(k)));
+            pending.push(k);
+        } else if options.convention == Amplitude::Initial {
+            qk.add_term(1, Kind::Cos, -at_zero(&qk));
+        }
+        let others = slaved.solve(&r, k as i64)?;
+        for (i, o) in x.iter_mut().enumerate() {
+            o.push(if i == p {
+                qk.clone()
+            } else {
+                others[i].clone()
+            });
+        }
+        omega.push(wk);
+    }
+    let top = series.order.max(0);
+    let has_cycle = cycle.is_some();
+    for j in std::mem::take(&mut pending) {
+        let s = correction(j);
+        let value = if has_cycle {
+            notes.push(Note {
+                order: j as i64,
+                text: format!(
+                    "the amplitude correction of order {j} is fixed at order {}: set to 0 here",
+                    j as i64 + cycle.as_ref().map_or(0, |c| c.order)
+                ),
+                open: true,
+            });
+            Atom::num(0)
+        } else if options.convention == Amplitude::Initial {
+            let rest = subs_trig(&x[p][j], &s, &Atom::num(0));
+            -at_zero(&rest)
+        } else {
+            Atom::num(0)
+        };
+        let mut none = Vec::new();
+        substitute(&(s, value), &mut x, &mut omega, &mut none);
+    }
+    if !reversible && !has_cycle && top >= 1 {
+        notes.push(Note {
+            order: top,
+            text: format!(
+                "the model has velocity-odd terms but no solvability condition through order {top}: {a_name} stays free at these orders"
+            ),
+            open: false,
+        });
+    }
+    let mut parameters = sys.parameters.clone();
+    if !has_cycle {
+        parameters.push(a_name.clone());
+    }
+    Ok(FreeOscillation {
+        time: sys.time.clone(),
+        phase,
+        large_parameter: sys.large_parameter.clone(),
+        coordinates: sys.coordinates.clone(),
+        parameters,
+        oscillator: p,
+        amplitude: a_name.clone(),
+        convention: options.convention,
+        order: top,
+        frequency: omega,
+        orders: x,
+        limit_cycle: cycle,
+        resonances: slaved.resonances,
+        notes,
+    })
+}
+
+/// The O(1) equation of p is p'' = −ω₀² p with ω₀ a positive rational, no
+/// other coordinate in it nor it in theirs at O(1), and every O(1) equation
+/// linear; the model autonomous. Returns ω₀.
+fn check_leading(
+    sys: &crate::derive::scaling::ScaledSystem,
+    quasi: &QuasiLinear,
+    p: usize,
+    printer: &Printer,
+) -> Result<Atom, PerturbationError> {
+    let q = &sys.coordinates[p];
+    let state = crate::symbolic::names::interleaved_state(&sys.coordinates);
+    for (i, f) in quasi.forcing.iter().enumerate() {
+        for (k, a) in f {
+            if symbols(a).contains(&sys.time) {
+                return Err(PerturbationError::Forced {
+                    coordinate: sys.coordinates[i].clone(),
+                    time: sys.time.clone(),
+                    term: format!("{} at order {k}", printer.print(a, Style::Plain)),
+                });
+            }
+            if *k < 0 {
+                return Err(PerturbationError::NegativeOrder {
+                    coordinate: sys.coordinates[i].clone(),
+                    order: *k,
+                });
+            }
+            if *k == 0 && !a.is_zero() {
+                let term = printer.print(a, Style::Plain);
+                let constant = symbols(a).iter().all(|s| !state.contains(s));
+                let what = if constant {
+                    format!(
+                        "a constant force at O(1) ({term}): its equilibrium is not at {} = 0 (shift the coordinate)",
+                        sys.coordinates[i]
+                    )
+                } else {
+                    format!("it is nonlinear at O(1) ({term})")
+                };
+                return Err(if i == p {
+                    PerturbationError::NotOscillator {
+                        coordinate: q.clone(),
+                        what,
+                    }
+                } else {
+                    PerturbationError::NotSlaved {
+                        coordinate: sys.coordinates[i].clone(),
+                        oscillator: q.clone(),
+                        why: what.replacen("it is", "its O(1) equation is", 1),
+                    }
+                });
+            }
+        }
+    }
+    let velocity = crate::symbolic::names::velocity(q);
+    for j in (0..sys.coordinates.len()).filter(|&j| j != p) {
+        let r = &sys.coordinates[j];
+        for (name, c) in [
+            (format!("{q}'' = ... + ({{}})*{r}"), &quasi.stiffness[p][j]),
+            (format!("{q}'' = ... + ({{}})*{r}'"), &quasi.damping[p][j]),
+            (format!("{r}'' = ... + ({{}})*{q}"), &quasi.stiffness[j][p]),
+            (
+                format!("{r}'' = ... + ({{}})*{velocity}"),
+                &quasi.damping[j][p],
+            ),
+        ] {
+            if !c.is_zero() {
+                let term = name.replace("{}", &printer.print(c, Style::Plain));
+                return Err(PerturbationError::NotOscillator {
+                    coordinate: q.clone(),
+                    what: format!(
+                        "it is coupled at O(1) to {r} ({term}): its normal modes mix the coordinates (rewrite the model in modal coordinates)"
+                    ),
+                });
+            }
+        }
+    }
+    let damping = &quasi.damping[p][p];
+    if !damping.is_zero() {
+        return Err(PerturbationError::NotOscillator {
+            coordinate: q.clone(),
+            what: format!(
+                "it is damped at O(1) ({q}'' = ... + ({})*{velocity}): scale the damping to a higher order in 1/{}",
+                printer.print(damping, Style::Plain),
+                sys.large_parameter
+            ),
+        });
+    }
+    let k = &quasi.stiffness[p][p];
+    let what = |why: &str| PerturbationError::NotOscillator {
+        coordinate: q.clone(),
+        what: format!("{q}'' = ({})*{q}, {why}", printer.print(k, Style::Plain)),
+    };
+    let Some(kr) = rational(k.as_view()) else {
+        return Err(what(
+            "a coefficient that is not a number (scale the time so that w0 is a number)",
+        ));
+    };
+    if !num_traits::Signed::is_negative(&kr) {
+        return Err(what(if num_traits::Zero::is_zero(&kr) {
+            "no restoring force (a free particle at O(1))"
+        } else {
+            "a repelling force (an unstable equilibrium at O(1))"
+        }));
+    }
+    let w2 = -kr;
+    let (num, den) = (w2.numer().sqrt(), w2.denom().sqrt());
+    if &num * &num != *w2.numer() || &den * &den != *w2.denom() {
+        return Err(what(
+            "w0^2 is not the square of a rational number (scale the time so that w0 = 1)",
+        ));
+    }
+    Ok(crate::symbolic::parse(&format!("{num}/{den}")))
+}
+
+/// The coefficient of kind(θ) (harmonic 1).
+fn coefficient(t: &Trig, kind: Kind) -> Atom {
+    t.terms
+        .get(&(1, kind))
+        .map(|c| c.together())
+        .unwrap_or_else(|| Atom::num(0))
+}
+
+/// Σ of the cos coefficients: the value at θ = 0.
+fn at_zero(t: &Trig) -> Atom {
+    t.terms
+        .iter()
+        .filter(|((_, k), _)| *k == Kind::Cos)
+        .fold(Atom::num(0), |acc, (_, c)| acc + c)
+        .together()
+}
+
+/// `name → value` in the orders, the frequency and the current forcing.
+fn substitute(
+    (name, value): &(String, Atom),
+    x: &mut [Vec<Trig>],
+    omega: &mut [Atom],
+    r: &mut [Trig],
+) {
+    for t in x.iter_mut().flatten().chain(r.iter_mut()) {
+        *t = subs_trig(t, name, value);
+    }
+    for w in omega.iter_mut() {
+        *w = subs(w, name, value).together();
+    }
+}
+
+/// The root of S(x) = 0 linear in `x`: −S(0)/S'(0), when S is linear.
+fn linear_root(s: &Atom, x: &str) -> Option<Atom> {
+    let d = diff(s, x).together();
+    if d.is_zero() || symbols(&d).contains(x) {
+        return None;
+    }
+    Some((-subs(s, x, &Atom::num(0)) / d).together())
+}
+
+/// A root A₀ ≠ 0 of S(A) = 0 among its factors linear in A: the positive
+/// one when the roots are numbers, else the first.
+fn amplitude_root(s: &Atom, a: &str) -> Option<Atom> {
+    let f = s.together().factor();
+    let factors: Vec<Atom> = match f.as_view() {
+        AtomView::Mul(m) => m.iter().map(|v| v.to_owned()).collect(),
+        v => vec![v.to_owned()],
+    };
+    let mut roots: Vec<Atom> = Vec::new();
+    for f in factors {
+        let base = match f.as_view() {
+            AtomView::Pow(pw) => {
+                let (b, e) = pw.get_base_exp();
+                if rational(e).is_none_or(|e| !num_traits::Signed::is_positive(&e)) {
+                    continue;
+                }
+                b.to_owned()
+            }
+            v => v.to_owned(),
+        };
+        if !symbols(&base).contains(a) {
+            continue;
+        }
+        if let Some(r) = linear_root(&base, a)
+            && !r.is_zero()
+        {
+            roots.push(r);
+        }
+    }
+    let positive = roots
+        .iter()
+        .find(|r| rational(r.as_view()).is_some_and(|v| num_traits::Signed::is_positive(&v)));
+    match positive {
+        Some(r) => Some(r.clone()),
+        None => roots.into_iter().find(|r| rational(r.as_view()).is_none()),
+    }
+}
