@@ -3,8 +3,7 @@
 //! small helpers the block solver shares.
 
 use super::fourier::{Kind, Trig};
-use super::hierarchy::{Block, Free, Hierarchy, Operators};
-use super::powers::Powers;
+use super::hierarchy::{Free, Hierarchy};
 use super::{Monomial, PerturbationError};
 use crate::symbolic::{Printer, Style, subs, symbols};
 use symbolica::atom::{Atom, AtomCore};
@@ -118,44 +117,5 @@ impl Hierarchy<'_> {
             });
         }
         Ok(Some((f.symbol, (-beta / alpha).together())))
-    }
-}
-
-/// A constant of integration now known (or chosen): substitute it in
-/// everything solved or cached, and drop the harmonic operators of blocks
-/// whose stiffness it entered. `orders`: the solved orders; `current`: this
-/// order's solved blocks; `forcings`: the forcing of the orders m ≥ 1 and
-/// this block's.
-#[allow(clippy::too_many_arguments)] // every place the constant can be in
-pub(super) fn settle(
-    symbol: &str,
-    value: &Atom,
-    orders: &mut [Vec<Trig>],
-    current: &mut [Option<Trig>],
-    forcings: [&mut [Trig]; 2],
-    powers: &mut Powers,
-    operators: &mut [Option<Block>],
-    dets: &mut Operators,
-) {
-    let put = |x: &mut Trig| *x = subs_trig(x, symbol, value);
-    orders.iter_mut().flatten().for_each(put);
-    current.iter_mut().flatten().for_each(put);
-    forcings.into_iter().flatten().for_each(put);
-    powers.substitute(symbol, value);
-    for (bi, b) in operators.iter_mut().enumerate() {
-        let Some(b) = b else { continue };
-        for t in b.periodic.iter_mut().flatten() {
-            *t = subs_trig(t, symbol, value);
-        }
-        if b.stiffness
-            .iter()
-            .flatten()
-            .any(|e| symbols(e).contains(symbol))
-        {
-            for e in b.stiffness.iter_mut().flatten() {
-                *e = subs(e, symbol, value).together();
-            }
-            dets.retain(|key, _| key.0 != bi);
-        }
     }
 }

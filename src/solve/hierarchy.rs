@@ -18,11 +18,11 @@
 //! free constant at each order; it is fixed by the zero mean that the next
 //! order's forcing of that coordinate must have, and substituted everywhere.
 
-use super::blocks::{blocks, printed_monomial, settle, subs_trig};
+use super::blocks::{blocks, printed_monomial, subs_trig};
 use super::fourier::{Kind, Trig};
+use super::order::{Order, Progress};
 use super::powers::Powers;
 use super::{Monomial, PerturbationError, Resonance, evaluate, state_series};
-use crate::symbolic::{Printer, Style, symbols, var};
 use std::collections::BTreeMap;
 use symbolica::atom::{Atom, AtomCore};
 
@@ -132,7 +132,7 @@ pub(super) struct Block {
 }
 
 impl Block {
-    fn is_parametric(&self) -> bool {
+    pub(super) fn is_parametric(&self) -> bool {
         self.periodic.iter().flatten().any(|t| !t.terms.is_empty())
     }
 
@@ -197,7 +197,11 @@ impl Hierarchy<'_> {
     }
 
     /// The operator of block `rows` from the O(1) solution of the earlier blocks.
-    fn operator(&self, rows: &[usize], level0: &[Vec<Trig>]) -> Result<Block, PerturbationError> {
+    pub(super) fn operator(
+        &self,
+        rows: &[usize],
+        level0: &[Vec<Trig>],
+    ) -> Result<Block, PerturbationError> {
         let known = state_series(level0);
         let b = rows.len();
         let mut j_op = vec![vec![Trig::zero(); b]; b];
@@ -257,222 +261,60 @@ impl Hierarchy<'_> {
         })
     }
 
-    /// Solve the whole hierarchy.
+    /// Solve the whole hierarchy, order by order and block by block
+    /// ([`super::order`]).
     pub fn solve(&self) -> Result<Solved, PerturbationError> {
         let n = self.n;
         let blocks = blocks(&self.dependencies());
         // a monomial of order m is needed through level top − m
-        let mut powers = Powers::new(self.higher.iter().flatten().flat_map(|(m, monos)| {
+        let powers = Powers::new(self.higher.iter().flatten().flat_map(|(m, monos)| {
             monos
                 .iter()
                 .map(move |mono| (&mono.exponents, (self.top - m).max(0) as usize))
         }));
-        let mut operators: Vec<Option<Block>> = (0..blocks.len()).map(|_| None).collect();
-        let mut dets: Operators = BTreeMap::new();
-        let mut orders: Vec<Vec<Trig>> = vec![Vec::new(); n];
-        let mut methods: Vec<Vec<Method>> = vec![Vec::new(); n];
-        let mut resonances: Vec<Resonance> = Vec::new();
-        let mut notes = Vec::new();
-        let mut free: Vec<Free> = Vec::new();
+        let mut s = Progress {
+            orders: vec![Vec::new(); n],
+            methods: vec![Vec::new(); n],
+            resonances: Vec::new(),
+            notes: Vec::new(),
+            free: Vec::new(),
+            powers,
+            operators: (0..blocks.len()).map(|_| None).collect(),
+            dets: BTreeMap::new(),
+        };
         for k in 0..=self.top {
             if k > 0 {
-                powers.extend(&state_series(&orders), (k - 1) as usize);
+                s.powers.extend(&state_series(&s.orders), (k - 1) as usize);
             }
-            // the forcing from the orders m ≥ 1: known before the order starts
-            let mut higher: Vec<Trig> = vec![Trig::zero(); n];
-            for (i, h) in higher.iter_mut().enumerate() {
-                for (m, monos) in &self.higher[i] {
-                    if *m > k {
-                        continue;
-                    }
-                    let d = (k - m) as usize;
-                    for mono in monos {
-                        if mono.exponents.iter().all(|&e| e == 0) {
-                            if d == 0 {
-                                *h = h.add(&mono.coefficient);
-                            }
-                            continue;
-                        }
-                        let p = powers.coefficient(&mono.exponents, d);
-                        if !p.terms.is_empty() {
-                            *h = h.add(&p.mul(&mono.coefficient));
-                        }
-                    }
-                }
-            }
-            let mut current: Vec<Option<Trig>> = vec![None; n];
+            let mut o = Order {
+                k,
+                higher: self.higher_forcing(k, &s.powers),
+                current: vec![None; n],
+            };
             for (bidx, rows) in blocks.iter().enumerate() {
-                if self.top_for_constants && k == self.top && free.iter().all(|f| f.order == k) {
+                if self.top_for_constants && k == self.top && s.free.iter().all(|f| f.order == k) {
                     break;
                 }
-                // the orders through k − 1, and order k of the solved blocks
-                let partial: Vec<Vec<Trig>> = (0..n)
-                    .map(|i| {
-                        let mut o = orders[i].clone();
-                        o.push(current[i].clone().unwrap_or_default());
-                        o
-                    })
-                    .collect();
-                if operators[bidx].is_none() {
-                    let level0: Vec<Vec<Trig>> =
-                        partial.iter().map(|o| vec![o[0].clone()]).collect();
-                    operators[bidx] = Some(self.operator(rows, &level0)?);
-                }
-                let known = state_series(&partial);
-                let mut g: Vec<Trig> = Vec::with_capacity(rows.len());
-                for &i in rows {
-                    let mut gi = higher[i].clone();
-                    for (j, cj) in current.iter().enumerate() {
-                        if !rows.contains(&j) && !self.stiffness[i][j].is_zero() {
-                            let cj = cj.as_ref().expect("dependencies are solved first");
-                            gi = gi.add(&cj.scale(&self.stiffness[i][j]));
-                        }
-                        if !rows.contains(&j) && !self.damping[i][j].is_zero() {
-                            let cj = cj.as_ref().expect("dependencies are solved first");
-                            gi = gi.add(&cj.derivative().scale(&self.damping[i][j]));
-                        }
-                    }
-                    // O(1) monomials at order k, this block's order k set to zero
-                    let r = evaluate(&self.order0[i], &known, k as usize).swap_remove(k as usize);
-                    g.push(gi.add(&r));
-                }
-                // the mean this block's coordinate must have fixes a free constant
-                let op = operators[bidx].as_ref().expect("built above");
-                // numbers, but for the free constants the forcing is affine in
-                let numeric = || {
-                    let free_only = |c: &Atom| {
-                        symbols(c)
-                            .iter()
-                            .all(|n| free.iter().any(|f| f.symbol == *n))
-                    };
-                    op.stiffness.iter().flatten().all(|e| symbols(e).is_empty())
-                        && op
-                            .periodic
-                            .iter()
-                            .flatten()
-                            .all(|t| t.terms.values().all(|c| symbols(c).is_empty()))
-                        && g.iter().all(|t| t.terms.values().all(free_only))
-                };
-                if op.is_parametric() && op.is_damped() {
-                    return Err(PerturbationError::TimeDependentOperator {
-                        coordinate: self.coordinates[rows[0]].clone(),
-                        term: "a periodic coefficient next to damping (damped Hill operators are not solved)".into(),
-                    });
-                }
-                let (x, method) = if op.is_parametric()
-                    && self.options.parametric.is_none()
-                    && let Some(h) = self.options.harmonic_balance
-                    && numeric()
-                {
-                    let constants: Vec<String> = free.iter().map(|f| f.symbol.clone()).collect();
-                    let (x, change) = self.balance(op, &g, h, &constants)?;
-                    (
-                        x,
-                        Method::HarmonicBalance {
-                            harmonics: h,
-                            change,
-                        },
-                    )
-                } else if op.is_parametric() {
-                    let Some((p, order)) = self.options.parametric.clone() else {
-                        let (bi, bj) = (0..rows.len())
-                            .flat_map(|a| (0..rows.len()).map(move |b| (a, b)))
-                            .find(|&(a, b)| !op.periodic[a][b].terms.is_empty())
-                            .expect("parametric");
-                        let term = Printer::new(self.state.to_vec())
-                            .print(&op.periodic[bi][bj].to_atom(self.time), Style::Plain);
-                        return Err(PerturbationError::TimeDependentOperator {
-                            coordinate: self.coordinates[rows[bi]].clone(),
-                            term: format!(
-                                "({term})*{} (a Hill operator: solve it as a series in a parameter it vanishes with, or at given parameter values)",
-                                self.coordinates[rows[bj]]
-                            ),
-                        });
-                    };
-                    let x =
-                        self.parametric(op, &g, &p, order, k, bidx, &mut dets, &mut resonances)?;
-                    (
-                        x,
-                        Method::ParametricSeries {
-                            parameter: p,
-                            order,
-                        },
-                    )
-                } else {
-                    let fixed = self.fix_free(rows, &g, &mut free)?;
-                    if let Some((symbol, value)) = fixed {
-                        settle(
-                            &symbol,
-                            &value,
-                            &mut orders,
-                            &mut current,
-                            [&mut higher, &mut g],
-                            &mut powers,
-                            &mut operators,
-                            &mut dets,
-                        );
-                    }
-                    // a constant of order k − 1 that this order's mean does not fix
-                    // stays arbitrary: a family of periodic solutions, 0 chosen
-                    if rows.len() == 1 {
-                        let mean = g[0].terms.get(&(0, Kind::Cos)).cloned();
-                        while let Some(pos) = free.iter().position(|f| {
-                            f.coordinate == rows[0]
-                                && f.order < k
-                                && !mean
-                                    .as_ref()
-                                    .is_some_and(|m| symbols(m).contains(&f.symbol))
-                        }) {
-                            let f = free.remove(pos);
-                            settle(
-                                &f.symbol,
-                                &Atom::num(0),
-                                &mut orders,
-                                &mut current,
-                                [&mut higher, &mut g],
-                                &mut powers,
-                                &mut operators,
-                                &mut dets,
-                            );
-                            notes.push(Note {
-                                order: f.order,
-                                text: format!(
-                                    "the constant part of {}_{} is arbitrary (the equations have a family of periodic solutions): set to 0",
-                                    self.coordinates[f.coordinate], f.order
-                                ),
-                                open: false,
-                            });
-                        }
-                    }
-                    let op = operators[bidx].as_ref().expect("built above");
-                    let mut x = self.harmonic(op, &g, k, bidx, &mut dets, &mut resonances)?;
-                    // a coordinate without restoring term: a free constant
-                    if rows.len() == 1 && dets.get(&(bidx, 0)).is_some_and(|d| d.2) {
-                        let symbol = format!("pendula_free_{}_{k}", rows[0]);
-                        x[0].add_term(0, Kind::Cos, var(&symbol));
-                        free.push(Free {
-                            coordinate: rows[0],
-                            order: k,
-                            symbol,
-                        });
-                    }
-                    (x, Method::Harmonic)
-                };
-                for (bi, &i) in rows.iter().enumerate() {
-                    current[i] = Some(x[bi].clone());
-                    methods[i].push(method.clone());
-                }
+                self.solve_block(&mut s, &mut o, bidx, rows)?;
             }
             // (blocks skipped at the top: zero, dropped by the caller)
-            for (o, c) in orders.iter_mut().zip(current) {
-                o.push(c.unwrap_or_default());
+            for (x, c) in s.orders.iter_mut().zip(o.current) {
+                x.push(c.unwrap_or_default());
             }
-            for (i, m) in methods.iter_mut().enumerate() {
-                if m.len() < orders[i].len() {
+            for (i, m) in s.methods.iter_mut().enumerate() {
+                if m.len() < s.orders[i].len() {
                     m.push(Method::Harmonic);
                 }
             }
         }
+        let Progress {
+            mut orders,
+            methods,
+            mut resonances,
+            mut notes,
+            free,
+            ..
+        } = s;
         // constants the last order leaves open: the next order would fix them
         for f in free {
             for o in orders.iter_mut().flatten() {

@@ -17,6 +17,7 @@ mod harmonics;
 pub mod hierarchy;
 pub mod hill;
 pub mod lindstedt;
+mod order;
 pub(crate) mod powers;
 
 pub use error::PerturbationError;
