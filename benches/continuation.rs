@@ -19,39 +19,27 @@ fn problem(path: &str) -> OrbitProblem {
 
 /// The Duffing branch of the bench and of the peer.
 fn duffing() -> ContinuationRequest {
+    let fixed = [("delta", 0.1), ("beta3", 1.0), ("f", 0.1), ("mu", 1.0)]
+        .map(|(k, v)| (k.to_string(), v))
+        .into();
     ContinuationRequest {
-        vary: "Omega".into(),
-        from: 1.6,
-        to: 0.2,
-        fixed: [("delta", 0.1), ("beta3", 1.0), ("f", 0.1), ("mu", 1.0)]
-            .map(|(k, v)| (k.to_string(), v))
-            .into(),
-        family: Family::Forced(Period::Forcing),
         start: Start::Zero,
-        period_guess: None,
         step: Some(0.004),
         max_points: 200,
         rtol: 1e-12,
         dissipative: true,
-        segments: 1,
+        ..ContinuationRequest::new("Omega", (1.6, 0.2), fixed, Family::Forced(Period::Forcing))
     }
 }
 
 /// The pendulum's backbone of the bench and of the peer.
 fn backbone() -> ContinuationRequest {
+    let fixed = [("mu".to_string(), 1.0)].into();
     ContinuationRequest {
-        vary: "q".into(),
-        from: 0.05,
-        to: 3.0,
-        fixed: [("mu".to_string(), 1.0)].into(),
-        family: Family::Backbone { coordinate: 0 },
-        start: Start::Series,
-        period_guess: None,
         step: Some(0.005),
         max_points: 100,
         rtol: 1e-12,
-        dissipative: false,
-        segments: 1,
+        ..ContinuationRequest::new("q", (0.05, 3.0), fixed, Family::Backbone { coordinate: 0 })
     }
 }
 

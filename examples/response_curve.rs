@@ -19,18 +19,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|(k, v)| (k.to_string(), v))
         .into();
     let request = ContinuationRequest {
-        vary: "Omega".into(),
-        from,
-        to,
-        fixed,
-        family: Family::Forced(Period::Forcing),
         start: Start::Zero,
-        period_guess: None,
-        step: None,
-        max_points: 400,
         rtol: 1e-10,
         dissipative: true,
-        segments: 1,
+        ..ContinuationRequest::new("Omega", (from, to), fixed, Family::Forced(Period::Forcing))
     };
     let branch = continuation(&problem, &request)?;
     println!("Omega          max|X|        stable  tag");

@@ -1740,6 +1740,7 @@ fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index_byte_f
         "case5",
         "convergence",
         "stability",
+        "backbone_pendulum",
     ];
     for stem in figures {
         let png = std::fs::read(out.join(format!("figures/{stem}.png"))).unwrap();
@@ -1825,6 +1826,26 @@ fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index_byte_f
             n + 1
         );
     }
+    // beyond the paper: the pendulum's Lindstedt series approach its
+    // numerical backbone as the order rises (theta_0 <= 1)
+    let at = index
+        .find("largest relative error against the orbits is ")
+        .expect("the backbone's paragraph");
+    let errors: Vec<f64> = index[at..]
+        .split(" is ")
+        .nth(1)
+        .unwrap()
+        .split(';')
+        .next()
+        .unwrap()
+        .split(", ")
+        .map(|e| e.split(' ').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(errors.len(), 3, "{errors:?}");
+    assert!(
+        errors[0] > errors[1] && errors[1] > errors[2] && errors[2] < 1e-6,
+        "{errors:?}"
+    );
     // nothing half-written is left behind
     let leftovers: Vec<_> = walk(&out).into_iter().filter(|p| is_temporary(p)).collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
@@ -2935,7 +2956,7 @@ fn the_schemas_in_the_repository_are_what_pendula_schemas_writes() {
         names(&root().join("schemas")),
         "run `pendula schemas`"
     );
-    assert_eq!(written.len(), 10);
+    assert_eq!(written.len(), 11);
     for n in &written {
         assert_eq!(
             std::fs::read_to_string(tmp.path().join(n)).unwrap(),

@@ -102,6 +102,34 @@ pub struct ContinuationRequest {
     pub segments: usize,
 }
 
+impl ContinuationRequest {
+    /// A run of `family` in `vary` from `from` to `to` with the command
+    /// line's defaults: from the series, no period guess, the default step,
+    /// at most 400 points, [`crate::numeric::floquet::RTOL`], no
+    /// dissipation, single shooting.
+    pub fn new(
+        vary: &str,
+        (from, to): (f64, f64),
+        fixed: HashMap<String, f64>,
+        family: Family,
+    ) -> ContinuationRequest {
+        ContinuationRequest {
+            vary: vary.into(),
+            from,
+            to,
+            fixed,
+            family,
+            start: Start::Series,
+            period_guess: None,
+            step: None,
+            max_points: 400,
+            rtol: crate::numeric::floquet::RTOL,
+            dissipative: false,
+            segments: 1,
+        }
+    }
+}
+
 /// A point of a branch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BranchPoint {

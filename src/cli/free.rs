@@ -138,7 +138,14 @@ pub(super) fn run(c: Command) -> Result<()> {
         SolveFormat::Json => {
             let mut j = report::free::json(&sol, &m.name, &variant);
             j.values = values.map(|(at, omega)| report::free::FreeValuesJson {
-                at: at.into_iter().collect(),
+                at: {
+                    let mut at: Vec<report::chart::Fixed> = at
+                        .into_iter()
+                        .map(|(name, value)| report::chart::Fixed { name, value })
+                        .collect();
+                    at.sort_by(|a, b| a.name.cmp(&b.name));
+                    at
+                },
                 frequency: omega,
                 period: std::f64::consts::TAU / omega,
             });

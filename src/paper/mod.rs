@@ -6,6 +6,7 @@
 //! knows a model of the paper by name — the file of model 1, its variant of
 //! eq. (6), its parameters Ω, ν, μ, the cases of the tables — lives here.
 
+pub mod backbone;
 pub mod equations;
 pub mod model2;
 pub mod motion;

@@ -110,7 +110,11 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
     let model1 = derivations.join(super::MODEL1_FILE);
     let model2 = derivations.join(super::MODEL2_FILE);
     let with_paper = model1.is_file();
-    let steps = models.len() as u64 + if with_paper { 5 + 5 } else { 0 } + 2;
+    let pendulum = derivations.join("simple_pendulum.toml");
+    let steps = models.len() as u64
+        + if with_paper { 5 + 5 } else { 0 }
+        + 2
+        + u64::from(pendulum.is_file());
     let pb = ProgressBar::new(steps);
     pb.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
@@ -424,6 +428,30 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
     }
     if !model2_text.is_empty() {
         index += &format!("\n## Model 2\n\n{model2_text}");
+    }
+    if pendulum.is_file() {
+        pb.set_message("beyond the paper: the pendulum's backbone");
+        let m = Model::load(&pendulum).map_err(crate::derive::DeriveError::from)?;
+        let stem = "figures/backbone_pendulum";
+        let b = super::backbone::backbone(&m).map_err(|e| figure_error(stem, e))?;
+        o.figure(stem, &b.figure)?;
+        let errors: Vec<String> = b
+            .errors
+            .iter()
+            .map(|(n, e)| format!("{e:.1e} through μ⁻{}", super::backbone::superscript(*n)))
+            .collect();
+        index += "\n## Beyond the paper\n\n";
+        index += &figure_paragraph(
+            "The free pendulum's backbone",
+            "pendulum backbone",
+            stem,
+            &format!(
+                "The frequency of the simple pendulum's free oscillation against its amplitude θ₀: {} periodic orbits continued in θ₀ from 0.05 to 3 (`pendula continue derivations/simple_pendulum.toml --vary q=0.05:3 --set mu=1`), and the Lindstedt–Poincaré series (`pendula solve derivations/simple_pendulum.toml --lindstedt q:A --convention initial --order 8`, θ₀ = A/μ). For θ₀ ≤ 1 the series' largest relative error against the orbits is {}; towards θ₀ = π, where the period diverges, every truncation leaves the backbone.",
+                b.branch.points.len(),
+                errors.join(", ")
+            ),
+        );
+        pb.inc(1);
     }
     index += "\n## Derivations, solutions and LaTeX documents\n\n| model | variant | derivation | periodic solution | LaTeX |\n|---|---|---|---|---|\n";
     index += &derivation_rows;

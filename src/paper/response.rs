@@ -6,7 +6,7 @@
 
 use super::{PaperError, generated_module, model1_parameters};
 use crate::analysis::continuation::{Continuation, ContinuationRequest, Family, continuation};
-use crate::analysis::{OrbitProblem, Period, Start};
+use crate::analysis::{OrbitProblem, Period};
 use crate::model::Model;
 use crate::numeric::continuation::Tag;
 use crate::report::figures::ResponseFigure;
@@ -37,20 +37,9 @@ pub fn response(model: &Model, mu: f64, nu: f64) -> Result<Response, PaperError>
     let d = crate::derive::derive(model, &model.default_variant, 0)?;
     let problem = OrbitProblem::new(&d)?;
     let run = |from: f64, to: f64| {
-        let request = ContinuationRequest {
-            vary: "Omega".into(),
-            from,
-            to,
-            fixed: [("mu".to_string(), mu), ("nu".to_string(), nu)].into(),
-            family: Family::Forced(Period::Forcing),
-            start: Start::Series,
-            period_guess: None,
-            step: None,
-            max_points: 400,
-            rtol: crate::numeric::floquet::RTOL,
-            dissipative: false,
-            segments: 1,
-        };
+        let fixed = [("mu".to_string(), mu), ("nu".to_string(), nu)].into();
+        let family = Family::Forced(Period::Forcing);
+        let request = ContinuationRequest::new("Omega", (from, to), fixed, family);
         continuation(&problem, &request)
     };
     let branches = [run(0.3, 1.5)?, run(1.9, 1.01)?];
@@ -86,6 +75,8 @@ pub fn response(model: &Model, mu: f64, nu: f64) -> Result<Response, PaperError>
                 .into(),
             series_curve(model, mu, nu)?,
         )],
+        stability: true,
+        from_zero: true,
     };
     Ok(Response { figure, branches })
 }

@@ -191,5 +191,7 @@ pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure 
         branches,
         marks,
         curves: vec![],
+        stability: true,
+        from_zero: true,
     }
 }

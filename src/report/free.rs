@@ -220,8 +220,8 @@ pub struct FreeOscillationJson {
 /// The frequency at given parameter values.
 #[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct FreeValuesJson {
-    /// The values (A among them when it is free).
-    pub at: std::collections::BTreeMap<String, f64>,
+    /// The values (A among them when it is free), by name.
+    pub at: Vec<super::chart::Fixed>,
     /// ω = Σₖ μ⁻ᵏ ωₖ there.
     pub frequency: f64,
     /// 2π/ω, in the scaled time τ.

@@ -29,6 +29,11 @@ pub struct ResponseFigure {
     /// Further curves: a name and its pieces of points (drawn thin, one
     /// colour each).
     pub curves: Vec<(String, Pieces)>,
+    /// Whether the branches' stability is drawn (stable solid, unstable
+    /// dashed, said in the legend); without it every branch is solid.
+    pub stability: bool,
+    /// Whether the vertical axis starts at 0.
+    pub from_zero: bool,
 }
 
 const BRANCH: [RGBColor; 3] = [
@@ -64,7 +69,8 @@ impl Figure for ResponseFigure {
             )
         };
         let xs = super::range(all().map(|p| p.0));
-        let ys = super::range(all().map(|p| p.1).chain([0.0]));
+        let zero = self.from_zero.then_some(0.0);
+        let ys = super::range(all().map(|p| p.1).chain(zero));
         let mut c = ChartBuilder::on(area)
             .caption(&self.title, ("sans-serif", 20))
             .margin(16)
@@ -98,9 +104,10 @@ impl Figure for ResponseFigure {
             let mut start = 0;
             let mut labelled = [false, false];
             while start + 1 < points.len() {
-                let stable = points[start + 1].2 && points[start].2;
+                let shown = |i: usize| !self.stability || points[i].2;
+                let stable = shown(start + 1) && shown(start);
                 let mut end = start + 1;
-                while end + 1 < points.len() && (points[end + 1].2 && points[end].2) == stable {
+                while end + 1 < points.len() && (shown(end + 1) && shown(end)) == stable {
                     end += 1;
                 }
                 let run: Vec<(f64, f64)> = points[start..=end].iter().map(|p| (p.0, p.1)).collect();
@@ -114,7 +121,10 @@ impl Figure for ResponseFigure {
                 let slot = usize::from(!stable);
                 if !labelled[slot] {
                     labelled[slot] = true;
-                    let label = format!("{name}, {}", ["stable", "unstable"][slot]);
+                    let label = match self.stability {
+                        true => format!("{name}, {}", ["stable", "unstable"][slot]),
+                        false => name.clone(),
+                    };
                     series.label(label).legend(move |(x, y)| {
                         let s = color.stroke_width(2);
                         match stable {
@@ -146,6 +156,36 @@ impl Figure for ResponseFigure {
             ))
             .map_err(err)?;
         }
-        super::legend(&mut c, SeriesLabelPosition::UpperLeft)
+        let corner = emptiest_corner(all(), xs, ys);
+        super::legend(&mut c, corner)
     }
+}
+
+/// The corner of the plot whose box (45 % of the width, 30 % of the
+/// height) holds the fewest points: where the legend hides the least
+/// (upper left on a tie).
+fn emptiest_corner(
+    points: impl Iterator<Item = (f64, f64)>,
+    xs: (f64, f64),
+    ys: (f64, f64),
+) -> SeriesLabelPosition {
+    let mut count = [0usize; 4];
+    for (x, y) in points {
+        let (u, v) = ((x - xs.0) / (xs.1 - xs.0), (y - ys.0) / (ys.1 - ys.0));
+        let (left, right, upper, lower) = (u < 0.45, u > 0.55, v > 0.7, v < 0.3);
+        for (k, inside) in [left && upper, right && upper, left && lower, right && lower]
+            .into_iter()
+            .enumerate()
+        {
+            count[k] += usize::from(inside);
+        }
+    }
+    let best = (0..4).min_by_key(|&k| count[k]).unwrap_or(0);
+    [
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::LowerLeft,
+        SeriesLabelPosition::LowerRight,
+    ][best]
+        .clone()
 }
