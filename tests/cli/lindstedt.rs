@@ -227,13 +227,53 @@ fn elliptic_k(m: f64) -> f64 {
 }
 
 #[test]
-fn duffing_frequency_error_falls_as_the_next_order() {
+fn duffing_frequency_is_the_elliptic_series_and_its_error_falls_as_the_next_order() {
     // x'' + x + b x^3 = 0, x(0) = X: omega = pi sqrt(1 + b X^2)/(2 K(m)),
     // m = b X^2/(2 (1 + b X^2)); x = q/mu, so X = A/mu (mu = 1 here)
     let exact = |b: f64, x: f64| {
         let w2 = 1.0 + b * x * x;
         std::f64::consts::PI * w2.sqrt() / (2.0 * elliptic_k(b * x * x / (2.0 * w2)))
     };
+    // the exact frequency as a series in e = b X^2: K(m) = (pi/2) sum_n
+    // c_n^2 m^n, c_n = (2n)!/(2^(2n) n!^2), m = e/(2 (1 + e)), so
+    // omega = sqrt(1 + e) / sum_n c_n^2 m^n; through e^4 = order 8 in 1/mu
+    let len = 5;
+    let mut m = vec![0.0; len]; // e/(2(1 + e)) = sum_k (-1)^(k+1) e^k / 2
+    for (k, c) in m.iter_mut().enumerate().skip(1) {
+        *c = if k % 2 == 1 { 0.5 } else { -0.5 };
+    }
+    let (mut k_series, mut power, mut c) = (vec![0.0; len], vec![0.0; len], 1.0);
+    power[0] = 1.0;
+    for j in 0..len {
+        if j > 0 {
+            c *= (2.0 * j as f64 - 1.0) / (2.0 * j as f64);
+        }
+        for (t, p) in k_series.iter_mut().zip(&power) {
+            *t += c * c * p;
+        }
+        power = mul(&power, &m);
+    }
+    let mut root = vec![0.0; len]; // sqrt(1 + e) = sum binom(1/2, k) e^k
+    let mut b = 1.0;
+    for (k, r) in root.iter_mut().enumerate() {
+        *r = b;
+        b *= (0.5 - k as f64) / (k as f64 + 1.0);
+    }
+    let exact_series = mul(&root, &reciprocal(&k_series));
+    let doc = lindstedt(
+        "tests/models/duffing_scaled.toml",
+        8,
+        &["--convention", "initial"],
+    );
+    let at = env(&[("A", 1.0), ("b", 1.0)]);
+    for (k, want) in exact_series.iter().enumerate() {
+        let got = value(&doc["frequency"][2 * k]["expr"], &at);
+        close(got, *want, &format!("omega_{}", 2 * k));
+    }
+    // q -> -q is a symmetry: no odd order
+    for k in [1, 3, 5, 7] {
+        assert_eq!(value(&doc["frequency"][k]["expr"], &at), 0.0, "omega_{k}");
+    }
     for n in [2usize, 4, 6] {
         let doc = lindstedt(
             "tests/models/duffing_scaled.toml",
