@@ -23,6 +23,8 @@ mod continuation;
 mod lindstedt;
 #[path = "cli/orbits.rs"]
 mod orbits;
+#[path = "cli/resonance.rs"]
+mod resonance;
 #[path = "cli/shards.rs"]
 mod shards;
 
@@ -95,6 +97,125 @@ fn bad_model_files() -> Vec<(String, String)> {
 /// Bad command-line options: the arguments and the whole line expected.
 /// `OUT` stands for the output file, which must not be written.
 const BAD_OPTIONS: &[(&[&str], &str)] = &[
+    (
+        &[
+            "solve",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--resonance",
+            "Nu = 1 + sigma*mu^-2",
+            "--out",
+            "OUT",
+        ],
+        "--resonance: 'Nu' is not a parameter of the scaled equations (Omega, delta, beta3, f)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--resonance",
+            "Omega = 1/2 + sigma*mu^-2",
+            "--out",
+            "OUT",
+        ],
+        "derivations/damped_duffing.toml: not a resonance of the O(1) operator: at Omega = 1/2 the O(1) operator is X'' + (1/4)*X: its frequency is not a whole multiple of the forcing frequency (subharmonic and non-integer resonances are not built)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/damped_duffing.toml",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-2",
+            "--out",
+            "OUT",
+        ],
+        "derivations/damped_duffing.toml: the ordering is not a distinguished limit: the damping (delta)*X_t at O(1); the forcing f*cos(tau) at order 0: at the distinguished limit damping, forcing and nonlinearity enter with the detuning at order 2 (scale them to mu^-2)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-1",
+            "--out",
+            "OUT",
+        ],
+        "derivations/damped_duffing.toml: the ordering is not a distinguished limit: nothing but the detuning enters at order 1; the first terms enter at order 2: declare the detuning at mu^-2",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--resonance",
+            "Omega = 1 + f*mu^-2",
+            "--out",
+            "OUT",
+        ],
+        "--resonance: the detuning 'f' is already a parameter of the scaled equations",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-2",
+            "--lindstedt",
+            "X:A",
+            "--out",
+            "OUT",
+        ],
+        "the argument '--resonance <P = P0 + SIGMA*mu^-K>' cannot be used with '--lindstedt <Q:A>'",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-2",
+            "--parametric",
+            "beta3:2",
+            "--out",
+            "OUT",
+        ],
+        "the argument '--resonance <P = P0 + SIGMA*mu^-K>' cannot be used with '--parametric <NAME:ORDER>'",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--variant",
+            "paper",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-4",
+            "--out",
+            "OUT",
+        ],
+        "--resonance: the detuning's order 4 is beyond the truncation of variant 'paper' (its equations stop at mu^-3)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--resonance",
+            "Omega = 1 + sigma^2*mu^-2",
+            "--out",
+            "OUT",
+        ],
+        "--resonance: '1 + sigma^2*mu^-2' is not 1 + sigma*mu^-K with K >= 1",
+    ),
     (
         &[
             "solve",
@@ -2956,7 +3077,7 @@ fn the_schemas_in_the_repository_are_what_pendula_schemas_writes() {
         names(&root().join("schemas")),
         "run `pendula schemas`"
     );
-    assert_eq!(written.len(), 11);
+    assert_eq!(written.len(), 12);
     for n in &written {
         assert_eq!(
             std::fs::read_to_string(tmp.path().join(n)).unwrap(),
@@ -3000,7 +3121,7 @@ fn the_schema_check_rejects_an_extra_key_a_missing_key_and_a_swapped_order() {
 
 #[test]
 fn every_json_document_follows_its_schema() {
-    let cases: [(&[&str], &str); 8] = [
+    let cases: [(&[&str], &str); 9] = [
         (
             &["derive", "derivations/mathieu.toml", "--format", "json"],
             "derivation.schema.json",
@@ -3092,6 +3213,19 @@ fn every_json_document_follows_its_schema() {
                 "json",
             ],
             "free_oscillation.schema.json",
+        ),
+        (
+            &[
+                "solve",
+                "derivations/damped_duffing.toml",
+                "--variant",
+                "weak",
+                "--resonance",
+                "Omega = 1 + sigma*mu^-2",
+                "--format",
+                "json",
+            ],
+            "slow_flow.schema.json",
         ),
     ];
     for (args, file) in cases {

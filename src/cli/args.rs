@@ -343,6 +343,11 @@ pub enum Command {
         /// omega(A) and the solution in the strained time theta = omega*tau.
         #[arg(long, value_parser = parse_lindstedt, value_name = "Q:A", conflicts_with_all = ["parametric", "compare_paper"])]
         lindstedt: Option<(String, String)>,
+        /// The slow flow near a resonance by multiple scales: "P = P0 + SIGMA*mu^-K"
+        /// detunes the scaled parameter P from its resonant value P0 by SIGMA (a new
+        /// name) at order K, where damping, forcing and nonlinearity must enter too.
+        #[arg(long, value_name = "P = P0 + SIGMA*mu^-K", conflicts_with_all = ["parametric", "compare_paper", "lindstedt"])]
+        resonance: Option<String>,
         /// Which amplitude A of --lindstedt is: the first harmonic's, or the turning point q(0).
         #[arg(long, value_enum, default_value_t = Convention::FirstHarmonic, requires = "lindstedt")]
         convention: Convention,

@@ -47,6 +47,9 @@ pub fn run(command: Command) -> Result<()> {
         c @ Command::Solve {
             lindstedt: Some(_), ..
         } => super::free::run(c),
+        c @ Command::Solve {
+            resonance: Some(_), ..
+        } => super::resonance::run(c),
         Command::Solve {
             model,
             variant,
@@ -251,14 +254,10 @@ fn solve(
 ) -> Result<()> {
     check_order(order)?;
     let m = Model::load(model)?;
-    if m.scaling.physical {
-        return Err(crate::model::ModelError::whole_file(
-            model.display().to_string(),
-            "scaling",
-            "the periodic solution is a series in 1/mu, and this model has no [scaling] (no large parameter): see `derive`, `simulate` and `stability`",
-        )
-        .into());
-    }
+    super::require_scaling(
+        &m,
+        "the periodic solution is a series in 1/mu, and this model has no [scaling] (no large parameter): see `derive`, `simulate` and `stability`",
+    )?;
     if compare_paper {
         let doc = paper::solutions::audit(&m, order)?.ok_or_else(|| {
             option_error(

@@ -29,14 +29,10 @@ pub(super) fn run(c: Command) -> Result<()> {
     };
     check_order(order)?;
     let m = Model::load(&model)?;
-    if m.scaling.physical {
-        return Err(crate::model::ModelError::whole_file(
-            model.display().to_string(),
-            "scaling",
-            "Lindstedt-Poincare solves a series in 1/mu, and this model has no [scaling] (no large parameter): see `stability --amplitude` and `continue` for its free oscillations",
-        )
-        .into());
-    }
+    super::require_scaling(
+        &m,
+        "Lindstedt-Poincare solves a series in 1/mu, and this model has no [scaling] (no large parameter): see `stability --amplitude` and `continue` for its free oscillations",
+    )?;
     let variant = variant_of(&m, variant.as_deref())?;
     let d = derive(&m, &variant, order)?;
     if let Some(t) = d.truncate.filter(|t| order > *t) {

@@ -11,6 +11,7 @@ mod chart;
 mod commands;
 mod continuation;
 mod free;
+mod resonance;
 mod shard;
 mod sink;
 mod stability;
@@ -116,6 +117,20 @@ pub fn option_error(option: &'static str, message: impl Into<String>) -> Error {
         option,
         message: message.into(),
     }
+}
+
+/// A model without `[scaling]` is an error at that key, `why` saying what
+/// needs the large parameter.
+pub fn require_scaling(m: &Model, why: &str) -> Result<()> {
+    if m.scaling.physical {
+        return Err(crate::model::ModelError::whole_file(
+            m.file.display().to_string(),
+            "scaling",
+            why,
+        )
+        .into());
+    }
+    Ok(())
 }
 
 /// The variant asked for (`--variant`), or the base variant; an unknown name

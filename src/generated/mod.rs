@@ -8,6 +8,8 @@ pub mod damped_driven_pendulum_exact;
 #[rustfmt::skip]
 pub mod damped_duffing_exact;
 #[rustfmt::skip]
+pub mod damped_duffing_weak;
+#[rustfmt::skip]
 pub mod double_pendulum_exact;
 #[rustfmt::skip]
 pub mod duffing_free_exact;
@@ -98,6 +100,17 @@ pub const ALL: &[Compiled] = &[
         rhs: damped_duffing_exact::rhs,
         jacobian: damped_duffing_exact::jacobian,
         solution: Some((damped_duffing_exact::SOLUTION_ORDER, damped_duffing_exact::solution)),
+    },
+    Compiled {
+        model: "damped_duffing",
+        variant: "weak",
+        source_hash: damped_duffing_weak::SOURCE_HASH,
+        state: damped_duffing_weak::STATE,
+        params: damped_duffing_weak::PARAMS,
+        rhs_order: damped_duffing_weak::RHS_ORDER,
+        rhs: damped_duffing_weak::rhs,
+        jacobian: damped_duffing_weak::jacobian,
+        solution: Some((damped_duffing_weak::SOLUTION_ORDER, damped_duffing_weak::solution)),
     },
     Compiled {
         model: "double_pendulum",

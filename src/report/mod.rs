@@ -11,6 +11,7 @@ pub mod continuation;
 pub mod figures;
 pub mod free;
 pub mod schema;
+pub mod slow;
 pub mod solution;
 pub mod stability;
 pub mod trajectory;

@@ -97,5 +97,9 @@ pub fn documents() -> Vec<Document> {
             "free_oscillation.schema.json",
             "solve --lindstedt Q:A --format json",
         ),
+        Document::of::<super::slow::SlowFlowJson>(
+            "slow_flow.schema.json",
+            "solve --resonance \"P = P0 + SIGMA*mu^-K\" --format json",
+        ),
     ]
 }

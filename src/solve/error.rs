@@ -168,6 +168,18 @@ pub enum PerturbationError {
         /// The order where it appears.
         order: i64,
     },
+    /// A declared resonance the O(1) operator does not have.
+    #[error("not a resonance of the O(1) operator: {why}")]
+    NotResonant {
+        /// Why.
+        why: String,
+    },
+    /// The declared ordering is not a distinguished limit.
+    #[error("the ordering is not a distinguished limit: {why}")]
+    Ordering {
+        /// What is missing or misplaced.
+        why: String,
+    },
     /// A solution that fails its own certificate (a defect of the solver).
     #[error(
         "the solution leaves the residual {residual} at order {order} of the equation of {coordinate} (a defect of pendula's solver: please report it)"

@@ -19,6 +19,7 @@ pub mod hill;
 pub mod lindstedt;
 mod order;
 pub(crate) mod powers;
+pub mod scales;
 
 pub use error::PerturbationError;
 pub use hierarchy::{Method, Note, SolveOptions};

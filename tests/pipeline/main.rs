@@ -13,6 +13,7 @@ mod parametric;
 mod perturbation;
 mod properties;
 mod round_trip;
+mod scales;
 mod series;
 mod snapshots;
 mod studies;

@@ -33,6 +33,7 @@ mod slaved;
 mod strain;
 
 pub use strain::lindstedt;
+pub(crate) use strain::linear_root;
 
 use super::fourier::{Trig, eval_harmonics};
 use super::{Note, PerturbationError, Resonance};

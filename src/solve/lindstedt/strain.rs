@@ -417,7 +417,7 @@ fn substitute(
 }
 
 /// The root of S(x) = 0 linear in `x`: −S(0)/S'(0), when S is linear.
-fn linear_root(s: &Atom, x: &str) -> Option<Atom> {
+pub(crate) fn linear_root(s: &Atom, x: &str) -> Option<Atom> {
     let d = diff(s, x).together();
     if d.is_zero() || symbols(&d).contains(x) {
         return None;

@@ -1,0 +1,172 @@
+//! Documents of a slow flow near a resonance (multiple scales): text and JSON.
+
+use crate::solve::scales::SlowFlow;
+use crate::symbolic::{Printer, Style};
+use serde::Serialize;
+
+/// Polynomials in the slow variables print highest degree first.
+fn printer(s: &SlowFlow) -> Printer {
+    let names = s.cartesian.iter().chain(&s.polar).cloned();
+    Printer {
+        descending: true,
+        ..Printer::new(names)
+    }
+}
+
+/// The harmonic's argument: `tau` or `3*tau`.
+fn argument(s: &SlowFlow, time: &str) -> String {
+    match s.harmonic {
+        1 => time.to_string(),
+        n => format!("{n}*{time}"),
+    }
+}
+
+/// The slow flow as plain text.
+pub fn text(s: &SlowFlow, model: &str, variant: &str, time: &str, mu: &str) -> String {
+    let p = printer(s);
+    let e = |a| p.print(a, Style::Plain);
+    let d = &s.detuning;
+    let (q, k, n) = (&s.coordinate, d.order, s.harmonic);
+    let (x, y, a, b) = (&s.cartesian[0], &s.cartesian[1], &s.polar[0], &s.polar[1]);
+    let th = argument(s, time);
+    let mut o = format!(
+        "# {model} — variant {variant}: slow flow near {} = {} + {}*{mu}^-{k} (harmonic {n}; multiple scales, first order)\n\n",
+        d.parameter, d.value, d.detuning
+    );
+    let stiffness = match n {
+        1 => String::new(),
+        n => format!("{}*", n * n),
+    };
+    o += &format!(
+        "{q}'' + {stiffness}{q} = {mu}^-{k}*g + O({mu}^-{}), g = {}\n",
+        k + 1,
+        e(&s.forcing)
+    );
+    o += &format!(
+        "slow time {T} = {mu}^-{k}*{time}; {q} = {x}({T})*cos({th}) + {y}({T})*sin({th}) = {a}({T})*cos({th} - {b}({T})) + O({mu}^-{k})\n\n",
+        T = s.slow_time
+    );
+    o += "Cartesian:\n";
+    o += &format!("  d{x}/d{} = {}\n", s.slow_time, e(&s.cartesian_flow[0]));
+    o += &format!("  d{y}/d{} = {}\n\n", s.slow_time, e(&s.cartesian_flow[1]));
+    o += "Polar:\n";
+    o += &format!("  d{a}/d{} = {}\n", s.slow_time, e(&s.polar_flow[0]));
+    o += &format!("  {a}*d{b}/d{} = {}\n\n", s.slow_time, e(&s.polar_flow[1]));
+    match &s.response {
+        Some(r) => {
+            o += &format!(
+                "Frequency response (the fixed points with {a} > 0): R({a}, {}) = 0,\n  R = {}\n",
+                d.detuning,
+                e(r)
+            )
+        }
+        None => {
+            o += "Frequency response: not derived (the phase enters beyond its first harmonic, or there is no forcing)\n"
+        }
+    }
+    if let Some(bb) = &s.backbone {
+        o += &format!(
+            "Backbone (no damping, no forcing): {} = {}: the free oscillation of amplitude {a} is in tune with the forcing at {} = {} + {mu}^-{k}*({})\n",
+            d.detuning,
+            e(bb),
+            d.parameter,
+            d.value,
+            e(bb)
+        );
+    }
+    o += &format!(
+        "\nJacobian of the Cartesian flow (a fixed point is stable where both eigenvalues have negative real parts):\n  [{}, {}]\n  [{}, {}]\n",
+        e(&s.jacobian[0][0]),
+        e(&s.jacobian[0][1]),
+        e(&s.jacobian[1][0]),
+        e(&s.jacobian[1][1])
+    );
+    o
+}
+
+/// The declared resonance.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct ResonanceDeclJson {
+    /// The parameter detuned.
+    pub parameter: String,
+    /// Its resonant value P₀.
+    pub value: String,
+    /// The detuning σ.
+    pub detuning: String,
+    /// k: P = P₀ + σ μ⁻ᵏ.
+    pub order: i64,
+    /// The resonant harmonic n of the forcing period.
+    pub harmonic: u32,
+}
+
+/// A flow in two slow variables.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct FlowJson {
+    /// The variables' names.
+    pub variables: [String; 2],
+    /// Their derivatives in the slow time (polar: da/dT and a dβ/dT).
+    pub flow: [String; 2],
+}
+
+/// The document of `pendula solve --resonance ... --format json`.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct SlowFlowJson {
+    /// Model name.
+    pub model: String,
+    /// The variant's name.
+    pub variant: String,
+    /// `multiple_scales`.
+    pub method: String,
+    /// The coordinate.
+    pub coordinate: String,
+    /// The declared resonance.
+    pub resonance: ResonanceDeclJson,
+    /// The slow time T = μ⁻ᵏ τ.
+    pub slow_time: String,
+    /// g of q'' + n² q = μ⁻ᵏ g.
+    pub forcing: String,
+    /// X, Y of q = X cos nτ + Y sin nτ.
+    pub cartesian: FlowJson,
+    /// a, β of q = a cos(nτ − β).
+    pub polar: FlowJson,
+    /// ∂(dX/dT, dY/dT)/∂(X, Y), rows.
+    pub jacobian: [[String; 2]; 2],
+    /// R(a, σ): the fixed points with a > 0 satisfy R = 0 (absent where not derived).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub response: Option<String>,
+    /// σ(a) on the backbone (no damping, no forcing).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub backbone: Option<String>,
+}
+
+/// The slow flow as JSON (the schema is [`SlowFlowJson`]).
+pub fn json(s: &SlowFlow, model: &str, variant: &str) -> SlowFlowJson {
+    let p = printer(s);
+    let e = |a: &symbolica::atom::Atom| p.print(a, Style::Plain);
+    SlowFlowJson {
+        model: model.into(),
+        variant: variant.into(),
+        method: "multiple_scales".into(),
+        coordinate: s.coordinate.clone(),
+        resonance: ResonanceDeclJson {
+            parameter: s.detuning.parameter.clone(),
+            value: e(&s.detuning.value),
+            detuning: s.detuning.detuning.clone(),
+            order: s.detuning.order,
+            harmonic: s.harmonic,
+        },
+        slow_time: s.slow_time.clone(),
+        forcing: e(&s.forcing),
+        cartesian: FlowJson {
+            variables: s.cartesian.clone(),
+            flow: s.cartesian_flow.each_ref().map(e),
+        },
+        polar: FlowJson {
+            variables: s.polar.clone(),
+            flow: s.polar_flow.each_ref().map(e),
+        },
+        jacobian: s.jacobian.each_ref().map(|r| r.each_ref().map(e)),
+        response: s.response.as_ref().map(e),
+        backbone: s.backbone.as_ref().map(e),
+    }
+}

@@ -1,0 +1,370 @@
+//! The slow flow of one resonance: the checks of the ordering, the
+//! solvability conditions (the means over a forcing period), the polar form,
+//! the response relation and the backbone (the maths in [`super`]).
+
+use super::SlowFlow;
+use crate::derive::expansion::{QuasiLinear, SeriesSystem};
+use crate::solve::fourier::{Kind, Trig};
+use crate::solve::{Monomial, PerturbationError, monomials};
+use crate::symbolic::{Printer, Style, diff, rational, subs, symbols, var};
+use symbolica::atom::{Atom, AtomCore, AtomView};
+
+/// The declaration P = P₀ + σ μ⁻ᵏ of `--resonance`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Detuning {
+    /// The parameter P detuned.
+    pub parameter: String,
+    /// P₀, where the O(1) operator resonates.
+    pub value: Atom,
+    /// σ, the detuning's name.
+    pub detuning: String,
+    /// k: σ enters at μ⁻ᵏ.
+    pub order: i64,
+}
+
+impl Detuning {
+    /// `P = P0 + sigma*mu^-k` (or `sigma/mu^k`): P a scaled parameter, P₀ a
+    /// number, σ a new name, k ≥ 1. The error says what is wrong.
+    pub fn parse(text: &str, parameters: &[String], mu: &str) -> Result<Detuning, String> {
+        let (lhs, rhs) = text
+            .split_once('=')
+            .ok_or_else(|| format!("'{text}' is not NAME = VALUE + SIGMA*{mu}^-K"))?;
+        let parameter = lhs.trim().to_string();
+        if !parameters.contains(&parameter) || parameter == mu {
+            return Err(format!(
+                "'{parameter}' is not a parameter of the scaled equations ({})",
+                parameters
+                    .iter()
+                    .filter(|p| *p != mu)
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
+        let e = crate::expr::parse(rhs.trim()).map_err(|e| format!("'{}': {e}", rhs.trim()))?;
+        let r = crate::symbolic::atom(&e);
+        let names: Vec<String> = symbols(&r).into_iter().filter(|s| s != mu).collect();
+        let [detuning] = names.as_slice() else {
+            return Err(format!(
+                "'{}' must hold one new name, the detuning, besides {mu} (it holds {})",
+                rhs.trim(),
+                if names.is_empty() {
+                    "none".to_string()
+                } else {
+                    names.join(", ")
+                }
+            ));
+        };
+        if parameters.contains(detuning) {
+            return Err(format!(
+                "the detuning '{detuning}' is already a parameter of the scaled equations"
+            ));
+        }
+        let value = subs(&r, detuning, &Atom::num(0)).together();
+        if rational(value.as_view()).is_none() {
+            return Err(format!(
+                "{parameter} at {detuning} = 0 is {value}, not a number"
+            ));
+        }
+        let slope = diff(&r, detuning).together();
+        let order = (1..=crate::derive::expansion::MAX_ORDER)
+            .find(|k| (&slope * var(mu).pow(Atom::num(*k))).together() == Atom::num(1))
+            .ok_or_else(|| {
+                format!(
+                    "'{}' is not {value} + {detuning}*{mu}^-K with K >= 1",
+                    rhs.trim()
+                )
+            })?;
+        if !subs(
+            &(&r - &value - var(detuning) * var(mu).pow(Atom::num(-order))),
+            detuning,
+            &Atom::num(0),
+        )
+        .together()
+        .is_zero()
+        {
+            return Err(format!("'{}' is not linear in {detuning}", rhs.trim()));
+        }
+        Ok(Detuning {
+            parameter,
+            value,
+            detuning: detuning.clone(),
+            order,
+        })
+    }
+}
+
+/// A name from `candidates` that is not in `taken`.
+fn fresh(candidates: &[&str], taken: &[&String]) -> String {
+    candidates
+        .iter()
+        .find(|c| !taken.iter().any(|t| t == *c))
+        .unwrap_or(&candidates[candidates.len() - 1])
+        .to_string()
+}
+
+/// The first pair of names of `candidates` that are both free.
+fn pair(candidates: &[[&str; 2]], taken: &[&String]) -> [String; 2] {
+    let free = |n: &str| !taken.iter().any(|t| *t == n);
+    let p = candidates
+        .iter()
+        .find(|p| free(p[0]) && free(p[1]))
+        .unwrap_or(&candidates[candidates.len() - 1]);
+    [p[0].to_string(), p[1].to_string()]
+}
+
+/// The slow flow of a one-coordinate model near the declared resonance.
+pub fn slow_flow(
+    series: &SeriesSystem,
+    quasi: &QuasiLinear,
+    det: &Detuning,
+) -> Result<SlowFlow, PerturbationError> {
+    let sys = &series.system;
+    let ordering = |why: String| PerturbationError::Ordering { why };
+    if sys.large_parameter == crate::model::NO_LARGE_PARAMETER {
+        return Err(PerturbationError::NoLargeParameter);
+    }
+    if sys.coordinates.len() != 1 {
+        return Err(PerturbationError::NotResonant {
+            why: format!(
+                "the model has {} coordinates: the slow flow is built for one coordinate only (coupled resonances are not built)",
+                sys.coordinates.len()
+            ),
+        });
+    }
+    let q = &sys.coordinates[0];
+    let state = crate::symbolic::names::interleaved_state(&sys.coordinates);
+    let printer = Printer::new(state.iter().cloned());
+    let print = |a: &Atom| printer.print(a, Style::Plain);
+    let at0 = |a: &Atom| subs(a, &det.parameter, &det.value).together();
+    // the O(1) operator at P₀: q'' + n² q
+    let k_full = &quasi.stiffness[0][0];
+    let k0 = at0(k_full);
+    let n = rational((-&k0).as_view())
+        .filter(num_traits::Signed::is_positive)
+        .and_then(|r| {
+            let (a, b) = (r.numer().sqrt(), r.denom().sqrt());
+            (&a * &a == *r.numer() && b == num_bigint::BigInt::from(1))
+                .then(|| num_traits::ToPrimitive::to_u32(&a))
+                .flatten()
+        })
+        .ok_or_else(|| PerturbationError::NotResonant {
+            why: format!(
+                "at {} = {} the O(1) operator is {q}'' + ({})*{q}: its frequency is not a whole multiple of the forcing frequency (subharmonic and non-integer resonances are not built)",
+                det.parameter,
+                det.value,
+                print(&(-&k0).together())
+            ),
+        })?;
+    let slope = at0(&diff(k_full, &det.parameter));
+    if slope.is_zero() {
+        return Err(PerturbationError::NotResonant {
+            why: format!(
+                "{} does not enter the O(1) operator {q}'' + ({})*{q}: detuning it detunes nothing",
+                det.parameter,
+                print(&(-k_full).together())
+            ),
+        });
+    }
+    let k = det.order;
+    // everything enters first at order k: what does not is named
+    let mu = &sys.large_parameter;
+    let mut misplaced = Vec::new();
+    let damping = &quasi.damping[0][0];
+    if !damping.is_zero() {
+        misplaced.push(format!(
+            "the damping ({})*{} at O(1)",
+            print(&(-damping).together()),
+            crate::symbolic::names::velocity(q)
+        ));
+    }
+    let mut at_k = Atom::num(0);
+    let mut later = None;
+    for (m, a) in &quasi.forcing[0] {
+        if a.is_zero() {
+            continue;
+        }
+        if *m < k {
+            let what = if symbols(a).contains(&sys.time) {
+                "forcing"
+            } else {
+                "term"
+            };
+            misplaced.push(format!("the {what} {} at order {m}", print(a)));
+        } else if *m == k {
+            at_k += a;
+        } else if later.is_none() {
+            later = Some(*m);
+        }
+    }
+    if !misplaced.is_empty() {
+        return Err(ordering(format!(
+            "{}: at the distinguished limit damping, forcing and nonlinearity enter with the detuning at order {k} (scale them to {mu}^-{k})",
+            misplaced.join("; ")
+        )));
+    }
+    if series.order < k {
+        return Err(ordering(format!(
+            "the series stops at order {} below the detuning's order {k}",
+            series.order
+        )));
+    }
+    if at_k.is_zero() {
+        return Err(ordering(match later {
+            Some(m) => format!(
+                "nothing but the detuning enters at order {k}; the first terms enter at order {m}: declare the detuning at {mu}^-{m}"
+            ),
+            None => format!(
+                "nothing but the detuning enters at order {k}: no nonlinearity, damping or forcing to balance it"
+            ),
+        }));
+    }
+    let forcing = (var(&det.detuning) * &slope * var(q) + at0(&at_k)).expand();
+    let monos = monomials(&forcing, &state, &sys.time, q, k)?;
+    let mut taken: Vec<&String> = state.iter().chain(&sys.parameters).collect();
+    taken.push(&det.detuning);
+    taken.push(&sys.time);
+    let cartesian = pair(&[["X", "Y"], ["U", "V"], ["X_slow", "Y_slow"]], &taken);
+    let polar = pair(
+        &[["a", "beta"], ["r", "psi"], ["a_slow", "beta_slow"]],
+        &taken,
+    );
+    let slow_time = fresh(&["T", "T_slow"], &taken);
+    let (x, y) = (var(&cartesian[0]), var(&cartesian[1]));
+    let flow = |monos: &[Monomial]| -> [Atom; 2] {
+        let g = averaged_forcing(monos, n, &x, &y);
+        let h = Atom::num(n as i64);
+        [
+            (-mean(&g.mul(&Trig::single(n as i64, Kind::Sin, Atom::num(1)))) / &h).together(),
+            (mean(&g.mul(&Trig::single(n as i64, Kind::Cos, Atom::num(1)))) / &h).together(),
+        ]
+    };
+    let cartesian_flow = flow(&monos);
+    let jacobian = [0, 1]
+        .map(|i| [&cartesian[0], &cartesian[1]].map(|v| diff(&cartesian_flow[i], v).together()));
+    let a = var(&polar[0]);
+    let polar_of = |f: &[Atom; 2]| -> Result<[Trig; 2], PerturbationError> {
+        let xy = |e: &Atom| {
+            let e = subs(
+                e,
+                &cartesian[0],
+                &(&a * crate::symbolic::parse(&format!("cos({})", polar[1]))),
+            );
+            subs(
+                &e,
+                &cartesian[1],
+                &(&a * crate::symbolic::parse(&format!("sin({})", polar[1]))),
+            )
+            .expand()
+        };
+        let (fx, fy) = (xy(&f[0]), xy(&f[1]));
+        let (cx, sy) = (xy(&x), xy(&y));
+        let radial = ((&cx * &fx + &sy * &fy) / &a).expand();
+        let angular = ((&cx * &fy - &sy * &fx) / &a).expand();
+        let trig = |e: &Atom| {
+            Trig::from_atom(e, &polar[1])
+                .map(|t| t.together())
+                .map_err(|source| PerturbationError::NotTrig {
+                    coordinate: q.clone(),
+                    order: k,
+                    source,
+                })
+        };
+        Ok([trig(&radial)?, trig(&angular)?])
+    };
+    let [radial, angular] = polar_of(&cartesian_flow)?;
+    let response = response_relation(&radial, &angular, &polar[0], &det.detuning);
+    // the backbone: no damping (odd in q'), no forcing (τ-dependent)
+    let free: Vec<Monomial> = monos
+        .into_iter()
+        .filter(|m| m.exponents[1] % 2 == 0 && m.coefficient.terms.keys().all(|(h, _)| *h == 0))
+        .collect();
+    let [_, free_angular] = polar_of(&flow(&free))?;
+    let q0 = free_angular
+        .terms
+        .get(&(0, Kind::Cos))
+        .cloned()
+        .unwrap_or_else(|| Atom::num(0));
+    let backbone = crate::solve::lindstedt::linear_root(&q0, &det.detuning);
+    Ok(SlowFlow {
+        coordinate: q.clone(),
+        detuning: det.clone(),
+        harmonic: n,
+        forcing,
+        cartesian,
+        cartesian_flow,
+        polar: polar.clone(),
+        polar_flow: [radial.to_atom(&polar[1]), angular.to_atom(&polar[1])],
+        jacobian,
+        response,
+        backbone,
+        slow_time,
+    })
+}
+
+/// g(q, q', τ) on q = X cos nτ + Y sin nτ, q' = n(−X sin nτ + Y cos nτ).
+fn averaged_forcing(monos: &[Monomial], n: u32, x: &Atom, y: &Atom) -> Trig {
+    let h = n as i64;
+    let mut q = Trig::single(h, Kind::Cos, x.clone());
+    q.add_term(h, Kind::Sin, y.clone());
+    let v = q.derivative();
+    let mut g = Trig::zero();
+    for m in monos {
+        let term = q.pow(m.exponents[0]).mul(&v.pow(m.exponents[1]));
+        g = g.add(&term.mul(&m.coefficient));
+    }
+    g
+}
+
+/// The mean over a period: the constant term.
+fn mean(t: &Trig) -> Atom {
+    t.terms
+        .get(&(0, Kind::Cos))
+        .cloned()
+        .unwrap_or_else(|| Atom::num(0))
+        .together()
+}
+
+/// (P₀Q₂ − Q₀P₂)² + (P₁Q₀ − Q₁P₀)² − (P₁Q₂ − P₂Q₁)² for da/dT = P₀ + P₁ cos β +
+/// P₂ sin β and a dβ/dT = Q₀ + Q₁ cos β + Q₂ sin β, over the factors that
+/// hold a or σ; `None` with harmonics of β beyond the first.
+fn response_relation(radial: &Trig, angular: &Trig, a: &str, sigma: &str) -> Option<Atom> {
+    if radial
+        .terms
+        .keys()
+        .chain(angular.terms.keys())
+        .any(|(h, _)| *h > 1)
+    {
+        return None;
+    }
+    let c = |t: &Trig, key| t.terms.get(&key).cloned().unwrap_or_else(|| Atom::num(0));
+    let (p0, p1, p2) = (
+        c(radial, (0, Kind::Cos)),
+        c(radial, (1, Kind::Cos)),
+        c(radial, (1, Kind::Sin)),
+    );
+    let (q0, q1, q2) = (
+        c(angular, (0, Kind::Cos)),
+        c(angular, (1, Kind::Cos)),
+        c(angular, (1, Kind::Sin)),
+    );
+    let d = &p1 * &q2 - &p2 * &q1;
+    if d.together().is_zero() {
+        return None;
+    }
+    let sq = |e: Atom| e.clone() * e;
+    let r = (sq(&p0 * &q2 - &q0 * &p2) + sq(&p1 * &q0 - &q1 * &p0) - sq(d)).together();
+    let f = r.factor();
+    let factors: Vec<Atom> = match f.as_view() {
+        AtomView::Mul(m) => m.iter().map(|v| v.to_owned()).collect(),
+        v => vec![v.to_owned()],
+    };
+    let kept = factors
+        .into_iter()
+        .filter(|f| {
+            let s = symbols(f);
+            s.contains(a) || s.contains(sigma)
+        })
+        .fold(Atom::num(1), |acc, f| acc * f);
+    Some(kept.expand())
+}

@@ -1,0 +1,182 @@
+//! `solve --resonance`: the slow flow of the weak damped Duffing oscillator
+//! against the continuation of the same model's orbits (its folds, falling
+//! as the order predicts), its backbone against Lindstedt's frequency, and
+//! its response relation against the textbook's.
+
+use super::json_document;
+use pendula::expr::parse;
+use std::collections::HashMap;
+
+fn slow_flow(model: &str, variant: &str, resonance: &str) -> serde_json::Value {
+    json_document(&[
+        "solve",
+        model,
+        "--variant",
+        variant,
+        "--resonance",
+        resonance,
+        "--format",
+        "json",
+    ])
+}
+
+fn at(values: &[(&str, f64)]) -> HashMap<String, f64> {
+    values.iter().map(|(k, v)| (k.to_string(), *v)).collect()
+}
+
+/// The fold of R(a, σ) = 0 (R and ∂R/∂a vanishing) near (a, σ), by Newton
+/// with central differences.
+fn fold(r: &pendula::expr::Expr, env: &HashMap<String, f64>, mut a: f64, mut s: f64) -> f64 {
+    let f = |a: f64, s: f64| {
+        let mut e = env.clone();
+        e.insert("a".into(), a);
+        e.insert("sigma".into(), s);
+        r.eval(&e).unwrap()
+    };
+    let h = 1e-5;
+    let g = |a: f64, s: f64| (f(a + h, s) - f(a - h, s)) / (2.0 * h);
+    for _ in 0..60 {
+        let (f0, g0) = (f(a, s), g(a, s));
+        let (fa, fs) = (g0, (f(a, s + h) - f(a, s - h)) / (2.0 * h));
+        let (ga, gs) = (
+            (g(a + h, s) - g(a - h, s)) / (2.0 * h),
+            (g(a, s + h) - g(a, s - h)) / (2.0 * h),
+        );
+        let det = fa * gs - fs * ga;
+        a -= (f0 * gs - fs * g0) / det;
+        s -= (fa * g0 - f0 * ga) / det;
+    }
+    assert!(
+        f(a, s).abs() < 1e-9 && g(a, s).abs() < 1e-7,
+        "no fold near there"
+    );
+    s
+}
+
+#[test]
+fn weak_duffing_folds_meet_the_continuation_as_mu_grows() {
+    let doc = slow_flow(
+        "derivations/damped_duffing.toml",
+        "weak",
+        "Omega = 1 + sigma*mu^-2",
+    );
+    assert_eq!(doc["resonance"]["harmonic"], 1);
+    let r = parse(doc["response"].as_str().unwrap()).unwrap();
+    let env = at(&[("delta", 0.5), ("f", 1.0), ("beta3", 1.0)]);
+    // the textbook's relation (delta a/2)^2 + (sigma a + 3 beta3 a^3/8)^2 = (f/2)^2,
+    // up to the factor R carries
+    for (a, s) in [(0.7, -0.3), (1.4, 0.2), (2.1, -1.1)] {
+        let mut e = env.clone();
+        e.insert("a".into(), a);
+        e.insert("sigma".into(), s);
+        let book = (0.25 * a).powi(2) + (s * a + 3.0 * a.powi(3) / 8.0).powi(2) - 0.25;
+        let got = r.eval(&e).unwrap();
+        assert!(
+            (got + 64.0 * book).abs() < 1e-12,
+            "R = {got} at {a}, {s}; the book {book}"
+        );
+    }
+    // its two folds, and the continuation's of the exact equations at mu = 5, 10, 20
+    let folds = [fold(&r, &env, 0.9, -0.8), fold(&r, &env, 2.0, -1.5)];
+    let mut gaps = Vec::new();
+    for mu in [5.0f64, 10.0, 20.0] {
+        let c = json_document(&[
+            "continue",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--vary",
+            &format!("Omega={}:{}", 1.0 + 1.0 / mu / mu, 1.0 - 4.0 / mu / mu),
+            "--set",
+            &format!("delta=0.5,beta3=1,f=1,mu={mu}"),
+            "--initial",
+            "zero",
+            "--step",
+            "0.05",
+            "--max-points",
+            "2000",
+            "--format",
+            "json",
+        ]);
+        let mut located: Vec<f64> = c["branches"][0]["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|p| p["tag"] == "fold")
+            .map(|p| (p["value"].as_f64().unwrap() - 1.0) * mu * mu)
+            .collect();
+        located.sort_by(|a, b| b.partial_cmp(a).unwrap());
+        assert_eq!(located.len(), 2, "mu = {mu}: folds {located:?}");
+        gaps.push([(located[0] - folds[0]).abs(), (located[1] - folds[1]).abs()]);
+    }
+    // first order in mu^-2: the detuning's error falls as mu^-2 (Omega's as mu^-4)
+    for j in 0..2 {
+        for w in gaps.windows(2) {
+            let slope = (w[0][j] / w[1][j]).log2();
+            assert!((slope - 2.0).abs() < 0.3, "fold {j}: gaps {gaps:?}");
+        }
+    }
+}
+
+#[test]
+fn backbone_is_lindstedts_frequency_and_the_slow_flow_its_cartesian_form() {
+    let doc = slow_flow(
+        "derivations/damped_duffing.toml",
+        "weak",
+        "Omega = 1 + sigma*mu^-2",
+    );
+    let free = json_document(&[
+        "solve",
+        "tests/models/duffing_scaled.toml",
+        "--lindstedt",
+        "q:A",
+        "--order",
+        "2",
+        "--format",
+        "json",
+    ]);
+    // in tune at Omega = 1 + sigma/mu^2 where the free frequency over the
+    // natural one is 1/Omega = 1 + omega_2/mu^2: sigma = -omega_2
+    let backbone = parse(doc["backbone"].as_str().unwrap()).unwrap();
+    let omega2 = parse(free["frequency"][2]["expr"].as_str().unwrap()).unwrap();
+    for (a, b) in [(0.5, 1.0), (1.7, 0.3), (2.2, -0.8)] {
+        let s = backbone.eval(&at(&[("a", a), ("beta3", b)])).unwrap();
+        let w = omega2.eval(&at(&[("A", a), ("b", b)])).unwrap();
+        assert!(
+            (s + w).abs() < 1e-14,
+            "a {a}, beta3 {b}: sigma {s}, omega_2 {w}"
+        );
+    }
+    // the polar flow is the Cartesian one in X = a cos(beta), Y = a sin(beta)
+    let names = doc["cartesian"]["variables"].as_array().unwrap();
+    let cart: Vec<_> = doc["cartesian"]["flow"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| parse(e.as_str().unwrap()).unwrap())
+        .collect();
+    let polar: Vec<_> = doc["polar"]["flow"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| parse(e.as_str().unwrap()).unwrap())
+        .collect();
+    for (a, beta) in [(0.8, 0.3), (1.9, 2.5)] {
+        let mut e = at(&[
+            ("delta", 0.4),
+            ("f", 0.9),
+            ("beta3", 1.3),
+            ("sigma", -0.7),
+            ("a", a),
+            ("beta", beta),
+        ]);
+        e.insert(names[0].as_str().unwrap().into(), a * f64::cos(beta));
+        e.insert(names[1].as_str().unwrap().into(), a * f64::sin(beta));
+        let (dx, dy) = (cart[0].eval(&e).unwrap(), cart[1].eval(&e).unwrap());
+        let (x, y) = (a * beta.cos(), a * beta.sin());
+        let radial = (x * dx + y * dy) / a;
+        let angular = (x * dy - y * dx) / a;
+        assert!((polar[0].eval(&e).unwrap() - radial).abs() < 1e-12);
+        assert!((polar[1].eval(&e).unwrap() - angular).abs() < 1e-12);
+    }
+}
