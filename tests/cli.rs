@@ -117,11 +117,11 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
             "--variant",
             "weak",
             "--resonance",
-            "Omega = 1/2 + sigma*mu^-2",
+            "Omega = 2/9 + sigma*mu^-2",
             "--out",
             "OUT",
         ],
-        "derivations/damped_duffing.toml: not a resonance of the O(1) operator: at Omega = 1/2 the O(1) operator is X'' + (1/4)*X: its frequency is not a whole multiple of the forcing frequency (subharmonic and non-integer resonances are not built)",
+        "derivations/damped_duffing.toml: not a resonance of the O(1) operator: at Omega = 2/9 the O(1) operator is X'' + (4/81)*X: its frequency is not a rational multiple p/r (r <= 8) of the forcing frequency",
     ),
     (
         &[

@@ -15,9 +15,11 @@ fn printer(s: &SlowFlow) -> Printer {
 
 /// The harmonic's argument: `tau` or `3*tau`.
 fn argument(s: &SlowFlow, time: &str) -> String {
-    match s.harmonic {
-        1 => time.to_string(),
-        n => format!("{n}*{time}"),
+    match (s.harmonic, s.periods) {
+        (1, 1) => time.to_string(),
+        (p, 1) => format!("{p}*{time}"),
+        (1, r) => format!("{time}/{r}"),
+        (p, r) => format!("{p}*{time}/{r}"),
     }
 }
 
@@ -26,16 +28,21 @@ pub fn text(s: &SlowFlow, model: &str, variant: &str, time: &str, mu: &str) -> S
     let p = printer(s);
     let e = |a| p.print(a, Style::Plain);
     let d = &s.detuning;
-    let (q, k, n) = (&s.coordinate, d.order, s.harmonic);
+    let (q, k) = (&s.coordinate, d.order);
+    let n = match s.periods {
+        1 => s.harmonic.to_string(),
+        r => format!("{}/{r}", s.harmonic),
+    };
     let (x, y, a, b) = (&s.cartesian[0], &s.cartesian[1], &s.polar[0], &s.polar[1]);
     let th = argument(s, time);
     let mut o = format!(
-        "# {model} — variant {variant}: slow flow near {} = {} + {}*{mu}^-{k} (harmonic {n}; multiple scales, first order)\n\n",
+        "# {model} — variant {variant}: slow flow near {} = {} + {}*{mu}^-{k} (O(1) frequency {n} of the forcing's; multiple scales, first order)\n\n",
         d.parameter, d.value, d.detuning
     );
-    let stiffness = match n {
-        1 => String::new(),
-        n => format!("{}*", n * n),
+    let stiffness = match (s.harmonic, s.periods) {
+        (1, 1) => String::new(),
+        (p, 1) => format!("{}*", p * p),
+        (p, r) => format!("{}/{}*", p * p, r * r),
     };
     o += &format!(
         "{q}'' + {stiffness}{q} = {mu}^-{k}*g + O({mu}^-{}), g = {}\n",
@@ -95,8 +102,10 @@ pub struct ResonanceDeclJson {
     pub detuning: String,
     /// k: P = P₀ + σ μ⁻ᵏ.
     pub order: i64,
-    /// The resonant harmonic n of the forcing period.
+    /// p of the O(1) frequency p/r (in forcing frequencies).
     pub harmonic: u32,
+    /// r: the slow flow's orbits have r forcing periods.
+    pub periods: u32,
 }
 
 /// A flow in two slow variables.
@@ -154,6 +163,7 @@ pub fn json(s: &SlowFlow, model: &str, variant: &str) -> SlowFlowJson {
             detuning: s.detuning.detuning.clone(),
             order: s.detuning.order,
             harmonic: s.harmonic,
+            periods: s.periods,
         },
         slow_time: s.slow_time.clone(),
         forcing: e(&s.forcing),

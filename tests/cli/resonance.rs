@@ -180,3 +180,69 @@ fn backbone_is_lindstedts_frequency_and_the_slow_flow_its_cartesian_form() {
         assert!((polar[1].eval(&e).unwrap() - angular).abs() < 1e-12);
     }
 }
+
+/// Period doublings of the rest X = 0 located by the continuation of
+/// damped_mathieu_weak.toml in Ω over 0.3..0.7, as σ = μ (Ω − 1/2).
+fn tongue_edges(delta: f64, mu: f64) -> Vec<f64> {
+    let c = json_document(&[
+        "continue",
+        "tests/models/damped_mathieu_weak.toml",
+        "--vary",
+        "Omega=0.3:0.7",
+        "--set",
+        &format!("delta={delta},eta=1,mu={mu}"),
+        "--initial",
+        "zero",
+        "--format",
+        "json",
+    ]);
+    c["branches"][0]["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["tag"] == "PD")
+        .map(|p| mu * (p["value"].as_f64().unwrap() - 0.5))
+        .collect()
+}
+
+#[test]
+fn damped_mathieu_tongue_meets_the_floquet_period_doublings() {
+    let doc = slow_flow(
+        "tests/models/damped_mathieu_weak.toml",
+        "exact",
+        "Omega = 1/2 + sigma*mu^-1",
+    );
+    // the principal parametric resonance: O(1) frequency 1/2, orbits of two periods
+    assert_eq!(
+        (
+            doc["resonance"]["harmonic"].as_u64(),
+            doc["resonance"]["periods"].as_u64()
+        ),
+        (Some(1), Some(2))
+    );
+    // the tongue 4 sigma^2 = eta^2 - delta^2 (Nayfeh and Mook 5.7: the
+    // threshold of the pumping rises with the damping)
+    let r = parse(doc["response"].as_str().unwrap()).unwrap();
+    for (s, d, e) in [(0.3, 0.5, 1.0), (-0.1, 0.2, 0.7)] {
+        let v = r
+            .eval(&at(&[("sigma", s), ("delta", d), ("eta", e), ("a", 1.3)]))
+            .unwrap();
+        assert!((v - (4.0 * s * s + d * d - e * e)).abs() < 1e-14, "{v}");
+    }
+    let edge = (1.0f64 - 0.25).sqrt() / 2.0;
+    let mut gaps = Vec::new();
+    for mu in [10.0, 20.0, 40.0] {
+        let located = tongue_edges(0.5, mu);
+        assert_eq!(located.len(), 2, "mu = {mu}: {located:?}");
+        gaps.push([(located[0] + edge).abs(), (located[1] - edge).abs()]);
+    }
+    // first order in 1/mu: the edges' sigma converge as 1/mu
+    for j in 0..2 {
+        for w in gaps.windows(2) {
+            let slope = (w[0][j] / w[1][j]).log2();
+            assert!((slope - 1.0).abs() < 0.2, "edge {j}: gaps {gaps:?}");
+        }
+    }
+    // damping above the pumping: no tongue, and no period doubling
+    assert!(tongue_edges(1.2, 20.0).is_empty());
+}

@@ -140,17 +140,24 @@ pub fn slow_flow(
     // the O(1) operator at P₀: q'' + n² q
     let k_full = &quasi.stiffness[0][0];
     let k0 = at0(k_full);
-    let n = rational((-&k0).as_view())
+    // n = p/r: the orbit's period is r forcing periods, q ~ cos(p τ/r)
+    let (p, r) = rational((-&k0).as_view())
         .filter(num_traits::Signed::is_positive)
-        .and_then(|r| {
-            let (a, b) = (r.numer().sqrt(), r.denom().sqrt());
-            (&a * &a == *r.numer() && b == num_bigint::BigInt::from(1))
-                .then(|| num_traits::ToPrimitive::to_u32(&a))
+        .and_then(|w2| {
+            let (a, b) = (w2.numer().sqrt(), w2.denom().sqrt());
+            (&a * &a == *w2.numer() && &b * &b == *w2.denom())
+                .then(|| {
+                    Some((
+                        num_traits::ToPrimitive::to_u32(&a)?,
+                        num_traits::ToPrimitive::to_u32(&b)?,
+                    ))
+                })
                 .flatten()
         })
+        .filter(|&(_, r)| r <= 8)
         .ok_or_else(|| PerturbationError::NotResonant {
             why: format!(
-                "at {} = {} the O(1) operator is {q}'' + ({})*{q}: its frequency is not a whole multiple of the forcing frequency (subharmonic and non-integer resonances are not built)",
+                "at {} = {} the O(1) operator is {q}'' + ({})*{q}: its frequency is not a rational multiple p/r (r <= 8) of the forcing frequency",
                 det.parameter,
                 det.value,
                 print(&(-&k0).together())
@@ -231,12 +238,14 @@ pub fn slow_flow(
     );
     let slow_time = fresh(&["T", "T_slow"], &taken);
     let (x, y) = (var(&cartesian[0]), var(&cartesian[1]));
+    // the means over r forcing periods, in s = τ/r: dX/dT = −⟨g sin ps⟩/n
     let flow = |monos: &[Monomial]| -> [Atom; 2] {
-        let g = averaged_forcing(monos, n, &x, &y);
-        let h = Atom::num(n as i64);
+        let g = averaged_forcing(monos, (p, r), &x, &y);
+        let n = Atom::num(p as i64) / Atom::num(r as i64);
+        let h = p as i64;
         [
-            (-mean(&g.mul(&Trig::single(n as i64, Kind::Sin, Atom::num(1)))) / &h).together(),
-            (mean(&g.mul(&Trig::single(n as i64, Kind::Cos, Atom::num(1)))) / &h).together(),
+            (-mean(&g.mul(&Trig::single(h, Kind::Sin, Atom::num(1)))) / &n).together(),
+            (mean(&g.mul(&Trig::single(h, Kind::Cos, Atom::num(1)))) / &n).together(),
         ]
     };
     let cartesian_flow = flow(&monos);
@@ -277,7 +286,14 @@ pub fn slow_flow(
     // the backbone: no damping (odd in q'), no forcing (τ-dependent)
     let free: Vec<Monomial> = monos
         .into_iter()
-        .filter(|m| m.exponents[1] % 2 == 0 && m.coefficient.terms.keys().all(|(h, _)| *h == 0))
+        .filter(|m| m.exponents[1] % 2 == 0)
+        .filter_map(|m| {
+            let c = m.coefficient.terms.get(&(0, Kind::Cos))?.clone();
+            Some(Monomial {
+                exponents: m.exponents,
+                coefficient: Trig::constant(c),
+            })
+        })
         .collect();
     let [_, free_angular] = polar_of(&flow(&free))?;
     let q0 = free_angular
@@ -289,7 +305,8 @@ pub fn slow_flow(
     Ok(SlowFlow {
         coordinate: q.clone(),
         detuning: det.clone(),
-        harmonic: n,
+        harmonic: p,
+        periods: r,
         forcing,
         cartesian,
         cartesian_flow,
@@ -302,16 +319,20 @@ pub fn slow_flow(
     })
 }
 
-/// g(q, q', τ) on q = X cos nτ + Y sin nτ, q' = n(−X sin nτ + Y cos nτ).
-fn averaged_forcing(monos: &[Monomial], n: u32, x: &Atom, y: &Atom) -> Trig {
-    let h = n as i64;
-    let mut q = Trig::single(h, Kind::Cos, x.clone());
-    q.add_term(h, Kind::Sin, y.clone());
-    let v = q.derivative();
+/// g(q, q', τ) in s = τ/r on q = X cos ps + Y sin ps, q' = (p/r)(−X sin ps
+/// + Y cos ps), each harmonic h of τ the harmonic h r of s.
+fn averaged_forcing(monos: &[Monomial], (p, r): (u32, u32), x: &Atom, y: &Atom) -> Trig {
+    let mut q = Trig::single(p as i64, Kind::Cos, x.clone());
+    q.add_term(p as i64, Kind::Sin, y.clone());
+    let v = q.derivative().scale(&(Atom::num(1) / Atom::num(r as i64)));
     let mut g = Trig::zero();
     for m in monos {
+        let mut c = Trig::zero();
+        for (&(h, kind), a) in &m.coefficient.terms {
+            c.add_term((h * r) as i64, kind, a.clone());
+        }
         let term = q.pow(m.exponents[0]).mul(&v.pow(m.exponents[1]));
-        g = g.add(&term.mul(&m.coefficient));
+        g = g.add(&term.mul(&c));
     }
     g
 }
@@ -325,28 +346,31 @@ fn mean(t: &Trig) -> Atom {
         .together()
 }
 
-/// (P₀Q₂ − Q₀P₂)² + (P₁Q₀ − Q₁P₀)² − (P₁Q₂ − P₂Q₁)² for da/dT = P₀ + P₁ cos β +
-/// P₂ sin β and a dβ/dT = Q₀ + Q₁ cos β + Q₂ sin β, over the factors that
-/// hold a or σ; `None` with harmonics of β beyond the first.
+/// (P₀Q₂ − Q₀P₂)² + (P₁Q₀ − Q₁P₀)² − (P₁Q₂ − P₂Q₁)² for da/dT = P₀ + P₁ cos mβ +
+/// P₂ sin mβ and a dβ/dT = Q₀ + Q₁ cos mβ + Q₂ sin mβ (one harmonic m of β:
+/// m = 1 for an additive forcing, 2 for a parametric one), over the factors
+/// that hold σ or a with other symbols; `None` with several harmonics of β.
 fn response_relation(radial: &Trig, angular: &Trig, a: &str, sigma: &str) -> Option<Atom> {
-    if radial
+    let harmonics: std::collections::BTreeSet<u32> = radial
         .terms
         .keys()
         .chain(angular.terms.keys())
-        .any(|(h, _)| *h > 1)
-    {
+        .map(|(h, _)| *h)
+        .filter(|h| *h > 0)
+        .collect();
+    let [m] = harmonics.into_iter().collect::<Vec<_>>()[..] else {
         return None;
-    }
+    };
     let c = |t: &Trig, key| t.terms.get(&key).cloned().unwrap_or_else(|| Atom::num(0));
     let (p0, p1, p2) = (
         c(radial, (0, Kind::Cos)),
-        c(radial, (1, Kind::Cos)),
-        c(radial, (1, Kind::Sin)),
+        c(radial, (m, Kind::Cos)),
+        c(radial, (m, Kind::Sin)),
     );
     let (q0, q1, q2) = (
         c(angular, (0, Kind::Cos)),
-        c(angular, (1, Kind::Cos)),
-        c(angular, (1, Kind::Sin)),
+        c(angular, (m, Kind::Cos)),
+        c(angular, (m, Kind::Sin)),
     );
     let d = &p1 * &q2 - &p2 * &q1;
     if d.together().is_zero() {
@@ -359,11 +383,12 @@ fn response_relation(radial: &Trig, angular: &Trig, a: &str, sigma: &str) -> Opt
         AtomView::Mul(m) => m.iter().map(|v| v.to_owned()).collect(),
         v => vec![v.to_owned()],
     };
+    // factors free of a and σ, and powers of a alone (the rest a = 0), dropped
     let kept = factors
         .into_iter()
         .filter(|f| {
             let s = symbols(f);
-            s.contains(a) || s.contains(sigma)
+            (s.contains(a) || s.contains(sigma)) && !(s.len() == 1 && s.contains(a))
         })
         .fold(Atom::num(1), |acc, f| acc * f);
     Some(kept.expand())

@@ -2,8 +2,10 @@
 //! order, equivalently averaging), its fixed points and the backbone.
 //!
 //! A one-coordinate model q'' = K(P) q + Σₘ μ⁻ᵐ Fₘ(q, q', τ) is detuned by
-//! the declaration P = P₀ + σ μ⁻ᵏ, where K(P₀) = −n² puts the harmonic n of
-//! the forcing period at the O(1) frequency. At the distinguished limit every
+//! the declaration P = P₀ + σ μ⁻ᵏ, where K(P₀) = −n², n = p/r, puts the O(1)
+//! frequency at p/r forcing frequencies (r = 1: a harmonic of the forcing;
+//! r = 2: the principal parametric resonance). The means below are over r
+//! forcing periods, in s = τ/r, with nτ = ps. At the distinguished limit every
 //! other effect (nonlinearity, damping, forcing) enters first at order k too:
 //!
 //! q'' + n² q = ε g(q, q', τ),  ε = μ⁻ᵏ,  g = K′(P₀) σ q + F_k(q, q', τ)|_{P₀}.
@@ -40,8 +42,11 @@ pub struct SlowFlow {
     pub coordinate: String,
     /// The declaration P = P₀ + σ μ⁻ᵏ.
     pub detuning: Detuning,
-    /// The resonant harmonic n of the forcing period.
+    /// p of the O(1) frequency n = p/r (in forcing frequencies).
     pub harmonic: u32,
+    /// r: the orbit's period is r forcing periods (r = 2: the principal
+    /// parametric resonance, a subharmonic of order 2).
+    pub periods: u32,
     /// g(q, q', τ) of q'' + n²q = ε g, in model-file syntax's atoms.
     pub forcing: Atom,
     /// Cartesian slow variables' names (X, Y).
