@@ -1862,6 +1862,7 @@ fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index_byte_f
         "convergence",
         "stability",
         "backbone_pendulum",
+        "response_weak_duffing",
     ];
     for stem in figures {
         let png = std::fs::read(out.join(format!("figures/{stem}.png"))).unwrap();

@@ -11,6 +11,7 @@ pub mod continuation;
 pub mod energy;
 pub mod orbit;
 pub mod plan;
+pub mod response;
 mod switch;
 
 pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, Filter, chart, chart_rows};
@@ -40,6 +41,9 @@ pub enum AnalysisError {
         /// How many were given.
         given: usize,
     },
+    /// A closed-form response could not be traced.
+    #[error("the closed-form response: {0}")]
+    Response(String),
     /// A start given as expressions could not be evaluated.
     #[error("the initial state {0}")]
     Start(String),

@@ -111,10 +111,12 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
     let model2 = derivations.join(super::MODEL2_FILE);
     let with_paper = model1.is_file();
     let pendulum = derivations.join("simple_pendulum.toml");
+    let duffing = derivations.join("damped_duffing.toml");
     let steps = models.len() as u64
         + if with_paper { 5 + 5 } else { 0 }
         + 2
-        + u64::from(pendulum.is_file());
+        + u64::from(pendulum.is_file())
+        + u64::from(duffing.is_file());
     let pb = ProgressBar::new(steps);
     pb.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed}]")
@@ -449,6 +451,41 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
                 "The frequency of the simple pendulum's free oscillation against its amplitude θ₀: {} periodic orbits continued in θ₀ from 0.05 to 3 (`pendula continue derivations/simple_pendulum.toml --vary q=0.05:3 --set mu=1`), and the Lindstedt–Poincaré series (`pendula solve derivations/simple_pendulum.toml --lindstedt q:A --convention initial --order 8`, θ₀ = A/μ). For θ₀ ≤ 1 the series' largest relative error against the orbits is {}; towards θ₀ = π, where the period diverges, every truncation leaves the backbone.",
                 b.branch.points.len(),
                 errors.join(", ")
+            ),
+        );
+        pb.inc(1);
+    }
+    if duffing.is_file() {
+        pb.set_message("beyond the paper: the weak Duffing response");
+        let m = Model::load(&duffing).map_err(crate::derive::DeriveError::from)?;
+        if !index.contains("## Beyond the paper") {
+            index += "\n## Beyond the paper\n\n";
+        }
+        let stem = "figures/response_weak_duffing";
+        let mu = 10.0;
+        let r = super::weak_response::weak_response(&m, mu).map_err(|e| figure_error(stem, e))?;
+        o.figure(stem, &r.figure)?;
+        let list = |v: &[f64]| {
+            v.iter()
+                .map(|x| format!("{x:.4}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let continued: Vec<f64> = r
+            .branch
+            .points
+            .iter()
+            .filter(|p| p.tag == Some(crate::numeric::continuation::Tag::Fold))
+            .map(|p| mu * mu * (p.value - 1.0))
+            .collect();
+        index += &figure_paragraph(
+            "The weak damped Duffing oscillator through its primary resonance",
+            "weak Duffing response",
+            stem,
+            &format!(
+                "The variant `weak` of `damped_duffing.toml` (X'' + Ω²X = μ⁻²(f cos τ − δX' − β₃X³)) near Ω = 1 + σ/μ², δ = 0.5, f = 1, β₃ = 1: the fixed points of the first-order slow flow (`pendula solve derivations/damped_duffing.toml --variant weak --resonance \"Omega = 1 + sigma*mu^-2\"`), stable solid and unstable dashed by the slow flow's Jacobian, and the 2π-periodic orbits of the exact equations continued in Ω at μ = {mu} (stability by their Floquet multipliers). The closed form folds at σ = {}, the continuation at σ = {}; the difference falls as μ⁻² (tested at μ = 5, 10, 20).",
+                list(&r.closed_folds),
+                list(&continued)
             ),
         );
         pb.inc(1);

@@ -47,3 +47,41 @@ fn detunings_that_are_not_declarations_are_refused() {
         }
     }
 }
+
+#[test]
+fn weak_duffing_fixed_points_satisfy_the_relation_and_the_textbook_stability() {
+    let m = crate::model("damped_duffing");
+    let d = derive(&m, "weak", 2).unwrap();
+    let det = Detuning::parse("Omega = 1 + sigma*mu^-2", &d.scaled.parameters, "mu").unwrap();
+    let s = slow_flow(&d.series, &d.quasilinear, &det).unwrap();
+    let (delta, f, b) = (0.5, 1.0, 1.0);
+    let values = [("delta", delta), ("f", f), ("beta3", b)]
+        .map(|(k, v)| (k.to_string(), v))
+        .into();
+    let pieces =
+        pendula::analysis::response::response_curve(&s, &values, 2.5, 400, (-4.0, 1.0)).unwrap();
+    let points: Vec<_> = pieces.iter().flatten().collect();
+    assert!(points.len() > 400, "{} points", points.len());
+    let (mut stable, mut unstable) = (0, 0);
+    for p in points {
+        let (a, sigma) = (p.amplitude, p.sigma);
+        // (delta a/2)^2 + (sigma a + 3 b a^3/8)^2 = (f/2)^2
+        let book = (delta * a / 2.0).powi(2) + (sigma * a + 3.0 * b * a.powi(3) / 8.0).powi(2);
+        assert!(
+            (book - f * f / 4.0).abs() < 1e-9,
+            "a {a}, sigma {sigma}: {book}"
+        );
+        // the polar Jacobian's determinant delta^2/4 + (sigma + 3ba^2/8)(sigma + 9ba^2/8)
+        // (trace -delta < 0): a saddle where it is negative (Nayfeh and Mook 4.1)
+        let det =
+            delta * delta / 4.0 + (sigma + 3.0 * b * a * a / 8.0) * (sigma + 9.0 * b * a * a / 8.0);
+        if det.abs() > 1e-6 {
+            assert_eq!(p.stable, det > 0.0, "a {a}, sigma {sigma}: det {det}");
+        }
+        if p.stable { stable += 1 } else { unstable += 1 }
+    }
+    assert!(
+        stable > 0 && unstable > 0,
+        "{stable} stable, {unstable} unstable"
+    );
+}
