@@ -66,6 +66,7 @@ impl Detuning {
                 "{parameter} at {detuning} = 0 is {value}, not a number"
             ));
         }
+        // dR/dσ = μ⁻ᵏ exactly (free of σ): R is linear in σ
         let slope = diff(&r, detuning).together();
         let order = (1..=crate::derive::expansion::MAX_ORDER)
             .find(|k| (&slope * var(mu).pow(Atom::num(*k))).together() == Atom::num(1))
@@ -75,16 +76,6 @@ impl Detuning {
                     rhs.trim()
                 )
             })?;
-        if !subs(
-            &(&r - &value - var(detuning) * var(mu).pow(Atom::num(-order))),
-            detuning,
-            &Atom::num(0),
-        )
-        .together()
-        .is_zero()
-        {
-            return Err(format!("'{}' is not linear in {detuning}", rhs.trim()));
-        }
         Ok(Detuning {
             parameter,
             value,
