@@ -99,6 +99,89 @@ fn bad_model_files() -> Vec<(String, String)> {
 const BAD_OPTIONS: &[(&[&str], &str)] = &[
     (
         &[
+            "response",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-2",
+            "--vary",
+            "sigma=-4:1",
+            "--set",
+            "delta=0.5,f=1,beta3=1,mu=3",
+            "--out",
+            "OUT",
+        ],
+        "--set: 'mu' does not enter the slow flow (its parameters: beta3, delta, f)",
+    ),
+    (
+        &[
+            "response",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-2",
+            "--vary",
+            "s=-4:1",
+            "--set",
+            "delta=0.5,f=1,beta3=1",
+            "--out",
+            "OUT",
+        ],
+        "--vary: 's' is not the detuning: --resonance declares 'sigma', vary it",
+    ),
+    (
+        &[
+            "response",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-2",
+            "--vary",
+            "sigma=-4:1",
+            "--set",
+            "delta=0.5,f=0,beta3=1",
+            "--out",
+            "OUT",
+        ],
+        "--vary: no fixed point of the slow flow has sigma in [-4, 1] at amplitudes 1e-6 to 1e6",
+    ),
+    (
+        &[
+            "response",
+            "derivations/damped_duffing.toml",
+            "--variant",
+            "weak",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-2",
+            "--vary",
+            "sigma=1:-4",
+            "--set",
+            "delta=0.5,f=1,beta3=1",
+            "--out",
+            "OUT",
+        ],
+        "--vary: the range 1:-4 must be finite and increasing",
+    ),
+    (
+        &[
+            "response",
+            "tests/models/damped_mathieu_weak.toml",
+            "--resonance",
+            "Omega = 1/2 + sigma*mu^-1",
+            "--vary",
+            "sigma=-1:1",
+            "--set",
+            "delta=0.1,eta=1",
+            "--out",
+            "OUT",
+        ],
+        "--amplitude-max: not given, and fixed points with the detuning in [-1, 1] reach amplitudes beyond 1e6: the response is unbounded there: give the largest amplitude to trace",
+    ),
+    (
+        &[
             "solve",
             "derivations/damped_duffing.toml",
             "--variant",
@@ -3078,7 +3161,7 @@ fn the_schemas_in_the_repository_are_what_pendula_schemas_writes() {
         names(&root().join("schemas")),
         "run `pendula schemas`"
     );
-    assert_eq!(written.len(), 12);
+    assert_eq!(written.len(), 13);
     for n in &written {
         assert_eq!(
             std::fs::read_to_string(tmp.path().join(n)).unwrap(),
@@ -3122,7 +3205,7 @@ fn the_schema_check_rejects_an_extra_key_a_missing_key_and_a_swapped_order() {
 
 #[test]
 fn every_json_document_follows_its_schema() {
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 10] = [
         (
             &["derive", "derivations/mathieu.toml", "--format", "json"],
             "derivation.schema.json",
@@ -3227,6 +3310,23 @@ fn every_json_document_follows_its_schema() {
                 "json",
             ],
             "slow_flow.schema.json",
+        ),
+        (
+            &[
+                "response",
+                "derivations/damped_duffing.toml",
+                "--variant",
+                "weak",
+                "--resonance",
+                "Omega = 1 + sigma*mu^-2",
+                "--vary",
+                "sigma=-4:1",
+                "--set",
+                "delta=0.5,f=1,beta3=1",
+                "--points",
+                "50",
+            ],
+            "response.schema.json",
         ),
     ];
     for (args, file) in cases {

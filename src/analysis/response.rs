@@ -27,9 +27,133 @@ pub struct ResponsePoint {
     pub stable: bool,
 }
 
+/// R(a, σ) = Σ c_k(a) σ^k and the slow flow's polar form, ready to be
+/// evaluated at numbers.
+struct Relation<'a> {
+    flow: &'a SlowFlow,
+    coefficients: Vec<(u32, Atom)>,
+    degree: usize,
+    radial: Trig,
+    angular: Trig,
+    /// The harmonic m of the phase in the polar flow.
+    m: u32,
+}
+
+impl<'a> Relation<'a> {
+    fn new(flow: &'a SlowFlow) -> Result<Relation<'a>, AnalysisError> {
+        let fail = |why: String| AnalysisError::Response(why);
+        let r = flow
+            .response
+            .as_ref()
+            .ok_or_else(|| fail("the slow flow has no frequency-response relation".into()))?;
+        let sigma = &flow.detuning.detuning;
+        let s = var(sigma);
+        let mut coefficients: Vec<(u32, Atom)> = Vec::new();
+        for (key, c) in r
+            .expand()
+            .coefficient_list::<u8>(std::slice::from_ref(&s))
+            .iter()
+        {
+            let e = crate::symbolic::monomial_exponents(key, std::slice::from_ref(sigma))
+                .ok_or_else(|| fail(format!("R is not a polynomial in {sigma}")))?;
+            coefficients.push((e[0], c.clone()));
+        }
+        let degree = coefficients.iter().map(|c| c.0).max().unwrap_or(0) as usize;
+        let polar = flow
+            .polar_flow
+            .each_ref()
+            .map(|p| Trig::from_atom(p, &flow.polar[1]).map_err(|e| fail(e.to_string())));
+        let [radial, angular] = [polar[0].clone()?, polar[1].clone()?];
+        let m = radial
+            .terms
+            .keys()
+            .chain(angular.terms.keys())
+            .map(|k| k.0)
+            .find(|h| *h > 0)
+            .ok_or_else(|| fail("the phase does not enter the slow flow".into()))?;
+        Ok(Relation {
+            flow,
+            coefficients,
+            degree,
+            radial,
+            angular,
+            m,
+        })
+    }
+
+    /// The real σ in `sigmas` with R(a, σ) = 0, ascending.
+    fn roots(
+        &self,
+        a: f64,
+        values: &HashMap<String, f64>,
+        sigmas: (f64, f64),
+    ) -> Result<Vec<f64>, AnalysisError> {
+        let mut env = values.clone();
+        env.insert(self.flow.polar[0].clone(), a);
+        let mut c = vec![0.0; self.degree + 1];
+        for (k, atom) in &self.coefficients {
+            c[*k as usize] += eval(atom, &env)?;
+        }
+        if let Some(bad) = c.iter().find(|x| !x.is_finite()) {
+            return Err(AnalysisError::Response(format!(
+                "R's coefficient in the detuning is {bad} at amplitude {a}"
+            )));
+        }
+        let mut roots = real_roots(&c);
+        roots.retain(|x| (sigmas.0..=sigmas.1).contains(x));
+        roots.sort_by(f64::total_cmp);
+        Ok(roots)
+    }
+
+    /// The fixed point (σ, a) with its stability.
+    fn point(
+        &self,
+        sigma: f64,
+        a: f64,
+        values: &HashMap<String, f64>,
+    ) -> Result<ResponsePoint, AnalysisError> {
+        let mut env = values.clone();
+        env.insert(self.flow.polar[0].clone(), a);
+        env.insert(self.flow.detuning.detuning.clone(), sigma);
+        Ok(ResponsePoint {
+            sigma,
+            amplitude: a,
+            stable: stable(self.flow, &self.radial, &self.angular, self.m, &env)?,
+        })
+    }
+}
+
+/// The largest amplitude worth tracing: 1.1 times the largest a on a
+/// geometric grid of [1e-6, 1e6] (20 points a decade) at which R(a, σ) = 0
+/// has a root in `sigmas`; `None` where no a has one, an error where the
+/// grid's last one still has (the response is unbounded in the range).
+pub fn amplitude_reach(
+    flow: &SlowFlow,
+    values: &HashMap<String, f64>,
+    sigmas: (f64, f64),
+) -> Result<Option<f64>, AnalysisError> {
+    let relation = Relation::new(flow)?;
+    let grid = (0..=240).map(|i| 1e-6 * 10f64.powf(i as f64 / 20.0));
+    let mut reach = None;
+    for a in grid {
+        if !relation.roots(a, values, sigmas)?.is_empty() {
+            reach = Some(a);
+        }
+    }
+    match reach {
+        Some(a) if a >= 1e6 * (1.0 - 1e-9) => Err(AnalysisError::Response(format!(
+            "fixed points with the detuning in [{}, {}] reach amplitudes beyond 1e6: the response is unbounded there",
+            sigmas.0, sigmas.1
+        ))),
+        a => Ok(a.map(|a| 1.1 * a)),
+    }
+}
+
 /// The fixed points for a on `n` equal steps of (0, `a_max`] and σ in
 /// `sigmas`, at `values` of the other parameters, as pieces of curve: each
-/// root continues the piece whose last σ is nearest.
+/// root continues the piece whose last σ is nearest; pieces that end at the
+/// same point (two roots merging, as the response's two sides at its top)
+/// are joined into one.
 pub fn response_curve(
     flow: &SlowFlow,
     values: &HashMap<String, f64>,
@@ -37,37 +161,7 @@ pub fn response_curve(
     n: usize,
     sigmas: (f64, f64),
 ) -> Result<Vec<Vec<ResponsePoint>>, AnalysisError> {
-    let fail = |why: String| AnalysisError::Response(why);
-    let r = flow
-        .response
-        .as_ref()
-        .ok_or_else(|| fail("the slow flow has no frequency-response relation".into()))?;
-    let sigma = &flow.detuning.detuning;
-    let s = var(sigma);
-    // R = Σ c_k(a) σ^k
-    let mut coefficients: Vec<(u32, Atom)> = Vec::new();
-    for (key, c) in r
-        .expand()
-        .coefficient_list::<u8>(std::slice::from_ref(&s))
-        .iter()
-    {
-        let e = crate::symbolic::monomial_exponents(key, std::slice::from_ref(sigma))
-            .ok_or_else(|| fail(format!("R is not a polynomial in {sigma}")))?;
-        coefficients.push((e[0], c.clone()));
-    }
-    let degree = coefficients.iter().map(|c| c.0).max().unwrap_or(0) as usize;
-    let polar = flow
-        .polar_flow
-        .each_ref()
-        .map(|p| Trig::from_atom(p, &flow.polar[1]).map_err(|e| fail(e.to_string())));
-    let [radial, angular] = [polar[0].clone()?, polar[1].clone()?];
-    let m = radial
-        .terms
-        .keys()
-        .chain(angular.terms.keys())
-        .map(|k| k.0)
-        .find(|h| *h > 0)
-        .ok_or_else(|| fail("the phase does not enter the slow flow".into()))?;
+    let relation = Relation::new(flow)?;
     // pieces: each root joins the open piece whose last σ is nearest (within
     // a tenth of the σ range); pieces left without a root close
     let reach = 0.1 * (sigmas.1 - sigmas.0);
@@ -75,24 +169,10 @@ pub fn response_curve(
     let mut open: Vec<usize> = Vec::new();
     for i in 1..=n {
         let a = a_max * i as f64 / n as f64;
-        let mut env = values.clone();
-        env.insert(flow.polar[0].clone(), a);
-        let mut c = vec![0.0; degree + 1];
-        for (k, atom) in &coefficients {
-            c[*k as usize] += eval(atom, &env)?;
-        }
-        let mut roots = real_roots(&c);
-        roots.retain(|x| (sigmas.0..=sigmas.1).contains(x));
-        roots.sort_by(f64::total_cmp);
         let mut next = Vec::new();
         let mut free = open.clone();
-        for x in roots {
-            env.insert(sigma.clone(), x);
-            let point = ResponsePoint {
-                sigma: x,
-                amplitude: a,
-                stable: stable(flow, &radial, &angular, m, &env)?,
-            };
+        for x in relation.roots(a, values, sigmas)? {
+            let point = relation.point(x, a, values)?;
             let near = free
                 .iter()
                 .enumerate()
@@ -119,7 +199,45 @@ pub fn response_curve(
         open = next;
     }
     pieces.retain(|p| !p.is_empty());
-    Ok(pieces)
+    Ok(joined(pieces, 0.1 * reach))
+}
+
+/// Pieces that end at the same amplitude within `gap` in σ joined into one,
+/// the second reversed.
+fn joined(mut pieces: Vec<Vec<ResponsePoint>>, gap: f64) -> Vec<Vec<ResponsePoint>> {
+    let meet = |p: &ResponsePoint, q: &ResponsePoint| {
+        p.amplitude == q.amplitude && (p.sigma - q.sigma).abs() < gap
+    };
+    let mut i = 0;
+    while i < pieces.len() {
+        let j = (i + 1..pieces.len()).find(
+            |&j| matches!((pieces[i].last(), pieces[j].last()), (Some(p), Some(q)) if meet(p, q)),
+        );
+        match j {
+            Some(j) => {
+                let b = pieces.remove(j);
+                pieces[i].extend(b.into_iter().rev());
+            }
+            None => i += 1,
+        }
+    }
+    pieces
+}
+
+/// The folds of a response: the points where σ turns along a piece,
+/// σ descending.
+pub fn folds(pieces: &[Vec<ResponsePoint>]) -> Vec<ResponsePoint> {
+    let mut out = Vec::new();
+    for p in pieces {
+        for w in p.windows(3) {
+            let (d0, d1) = (w[1].sigma - w[0].sigma, w[2].sigma - w[1].sigma);
+            if d0 * d1 < 0.0 {
+                out.push(w[1]);
+            }
+        }
+    }
+    out.sort_by(|a, b| b.sigma.total_cmp(&a.sigma));
+    out
 }
 
 /// The real roots of Σ cₖ xᵏ (companion matrix).

@@ -126,6 +126,7 @@ pub fn run(command: Command) -> Result<()> {
         }
         c @ Command::Chart { .. } => super::chart::run(c),
         c @ Command::Continue { .. } => super::continuation::run(c),
+        c @ Command::Response { .. } => super::response::run(c),
         Command::Merge { parts, output } => super::shard::merge(&parts, output),
         Command::Schemas { out } => super::schemas(out.as_deref()),
         Command::Reproduce {

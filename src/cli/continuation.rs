@@ -280,7 +280,8 @@ fn family_name(f: &Family, coordinates: &[String]) -> String {
     }
 }
 
-fn sorted(values: &HashMap<String, f64>) -> Vec<Fixed> {
+/// The values by name, sorted.
+pub(super) fn sorted(values: &HashMap<String, f64>) -> Vec<Fixed> {
     let mut v: Vec<Fixed> = values
         .iter()
         .map(|(name, value)| Fixed {
@@ -333,6 +334,20 @@ pub(super) fn figure_kind(plot: &Path) -> Result<&'static str> {
     }
 }
 
+/// Draw `fig` to `plot` (SVG or PNG by its extension), atomically.
+pub(super) fn write_figure(
+    plot: &Path,
+    fig: &crate::report::figures::ResponseFigure,
+) -> Result<()> {
+    let (svg, png) =
+        crate::report::figures::render(fig).map_err(|e| option_error("--plot", e.to_string()))?;
+    match figure_kind(plot)? {
+        "svg" => crate::io::write_atomic(plot, &svg)?,
+        _ => crate::io::write_atomic_bytes(plot, &png)?,
+    }
+    Ok(())
+}
+
 /// The document and the figure; exit code 4 where a branch stopped early.
 fn write(
     model: &Path,
@@ -346,13 +361,7 @@ fn write(
         ChartFormat::Csv => crate::report::continuation::csv(&doc),
     };
     if let Some(plot) = &o.plot {
-        let fig = crate::report::continuation::figure(&doc);
-        let (svg, png) = crate::report::figures::render(&fig)
-            .map_err(|e| option_error("--plot", e.to_string()))?;
-        match figure_kind(plot)? {
-            "svg" => crate::io::write_atomic(plot, &svg)?,
-            _ => crate::io::write_atomic_bytes(plot, &png)?,
-        }
+        write_figure(plot, &crate::report::continuation::figure(&doc))?;
     }
     super::emit(&text, o.out.as_deref())?;
     if !doc.complete {

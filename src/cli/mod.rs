@@ -12,10 +12,12 @@ mod commands;
 mod continuation;
 mod free;
 mod resonance;
+mod response;
 mod shard;
 mod sink;
 mod stability;
 mod start;
+pub mod values;
 
 use crate::error::{Error, Result};
 use crate::model::Model;

@@ -5,40 +5,27 @@
 use super::args::{Command, SolveFormat};
 use super::commands::solve_error;
 use super::{emit, option_error, variant_of};
-use crate::derive::derive;
+use crate::derive::{Derivation, derive};
 use crate::error::Result;
 use crate::model::Model;
 use crate::report;
-use crate::solve::scales::{Detuning, slow_flow};
+use crate::solve::scales::{Detuning, SlowFlow, slow_flow};
+use std::path::Path;
 
-/// Run `solve` with `--resonance`.
-pub(super) fn run(c: Command) -> Result<()> {
-    let Command::Solve {
-        model,
-        variant,
-        format,
-        set,
-        resonance: Some(text),
-        out,
-        ..
-    } = c
-    else {
-        unreachable!("dispatched on solve --resonance")
-    };
-    let m = Model::load(&model)?;
+/// The slow flow of `m`'s `variant` near the resonance `text` declares
+/// (`--resonance`), with the derivation it comes from.
+pub(super) fn flow_of(
+    model: &Path,
+    m: &Model,
+    variant: &str,
+    text: &str,
+) -> Result<(Derivation, SlowFlow)> {
     super::require_scaling(
-        &m,
+        m,
         "the slow flow is an expansion in 1/mu, and this model has no [scaling] (no large parameter)",
     )?;
-    if set.is_some() {
-        return Err(option_error(
-            "--set",
-            "--resonance gives the slow flow in closed form: evaluate it with `continue` or by hand (no --set)",
-        ));
-    }
-    let variant = variant_of(&m, variant.as_deref())?;
-    let d0 = derive(&m, &variant, 0)?;
-    let det = Detuning::parse(&text, &d0.scaled.parameters, &d0.scaled.large_parameter)
+    let d0 = derive(m, variant, 0)?;
+    let det = Detuning::parse(text, &d0.scaled.parameters, &d0.scaled.large_parameter)
         .map_err(|e| option_error("--resonance", e))?;
     if d0.truncate.is_some_and(|t| det.order > t) {
         return Err(option_error(
@@ -56,8 +43,34 @@ pub(super) fn run(c: Command) -> Result<()> {
     let top = (det.order + 2)
         .min(crate::derive::expansion::MAX_ORDER)
         .min(d0.truncate.unwrap_or(i64::MAX));
-    let d = derive(&m, &variant, top)?;
-    let s = slow_flow(&d.series, &d.quasilinear, &det).map_err(|e| solve_error(&model, e))?;
+    let d = derive(m, variant, top)?;
+    let s = slow_flow(&d.series, &d.quasilinear, &det).map_err(|e| solve_error(model, e))?;
+    Ok((d, s))
+}
+
+/// Run `solve` with `--resonance`.
+pub(super) fn run(c: Command) -> Result<()> {
+    let Command::Solve {
+        model,
+        variant,
+        format,
+        set,
+        resonance: Some(text),
+        out,
+        ..
+    } = c
+    else {
+        unreachable!("dispatched on solve --resonance")
+    };
+    let m = Model::load(&model)?;
+    if set.is_some() {
+        return Err(option_error(
+            "--set",
+            "--resonance gives the slow flow in closed form: its fixed points at numbers are `pendula response` (no --set)",
+        ));
+    }
+    let variant = variant_of(&m, variant.as_deref())?;
+    let (d, s) = flow_of(&model, &m, &variant, &text)?;
     let doc = match format {
         SolveFormat::Text => report::slow::text(
             &s,

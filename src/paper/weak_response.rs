@@ -7,7 +7,7 @@
 
 use super::PaperError;
 use crate::analysis::continuation::{Continuation, ContinuationRequest, Family, continuation};
-use crate::analysis::response::{ResponsePoint, response_curve};
+use crate::analysis::response::{folds, response_curve};
 use crate::analysis::{OrbitProblem, Period, Start};
 use crate::model::Model;
 use crate::numeric::continuation::Tag;
@@ -56,7 +56,7 @@ pub fn weak_response(model: &Model, mu: f64) -> Result<WeakResponse, PaperError>
     };
     let branch = continuation(&problem, &request)?;
     let sigma = |omega: f64| mu * mu * (omega - 1.0);
-    let closed_folds = turning_points(&pieces);
+    let closed_folds = folds(&pieces).iter().map(|p| p.sigma).collect();
     let mut branches = vec![(
         format!("continued orbits of the exact equations, μ = {mu} (max |X|)"),
         branch
@@ -65,7 +65,7 @@ pub fn weak_response(model: &Model, mu: f64) -> Result<WeakResponse, PaperError>
             .map(|p| (sigma(p.value), p.max[0], p.stable))
             .collect(),
     )];
-    for (k, piece) in joined(pieces).into_iter().enumerate() {
+    for (k, piece) in pieces.into_iter().enumerate() {
         let name = match k {
             0 => "slow flow's fixed points, first order (amplitude a)".to_string(),
             k => format!("slow flow's fixed points, first order ({})", k + 1),
@@ -105,41 +105,4 @@ pub fn weak_response(model: &Model, mu: f64) -> Result<WeakResponse, PaperError>
         branch,
         closed_folds,
     })
-}
-
-/// Pieces that end at the same point (two roots merging, as the response's
-/// two sides at its top) joined into one, the second reversed.
-fn joined(mut pieces: Vec<Vec<ResponsePoint>>) -> Vec<Vec<ResponsePoint>> {
-    let meet = |p: &ResponsePoint, q: &ResponsePoint| {
-        p.amplitude == q.amplitude && (p.sigma - q.sigma).abs() < 0.05
-    };
-    let mut i = 0;
-    while i < pieces.len() {
-        let j = (i + 1..pieces.len()).find(
-            |&j| matches!((pieces[i].last(), pieces[j].last()), (Some(p), Some(q)) if meet(p, q)),
-        );
-        match j {
-            Some(j) => {
-                let b = pieces.remove(j);
-                pieces[i].extend(b.into_iter().rev());
-            }
-            None => i += 1,
-        }
-    }
-    pieces
-}
-
-/// σ where it turns along each piece (a fold of the response).
-fn turning_points(pieces: &[Vec<ResponsePoint>]) -> Vec<f64> {
-    let mut out = Vec::new();
-    for p in pieces {
-        for w in p.windows(3) {
-            let (d0, d1) = (w[1].sigma - w[0].sigma, w[2].sigma - w[1].sigma);
-            if d0 * d1 < 0.0 {
-                out.push(w[1].sigma);
-            }
-        }
-    }
-    out.sort_by(|a, b| b.total_cmp(a));
-    out
 }

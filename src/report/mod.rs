@@ -10,6 +10,7 @@ pub mod continuation;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod free;
+pub mod response;
 pub mod schema;
 pub mod slow;
 pub mod solution;

@@ -101,5 +101,9 @@ pub fn documents() -> Vec<Document> {
             "slow_flow.schema.json",
             "solve --resonance \"P = P0 + SIGMA*mu^-K\" --format json",
         ),
+        Document::of::<super::response::ResponseJson>(
+            "response.schema.json",
+            "response MODEL --resonance \"P = P0 + SIGMA*mu^-K\" --vary SIGMA=FROM:TO --format json",
+        ),
     ]
 }

@@ -72,7 +72,7 @@ fn weak_duffing_folds_meet_the_continuation_as_mu_grows() {
         let book = (0.25 * a).powi(2) + (s * a + 3.0 * a.powi(3) / 8.0).powi(2) - 0.25;
         let got = r.eval(&e).unwrap();
         assert!(
-            (got + 64.0 * book).abs() < 1e-12,
+            (got - 64.0 * book).abs() < 1e-12,
             "R = {got} at {a}, {s}; the book {book}"
         );
     }
@@ -245,4 +245,146 @@ fn damped_mathieu_tongue_meets_the_floquet_period_doublings() {
     }
     // damping above the pumping: no tongue, and no period doubling
     assert!(tongue_edges(1.2, 20.0).is_empty());
+}
+
+/// The textbook's folds of the weak damped Duffing response (Nayfeh and
+/// Mook 4.1): on σ₋(a) = −3βa²/8 − √(f²/4a² − δ²/4), where dσ₋/da = 0,
+/// by bisection of its sign changes on a fine grid of (0, f/δ).
+fn textbook_folds(delta: f64, f: f64, b: f64) -> Vec<(f64, f64)> {
+    let g = |a: f64| f * f / (4.0 * a * a) - delta * delta / 4.0;
+    let sigma = |a: f64| -3.0 * b * a * a / 8.0 - g(a).sqrt();
+    let slope = |a: f64| -3.0 * b * a / 4.0 + f * f / (4.0 * a.powi(3) * g(a).sqrt());
+    let top = f / delta;
+    let grid: Vec<f64> = (1..100_000).map(|i| top * i as f64 / 100_000.0).collect();
+    let mut out = Vec::new();
+    for w in grid.windows(2) {
+        let (mut lo, mut hi) = (w[0], w[1]);
+        if slope(lo).signum() == slope(hi).signum() {
+            continue;
+        }
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if slope(mid).signum() == slope(lo).signum() {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        out.push((sigma(lo), lo));
+    }
+    out.sort_by(|p, q| q.0.total_cmp(&p.0));
+    out
+}
+
+#[test]
+fn response_command_traces_the_textbook_response_its_folds_stability_and_backbone() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plot = tmp.path().join("response.png");
+    let csv = tmp.path().join("response.csv");
+    let args = [
+        "response",
+        "derivations/damped_duffing.toml",
+        "--variant",
+        "weak",
+        "--resonance",
+        "Omega = 1 + sigma*mu^-2",
+        "--vary",
+        "sigma=-4:1",
+        "--set",
+        "delta=0.5,f=1,beta3=1",
+    ];
+    let doc = json_document(&[&args[..], &["--plot", plot.to_str().unwrap()]].concat());
+    let (delta, f, b) = (0.5, 1.0, 1.0);
+    let points: Vec<&serde_json::Value> = doc["branches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|p| p.as_array().unwrap())
+        .collect();
+    assert!(points.len() > 1000, "{} points", points.len());
+    let (mut stable, mut unstable, mut top) = (0, 0, 0.0f64);
+    for p in &points {
+        let (a, sigma) = (
+            p["amplitude"].as_f64().unwrap(),
+            p["sigma"].as_f64().unwrap(),
+        );
+        assert!((-4.0..=1.0).contains(&sigma), "sigma {sigma}");
+        let book = (delta * a / 2.0).powi(2) + (sigma * a + 3.0 * b * a.powi(3) / 8.0).powi(2);
+        assert!(
+            (book - f * f / 4.0).abs() < 1e-9,
+            "a {a}, sigma {sigma}: {book}"
+        );
+        let det =
+            delta * delta / 4.0 + (sigma + 3.0 * b * a * a / 8.0) * (sigma + 9.0 * b * a * a / 8.0);
+        if det.abs() > 1e-6 {
+            assert_eq!(
+                p["stable"].as_bool(),
+                Some(det > 0.0),
+                "a {a}, sigma {sigma}"
+            );
+        }
+        if det > 0.0 {
+            stable += 1
+        } else {
+            unstable += 1
+        }
+        top = top.max(a);
+    }
+    assert!(stable > 0 && unstable > 0);
+    // the default reach: the response's top a = f/delta, within a step of a
+    let a_max = doc["amplitude_max"].as_f64().unwrap();
+    assert!((1.96..=2.2).contains(&a_max), "amplitude_max {a_max}");
+    assert!((top - f / delta).abs() <= a_max / 1000.0, "top {top}");
+    // the folds against the textbook's (a step of a away: sigma to 1e-3)
+    let folds: Vec<(f64, f64)> = doc["folds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            (
+                p["sigma"].as_f64().unwrap(),
+                p["amplitude"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    let book = textbook_folds(delta, f, b);
+    assert_eq!(folds.len(), 2, "{folds:?}");
+    assert_eq!(book.len(), 2, "{book:?}");
+    for (got, want) in folds.iter().zip(&book) {
+        assert!(
+            (got.0 - want.0).abs() < 1e-3 && (got.1 - want.1).abs() < 3e-3,
+            "fold {got:?}, the book's {want:?}"
+        );
+    }
+    // the backbone sigma = -3 beta3 a^2/8
+    let bb = doc["backbone_curve"].as_array().unwrap();
+    assert!(bb.len() > 500, "{} backbone points", bb.len());
+    for p in bb {
+        let (s, a) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+        assert!(
+            (s + 3.0 * b * a * a / 8.0).abs() < 1e-12,
+            "backbone ({s}, {a})"
+        );
+    }
+    let png = std::fs::read(&plot).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    // the CSV: a line per fixed point, the same points
+    let o = super::pendula(
+        &[
+            &args[..],
+            &["--format", "csv", "--out", csv.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("piece,sigma,amplitude,stable"));
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), points.len());
+    let first: Vec<&str> = rows[0].split(',').collect();
+    assert_eq!(
+        first[1].parse::<f64>().unwrap(),
+        points[0]["sigma"].as_f64().unwrap()
+    );
 }

@@ -382,5 +382,29 @@ fn response_relation(radial: &Trig, angular: &Trig, a: &str, sigma: &str) -> Opt
             (s.contains(a) || s.contains(sigma)) && !(s.len() == 1 && s.contains(a))
         })
         .fold(Atom::num(1), |acc, f| acc * f);
-    Some(kept.expand())
+    Some(positive_lead(kept.expand(), sigma, a))
+}
+
+/// `r` or −r, whichever has a positive coefficient on its leading monomial:
+/// the highest power of σ, then of a, then of the other symbols in sorted
+/// order (the factorisation's signs follow the symbols' internal order, which
+/// is not the names').
+fn positive_lead(r: Atom, sigma: &str, a: &str) -> Atom {
+    let mut names = vec![sigma.to_string(), a.to_string()];
+    names.extend(symbols(&r).into_iter().filter(|n| n != sigma && n != a));
+    let atoms: Vec<Atom> = names.iter().map(|n| var(n)).collect();
+    let lead = r
+        .coefficient_list::<u8>(&atoms)
+        .iter()
+        .filter_map(|(key, c)| {
+            Some((
+                crate::symbolic::monomial_exponents(key, &names)?,
+                rational(c.as_view())?,
+            ))
+        })
+        .max_by(|x, y| x.0.cmp(&y.0));
+    match lead {
+        Some((_, c)) if num_traits::Signed::is_negative(&c) => (-r).expand(),
+        _ => r,
+    }
 }

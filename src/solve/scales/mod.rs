@@ -68,3 +68,16 @@ pub struct SlowFlow {
     /// The slow time T = μ⁻ᵏ τ's name.
     pub slow_time: String,
 }
+
+impl SlowFlow {
+    /// The parameters the slow flow depends on (the detuning and the slow
+    /// variables excluded), sorted.
+    pub fn parameters(&self) -> Vec<String> {
+        let mut names = crate::symbolic::symbols(&self.cartesian_flow[0]);
+        names.extend(crate::symbolic::symbols(&self.cartesian_flow[1]));
+        for own in self.cartesian.iter().chain([&self.detuning.detuning]) {
+            names.remove(own);
+        }
+        names.into_iter().collect()
+    }
+}
