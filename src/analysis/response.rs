@@ -202,12 +202,29 @@ pub fn response_curve(
     Ok(joined(pieces, 0.1 * reach))
 }
 
-/// Pieces that end at the same amplitude within `gap` in σ joined into one,
-/// the second reversed.
+/// Pieces that start at the same amplitude within `gap` in σ (two roots
+/// born together, as a subharmonic's two branches at their lowest amplitude)
+/// joined into one, the first reversed; then those that end so (two roots
+/// merging, as a primary response's two sides at its top), the second
+/// reversed.
 fn joined(mut pieces: Vec<Vec<ResponsePoint>>, gap: f64) -> Vec<Vec<ResponsePoint>> {
     let meet = |p: &ResponsePoint, q: &ResponsePoint| {
         p.amplitude == q.amplitude && (p.sigma - q.sigma).abs() < gap
     };
+    let mut i = 0;
+    while i < pieces.len() {
+        let j = (i + 1..pieces.len()).find(
+            |&j| matches!((pieces[i].first(), pieces[j].first()), (Some(p), Some(q)) if meet(p, q)),
+        );
+        match j {
+            Some(j) => {
+                let b = pieces.remove(j);
+                pieces[i].reverse();
+                pieces[i].extend(b);
+            }
+            None => i += 1,
+        }
+    }
     let mut i = 0;
     while i < pieces.len() {
         let j = (i + 1..pieces.len()).find(

@@ -4,7 +4,7 @@
 #![allow(clippy::all, non_snake_case, unused)]
 
 /// 64-bit FNV-1a hash of the model file this module was generated from.
-pub const SOURCE_HASH: u64 = 0xbef4fbfa68fba536;
+pub const SOURCE_HASH: u64 = 0x18ae03694559331e;
 /// State variables, in the order `state` holds them: coordinates, then their derivatives.
 pub const STATE: &[&str] = &["X", "X_t"];
 /// Parameters, in the order `params` takes them.

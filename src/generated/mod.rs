@@ -8,6 +8,8 @@ pub mod damped_driven_pendulum_exact;
 #[rustfmt::skip]
 pub mod damped_duffing_exact;
 #[rustfmt::skip]
+pub mod damped_duffing_hard;
+#[rustfmt::skip]
 pub mod damped_duffing_weak;
 #[rustfmt::skip]
 pub mod double_pendulum_exact;
@@ -100,6 +102,17 @@ pub const ALL: &[Compiled] = &[
         rhs: damped_duffing_exact::rhs,
         jacobian: damped_duffing_exact::jacobian,
         solution: Some((damped_duffing_exact::SOLUTION_ORDER, damped_duffing_exact::solution)),
+    },
+    Compiled {
+        model: "damped_duffing",
+        variant: "hard",
+        source_hash: damped_duffing_hard::SOURCE_HASH,
+        state: damped_duffing_hard::STATE,
+        params: damped_duffing_hard::PARAMS,
+        rhs_order: damped_duffing_hard::RHS_ORDER,
+        rhs: damped_duffing_hard::rhs,
+        jacobian: damped_duffing_hard::jacobian,
+        solution: Some((damped_duffing_hard::SOLUTION_ORDER, damped_duffing_hard::solution)),
     },
     Compiled {
         model: "damped_duffing",

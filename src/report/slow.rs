@@ -44,15 +44,26 @@ pub fn text(s: &SlowFlow, model: &str, variant: &str, time: &str, mu: &str) -> S
         (p, 1) => format!("{}*", p * p),
         (p, r) => format!("{}/{}*", p * p, r * r),
     };
+    let (forced, lambda) = match (&s.hard_forcing, &s.particular) {
+        (Some(f0), Some(l)) => (format!("{} + ", e(f0)), Some(e(l))),
+        _ => (String::new(), None),
+    };
     o += &format!(
-        "{q}'' + {stiffness}{q} = {mu}^-{k}*g + O({mu}^-{}), g = {}\n",
+        "{q}'' + {stiffness}{q} = {forced}{mu}^-{k}*g + O({mu}^-{}), g = {}\n",
         k + 1,
         e(&s.forcing)
     );
     o += &format!(
-        "slow time {T} = {mu}^-{k}*{time}; {q} = {x}({T})*cos({th}) + {y}({T})*sin({th}) = {a}({T})*cos({th} - {b}({T})) + O({mu}^-{k})\n\n",
-        T = s.slow_time
+        "slow time {T} = {mu}^-{k}*{time}; {q} = {x}({T})*cos({th}) + {y}({T})*sin({th}){l} = {a}({T})*cos({th} - {b}({T})){l} + O({mu}^-{k})\n",
+        T = s.slow_time,
+        l = if lambda.is_some() { " + Lambda" } else { "" }
     );
+    if let Some(l) = &lambda {
+        o += &format!(
+            "Lambda = {l}: the O(1) response to the hard forcing (not resonant; the nonlinearity acting on it is)\n"
+        );
+    }
+    o += "\n";
     o += "Cartesian:\n";
     o += &format!("  d{x}/d{} = {}\n", s.slow_time, e(&s.cartesian_flow[0]));
     o += &format!("  d{y}/d{} = {}\n\n", s.slow_time, e(&s.cartesian_flow[1]));
@@ -132,8 +143,14 @@ pub struct SlowFlowJson {
     pub resonance: ResonanceDeclJson,
     /// The slow time T = μ⁻ᵏ τ.
     pub slow_time: String,
-    /// g of q'' + n² q = μ⁻ᵏ g.
+    /// g of q'' + n² q = f₀(τ) + μ⁻ᵏ g.
     pub forcing: String,
+    /// f₀(τ), the hard forcing at O(1) (absent without).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hard_forcing: Option<String>,
+    /// Λ(τ), its O(1) response: q = a cos(nτ − β) + Λ(τ) (absent without).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub particular: Option<String>,
     /// X, Y of q = X cos nτ + Y sin nτ.
     pub cartesian: FlowJson,
     /// a, β of q = a cos(nτ − β).
@@ -167,6 +184,8 @@ pub fn json(s: &SlowFlow, model: &str, variant: &str) -> SlowFlowJson {
         },
         slow_time: s.slow_time.clone(),
         forcing: e(&s.forcing),
+        hard_forcing: s.hard_forcing.as_ref().map(e),
+        particular: s.particular.as_ref().map(e),
         cartesian: FlowJson {
             variables: s.cartesian.clone(),
             flow: s.cartesian_flow.each_ref().map(e),

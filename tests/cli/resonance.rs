@@ -388,3 +388,141 @@ fn response_command_traces_the_textbook_response_its_folds_stability_and_backbon
         points[0]["sigma"].as_f64().unwrap()
     );
 }
+
+/// A zero of the Cartesian slow flow (two expressions in `u`, `v`) near
+/// `start`, by Newton with central differences.
+fn flow_zero(
+    flow: &[pendula::expr::Expr; 2],
+    env: &HashMap<String, f64>,
+    start: [f64; 2],
+) -> [f64; 2] {
+    let f = |x: [f64; 2]| {
+        let mut e = env.clone();
+        e.insert("U".into(), x[0]);
+        e.insert("V".into(), x[1]);
+        [flow[0].eval(&e).unwrap(), flow[1].eval(&e).unwrap()]
+    };
+    let (mut x, h) = (start, 1e-6);
+    for _ in 0..50 {
+        let f0 = f(x);
+        let col = |k: usize| {
+            let (mut p, mut m) = (x, x);
+            p[k] += h;
+            m[k] -= h;
+            let (fp, fm) = (f(p), f(m));
+            [(fp[0] - fm[0]) / (2.0 * h), (fp[1] - fm[1]) / (2.0 * h)]
+        };
+        let (c0, c1) = (col(0), col(1));
+        let det = c0[0] * c1[1] - c1[0] * c0[1];
+        x[0] -= (f0[0] * c1[1] - c1[0] * f0[1]) / det;
+        x[1] -= (c0[0] * f0[1] - f0[0] * c0[1]) / det;
+    }
+    let r = f(x);
+    assert!(
+        r[0].abs() + r[1].abs() < 1e-10,
+        "no zero of the slow flow near {start:?}"
+    );
+    x
+}
+
+/// The hard-forced Duffing oscillator X'' + Ω²X = f cos τ + μ⁻²(−δX' − β₃X³)
+/// near its superharmonic (Ω = 3) and subharmonic (Ω = 1/3) resonances: the
+/// slow flow against the hand derivation (Λ = f cos τ/(n² − 1); the
+/// resonant parts of (a cos θ + Λ)³), and its fixed point against the
+/// periodic orbit of the exact equations that Newton finds from it
+/// (`stability`), the distance falling as μ⁻² at μ = 10, 20, 40.
+#[test]
+fn hard_forcing_super_and_subharmonic_slow_flows_meet_the_exact_orbits() {
+    let (delta, beta, f) = (0.5, 1.0, 16.0);
+    for (n, p, resonance, sigma, f) in [
+        (3.0, 1.0, "Omega = 3 + sigma*mu^-2", -1.6, f),
+        (1.0 / 3.0, 3.0, "Omega = 1/3 + sigma*mu^-2", -10.0, 1.0),
+    ] {
+        let doc = slow_flow("derivations/damped_duffing.toml", "hard", resonance);
+        let l = f / (n * n - 1.0);
+        let lambda = parse(doc["particular"].as_str().unwrap()).unwrap();
+        let env = at(&[
+            ("delta", delta),
+            ("f", f),
+            ("beta3", beta),
+            ("sigma", sigma),
+        ]);
+        let mut e0 = env.clone();
+        e0.insert("tau".into(), 0.3);
+        assert!((lambda.eval(&e0).unwrap() - l * 0.3f64.cos()).abs() < 1e-12);
+        // the polar flow by hand: a dbeta/dT = -(sigma + 3 beta3 L^2/(4n)... ) a + ...
+        let polar: Vec<pendula::expr::Expr> = doc["polar"]["flow"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| parse(x.as_str().unwrap()).unwrap())
+            .collect();
+        for (a, b) in [(0.7, 0.4), (1.9, -2.0)] {
+            let mut e = env.clone();
+            e.insert("a".into(), a);
+            e.insert("beta".into(), b);
+            let shift = sigma + 3.0 * beta * a * a / (8.0 * n) + 3.0 * beta * l * l / (4.0 * n);
+            let (radial, angular) = if n > 1.0 {
+                // the forcing-like L^3 cos(3 tau)/4
+                let g = beta * l.powi(3) / 4.0 / (2.0 * n);
+                (-delta * a / 2.0 - g * b.sin(), -shift * a - g * b.cos())
+            } else {
+                // 3 a^2 L cos(theta + 3 beta)/4
+                let g = 3.0 * beta * a * a * l / 4.0 / (2.0 * n);
+                (
+                    -delta * a / 2.0 - g * (3.0 * b).sin(),
+                    -shift * a - g * (3.0 * b).cos(),
+                )
+            };
+            assert!(
+                (polar[0].eval(&e).unwrap() - radial).abs() < 1e-9,
+                "n {n}: da/dT"
+            );
+            assert!(
+                (polar[1].eval(&e).unwrap() - angular).abs() < 1e-9,
+                "n {n}: a dbeta/dT"
+            );
+        }
+        // the fixed point on the stable branch, against the exact orbit
+        let cart = doc["cartesian"]["flow"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| parse(x.as_str().unwrap()).unwrap())
+            .collect::<Vec<_>>();
+        let cart = [cart[0].clone(), cart[1].clone()];
+        let start = if n > 1.0 { [0.3, 0.3] } else { [-2.0, 2.0] };
+        let [u, v] = flow_zero(&cart, &env, start);
+        let state = [u + l, n * v];
+        let mut gaps = Vec::new();
+        for mu in [10.0f64, 20.0, 40.0] {
+            let omega = n + sigma / (mu * mu);
+            let period = format!("{}", 2.0 * std::f64::consts::PI * p);
+            let o = json_document(&[
+                "stability",
+                "derivations/damped_duffing.toml",
+                "--variant",
+                "hard",
+                "--set",
+                &format!("Omega={omega},mu={mu},delta={delta},f={f},beta3={beta}"),
+                "--period",
+                &period,
+                "--initial",
+                &format!("{},{}", state[0], state[1]),
+                "--format",
+                "json",
+            ]);
+            assert_eq!(o["stable"], true, "n {n}, mu {mu}");
+            let x = &o["initial_state"];
+            gaps.push(
+                (x[0].as_f64().unwrap() - state[0])
+                    .abs()
+                    .max((x[1].as_f64().unwrap() - state[1]).abs()),
+            );
+        }
+        for w in gaps.windows(2) {
+            let slope = (w[0] / w[1]).log2();
+            assert!((slope - 2.0).abs() < 0.35, "n {n}: gaps {gaps:?}");
+        }
+    }
+}

@@ -29,6 +29,7 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
     ("damped_duffing", "exact", Expect::Solves),
     // damping and drive at the cubic term's order: still non-resonant away from Omega = 1
     ("damped_duffing", "weak", Expect::Solves),
+    ("damped_duffing", "hard", Expect::Solves),
     ("double_pendulum", "exact", Expect::Solves),
     // no [scaling]: no series, no hierarchy
     ("duffing_free", "exact", Expect::Refused("no [scaling]")),
@@ -120,7 +121,7 @@ fn the_solution_satisfies_the_expanded_equations_exactly_through_its_order() {
         .iter()
         .filter(|e| matches!(e.2, Expect::Solves))
         .count();
-    assert_eq!((certified, solving), (9, 9));
+    assert_eq!((certified, solving), (10, 10));
 }
 
 /// The damped harmonic solve (cos and sin of a harmonic together) leaves a

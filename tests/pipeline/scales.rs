@@ -29,6 +29,32 @@ fn weak_duffing_slow_flow_pinned() {
     });
 }
 
+/// Hard forcing (the drive at O(1)): the super- and subharmonic slow flows
+/// pinned (checked against the hand derivation and the exact orbits in
+/// tests/cli/resonance.rs).
+#[test]
+fn hard_duffing_super_and_subharmonic_slow_flows_pinned() {
+    let m = crate::model("damped_duffing");
+    let d = derive(&m, "hard", 2).unwrap();
+    for (name, text) in [
+        ("superharmonic", "Omega = 3 + sigma*mu^-2"),
+        ("subharmonic", "Omega = 1/3 + sigma*mu^-2"),
+    ] {
+        let det = Detuning::parse(text, &d.scaled.parameters, &d.scaled.large_parameter).unwrap();
+        let s = slow_flow(&d.series, &d.quasilinear, &det).unwrap();
+        assert!(s.particular.is_some(), "{name}");
+        let mut settings = insta::Settings::clone_current();
+        settings.set_snapshot_path("../../snapshots");
+        settings.set_prepend_module_to_snapshot(false);
+        settings.bind(|| {
+            insta::assert_snapshot!(
+                format!("damped_duffing.hard.{name}.slow_flow.text"),
+                pendula::report::slow::text(&s, &m.name, "hard", "tau", "mu")
+            );
+        });
+    }
+}
+
 #[test]
 fn detunings_that_are_not_declarations_are_refused() {
     let params: Vec<String> = ["Omega", "delta", "mu"].map(String::from).into();

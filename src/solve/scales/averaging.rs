@@ -178,8 +178,21 @@ pub fn slow_flow(
     }
     let mut at_k = Atom::num(0);
     let mut later = None;
+    // a forcing of τ alone at O(1) is hard forcing: its response Λ(τ) is not
+    // resonant, and the nonlinearity acting on it may be (sub- and
+    // superharmonic resonances)
+    let mut hard = Atom::num(0);
     for (m, a) in &quasi.forcing[0] {
         if a.is_zero() {
+            continue;
+        }
+        let sym = symbols(a);
+        let primary = || {
+            Trig::from_atom(a, &sys.time)
+                .map_or(true, |t| t.terms.keys().any(|(h, _)| h * r == p))
+        };
+        if *m == 0 && state.iter().all(|v| !sym.contains(v)) && !primary() {
+            hard = a.clone();
             continue;
         }
         if *m < k {
@@ -217,6 +230,7 @@ pub fn slow_flow(
             ),
         }));
     }
+    let particular = particular_response(&at0(&hard), (p, r), &sys.time, q)?;
     let forcing = (var(&det.detuning) * &slope * var(q) + at0(&at_k)).expand();
     let monos = monomials(&forcing, &state, &sys.time, q, k)?;
     let mut taken: Vec<&String> = state.iter().chain(&sys.parameters).collect();
@@ -230,8 +244,9 @@ pub fn slow_flow(
     let slow_time = fresh(&["T", "T_slow"], &taken);
     let (x, y) = (var(&cartesian[0]), var(&cartesian[1]));
     // the means over r forcing periods, in s = τ/r: dX/dT = −⟨g sin ps⟩/n
-    let flow = |monos: &[Monomial]| -> [Atom; 2] {
-        let g = averaged_forcing(monos, (p, r), &x, &y);
+    let lambda = particular.as_ref().map_or_else(Trig::zero, |l| l.1.clone());
+    let flow = |monos: &[Monomial], lambda: &Trig| -> [Atom; 2] {
+        let g = averaged_forcing(monos, (p, r), (&x, &y), lambda);
         let n = Atom::num(p as i64) / Atom::num(r as i64);
         let h = p as i64;
         [
@@ -239,7 +254,7 @@ pub fn slow_flow(
             (mean(&g.mul(&Trig::single(h, Kind::Cos, Atom::num(1)))) / &n).together(),
         ]
     };
-    let cartesian_flow = flow(&monos);
+    let cartesian_flow = flow(&monos, &lambda);
     let jacobian = [0, 1]
         .map(|i| [&cartesian[0], &cartesian[1]].map(|v| diff(&cartesian_flow[i], v).together()));
     let a = var(&polar[0]);
@@ -286,7 +301,7 @@ pub fn slow_flow(
             })
         })
         .collect();
-    let [_, free_angular] = polar_of(&flow(&free))?;
+    let [_, free_angular] = polar_of(&flow(&free, &Trig::zero()))?;
     let q0 = free_angular
         .terms
         .get(&(0, Kind::Cos))
@@ -299,6 +314,8 @@ pub fn slow_flow(
         harmonic: p,
         periods: r,
         forcing,
+        particular: particular.map(|l| l.0),
+        hard_forcing: (!hard.is_zero()).then(|| at0(&hard)),
         cartesian,
         cartesian_flow,
         polar: polar.clone(),
@@ -310,11 +327,46 @@ pub fn slow_flow(
     })
 }
 
-/// g(q, q', τ) in s = τ/r on q = X cos ps + Y sin ps, q' = (p/r)(−X sin ps
-/// + Y cos ps), each harmonic h of τ the harmonic h r of s.
-fn averaged_forcing(monos: &[Monomial], (p, r): (u32, u32), x: &Atom, y: &Atom) -> Trig {
+/// Λ(τ), the periodic response to the hard forcing f₀(τ) of q'' + n² q =
+/// f₀(τ): each harmonic c cos hτ gives c cos hτ/(n² − h²) (no h is n: such
+/// a forcing is refused as misplaced, the primary resonance needing a weak
+/// one); `None` without hard forcing. Returned in τ and as a [`Trig`] in
+/// s = τ/r.
+fn particular_response(
+    f0: &Atom,
+    (p, r): (u32, u32),
+    time: &str,
+    q: &str,
+) -> Result<Option<(Atom, Trig)>, PerturbationError> {
+    if f0.is_zero() {
+        return Ok(None);
+    }
+    let t = Trig::from_atom(f0, time).map_err(|source| PerturbationError::NotTrig {
+        coordinate: q.to_string(),
+        order: 0,
+        source,
+    })?;
+    let n2 = Atom::num((p * p) as i64) / Atom::num((r * r) as i64);
+    let (mut in_tau, mut in_s) = (Trig::zero(), Trig::zero());
+    for (&(h, kind), c) in &t.terms {
+        let l = (c / (&n2 - Atom::num((h * h) as i64))).together();
+        in_tau.add_term(h as i64, kind, l.clone());
+        in_s.add_term((h * r) as i64, kind, l);
+    }
+    Ok(Some((in_tau.to_atom(time), in_s)))
+}
+
+/// g(q, q', τ) in s = τ/r on q = X cos ps + Y sin ps + Λ(s), q' = (p/r)(−X
+/// sin ps + Y cos ps) + Λ'(s)/r, each harmonic h of τ the harmonic h r of s.
+fn averaged_forcing(
+    monos: &[Monomial],
+    (p, r): (u32, u32),
+    (x, y): (&Atom, &Atom),
+    lambda: &Trig,
+) -> Trig {
     let mut q = Trig::single(p as i64, Kind::Cos, x.clone());
     q.add_term(p as i64, Kind::Sin, y.clone());
+    let q = q.add(lambda);
     let v = q.derivative().scale(&(Atom::num(1) / Atom::num(r as i64)));
     let mut g = Trig::zero();
     for m in monos {

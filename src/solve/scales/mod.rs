@@ -49,6 +49,11 @@ pub struct SlowFlow {
     pub periods: u32,
     /// g(q, q', τ) of q'' + n²q = ε g, in model-file syntax's atoms.
     pub forcing: Atom,
+    /// Λ(τ): the O(1) response to a hard forcing f₀(τ) (forcing at O(1),
+    /// away from the resonance: q = a cos(nτ − β) + Λ(τ)); absent without.
+    pub particular: Option<Atom>,
+    /// f₀(τ): the forcing at O(1) (hard forcing), at P₀; absent without.
+    pub hard_forcing: Option<Atom>,
     /// Cartesian slow variables' names (X, Y).
     pub cartesian: [String; 2],
     /// (dX/dT, dY/dT).
