@@ -99,6 +99,28 @@ fn bad_model_files() -> Vec<(String, String)> {
 const BAD_OPTIONS: &[(&[&str], &str)] = &[
     (
         &[
+            "solve",
+            "tests/models/forced_internal_resonance.toml",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-1",
+            "--out",
+            "OUT",
+        ],
+        "tests/models/forced_internal_resonance.toml: the slow flow is built for one coordinate, and this model has 2 (q, r): at Omega = 1 the O(1) frequencies are w1 = 1, w2 = 2, in internal resonance w2 = 2*w1; coupled resonances are not built",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/coupled_oscillators.toml",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-1",
+            "--out",
+            "OUT",
+        ],
+        "derivations/coupled_oscillators.toml: the slow flow is built for one coordinate, and this model has 2 (x1, x2): at Omega = 1 the O(1) frequencies are w1 = 1, w2 = 1.732051; coupled resonances are not built",
+    ),
+    (
+        &[
             "response",
             "derivations/damped_duffing.toml",
             "--variant",
