@@ -80,12 +80,14 @@ pub(super) fn run(c: Command) -> Result<()> {
             &d.scaled.large_parameter,
         ),
         SolveFormat::Json => report::json_text(&report::slow::json(&s, &m.name, &variant)),
-        SolveFormat::Latex | SolveFormat::Rust => {
-            return Err(option_error(
-                "--format",
-                "--resonance writes text or json (LaTeX and Rust of the slow flow are not built yet)",
-            ));
-        }
+        SolveFormat::Latex => report::slow::latex(
+            &s,
+            &m.name,
+            &variant,
+            &d.scaled.time,
+            &d.scaled.large_parameter,
+        ),
+        SolveFormat::Rust => crate::export::slow_flow_module(&s, &m.name, &variant)?,
     };
     emit(&doc, out.as_deref())
 }

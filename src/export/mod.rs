@@ -7,9 +7,11 @@
 pub mod latex;
 pub mod rust;
 
-pub use latex::{break_long_rows, latex_document};
+pub use crate::symbolic::break_long_rows;
+pub use latex::latex_document;
 pub use rust::{
-    free_oscillation_module, rhs_description, rust_function, rust_module, solution_module,
+    free_oscillation_module, rhs_description, rust_function, rust_module, slow_flow_module,
+    solution_module,
 };
 
 use crate::derive::Derivation;

@@ -483,18 +483,5 @@ fn latex_of_a_free_oscillation_compiles_and_names_the_amplitude() {
         body.contains("limit cycle") && body.contains("\\omega_{2} &= -\\frac{1}{16}"),
         "{body}"
     );
-    let doc = format!(
-        "\\documentclass{{article}}\n\\usepackage{{amsmath}}\n\\begin{{document}}\n{body}\\end{{document}}\n"
-    );
-    std::fs::write(tmp.path().join("doc.tex"), doc).unwrap();
-    let o = std::process::Command::new("pdflatex")
-        .args(["-interaction=nonstopmode", "-halt-on-error", "doc.tex"])
-        .current_dir(tmp.path())
-        .output()
-        .expect("pdflatex is needed by this test: apt-get install texlive-latex-base");
-    assert!(
-        o.status.success() && tmp.path().join("doc.pdf").exists(),
-        "pdflatex failed: {}",
-        String::from_utf8_lossy(&o.stdout)
-    );
+    super::compiled::pdflatex(tmp.path(), &body);
 }

@@ -526,3 +526,147 @@ fn hard_forcing_super_and_subharmonic_slow_flows_meet_the_exact_orbits() {
         }
     }
 }
+
+/// The slow flow as a Rust module: compiled alone, every function against
+/// the JSON document's formulas evaluated by pendula's own parser.
+#[test]
+fn exported_rust_slow_flow_matches_the_formulas_of_the_json() {
+    let tmp = tempfile::tempdir().unwrap();
+    let rs = tmp.path().join("slow.rs");
+    let args = [
+        "solve",
+        "derivations/damped_duffing.toml",
+        "--variant",
+        "hard",
+        "--resonance",
+        "Omega = 1/3 + sigma*mu^-2",
+    ];
+    let o = super::pendula(
+        &[
+            &args[..],
+            &["--format", "rust", "--out", rs.to_str().unwrap()],
+        ]
+        .concat(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let doc = slow_flow(
+        "derivations/damped_duffing.toml",
+        "hard",
+        "Omega = 1/3 + sigma*mu^-2",
+    );
+    let bin = super::compiled::compile(
+        tmp.path(),
+        "mod slow;\nfn main() {\n    let a: Vec<f64> = std::env::args().skip(1).map(|x| x.parse().unwrap()).collect();\n    assert_eq!(slow::PARAMS, &[\"beta3\", \"delta\", \"f\", \"sigma\"]);\n    let p = &a[2..];\n    let (mut c, mut j, mut q, mut r, mut b) = ([0.0; 2], [0.0; 4], [0.0; 2], [0.0; 1], [0.0; 1]);\n    slow::cartesian_flow(0.0, &a[..2], p, &mut c);\n    slow::jacobian(0.0, &a[..2], p, &mut j);\n    slow::polar_flow(0.0, &a[..2], p, &mut q);\n    slow::response(0.0, &a[..1], p, &mut r);\n    slow::backbone(0.0, &a[..1], p, &mut b);\n    for x in c.iter().chain(&j).chain(&q).chain(&r).chain(&b) { print!(\"{:e} \", x); }\n}\n",
+    );
+    let ex = |v: &serde_json::Value| parse(v.as_str().unwrap()).unwrap();
+    for (s0, s1) in [(0.7, -1.3), (2.1, 0.4)] {
+        let (beta3, delta, f, sigma) = (1.3, 0.4, 0.9, -2.5);
+        let got = super::compiled::run_values(
+            &bin,
+            &[s0, s1, beta3, delta, f, sigma].map(|x| x.to_string()),
+            10,
+        );
+        let mut env = at(&[
+            ("beta3", beta3),
+            ("delta", delta),
+            ("f", f),
+            ("sigma", sigma),
+        ]);
+        env.insert("U".into(), s0);
+        env.insert("V".into(), s1);
+        let mut want: Vec<f64> = doc["cartesian"]["flow"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .chain(
+                doc["jacobian"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .flat_map(|r| r.as_array().unwrap()),
+            )
+            .map(|e| ex(e).eval(&env).unwrap())
+            .collect();
+        env.insert("a".into(), s0);
+        env.insert("beta".into(), s1);
+        let polar: Vec<f64> = doc["polar"]["flow"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| ex(e).eval(&env).unwrap())
+            .collect();
+        want.extend([polar[0], polar[1] / s0]);
+        want.push(ex(&doc["response"]).eval(&env).unwrap());
+        want.push(ex(&doc["backbone"]).eval(&env).unwrap());
+        for (k, (g, w)) in got.iter().zip(&want).enumerate() {
+            assert!(
+                (g - w).abs() <= 1e-12 * w.abs().max(1.0),
+                "output {k}: {got:?} against {want:?}"
+            );
+        }
+    }
+}
+
+/// The slow flow's LaTeX (primary, super- and subharmonic, parametric)
+/// compiles with pdflatex, and no line runs past the margin by more than
+/// 10 pt.
+#[test]
+fn latex_of_slow_flows_compiles_within_the_page() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut body = String::new();
+    for (model, variant, resonance) in [
+        (
+            "derivations/damped_duffing.toml",
+            "weak",
+            "Omega = 1 + sigma*mu^-2",
+        ),
+        (
+            "derivations/damped_duffing.toml",
+            "hard",
+            "Omega = 3 + sigma*mu^-2",
+        ),
+        (
+            "derivations/damped_duffing.toml",
+            "hard",
+            "Omega = 1/3 + sigma*mu^-2",
+        ),
+        (
+            "tests/models/damped_mathieu_weak.toml",
+            "exact",
+            "Omega = 1/2 + sigma*mu^-1",
+        ),
+    ] {
+        let tex = tmp.path().join("part.tex");
+        let o = super::pendula(&[
+            "solve",
+            model,
+            "--variant",
+            variant,
+            "--resonance",
+            resonance,
+            "--format",
+            "latex",
+            "--out",
+            tex.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let part = std::fs::read_to_string(&tex).unwrap();
+        assert!(
+            part.contains(
+                "\\intertext{The fixed points with $a > 0$ (the frequency response):} 0 &="
+            ),
+            "{part}"
+        );
+        body += &part;
+    }
+    let log = super::compiled::pdflatex(tmp.path(), &body);
+    for line in log.lines().filter(|l| l.starts_with("Overfull \\hbox")) {
+        let pt: f64 = line
+            .split('(')
+            .nth(1)
+            .and_then(|r| r.split("pt").next())
+            .and_then(|x| x.parse().ok())
+            .unwrap_or(f64::INFINITY);
+        assert!(pt <= 10.0, "{line}");
+    }
+}

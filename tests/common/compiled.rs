@@ -40,3 +40,24 @@ pub fn run_values(bin: &Path, args: &[String], count: usize) -> Vec<f64> {
     assert_eq!(got.len(), count, "{}: one value per output", bin.display());
     got
 }
+
+/// Wrap the LaTeX fragment `body` in an amsmath article in `dir`, compile it
+/// with pdflatex (the test fails where it does not compile) and return the
+/// log (pdflatex's standard output).
+pub fn pdflatex(dir: &Path, body: &str) -> String {
+    let doc = format!(
+        "\\documentclass{{article}}\n\\usepackage{{amsmath}}\n\\begin{{document}}\n{body}\\end{{document}}\n"
+    );
+    std::fs::write(dir.join("doc.tex"), doc).unwrap();
+    let o = Command::new("pdflatex")
+        .args(["-interaction=nonstopmode", "-halt-on-error", "doc.tex"])
+        .current_dir(dir)
+        .output()
+        .expect("pdflatex is needed by this test: apt-get install texlive-latex-base");
+    let log = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        o.status.success() && dir.join("doc.pdf").exists(),
+        "pdflatex failed: {log}"
+    );
+    log
+}
