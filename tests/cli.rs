@@ -3634,3 +3634,47 @@ fn the_label_check_catches_labels_that_run_into_each_other() {
     assert_eq!(labels::overlaps(&axis(43.0)).len(), 1);
     assert!(labels::overlaps(&axis(60.0)).is_empty());
 }
+
+/// A transcription's `readings` naming a variant the model lacks is one
+/// located line, exit 2, and nothing written.
+#[test]
+fn a_reading_that_is_not_a_variant_is_a_located_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let models = tmp.path().join("models");
+    std::fs::create_dir_all(models.join("paper")).unwrap();
+    std::fs::copy(
+        root().join("derivations/elliptic_pendulum.toml"),
+        models.join("elliptic_pendulum.toml"),
+    )
+    .unwrap();
+    let eq6 = std::fs::read_to_string(root().join("derivations/paper/eq6.toml"))
+        .unwrap()
+        .replace("\"b_over_ell\"]", "\"wide\"]");
+    std::fs::write(models.join("paper/eq6.toml"), &eq6).unwrap();
+    let line = eq6.lines().position(|l| l.starts_with("readings")).unwrap() + 1;
+    let out = tmp.path().join("audit.md");
+    let model = models.join("elliptic_pendulum.toml");
+    let args = [
+        "derive",
+        model.to_str().unwrap(),
+        "--compare-paper",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let o = pendula(&args);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<&str> = stderr
+        .lines()
+        .filter(|l| !l.contains("waiting for it"))
+        .collect();
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert_eq!(lines.len(), 1, "{stderr}");
+    assert!(
+        lines[0].contains(&format!("eq6.toml:{line}:"))
+            && lines[0].contains("readings")
+            && lines[0].contains("'wide' is not a variant of elliptic_pendulum"),
+        "{}",
+        lines[0]
+    );
+    assert!(!out.exists());
+}

@@ -2,7 +2,8 @@
 //! numbers: the fixed points a > 0 of the frequency-response relation
 //! R(a, σ) = 0, traced along a (R is a polynomial in σ, whose real roots
 //! each a gives), each with its stability from the Cartesian flow's Jacobian
-//! (stable where its trace is negative and its determinant positive).
+//! (stable where its trace is negative, or zero at an undamped flow's
+//! centres, and its determinant positive).
 
 use super::AnalysisError;
 use crate::solve::fourier::{Kind, Trig};
@@ -286,7 +287,9 @@ fn real_roots(c: &[f64]) -> Vec<f64> {
 }
 
 /// The fixed point's stability: its phase from the polar flow (linear in
-/// cos mβ, sin mβ), then the Cartesian Jacobian's trace and determinant.
+/// cos mβ, sin mβ), then the Cartesian Jacobian's trace and determinant
+/// (stable where the trace is negative, or zero as in an undamped flow's
+/// centres, and the determinant positive).
 fn stable(
     flow: &SlowFlow,
     radial: &Trig,
@@ -322,5 +325,7 @@ fn stable(
         j(0, 0)? + j(1, 1)?,
         j(0, 0)? * j(1, 1)? - j(0, 1)? * j(1, 0)?,
     );
-    Ok(trace < 0.0 && det > 0.0)
+    // a centre (trace zero: an undamped slow flow) is neutrally stable
+    let scale = j(0, 0)?.abs() + j(1, 1)?.abs() + 1.0;
+    Ok(trace <= 1e-12 * scale && det > 0.0)
 }

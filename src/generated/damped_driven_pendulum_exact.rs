@@ -4,7 +4,7 @@
 #![allow(clippy::all, non_snake_case, unused)]
 
 /// 64-bit FNV-1a hash of the model file this module was generated from.
-pub const SOURCE_HASH: u64 = 0xca9fc838aadd544d;
+pub const SOURCE_HASH: u64 = 0x22d744139f041ad9;
 /// State variables, in the order `state` holds them: coordinates, then their derivatives.
 pub const STATE: &[&str] = &["Theta", "Theta_t"];
 /// Parameters, in the order `params` takes them.

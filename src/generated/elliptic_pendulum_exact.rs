@@ -4,7 +4,7 @@
 #![allow(clippy::all, non_snake_case, unused)]
 
 /// 64-bit FNV-1a hash of the model file this module was generated from.
-pub const SOURCE_HASH: u64 = 0x4043bf2f26b3221f;
+pub const SOURCE_HASH: u64 = 0x27b2168fe8b2cb02;
 /// State variables, in the order `state` holds them: coordinates, then their derivatives.
 pub const STATE: &[&str] = &["phi", "phi_t"];
 /// Parameters, in the order `params` takes them.

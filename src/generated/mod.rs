@@ -6,6 +6,8 @@ pub mod coupled_oscillators_exact;
 #[rustfmt::skip]
 pub mod damped_driven_pendulum_exact;
 #[rustfmt::skip]
+pub mod damped_driven_pendulum_weak;
+#[rustfmt::skip]
 pub mod damped_duffing_exact;
 #[rustfmt::skip]
 pub mod damped_duffing_hard;
@@ -23,6 +25,8 @@ pub mod elliptic_pendulum_exact;
 pub mod elliptic_pendulum_b_over_ell;
 #[rustfmt::skip]
 pub mod elliptic_pendulum_paper;
+#[rustfmt::skip]
+pub mod elliptic_pendulum_weak;
 #[rustfmt::skip]
 pub mod kapitza_inverted_exact;
 #[rustfmt::skip]
@@ -91,6 +95,17 @@ pub const ALL: &[Compiled] = &[
         rhs: damped_driven_pendulum_exact::rhs,
         jacobian: damped_driven_pendulum_exact::jacobian,
         solution: Some((damped_driven_pendulum_exact::SOLUTION_ORDER, damped_driven_pendulum_exact::solution)),
+    },
+    Compiled {
+        model: "damped_driven_pendulum",
+        variant: "weak",
+        source_hash: damped_driven_pendulum_weak::SOURCE_HASH,
+        state: damped_driven_pendulum_weak::STATE,
+        params: damped_driven_pendulum_weak::PARAMS,
+        rhs_order: damped_driven_pendulum_weak::RHS_ORDER,
+        rhs: damped_driven_pendulum_weak::rhs,
+        jacobian: damped_driven_pendulum_weak::jacobian,
+        solution: Some((damped_driven_pendulum_weak::SOLUTION_ORDER, damped_driven_pendulum_weak::solution)),
     },
     Compiled {
         model: "damped_duffing",
@@ -190,6 +205,17 @@ pub const ALL: &[Compiled] = &[
         rhs: elliptic_pendulum_paper::rhs,
         jacobian: elliptic_pendulum_paper::jacobian,
         solution: Some((elliptic_pendulum_paper::SOLUTION_ORDER, elliptic_pendulum_paper::solution)),
+    },
+    Compiled {
+        model: "elliptic_pendulum",
+        variant: "weak",
+        source_hash: elliptic_pendulum_weak::SOURCE_HASH,
+        state: elliptic_pendulum_weak::STATE,
+        params: elliptic_pendulum_weak::PARAMS,
+        rhs_order: elliptic_pendulum_weak::RHS_ORDER,
+        rhs: elliptic_pendulum_weak::rhs,
+        jacobian: elliptic_pendulum_weak::jacobian,
+        solution: Some((elliptic_pendulum_weak::SOLUTION_ORDER, elliptic_pendulum_weak::solution)),
     },
     Compiled {
         model: "kapitza_inverted",

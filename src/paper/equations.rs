@@ -32,6 +32,8 @@ pub struct PrintedEquation {
     pub compare_through: Option<i64>,
     /// Reference file.
     pub file: PathBuf,
+    /// The variants compared with it (the file's `readings`; `None`: all).
+    pub readings: Option<Vec<String>>,
 }
 
 /// The quantity a printed equation gives.
@@ -63,6 +65,7 @@ pub fn load_for(model: &Model) -> Result<Vec<PrintedEquation>, PaperError> {
             ModelError::at(&file, &src, off, field, message)
         };
         let scaled: Vec<&String> = model.scaling.coordinates.iter().map(|c| &c.1).collect();
+        let readings = super::readings_of(&raw, model, (&file, &src))?;
         for (i, eq) in raw.equations.iter().enumerate() {
             let field = format!("equations[{i}]");
             let mut allowed: Vec<String> = vec![model.scaling.time.clone()];
@@ -126,6 +129,7 @@ pub fn load_for(model: &Model) -> Result<Vec<PrintedEquation>, PaperError> {
                 compare_through: eq.compare_through,
                 orders,
                 file: path.clone(),
+                readings: readings.clone(),
             });
         }
     }
@@ -290,6 +294,9 @@ pub fn compare_all(
     for eq in refs {
         for d in derivations {
             let v = &d.variant;
+            if eq.readings.as_ref().is_some_and(|r| !r.contains(v)) {
+                continue;
+            }
             let limit = compared_through(eq);
             let p = Printer::new(
                 d.scaled

@@ -173,6 +173,38 @@ pub(crate) struct RawFile {
     /// Parameter values of the paper's cases (model 2's section 4.2).
     #[serde(default)]
     pub(crate) cases: Option<model2::RawCases>,
+    /// The variants that are readings of the paper, compared with its
+    /// equations and solutions (default: every variant).
+    #[serde(default)]
+    pub(crate) readings: Option<toml::Spanned<Vec<String>>>,
+}
+
+/// The `readings` of a transcription file, each a variant of `model`, or a
+/// located error.
+pub(crate) fn readings_of(
+    raw: &RawFile,
+    model: &Model,
+    (file, src): (&str, &str),
+) -> Result<Option<Vec<String>>, PaperError> {
+    let Some(r) = &raw.readings else {
+        return Ok(None);
+    };
+    let names = model.variant_names();
+    if let Some(v) = r.get_ref().iter().find(|v| !names.contains(v)) {
+        return Err(ModelError::at(
+            file,
+            src,
+            Some(r.span().start),
+            "readings",
+            format!(
+                "'{v}' is not a variant of {} (variants: {})",
+                model.name,
+                names.join(", ")
+            ),
+        )
+        .into());
+    }
+    Ok(Some(r.get_ref().clone()))
 }
 
 /// The reference files of `paper/` next to the model's file that concern this model:

@@ -31,6 +31,8 @@ pub struct PrintedSolution {
     pub orders: BTreeMap<i64, crate::solve::fourier::Trig>,
     /// The `parametric` of its file: how the hierarchy is solved for it.
     pub parametric: Option<(String, u32)>,
+    /// The variants compared with it (the file's `readings`; `None`: all).
+    pub readings: Option<Vec<String>>,
 }
 
 /// The printed solutions for a model (from `paper/` next to its file).
@@ -47,6 +49,7 @@ pub fn load_solutions_for(model: &Model) -> Result<Vec<PrintedSolution>, PaperEr
             ),
             None => None,
         };
+        let readings = super::readings_of(&raw, model, (&file, &src))?;
         for (i, s) in raw.solutions.iter().enumerate() {
             if !model
                 .scaling
@@ -83,6 +86,7 @@ pub fn load_solutions_for(model: &Model) -> Result<Vec<PrintedSolution>, PaperEr
                 coordinate: s.coordinate.get_ref().clone(),
                 orders,
                 parametric: parametric.clone(),
+                readings: readings.clone(),
             });
         }
     }
@@ -231,7 +235,13 @@ pub fn audit(m: &Model, order: i64) -> Result<Option<String>, PaperError> {
         ..Default::default()
     };
     let mut solved = Vec::new();
-    for v in m.variant_names() {
+    // the variants some printed solution is compared with
+    let read = |v: &String| {
+        printed
+            .iter()
+            .any(|p| p.readings.as_ref().is_none_or(|r| r.contains(v)))
+    };
+    for v in m.variant_names().into_iter().filter(read) {
         let d = crate::derive::derive(m, &v, top)?;
         let next = || crate::derive::derive(m, &v, top + 1);
         solved.push((
@@ -264,7 +274,14 @@ pub fn audit_text(
     let mut unsolved = String::new();
     for (v, sol) in solved {
         match sol {
-            Ok(sol) => cmp.extend(compare_solutions(printed, sol, v)),
+            Ok(sol) => {
+                let read: Vec<PrintedSolution> = printed
+                    .iter()
+                    .filter(|p| p.readings.as_ref().is_none_or(|r| r.contains(v)))
+                    .cloned()
+                    .collect();
+                cmp.extend(compare_solutions(&read, sol, v))
+            }
             Err(e) => {
                 unsolved +=
                     &format!("\nVariant `{v}` has no periodic solution by this method: {e}.\n")

@@ -127,14 +127,18 @@ pub fn figure(doc: &ResponseJson, mu: &str) -> ResponseFigure {
     };
     ResponseFigure {
         title: format!(
-            "{} ({}) near {} = {} + {}·{mu}^-{}: multiple scales, first order ({})",
+            "{} ({}) near {} = {} + {}·{mu}^-{}: multiple scales, first order{}",
             doc.model,
             doc.variant,
             r.parameter,
             r.value,
             r.detuning,
             r.order,
-            set.join(", ")
+            if set.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", set.join(", "))
+            }
         ),
         x_axis: format!(
             "{}, the detuning: {} = {} + {}·{mu}^-{}",

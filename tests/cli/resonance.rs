@@ -670,3 +670,111 @@ fn latex_of_slow_flows_compiles_within_the_page() {
         assert!(pt <= 10.0, "{line}");
     }
 }
+
+/// The weak variants of the damped driven pendulum and of model 1 (the
+/// ellipse shrunk to b = ell/mu^3): gravity's cubic is Duffing's with
+/// beta3 = -1/6, so R is the textbook's (delta a/2)^2 + (sigma a - a^3/16)^2
+/// = (f/2)^2 (model 1: no damping, f = 1, nu beyond the first order), and
+/// the backbone is the free pendulum's Lindstedt frequency (sigma = -omega_2).
+#[test]
+fn weak_pendulum_variants_are_duffings_with_gravitys_cubic() {
+    let free = json_document(&[
+        "solve",
+        "derivations/simple_pendulum.toml",
+        "--lindstedt",
+        "q:A",
+        "--order",
+        "2",
+        "--format",
+        "json",
+    ]);
+    let omega2 = parse(free["frequency"][2]["expr"].as_str().unwrap()).unwrap();
+    for (model, damped) in [
+        ("derivations/damped_driven_pendulum.toml", true),
+        ("derivations/elliptic_pendulum.toml", false),
+    ] {
+        let doc = slow_flow(model, "weak", "Omega = 1 + sigma*mu^-2");
+        let r = parse(doc["response"].as_str().unwrap()).unwrap();
+        let bb = parse(doc["backbone"].as_str().unwrap()).unwrap();
+        let mut ratio = None;
+        for (a, s, delta, f) in [
+            (0.7, -0.3, 0.4, 1.3),
+            (1.4, 0.2, 0.2, 0.7),
+            (2.1, 1.1, 0.9, 1.1),
+        ] {
+            let (delta, f) = if damped { (delta, f) } else { (0.0, 1.0) };
+            let e = at(&[("a", a), ("sigma", s), ("delta", delta), ("f", f)]);
+            let book = (delta * a / 2.0).powi(2) + (s * a - a.powi(3) / 16.0).powi(2) - f * f / 4.0;
+            let k = r.eval(&e).unwrap() / book;
+            assert!(
+                ratio.is_none_or(|q: f64| (k - q).abs() < 1e-9 * q.abs()),
+                "{model}: R/book {k}, {ratio:?}"
+            );
+            ratio = Some(k);
+            let w = omega2.eval(&at(&[("A", a)])).unwrap();
+            assert!(
+                (bb.eval(&e).unwrap() + w).abs() < 1e-14,
+                "{model}: backbone at {a}"
+            );
+        }
+    }
+}
+
+/// The damped Mathieu tongue in closed form, 4σ² < η² − δ² (σ = μ(Ω − 1/2)),
+/// against the Floquet chart of the same model's exact equations over
+/// (Ω, η) at μ = 20: every cell farther than 0.25 in σ from the closed-form
+/// edge (the edges' O(1/μ) shift is below it) has the class the tongue
+/// predicts, unstable inside and stable outside, and both occur.
+#[test]
+fn damped_mathieu_tongue_matches_the_floquet_chart() {
+    let (delta, mu) = (0.5, 20.0);
+    let chart = json_document(&[
+        "chart",
+        "tests/models/damped_mathieu_weak.toml",
+        "--x",
+        "Omega=0.4:0.6:21",
+        "--y",
+        "eta=0:2:11",
+        "--set",
+        &format!("delta={delta},mu={mu}"),
+        "--initial",
+        "zero",
+        "--format",
+        "json",
+    ]);
+    let cells = chart["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 21 * 11);
+    let (mut inside, mut outside) = (0, 0);
+    for c in cells {
+        let (omega, eta) = (c["x"].as_f64().unwrap(), c["y"].as_f64().unwrap());
+        let sigma = mu * (omega - 0.5);
+        let half = (eta * eta - delta * delta).max(0.0).sqrt() / 2.0;
+        // distance in sigma from the tongue's edge (no tongue: from sigma = 0)
+        let margin = if half > 0.0 {
+            (sigma.abs() - half).abs()
+        } else {
+            f64::INFINITY
+        };
+        if margin < 0.25 || (eta - delta).abs() < 0.1 {
+            continue;
+        }
+        let predicted = if sigma.abs() < half {
+            "unstable"
+        } else {
+            "stable"
+        };
+        assert_eq!(
+            c["class"], predicted,
+            "Omega {omega}, eta {eta}: sigma {sigma}, edge {half}"
+        );
+        if predicted == "unstable" {
+            inside += 1
+        } else {
+            outside += 1
+        }
+    }
+    assert!(
+        inside >= 10 && outside >= 50,
+        "{inside} inside, {outside} outside"
+    );
+}

@@ -26,6 +26,7 @@ enum Expect {
 const HIERARCHIES: &[(&str, &str, Expect)] = &[
     ("coupled_oscillators", "exact", Expect::Solves),
     ("damped_driven_pendulum", "exact", Expect::Solves),
+    ("damped_driven_pendulum", "weak", Expect::Solves),
     ("damped_duffing", "exact", Expect::Solves),
     // damping and drive at the cubic term's order: still non-resonant away from Omega = 1
     ("damped_duffing", "weak", Expect::Solves),
@@ -46,6 +47,7 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
     ),
     ("elliptic_pendulum", "exact", Expect::Solves),
     ("elliptic_pendulum", "paper", Expect::Solves),
+    ("elliptic_pendulum", "weak", Expect::Solves),
     // no [scaling]: no series, no hierarchy
     ("kapitza_inverted", "exact", Expect::Refused("no [scaling]")),
     ("kapitza_pendulum", "exact", Expect::Parametric),
@@ -121,7 +123,7 @@ fn the_solution_satisfies_the_expanded_equations_exactly_through_its_order() {
         .iter()
         .filter(|e| matches!(e.2, Expect::Solves))
         .count();
-    assert_eq!((certified, solving), (10, 10));
+    assert_eq!((certified, solving), (12, 12));
 }
 
 /// The damped harmonic solve (cos and sin of a harmonic together) leaves a

@@ -184,7 +184,7 @@ fn every_printed_expression_reads_back_to_its_value() {
             "{name}: {with_solution:?}"
         );
     }
-    assert_eq!(with_solution.len(), 12, "{with_solution:?}");
+    assert_eq!(with_solution.len(), 14, "{with_solution:?}");
 }
 
 #[test]

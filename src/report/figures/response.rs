@@ -149,10 +149,17 @@ impl Figure for ResponseFigure {
         }
         for (x, y, name) in &marks {
             let font = ("sans-serif", 15).into_font().color(&BLACK);
+            // right of the mark, or left of it in the plot's right quarter
+            // (about 8 px a character), so that the label stays inside
+            let dx = if (x - xs.0) / (xs.1 - xs.0) > 0.75 {
+                -8 - 8 * name.chars().count() as i32
+            } else {
+                8
+            };
             c.draw_series(std::iter::once(
                 EmptyElement::at((*x, *y))
                     + Circle::new((0, 0), 5, BLACK.filled())
-                    + Text::new(name.clone(), (8, -18), font),
+                    + Text::new(name.clone(), (dx, -18), font),
             ))
             .map_err(err)?;
         }

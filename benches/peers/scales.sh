@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Multiple scales, pendula and OSCILATE (PyPI) side by side in one run: the
+# weak damped Duffing oscillator's primary resonance and the hard-forced
+# one's superharmonic (Omega = 3) and subharmonic (Omega = 1/3) resonances,
+# first order. pendula: the whole `pendula solve derivations/damped_duffing.toml
+# --resonance ... --format json` process (reading and deriving the model file
+# included); OSCILATE: the same equations in its x'' + w0^2 x = f + F cos(w t)
+# form (benches/peers/oscilate_slow_flow.py), from the equation to the steady
+# state's slow flow, Python's start excluded. Each row says how far apart the
+# two polar slow flows are at 20 random points (OSCILATE's detuning mapped,
+# sigma = -sigma_p/n). Prints a Markdown table, the date, the machine and this
+# command.
+#
+#   bash benches/peers/scales.sh     (from the checkout; about 4 minutes after the build)
+PEERS="oscilate" source "$(dirname "$0")/setup.sh"
+echo "| resonance | pendula, whole process | OSCILATE | OSCILATE / pendula | polar flows, max relative difference |"
+echo "|---|---|---|---|---|"
+for c in "primary|weak|Omega = 1 + sigma*mu^-2" \
+         "superharmonic|hard|Omega = 3 + sigma*mu^-2" \
+         "subharmonic|hard|Omega = 1/3 + sigma*mu^-2"; do
+  IFS='|' read -r case variant resonance <<< "$c"
+  python3 - "$bin" "$case" "$variant" "$resonance" "$tmp" "$here" <<'EOF2'
+import statistics, subprocess, sys, time
+bin, case, variant, resonance, tmp, here = sys.argv[1:]
+out = f"{tmp}/{case}.json"
+cmd = [bin, "solve", "derivations/damped_duffing.toml", "--variant", variant,
+       "--resonance", resonance, "--format", "json", "--out", out]
+ts = []
+for _ in range(5):
+    s = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True)
+    ts.append(time.perf_counter() - s)
+whole = statistics.median(ts)
+runs = [subprocess.run(["python3", f"{here}/oscilate_slow_flow.py", case, out],
+                       check=True, capture_output=True, text=True).stdout.strip().splitlines()[-1].split()
+        for _ in range(3)]
+peer = statistics.median(float(r[0]) for r in runs)
+def ms(t):
+    return f"{t:.3g} s" if t >= 1.0 else f"{t * 1e3:.3g} ms"
+print(f"| {case} (`{resonance}`) | {ms(whole)} | {ms(peer)} | {peer / whole:.0f}x | {runs[0][1]} |")
+EOF2
+done
+echo
+echo "Measured $(date -u +%Y-%m-%d) on $(nproc) cores, $(awk '/model name/ {sub(/.*: /, ""); print; exit}' /proc/cpuinfo), $(free -g | awk '/Mem/ {print $2}') GiB; \`bash benches/peers/scales.sh\`;"
+echo "OSCILATE $(python3 -c 'import importlib.metadata as m; print(m.version("oscilate"))'), SymPy $(python3 -c 'import sympy; print(sympy.__version__)'), $(python3 --version), $(rustc --version | cut -d' ' -f1-2). One thread each."
