@@ -118,18 +118,20 @@ pub fn latex(sol: &FreeOscillation, model: &str, variant: &str) -> String {
         .map(|(k, w)| format!("\\omega_{{{k}}} &= {}", p.print(w, Style::Latex)))
         .collect();
     if let Some(c) = &sol.limit_cycle {
-        rows.extend(
-            c.amplitude
-                .iter()
-                .enumerate()
-                .map(|(k, v)| format!("{a}_{{{k}}} &= {}", p.print(v, Style::Latex))),
-        );
+        rows.extend(c.amplitude.iter().enumerate().map(|(k, v)| {
+            format!(
+                "{} &= {}",
+                crate::symbolic::latex_subscript(&a, &k.to_string()),
+                p.print(v, Style::Latex)
+            )
+        }));
     }
     for (i, c) in sol.coordinates.iter().enumerate() {
         let qn = latex_name(c);
         for (k, t) in sol.orders[i].iter().enumerate() {
             rows.push(format!(
-                "{qn}_{{{k}}} &= {}",
+                "{} &= {}",
+                crate::symbolic::latex_subscript(&qn, &k.to_string()),
                 trig_text(t, &view, &p, Style::Latex)
             ));
         }

@@ -3,7 +3,6 @@
 //! the backbone; JSON, CSV and a figure.
 
 use super::chart::Fixed;
-use super::figures::ResponseFigure;
 use super::slow::ResonanceDeclJson;
 use crate::analysis::response::ResponsePoint;
 use serde::Serialize;
@@ -78,7 +77,8 @@ pub fn csv(doc: &ResponseJson) -> String {
 
 /// The figure: each piece stable solid and unstable dashed, the folds marked,
 /// the backbone thin.
-pub fn figure(doc: &ResponseJson, mu: &str) -> ResponseFigure {
+#[cfg(feature = "figures")]
+pub fn figure(doc: &ResponseJson, mu: &str) -> super::figures::ResponseFigure {
     let r = &doc.resonance;
     let set: Vec<String> = doc
         .fixed
@@ -125,7 +125,7 @@ pub fn figure(doc: &ResponseJson, mu: &str) -> ResponseFigure {
             vec![doc.backbone_curve.iter().map(|p| (p[0], p[1])).collect()],
         )]
     };
-    ResponseFigure {
+    super::figures::ResponseFigure {
         title: format!(
             "{} ({}) near {} = {} + {}·{mu}^-{}: multiple scales, first order{}",
             doc.model,

@@ -161,7 +161,13 @@ pub fn latex(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
                 .map(move |(k, t)| (qn.clone(), k, t))
                 .collect::<Vec<_>>()
         })
-        .map(|(qn, k, t)| format!("{qn}_{{{k}}} &= {}", trig_text(t, sol, &p, Style::Latex)))
+        .map(|(qn, k, t)| {
+            format!(
+                "{} &= {}",
+                crate::symbolic::latex_subscript(&qn, &k.to_string()),
+                trig_text(t, sol, &p, Style::Latex)
+            )
+        })
         .collect();
     o += &rows.join(" \\\\\n");
     o += &format!(

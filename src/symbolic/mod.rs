@@ -10,7 +10,9 @@ pub mod names;
 mod print;
 pub mod session;
 
-pub use print::{Printer, Style, break_long_rows, f64_literal, latex_name, non_finite_number};
+pub use print::{
+    Printer, Style, break_long_rows, f64_literal, latex_name, latex_subscript, non_finite_number,
+};
 
 use crate::expr::{self, Expr};
 use std::collections::{BTreeSet, HashMap};

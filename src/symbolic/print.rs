@@ -525,3 +525,13 @@ pub fn break_long_rows(doc: &str, width: usize) -> String {
     }
     out
 }
+
+/// `name` (LaTeX) with the subscript `sub`: `q_{2}`, or `{x_{1}}_{2}` where
+/// the name has a subscript of its own (TeX refuses a double subscript).
+pub fn latex_subscript(name: &str, sub: &str) -> String {
+    if name.contains('_') {
+        format!("{{{name}}}_{{{sub}}}")
+    } else {
+        format!("{name}_{{{sub}}}")
+    }
+}

@@ -302,27 +302,39 @@ fn latex_document_compiles_with_pdflatex() {
         v.is_ok_and(|o| o.status.success()),
         "pdflatex is needed by this test: apt-get install texlive-latex-base"
     );
-    for (name, variant) in [
-        ("elliptic_pendulum", "exact"),
-        ("spring_body_ellipse", "exact"),
-    ] {
-        let m = model(name);
-        let d = derive(&m, variant, 3).unwrap();
-        let sol = solve(&d.series, &d.quasilinear);
-        let doc = pendula::export::latex_document(&d, sol.as_ref());
-        let tmp = tempfile::tempdir().unwrap();
-        std::fs::write(tmp.path().join("doc.tex"), doc).unwrap();
-        let o = std::process::Command::new("pdflatex")
-            .args(["-interaction=nonstopmode", "-halt-on-error", "doc.tex"])
-            .current_dir(tmp.path())
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success() && tmp.path().join("doc.pdf").exists(),
-            "{name}: pdflatex failed: {}",
-            String::from_utf8_lossy(&o.stdout)
-        );
+    // every bundled model and variant (a coordinate with a subscript of its
+    // own, x1, once gave x_{1}_{0}: a double subscript TeX refuses)
+    let mut compiled = 0;
+    for m in crate::models() {
+        let name = m.name.clone();
+        let variants: Vec<String> = std::iter::once(m.default_variant.clone())
+            .chain(m.variants.keys().cloned())
+            .collect();
+        for variant in variants {
+            let order = match (m.scaling.physical, m.coordinates.len()) {
+                (true, _) => 0,
+                (false, n) if n > 2 => 2,
+                _ => 3,
+            };
+            let d = derive(&m, &variant, order).unwrap();
+            let sol = solve(&d.series, &d.quasilinear);
+            let doc = pendula::export::latex_document(&d, sol.as_ref());
+            let tmp = tempfile::tempdir().unwrap();
+            std::fs::write(tmp.path().join("doc.tex"), doc).unwrap();
+            let o = std::process::Command::new("pdflatex")
+                .args(["-interaction=nonstopmode", "-halt-on-error", "doc.tex"])
+                .current_dir(tmp.path())
+                .output()
+                .unwrap();
+            assert!(
+                o.status.success() && tmp.path().join("doc.pdf").exists(),
+                "{name}/{variant}: pdflatex failed: {}",
+                String::from_utf8_lossy(&o.stdout)
+            );
+            compiled += 1;
+        }
     }
+    assert!(compiled >= 20, "{compiled} documents");
 }
 
 #[test]
