@@ -17,6 +17,11 @@ fn tex_text(s: &str) -> String {
             }
             '~' => o += "\\textasciitilde{}",
             '^' => o += "\\textasciicircum{}",
+            // a line may break after an operator of a long formula in the text
+            '*' | '+' | '/' | ')' => {
+                o.push(c);
+                o += "\\allowbreak{}";
+            }
             _ => o.push(c),
         }
     }
@@ -124,5 +129,5 @@ pub fn latex_document(
         Err(why) => o += &format!("No closed-form solution: {}\n", tex_text(&why.to_string())),
     }
     o += "\\end{document}\n";
-    crate::symbolic::break_long_rows(&o, 220)
+    crate::symbolic::break_long_rows(&o, 90)
 }

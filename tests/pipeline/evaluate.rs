@@ -304,7 +304,7 @@ fn latex_document_compiles_with_pdflatex() {
     );
     // every bundled model and variant (a coordinate with a subscript of its
     // own, x1, once gave x_{1}_{0}: a double subscript TeX refuses)
-    let mut compiled = 0;
+    let (mut compiled, mut overfull) = (0, Vec::<String>::new());
     for m in crate::models() {
         let name = m.name.clone();
         let variants: Vec<String> = std::iter::once(m.default_variant.clone())
@@ -331,10 +331,26 @@ fn latex_document_compiles_with_pdflatex() {
                 "{name}/{variant}: pdflatex failed: {}",
                 String::from_utf8_lossy(&o.stdout)
             );
+            let worst = String::from_utf8_lossy(&o.stdout)
+                .lines()
+                .filter(|l| l.starts_with("Overfull \\hbox"))
+                .filter_map(|l| l.split('(').nth(1)?.split("pt").next()?.parse::<f64>().ok())
+                .fold(0.0f64, f64::max);
+            if worst > 10.0 {
+                overfull.push(format!("{name}/{variant}"));
+            }
             compiled += 1;
         }
     }
     assert!(compiled >= 20, "{compiled} documents");
+    // within 10 pt of the margin, but for two solutions whose coefficients
+    // are fractions with long numerators (not broken yet); the list is exact,
+    // so that a fix, or a new overfull document, changes it
+    assert_eq!(
+        overfull,
+        ["damped_driven_pendulum/exact", "damped_duffing/exact"],
+        "documents running more than 10 pt past the margin"
+    );
 }
 
 #[test]
