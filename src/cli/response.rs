@@ -9,7 +9,7 @@ use crate::analysis::response::{amplitude_reach, folds, response_curve};
 use crate::error::Result;
 use crate::model::Model;
 use crate::report::response::{ResponseJson, ResponsePointJson, csv, figure};
-use crate::symbolic::{Printer, Style};
+use crate::symbolic::Style;
 use std::collections::HashMap;
 
 /// Run `pendula response`.
@@ -105,12 +105,9 @@ pub(super) fn run(c: Command) -> Result<()> {
             .map_err(|e| option_error("--set", format!("the backbone: {e}")))?,
         None => Vec::new(),
     };
-    let printer = Printer {
-        descending: true,
-        ..Printer::new(flow.cartesian.iter().chain(&flow.polar).cloned())
-    };
+    let printer = crate::report::slow::printer(&flow);
     let e = |a: &symbolica::atom::Atom| printer.print(a, Style::Plain);
-    let decl = crate::report::slow::json(&flow, &m.name, &variant).resonance;
+    let decl = crate::report::slow::resonance_decl(&flow);
     let doc = ResponseJson {
         command: command_line(
             &model,

@@ -6,7 +6,7 @@ use crate::symbolic::{Printer, Style, latex_name};
 use serde::Serialize;
 
 /// Polynomials in the slow variables print highest degree first.
-fn printer(s: &SlowFlow) -> Printer {
+pub(crate) fn printer(s: &SlowFlow) -> Printer {
     let names = s.cartesian.iter().chain(&s.polar).cloned();
     Printer {
         descending: true,
@@ -241,6 +241,18 @@ pub struct SlowFlowJson {
     pub backbone: Option<String>,
 }
 
+/// The declared resonance of a slow flow, for its documents.
+pub(crate) fn resonance_decl(s: &SlowFlow) -> ResonanceDeclJson {
+    ResonanceDeclJson {
+        parameter: s.detuning.parameter.clone(),
+        value: printer(s).print(&s.detuning.value, Style::Plain),
+        detuning: s.detuning.detuning.clone(),
+        order: s.detuning.order,
+        harmonic: s.harmonic,
+        periods: s.periods,
+    }
+}
+
 /// The slow flow as JSON (the schema is [`SlowFlowJson`]).
 pub fn json(s: &SlowFlow, model: &str, variant: &str) -> SlowFlowJson {
     let p = printer(s);
@@ -250,14 +262,7 @@ pub fn json(s: &SlowFlow, model: &str, variant: &str) -> SlowFlowJson {
         variant: variant.into(),
         method: "multiple_scales".into(),
         coordinate: s.coordinate.clone(),
-        resonance: ResonanceDeclJson {
-            parameter: s.detuning.parameter.clone(),
-            value: e(&s.detuning.value),
-            detuning: s.detuning.detuning.clone(),
-            order: s.detuning.order,
-            harmonic: s.harmonic,
-            periods: s.periods,
-        },
+        resonance: resonance_decl(s),
         slow_time: s.slow_time.clone(),
         forcing: e(&s.forcing),
         hard_forcing: s.hard_forcing.as_ref().map(e),
