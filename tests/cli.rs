@@ -100,6 +100,28 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
     (
         &[
             "solve",
+            "derivations/spring_body_ellipse.toml",
+            "--variant",
+            "h_over_d",
+            "--out",
+            "OUT",
+        ],
+        "derivations/spring_body_ellipse.toml: the series of Theta'' starts at order -1 (mu^1, term a*cos(tau)/beta): Theta is larger than its scaling assumes, and the hierarchy needs orders >= 0; rescaled: with theta = Theta (Theta mu^1 larger) the hierarchy fails too: the order-0 term of beta'' is not a polynomial in the coordinates and velocities: cos(Theta), sin(Theta)",
+    ),
+    (
+        &[
+            "solve",
+            "derivations/elliptic_pendulum.toml",
+            "--variant",
+            "b_over_ell",
+            "--out",
+            "OUT",
+        ],
+        "derivations/elliptic_pendulum.toml: the series of phi'' starts at order -2 (mu^2, term sin(tau)): phi is larger than its scaling assumes, and the hierarchy needs orders >= 0; rescaled: no change of scale mends it: with phi mu^2 larger, Phi = phi/mu would grow like mu^1",
+    ),
+    (
+        &[
+            "solve",
             "tests/models/forced_internal_resonance.toml",
             "--resonance",
             "Omega = 1 + sigma*mu^-1",

@@ -318,7 +318,15 @@ fn solve(
         let values = set.exact_values(&d.scaled.large_parameter);
         sol = crate::solve::solve_fixing_constants(&d, &options, Some(&values), next)?;
     }
-    let sol = sol.map_err(|e| solve_error(model, e))?;
+    let sol = sol.map_err(|e| {
+        // a series that starts below O(1): what the coordinate's forced size gives
+        let resized = crate::solve::resize::larger_scaling(&m, &variant, &e, order, &options);
+        let mut err = solve_error(model, e);
+        if let (Some(r), Error::Solve { hint, .. }) = (resized, &mut err) {
+            *hint += &format!("; rescaled: {}", r.outcome);
+        }
+        err
+    })?;
     let values = match set {
         Some(s) => {
             let v = parameter_values(s, &sol.parameters, &sol.large_parameter, false)?;

@@ -6,6 +6,7 @@ pub mod euler_lagrange;
 pub mod expansion;
 pub mod lagrangian;
 pub mod mass_series;
+pub mod rescale;
 pub mod scaling;
 
 use crate::model::{Model, ModelError};

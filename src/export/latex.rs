@@ -97,7 +97,7 @@ pub fn latex_document(
         names(&s.parameters)
     );
     o += "\\section{Lagrangian, exact equations and their series}\n";
-    o += &crate::report::latex(d);
+    o += &crate::report::latex_rows(d);
     o += "\n\\section{Periodic solution}\n";
     match sol {
         Ok(sol) => {
@@ -106,7 +106,7 @@ pub fn latex_document(
                 latex_name(&sol.large_parameter),
                 sol.order
             );
-            o += &crate::report::solution::latex(sol, &m.name, &d.variant);
+            o += &crate::report::solution::latex_rows(sol, &m.name, &d.variant);
             if sol.resonances.is_empty() {
                 o += "\nNo resonant denominators.\n";
             } else {
@@ -129,5 +129,5 @@ pub fn latex_document(
         Err(why) => o += &format!("No closed-form solution: {}\n", tex_text(&why.to_string())),
     }
     o += "\\end{document}\n";
-    crate::symbolic::break_long_rows(&o, 90)
+    crate::symbolic::break_long_rows(&o, crate::symbolic::layout::PAGE_WIDTH)
 }

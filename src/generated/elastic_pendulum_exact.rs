@@ -135,4 +135,4 @@ fn solve(m: [[f64; 2]; 2], b: &mut [f64; 2]) {
         (m[0][0] * b[1] - m[1][0] * b[0]) * inv,
     ];
 }
-// No closed-form solution: the order-0 term of q'' is not a polynomial in the coordinates and velocities: q*(lam-lam/(1+2*x+x^2))
+// No closed-form solution: the order-0 term of q'' is not a polynomial in the coordinates and velocities: 1/(1 + 2*x + x^2)

@@ -49,4 +49,4 @@ pub fn jacobian(t: f64, state: &[f64], params: &[f64], jac: &mut [f64]) {
     jac[3] = 0.0_f64;
 }
 
-// No closed-form solution: the series of phi'' starts at order -2 (mu^2): the hierarchy needs orders >= 0
+// No closed-form solution: the series of phi'' starts at order -2 (mu^2, term sin(tau)): phi is larger than its scaling assumes, and the hierarchy needs orders >= 0

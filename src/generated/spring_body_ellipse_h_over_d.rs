@@ -240,4 +240,4 @@ fn solve(m: [[f64; 3]; 3], b: &mut [f64; 3]) {
         (c02 * b[0] + c12 * b[1] + c22 * b[2]) * inv,
     ];
 }
-// No closed-form solution: the series of Theta'' starts at order -1 (mu^1): the hierarchy needs orders >= 0
+// No closed-form solution: the series of Theta'' starts at order -1 (mu^1, term a*cos(tau)/beta): Theta is larger than its scaling assumes, and the hierarchy needs orders >= 0

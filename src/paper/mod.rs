@@ -15,6 +15,7 @@ pub mod response;
 pub mod solutions;
 pub mod study;
 pub mod tables;
+pub mod unsolved;
 pub mod weak_response;
 
 /// The JSON documents of the paper's commands: `derive --compare-paper` and

@@ -216,7 +216,7 @@ pub fn run(derivations: &Path, data: &Path, out: &Path, order: i64) -> Result<()
                 .zip(&solved)
                 .map(|(d, s)| (d.variant.clone(), s.clone()))
                 .collect();
-            Some(solutions::audit_text(&printed, &pairs))
+            Some(solutions::audit_text(&m, top, &printed, &pairs)?)
         } else {
             solutions::audit(&m, order)?
         };

@@ -230,10 +230,7 @@ pub fn audit(m: &Model, order: i64) -> Result<Option<String>, PaperError> {
         return Ok(None);
     }
     let top = audit_order(&printed, order);
-    let options = crate::solve::SolveOptions {
-        parametric: printed.iter().find_map(|p| p.parametric.clone()),
-        ..Default::default()
-    };
+    let options = options_for(&printed);
     let mut solved = Vec::new();
     // the variants some printed solution is compared with
     let read = |v: &String| {
@@ -249,7 +246,15 @@ pub fn audit(m: &Model, order: i64) -> Result<Option<String>, PaperError> {
             crate::solve::solve_fixing_constants(&d, &options, None, next)?,
         ));
     }
-    Ok(Some(audit_text(&printed, &solved)))
+    Ok(Some(audit_text(m, top, &printed, &solved)?))
+}
+
+/// How the hierarchy is solved for the printed solutions.
+fn options_for(printed: &[PrintedSolution]) -> crate::solve::SolveOptions {
+    crate::solve::SolveOptions {
+        parametric: printed.iter().find_map(|p| p.parametric.clone()),
+        ..Default::default()
+    }
 }
 
 /// The order an audit of `printed` needs: `order`, or the highest printed one.
@@ -262,14 +267,17 @@ pub fn audit_order(printed: &[PrintedSolution], order: i64) -> i64 {
         .max(order)
 }
 
-/// The audit document from each variant's solution (or why it has none).
+/// The audit document from each variant's solution through `top` (or why
+/// it has none, and what the hierarchy can do with that reading instead).
 pub fn audit_text(
+    m: &Model,
+    top: i64,
     printed: &[PrintedSolution],
     solved: &[(
         String,
         Result<crate::solve::PeriodicSolution, crate::solve::PerturbationError>,
     )],
-) -> String {
+) -> Result<String, PaperError> {
     let mut cmp = Vec::new();
     let mut unsolved = String::new();
     for (v, sol) in solved {
@@ -282,11 +290,8 @@ pub fn audit_text(
                     .collect();
                 cmp.extend(compare_solutions(&read, sol, v))
             }
-            Err(e) => {
-                unsolved +=
-                    &format!("\nVariant `{v}` has no periodic solution by this method: {e}.\n")
-            }
+            Err(e) => unsolved += &super::unsolved::reading(m, v, e, top, &options_for(printed)),
         }
     }
-    format!("{}{unsolved}", solutions_text(&cmp))
+    Ok(format!("{}{unsolved}", solutions_text(&cmp)))
 }

@@ -146,7 +146,7 @@ pub fn latex(sol: &FreeOscillation, model: &str, variant: &str) -> String {
     for n in &sol.notes {
         o += &format!("% Note: {}.\n", n.text);
     }
-    o
+    crate::symbolic::break_long_rows(&o, crate::symbolic::layout::FRAGMENT_WIDTH)
 }
 
 /// One term of a series in 1/μ.

@@ -270,8 +270,14 @@ pub fn text(d: &Derivation) -> String {
     o
 }
 
-/// The derivation as a LaTeX fragment (needs amsmath).
+/// The derivation as a LaTeX fragment (needs amsmath), its rows broken to
+/// fit a default article's width.
 pub fn latex(d: &Derivation) -> String {
+    crate::symbolic::break_long_rows(&latex_rows(d), crate::symbolic::layout::FRAGMENT_WIDTH)
+}
+
+/// [`latex`] with its rows unbroken, for a document of another width.
+pub(crate) fn latex_rows(d: &Derivation) -> String {
     let m = &d.model;
     let s = &d.scaled;
     let (pp, sp) = printers(d);

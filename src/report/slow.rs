@@ -174,8 +174,7 @@ pub fn latex(s: &SlowFlow, model: &str, variant: &str, time: &str, mu: &str) -> 
         s.cartesian[1],
         T = s.slow_time
     );
-    // a page's width: about 100 characters of source per line of math
-    crate::symbolic::break_long_rows(&o, 90)
+    crate::symbolic::break_long_rows(&o, crate::symbolic::layout::FRAGMENT_WIDTH)
 }
 
 /// The declared resonance.

@@ -75,7 +75,7 @@ pub fn coefficient_text(
                 format!("{n}/({})", factors.join("*"))
             }
         }
-        Style::Latex => format!("\\frac{{{n}}}{{{}}}", factors.join(" ")),
+        Style::Latex => crate::symbolic::layout::fraction(&n, &factors),
     }
 }
 
@@ -142,8 +142,17 @@ pub fn text(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
     o
 }
 
-/// The solution as a LaTeX fragment.
+/// The solution as a LaTeX fragment, its rows broken to fit a default
+/// article's width.
 pub fn latex(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
+    crate::symbolic::break_long_rows(
+        &latex_rows(sol, model, variant),
+        crate::symbolic::layout::FRAGMENT_WIDTH,
+    )
+}
+
+/// [`latex`] with its rows unbroken, for a document of another width.
+pub(crate) fn latex_rows(sol: &PeriodicSolution, model: &str, variant: &str) -> String {
     let p = printer(sol);
     let mu = latex_name(&sol.large_parameter);
     let mut o = format!(

@@ -11,12 +11,14 @@ pub enum PerturbationError {
     )]
     NoLargeParameter,
     /// The series has orders below 0: there is no hierarchy starting at O(1).
-    #[error("the series of {coordinate}'' starts at order {order} (mu^{}): the hierarchy needs orders >= 0", -order)]
+    #[error("the series of {coordinate}'' starts at order {order} (mu^{}, term {term}): {coordinate} is larger than its scaling assumes, and the hierarchy needs orders >= 0", -order)]
     NegativeOrder {
         /// The coordinate whose equation is concerned.
         coordinate: String,
         /// Lowest order.
         order: i64,
+        /// The forcing at that order, μ^(−order) × term.
+        term: String,
     },
     /// A product of two unknowns of the same block at O(1): the leading
     /// order is genuinely nonlinear.

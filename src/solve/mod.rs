@@ -19,6 +19,7 @@ pub mod hill;
 pub mod lindstedt;
 mod order;
 pub(crate) mod powers;
+pub mod resize;
 pub mod scales;
 
 pub use error::PerturbationError;
@@ -98,10 +99,21 @@ fn monomials(
     let names: BTreeSet<String> = state.iter().cloned().collect();
     let mut out = Vec::new();
     for (key, coef) in a.expand().coefficient_list::<u8>(&vars).iter() {
-        let bad = || PerturbationError::NotPolynomial {
-            coordinate: coordinate.into(),
-            order,
-            term: format!("{key}*({coef})"),
+        let bad = || {
+            let printer = Printer::new(state.iter().cloned());
+            let culprits: Vec<String> =
+                crate::symbolic::non_polynomial_factors(&(key.clone() * coef), &names)
+                    .iter()
+                    .map(|f| printer.print(f, Style::Plain))
+                    .collect();
+            PerturbationError::NotPolynomial {
+                coordinate: coordinate.into(),
+                order,
+                term: match culprits.len() {
+                    0 => printer.print(&(key.clone() * coef), Style::Plain),
+                    _ => culprits.join(", "),
+                },
+            }
         };
         if !symbols(coef).is_disjoint(&names) {
             return Err(bad());
@@ -276,6 +288,7 @@ fn solve_blocks(
                 return Err(PerturbationError::NegativeOrder {
                     coordinate: q.clone(),
                     order: *k,
+                    term: Printer::new(state.iter().cloned()).print(a, Style::Plain),
                 });
             }
             let monos = monomials(a, &state, &sys.time, q, *k)?;

@@ -6,13 +6,13 @@
 //! which sorts terms and factors by keys of its own, so output is the same
 //! whatever ran before in the process.
 
+pub mod layout;
 pub mod names;
 mod print;
 pub mod session;
 
-pub use print::{
-    Printer, Style, break_long_rows, f64_literal, latex_name, latex_subscript, non_finite_number,
-};
+pub use layout::break_long_rows;
+pub use print::{Printer, Style, f64_literal, latex_name, latex_subscript, non_finite_number};
 
 use crate::expr::{self, Expr};
 use std::collections::{BTreeSet, HashMap};
@@ -146,6 +146,40 @@ pub fn calls_of(a: &Atom, name: &str) -> Vec<Atom> {
     walk(a.as_view(), name, &mut out);
     out.sort_by_key(|x| x.to_string());
     out
+}
+
+/// What makes `a` not a polynomial in the symbols `names`: the function
+/// calls of them (e.g. `sin(Theta)`), or, when there are none, the
+/// denominators that hold them; distinct, in a deterministic order.
+pub fn non_polynomial_factors(a: &Atom, names: &BTreeSet<String>) -> Vec<Atom> {
+    let mut calls: Vec<Atom> = names.iter().flat_map(|n| calls_of(a, n)).collect();
+    calls.sort_by_key(|x| x.to_string());
+    calls.dedup();
+    if !calls.is_empty() {
+        return calls;
+    }
+    fn walk(v: AtomView<'_>, names: &BTreeSet<String>, out: &mut Vec<Atom>) {
+        match v {
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                let negative = rational(e)
+                    .is_some_and(|r| r < num_rational::BigRational::from_integer(0.into()));
+                let owned = b.to_owned();
+                if negative && !symbols(&owned).is_disjoint(names) && !out.contains(&owned) {
+                    out.push(owned);
+                }
+                walk(b, names, out);
+            }
+            AtomView::Mul(m) => m.iter().for_each(|x| walk(x, names, out)),
+            AtomView::Add(m) => m.iter().for_each(|x| walk(x, names, out)),
+            AtomView::Fun(f) => f.iter().for_each(|x| walk(x, names, out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(a.as_view(), names, &mut out);
+    out.sort_by_key(|x| x.to_string());
+    out.into_iter().map(|b| Atom::num(1) / b).collect()
 }
 
 /// Whether `a` divides by an expression that vanishes at the point `env`

@@ -218,18 +218,10 @@ impl Printer {
                 s
             }
             Style::Latex => {
-                let body = if den.is_empty() {
-                    num.join(" ")
-                } else {
-                    format!(
-                        "\\frac{{{}}}{{{}}}",
-                        if num.is_empty() {
-                            "1".to_string()
-                        } else {
-                            num.join(" ")
-                        },
-                        den.join(" ")
-                    )
+                let body = match (num.is_empty(), den.is_empty()) {
+                    (_, true) => num.join(" "),
+                    (true, false) => super::layout::fraction("1", &den),
+                    (false, false) => super::layout::fraction(&num.join(" "), &den),
                 };
                 match (one(&cn), one(&cd), num.is_empty() && den.is_empty()) {
                     (_, true, true) => cn.clone(),
@@ -457,73 +449,6 @@ pub fn latex_name(n: &str) -> String {
         _ if n.len() > 1 => format!("\\mathrm{{{n}}}"),
         _ => n.to_string(),
     }
-}
-
-/// Break `align*` rows longer than `width` at `+`/`−` signs into
-/// continuation lines (`\\ &\quad …`): TeX reads lines of bounded length and
-/// a page has a width. A sign outside every brace is cut at; so is one
-/// inside one `\left( … \right)` group (no brace open), the group closed
-/// by `\right.` before the cut and reopened by `\left.` after it (a `\left`
-/// and its `\right` must share a line).
-pub fn break_long_rows(doc: &str, width: usize) -> String {
-    let mut out = String::new();
-    for line in doc.lines() {
-        let Some(eq) = line.find("&=") else {
-            out += line;
-            out.push('\n');
-            continue;
-        };
-        if line.len() <= width {
-            out += line;
-            out.push('\n');
-            continue;
-        }
-        let (head, body) = line.split_at(eq + 2);
-        let bytes = body.as_bytes();
-        let (mut braces, mut lefts): (i64, usize) = (0, 0);
-        let mut cuts: Vec<(usize, usize)> = Vec::new();
-        let mut last = 0;
-        let mut i = 0;
-        while i < bytes.len() {
-            let rest = &body[i..];
-            if rest.starts_with("\\left") {
-                lefts += 1;
-                i += 5;
-                continue;
-            }
-            if rest.starts_with("\\right") {
-                lefts = lefts.saturating_sub(1);
-                i += 6;
-                continue;
-            }
-            match bytes[i] {
-                b'{' => braces += 1,
-                b'}' => braces -= 1,
-                b' ' if braces == 0
-                    && lefts <= 1
-                    && (rest.starts_with(" + ") || rest.starts_with(" - "))
-                    && i - last > width =>
-                {
-                    cuts.push((i, lefts));
-                    last = i;
-                }
-                _ => {}
-            }
-            i += 1;
-        }
-        out += head;
-        let mut start = 0;
-        for (c, open) in cuts {
-            out += &body[start..c];
-            out += &" \\right.".repeat(open);
-            out += " \\\\\n&\\quad";
-            out += &" \\left.".repeat(open);
-            start = c;
-        }
-        out += &body[start..];
-        out.push('\n');
-    }
-    out
 }
 
 /// `name` (LaTeX) with the subscript `sub`: `q_{2}`, or `{x_{1}}_{2}` where

@@ -44,7 +44,6 @@ pub fn run_values(bin: &Path, args: &[String], count: usize) -> Vec<f64> {
 /// Wrap the LaTeX fragment `body` in an amsmath article in `dir`, compile it
 /// with pdflatex (the test fails where it does not compile) and return the
 /// log (pdflatex's standard output).
-#[allow(dead_code)] // the cli tests use it, the pipeline tests do not
 pub fn pdflatex(dir: &Path, body: &str) -> String {
     let doc = format!(
         "\\documentclass{{article}}\n\\usepackage{{amsmath}}\n\\begin{{document}}\n{body}\\end{{document}}\n"

@@ -303,7 +303,15 @@ fn latex_document_compiles_with_pdflatex() {
         "pdflatex is needed by this test: apt-get install texlive-latex-base"
     );
     // every bundled model and variant (a coordinate with a subscript of its
-    // own, x1, once gave x_{1}_{0}: a double subscript TeX refuses)
+    // own, x1, once gave x_{1}_{0}: a double subscript TeX refuses): the
+    // standalone document, and the derivation's and the solution's fragments
+    // in a default article (345 pt of text, narrower than the document's 16 cm)
+    let worst = |log: &str| {
+        log.lines()
+            .filter(|l| l.starts_with("Overfull \\hbox"))
+            .filter_map(|l| l.split('(').nth(1)?.split("pt").next()?.parse::<f64>().ok())
+            .fold(0.0f64, f64::max)
+    };
     let (mut compiled, mut overfull) = (0, Vec::<String>::new());
     for m in crate::models() {
         let name = m.name.clone();
@@ -326,30 +334,53 @@ fn latex_document_compiles_with_pdflatex() {
                 .current_dir(tmp.path())
                 .output()
                 .unwrap();
+            let log = String::from_utf8_lossy(&o.stdout);
             assert!(
                 o.status.success() && tmp.path().join("doc.pdf").exists(),
-                "{name}/{variant}: pdflatex failed: {}",
-                String::from_utf8_lossy(&o.stdout)
+                "{name}/{variant}: pdflatex failed: {log}"
             );
-            let worst = String::from_utf8_lossy(&o.stdout)
-                .lines()
-                .filter(|l| l.starts_with("Overfull \\hbox"))
-                .filter_map(|l| l.split('(').nth(1)?.split("pt").next()?.parse::<f64>().ok())
-                .fold(0.0f64, f64::max);
-            if worst > 10.0 {
-                overfull.push(format!("{name}/{variant}"));
+            let mut results = vec![(format!("{name}/{variant}"), worst(&log))];
+            let mut fragments = vec![("derivation", pendula::report::latex(&d))];
+            if let Ok(sol) = &sol {
+                fragments.push((
+                    "solution",
+                    pendula::report::solution::latex(sol, &name, &variant),
+                ));
             }
-            compiled += 1;
+            // model 2's Hill operator as a series in b (what reproduce writes)
+            if let Some(p) = pendula::SolveOptions::of_model(&m).parametric
+                && sol.is_err()
+                && variant == m.default_variant
+            {
+                let d1 = derive(&m, &variant, 1).unwrap();
+                let options = pendula::SolveOptions {
+                    parametric: Some(p),
+                    ..Default::default()
+                };
+                let sol = pendula::solve_with(&d1.series, &d1.quasilinear, &options).unwrap();
+                fragments.push((
+                    "parametric solution",
+                    pendula::report::solution::latex(&sol, &name, &variant),
+                ));
+            }
+            for (what, body) in fragments {
+                let tmp = tempfile::tempdir().unwrap();
+                let log = crate::compiled::pdflatex(tmp.path(), &body);
+                results.push((format!("{name}/{variant} {what}"), worst(&log)));
+            }
+            for (label, w) in results {
+                compiled += 1;
+                if w > 10.0 {
+                    overfull.push(format!("{label}: {w} pt"));
+                }
+            }
         }
     }
-    assert!(compiled >= 20, "{compiled} documents");
-    // within 10 pt of the margin, but for two solutions whose coefficients
-    // are fractions with long numerators (not broken yet); the list is exact,
-    // so that a fix, or a new overfull document, changes it
-    assert_eq!(
-        overfull,
-        ["damped_driven_pendulum/exact", "damped_duffing/exact"],
-        "documents running more than 10 pt past the margin"
+    // 21 model variants: 21 documents, 21 derivations, 12 solutions, model 2's
+    assert!(compiled >= 55, "{compiled} documents");
+    assert!(
+        overfull.is_empty(),
+        "documents running more than 10 pt past the margin: {overfull:?}"
     );
 }
 

@@ -542,3 +542,74 @@ fn model2_printed_solution_audit() {
     settings.set_prepend_module_to_snapshot(false);
     settings.bind(|| insta::assert_snapshot!("spring_body_ellipse.solutions_audit", text));
 }
+
+/// The value of a printed term at a point, through our own parser.
+fn value_at(text: &str, at: &[(&str, f64)]) -> f64 {
+    let env = at.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+    pendula::expr::parse(text).unwrap().eval(&env).unwrap()
+}
+
+/// Every reading of μ is audited: where the hierarchy has no periodic
+/// solution, the audit names the leading term of the series and what the
+/// hierarchy does with the coordinate at the size that term gives it.
+/// By hand: with d = h/μ the spring's length d + β tends to β, and
+/// ρ θ'' = a ω² cos(ωt) + … gives Θ'' = μ θ''/ω² = μ a cos τ/β + O(1);
+/// unscaled, θ enters through sin θ and cos θ at O(1). With b = μ ℓ the
+/// forcing of φ = μ Φ is μ² sin τ, and no scaling of an O(1) angle takes μ².
+#[test]
+fn every_reading_of_mu_is_audited_with_what_its_hierarchy_can_do() {
+    use pendula::solve::PerturbationError;
+    let at = [("a", 0.7), ("beta", 1.3), ("tau", 0.4)];
+    let m = crate::model("spring_body_ellipse");
+    let d = derive(&m, "h_over_d", 0).unwrap();
+    let e = pendula::solve::solve(&d.series, &d.quasilinear).unwrap_err();
+    let PerturbationError::NegativeOrder {
+        coordinate,
+        order,
+        term,
+    } = &e
+    else {
+        panic!("{e}")
+    };
+    assert_eq!((coordinate.as_str(), *order), ("Theta", -1));
+    let by_hand = 0.7 * 0.4f64.cos() / 1.3;
+    assert!((value_at(term, &at) - by_hand).abs() < 1e-14, "{term}");
+    let options = pendula::solve::SolveOptions {
+        parametric: Some(("b".into(), 1)),
+        ..Default::default()
+    };
+    let r = pendula::solve::resize::larger_scaling(&m, "h_over_d", &e, 1, &options).unwrap();
+    assert!(r.why.contains("makes Theta of order mu^1"), "{}", r.why);
+    assert!(!r.solved);
+    assert!(
+        r.outcome
+            .starts_with("with theta = Theta (Theta mu^1 larger)")
+            && r.outcome.ends_with(
+                "not a polynomial in the coordinates and velocities: cos(Theta), sin(Theta)"
+            ),
+        "{}",
+        r.outcome
+    );
+    let text = pendula::paper::solutions::audit(&m, 0).unwrap().unwrap();
+    for expected in [
+        "## Variant `h_over_d`: mu = h/d as eq. (12) prints it",
+        &format!("Rescaled: {}.", r.outcome),
+    ] {
+        assert!(text.contains(expected), "missing {expected:?} in\n{text}");
+    }
+
+    let m = crate::model("elliptic_pendulum");
+    let d = derive(&m, "b_over_ell", 0).unwrap();
+    let e = pendula::solve::solve(&d.series, &d.quasilinear).unwrap_err();
+    let PerturbationError::NegativeOrder { order, term, .. } = &e else {
+        panic!("{e}")
+    };
+    assert_eq!(*order, -2);
+    assert!((value_at(term, &at) - 0.4f64.sin()).abs() < 1e-14, "{term}");
+    let r = pendula::solve::resize::larger_scaling(&m, "b_over_ell", &e, 1, &Default::default())
+        .unwrap();
+    assert_eq!(
+        r.outcome,
+        "no change of scale mends it: with phi mu^2 larger, Phi = phi/mu would grow like mu^1"
+    );
+}

@@ -295,6 +295,7 @@ fn check_leading(
                 return Err(PerturbationError::NegativeOrder {
                     coordinate: sys.coordinates[i].clone(),
                     order: *k,
+                    term: printer.print(a, Style::Plain),
                 });
             }
             if *k == 0 && !a.is_zero() {
