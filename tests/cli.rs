@@ -3700,3 +3700,47 @@ fn a_reading_that_is_not_a_variant_is_a_located_error() {
     );
     assert!(!out.exists());
 }
+
+/// `PENDULA_PROFILE` reports each derivation stage and hierarchy block on
+/// stderr and leaves the output as it is.
+#[test]
+fn profile_reports_the_stages_on_stderr_and_changes_no_output() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |profile: bool, out: &Path| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_pendula"));
+        c.args([
+            "solve",
+            "derivations/spring_body_ellipse.toml",
+            "--order",
+            "1",
+        ])
+        .args(["--out", out.to_str().unwrap()])
+        .current_dir(root());
+        if profile {
+            c.env("PENDULA_PROFILE", "1");
+        } else {
+            c.env_remove("PENDULA_PROFILE");
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let (plain, profiled) = (
+        tmp.path().join("plain.txt"),
+        tmp.path().join("profiled.txt"),
+    );
+    let quiet = run(false, &plain);
+    let loud = run(true, &profiled);
+    assert!(!quiet.contains("profile:"), "{quiet}");
+    for stage in [
+        "profile: derive spring_body_ellipse (exact, order 1): series ",
+        "profile: order 1: block Phi: solve (series in b through b^2) ",
+        "profile: order 1: Hill block: forcing as a series in b ",
+    ] {
+        assert!(loud.contains(stage), "no {stage:?} in\n{loud}");
+    }
+    assert_eq!(
+        std::fs::read(&plain).unwrap(),
+        std::fs::read(&profiled).unwrap()
+    );
+}

@@ -10,6 +10,7 @@ pub mod rescale;
 pub mod scaling;
 
 use crate::model::{Model, ModelError};
+use crate::symbolic::profile::timed;
 use euler_lagrange::{Accelerations, EquationsOfMotion, EulerLagrangeError};
 use expansion::{ExpansionError, QuasiLinear, SeriesSystem};
 use lagrangian::Lagrangian;
@@ -290,26 +291,41 @@ pub fn derive_unchecked(
     let (m, truncate) = model.with_variant(variant)?;
     // no [scaling]: no large parameter, the exact equations only
     let order = if m.scaling.physical { 0 } else { order };
-    let lagrangian = lagrangian::lagrangian(&m);
-    let equations = euler_lagrange::euler_lagrange(&lagrangian);
-    let accelerations = euler_lagrange::accelerations(&equations, &m)?;
-    let scaled = scaling::scale(&equations, &accelerations, &m)?;
+    let t = |stage: &str| format!("derive {} ({variant}, order {order}): {stage}", m.name);
+    let lagrangian = timed(|| t("Lagrangian"), || lagrangian::lagrangian(&m));
+    let equations = timed(
+        || t("Euler-Lagrange"),
+        || euler_lagrange::euler_lagrange(&lagrangian),
+    );
+    let accelerations = timed(
+        || t("accelerations"),
+        || euler_lagrange::accelerations(&equations, &m),
+    )?;
+    let scaled = timed(
+        || t("scaling"),
+        || scaling::scale(&equations, &accelerations, &m),
+    )?;
     let file = m.file.display().to_string();
     // coupled systems: series first from the mass-matrix form (only M₀ is
     // inverted); one coordinate, or a singular M₀: the series of the exact
     // accelerations
-    let series = if scaled.coordinates.len() > 1 {
-        match mass_series::expand_mass_form(&scaled, order, truncate, &file)? {
-            Ok(s) => s,
-            Err(why) => expansion::SeriesSystem {
-                note: Some(why.to_string()),
-                ..expansion::expand(&scaled, order, truncate, &file)?
-            },
-        }
-    } else {
-        expansion::expand(&scaled, order, truncate, &file)?
-    };
-    let quasilinear = expansion::quasilinear(&series);
+    let series = timed(
+        || t("series"),
+        || -> Result<_, DeriveError> {
+            Ok(if scaled.coordinates.len() > 1 {
+                match mass_series::expand_mass_form(&scaled, order, truncate, &file)? {
+                    Ok(s) => s,
+                    Err(why) => expansion::SeriesSystem {
+                        note: Some(why.to_string()),
+                        ..expansion::expand(&scaled, order, truncate, &file)?
+                    },
+                }
+            } else {
+                expansion::expand(&scaled, order, truncate, &file)?
+            })
+        },
+    )?;
+    let quasilinear = timed(|| t("quasilinear form"), || expansion::quasilinear(&series));
     Ok(Derivation {
         model: m,
         variant: variant.to_string(),

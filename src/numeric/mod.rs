@@ -9,7 +9,7 @@ pub mod dop853;
 pub mod floquet;
 pub mod free;
 pub mod integrate;
-pub(crate) mod simulate;
+pub mod simulate;
 
 use crate::compile::evaluate::EvaluateError;
 

@@ -7,7 +7,7 @@ use crate::compile::system::System;
 /// Integration method of [`simulate`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Method {
-    /// Fixed-step RK4 with this many steps per unit... per 2π of time.
+    /// Fixed-step RK4 with this many steps per 2π of time.
     Rk4 {
         /// Steps per 2π.
         steps_per_period: usize,

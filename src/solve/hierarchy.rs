@@ -23,6 +23,7 @@ use super::fourier::{Kind, Trig};
 use super::order::{Order, Progress};
 use super::powers::Powers;
 use super::{Monomial, PerturbationError, Resonance, evaluate, state_series};
+use crate::symbolic::profile;
 use std::collections::BTreeMap;
 use symbolica::atom::{Atom, AtomCore};
 
@@ -284,18 +285,31 @@ impl Hierarchy<'_> {
         };
         for k in 0..=self.top {
             if k > 0 {
-                s.powers.extend(&state_series(&s.orders), (k - 1) as usize);
+                profile::timed(
+                    || format!("order {k}: powers of the solved orders"),
+                    || s.powers.extend(&state_series(&s.orders), (k - 1) as usize),
+                );
             }
             let mut o = Order {
                 k,
-                higher: self.higher_forcing(k, &s.powers),
+                higher: profile::timed(
+                    || format!("order {k}: forcing of the higher monomials"),
+                    || self.higher_forcing(k, &s.powers),
+                ),
                 current: vec![None; n],
             };
             for (bidx, rows) in blocks.iter().enumerate() {
                 if self.top_for_constants && k == self.top && s.free.iter().all(|f| f.order == k) {
                     break;
                 }
-                self.solve_block(&mut s, &mut o, bidx, rows)?;
+                profile::timed(
+                    || {
+                        let qs: Vec<&str> =
+                            rows.iter().map(|&i| self.coordinates[i].as_str()).collect();
+                        format!("order {k}: block {}", qs.join(","))
+                    },
+                    || self.solve_block(&mut s, &mut o, bidx, rows),
+                )?;
             }
             // (blocks skipped at the top: zero, dropped by the caller)
             for (x, c) in s.orders.iter_mut().zip(o.current) {

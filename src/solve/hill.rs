@@ -8,6 +8,7 @@ use super::PerturbationError;
 use super::Resonance;
 use super::fourier::Trig;
 use super::hierarchy::{Block, Hierarchy, Operators};
+use crate::symbolic::profile::timed;
 use crate::symbolic::{Printer, Style, subs, symbols, var};
 use symbolica::atom::{Atom, AtomCore};
 
@@ -42,10 +43,13 @@ fn fraction(c: &Atom) -> (Atom, Atom) {
 fn taylor(t: &Trig, p: &str, order: u32, coordinate: &str) -> Result<Vec<Trig>, PerturbationError> {
     use crate::derive::expansion::{EPS, laurent};
     let mut out = vec![Trig::zero(); order as usize + 1];
+    let mut clock = crate::symbolic::profile::Clock::new();
     for (&(n, k), c) in &t.terms {
         let (num, den) = fraction(c);
+        clock.lap("together of the coefficient");
         if !symbols(&den).contains(p) {
             let list = num.expand().coefficient_list::<u8>(&[var(p)]);
+            clock.lap("expanded numerator's coefficients in p");
             for (key, cj) in list.iter() {
                 let j =
                     crate::symbolic::monomial_exponents(key, &[p.to_string()]).map_or(0, |e| e[0]);
@@ -56,6 +60,7 @@ fn taylor(t: &Trig, p: &str, order: u32, coordinate: &str) -> Result<Vec<Trig>, 
                     }
                 }
             }
+            clock.lap("each coefficient over the denominator, together");
             continue;
         }
         let terms = laurent(&subs(c, p, &var(EPS)), order as i64).map_err(|e| {
@@ -76,7 +81,12 @@ fn taylor(t: &Trig, p: &str, order: u32, coordinate: &str) -> Result<Vec<Trig>, 
                 out[j as usize].add_term(n as i64, k, cj);
             }
         }
+        clock.lap("series in p (p in the denominator)");
     }
+    clock.report(&format!(
+        "taylor of {coordinate}'s {} harmonics",
+        t.terms.len()
+    ));
     Ok(out)
 }
 
@@ -117,11 +127,15 @@ impl Hierarchy<'_> {
                 }
             }
         }
-        let gl: Vec<Vec<Trig>> = g
-            .iter()
-            .enumerate()
-            .map(|(bi, t)| taylor(t, p, order, name(bi)))
-            .collect::<Result<_, _>>()?;
+        let gl: Vec<Vec<Trig>> = timed(
+            || format!("order {k}: Hill block: forcing as a series in {p}"),
+            || {
+                g.iter()
+                    .enumerate()
+                    .map(|(bi, t)| taylor(t, p, order, name(bi)))
+                    .collect::<Result<_, _>>()
+            },
+        )?;
         let constant = Block {
             rows: op.rows.clone(),
             stiffness: op.stiffness.clone(),
@@ -130,6 +144,7 @@ impl Hierarchy<'_> {
         };
         let mut xs: Vec<Vec<Trig>> = Vec::new();
         for j in 0..=order as usize {
+            let started = crate::symbolic::profile::enabled().then(std::time::Instant::now);
             let rhs: Vec<Trig> = (0..b)
                 .map(|bi| {
                     let mut r = gl[bi][j].clone();
@@ -143,18 +158,34 @@ impl Hierarchy<'_> {
                     r.together()
                 })
                 .collect();
-            xs.push(self.harmonic(&constant, &rhs, k, bidx, dets, resonances)?);
+            if let Some(t) = started {
+                let terms: usize = rhs.iter().map(|r| r.terms.len()).sum();
+                eprintln!(
+                    "profile: order {k}: Hill block: {p}^{j} forcing ({terms} harmonics) {:.3}",
+                    t.elapsed().as_secs_f64()
+                );
+            }
+            let x = timed(
+                || format!("order {k}: Hill block: {p}^{j} solve"),
+                || self.harmonic(&constant, &rhs, k, bidx, dets, resonances),
+            )?;
+            xs.push(x);
         }
-        Ok((0..b)
-            .map(|bi| {
-                xs.iter()
-                    .enumerate()
-                    .fold(Trig::zero(), |acc, (j, x)| {
-                        acc.add(&x[bi].scale(&var(p).pow(Atom::num(j as i64))))
+        Ok(timed(
+            || format!("order {k}: Hill block: sum over {p}^j"),
+            || {
+                (0..b)
+                    .map(|bi| {
+                        xs.iter()
+                            .enumerate()
+                            .fold(Trig::zero(), |acc, (j, x)| {
+                                acc.add(&x[bi].scale(&var(p).pow(Atom::num(j as i64))))
+                            })
+                            .together()
                     })
-                    .together()
-            })
-            .collect())
+                    .collect()
+            },
+        ))
     }
 }
 

@@ -149,6 +149,7 @@ impl Hierarchy<'_> {
             let r = evaluate(&self.order0[i], &known, k as usize).swap_remove(k as usize);
             g.push(gi.add(&r));
         }
+        let started = crate::symbolic::profile::enabled().then(std::time::Instant::now);
         let (x, method) = match self.solver(s, rows, bidx, &g)? {
             Solver::Balance(h) => {
                 let constants: Vec<String> = s.free.iter().map(|f| f.symbol.clone()).collect();
@@ -172,6 +173,18 @@ impl Hierarchy<'_> {
             }
             Solver::Harmonic => (self.by_harmonics(s, o, bidx, rows, g)?, Method::Harmonic),
         };
+        if let Some(t) = started {
+            // the rest of the block's time is its operator and forcing
+            eprintln!(
+                "profile: order {k}: block {}: solve ({}) {:.3}",
+                rows.iter()
+                    .map(|&i| self.coordinates[i].as_str())
+                    .collect::<Vec<_>>()
+                    .join(","),
+                method.describe(),
+                t.elapsed().as_secs_f64()
+            );
+        }
         for (bi, &i) in rows.iter().enumerate() {
             o.current[i] = Some(x[bi].clone());
             s.methods[i].push(method.clone());

@@ -9,6 +9,7 @@
 pub mod layout;
 pub mod names;
 mod print;
+pub mod profile;
 pub mod session;
 
 pub use layout::break_long_rows;
