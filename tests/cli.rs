@@ -3744,3 +3744,32 @@ fn profile_reports_the_stages_on_stderr_and_changes_no_output() {
         std::fs::read(&profiled).unwrap()
     );
 }
+
+/// Model 2's `[solve] order = 1`: `solve` of the file as it stands goes
+/// through μ⁻¹ (with its `[solve] parametric` series in b), and `--order`
+/// overrides the key.
+#[test]
+fn solve_goes_to_the_models_declared_order_and_the_option_overrides_it() {
+    let orders = |extra: &[&str]| -> Vec<usize> {
+        let v = json_document(
+            &[
+                &[
+                    "solve",
+                    "derivations/spring_body_ellipse.toml",
+                    "--format",
+                    "json",
+                ][..],
+                extra,
+            ]
+            .concat(),
+        );
+        v["solutions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["orders"].as_array().unwrap().len())
+            .collect()
+    };
+    assert_eq!(orders(&[]), [2, 2, 2]);
+    assert_eq!(orders(&["--order", "0"]), [1, 1, 1]);
+}

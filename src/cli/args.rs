@@ -182,9 +182,10 @@ pub enum Command {
         /// Variant of the model (default: the base variant).
         #[arg(long)]
         variant: Option<String>,
-        /// Highest order of the solution in 1/mu.
-        #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
-        order: i64,
+        /// Highest order of the solution in 1/mu (default: the model's
+        /// `[solve] order`, else 3).
+        #[arg(long, allow_negative_numbers = true)]
+        order: Option<i64>,
         /// Output format.
         #[arg(long, value_enum, default_value_t = SolveFormat::Text)]
         format: SolveFormat,

@@ -246,19 +246,20 @@ fn derive_command(
 fn solve(
     model: &Path,
     variant: Option<&str>,
-    order: i64,
+    order: Option<i64>,
     format: SolveFormat,
     compare_paper: bool,
     set: Option<&Assignments>,
     parametric: Option<(String, u32)>,
     out: Option<&Path>,
 ) -> Result<()> {
-    check_order(order)?;
+    order.map(check_order).transpose()?;
     let m = Model::load(model)?;
     super::require_scaling(
         &m,
         "the periodic solution is a series in 1/mu, and this model has no [scaling] (no large parameter): see `derive`, `simulate` and `stability`",
     )?;
+    let order = order.or(m.solve_order).unwrap_or(DEFAULT_ORDER);
     if compare_paper {
         let doc = paper::solutions::audit(&m, order)?.ok_or_else(|| {
             option_error(
@@ -363,8 +364,9 @@ fn solve(
     emit(&doc, out)
 }
 
-/// The series order of `derive` and `solve` without `--order`.
-const DEFAULT_ORDER: i64 = 3;
+/// The series order of `derive` and `solve` without `--order` (for `solve`,
+/// when the model names no `[solve] order` either).
+pub(super) const DEFAULT_ORDER: i64 = 3;
 
 /// Harmonics of the harmonic balance of `solve --set` on a Hill operator.
 pub(super) const HARMONICS: u32 = 12;

@@ -27,7 +27,7 @@ pub(super) fn run(c: Command) -> Result<()> {
     else {
         unreachable!("dispatched on solve --lindstedt")
     };
-    check_order(order)?;
+    let order = check_order(order.unwrap_or(super::commands::DEFAULT_ORDER))?;
     let m = Model::load(&model)?;
     super::require_scaling(
         &m,

@@ -53,7 +53,7 @@ pub enum LaurentError {
 }
 
 /// Largest order accepted by [`expand`].
-pub const MAX_ORDER: i64 = 30;
+pub use crate::model::MAX_ORDER;
 
 /// The series qᵢ'' = Σₖ μ⁻ᵏ aᵢₖ.
 #[derive(Clone, Debug)]

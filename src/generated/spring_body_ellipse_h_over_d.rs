@@ -4,7 +4,7 @@
 #![allow(clippy::all, non_snake_case, unused)]
 
 /// 64-bit FNV-1a hash of the model file this module was generated from.
-pub const SOURCE_HASH: u64 = 0x6f0ed5b6da317bf1;
+pub const SOURCE_HASH: u64 = 0xb819b6581b764a4b;
 /// State variables, in the order `state` holds them: coordinates, then their derivatives.
 pub const STATE: &[&str] = &["beta", "Theta", "Phi", "beta_t", "Theta_t", "Phi_t"];
 /// Parameters, in the order `params` takes them.

@@ -128,6 +128,10 @@ impl Scaling {
     }
 }
 
+/// The highest order of a series in 1/μ that a derivation or a solution
+/// goes to.
+pub const MAX_ORDER: i64 = 30;
+
 /// A named variant: overrides applied to the base model.
 #[derive(Clone, Debug)]
 pub struct Variant {
@@ -219,6 +223,9 @@ pub struct Model {
     /// with periodic coefficients (a Hill equation) by default, as a series
     /// in the scaled parameter NAME cut after NAME^ORDER.
     pub parametric: Option<Parametric>,
+    /// `[solve] order = N`: the order `solve` solves through by default
+    /// (where the next order costs more than a default should: model 2).
+    pub solve_order: Option<i64>,
     /// Byte offsets of the top-level sections (`bodies`, `scaling`), for
     /// errors that concern a section as a whole.
     pub sections: BTreeMap<String, usize>,

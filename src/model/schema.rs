@@ -37,6 +37,7 @@ pub(super) struct RawModel {
 #[serde(deny_unknown_fields)]
 pub(super) struct RawSolve {
     pub(super) parametric: Option<Spanned<String>>,
+    pub(super) order: Option<Spanned<i64>>,
 }
 
 #[derive(Deserialize)]

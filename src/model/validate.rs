@@ -528,6 +528,17 @@ impl Model {
             Some(p) => Some(cx.parametric(p, &scaling)?),
             None => None,
         };
+        let solve_order = match raw.solve.as_ref().and_then(|s| s.get_ref().order.as_ref()) {
+            Some(o) if !(0..=MAX_ORDER).contains(o.get_ref()) => {
+                return Err(cx.err(
+                    Some(o.span().start),
+                    "solve.order",
+                    format!("{} is out of range (0 to {MAX_ORDER})", o.get_ref()),
+                ));
+            }
+            Some(o) => Some(*o.get_ref()),
+            None => None,
+        };
         Ok(Model {
             name,
             description: raw.description,
@@ -545,6 +556,7 @@ impl Model {
             dissipation,
             forces,
             parametric,
+            solve_order,
             sections: [
                 ("bodies".to_string(), raw.bodies.span().start),
                 (
