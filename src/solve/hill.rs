@@ -83,10 +83,7 @@ fn taylor(t: &Trig, p: &str, order: u32, coordinate: &str) -> Result<Vec<Trig>, 
         }
         clock.lap("series in p (p in the denominator)");
     }
-    clock.report(&format!(
-        "taylor of {coordinate}'s {} harmonics",
-        t.terms.len()
-    ));
+    clock.report(|| format!("taylor of {coordinate}'s {} harmonics", t.terms.len()));
     Ok(out)
 }
 

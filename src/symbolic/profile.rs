@@ -52,8 +52,13 @@ impl Clock {
         self.last = Some(Instant::now());
     }
 
-    /// Each section's total and count under `what`.
-    pub fn report(&self, what: &str) {
+    /// Each section's total and count under `what()` (built only when
+    /// profiling).
+    pub fn report(&self, what: impl FnOnce() -> String) {
+        if self.sums.is_empty() {
+            return;
+        }
+        let what = what();
         for (section, dt, n) in &self.sums {
             eprintln!("profile: {what}: {section} ({n}x) {dt:.3}");
         }
