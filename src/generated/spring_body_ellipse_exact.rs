@@ -4,7 +4,7 @@
 #![allow(clippy::all, non_snake_case, unused)]
 
 /// 64-bit FNV-1a hash of the model file this module was generated from.
-pub const SOURCE_HASH: u64 = 0xb819b6581b764a4b;
+pub const SOURCE_HASH: u64 = 0xefb85e7c1117e543;
 /// State variables, in the order `state` holds them: coordinates, then their derivatives.
 pub const STATE: &[&str] = &["beta", "Theta", "Phi", "beta_t", "Theta_t", "Phi_t"];
 /// Parameters, in the order `params` takes them.

@@ -75,6 +75,10 @@ pub(super) fn printed_monomial(state: &[String], m: &Monomial, time: &str) -> St
 pub(super) fn subs_trig(t: &Trig, from: &str, to: &Atom) -> Trig {
     let mut out = Trig::zero();
     for (&(n, k), c) in &t.terms {
+        if !symbols(c).contains(from) {
+            out.add_term(n as i64, k, c.clone());
+            continue;
+        }
         let c = subs(c, from, to).together();
         if !c.is_zero() {
             out.add_term(n as i64, k, c);

@@ -22,8 +22,10 @@ use super::blocks::{blocks, printed_monomial, subs_trig};
 use super::fourier::{Kind, Trig};
 use super::order::{Order, Progress};
 use super::powers::Powers;
-use super::{Monomial, PerturbationError, Resonance, evaluate, state_series};
+use super::{Monomial, PerturbationError, Resonance, evaluate, monomials, state_series};
+use crate::derive::expansion::{QuasiLinear, SeriesSystem};
 use crate::symbolic::profile;
+use crate::symbolic::{Printer, Style};
 use std::collections::BTreeMap;
 use symbolica::atom::{Atom, AtomCore};
 
@@ -158,13 +160,18 @@ pub(super) struct Solved {
     pub notes: Vec<Note>,
 }
 
+/// The forcing monomials of orders 1 through `top`.
+fn below(per: &[(i64, Vec<Monomial>)], top: i64) -> impl Iterator<Item = &(i64, Vec<Monomial>)> {
+    per.iter().filter(move |(m, _)| *m <= top)
+}
+
 /// Context of one solve: the pieces every order uses.
 pub(super) struct Hierarchy<'a> {
     pub n: usize,
     pub top: i64,
     pub time: &'a str,
     pub coordinates: &'a [String],
-    pub state: &'a [String],
+    pub state: Vec<String>,
     pub stiffness: &'a [Vec<Atom>],
     pub damping: &'a [Vec<Atom>],
     /// O(1) monomials per coordinate.
@@ -175,6 +182,61 @@ pub(super) struct Hierarchy<'a> {
     /// Solve the top order only as far as it fixes the free constants of
     /// the order below (the caller keeps the orders below the top).
     pub top_for_constants: bool,
+}
+
+impl<'a> Hierarchy<'a> {
+    /// The hierarchy of a series system in quasilinear form: the forcing
+    /// split into its O(1) monomials and those of the orders m ≥ 1.
+    pub fn of(
+        series: &'a SeriesSystem,
+        quasi: &'a QuasiLinear,
+        options: &'a SolveOptions,
+        top_for_constants: bool,
+    ) -> Result<Hierarchy<'a>, PerturbationError> {
+        let sys = &series.system;
+        if sys.large_parameter == crate::model::NO_LARGE_PARAMETER {
+            return Err(PerturbationError::NoLargeParameter);
+        }
+        let n = sys.coordinates.len();
+        let state = crate::symbolic::names::interleaved_state(&sys.coordinates);
+        // forcing monomials per coordinate: O(1), and the orders m ≥ 1
+        let mut order0: Vec<Vec<Monomial>> = Vec::with_capacity(n);
+        let mut higher: Vec<Vec<(i64, Vec<Monomial>)>> = Vec::with_capacity(n);
+        for (i, f) in quasi.forcing.iter().enumerate() {
+            let q = &sys.coordinates[i];
+            let (mut zero, mut per) = (Vec::new(), Vec::new());
+            for (k, a) in f {
+                if *k < 0 {
+                    return Err(PerturbationError::NegativeOrder {
+                        coordinate: q.clone(),
+                        order: *k,
+                        term: Printer::new(state.iter().cloned()).print(a, Style::Plain),
+                    });
+                }
+                let monos = monomials(a, &state, &sys.time, q, *k)?;
+                if *k == 0 {
+                    zero.extend(monos);
+                } else {
+                    per.push((*k, monos));
+                }
+            }
+            order0.push(zero);
+            higher.push(per);
+        }
+        Ok(Hierarchy {
+            n,
+            top: series.order,
+            time: &sys.time,
+            coordinates: &sys.coordinates,
+            state,
+            stiffness: &quasi.stiffness,
+            damping: &quasi.damping,
+            order0,
+            higher,
+            options,
+            top_for_constants,
+        })
+    }
 }
 
 impl Hierarchy<'_> {
@@ -219,7 +281,7 @@ impl Hierarchy<'_> {
                 if degree > 1 || velocity {
                     return Err(PerturbationError::NonlinearCoupling {
                         coordinate: self.coordinates[i].clone(),
-                        term: printed_monomial(self.state, m, self.time),
+                        term: printed_monomial(&self.state, m, self.time),
                     });
                 }
                 let (bj, &j) = rows
@@ -262,28 +324,69 @@ impl Hierarchy<'_> {
         })
     }
 
-    /// Solve the whole hierarchy, order by order and block by block
-    /// ([`super::order`]).
-    pub fn solve(&self) -> Result<Solved, PerturbationError> {
-        let n = self.n;
-        let blocks = blocks(&self.dependencies());
-        // a monomial of order m is needed through level top − m
-        let powers = Powers::new(self.higher.iter().flatten().flat_map(|(m, monos)| {
+    /// Each monomial of order m ≥ 1 with the level it is needed through, top − m.
+    fn needed(&self) -> impl Iterator<Item = (&Vec<u32>, usize)> {
+        self.higher.iter().flatten().flat_map(move |(m, monos)| {
             monos
                 .iter()
                 .map(move |mono| (&mono.exponents, (self.top - m).max(0) as usize))
-        }));
-        let mut s = Progress {
+        })
+    }
+
+    /// Solve the whole hierarchy, order by order and block by block
+    /// ([`super::order`]).
+    pub fn solve(&self) -> Result<Solved, PerturbationError> {
+        let mut s = self.start();
+        self.run(&mut s, 0)?;
+        Ok(self.finish(s))
+    }
+
+    /// Nothing solved yet.
+    pub fn start(&self) -> Progress {
+        let n = self.n;
+        let blocks = blocks(&self.dependencies());
+        Progress {
             orders: vec![Vec::new(); n],
             methods: vec![Vec::new(); n],
             resonances: Vec::new(),
             notes: Vec::new(),
             free: Vec::new(),
-            powers,
+            powers: Powers::new(self.needed()),
             operators: (0..blocks.len()).map(|_| None).collect(),
+            blocks,
             dets: BTreeMap::new(),
-        };
-        for k in 0..=self.top {
+        }
+    }
+
+    /// Whether this hierarchy is `lower` carried one order further: the same
+    /// O(1) operator and the same forcing at every order `lower` has, so
+    /// that `lower`'s progress is this one's through `lower.top`.
+    pub fn extends(&self, lower: &Hierarchy<'_>) -> bool {
+        self.top == lower.top + 1
+            && self.coordinates == lower.coordinates
+            && self.stiffness == lower.stiffness
+            && self.damping == lower.damping
+            && self.order0 == lower.order0
+            && self.higher.len() == lower.higher.len()
+            && (self.higher.iter().zip(&lower.higher))
+                .all(|(a, b)| below(a, lower.top).eq(below(b, lower.top)))
+    }
+
+    /// `lower`'s progress through its top, taken over by this hierarchy
+    /// (which [`Self::extends`] it): the powers of the state widened to
+    /// the levels one order more needs, those already computed kept.
+    pub fn adopt(&self, mut s: Progress) -> Progress {
+        let reached = s.orders.first().map_or(0, Vec::len) as i64 - 2;
+        let state = state_series(&s.orders);
+        let old = std::mem::replace(&mut s.powers, Powers::new(std::iter::empty()));
+        s.powers = old.widen(self.needed(), &state, reached);
+        s
+    }
+
+    /// Orders `from` through the top on `s`, which holds the orders below `from`.
+    pub fn run(&self, s: &mut Progress, from: i64) -> Result<(), PerturbationError> {
+        let n = self.n;
+        for k in from..=self.top {
             if k > 0 {
                 profile::timed(
                     || format!("order {k}: powers of the solved orders"),
@@ -298,17 +401,18 @@ impl Hierarchy<'_> {
                 ),
                 current: vec![None; n],
             };
-            for (bidx, rows) in blocks.iter().enumerate() {
+            for bidx in 0..s.blocks.len() {
                 if self.top_for_constants && k == self.top && s.free.iter().all(|f| f.order == k) {
                     break;
                 }
+                let rows = s.blocks[bidx].clone();
                 profile::timed(
                     || {
                         let qs: Vec<&str> =
                             rows.iter().map(|&i| self.coordinates[i].as_str()).collect();
                         format!("order {k}: block {}", qs.join(","))
                     },
-                    || self.solve_block(&mut s, &mut o, bidx, rows),
+                    || self.solve_block(s, &mut o, bidx, &rows),
                 )?;
             }
             // (blocks skipped at the top: zero, dropped by the caller)
@@ -321,6 +425,12 @@ impl Hierarchy<'_> {
                 }
             }
         }
+        Ok(())
+    }
+
+    /// The solution from the progress through the top: the constants still
+    /// open set to 0, each with a note.
+    pub fn finish(&self, s: Progress) -> Solved {
         let Progress {
             mut orders,
             methods,
@@ -346,11 +456,11 @@ impl Hierarchy<'_> {
             });
         }
         resonances.sort_by_key(|r| r.harmonic);
-        Ok(Solved {
+        Solved {
             orders,
             methods,
             resonances,
             notes,
-        })
+        }
     }
 }

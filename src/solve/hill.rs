@@ -37,6 +37,11 @@ fn fraction(c: &Atom) -> (Atom, Atom) {
     (num, den)
 }
 
+/// j! as an exact number.
+fn factorial(j: u32) -> Atom {
+    Atom::num((1..=j as i64).product::<i64>())
+}
+
 /// The Taylor coefficients \[pʲ\] of every coefficient of `t`, j ≤ `order`.
 /// A coefficient whose denominator is free of p is read off its expanded
 /// numerator; otherwise Symbolica's series.
@@ -48,16 +53,21 @@ fn taylor(t: &Trig, p: &str, order: u32, coordinate: &str) -> Result<Vec<Trig>, 
         let (num, den) = fraction(c);
         clock.lap("together of the coefficient");
         if !symbols(&den).contains(p) {
-            let list = num.expand().coefficient_list::<u8>(&[var(p)]);
-            clock.lap("expanded numerator's coefficients in p");
-            for (key, cj) in list.iter() {
-                let j =
-                    crate::symbolic::monomial_exponents(key, &[p.to_string()]).map_or(0, |e| e[0]);
-                if j <= order {
-                    let cj = (cj / &den).together();
-                    if !cj.is_zero() {
-                        out[j as usize].add_term(n as i64, k, cj);
-                    }
+            // [pʲ] num = (1/j!) ∂ʲnum/∂pʲ at p = 0: linear in num's size, where
+            // `coefficient_list` over a numerator of thousands of terms is not
+            let mut derivative = num.expand();
+            clock.lap("expanded numerator");
+            for j in 0..=order {
+                if derivative.is_zero() {
+                    break;
+                }
+                let cj = subs(&derivative, p, &Atom::num(0)) / (factorial(j) * &den);
+                let cj = cj.together();
+                if !cj.is_zero() {
+                    out[j as usize].add_term(n as i64, k, cj);
+                }
+                if j < order {
+                    derivative = crate::symbolic::diff(&derivative, p);
                 }
             }
             clock.lap("each coefficient over the denominator, together");
@@ -368,4 +378,42 @@ fn basis(i: usize) -> (u32, super::fourier::Kind) {
 pub fn decimal(v: f64) -> Atom {
     let e = crate::expr::parse(&format!("{v}")).expect("a finite f64 prints as a decimal");
     crate::symbolic::atom(&e)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::derive::expansion::{EPS, laurent};
+    use crate::solve::fourier::Kind;
+
+    /// [pʲ] by derivatives at p = 0 against Symbolica's series of the whole
+    /// coefficient, on a numerator that is a product (expanded first), whose
+    /// degree in p passes the order asked for, with a term free of p.
+    #[test]
+    fn taylor_coefficients_by_derivatives_are_the_series_coefficients() {
+        let c = crate::symbolic::parse("((1 + 2*b*x)^3*y - b^2*x^2 + 5)/(x^2 + y + 3)");
+        let mut t = Trig::zero();
+        t.add_term(2, Kind::Sin, c.clone());
+        t.add_term(0, Kind::Cos, crate::symbolic::parse("x/(y + 1)"));
+        let order = 2;
+        let got = taylor(&t, "b", order, "q").unwrap();
+        let want = laurent(&subs(&c, "b", &var(EPS)), order as i64).unwrap();
+        assert_eq!(want.len(), 3, "{want:?}");
+        for (j, w) in want {
+            let w = subs(&w, EPS, &var("b"));
+            let g = got[j as usize]
+                .terms
+                .get(&(2, Kind::Sin))
+                .expect("a coefficient");
+            assert!((g - &w).together().is_zero(), "b^{j}: {g} against {w}");
+        }
+        // the term free of b sits at b^0 alone
+        assert!(got[0].terms.contains_key(&(0, Kind::Cos)));
+        assert!(
+            got[1..]
+                .iter()
+                .all(|x| !x.terms.contains_key(&(0, Kind::Cos)))
+        );
+        assert_eq!(got[0].terms.len(), 2);
+    }
 }

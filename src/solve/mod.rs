@@ -28,11 +28,12 @@ pub use hierarchy::{Method, Note, SolveOptions};
 use crate::derive::expansion::{QuasiLinear, SeriesSystem};
 use crate::solve::fourier::Trig;
 use crate::symbolic::{Printer, Style, symbols, var};
+use hierarchy::Hierarchy;
 use std::collections::{BTreeSet, HashMap};
 use symbolica::atom::{Atom, AtomCore};
 
 /// A resonant denominator: where it vanishes, the periodic solution does not exist.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Resonance {
     /// Dₙ = det(−n² I − K).
     pub denominator: Atom,
@@ -81,6 +82,7 @@ pub struct PeriodicSolution {
 }
 
 /// A monomial Π xⱼ^eⱼ of the state (coordinates and velocities) with a Trig coefficient.
+#[derive(PartialEq)]
 struct Monomial {
     /// Exponents over the interleaved state (q₀, q₀', q₁, q₁', …).
     exponents: Vec<u32>,
@@ -240,18 +242,35 @@ pub fn solve_fixing_constants<E>(
         None => d.clone(),
     };
     let d0 = at(d);
-    let sol = match solve_with(&d0.series, &d0.quasilinear, options) {
-        Ok(sol) => sol,
+    let h0 = match Hierarchy::of(&d0.series, &d0.quasilinear, options, false) {
+        Ok(h) => h,
         Err(e) => return Ok(Err(e)),
     };
-    if !sol.notes.iter().any(|n| n.open)
+    let mut s = h0.start();
+    if let Err(e) = h0.run(&mut s, 0) {
+        return Ok(Err(e));
+    }
+    if s.free.is_empty()
         || d.order >= crate::derive::expansion::MAX_ORDER
         || d.truncate.is_some_and(|t| d.order >= t)
     {
-        return Ok(Ok(sol));
+        return Ok(Ok(solution(&d0.series, h0.finish(s))));
     }
+    // order N + 1 fixes order N's constants: it goes on from order N's
+    // progress (the orders through N are the same)
     let d1 = at(&next()?);
-    Ok(solve_below_top(&d1.series, &d1.quasilinear, options))
+    let on = || {
+        let h1 = Hierarchy::of(&d1.series, &d1.quasilinear, options, true)?;
+        let solved = if h1.extends(&h0) {
+            let mut s = h1.adopt(s);
+            h1.run(&mut s, h1.top)?;
+            h1.finish(s)
+        } else {
+            h1.solve()?
+        };
+        Ok(solution(&d1.series, solved).truncated(d1.series.order - 1))
+    };
+    Ok(on())
 }
 
 /// The solution through one order below the series' order N, whose free
@@ -271,51 +290,14 @@ fn solve_blocks(
     options: &SolveOptions,
     top_for_constants: bool,
 ) -> Result<PeriodicSolution, PerturbationError> {
+    let h = Hierarchy::of(series, quasi, options, top_for_constants)?;
+    Ok(solution(series, h.solve()?))
+}
+
+/// The periodic solution of `series` the hierarchy solved.
+fn solution(series: &SeriesSystem, solved: hierarchy::Solved) -> PeriodicSolution {
     let sys = &series.system;
-    if sys.large_parameter == crate::model::NO_LARGE_PARAMETER {
-        return Err(PerturbationError::NoLargeParameter);
-    }
-    let n = sys.coordinates.len();
-    let state = crate::symbolic::names::interleaved_state(&sys.coordinates);
-    // forcing monomials per coordinate: O(1), and the orders m ≥ 1
-    let mut order0: Vec<Vec<Monomial>> = Vec::with_capacity(n);
-    let mut higher: Vec<Vec<(i64, Vec<Monomial>)>> = Vec::with_capacity(n);
-    for (i, f) in quasi.forcing.iter().enumerate() {
-        let q = &sys.coordinates[i];
-        let (mut zero, mut per) = (Vec::new(), Vec::new());
-        for (k, a) in f {
-            if *k < 0 {
-                return Err(PerturbationError::NegativeOrder {
-                    coordinate: q.clone(),
-                    order: *k,
-                    term: Printer::new(state.iter().cloned()).print(a, Style::Plain),
-                });
-            }
-            let monos = monomials(a, &state, &sys.time, q, *k)?;
-            if *k == 0 {
-                zero.extend(monos);
-            } else {
-                per.push((*k, monos));
-            }
-        }
-        order0.push(zero);
-        higher.push(per);
-    }
-    let h = hierarchy::Hierarchy {
-        n,
-        top: series.order,
-        time: &sys.time,
-        coordinates: &sys.coordinates,
-        state: &state,
-        stiffness: &quasi.stiffness,
-        damping: &quasi.damping,
-        order0,
-        higher,
-        options,
-        top_for_constants,
-    };
-    let solved = h.solve()?;
-    Ok(PeriodicSolution {
+    PeriodicSolution {
         time: sys.time.clone(),
         large_parameter: sys.large_parameter.clone(),
         coordinates: sys.coordinates.clone(),
@@ -325,7 +307,7 @@ fn solve_blocks(
         methods: solved.methods,
         resonances: solved.resonances,
         notes: solved.notes,
-    })
+    }
 }
 
 /// The residual of the solution in the expanded equations, order by order:

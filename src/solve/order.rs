@@ -29,6 +29,8 @@ pub(super) struct Progress {
     pub(super) free: Vec<Free>,
     /// Powers of the state series, for the forcing of the orders m ≥ 1.
     pub(super) powers: Powers,
+    /// The blocks (rows of the coupled coordinates), dependencies first.
+    pub(super) blocks: Vec<Vec<usize>>,
     /// Each block's operator, built at its first order.
     pub(super) operators: Vec<Option<Block>>,
     /// The harmonic operators by (block, harmonic).
@@ -258,9 +260,13 @@ impl Hierarchy<'_> {
         mut g: Vec<Trig>,
     ) -> Result<Vec<Trig>, PerturbationError> {
         let k = o.k;
+        let mut clock = crate::symbolic::profile::Clock::new();
         if let Some((symbol, value)) = self.fix_free(rows, &g, &mut s.free)? {
+            clock.lap("fix a free constant by the mean");
             s.settle(&symbol, &value, o, &mut g);
+            clock.lap("substitute it everywhere");
         }
+        clock.report(|| format!("order {k}: free constants"));
         // a constant of order k − 1 that this order's mean does not fix
         // stays arbitrary: a family of periodic solutions, 0 chosen
         if rows.len() == 1 {
@@ -283,6 +289,10 @@ impl Hierarchy<'_> {
                     open: false,
                 });
             }
+        }
+        if self.top_for_constants && k == self.top && s.free.iter().all(|f| f.order == k) {
+            // the constants are fixed and the top order itself is dropped
+            return Ok(vec![Trig::zero(); rows.len()]);
         }
         let op = s.operators[bidx].as_ref().expect("built before");
         let mut x = self.harmonic(op, &g, k, bidx, &mut s.dets, &mut s.resonances)?;

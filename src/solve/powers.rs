@@ -57,12 +57,12 @@ impl Powers {
         Powers { order, series }
     }
 
-    /// Compute \[εᴸ\] Pₑ, L = `level`, for every monomial needed at level L,
-    /// from the state series `state` (known through order L); levels below
-    /// must be done.
+    /// Compute \[εᴸ\] Pₑ, L = `level`, for every monomial needed at level L
+    /// that lacks it, from the state series `state` (known through order L);
+    /// levels below must be done.
     pub fn extend(&mut self, state: &[Vec<Trig>], level: usize) {
         for (e, top) in &self.order {
-            if level > *top {
+            if level > *top || self.series[e].len() > level {
                 continue;
             }
             let c = match parent(e) {
@@ -97,6 +97,27 @@ impl Powers {
             debug_assert_eq!(s.len(), level);
             s.push(c);
         }
+    }
+
+    /// These powers for the monomials `needed` (each at least as high as
+    /// here: a hierarchy one order further), the coefficients computed so
+    /// far kept and the missing ones through level `reached` computed.
+    pub fn widen<'a>(
+        self,
+        needed: impl IntoIterator<Item = (&'a Vec<u32>, usize)>,
+        state: &[Vec<Trig>],
+        reached: i64,
+    ) -> Powers {
+        let mut wider = Powers::new(needed);
+        for (e, s) in self.series {
+            if let Some(w) = wider.series.get_mut(&e) {
+                *w = s;
+            }
+        }
+        for level in 0..=reached {
+            wider.extend(state, level as usize);
+        }
+        wider
     }
 
     /// Substitute `symbol` → `value` in every coefficient computed so far.

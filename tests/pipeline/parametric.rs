@@ -7,7 +7,8 @@
 use pendula::derive::derive;
 use pendula::solve::fourier::{Trig, eval_harmonics};
 use pendula::solve::{
-    Method, PerturbationError, SolveOptions, residual, solve, solve_below_top, solve_with,
+    Method, PerturbationError, SolveOptions, residual, solve, solve_below_top,
+    solve_fixing_constants, solve_with,
 };
 use pendula::symbolic::eval;
 use std::collections::HashMap;
@@ -251,6 +252,106 @@ fn model2_is_solved_block_by_block_with_its_hill_operator_as_a_series_in_b() {
         phi_terms > 0,
         "the cut series in b leaves a residual in Phi"
     );
+}
+
+/// `solve_fixing_constants` solves model 2 through μ⁻ᴺ, finds Θ's constant
+/// of order N open, and goes on from that progress to order N + 1, which
+/// fixes it: the same solution as the hierarchy solved through N + 1 from
+/// the start (`solve_below_top`), which shares none of that progress.
+#[test]
+fn fixing_constants_from_the_solved_orders_equals_the_solve_from_the_start() {
+    let m = crate::model("spring_body_ellipse");
+    let options = parametric("b", 1);
+    let (d1, d2) = (
+        derive(&m, "exact", 1).unwrap(),
+        derive(&m, "exact", 2).unwrap(),
+    );
+    let mut asked = false;
+    let resumed = solve_fixing_constants(&d1, &options, None, || {
+        asked = true;
+        Ok::<_, String>(d2.clone())
+    })
+    .unwrap()
+    .unwrap();
+    assert!(
+        asked,
+        "order 1 leaves Theta's constant open: order 2 is needed"
+    );
+    let fresh = solve_below_top(&d2.series, &d2.quasilinear, &options).unwrap();
+    assert_eq!(resumed.order, 1);
+    assert_eq!(resumed.orders, fresh.orders);
+    assert_eq!(resumed.methods, fresh.methods);
+    assert_eq!(resumed.resonances, fresh.resonances);
+    assert_eq!(resumed.notes, fresh.notes);
+    assert!(resumed.notes.iter().all(|n| !n.open), "{:?}", resumed.notes);
+}
+
+/// Model 2 one order beyond the paper, through μ⁻², certified. The residual
+/// certificate with Φ's Hill operator as a series in b through b¹: the β and
+/// Θ rows vanish exactly at every order; every coefficient of Φ's rows
+/// vanishes with its first derivative in b at b = 0, exactly (it is O(b²)),
+/// and some second derivative does not (the cut shows). At b = 0, where the
+/// series in b is exact, the closed form against the periodic orbit of the
+/// exact equations (shooting): the error of the form through μ⁻² over that
+/// through μ⁻¹ falls like μ⁻¹ (halves as μ doubles, 40 → 80 → 160).
+#[test]
+fn model2_through_mu_to_the_minus_two_is_certified() {
+    use pendula::symbolic::{diff, subs};
+    use symbolica::atom::AtomCore;
+    let m = crate::model("spring_body_ellipse");
+    let d3 = derive(&m, "exact", 3).unwrap();
+    let sol = solve_below_top(&d3.series, &d3.quasilinear, &parametric("b", 1)).unwrap();
+    assert_eq!(sol.order, 2);
+    let r = residual(&sol, &d3.series).unwrap();
+    let zero = symbolica::atom::Atom::num(0);
+    let at_0 = |c: &symbolica::atom::Atom| subs(c, "b", &zero).together();
+    let (mut phi_terms, mut cut_shows) = (0, false);
+    for (i, q) in sol.coordinates.iter().enumerate() {
+        assert_eq!(r[i].len(), 3, "{q}: orders 0 to 2");
+        for (k, t) in r[i].iter().enumerate() {
+            if q != "Phi" {
+                assert!(t.is_zero(), "{q} order {k}: residual {t:?}");
+                continue;
+            }
+            for c in t.terms.values() {
+                let slope = diff(c, "b");
+                assert!(
+                    at_0(c).is_zero() && at_0(&slope).is_zero(),
+                    "Phi order {k}: a residual not O(b^2): {c}"
+                );
+                cut_shows |= !at_0(&diff(&slope, "b")).is_zero();
+                phi_terms += 1;
+            }
+        }
+    }
+    assert!(
+        phi_terms > 0 && cut_shows,
+        "the series cut after b leaves an O(b^2) residual in Phi"
+    );
+    // at b = 0: order 2 against order 1, both against shooting
+    let d2 = derive(&m, "exact", 2).unwrap();
+    let first = solve_below_top(&d2.series, &d2.quasilinear, &parametric("b", 0)).unwrap();
+    let second = solve_below_top(&d3.series, &d3.quasilinear, &parametric("b", 0)).unwrap();
+    let ratios: Vec<f64> = [40.0, 80.0, 160.0]
+        .iter()
+        .map(|&mu| {
+            let p = crate::model2_params(0.1, 0.0, 2.3, mu);
+            let (e1, e2) = (
+                largest(&shooting_offset(&d3, &first, &p)),
+                largest(&shooting_offset(&d3, &second, &p)),
+            );
+            eprintln!("mu = {mu}: error through mu^-1 {e1:e}, through mu^-2 {e2:e}");
+            assert!(e2 < e1, "mu = {mu}: {e2:e} not below {e1:e}");
+            e2 / e1
+        })
+        .collect();
+    for w in ratios.windows(2) {
+        let halving = w[0] / w[1];
+        assert!(
+            (1.7..2.4).contains(&halving),
+            "the ratio of the errors {ratios:?} does not fall like 1/mu"
+        );
+    }
 }
 
 /// Model 2's closed form through μ⁻¹ against the periodic orbit of the exact

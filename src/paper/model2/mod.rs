@@ -318,7 +318,7 @@ pub fn case_panels(runs: &[CaseRun], symbols: &[&str], mu_name: &str) -> Vec<Sta
 }
 
 /// The samples of a case's runs as CSV: case, μ, τ, then the state of the
-/// series, of RK4 and of the periodic orbit.
+/// series, of RK4 and of the periodic orbit (a zero printed without sign).
 pub fn case_csv(runs: &[CaseRun], state: &[&str], mu_name: &str) -> String {
     let mut o = format!("case,{mu_name},tau");
     for src in ["series", "rk4", "orbit"] {
@@ -332,7 +332,8 @@ pub fn case_csv(runs: &[CaseRun], state: &[&str], mu_name: &str) -> String {
         for ((s, r), p) in run.series.iter().zip(&run.rk4).zip(&run.orbit) {
             o += &format!("{},{mu},{:.6}", run.name, s.0);
             for v in s.1.iter().chain(&r.1).chain(&p.1) {
-                o += &format!(",{v:.10e}");
+                // (+ 0.0: a zero prints as 0, whatever its sign)
+                o += &format!(",{:.10e}", v + 0.0);
             }
             o += "\n";
         }
