@@ -6,14 +6,15 @@
 #   scripts/time-solve.sh BINARY [BINARY …]
 #
 # Prints one line per binary and case: the wall-clock times and their
-# median, in seconds. RUNS (default 3) runs per case; CASES (default the
+# median, in seconds. MODEL (default model 2's file) the model; RUNS
+# (default 3) runs per case; CASES (default the
 # three below, separated by ';') the solve options; a run longer than LIMIT
 # seconds (default 900) is stopped and reported as such. Every binary's output is compared with the
 # first binary's (byte for byte) and the difference, if any, reported.
 set -euo pipefail
 [ $# -ge 1 ] || { echo "usage: scripts/time-solve.sh BINARY [BINARY …]" >&2; exit 2; }
 root=$(cd "$(dirname "$0")/.." && pwd)
-model="$root/derivations/spring_body_ellipse.toml"
+model=${MODEL:-$root/derivations/spring_body_ellipse.toml}
 limit=${LIMIT:-900}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

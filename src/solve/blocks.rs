@@ -72,13 +72,26 @@ pub(super) fn printed_monomial(state: &[String], m: &Monomial, time: &str) -> St
     format!("({coef})*{key}")
 }
 
+/// [`subs_trig`] on the coefficients that hold `from` only, the others kept
+/// as they are (not brought to a common denominator again).
+pub(super) fn subs_trig_where_present(t: &Trig, from: &str, to: &Atom) -> Trig {
+    let mut out = Trig::zero();
+    for (&(n, k), c) in &t.terms {
+        let c = if symbols(c).contains(from) {
+            subs(c, from, to).together()
+        } else {
+            c.clone()
+        };
+        if !c.is_zero() {
+            out.add_term(n as i64, k, c);
+        }
+    }
+    out
+}
+
 pub(super) fn subs_trig(t: &Trig, from: &str, to: &Atom) -> Trig {
     let mut out = Trig::zero();
     for (&(n, k), c) in &t.terms {
-        if !symbols(c).contains(from) {
-            out.add_term(n as i64, k, c.clone());
-            continue;
-        }
         let c = subs(c, from, to).together();
         if !c.is_zero() {
             out.add_term(n as i64, k, c);

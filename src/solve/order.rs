@@ -57,14 +57,21 @@ enum Solver {
 }
 
 impl Progress {
+    /// A constant now known, substituted in the orders solved.
+    fn settle_orders(&mut self, symbol: &str, value: &Atom) {
+        for x in self.orders.iter_mut().flatten() {
+            *x = subs_trig(x, symbol, value);
+        }
+    }
+
     /// A constant of integration now known (or chosen): substitute it in
-    /// everything solved or cached (`g`: the block's forcing), and drop the
-    /// harmonic operators of blocks whose stiffness it entered.
-    fn settle(&mut self, symbol: &str, value: &Atom, o: &mut Order, g: &mut [Trig]) {
+    /// everything solved or cached (but the block's forcing, done already),
+    /// and drop the harmonic operators of blocks whose stiffness it entered.
+    fn settle(&mut self, symbol: &str, value: &Atom, o: &mut Order) {
         let put = |x: &mut Trig| *x = subs_trig(x, symbol, value);
-        self.orders.iter_mut().flatten().for_each(put);
+        self.settle_orders(symbol, value);
         o.current.iter_mut().flatten().for_each(put);
-        o.higher.iter_mut().chain(g.iter_mut()).for_each(put);
+        o.higher.iter_mut().for_each(put);
         self.powers.substitute(symbol, value);
         for (bi, b) in self.operators.iter_mut().enumerate() {
             let Some(b) = b else { continue };
@@ -260,17 +267,17 @@ impl Hierarchy<'_> {
         mut g: Vec<Trig>,
     ) -> Result<Vec<Trig>, PerturbationError> {
         let k = o.k;
-        let mut clock = crate::symbolic::profile::Clock::new();
-        if let Some((symbol, value)) = self.fix_free(rows, &g, &mut s.free)? {
-            clock.lap("fix a free constant by the mean");
-            s.settle(&symbol, &value, o, &mut g);
-            clock.lap("substitute it everywhere");
+        // the constants this order settles, substituted below
+        let mut settled: Vec<(String, Atom)> = Vec::new();
+        if let Some(fixed) = self.fix_free(rows, &g, &mut s.free)? {
+            settled.push(fixed);
         }
-        clock.report(|| format!("order {k}: free constants"));
         // a constant of order k − 1 that this order's mean does not fix
         // stays arbitrary: a family of periodic solutions, 0 chosen
         if rows.len() == 1 {
-            let mean = g[0].terms.get(&(0, Kind::Cos)).cloned();
+            let mean = g[0].terms.get(&(0, Kind::Cos)).map(|m| {
+                (settled.iter()).fold(m.clone(), |m, (symbol, value)| subs(&m, symbol, value))
+            });
             while let Some(pos) = s.free.iter().position(|f| {
                 f.coordinate == rows[0]
                     && f.order < k
@@ -279,7 +286,6 @@ impl Hierarchy<'_> {
                         .is_some_and(|m| symbols(m).contains(&f.symbol))
             }) {
                 let f = s.free.remove(pos);
-                s.settle(&f.symbol, &Atom::num(0), o, &mut g);
                 s.notes.push(Note {
                     order: f.order,
                     text: format!(
@@ -288,10 +294,28 @@ impl Hierarchy<'_> {
                     ),
                     open: false,
                 });
+                settled.push((f.symbol, Atom::num(0)));
             }
         }
-        if self.top_for_constants && k == self.top && s.free.iter().all(|f| f.order == k) {
-            // the constants are fixed and the top order itself is dropped
+        // at the top order kept only for the constants: once they are fixed,
+        // the rest of it (the forcing, every cache) is dropped, the orders
+        // below kept
+        let dropped =
+            self.top_for_constants && k == self.top && s.free.iter().all(|f| f.order == k);
+        crate::symbolic::profile::timed(
+            || format!("order {k}: the constants settled"),
+            || {
+                for (symbol, value) in &settled {
+                    if dropped {
+                        s.settle_orders(symbol, value);
+                    } else {
+                        g.iter_mut().for_each(|x| *x = subs_trig(x, symbol, value));
+                        s.settle(symbol, value, o);
+                    }
+                }
+            },
+        );
+        if dropped {
             return Ok(vec![Trig::zero(); rows.len()]);
         }
         let op = s.operators[bidx].as_ref().expect("built before");

@@ -123,7 +123,7 @@ impl Powers {
     /// Substitute `symbol` → `value` in every coefficient computed so far.
     pub fn substitute(&mut self, symbol: &str, value: &Atom) {
         for t in self.series.values_mut().flatten() {
-            *t = super::blocks::subs_trig(t, symbol, value);
+            *t = super::blocks::subs_trig_where_present(t, symbol, value);
         }
     }
 
