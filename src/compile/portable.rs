@@ -48,8 +48,9 @@ impl Program {
         }
     }
 
-    fn compile(&self, inputs: &[String]) -> Result<Tape, TapeError> {
-        Tape::compile(inputs, &self.temps, &self.outputs)
+    /// The tape over `inputs`, the last `fixed` of them fixed per system.
+    fn compile(&self, inputs: &[String], fixed: usize) -> Result<Tape, TapeError> {
+        Tape::compile(inputs, fixed, &self.temps, &self.outputs)
     }
 }
 
@@ -168,24 +169,29 @@ impl PortableModel {
             .chain(self.state.iter().cloned())
             .chain(self.params.iter().cloned())
             .collect();
+        let fixed = self.params.len();
         let rhs = match &self.rhs {
             RhsForm::Explicit { rhs, jacobian } => CompiledRhs::Explicit {
-                rhs: rhs.compile(&inputs)?,
-                jacobian: jacobian.compile(&inputs)?,
+                rhs: rhs.compile(&inputs, fixed)?,
+                jacobian: jacobian.compile(&inputs, fixed)?,
             },
             RhsForm::MassMatrix {
                 coordinates,
                 rhs,
                 jacobian,
-            } => CompiledRhs::MassMatrix {
-                n: *coordinates,
-                rhs: rhs.compile(&inputs)?,
-                jacobian: jacobian.compile(&inputs)?,
-            },
+            } => {
+                let jacobian = jacobian.compile(&inputs, fixed)?;
+                CompiledRhs::MassMatrix {
+                    n: *coordinates,
+                    rhs: rhs.compile(&inputs, fixed)?,
+                    columns: Column::all(&jacobian, *coordinates),
+                    jacobian,
+                }
+            }
         };
         // the solution takes (t, params): its state inputs are left at zero
         let solution = match &self.solution {
-            Some(p) => Some(p.compile(&inputs)?),
+            Some(p) => Some(p.compile(&inputs, fixed)?),
             None => None,
         };
         Ok(CompiledModel(Arc::new(Inner {
@@ -198,8 +204,49 @@ impl PortableModel {
 }
 
 enum CompiledRhs {
-    Explicit { rhs: Tape, jacobian: Tape },
-    MassMatrix { n: usize, rhs: Tape, jacobian: Tape },
+    Explicit {
+        rhs: Tape,
+        jacobian: Tape,
+    },
+    MassMatrix {
+        n: usize,
+        rhs: Tape,
+        jacobian: Tape,
+        columns: Vec<Column>,
+    },
+}
+
+/// Where ∂M/∂yⱼ and ∂f/∂yⱼ of one state component yⱼ are not identically
+/// zero: the entries the Jacobian's column j is assembled from.
+struct Column {
+    /// (i, k, index in the Jacobian tape's outputs) of ∂Mᵢₖ/∂yⱼ.
+    mass: Vec<(usize, usize, usize)>,
+    /// (i, index) of ∂fᵢ/∂yⱼ.
+    forcing: Vec<(usize, usize)>,
+}
+
+impl Column {
+    /// The columns of a mass-matrix Jacobian tape of n coordinates (outputs
+    /// w, ∂w/∂y₀, …, w = (M row-major, f)).
+    fn all(jacobian: &Tape, n: usize) -> Vec<Column> {
+        let block = n * n + n;
+        (0..2 * n)
+            .map(|j| {
+                let off = block * (j + 1);
+                let nonzero = |at: usize| !jacobian.output_is_zero(at);
+                Column {
+                    mass: (0..n * n)
+                        .filter(|e| nonzero(off + e))
+                        .map(|e| (e / n, e % n, off + e))
+                        .collect(),
+                    forcing: (0..n)
+                        .filter(|i| nonzero(off + n * n + i))
+                        .map(|i| (i, off + n * n + i))
+                        .collect(),
+                }
+            })
+            .collect()
+    }
 }
 
 struct Inner {
@@ -240,19 +287,14 @@ impl CompiledModel {
             CompiledRhs::Explicit { rhs, jacobian }
             | CompiledRhs::MassMatrix { rhs, jacobian, .. } => (rhs, jacobian),
         };
-        let n = self.0.state;
         let q = match &self.0.rhs {
             CompiledRhs::MassMatrix { n, .. } => *n,
             CompiledRhs::Explicit { .. } => 0,
         };
-        let mut rr = rhs.registers();
-        let mut rj = jac.registers();
-        rhs.set_inputs(&mut rr, 1 + n, params);
-        jac.set_inputs(&mut rj, 1 + n, params);
         TapeSystem {
             model: self.clone(),
-            rhs_regs: rr,
-            jac_regs: rj,
+            rhs_regs: rhs.registers(params),
+            jac_regs: jac.registers(params),
             w: vec![0.0; rhs.outputs()],
             dw: vec![0.0; jac.outputs()],
             m: vec![0.0; q * q],
@@ -264,10 +306,8 @@ impl CompiledModel {
     /// The closed-form solution's state at τ = `t` (`None`: no solution).
     pub fn solution(&self, t: f64, params: &[f64]) -> Option<Vec<f64>> {
         let tape = self.0.solution.as_ref()?;
-        let n = self.0.state;
-        let mut regs = tape.registers();
+        let mut regs = tape.registers(params);
         tape.set_inputs(&mut regs, 0, &[t]);
-        tape.set_inputs(&mut regs, 1 + n, params);
         let mut out = vec![0.0; tape.outputs()];
         tape.run(&mut regs, &mut out);
         Some(out)
@@ -324,46 +364,75 @@ impl System for TapeSystem {
                 Self::inputs(jacobian, &mut self.jac_regs, t, y);
                 jacobian.run(&mut self.jac_regs, jac);
             }
-            CompiledRhs::MassMatrix { n, jacobian, .. } => {
-                let n = *n;
-                let ny = 2 * n;
-                let block = n * n + n;
+            CompiledRhs::MassMatrix {
+                n,
+                jacobian,
+                columns,
+                ..
+            } => {
                 Self::inputs(jacobian, &mut self.jac_regs, t, y);
                 jacobian.run(&mut self.jac_regs, &mut self.dw);
-                let w = &self.dw;
-                // M⁻¹ once; Q'' = M⁻¹ f, then ∂Q''/∂yⱼ = M⁻¹(∂f/∂yⱼ − ∂M/∂yⱼ Q'')
-                invert(&w[..n * n], &mut self.m, n);
-                let minv = &self.m;
-                let times =
-                    |v: &[f64], i: usize| (0..n).map(|k| minv[i * n + k] * v[k]).sum::<f64>();
-                for i in 0..n {
-                    self.r[i] = times(&w[n * n..block], i);
-                }
-                self.a.copy_from_slice(&self.r);
-                jac.fill(0.0);
-                for i in 0..n {
-                    jac[i * ny + n + i] = 1.0;
-                }
-                for j in 0..ny {
-                    let off = block * (j + 1);
-                    for i in 0..n {
-                        self.r[i] = w[off + n * n + i]
-                            - (0..n).map(|k| w[off + i * n + k] * self.a[k]).sum::<f64>();
-                    }
-                    for i in 0..n {
-                        jac[(n + i) * ny + j] = times(&self.r, i);
-                    }
+                let (w, m, a, r) = (&self.dw, &mut self.m, &mut self.a, &mut self.r);
+                // n spelled out where it is small, so that the loops unroll
+                match *n {
+                    1 => assemble(1, w, columns, m, a, r, jac),
+                    2 => assemble(2, w, columns, m, a, r, jac),
+                    3 => assemble(3, w, columns, m, a, r, jac),
+                    n => assemble(n, w, columns, m, a, r, jac),
                 }
             }
         }
     }
 }
 
+/// The Jacobian of the mass-matrix form from w, ∂w/∂y₀, … (the Jacobian
+/// tape's outputs): M⁻¹ once (into `minv`); Q'' = M⁻¹ f (into `a`), then
+/// column j of ∂Q''/∂y is M⁻¹(∂f/∂yⱼ − ∂M/∂yⱼ Q''), from the entries not
+/// identically zero only ([`Column`]).
+#[inline(always)]
+fn assemble(
+    n: usize,
+    w: &[f64],
+    columns: &[Column],
+    minv: &mut [f64],
+    a: &mut [f64],
+    r: &mut [f64],
+    jac: &mut [f64],
+) {
+    let ny = 2 * n;
+    invert(&w[..n * n], minv, n);
+    let times =
+        |minv: &[f64], v: &[f64], i: usize| (0..n).map(|k| minv[i * n + k] * v[k]).sum::<f64>();
+    for (i, ai) in a.iter_mut().enumerate() {
+        *ai = times(minv, &w[n * n..n * n + n], i);
+    }
+    jac.fill(0.0);
+    for i in 0..n {
+        jac[i * ny + n + i] = 1.0;
+    }
+    for (j, col) in columns.iter().enumerate() {
+        if col.mass.is_empty() && col.forcing.is_empty() {
+            continue;
+        }
+        r.fill(0.0);
+        for &(i, at) in &col.forcing {
+            r[i] = w[at];
+        }
+        for &(i, k, at) in &col.mass {
+            r[i] -= w[at] * a[k];
+        }
+        for i in 0..n {
+            jac[(n + i) * ny + j] = times(minv, r, i);
+        }
+    }
+}
+
 /// The inverse of m (row-major n×n) into `out`: the adjugate over the
-/// determinant for n = 2 and 3 (as the generated modules solve), Gaussian
+/// determinant for n = 1, 2 and 3 (as the generated modules solve), Gaussian
 /// elimination of the identity's columns beyond.
 fn invert(m: &[f64], out: &mut [f64], n: usize) {
     match n {
+        1 => out[0] = 1.0 / m[0],
         2 => {
             let inv = 1.0 / (m[0] * m[3] - m[1] * m[2]);
             out.copy_from_slice(&[m[3] * inv, -m[1] * inv, -m[2] * inv, m[0] * inv]);

@@ -1,5 +1,7 @@
 //! Compiling an expression tree to tape operations: hash-consing, constant
-//! folding, integer powers as multiplications or `powi`, square roots.
+//! folding, integer powers as multiplications or `powi`, square roots, and
+//! products and sums with their fixed factors and terms gathered (so that
+//! the hoisting pass computes those once).
 
 use super::{Op, Tape, TapeError};
 use crate::expr::{BinOp, Expr, ExprKind, FUNCTIONS};
@@ -13,6 +15,10 @@ pub(super) struct Builder {
     pub(super) ops: Vec<Op>,
     pub(super) op_index: HashMap<Op, u32>,
     pub(super) inputs: usize,
+    /// Inputs `fixed_from..inputs` are fixed.
+    pub(super) fixed_from: usize,
+    /// Whether each operation reads only constants and fixed inputs.
+    pub(super) fixed_ops: Vec<bool>,
     pub(super) what: String,
 }
 
@@ -44,9 +50,97 @@ impl Builder {
             return Reg::At(*i);
         }
         let i = OP_FLAG | self.ops.len() as u32;
+        let fixed = super::fuse::operands(&op)
+            .into_iter()
+            .all(|r| self.is_fixed(Reg::At(r)));
         self.ops.push(op);
+        self.fixed_ops.push(fixed);
         self.op_index.insert(op, i);
         Reg::At(i)
+    }
+
+    /// Whether `r` depends on constants and fixed inputs only.
+    fn is_fixed(&self, r: Reg) -> bool {
+        match r {
+            Reg::Const(_) => true,
+            Reg::At(i) if i & OP_FLAG != 0 => self.fixed_ops[(i & !OP_FLAG) as usize],
+            Reg::At(i) => i & CONST_FLAG != 0 || i as usize >= self.fixed_from,
+        }
+    }
+
+    fn mul(&mut self, a: Reg, b: Reg) -> Reg {
+        self.binary(a, b, |x, y| x * y, Op::Mul)
+    }
+
+    /// A product: its factors (through nested products) with fixed and
+    /// varying ones both present become v₁·(v₂·(…·(vₙ·K))), K the product
+    /// of the fixed ones; otherwise the product as written.
+    fn product(&mut self, a: &Expr, b: &Expr) -> Result<Reg, TapeError> {
+        let mut leaves = Vec::new();
+        factors(a, &mut leaves);
+        factors(b, &mut leaves);
+        let mut fixed = Vec::new();
+        let mut varying = Vec::new();
+        for e in leaves {
+            let r = self.expr(e)?;
+            if self.is_fixed(r) {
+                fixed.push(r);
+            } else {
+                varying.push(r);
+            }
+        }
+        if fixed.is_empty() || varying.is_empty() {
+            let (a, b) = (self.expr(a)?, self.expr(b)?);
+            return Ok(self.mul(a, b));
+        }
+        let mut k = fixed[0];
+        for f in &fixed[1..] {
+            k = self.mul(k, *f);
+        }
+        let mut acc = k;
+        for v in varying.iter().rev() {
+            acc = self.mul(*v, acc);
+        }
+        Ok(acc)
+    }
+
+    /// A sum or difference: its terms along the left (as `a + b - c`
+    /// parses), with two fixed terms or more and a varying one, become the
+    /// varying terms in order plus the fixed ones summed; otherwise the
+    /// terms in order.
+    fn sum(&mut self, e: &Expr) -> Result<Reg, TapeError> {
+        let mut leaves = Vec::new();
+        terms(e, true, &mut leaves);
+        let mut compiled = Vec::with_capacity(leaves.len());
+        for (plus, t) in leaves {
+            let r = self.expr(t)?;
+            compiled.push((plus, r, self.is_fixed(r)));
+        }
+        let fixed = compiled.iter().filter(|t| t.2).count();
+        let add = |b: &mut Self, acc: Option<Reg>, (plus, r): (bool, Reg)| {
+            Some(match (acc, plus) {
+                (None, true) => r,
+                (None, false) => b.unary(r, |x| -x, Op::Neg),
+                (Some(a), true) => b.binary(a, r, |x, y| x + y, Op::Add),
+                (Some(a), false) => b.binary(a, r, |x, y| x - y, Op::Sub),
+            })
+        };
+        let mut acc = None;
+        if fixed < 2 || fixed == compiled.len() {
+            for (plus, r, _) in compiled {
+                acc = add(self, acc, (plus, r));
+            }
+        } else {
+            let mut k = None;
+            for (plus, r, _) in compiled.iter().filter(|t| t.2) {
+                k = add(self, k, (*plus, *r));
+            }
+            for (plus, r, _) in compiled.iter().filter(|t| !t.2) {
+                acc = add(self, acc, (*plus, *r));
+            }
+            acc = add(self, acc, (true, k.expect("two fixed terms")));
+        }
+        Ok(acc.expect("a sum has terms"))
     }
 
     fn unary(&mut self, a: Reg, f: fn(f64) -> f64, op: fn(u32) -> Op) -> Reg {
@@ -135,15 +229,11 @@ impl Builder {
                 let a = self.expr(a)?;
                 self.power(a, b)?
             }
-            ExprKind::Binary(op, a, b) => {
+            ExprKind::Binary(BinOp::Add | BinOp::Sub, _, _) => self.sum(e)?,
+            ExprKind::Binary(BinOp::Mul, a, b) => self.product(a, b)?,
+            ExprKind::Binary(BinOp::Div, a, b) => {
                 let (a, b) = (self.expr(a)?, self.expr(b)?);
-                match op {
-                    BinOp::Add => self.binary(a, b, |x, y| x + y, Op::Add),
-                    BinOp::Sub => self.binary(a, b, |x, y| x - y, Op::Sub),
-                    BinOp::Mul => self.binary(a, b, |x, y| x * y, Op::Mul),
-                    BinOp::Div => self.binary(a, b, |x, y| x / y, Op::Div),
-                    BinOp::Pow => unreachable!("handled above"),
-                }
+                self.binary(a, b, |x, y| x / y, Op::Div)
             }
             ExprKind::Call(f, a) => {
                 let a = self.expr(a)?;
@@ -168,6 +258,33 @@ impl Builder {
     }
 }
 
+/// The factors of a product, through nested products.
+fn factors<'e>(e: &'e Expr, out: &mut Vec<&'e Expr>) {
+    match &e.kind {
+        ExprKind::Binary(BinOp::Mul, a, b) => {
+            factors(a, out);
+            factors(b, out);
+        }
+        _ => out.push(e),
+    }
+}
+
+/// The terms of a sum along its left operands, with their signs (`true`:
+/// added).
+fn terms<'e>(e: &'e Expr, plus: bool, out: &mut Vec<(bool, &'e Expr)>) {
+    match &e.kind {
+        ExprKind::Binary(BinOp::Add, a, b) => {
+            terms(a, plus, out);
+            out.push((plus, b));
+        }
+        ExprKind::Binary(BinOp::Sub, a, b) => {
+            terms(a, plus, out);
+            out.push((!plus, b));
+        }
+        _ => out.push((plus, e)),
+    }
+}
+
 /// A function of one argument: its value at a constant, and its operation.
 type Unary = (fn(f64) -> f64, fn(u32) -> Op);
 
@@ -183,7 +300,10 @@ const OP_FLAG: u32 = 1 << 31;
 
 impl Builder {
     /// Renumber: inputs, then constants, then operations.
-    pub(super) fn finish(self, outputs: Vec<u32>) -> Tape {
+    pub(super) fn finish(mut self, outputs: Vec<u32>) -> Tape {
+        // the constants the lowering to `Lin` reads
+        let one = self.reg(Reg::Const(1.0)) & !CONST_FLAG;
+        let minus_zero = self.reg(Reg::Const(-0.0)) & !CONST_FLAG;
         let (ni, nc) = (self.inputs as u32, self.consts.len() as u32);
         let place = |r: u32| -> u32 {
             if r & OP_FLAG != 0 {
@@ -201,10 +321,16 @@ impl Builder {
             .collect();
         let base = ni + nc;
         let (ops, outputs) = super::fuse::fuse(base, ops, outputs.into_iter().map(place).collect());
+        let fixed_from = self.fixed_from as u32;
+        let (mut ops, prelude, outputs) =
+            super::hoist::hoist(base, ops, outputs, |r| r >= fixed_from);
+        super::fuse::lower(&mut ops, ni + one, ni + minus_zero);
         Tape {
             inputs: self.inputs,
+            fixed_from: self.fixed_from,
             consts: self.consts,
             ops,
+            prelude,
             outputs,
         }
     }

@@ -6,12 +6,14 @@
 use super::Op;
 use std::collections::HashMap;
 
-fn operands(op: &Op) -> Vec<u32> {
+pub(super) fn operands(op: &Op) -> Vec<u32> {
     match *op {
         Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) | Op::Pow(a, b) => {
             vec![a, b]
         }
-        Op::MulAdd(a, b, c) | Op::MulSub(a, b, c) | Op::SubMul(a, b, c) => vec![a, b, c],
+        Op::MulAdd(a, b, c) | Op::MulSub(a, b, c) | Op::SubMul(a, b, c) | Op::Lin(a, b, c, _) => {
+            vec![a, b, c]
+        }
         Op::Neg(a)
         | Op::Powi(a, _)
         | Op::Sqrt(a)
@@ -35,6 +37,7 @@ pub(super) fn remap(op: Op, f: impl Fn(u32) -> u32) -> Op {
         Op::MulAdd(a, b, c) => Op::MulAdd(f(a), f(b), f(c)),
         Op::MulSub(a, b, c) => Op::MulSub(f(a), f(b), f(c)),
         Op::SubMul(a, b, c) => Op::SubMul(f(a), f(b), f(c)),
+        Op::Lin(a, b, c, s) => Op::Lin(f(a), f(b), f(c), s),
         Op::Neg(a) => Op::Neg(f(a)),
         Op::Powi(a, k) => Op::Powi(f(a), k),
         Op::Sqrt(a) => Op::Sqrt(f(a)),
@@ -139,9 +142,28 @@ pub(super) fn fuse(base: u32, ops: Vec<Op>, outputs: Vec<u32>) -> (Vec<Op>, Vec<
     (out, outputs)
 }
 
+/// Every arithmetic operation as one `Lin` (±a·b ± c), exactly: x + y as
+/// x·1 + y, x − y as −(y·1) + x, x·y as x·y + (−0), −x as −(x·1) + (−0)
+/// (−0 the sum's identity: x + (−0) = x for every x, ±0 included), given
+/// the registers holding 1 and −0. One operation each, renumbering none.
+pub(super) fn lower(ops: &mut [Op], one: u32, minus_zero: u32) {
+    for op in ops.iter_mut() {
+        *op = match *op {
+            Op::Add(a, b) => Op::Lin(a, one, b, 0),
+            Op::Sub(a, b) => Op::Lin(b, one, a, 1),
+            Op::Mul(a, b) => Op::Lin(a, b, minus_zero, 0),
+            Op::Neg(a) => Op::Lin(a, one, minus_zero, 1),
+            Op::MulAdd(a, b, c) => Op::Lin(a, b, c, 0),
+            Op::MulSub(a, b, c) => Op::Lin(a, b, c, 2),
+            Op::SubMul(a, b, c) => Op::Lin(b, c, a, 1),
+            other => other,
+        };
+    }
+}
+
 /// Every operand names a register below its operation's own: what lets
 /// `Tape::run` read registers without bounds checks.
-fn check(base: u32, ops: &[Op]) {
+pub(super) fn check(base: u32, ops: &[Op]) {
     for (k, op) in ops.iter().enumerate() {
         for r in operands(op) {
             assert!(r < base + k as u32, "tape operation {k} reads register {r}");

@@ -5,19 +5,30 @@
 //! dependency order, outputs. Every operation writes one register of a flat
 //! `f64` array, in the order of the tape; equal subtrees share a register
 //! (hash-consing), constants are folded, integer powers become
-//! multiplications or `powi`. Evaluating needs no allocation and no lock, so
-//! a tape serves any number of threads (each with its own [`Registers`]).
+//! multiplications or `powi`. The trailing inputs may be *fixed* (a system's
+//! parameters): what depends on them alone is computed once, when a
+//! register file is made ([`Tape::registers`]), and products and sums bring
+//! their fixed factors and terms together so that it can be. Evaluating
+//! needs no allocation and no lock, so a tape serves any number of threads
+//! (each with its own [`Registers`]).
 
 mod build;
 mod fuse;
+mod hoist;
 
 use build::Builder;
 use std::collections::HashMap;
 
 /// One operation on registers; operation k writes register `base + k`
-/// (`SinCos` writes k and k + 1, the following `Skip` nothing).
+/// (`SinCos` writes k and k + 1, the following `Skip` nothing). The tape
+/// is built with the arithmetic operations below `Lin` and run with each
+/// of them lowered to one `Lin` (`fuse::lower`): the evaluation loop then
+/// takes the same branch for nearly every operation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum Op {
+    /// ±(a·b) ± c: bit 0 of the flags negates the product, bit 1 the sum's
+    /// second term.
+    Lin(u32, u32, u32, u8),
     Add(u32, u32),
     /// a·b + c
     MulAdd(u32, u32, u32),
@@ -40,6 +51,9 @@ enum Op {
     Exp(u32),
     Log(u32),
 }
+
+/// The signs of a `Lin`'s product and second term, by its flags.
+const SIGNS: [[f64; 2]; 4] = [[1.0, 1.0], [-1.0, 1.0], [1.0, -1.0], [-1.0, -1.0]];
 
 /// Why formulas could not be compiled.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -76,8 +90,12 @@ pub enum TapeError {
 #[derive(Clone, Debug)]
 pub struct Tape {
     inputs: usize,
+    /// Inputs `fixed_from..inputs` are fixed.
+    fixed_from: usize,
     consts: Vec<f64>,
     ops: Vec<Op>,
+    /// `ops[..prelude]` read only constants and fixed inputs.
+    prelude: usize,
     outputs: Vec<u32>,
 }
 
@@ -86,13 +104,20 @@ pub struct Tape {
 pub struct Registers(Vec<f64>);
 
 impl Tape {
-    /// Compile `outputs` over `inputs`, with `temps` (name, formula) bound in
-    /// order: each formula may use the inputs and earlier temporaries.
+    /// Compile `outputs` over `inputs`, the last `fixed` of them fixed per
+    /// register file, with `temps` (name, formula) bound in order: each
+    /// formula may use the inputs and earlier temporaries.
     pub fn compile(
         inputs: &[String],
+        fixed: usize,
         temps: &[(String, String)],
         outputs: &[String],
     ) -> Result<Tape, TapeError> {
+        assert!(
+            fixed <= inputs.len(),
+            "{fixed} fixed of {} inputs",
+            inputs.len()
+        );
         let mut b = Builder {
             names: inputs
                 .iter()
@@ -104,6 +129,8 @@ impl Tape {
             ops: Vec::new(),
             op_index: HashMap::new(),
             inputs: inputs.len(),
+            fixed_from: inputs.len() - fixed,
+            fixed_ops: Vec::new(),
             what: String::new(),
         };
         let parse = |what: &str, text: &str| {
@@ -138,28 +165,57 @@ impl Tape {
         self.outputs.len()
     }
 
-    /// A register file for this tape, constants in place, inputs zero.
-    pub fn registers(&self) -> Registers {
+    /// Whether output `i` is the constant zero (known when compiled).
+    pub fn output_is_zero(&self, i: usize) -> bool {
+        let r = self.outputs[i] as usize;
+        (self.inputs..self.inputs + self.consts.len()).contains(&r)
+            && self.consts[r - self.inputs] == 0.0
+    }
+
+    /// A register file for this tape with the fixed inputs set to `fixed`
+    /// (and what depends on them alone computed), constants in place, the
+    /// other inputs zero.
+    pub fn registers(&self, fixed: &[f64]) -> Registers {
+        assert_eq!(fixed.len(), self.inputs - self.fixed_from, "fixed inputs");
         let mut r = vec![0.0; self.inputs + self.consts.len() + self.ops.len()];
+        r[self.fixed_from..self.inputs].copy_from_slice(fixed);
         r[self.inputs..self.inputs + self.consts.len()].copy_from_slice(&self.consts);
+        self.exec(&mut r, 0..self.prelude);
         Registers(r)
     }
 
-    /// Set inputs `at..at + values.len()` (e.g. the parameters, once).
+    /// Set inputs `at..at + values.len()`, below the fixed ones.
     pub fn set_inputs(&self, regs: &mut Registers, at: usize, values: &[f64]) {
+        assert!(at + values.len() <= self.fixed_from, "a fixed input set");
         regs.0[at..at + values.len()].copy_from_slice(values);
     }
 
     /// Run the tape on the inputs already set and write the outputs.
     pub fn run(&self, regs: &mut Registers, out: &mut [f64]) {
         let r = regs.0.as_mut_slice();
+        self.exec(r, self.prelude..self.ops.len());
+        for (o, i) in out.iter_mut().zip(&self.outputs) {
+            *o = r[*i as usize];
+        }
+    }
+
+    /// Run `ops[range]`.
+    fn exec(&self, r: &mut [f64], range: std::ops::Range<usize>) {
         assert_eq!(r.len(), self.inputs + self.consts.len() + self.ops.len());
         let base = self.inputs + self.consts.len();
         // every operand names a register below the op's own (checked when the
-        // tape was built, `fuse::check`), so the reads stay in bounds
+        // tape was built, `fuse::check`), and every op's own register is in
+        // the file (asserted above), so the reads and writes stay in bounds
         let get = |r: &[f64], i: u32| unsafe { *r.get_unchecked(i as usize) };
-        for (k, op) in self.ops.iter().enumerate() {
+        let start = range.start;
+        for (i, op) in self.ops[range].iter().enumerate() {
+            let k = start + i;
             let v = match *op {
+                Op::Lin(a, b, c, flags) => {
+                    // multiplying by ±1 is exact
+                    let [sp, sc] = SIGNS[usize::from(flags & 3)];
+                    sp * (get(r, a) * get(r, b)) + sc * get(r, c)
+                }
                 Op::Add(a, b) => get(r, a) + get(r, b),
                 Op::Sub(a, b) => get(r, a) - get(r, b),
                 Op::Mul(a, b) => get(r, a) * get(r, b),
@@ -175,7 +231,8 @@ impl Tape {
                 Op::Cos(a) => get(r, a).cos(),
                 Op::SinCos(a) => {
                     let (s, c) = get(r, a).sin_cos();
-                    r[base + k + 1] = c;
+                    // the `Skip` after a `SinCos` owns register base + k + 1
+                    unsafe { *r.get_unchecked_mut(base + k + 1) = c };
                     s
                 }
                 Op::Skip => continue,
@@ -183,10 +240,7 @@ impl Tape {
                 Op::Exp(a) => get(r, a).exp(),
                 Op::Log(a) => get(r, a).ln(),
             };
-            r[base + k] = v;
-        }
-        for (o, i) in out.iter_mut().zip(&self.outputs) {
-            *o = r[*i as usize];
+            unsafe { *r.get_unchecked_mut(base + k) = v };
         }
     }
 }
@@ -212,10 +266,10 @@ mod tests {
             "(x + y)^2 + 2^3 + pi",
             "a^(3/2) - x^-2",
         ]);
-        let tape = Tape::compile(&inputs, &temps, &outputs).unwrap();
-        let mut regs = tape.registers();
+        let tape = Tape::compile(&inputs, 1, &temps, &outputs).unwrap();
         let values = [0.3, -0.7, 1.9, 0.8];
-        tape.set_inputs(&mut regs, 0, &values);
+        let mut regs = tape.registers(&values[3..]);
+        tape.set_inputs(&mut regs, 0, &values[..3]);
         let mut out = [0.0; 4];
         tape.run(&mut regs, &mut out);
         let mut env: HashMap<String, f64> = inputs.iter().cloned().zip(values).collect();
@@ -232,21 +286,101 @@ mod tests {
                 out[i]
             );
         }
-        // x + y is computed once (hash-consing), 2^3 folded to a constant
-        let sums = tape.ops.iter().filter(|o| **o == Op::Add(1, 2)).count();
+        // x + y is computed once (hash-consing); 2^3 + pi, the constant
+        // terms of a sum, summed to one constant
+        let sums = tape
+            .ops
+            .iter()
+            .filter(|o| matches!(o, Op::Lin(1, _, 2, 0) | Op::Lin(2, _, 1, 0)))
+            .count();
         assert_eq!(sums, 1, "{:?}", tape.ops);
-        assert!(tape.consts.contains(&8.0), "{:?}", tape.consts);
+        let c = 8.0 + std::f64::consts::PI;
+        assert!(tape.consts.contains(&c), "{:?}", tape.consts);
+    }
+
+    #[test]
+    fn what_reads_only_fixed_inputs_runs_once_per_register_file() {
+        // x varies; a, b are fixed
+        let inputs = names(&["x", "a", "b"]);
+        let outputs = names(&[
+            "a*(b*(x + 1))",
+            "x*a*x*b*2",
+            "x - a + 3 - b",
+            "sin(a)*cos(b) + x",
+        ]);
+        let tape = Tape::compile(&inputs, 2, &[], &outputs).unwrap();
+        let want = |x: f64, a: f64, b: f64| {
+            [
+                a * (b * (x + 1.0)),
+                x * a * x * b * 2.0,
+                x - a + 3.0 - b,
+                a.sin() * b.cos() + x,
+            ]
+        };
+        for (a, b) in [(0.7, -1.3), (2.0, 0.25)] {
+            let mut regs = tape.registers(&[a, b]);
+            for x in [0.3, -4.0] {
+                tape.set_inputs(&mut regs, 0, &[x]);
+                let mut out = [0.0; 4];
+                tape.run(&mut regs, &mut out);
+                for (o, w) in out.iter().zip(want(x, a, b)) {
+                    assert!((o - w).abs() <= 1e-14 * (1.0 + w.abs()), "{o} vs {w}");
+                }
+            }
+        }
+        // per evaluation: x + 1 and its product by a·b; x·x·(2ab) as x·(x·K);
+        // x + (3 − a − b); sin_cos(a)... is fixed, its sum with x is not:
+        // 2 + 2 + 1 + 1 operations, the products of the fixed values in the
+        // prelude
+        assert_eq!(tape.ops.len() - tape.prelude, 6, "{:?}", tape.ops);
+        assert!(tape.prelude >= 4, "{:?}", tape.ops);
+        let fixed_read = |op: &Op| fuse::operands(op).iter().all(|&r| r >= 1);
+        assert!(tape.ops[..tape.prelude].iter().all(fixed_read));
+    }
+
+    #[test]
+    fn lowered_arithmetic_is_bit_for_bit_ieee_signed_zeros_included() {
+        let inputs = names(&["x", "y", "z"]);
+        let outputs = names(&[
+            "x + y", "x - y", "x*y", "-x", "x*y + z", "x*y - z", "z - x*y",
+        ]);
+        let tape = Tape::compile(&inputs, 0, &[], &outputs).unwrap();
+        assert!(
+            tape.ops.iter().all(|o| matches!(o, Op::Lin(..))),
+            "{:?}",
+            tape.ops
+        );
+        let values = [0.0, -0.0, 1.5, -2.25, 1e-310, f64::INFINITY, 3.0e300];
+        let mut regs = tape.registers(&[]);
+        for &x in &values {
+            for &y in &values {
+                for &z in &values[..4] {
+                    tape.set_inputs(&mut regs, 0, &[x, y, z]);
+                    let mut out = [0.0; 7];
+                    tape.run(&mut regs, &mut out);
+                    let want = [x + y, x - y, x * y, -x, x * y + z, x * y - z, z - x * y];
+                    for (k, (o, w)) in out.iter().zip(want).enumerate() {
+                        let same = o.to_bits() == w.to_bits() || (o.is_nan() && w.is_nan());
+                        assert!(
+                            same,
+                            "{} at ({x:e}, {y:e}, {z:e}): {o:e} vs {w:e}",
+                            outputs[k]
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]
     fn unknown_names_and_bad_syntax_are_errors() {
         let inputs = names(&["x"]);
-        let e = Tape::compile(&inputs, &[], &names(&["x + z"])).unwrap_err();
+        let e = Tape::compile(&inputs, 0, &[], &names(&["x + z"])).unwrap_err();
         assert_eq!(
             e.to_string(),
             "output 0: 'z' is neither an input nor an earlier temporary"
         );
-        let e = Tape::compile(&inputs, &[], &names(&["x +"])).unwrap_err();
+        let e = Tape::compile(&inputs, 0, &[], &names(&["x +"])).unwrap_err();
         assert!(matches!(e, TapeError::Syntax { .. }), "{e}");
     }
 }
