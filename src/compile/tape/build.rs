@@ -90,7 +90,11 @@ impl Builder {
             }
         }
         if fixed.is_empty() || varying.is_empty() {
-            let (a, b) = (self.expr(a)?, self.expr(b)?);
+            // the product as written, from the factors compiled once (each
+            // compiled again here would cost twice per level of nesting)
+            let mut regs = fixed.into_iter().chain(varying);
+            let a = self.rebuild(a, &mut regs);
+            let b = self.rebuild(b, &mut regs);
             return Ok(self.mul(a, b));
         }
         let mut k = fixed[0];
@@ -102,6 +106,18 @@ impl Builder {
             acc = self.mul(*v, acc);
         }
         Ok(acc)
+    }
+
+    /// `e`'s product tree over its factors' registers, taken in order.
+    fn rebuild(&mut self, e: &Expr, regs: &mut impl Iterator<Item = Reg>) -> Reg {
+        match &e.kind {
+            ExprKind::Binary(BinOp::Mul, a, b) => {
+                let a = self.rebuild(a, regs);
+                let b = self.rebuild(b, regs);
+                self.mul(a, b)
+            }
+            _ => regs.next().expect("one register per factor"),
+        }
     }
 
     /// A sum or difference: its terms along the left (as `a + b - c`

@@ -339,6 +339,26 @@ mod tests {
     }
 
     #[test]
+    fn a_deeply_nested_horner_form_compiles_to_one_operation_a_level() {
+        // x·(1 + x·(1 + …)): 60 levels, each a product and a sum fused to
+        // one x·y + 1; compiling a product's factors twice, as a first
+        // version did, doubles the work at every level (2⁶⁰ here)
+        let mut text = "x".to_string();
+        for _ in 0..60 {
+            text = format!("x*(1 + {text})");
+        }
+        let tape = Tape::compile(&names(&["x"]), 0, &[], &[text]).unwrap();
+        let mut regs = tape.registers(&[]);
+        tape.set_inputs(&mut regs, 0, &[0.5]);
+        let mut out = [0.0];
+        tape.run(&mut regs, &mut out);
+        // the partial sums of x + x² + … + x⁶¹ at x = 1/2
+        let want = (1..=61).map(|k| 0.5f64.powi(k)).sum::<f64>();
+        assert!((out[0] - want).abs() < 1e-15, "{} vs {want}", out[0]);
+        assert_eq!(tape.ops.len(), 61, "{:?}", tape.ops);
+    }
+
+    #[test]
     fn lowered_arithmetic_is_bit_for_bit_ieee_signed_zeros_included() {
         let inputs = names(&["x", "y", "z"]);
         let outputs = names(&[
