@@ -75,24 +75,25 @@ pub(super) fn printed_monomial(state: &[String], m: &Monomial, time: &str) -> St
 /// [`subs_trig`] on the coefficients that hold `from` only, the others kept
 /// as they are (not brought to a common denominator again).
 pub(super) fn subs_trig_where_present(t: &Trig, from: &str, to: &Atom) -> Trig {
-    let mut out = Trig::zero();
-    for (&(n, k), c) in &t.terms {
-        let c = if symbols(c).contains(from) {
+    map_coefficients(t, |c| {
+        if symbols(c).contains(from) {
             subs(c, from, to).together()
         } else {
             c.clone()
-        };
-        if !c.is_zero() {
-            out.add_term(n as i64, k, c);
         }
-    }
-    out
+    })
 }
 
+/// `from` → `to` in every coefficient, each brought to a common denominator.
 pub(super) fn subs_trig(t: &Trig, from: &str, to: &Atom) -> Trig {
+    map_coefficients(t, |c| subs(c, from, to).together())
+}
+
+/// `f` of every coefficient, the zeros dropped.
+fn map_coefficients(t: &Trig, f: impl Fn(&Atom) -> Atom) -> Trig {
     let mut out = Trig::zero();
     for (&(n, k), c) in &t.terms {
-        let c = subs(c, from, to).together();
+        let c = f(c);
         if !c.is_zero() {
             out.add_term(n as i64, k, c);
         }

@@ -216,14 +216,14 @@ impl Tape {
                     let [sp, sc] = SIGNS[usize::from(flags & 3)];
                     sp * (get(r, a) * get(r, b)) + sc * get(r, c)
                 }
-                Op::Add(a, b) => get(r, a) + get(r, b),
-                Op::Sub(a, b) => get(r, a) - get(r, b),
-                Op::Mul(a, b) => get(r, a) * get(r, b),
+                Op::Add(..)
+                | Op::Sub(..)
+                | Op::Mul(..)
+                | Op::MulAdd(..)
+                | Op::MulSub(..)
+                | Op::SubMul(..)
+                | Op::Neg(..) => unreachable!("lowered to Lin when the tape was built"),
                 Op::Div(a, b) => get(r, a) / get(r, b),
-                Op::MulAdd(a, b, c) => get(r, a) * get(r, b) + get(r, c),
-                Op::MulSub(a, b, c) => get(r, a) * get(r, b) - get(r, c),
-                Op::SubMul(a, b, c) => get(r, a) - get(r, b) * get(r, c),
-                Op::Neg(a) => -get(r, a),
                 Op::Powi(a, n) => get(r, a).powi(n),
                 Op::Pow(a, b) => crate::expr::pow_f64(get(r, a), get(r, b)),
                 Op::Sqrt(a) => get(r, a).sqrt(),
@@ -328,10 +328,9 @@ mod tests {
                 }
             }
         }
-        // per evaluation: x + 1 and its product by a·b; x·x·(2ab) as x·(x·K);
-        // x + (3 − a − b); sin_cos(a)... is fixed, its sum with x is not:
-        // 2 + 2 + 1 + 1 operations, the products of the fixed values in the
-        // prelude
+        // per evaluation: x + 1 and its product by a·b (2); x·(x·2ab) (2);
+        // x + (3 − a − b) (1); sin(a)·cos(b), fixed, plus x (1): 6, and the
+        // parts of the parameters alone in the prelude
         assert_eq!(tape.ops.len() - tape.prelude, 6, "{:?}", tape.ops);
         assert!(tape.prelude >= 4, "{:?}", tape.ops);
         let fixed_read = |op: &Op| fuse::operands(op).iter().all(|&r| r >= 1);
