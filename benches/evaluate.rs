@@ -60,7 +60,8 @@ fn group(
 
 /// The portable form (tapes compiled from the formulas' text, the route of
 /// `pendula chart` for a model without a generated module) side by side with
-/// the generated module: right-hand side and Jacobian.
+/// the generated module: right-hand side and Jacobian, each by the tapes'
+/// machine code (`native`, the default) and by their interpreter.
 fn portable_group(
     c: &mut Criterion,
     name: &str,
@@ -73,21 +74,29 @@ fn portable_group(
     let compiled = pendula::compile::portable::PortableModel::new(d, None, None)
         .compile()
         .unwrap();
-    let mut sys = compiled.system(p);
+    assert!(compiled.is_native(), "no machine code on this host");
+    let mut native = compiled.system(p);
+    let mut interpreted = compiled.interpreted().system(p);
     let n = y.len();
     let mut out = vec![0.0; n * n];
     let mut g = c.benchmark_group(name);
     g.bench_function("rhs_generated", |b| {
         b.iter(|| generated.0(black_box(0.3), black_box(y), black_box(p), &mut out[..n]))
     });
-    g.bench_function("rhs_portable", |b| {
-        b.iter(|| sys.rhs(black_box(0.3), black_box(y), &mut out[..n]))
+    g.bench_function("rhs_portable_native", |b| {
+        b.iter(|| native.rhs(black_box(0.3), black_box(y), &mut out[..n]))
+    });
+    g.bench_function("rhs_portable_interpreted", |b| {
+        b.iter(|| interpreted.rhs(black_box(0.3), black_box(y), &mut out[..n]))
     });
     g.bench_function("jacobian_generated", |b| {
         b.iter(|| generated.1(black_box(0.3), black_box(y), black_box(p), &mut out))
     });
-    g.bench_function("jacobian_portable", |b| {
-        b.iter(|| sys.jacobian(black_box(0.3), black_box(y), &mut out))
+    g.bench_function("jacobian_portable_native", |b| {
+        b.iter(|| native.jacobian(black_box(0.3), black_box(y), &mut out))
+    });
+    g.bench_function("jacobian_portable_interpreted", |b| {
+        b.iter(|| interpreted.jacobian(black_box(0.3), black_box(y), &mut out))
     });
     g.finish();
 }

@@ -1,10 +1,12 @@
 //! Stage 4: formulas → numbers. Common subexpressions (`cse`), evaluators
 //! of the first-order system y' = F(t, y; p) and of the solution ([`evaluate`]),
 //! the registry of generated modules ([`native`]), the portable form that any
-//! model compiles to without Symbolica and any thread runs ([`portable`], on
-//! the register machine of `tape`), and the [`system::System`] trait the
-//! integrators see.
+//! model compiles to without Symbolica and any thread runs ([`portable`]:
+//! tapes, straight-line programs run as machine code compiled by Cranelift
+//! or, where the host has no back end, by a register machine), and the
+//! [`system::System`] trait the integrators see.
 
+pub(crate) mod assembly;
 pub(crate) mod cse;
 pub mod evaluate;
 pub(crate) mod horner;

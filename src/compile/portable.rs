@@ -8,9 +8,19 @@
 //! [`System`] for any parameter values that any thread can run. It evaluates
 //! what the generated Rust module of the same derivation evaluates, by the
 //! same route: a coupled system's mass-matrix form M(Q, τ) Q'' = f is
-//! assembled and solved numerically (Gaussian elimination with partial
-//! pivoting), its Jacobian M⁻¹(∂f/∂yⱼ − ∂M/∂yⱼ Q'').
+//! solved numerically, its Jacobian M⁻¹(∂f/∂yⱼ − ∂M/∂yⱼ Q''). For n ≤ 3
+//! coordinates the solve is written into the formulas when they are compiled
+//! (Cramer's rule, `compile::assembly`: one tape computes y', one ∂y'/∂y);
+//! beyond, M is factored after the tape ran (a division, Cramer's rule,
+//! Gaussian elimination with partial pivoting).
+//!
+//! Each tape runs as machine code, compiled when the model is (Cranelift,
+//! about a millisecond for a model's tapes), bit for bit what the tape's
+//! interpreter computes; [`CompiledModel::interpreted`] runs the interpreter
+//! instead, as does a host without a Cranelift back end or a process with
+//! `PENDULA_INTERPRET` set.
 
+use super::assembly::{self, Column, assemble, eliminate};
 use super::cse::cse;
 use super::evaluate::{first_order, jacobian, solution};
 use super::horner::{Dialect, horner};
@@ -51,6 +61,12 @@ impl Program {
     /// The tape over `inputs`, the last `fixed` of them fixed per system.
     fn compile(&self, inputs: &[String], fixed: usize) -> Result<Tape, TapeError> {
         Tape::compile(inputs, fixed, &self.temps, &self.outputs)
+    }
+
+    /// Which outputs are identically zero (known when compiled).
+    fn zeros(&self, inputs: &[String], fixed: usize) -> Result<Vec<bool>, TapeError> {
+        let t = Tape::compile_interpreted(inputs, fixed, &self.temps, &self.outputs)?;
+        Ok((0..t.outputs()).map(|i| t.output_is_zero(i)).collect())
     }
 }
 
@@ -165,6 +181,12 @@ impl PortableModel {
 
     /// Compile every program to a tape (no Symbolica).
     pub fn compile(&self) -> Result<CompiledModel, TapeError> {
+        self.compile_solving(assembly::MAX)
+    }
+
+    /// Compile, with the mass-matrix form of up to `assembled` coordinates
+    /// solved inside the formulas (larger ones after the tape ran).
+    fn compile_solving(&self, assembled: usize) -> Result<CompiledModel, TapeError> {
         let inputs: Vec<String> = std::iter::once(self.time.clone())
             .chain(self.state.iter().cloned())
             .chain(self.params.iter().cloned())
@@ -175,6 +197,19 @@ impl PortableModel {
                 rhs: rhs.compile(&inputs, fixed)?,
                 jacobian: jacobian.compile(&inputs, fixed)?,
             },
+            RhsForm::MassMatrix {
+                coordinates: n,
+                rhs,
+                jacobian,
+            } if *n <= assembled => {
+                // solved inside the formulas: one tape computes y' (∂y'/∂y)
+                let zeros = jacobian.zeros(&inputs, fixed)?;
+                let jacobian = assembly::jacobian(*n, &self.state, jacobian, &|at| zeros[at]);
+                CompiledRhs::Explicit {
+                    rhs: assembly::rhs(*n, &self.state, rhs).compile(&inputs, fixed)?,
+                    jacobian: jacobian.compile(&inputs, fixed)?,
+                }
+            }
             RhsForm::MassMatrix {
                 coordinates,
                 rhs,
@@ -216,36 +251,13 @@ enum CompiledRhs {
     },
 }
 
-/// Where ∂M/∂yⱼ and ∂f/∂yⱼ of one state component yⱼ are not identically
-/// zero: the entries the Jacobian's column j is assembled from.
-struct Column {
-    /// (i, k, index in the Jacobian tape's outputs) of ∂Mᵢₖ/∂yⱼ.
-    mass: Vec<(usize, usize, usize)>,
-    /// (i, index) of ∂fᵢ/∂yⱼ.
-    forcing: Vec<(usize, usize)>,
-}
-
-impl Column {
-    /// The columns of a mass-matrix Jacobian tape of n coordinates (outputs
-    /// w, ∂w/∂y₀, …, w = (M row-major, f)).
-    fn all(jacobian: &Tape, n: usize) -> Vec<Column> {
-        let block = n * n + n;
-        (0..2 * n)
-            .map(|j| {
-                let off = block * (j + 1);
-                let nonzero = |at: usize| !jacobian.output_is_zero(at);
-                Column {
-                    mass: (0..n * n)
-                        .filter(|e| nonzero(off + e))
-                        .map(|e| (e / n, e % n, off + e))
-                        .collect(),
-                    forcing: (0..n)
-                        .filter(|i| nonzero(off + n * n + i))
-                        .map(|i| (i, off + n * n + i))
-                        .collect(),
-                }
-            })
-            .collect()
+impl CompiledRhs {
+    /// The right-hand side's tape and the Jacobian's.
+    fn tapes(&self) -> (&Tape, &Tape) {
+        match self {
+            CompiledRhs::Explicit { rhs, jacobian }
+            | CompiledRhs::MassMatrix { rhs, jacobian, .. } => (rhs, jacobian),
+        }
     }
 }
 
@@ -283,10 +295,7 @@ impl CompiledModel {
 
     /// The system at parameter values `params` (in [`Self::params`] order).
     pub fn system(&self, params: &[f64]) -> TapeSystem {
-        let (rhs, jac) = match &self.0.rhs {
-            CompiledRhs::Explicit { rhs, jacobian }
-            | CompiledRhs::MassMatrix { rhs, jacobian, .. } => (rhs, jacobian),
-        };
+        let (rhs, jac) = self.0.rhs.tapes();
         let q = match &self.0.rhs {
             CompiledRhs::MassMatrix { n, .. } => *n,
             CompiledRhs::Explicit { .. } => 0,
@@ -301,6 +310,40 @@ impl CompiledModel {
             a: vec![0.0; q],
             r: vec![0.0; q],
         }
+    }
+
+    /// Whether every tape runs as machine code (the native route: a host
+    /// with a Cranelift back end, `PENDULA_INTERPRET` unset).
+    pub fn is_native(&self) -> bool {
+        let (rhs, jacobian) = self.0.rhs.tapes();
+        rhs.is_native()
+            && jacobian.is_native()
+            && self.0.solution.as_ref().is_none_or(Tape::is_native)
+    }
+
+    /// This model with every tape interpreted: the reference the machine
+    /// code is checked against, bit for bit.
+    pub fn interpreted(&self) -> CompiledModel {
+        let rhs = match &self.0.rhs {
+            CompiledRhs::Explicit { rhs, jacobian } => CompiledRhs::Explicit {
+                rhs: rhs.interpreted(),
+                jacobian: jacobian.interpreted(),
+            },
+            CompiledRhs::MassMatrix {
+                n, rhs, jacobian, ..
+            } => CompiledRhs::MassMatrix {
+                n: *n,
+                rhs: rhs.interpreted(),
+                columns: Column::all(jacobian, *n),
+                jacobian: jacobian.interpreted(),
+            },
+        };
+        CompiledModel(Arc::new(Inner {
+            state: self.0.state,
+            params: self.0.params.clone(),
+            rhs,
+            solution: self.0.solution.as_ref().map(Tape::interpreted),
+        }))
     }
 
     /// The closed-form solution's state at τ = `t` (`None`: no solution).
@@ -328,13 +371,6 @@ pub struct TapeSystem {
     r: Vec<f64>,
 }
 
-impl TapeSystem {
-    fn inputs(tape: &Tape, regs: &mut Registers, t: f64, y: &[f64]) {
-        tape.set_inputs(regs, 0, &[t]);
-        tape.set_inputs(regs, 1, y);
-    }
-}
-
 impl System for TapeSystem {
     fn dim(&self) -> usize {
         self.model.0.state
@@ -343,17 +379,15 @@ impl System for TapeSystem {
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         match &self.model.0.rhs {
             CompiledRhs::Explicit { rhs, .. } => {
-                Self::inputs(rhs, &mut self.rhs_regs, t, y);
-                rhs.run(&mut self.rhs_regs, dy);
+                rhs.run_with(&mut self.rhs_regs, t, y, dy);
             }
             CompiledRhs::MassMatrix { n, rhs, .. } => {
                 let n = *n;
-                Self::inputs(rhs, &mut self.rhs_regs, t, y);
-                rhs.run(&mut self.rhs_regs, &mut self.w);
+                rhs.run_with(&mut self.rhs_regs, t, y, &mut self.w);
                 self.m.copy_from_slice(&self.w[..n * n]);
                 dy[..n].copy_from_slice(&y[n..]);
                 dy[n..].copy_from_slice(&self.w[n * n..]);
-                solve_in_place(&mut self.m, &mut dy[n..], n);
+                eliminate(&mut self.m, &mut dy[n..], n);
             }
         }
     }
@@ -361,8 +395,7 @@ impl System for TapeSystem {
     fn jacobian(&mut self, t: f64, y: &[f64], jac: &mut [f64]) {
         match &self.model.0.rhs {
             CompiledRhs::Explicit { jacobian, .. } => {
-                Self::inputs(jacobian, &mut self.jac_regs, t, y);
-                jacobian.run(&mut self.jac_regs, jac);
+                jacobian.run_with(&mut self.jac_regs, t, y, jac);
             }
             CompiledRhs::MassMatrix {
                 n,
@@ -370,161 +403,119 @@ impl System for TapeSystem {
                 columns,
                 ..
             } => {
-                Self::inputs(jacobian, &mut self.jac_regs, t, y);
-                jacobian.run(&mut self.jac_regs, &mut self.dw);
+                jacobian.run_with(&mut self.jac_regs, t, y, &mut self.dw);
                 let (w, m, a, r) = (&self.dw, &mut self.m, &mut self.a, &mut self.r);
-                // n spelled out where it is small, so that the loops unroll
-                match *n {
-                    1 => assemble(1, w, columns, m, a, r, jac),
-                    2 => assemble(2, w, columns, m, a, r, jac),
-                    3 => assemble(3, w, columns, m, a, r, jac),
-                    n => assemble(n, w, columns, m, a, r, jac),
-                }
+                assemble(*n, w, columns, m, a, r, jac);
             }
         }
     }
 }
 
-/// The Jacobian of the mass-matrix form from w, ∂w/∂y₀, … (the Jacobian
-/// tape's outputs): M⁻¹ once (into `minv`); Q'' = M⁻¹ f (into `a`), then
-/// column j of ∂Q''/∂y is M⁻¹(∂f/∂yⱼ − ∂M/∂yⱼ Q''), from the entries not
-/// identically zero only ([`Column`]).
-#[inline(always)]
-fn assemble(
-    n: usize,
-    w: &[f64],
-    columns: &[Column],
-    minv: &mut [f64],
-    a: &mut [f64],
-    r: &mut [f64],
-    jac: &mut [f64],
-) {
-    let ny = 2 * n;
-    invert(&w[..n * n], minv, n);
-    let times =
-        |minv: &[f64], v: &[f64], i: usize| (0..n).map(|k| minv[i * n + k] * v[k]).sum::<f64>();
-    for (i, ai) in a.iter_mut().enumerate() {
-        *ai = times(minv, &w[n * n..n * n + n], i);
-    }
-    jac.fill(0.0);
-    for i in 0..n {
-        jac[i * ny + n + i] = 1.0;
-    }
-    for (j, col) in columns.iter().enumerate() {
-        if col.mass.is_empty() && col.forcing.is_empty() {
-            continue;
-        }
-        r.fill(0.0);
-        for &(i, at) in &col.forcing {
-            r[i] = w[at];
-        }
-        for &(i, k, at) in &col.mass {
-            r[i] -= w[at] * a[k];
-        }
-        for i in 0..n {
-            jac[(n + i) * ny + j] = times(minv, r, i);
-        }
-    }
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-/// The inverse of m (row-major n×n) into `out`: the adjugate over the
-/// determinant for n = 1, 2 and 3 (as the generated modules solve), Gaussian
-/// elimination of the identity's columns beyond.
-fn invert(m: &[f64], out: &mut [f64], n: usize) {
-    match n {
-        1 => out[0] = 1.0 / m[0],
-        2 => {
-            let inv = 1.0 / (m[0] * m[3] - m[1] * m[2]);
-            out.copy_from_slice(&[m[3] * inv, -m[1] * inv, -m[2] * inv, m[0] * inv]);
-        }
-        3 => {
-            let (c, inv) = adjugate3(m);
-            for (o, x) in out.iter_mut().zip(c) {
-                *o = x * inv;
-            }
-        }
-        _ => {
-            let mut work = m.to_vec();
-            let mut col = vec![0.0; n];
-            for k in 0..n {
-                col.fill(0.0);
-                col[k] = 1.0;
-                work.copy_from_slice(m);
-                eliminate(&mut work, &mut col, n);
-                for i in 0..n {
-                    out[i * n + k] = col[i];
-                }
-            }
+    fn texts(v: &[&str]) -> Vec<String> {
+        v.iter().map(|s| s.to_string()).collect()
+    }
+
+    /// M = [[2, cos x], [cos x, 3 + p]], f = (v² − sin x, −p y + x v):
+    /// w and its derivatives by x, y, u, v written out by hand.
+    fn coupled() -> PortableModel {
+        let w = [
+            "2",
+            "cos(x)",
+            "cos(x)",
+            "3 + p",
+            "v^2 - sin(x)",
+            "-p*y + x*v",
+        ];
+        let dx = ["0", "-sin(x)", "-sin(x)", "0", "-cos(x)", "v"];
+        let dy = ["0", "0", "0", "0", "0", "-p"];
+        let du = ["0"; 6];
+        let dv = ["0", "0", "0", "0", "2*v", "x"];
+        let jac: Vec<&str> = [w, dx, dy, du, dv].concat();
+        PortableModel {
+            time: "t".into(),
+            state: texts(&["x", "y", "u", "v"]),
+            params: texts(&["p"]),
+            rhs_order: None,
+            rhs: RhsForm::MassMatrix {
+                coordinates: 2,
+                rhs: Program {
+                    temps: vec![],
+                    outputs: texts(&w),
+                },
+                jacobian: Program {
+                    temps: vec![],
+                    outputs: texts(&jac),
+                },
+            },
+            solution: None,
         }
     }
-}
 
-/// The adjugate of a 3×3 matrix (row-major: entry (i, k) is the cofactor
-/// of (k, i)) and 1/det.
-fn adjugate3(m: &[f64]) -> ([f64; 9], f64) {
-    let c00 = m[4] * m[8] - m[5] * m[7];
-    let c01 = m[5] * m[6] - m[3] * m[8];
-    let c02 = m[3] * m[7] - m[4] * m[6];
-    let inv = 1.0 / (m[0] * c00 + m[1] * c01 + m[2] * c02);
-    let c10 = m[2] * m[7] - m[1] * m[8];
-    let c11 = m[0] * m[8] - m[2] * m[6];
-    let c12 = m[1] * m[6] - m[0] * m[7];
-    let c20 = m[1] * m[5] - m[2] * m[4];
-    let c21 = m[2] * m[3] - m[0] * m[5];
-    let c22 = m[0] * m[4] - m[1] * m[3];
-    ([c00, c10, c20, c01, c11, c21, c02, c12, c22], inv)
-}
-
-/// Solve m x = b (m row-major n×n, may be overwritten); b becomes x. As the
-/// generated modules do: Cramer's rule with the adjugate for n = 2 and 3
-/// (one division, no branch), Gaussian elimination with partial pivoting
-/// beyond.
-fn solve_in_place(m: &mut [f64], b: &mut [f64], n: usize) {
-    match n {
-        2 => {
-            let inv = 1.0 / (m[0] * m[3] - m[1] * m[2]);
-            let (x, y) = (
-                (m[3] * b[0] - m[1] * b[1]) * inv,
-                (m[0] * b[1] - m[2] * b[0]) * inv,
-            );
-            b[0] = x;
-            b[1] = y;
-        }
-        3 => {
-            let (c, inv) = adjugate3(m);
-            let x = [
-                (c[0] * b[0] + c[1] * b[1] + c[2] * b[2]) * inv,
-                (c[3] * b[0] + c[4] * b[1] + c[5] * b[2]) * inv,
-                (c[6] * b[0] + c[7] * b[1] + c[8] * b[2]) * inv,
+    #[test]
+    fn the_solve_inside_the_formulas_is_the_solve_after_the_tape() {
+        let m = coupled();
+        let (inside, after) = (m.compile().unwrap(), m.compile_solving(0).unwrap());
+        assert!(matches!(inside.0.rhs, CompiledRhs::Explicit { .. }));
+        assert!(matches!(after.0.rhs, CompiledRhs::MassMatrix { .. }));
+        let p = 0.7;
+        let (mut a, mut b) = (inside.system(&[p]), after.system(&[p]));
+        for (i, y) in [[0.3, -0.2, 0.5, 1.1], [2.0, 0.4, -1.3, 0.2]]
+            .iter()
+            .enumerate()
+        {
+            let (x, yy, u, v) = (y[0], y[1], y[2], y[3]);
+            // Q'' by Cramer's rule, by hand
+            let (m01, m11) = (f64::cos(x), 3.0 + p);
+            let (f0, f1) = (v * v - x.sin(), -p * yy + x * v);
+            let det = 2.0 * m11 - m01 * m01;
+            let want = [
+                u,
+                v,
+                (m11 * f0 - m01 * f1) / det,
+                (2.0 * f1 - m01 * f0) / det,
             ];
-            b.copy_from_slice(&x);
-        }
-        _ => eliminate(m, b, n),
-    }
-}
-
-/// Gaussian elimination with partial pivoting (m overwritten, b becomes x).
-fn eliminate(m: &mut [f64], b: &mut [f64], n: usize) {
-    for c in 0..n {
-        let p = (c..n)
-            .max_by(|&i, &j| m[i * n + c].abs().total_cmp(&m[j * n + c].abs()))
-            .unwrap_or(c);
-        if p != c {
-            for k in 0..n {
-                m.swap(c * n + k, p * n + k);
+            let (mut da, mut db) = ([0.0; 4], [0.0; 4]);
+            a.rhs(0.0, y, &mut da);
+            b.rhs(0.0, y, &mut db);
+            for k in 0..4 {
+                assert!(
+                    (da[k] - want[k]).abs() < 1e-14,
+                    "{i} {k}: {da:?} vs {want:?}"
+                );
+                assert!(
+                    (db[k] - want[k]).abs() < 1e-14,
+                    "{i} {k}: {db:?} vs {want:?}"
+                );
             }
-            b.swap(c, p);
-        }
-        for r in c + 1..n {
-            let l = m[r * n + c] / m[c * n + c];
-            for k in c..n {
-                m[r * n + k] -= l * m[c * n + k];
+            // the Jacobian against central differences of the right-hand side
+            let (mut ja, mut jb) = ([0.0; 16], [0.0; 16]);
+            a.jacobian(0.0, y, &mut ja);
+            b.jacobian(0.0, y, &mut jb);
+            for j in 0..4 {
+                let h = 1e-6;
+                let (mut yp, mut ym) = (*y, *y);
+                yp[j] += h;
+                ym[j] -= h;
+                let (mut fp, mut fm) = ([0.0; 4], [0.0; 4]);
+                a.rhs(0.0, &yp, &mut fp);
+                a.rhs(0.0, &ym, &mut fm);
+                for r in 0..4 {
+                    let fd = (fp[r] - fm[r]) / (2.0 * h);
+                    assert!(
+                        (ja[r * 4 + j] - fd).abs() < 1e-8,
+                        "{i} ({r}, {j}): {} vs {fd}",
+                        ja[r * 4 + j]
+                    );
+                    assert!(
+                        (ja[r * 4 + j] - jb[r * 4 + j]).abs() < 1e-14,
+                        "{i} ({r}, {j})"
+                    );
+                }
             }
-            b[r] -= l * b[c];
         }
-    }
-    for c in (0..n).rev() {
-        let s = b[c] - (c + 1..n).map(|k| m[c * n + k] * b[k]).sum::<f64>();
-        b[c] = s / m[c * n + c];
     }
 }

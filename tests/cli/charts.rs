@@ -135,3 +135,50 @@ fn a_looser_rtol_gives_the_same_chart_to_its_tolerance() {
         }
     }
 }
+
+/// A model nobody bundled (the Mathieu copy in `benches/models/`) charts on
+/// its portable form: by the tapes' machine code, and with
+/// `PENDULA_INTERPRET` set by their interpreter; the two CSV files are the
+/// same bytes (every cell's class, start, modulus and state), and the chart
+/// has stable and unstable cells, so that a difference would show.
+#[test]
+fn a_users_chart_by_machine_code_is_the_interpreted_chart_byte_for_byte() {
+    let tmp = tempfile::tempdir().unwrap();
+    let chart = |out: &std::path::Path, interpret: bool| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_pendula"));
+        c.args([
+            "chart",
+            "benches/models/mathieu.toml",
+            "--x",
+            "a=-1:6:8",
+            "--y",
+            "q=0.25:2:4",
+            "--initial",
+            "zero",
+            "--format",
+            "csv",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .current_dir(super::root());
+        if interpret {
+            c.env("PENDULA_INTERPRET", "1");
+        } else {
+            c.env_remove("PENDULA_INTERPRET");
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out).unwrap()
+    };
+    let native = chart(&tmp.path().join("native.csv"), false);
+    let interpreted = chart(&tmp.path().join("interpreted.csv"), true);
+    assert_eq!(native, interpreted);
+    let rows: Vec<&str> = native.lines().skip(1).collect();
+    assert_eq!(rows.len(), 32, "{native}");
+    for class in [",stable,", ",unstable,"] {
+        assert!(
+            rows.iter().any(|r| r.contains(class)),
+            "no {class} cell: {native}"
+        );
+    }
+}

@@ -244,6 +244,65 @@ fn portable_form_matches_direct_substitution_for_every_model() {
     assert_eq!(checked, 4 * variants, "every bundled variant");
 }
 
+/// The native route (each tape compiled to machine code by Cranelift)
+/// against the interpreter of the same tapes, bit for bit: right-hand side,
+/// Jacobian and solution of every bundled variant, at points of the state
+/// space and far outside it (where rounding differences would show first).
+#[test]
+fn the_machine_code_of_every_model_is_the_interpreter_bit_for_bit() {
+    use pendula::System;
+    use pendula::compile::portable::PortableModel;
+    let same = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()))
+    };
+    let mut checked = 0;
+    for m in models() {
+        for v in m.variant_names() {
+            let d = derive(&m, &v, BUNDLED_ORDER).unwrap();
+            let sol = solve(&d.series, &d.quasilinear).ok();
+            let native = PortableModel::new(&d, d.rhs_truncation(), sol.as_ref())
+                .compile()
+                .unwrap();
+            if cfg!(any(target_arch = "x86_64", target_arch = "aarch64")) {
+                assert!(native.is_native(), "{} {v}: no machine code", m.name);
+            }
+            let interpreted = native.interpreted();
+            assert!(!interpreted.is_native());
+            let f = first_order(&d, d.rhs_truncation());
+            let j = jacobian(&f);
+            for seed in 0..40 {
+                let (t, mut state, params, _) = point(&f, seed);
+                if seed % 2 == 1 {
+                    state.iter_mut().for_each(|y| *y *= 1e3);
+                }
+                let (mut a, mut b) = (native.system(&params), interpreted.system(&params));
+                let (mut ra, mut rb) = (vec![0.0; f.exprs.len()], vec![1.0; f.exprs.len()]);
+                a.rhs(t, &state, &mut ra);
+                b.rhs(t, &state, &mut rb);
+                assert!(same(&ra, &rb), "{} {v} rhs: {ra:?} vs {rb:?}", m.name);
+                let (mut ja, mut jb) = (vec![0.0; j.exprs.len()], vec![1.0; j.exprs.len()]);
+                a.jacobian(t, &state, &mut ja);
+                b.jacobian(t, &state, &mut jb);
+                assert!(same(&ja, &jb), "{} {v} jacobian", m.name);
+                assert!(ra.iter().chain(&ja).any(|x| *x != 0.0));
+                let (sa, sb) = (
+                    native.solution(t, &params),
+                    interpreted.solution(t, &params),
+                );
+                assert_eq!(sa.is_some(), sol.is_some());
+                if let (Some(sa), Some(sb)) = (sa, sb) {
+                    assert!(same(&sa, &sb), "{} {v} solution", m.name);
+                }
+                checked += 1;
+            }
+        }
+    }
+    let variants: usize = models().iter().map(|m| m.variant_names().len()).sum();
+    assert_eq!(checked, 40 * variants, "every bundled variant");
+}
+
 #[test]
 fn exported_module_compiles_alone_with_rustc_and_matches_the_jit() {
     let tmp = tempfile::tempdir().unwrap();

@@ -348,6 +348,7 @@ impl Builder {
             ops,
             prelude,
             outputs,
+            native: None,
         }
     }
 }

@@ -11,10 +11,15 @@
 //! their fixed factors and terms together so that it can be. Evaluating
 //! needs no allocation and no lock, so a tape serves any number of threads
 //! (each with its own [`Registers`]).
+//!
+//! [`Tape::run`] runs the tape's machine code (`jit`, compiled with the
+//! tape unless `PENDULA_INTERPRET` is set or the host has no Cranelift back
+//! end) or else interprets it (`exec`): the two agree bit for bit.
 
 mod build;
 mod fuse;
 mod hoist;
+mod jit;
 
 use build::Builder;
 use std::collections::HashMap;
@@ -97,6 +102,8 @@ pub struct Tape {
     /// `ops[..prelude]` read only constants and fixed inputs.
     prelude: usize,
     outputs: Vec<u32>,
+    /// The tape as machine code, where the host has a Cranelift back end.
+    native: Option<std::sync::Arc<jit::Jit>>,
 }
 
 /// The register file of one evaluation thread.
@@ -112,6 +119,26 @@ impl Tape {
         fixed: usize,
         temps: &[(String, String)],
         outputs: &[String],
+    ) -> Result<Tape, TapeError> {
+        Self::build(inputs, fixed, temps, outputs, true)
+    }
+
+    /// As [`Tape::compile`], without machine code: interpreted.
+    pub fn compile_interpreted(
+        inputs: &[String],
+        fixed: usize,
+        temps: &[(String, String)],
+        outputs: &[String],
+    ) -> Result<Tape, TapeError> {
+        Self::build(inputs, fixed, temps, outputs, false)
+    }
+
+    fn build(
+        inputs: &[String],
+        fixed: usize,
+        temps: &[(String, String)],
+        outputs: &[String],
+        native: bool,
     ) -> Result<Tape, TapeError> {
         assert!(
             fixed <= inputs.len(),
@@ -155,7 +182,12 @@ impl Tape {
             let r = b.expr(&e)?;
             out.push(b.reg(r));
         }
-        Ok(b.finish(out))
+        let mut tape = b.finish(out);
+        if native && std::env::var_os("PENDULA_INTERPRET").is_none() {
+            // a host without a back end runs the interpreter
+            tape.native = jit::compile(&tape).ok().map(std::sync::Arc::new);
+        }
+        Ok(tape)
     }
 }
 
@@ -190,8 +222,57 @@ impl Tape {
         regs.0[at..at + values.len()].copy_from_slice(values);
     }
 
+    /// Whether [`Tape::run`] runs machine code (else the interpreter).
+    pub fn is_native(&self) -> bool {
+        self.native.is_some()
+    }
+
+    /// This tape without its machine code: [`Tape::run`] interprets.
+    pub fn interpreted(&self) -> Tape {
+        Tape {
+            native: None,
+            ..self.clone()
+        }
+    }
+
     /// Run the tape on the inputs already set and write the outputs.
     pub fn run(&self, regs: &mut Registers, out: &mut [f64]) {
+        if let Some(native) = &self.native {
+            let r = &regs.0;
+            self.check(r, out);
+            let varying = &r[..self.fixed_from];
+            let x0 = varying.first().copied().unwrap_or(0.0);
+            // SAFETY: `check`ed, and `varying[1..]` holds the inputs after
+            // the first below the fixed ones
+            unsafe { native.call(r, x0, varying.get(1..).unwrap_or(&[]), out) };
+            return;
+        }
+        self.interpret(regs, out);
+    }
+
+    /// Run with the varying inputs `(x0, rest)` given here, not set in the
+    /// register file (`rest` the inputs 1, 2, … below the fixed ones).
+    pub fn run_with(&self, regs: &mut Registers, x0: f64, rest: &[f64], out: &mut [f64]) {
+        assert_eq!(rest.len() + 1, self.fixed_from, "varying inputs");
+        if let Some(native) = &self.native {
+            self.check(&regs.0, out);
+            // SAFETY: `check`ed, and `rest` holds every varying input after
+            // the first (asserted)
+            unsafe { native.call(&regs.0, x0, rest, out) };
+            return;
+        }
+        regs.0[0] = x0;
+        regs.0[1..self.fixed_from].copy_from_slice(rest);
+        self.interpret(regs, out);
+    }
+
+    /// That `r` is this tape's register file and `out` holds every output.
+    fn check(&self, r: &[f64], out: &[f64]) {
+        assert_eq!(r.len(), self.inputs + self.consts.len() + self.ops.len());
+        assert!(out.len() >= self.outputs.len(), "too few outputs");
+    }
+
+    fn interpret(&self, regs: &mut Registers, out: &mut [f64]) {
         let r = regs.0.as_mut_slice();
         self.exec(r, self.prelude..self.ops.len());
         for (o, i) in out.iter_mut().zip(&self.outputs) {
@@ -389,6 +470,68 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn machine_code_is_the_interpreter_bit_for_bit_for_every_operation() {
+        // every kind of operation, operands from inputs, constants, the
+        // prelude (a, b fixed) and earlier results; outputs that are an input,
+        // a constant and a prelude value alone
+        let inputs = names(&["x", "y", "a", "b"]);
+        let temps = vec![
+            ("s".to_string(), "sin(x)*cos(x) + tan(y/3)".to_string()),
+            ("k".to_string(), "exp(a) - log(b) + sqrt(b)".to_string()),
+        ];
+        let outputs = names(&[
+            "s*k - x/y",
+            "x^5 + y^(-3) - 2*x^2",
+            "(x*x + 1)^(1/3) + b^y",
+            "sqrt(x*x + y*y) - a*b*x",
+            "-(x*y) - k",
+            "exp(-x*x)*log(1 + y*y)",
+            "y",
+            "7/4",
+            "k",
+        ]);
+        let native = Tape::compile(&inputs, 2, &temps, &outputs).unwrap();
+        if cfg!(any(target_arch = "x86_64", target_arch = "aarch64")) {
+            assert!(native.is_native());
+        }
+        let interpreted = native.interpreted();
+        assert!(!interpreted.is_native());
+        let kinds: std::collections::HashSet<_> = native.ops[native.prelude..]
+            .iter()
+            .map(std::mem::discriminant)
+            .collect();
+        assert!(kinds.len() >= 9, "{:?}", native.ops);
+        let values = [0.0, -0.0, 0.3, -1.7, 2.5, 1e-300, -4e5, f64::INFINITY];
+        let mut checked = 0;
+        for (a, b) in [(0.5, 2.0), (-1.25, 0.75)] {
+            let (mut ra, mut rb) = (native.registers(&[a, b]), interpreted.registers(&[a, b]));
+            for &x in &values {
+                for &y in &values {
+                    native.set_inputs(&mut ra, 0, &[x, y]);
+                    interpreted.set_inputs(&mut rb, 0, &[x, y]);
+                    let (mut oa, mut ob) = ([0.0; 9], [1.0; 9]);
+                    native.run(&mut ra, &mut oa);
+                    interpreted.run(&mut rb, &mut ob);
+                    // the inputs passed, not set: the same values
+                    let (mut oc, mut od) = ([2.0; 9], [3.0; 9]);
+                    native.run_with(&mut ra, x, &[y], &mut oc);
+                    interpreted.run_with(&mut rb, x, &[y], &mut od);
+                    assert_eq!(oa.map(f64::to_bits), oc.map(f64::to_bits));
+                    assert_eq!(ob.map(f64::to_bits), od.map(f64::to_bits));
+                    for (k, (p, q)) in oa.iter().zip(&ob).enumerate() {
+                        let same = p.to_bits() == q.to_bits() || (p.is_nan() && q.is_nan());
+                        assert!(same, "{} at ({x:e}, {y:e}): {p:e} vs {q:e}", outputs[k]);
+                    }
+                    assert_eq!(oa[6].to_bits(), y.to_bits());
+                    assert_eq!(oa[7], 1.75);
+                    checked += 1;
+                }
+            }
+        }
+        assert_eq!(checked, 2 * values.len() * values.len());
     }
 
     #[test]
