@@ -31,6 +31,7 @@ use crate::numeric::floquet::{
 use crate::numeric::integrate::{Options, dop853};
 use nalgebra::{Complex, DMatrix};
 use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 /// Which orbits are followed.
 #[derive(Clone, Debug, PartialEq)]
@@ -57,6 +58,57 @@ pub enum Family {
         /// k.
         coordinate: usize,
     },
+    /// Members of a conservative family of energy E(y; λ) = value, phase
+    /// q̇ₖ(0) = 0.
+    Energy {
+        /// k.
+        coordinate: usize,
+        /// The energy.
+        value: f64,
+        /// E and ∂E/∂y.
+        energy: EnergyOf,
+    },
+}
+
+/// E(y; λ) and ∂E/∂y of a conservative model, λ the parameter varied: the
+/// condition of [`Family::Energy`] (e.g. [`crate::analysis::energy::Energy`]
+/// with λ left free). Equal when it is the same function.
+#[derive(Clone)]
+pub struct EnergyOf(Arc<Mutex<EnergyFn>>);
+
+type EnergyFn = dyn FnMut(&[f64], f64) -> (f64, Vec<f64>) + Send;
+
+impl EnergyOf {
+    /// Wrap E(y; λ) → (E, ∂E/∂y).
+    pub fn new(f: impl FnMut(&[f64], f64) -> (f64, Vec<f64>) + Send + 'static) -> EnergyOf {
+        EnergyOf(Arc::new(Mutex::new(f)))
+    }
+
+    /// E(y; λ) and ∂E/∂y.
+    pub fn at(&self, y: &[f64], lambda: f64) -> (f64, Vec<f64>) {
+        let mut f = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        f(y, lambda)
+    }
+}
+
+impl std::fmt::Debug for EnergyOf {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("EnergyOf(..)")
+    }
+}
+
+impl PartialEq for EnergyOf {
+    fn eq(&self, other: &EnergyOf) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+/// A row of the conditions besides periodicity: its gradient in the state.
+enum Row {
+    /// A unit vector: the condition reads one component.
+    Unit(usize),
+    /// A whole gradient.
+    Gradient(Vec<f64>),
 }
 
 impl Family {
@@ -65,7 +117,7 @@ impl Family {
         match self {
             Family::Forced(_) => 0,
             Family::Isolated { .. } => 1,
-            Family::Amplitude { .. } | Family::Backbone { .. } => 2,
+            Family::Amplitude { .. } | Family::Backbone { .. } | Family::Energy { .. } => 2,
         }
     }
 }
@@ -173,7 +225,7 @@ pub(super) struct Orbits<'a> {
     family: Family,
     multiple: usize,
     segments: usize,
-    opts: Options,
+    pub(super) opts: Options,
 }
 
 impl Orbits<'_> {
@@ -199,20 +251,29 @@ impl Orbits<'_> {
         Ok((self.problem.system(&p), period))
     }
 
-    /// The rows of the conditions besides periodicity, and their unit columns.
-    fn conditions(&self, y: &[f64], lambda: f64) -> Vec<(usize, f64)> {
+    /// The conditions besides periodicity: their gradients and values.
+    fn conditions(&self, y: &[f64], lambda: f64) -> Vec<(Row, f64)> {
         let half = y.len() / 2;
-        match self.family {
+        let phase = |k: usize| (Row::Unit(half + k), y[half + k]);
+        match &self.family {
             Family::Forced(_) => vec![],
-            Family::Isolated { coordinate } => vec![(half + coordinate, y[half + coordinate])],
+            Family::Isolated { coordinate } => vec![phase(*coordinate)],
             Family::Amplitude { coordinate, value } => vec![
-                (half + coordinate, y[half + coordinate]),
-                (coordinate, y[coordinate] - value),
+                phase(*coordinate),
+                (Row::Unit(*coordinate), y[*coordinate] - value),
             ],
             Family::Backbone { coordinate } => vec![
-                (half + coordinate, y[half + coordinate]),
-                (coordinate, y[coordinate] - lambda),
+                phase(*coordinate),
+                (Row::Unit(*coordinate), y[*coordinate] - lambda),
             ],
+            Family::Energy {
+                coordinate,
+                value,
+                energy,
+            } => {
+                let (e, gradient) = energy.at(y, lambda);
+                vec![phase(*coordinate), (Row::Gradient(gradient), e - value)]
+            }
         }
     }
 
@@ -312,8 +373,15 @@ impl Branch for Orbits<'_> {
                 fx[(i, n)] = f_end[i];
             }
         }
-        for (r, (column, value)) in conditions.into_iter().enumerate() {
-            fx[(n + r, column)] = 1.0;
+        for (r, (row, value)) in conditions.into_iter().enumerate() {
+            match row {
+                Row::Unit(column) => fx[(n + r, column)] = 1.0,
+                Row::Gradient(g) => {
+                    for (column, v) in g.into_iter().enumerate() {
+                        fx[(n + r, column)] = v;
+                    }
+                }
+            }
             f.push(value);
         }
         Ok(Evaluation {
@@ -343,7 +411,7 @@ pub fn continuation(
     request: &ContinuationRequest,
 ) -> Result<Continuation, AnalysisError> {
     let mut orbits = orbits(problem, request, 1);
-    let x0 = first_orbit(problem, request)?;
+    let x0 = super::first::first_orbit(problem, request)?;
     let settings = settings(request, request.from, request.to);
     let run = numeric::continuation(&mut orbits, &x0, &settings)
         .map_err(crate::numeric::NumericError::from)?;
@@ -386,92 +454,6 @@ pub(super) fn settings(request: &ContinuationRequest, from: f64, to: f64) -> Set
         trivial: request.family.trivial(),
         dissipative: request.dissipative,
     }
-}
-
-/// The first orbit's unknowns at λ = from: Newton (the forced orbit from the
-/// start, or the autonomous one with its period) before the corrector.
-fn first_orbit(
-    problem: &OrbitProblem,
-    request: &ContinuationRequest,
-) -> Result<Vec<f64>, AnalysisError> {
-    let mut values = request.fixed.clone();
-    let n = problem.state.len();
-    let (coordinate, amplitude) = match request.family {
-        Family::Forced(ref period) => {
-            values.insert(request.vary.clone(), request.from);
-            let limits = crate::numeric::floquet::Limits {
-                rtol: request.rtol,
-                ..Default::default()
-            };
-            let orbit = problem.solve(&values, period, &request.start, limits)?;
-            return segment_starts(problem, request, orbit.period, orbit.floquet.initial);
-        }
-        Family::Isolated { coordinate } => (coordinate, None),
-        Family::Amplitude { coordinate, value } => (coordinate, Some(value)),
-        Family::Backbone { coordinate } => (coordinate, Some(request.from)),
-    };
-    if !matches!(request.family, Family::Backbone { .. }) {
-        values.insert(request.vary.clone(), request.from);
-    }
-    let p = problem.param_vector(&values)?;
-    let mut sys = problem.system(&p);
-    let guess = match (request.start.given(&values, &problem.state)?, amplitude) {
-        (Some(y), _) => y,
-        (None, Some(a)) => {
-            let mut y = vec![0.0; n];
-            y[coordinate] = a;
-            y
-        }
-        (None, None) => {
-            return Err(AnalysisError::Start(
-                "of an isolated orbit (a limit cycle) must be given near it".into(),
-            ));
-        }
-    };
-    let period_guess = match request.period_guess {
-        Some(t) => t,
-        None => {
-            let scale = crate::numeric::free::time_scale(sys.as_mut());
-            crate::numeric::free::return_period(sys.as_mut(), &guess, coordinate, scale)
-                .ok_or_else(|| {
-                    AnalysisError::Period(
-                        "the flow from the start does not come round within 50 times the equations' time scale: give a guess of the period".into(),
-                    )
-                })?
-        }
-    };
-    let cond = match amplitude {
-        Some(value) => crate::numeric::free::Condition::Amplitude { coordinate, value },
-        None => crate::numeric::free::Condition::Isolated { coordinate },
-    };
-    let o = crate::numeric::free::free_orbit(sys.as_mut(), &guess, period_guess, cond, None)
-        .map_err(crate::numeric::NumericError::from)?;
-    let mut x = o.initial;
-    x.push(o.period);
-    Ok(x)
-}
-
-/// The starts of the request's segments along the orbit from `y0`.
-fn segment_starts(
-    problem: &OrbitProblem,
-    request: &ContinuationRequest,
-    period: f64,
-    y0: Vec<f64>,
-) -> Result<Vec<f64>, AnalysisError> {
-    let mut values = request.fixed.clone();
-    values.insert(request.vary.clone(), request.from);
-    let mut sys = problem.system(&problem.param_vector(&values)?);
-    let opts = orbits(problem, request, 1).opts;
-    let k = request.segments.max(1);
-    let h = period / k as f64;
-    let mut x = y0.clone();
-    let mut y = y0;
-    for i in 1..k {
-        let span = ((i - 1) as f64 * h, i as f64 * h);
-        y = flow_over(sys.as_mut(), span, &y, &opts).map_err(crate::numeric::NumericError::from)?;
-        x.extend_from_slice(&y);
-    }
-    Ok(x)
 }
 
 /// The points of a run, with their periods and extents.

@@ -16,15 +16,29 @@ use crate::symbolic::{diff, subs, symbols, var};
 use std::collections::HashMap;
 use symbolica::atom::Atom;
 
-/// E and its gradient in the state, compiled at parameter values.
+/// E and its gradient in the state, compiled at parameter values (one of
+/// them, at most, left free).
 pub struct Energy {
     evaluator: Evaluator,
     n: usize,
+    /// The free parameter's name, if one is left free.
+    free: Option<String>,
 }
 
 impl Energy {
     /// The energy of `d`'s equations at `params` (Symbolica: once).
     pub fn new(d: &Derivation, params: &HashMap<String, f64>) -> Result<Energy, AnalysisError> {
+        Self::with_free(d, params, None)
+    }
+
+    /// The energy at `params` with the parameter `free` left free, its
+    /// value given at each evaluation ([`Energy::at_with`]); `params` holds
+    /// a value of it too, for the checks.
+    pub fn with_free(
+        d: &Derivation,
+        params: &HashMap<String, f64>,
+        free: Option<&str>,
+    ) -> Result<Energy, AnalysisError> {
         let err = |m: String| AnalysisError::Energy(m);
         let l = &d.lagrangian;
         let mut h = -l.lagrangian.clone();
@@ -51,6 +65,14 @@ impl Energy {
         exprs.extend(state.iter().map(|y| diff(&e, y)));
         // what the scaling leaves is a common factor: E does not depend on it
         let mut fixed = params.clone();
+        let free_value: Vec<f64> = free
+            .filter(|x| symbols(&e).iter().any(|s| s == x))
+            .map(|x| {
+                fixed.remove(x);
+                params.get(x).copied().unwrap_or(1.0)
+            })
+            .into_iter()
+            .collect();
         let left: Vec<String> = symbols(&e)
             .into_iter()
             .filter(|x| !state.contains(x) && !params.contains_key(x) && *x != s.time)
@@ -78,8 +100,8 @@ impl Energy {
             let mut check =
                 Evaluator::new(&f, &other, Backend::Interpreted).map_err(|e| err(e.to_string()))?;
             let (mut a, mut b) = (vec![0.0; state.len() + 1], vec![0.0; state.len() + 1]);
-            evaluator.call(0.0, &y, &[], &mut a);
-            check.call(0.0, &y, &[], &mut b);
+            evaluator.call(0.0, &y, &free_value, &mut a);
+            check.call(0.0, &y, &free_value, &mut b);
             if (a[0] - b[0]).abs() > 1e-9 * (1.0 + a[0].abs()) {
                 return Err(err(format!(
                     "the scaled energy depends on {} (not a parameter of the scaled equations)",
@@ -90,13 +112,25 @@ impl Energy {
         Ok(Energy {
             evaluator,
             n: state.len(),
+            free: (!free_value.is_empty()).then(|| free.unwrap_or_default().to_string()),
         })
     }
 
     /// E(y) and ∂E/∂y.
+    ///
+    /// # Panics
+    /// When a parameter was left free: [`Energy::at_with`].
     pub fn at(&mut self, y: &[f64]) -> (f64, Vec<f64>) {
+        assert!(self.free.is_none(), "a free parameter: call at_with");
+        self.at_with(y, f64::NAN)
+    }
+
+    /// E(y) and ∂E/∂y with the free parameter at `value` (ignored where
+    /// none was left free, or E does not depend on it).
+    pub fn at_with(&mut self, y: &[f64], value: f64) -> (f64, Vec<f64>) {
         let mut out = vec![0.0; self.n + 1];
-        self.evaluator.call(0.0, y, &[], &mut out);
+        let free: &[f64] = if self.free.is_some() { &[value] } else { &[] };
+        self.evaluator.call(0.0, y, free, &mut out);
         (out[0], out[1..].to_vec())
     }
 }

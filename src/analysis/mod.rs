@@ -9,6 +9,7 @@
 pub mod chart;
 pub mod continuation;
 pub mod energy;
+mod first;
 pub mod orbit;
 pub mod plan;
 pub mod response;

@@ -321,8 +321,11 @@ pub enum Command {
         #[arg(long, allow_hyphen_values = true)]
         initial: Option<String>,
         /// A conservative autonomous model: follow the members at the turning point NAME=A (NAME a coordinate) as the parameter varies.
-        #[arg(long, allow_hyphen_values = true)]
+        #[arg(long, allow_hyphen_values = true, conflicts_with = "energy")]
         amplitude: Option<String>,
+        /// A conservative autonomous model: follow the members of energy E (E = 0 at rest, normalised as `stability --energy`) as the parameter varies.
+        #[arg(long, allow_negative_numbers = true)]
+        energy: Option<f64>,
         /// Forced models: the period, an expression of the parameters (default: the forcing period); autonomous ones: a guess of the first orbit's period.
         #[arg(long, allow_hyphen_values = true)]
         period: Option<String>,

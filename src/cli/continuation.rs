@@ -24,6 +24,7 @@ pub(super) fn run(c: Command) -> Result<()> {
         variant,
         initial,
         amplitude,
+        energy,
         period,
         max_points,
         step,
@@ -69,11 +70,17 @@ pub(super) fn run(c: Command) -> Result<()> {
     let (name, from, to) = vary.clone();
     let autonomous = d.forcing() == Forcing::Autonomous;
     let conservative = super::stability::conservative(&m);
+    if let Some(e) = energy.filter(|e| !e.is_finite()) {
+        return Err(option_error(
+            "--energy",
+            format!("must be a finite number, got {e}"),
+        ));
+    }
     let family = family(
         &model,
         (&name, &params, &coordinates),
         (autonomous, conservative),
-        amplitude.as_deref(),
+        (amplitude.as_deref(), energy),
     )?;
     let fixed = super::chart::fixed_values(
         set.as_ref(),
@@ -81,13 +88,38 @@ pub(super) fn run(c: Command) -> Result<()> {
         &params,
     )?;
     let state = crate::symbolic::names::state_names(&coordinates);
-    let start = super::start::parse(initial.as_deref(), &state, &params)?;
+    let mut start = super::start::parse(initial.as_deref(), &state, &params)?;
     // the parameters at the start (`pi` is added where an expression is
     // evaluated, not listed among them in messages)
     let mut at_from = fixed.clone();
     if params.contains(&name) {
         at_from.insert(name.clone(), from);
     }
+    let family = match family {
+        Picked::Energy(value) => {
+            let coordinate = 0;
+            let mut e = crate::analysis::energy::Energy::with_free(&d, &at_from, Some(&name))
+                .map_err(|e| option_error("--energy", e.to_string()))?;
+            if start == crate::analysis::Start::Series {
+                // no series of a free family: the turning point of that energy
+                let mut at = |y: &[f64]| e.at_with(y, from).0;
+                let y = super::stability::turning_point(
+                    &mut at,
+                    state.len(),
+                    coordinate,
+                    value,
+                    &coordinates[coordinate],
+                )?;
+                start = crate::analysis::Start::State(y);
+            }
+            Family::Energy {
+                coordinate,
+                value,
+                energy: continuation::EnergyOf::new(move |y, lambda| e.at_with(y, lambda)),
+            }
+        }
+        Picked::Family(f) => f,
+    };
     if segments > 1 && !matches!(family, Family::Forced(_)) {
         return Err(option_error(
             "--segments",
@@ -176,6 +208,7 @@ pub(super) fn run(c: Command) -> Result<()> {
                 ("--variant", variant_given(&m, &variant)),
                 ("--initial", initial.clone()),
                 ("--amplitude", amplitude.clone()),
+                ("--energy", energy.map(|e| e.to_string())),
                 ("--period", period.clone()),
                 ("--max-points", Some(max_points.to_string())),
                 ("--step", step.map(|h| h.to_string())),
@@ -203,13 +236,20 @@ fn variant_given(m: &Model, variant: &str) -> Option<String> {
     (variant != m.default_variant).then(|| variant.to_string())
 }
 
+/// What the options pick: a family, or the members of an energy (whose
+/// function is compiled once the parameters' values are known).
+enum Picked {
+    Family(Family),
+    Energy(f64),
+}
+
 /// The family the options and the model ask for.
 fn family(
     model: &Path,
     (name, params, coordinates): (&str, &[String], &[String]),
     (autonomous, conservative): (bool, bool),
-    amplitude: Option<&str>,
-) -> Result<Family> {
+    (amplitude, energy): (Option<&str>, Option<f64>),
+) -> Result<Picked> {
     let file = model.display();
     let coordinate = coordinates.iter().position(|q| q == name);
     if coordinate.is_none() && !params.iter().any(|p| p == name) {
@@ -225,6 +265,27 @@ fn family(
     let amplitude = amplitude
         .map(|a| super::stability::parse_amplitude(a, coordinates))
         .transpose()?;
+    if let Some(value) = energy {
+        return match (autonomous, conservative, coordinate) {
+            (false, ..) => Err(option_error(
+                "--energy",
+                format!(
+                    "{file} is forced: its orbits have the forcing's period and are isolated, not a family picked by an energy"
+                ),
+            )),
+            (true, false, _) => Err(option_error(
+                "--energy",
+                format!(
+                    "{file} is not conservative (it has [dissipation] or [[forces]]): its periodic orbits are isolated, not a family"
+                ),
+            )),
+            (true, true, Some(_)) => Err(option_error(
+                "--energy",
+                format!("--vary {name} varies the amplitude itself: give no --energy"),
+            )),
+            (true, true, None) => Ok(Picked::Energy(value)),
+        };
+    }
     match (autonomous, conservative, coordinate, amplitude) {
         (false, _, Some(_), _) | (true, false, Some(_), _) => Err(option_error(
             "--vary",
@@ -249,20 +310,22 @@ fn family(
                 "{file} is not conservative (it has [dissipation] or [[forces]]): its periodic orbits are isolated, not a family"
             ),
         )),
-        (false, _, None, None) => Ok(Family::Forced(crate::analysis::Period::Forcing)),
-        (true, false, None, None) => Ok(Family::Isolated { coordinate: 0 }),
-        (true, true, Some(k), None) => Ok(Family::Backbone { coordinate: k }),
+        (false, _, None, None) => Ok(Picked::Family(Family::Forced(
+            crate::analysis::Period::Forcing,
+        ))),
+        (true, false, None, None) => Ok(Picked::Family(Family::Isolated { coordinate: 0 })),
+        (true, true, Some(k), None) => Ok(Picked::Family(Family::Backbone { coordinate: k })),
         (true, true, Some(_), Some(_)) => Err(option_error(
             "--amplitude",
             format!("--vary {name} varies the amplitude itself: give no --amplitude"),
         )),
         (true, true, None, Some((coordinate, value))) => {
-            Ok(Family::Amplitude { coordinate, value })
+            Ok(Picked::Family(Family::Amplitude { coordinate, value }))
         }
         (true, true, None, None) => Err(option_error(
             "--amplitude",
             format!(
-                "the equations of {file} are autonomous and conservative: their orbits come in families; pick the members by --amplitude NAME=A, or vary the amplitude itself (--vary {}=FROM:TO)",
+                "the equations of {file} are autonomous and conservative: their orbits come in families; pick the members by --amplitude NAME=A or --energy E, or vary the amplitude itself (--vary {}=FROM:TO)",
                 coordinates[0]
             ),
         )),
@@ -277,6 +340,7 @@ fn family_name(f: &Family, coordinates: &[String]) -> String {
             format!("amplitude {}={value}", coordinates[*coordinate])
         }
         Family::Backbone { coordinate } => format!("backbone {}", coordinates[*coordinate]),
+        Family::Energy { value, .. } => format!("energy E={value}"),
     }
 }
 

@@ -354,7 +354,7 @@ fn autonomous(
             y
         }
         (None, Condition::Energy { coordinate, value }) => turning_point(
-            energy.as_mut().expect("the energy"),
+            &mut |y| energy.as_mut().expect("the energy").at(y).0,
             n,
             coordinate,
             value,
@@ -406,17 +406,17 @@ fn autonomous(
 
 /// The state at rest but for coordinate k, where E(q e_k, 0) = `value`:
 /// bracketed outwards from rest (E = 0 there), then bisected.
-fn turning_point(
-    energy: &mut crate::analysis::energy::Energy,
+pub(super) fn turning_point(
+    energy: &mut dyn FnMut(&[f64]) -> f64,
     n: usize,
     k: usize,
     value: f64,
     name: &str,
 ) -> Result<Vec<f64>> {
-    let at = |energy: &mut crate::analysis::energy::Energy, q: f64| {
+    let at = |energy: &mut dyn FnMut(&[f64]) -> f64, q: f64| {
         let mut y = vec![0.0; n];
         y[k] = q;
-        energy.at(&y).0
+        energy(&y)
     };
     if value <= 0.0 {
         // rest a minimum (along q_k): no orbit below it; else the search,

@@ -24,7 +24,7 @@ pub struct ContinuationHeader {
     pub to: f64,
     /// Every other parameter, by name.
     pub fixed: Vec<Fixed>,
-    /// The orbits followed: `forced`, `isolated`, `amplitude q=A` or `backbone q`.
+    /// The orbits followed: `forced`, `isolated`, `amplitude q=A`, `energy E=value` or `backbone q`.
     pub family: String,
     /// The state's names: coordinates, then velocities.
     pub state: Vec<String>,

@@ -733,3 +733,41 @@ fn duffing_periods_at_a_fixed_amplitude_follow_the_elliptic_law() {
         assert!((state(p)[0] - 1.0).abs() < 1e-12);
     }
 }
+
+/// The free pendulum q'' = −μ sin(q/μ) at one energy, E = ½q'² +
+/// μ²(1 − cos(q/μ)) = 1/2, as μ goes from 1 to 3: at every point the state
+/// has that energy and turns (q'(0) = 0), its amplitude is μ θ₀ with
+/// 1 − cos θ₀ = E/μ², and the period is the exact 4K(E/(2μ²)) to 1e-9.
+#[test]
+fn pendulum_orbits_of_one_energy_have_the_exact_period_as_mu_varies() {
+    let energy = 0.5;
+    let doc = json_document(&[
+        "continue",
+        "derivations/simple_pendulum.toml",
+        "--vary",
+        "mu=1:3",
+        "--energy",
+        &energy.to_string(),
+    ]);
+    assert_eq!(doc["header"]["family"], "energy E=0.5");
+    assert_eq!(doc["complete"], true, "{}", doc["reason"]);
+    let run = points(&doc, 0);
+    assert!(run.len() >= 10, "{} points", run.len());
+    assert_eq!(num(&run[0]["value"]), 1.0);
+    assert!((num(&run[run.len() - 1]["value"]) - 3.0).abs() < 1e-12);
+    for p in run {
+        let mu = num(&p["value"]);
+        let (q, q_t) = (state(p)[0], state(p)[1]);
+        let e = 0.5 * q_t * q_t + mu * mu * (1.0 - (q / mu).cos());
+        assert!((e - energy).abs() < 1e-10, "μ = {mu}: E = {e}");
+        assert!(q_t.abs() < 1e-9, "μ = {mu}: q'(0) = {q_t}");
+        let theta0 = (1.0 - energy / (mu * mu)).acos();
+        assert!((q - mu * theta0).abs() < 1e-9, "μ = {mu}: q(0) = {q}");
+        let exact = 4.0 * elliptic_k(energy / (2.0 * mu * mu));
+        let period = num(&p["period"]);
+        assert!(
+            (period - exact).abs() < 1e-9 * exact,
+            "μ = {mu}: period {period}, 4K = {exact}"
+        );
+    }
+}
