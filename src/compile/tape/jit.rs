@@ -30,9 +30,19 @@ type Code = extern "C" fn(*const f64, f64, *const f64, *mut f64);
 
 /// Machine code of one tape.
 pub(super) struct Jit {
-    /// Owns the executable memory `f` points into.
-    _module: JITModule,
+    /// Owns the executable memory `f` points into (freed on drop).
+    module: Option<JITModule>,
     f: Code,
+}
+
+impl Drop for Jit {
+    fn drop(&mut self) {
+        if let Some(m) = self.module.take() {
+            // SAFETY: dropped, this `Jit` can no longer be called, and no
+            // call runs (a call borrows it)
+            unsafe { m.free_memory() };
+        }
+    }
 }
 
 // SAFETY: after `finalize_definitions` the module's memory is never written
@@ -178,7 +188,10 @@ pub(super) fn compile(tape: &Tape) -> Result<Jit, String> {
     // SAFETY: `code` is the function just defined, with the signature of
     // `Code` in the host's C calling convention.
     let f = unsafe { std::mem::transmute::<*const u8, Code>(code) };
-    Ok(Jit { _module: module, f })
+    Ok(Jit {
+        module: Some(module),
+        f,
+    })
 }
 
 fn call_signature(module: &JITModule, shape: Shape) -> Signature {
