@@ -21,8 +21,8 @@ use symbolica::atom::Atom;
 pub struct Energy {
     evaluator: Evaluator,
     n: usize,
-    /// The free parameter's name, if one is left free.
-    free: Option<String>,
+    /// Whether a parameter is left free (E depends on it).
+    free: bool,
 }
 
 impl Energy {
@@ -112,7 +112,7 @@ impl Energy {
         Ok(Energy {
             evaluator,
             n: state.len(),
-            free: (!free_value.is_empty()).then(|| free.unwrap_or_default().to_string()),
+            free: !free_value.is_empty(),
         })
     }
 
@@ -121,7 +121,7 @@ impl Energy {
     /// # Panics
     /// When a parameter was left free: [`Energy::at_with`].
     pub fn at(&mut self, y: &[f64]) -> (f64, Vec<f64>) {
-        assert!(self.free.is_none(), "a free parameter: call at_with");
+        assert!(!self.free, "a free parameter: call at_with");
         self.at_with(y, f64::NAN)
     }
 
@@ -129,7 +129,7 @@ impl Energy {
     /// none was left free, or E does not depend on it).
     pub fn at_with(&mut self, y: &[f64], value: f64) -> (f64, Vec<f64>) {
         let mut out = vec![0.0; self.n + 1];
-        let free: &[f64] = if self.free.is_some() { &[value] } else { &[] };
+        let free: &[f64] = if self.free { &[value] } else { &[] };
         self.evaluator.call(0.0, y, free, &mut out);
         (out[0], out[1..].to_vec())
     }

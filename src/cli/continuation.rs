@@ -262,31 +262,20 @@ fn family(
             ),
         ));
     }
-    let amplitude = amplitude
-        .map(|a| super::stability::parse_amplitude(a, coordinates))
-        .transpose()?;
-    if let Some(value) = energy {
-        return match (autonomous, conservative, coordinate) {
-            (false, ..) => Err(option_error(
-                "--energy",
-                format!(
-                    "{file} is forced: its orbits have the forcing's period and are isolated, not a family picked by an energy"
-                ),
-            )),
-            (true, false, _) => Err(option_error(
-                "--energy",
-                format!(
-                    "{file} is not conservative (it has [dissipation] or [[forces]]): its periodic orbits are isolated, not a family"
-                ),
-            )),
-            (true, true, Some(_)) => Err(option_error(
-                "--energy",
-                format!("--vary {name} varies the amplitude itself: give no --energy"),
-            )),
-            (true, true, None) => Ok(Picked::Energy(value)),
-        };
-    }
-    match (autonomous, conservative, coordinate, amplitude) {
+    // the member of a conservative family the options pick (clap refuses both)
+    let member = match (amplitude, energy) {
+        (Some(a), _) => {
+            let (k, value) = super::stability::parse_amplitude(a, coordinates)?;
+            Some(Member::Amplitude(k, value))
+        }
+        (None, Some(e)) => Some(Member::Energy(e)),
+        (None, None) => None,
+    };
+    let (flag, by) = match member {
+        Some(Member::Energy(_)) => ("--energy", "an energy"),
+        _ => ("--amplitude", "an amplitude"),
+    };
+    match (autonomous, conservative, coordinate, member) {
         (false, _, Some(_), _) | (true, false, Some(_), _) => Err(option_error(
             "--vary",
             format!(
@@ -299,13 +288,13 @@ fn family(
             ),
         )),
         (false, _, None, Some(_)) => Err(option_error(
-            "--amplitude",
+            flag,
             format!(
-                "{file} is forced: its orbits have the forcing's period and are isolated, not a family picked by an amplitude"
+                "{file} is forced: its orbits have the forcing's period and are isolated, not a family picked by {by}"
             ),
         )),
         (true, false, None, Some(_)) => Err(option_error(
-            "--amplitude",
+            flag,
             format!(
                 "{file} is not conservative (it has [dissipation] or [[forces]]): its periodic orbits are isolated, not a family"
             ),
@@ -316,12 +305,13 @@ fn family(
         (true, false, None, None) => Ok(Picked::Family(Family::Isolated { coordinate: 0 })),
         (true, true, Some(k), None) => Ok(Picked::Family(Family::Backbone { coordinate: k })),
         (true, true, Some(_), Some(_)) => Err(option_error(
-            "--amplitude",
-            format!("--vary {name} varies the amplitude itself: give no --amplitude"),
+            flag,
+            format!("--vary {name} varies the amplitude itself: give no {flag}"),
         )),
-        (true, true, None, Some((coordinate, value))) => {
+        (true, true, None, Some(Member::Amplitude(coordinate, value))) => {
             Ok(Picked::Family(Family::Amplitude { coordinate, value }))
         }
+        (true, true, None, Some(Member::Energy(value))) => Ok(Picked::Energy(value)),
         (true, true, None, None) => Err(option_error(
             "--amplitude",
             format!(
@@ -330,6 +320,14 @@ fn family(
             ),
         )),
     }
+}
+
+/// A member of a conservative family as the options pick it.
+enum Member {
+    /// The turning point q_k(0) = A.
+    Amplitude(usize, f64),
+    /// The energy.
+    Energy(f64),
 }
 
 fn family_name(f: &Family, coordinates: &[String]) -> String {

@@ -13,7 +13,7 @@ use super::portable::Program;
 use super::tape::Tape;
 
 /// The largest n solved inside the formulas.
-pub(crate) const MAX: usize = 3;
+pub(super) const MAX: usize = 3;
 
 /// Names of the new temporaries: a prefix no input or temporary starts with.
 struct Names(String);
@@ -85,7 +85,7 @@ fn matrix(n: usize, p: &Program, names: &Names, temps: &mut Vec<(String, String)
 
 /// y' = (y_{n..2n}, C f / d) from the right-hand side program of the mass-
 /// matrix form (outputs M row-major, then f); `state` the state names.
-pub(crate) fn rhs(n: usize, state: &[String], rhs: &Program) -> Program {
+pub(super) fn rhs(n: usize, state: &[String], rhs: &Program) -> Program {
     let names = Names::new(state.iter().chain(rhs.temps.iter().map(|t| &t.0)));
     let mut temps = rhs.temps.clone();
     matrix(n, rhs, &names, &mut temps);
@@ -106,14 +106,9 @@ pub(crate) fn rhs(n: usize, state: &[String], rhs: &Program) -> Program {
 }
 
 /// ∂y'/∂y, row-major 2n×2n, from the Jacobian program of the mass-matrix
-/// form (outputs w, ∂w/∂y₀, …, w = (M row-major, f)); `zero(at)` says
-/// whether output `at` is identically zero.
-pub(crate) fn jacobian(
-    n: usize,
-    state: &[String],
-    jac: &Program,
-    zero: &dyn Fn(usize) -> bool,
-) -> Program {
+/// form (outputs w, ∂w/∂y₀, …, w = (M row-major, f)), over the entries
+/// `columns` lists ([`Column::all`] of that program's tape).
+pub(super) fn jacobian(n: usize, state: &[String], jac: &Program, columns: &[Column]) -> Program {
     let names = Names::new(state.iter().chain(jac.temps.iter().map(|t| &t.0)));
     let name = |s: String| names.get(&s);
     let mut temps = jac.temps.clone();
@@ -135,31 +130,22 @@ pub(crate) fn jacobian(
         let f = |k: usize| name(format!("w{}", n * n + k));
         temps.push((name(format!("a{i}")), minv_times(i, &f)));
     }
-    let (block, ny) = (n * n + n, 2 * n);
+    let ny = 2 * n;
     let mut outputs = vec!["0".to_string(); ny * ny];
     for i in 0..n {
         outputs[i * ny + n + i] = "1".into();
     }
-    for j in 0..ny {
-        let off = block * (j + 1);
+    for (j, col) in columns.iter().enumerate() {
+        if col.mass.is_empty() && col.forcing.is_empty() {
+            continue;
+        }
         // r = ∂f/∂yⱼ − ∂M/∂yⱼ Q'', from the entries not identically zero
         let mut r = vec![Vec::new(); n];
-        for (i, ri) in r.iter_mut().enumerate() {
-            if !zero(off + n * n + i) {
-                ri.push(format!("({})", jac.outputs[off + n * n + i]));
-            }
-            for k in 0..n {
-                if !zero(off + i * n + k) {
-                    ri.push(format!(
-                        "-({})*{}",
-                        jac.outputs[off + i * n + k],
-                        name(format!("a{k}"))
-                    ));
-                }
-            }
+        for &(i, at) in &col.forcing {
+            r[i].push(format!("({})", jac.outputs[at]));
         }
-        if r.iter().all(Vec::is_empty) {
-            continue;
+        for &(i, k, at) in &col.mass {
+            r[i].push(format!("-({})*{}", jac.outputs[at], name(format!("a{k}"))));
         }
         for (i, ri) in r.iter().enumerate() {
             let text = if ri.is_empty() {

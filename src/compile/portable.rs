@@ -11,14 +11,14 @@
 //! solved numerically, its Jacobian M⁻¹(∂f/∂yⱼ − ∂M/∂yⱼ Q''). For n ≤ 3
 //! coordinates the solve is written into the formulas when they are compiled
 //! (Cramer's rule, `compile::assembly`: one tape computes y', one ∂y'/∂y);
-//! beyond, M is factored after the tape ran (a division, Cramer's rule,
-//! Gaussian elimination with partial pivoting).
+//! beyond, M is factored after the tape ran (Gaussian elimination with
+//! partial pivoting).
 //!
-//! Each tape runs as machine code, compiled when the model is (Cranelift,
-//! about a millisecond for a model's tapes), bit for bit what the tape's
-//! interpreter computes; [`CompiledModel::interpreted`] runs the interpreter
-//! instead, as does a host without a Cranelift back end or a process with
-//! `PENDULA_INTERPRET` set.
+//! Each tape runs as machine code, compiled when the model is (Cranelift),
+//! bit for bit what the tape's interpreter computes;
+//! [`CompiledModel::interpreted`] runs the interpreter instead, as does a
+//! host without a Cranelift back end or a process with `PENDULA_INTERPRET`
+//! set.
 
 use super::assembly::{self, Column, assemble, eliminate};
 use super::cse::cse;
@@ -63,10 +63,9 @@ impl Program {
         Tape::compile(inputs, fixed, &self.temps, &self.outputs)
     }
 
-    /// Which outputs are identically zero (known when compiled).
-    fn zeros(&self, inputs: &[String], fixed: usize) -> Result<Vec<bool>, TapeError> {
-        let t = Tape::compile_interpreted(inputs, fixed, &self.temps, &self.outputs)?;
-        Ok((0..t.outputs()).map(|i| t.output_is_zero(i)).collect())
+    /// The tape over `inputs`, interpreted (no machine code made).
+    fn compile_interpreted(&self, inputs: &[String], fixed: usize) -> Result<Tape, TapeError> {
+        Tape::compile_interpreted(inputs, fixed, &self.temps, &self.outputs)
     }
 }
 
@@ -203,8 +202,9 @@ impl PortableModel {
                 jacobian,
             } if *n <= assembled => {
                 // solved inside the formulas: one tape computes y' (∂y'/∂y)
-                let zeros = jacobian.zeros(&inputs, fixed)?;
-                let jacobian = assembly::jacobian(*n, &self.state, jacobian, &|at| zeros[at]);
+                // the entries not identically zero, from the tape of w, ∂w/∂y
+                let columns = Column::all(&jacobian.compile_interpreted(&inputs, fixed)?, *n);
+                let jacobian = assembly::jacobian(*n, &self.state, jacobian, &columns);
                 CompiledRhs::Explicit {
                     rhs: assembly::rhs(*n, &self.state, rhs).compile(&inputs, fixed)?,
                     jacobian: jacobian.compile(&inputs, fixed)?,

@@ -2,16 +2,16 @@
 //!
 //! One function `f(registers, x₀, (x₁, …), out)` per tape: it takes the
 //! varying inputs as arguments, reads what is fixed (and what the prelude
-//! computed) from the register file, keeps every intermediate
-//! value in machine registers (spilled by Cranelift's allocator where they do
-//! not fit) and stores the outputs. Each operation becomes the IEEE operation
-//! the interpreter performs, in the same order, so that the two agree bit for
-//! bit: `Lin` is a multiplication, a negation where its flags say, and an
-//! addition (Cranelift never contracts them into a fused multiply-add);
-//! `sin`, `cos`, `sin_cos`, `tan`, `exp`, `ln`, `powi` and `pow` call the
-//! same Rust functions the interpreter calls. Two identities exact in IEEE arithmetic
-//! are used: `x·1 = x` and `x + (−0) = x` (the lowering's stand-ins for a
-//! plain sum and a plain product).
+//! computed) from the register file, keeps every intermediate value in
+//! machine registers (spilled by Cranelift's allocator where they do not
+//! fit) and stores the outputs. Each operation becomes the IEEE operation
+//! the interpreter performs, in the same order, so that the two agree bit
+//! for bit: `Lin` is a multiplication, a negation where its flags say, and
+//! an addition or subtraction (Cranelift never contracts them into a fused
+//! multiply-add); `sin`, `cos`, `sin_cos`, `tan`, `exp`, `ln`, `powi` and
+//! `pow` call the same Rust functions the interpreter calls. Two identities
+//! exact in IEEE arithmetic are used: `x·1 = x` and `x + (−0) = x` (the
+//! lowering's stand-ins for a plain sum and a plain product).
 
 use super::{Op, Tape};
 use cranelift_codegen::ir::{
@@ -102,17 +102,20 @@ extern "C" fn pow(x: f64, y: f64) -> f64 {
     crate::expr::pow_f64(x, y)
 }
 
-/// The functions the machine code calls, by name, with their arity shape.
-const CALLS: [(&str, Shape); 8] = [
-    ("pendula_sin", Shape::Unary),
-    ("pendula_cos", Shape::Unary),
-    ("pendula_tan", Shape::Unary),
-    ("pendula_exp", Shape::Unary),
-    ("pendula_ln", Shape::Unary),
-    ("pendula_powi", Shape::Powi),
-    ("pendula_pow", Shape::Binary),
-    ("pendula_sin_cos", Shape::SinCos),
-];
+/// The functions the machine code calls: name, signature, address (`emit`
+/// calls them by their index here).
+fn calls() -> [(&'static str, Shape, *const u8); 8] {
+    [
+        ("pendula_sin", Shape::Unary, sin as *const u8),
+        ("pendula_cos", Shape::Unary, cos as *const u8),
+        ("pendula_tan", Shape::Unary, tan as *const u8),
+        ("pendula_exp", Shape::Unary, exp as *const u8),
+        ("pendula_ln", Shape::Unary, ln as *const u8),
+        ("pendula_powi", Shape::Powi, powi as *const u8),
+        ("pendula_pow", Shape::Binary, pow as *const u8),
+        ("pendula_sin_cos", Shape::SinCos, sin_cos as *const u8),
+    ]
+}
 
 #[derive(Clone, Copy)]
 enum Shape {
@@ -121,19 +124,6 @@ enum Shape {
     Powi,
     /// (x, pointer to two results) -> ()
     SinCos,
-}
-
-fn addresses() -> [*const u8; 8] {
-    [
-        sin as *const u8,
-        cos as *const u8,
-        tan as *const u8,
-        exp as *const u8,
-        ln as *const u8,
-        powi as *const u8,
-        pow as *const u8,
-        sin_cos as *const u8,
-    ]
 }
 
 /// Compile `tape` for the host, or say why it cannot be (an unsupported
@@ -146,13 +136,13 @@ pub(super) fn compile(tape: &Tape) -> Result<Jit, String> {
         .finish(settings::Flags::new(flags))
         .map_err(|e| e.to_string())?;
     let mut jb = JITBuilder::with_isa(isa, cranelift_module::default_libcall_names());
-    for ((name, _), address) in CALLS.iter().zip(addresses()) {
-        jb.symbol(*name, address);
+    for (name, _, address) in calls() {
+        jb.symbol(name, address);
     }
     let mut module = JITModule::new(jb);
     let ptr = module.target_config().pointer_type();
-    let mut imports = Vec::with_capacity(CALLS.len());
-    for (name, shape) in CALLS {
+    let mut imports = Vec::new();
+    for (name, shape, _) in calls() {
         let sig = call_signature(&module, shape);
         let id = module
             .declare_function(name, Linkage::Import, &sig)
@@ -267,7 +257,7 @@ impl Values<'_> {
 
 /// The function's body: loads of what the call does not compute, the
 /// operations after the prelude, the stores of the outputs.
-fn emit(tape: &Tape, b: &mut FunctionBuilder, calls: &[FuncRef]) {
+fn emit(tape: &Tape, b: &mut FunctionBuilder, refs: &[FuncRef]) {
     let block = b.create_block();
     b.append_block_params_for_function_params(block);
     b.switch_to_block(block);
@@ -288,7 +278,7 @@ fn emit(tape: &Tape, b: &mut FunctionBuilder, calls: &[FuncRef]) {
         values: vec![None; base + tape.ops.len()],
     };
     let call = |b: &mut FunctionBuilder, f: usize, args: &[Value]| -> Value {
-        let inst = b.ins().call(calls[f], args);
+        let inst = b.ins().call(refs[f], args);
         b.inst_results(inst)[0]
     };
     for k in tape.prelude..tape.ops.len() {
@@ -326,7 +316,7 @@ fn emit(tape: &Tape, b: &mut FunctionBuilder, calls: &[FuncRef]) {
                 b.ins().sqrt(x)
             }
             Op::Sin(x) | Op::Cos(x) | Op::Tan(x) | Op::Exp(x) | Op::Log(x) => {
-                // the index in `CALLS`
+                // the index in `calls()`
                 let f = match tape.ops[k] {
                     Op::Sin(_) => 0,
                     Op::Cos(_) => 1,
@@ -340,7 +330,7 @@ fn emit(tape: &Tape, b: &mut FunctionBuilder, calls: &[FuncRef]) {
             Op::SinCos(x) => {
                 let x = e.get(b, x);
                 let at = b.ins().stack_addr(ptr, pair, 0);
-                b.ins().call(calls[7], &[x, at]);
+                b.ins().call(refs[7], &[x, at]);
                 e.values[base + k + 1] = Some(b.ins().stack_load(ptr, types::F64, pair, 8));
                 b.ins().stack_load(ptr, types::F64, pair, 0)
             }
