@@ -22,7 +22,7 @@
 
 use super::AnalysisError;
 use super::orbit::{OrbitProblem, Period, Start};
-pub use super::switch::switch;
+pub use super::switch::{switch, switch_at_branch_point};
 use crate::compile::system::System;
 use crate::numeric::continuation::{self as numeric, Branch, Evaluation, Run, Settings, Tag};
 use crate::numeric::floquet::{

@@ -23,6 +23,17 @@ pub struct Args {
     pub command: Command,
 }
 
+/// Where `continue --switch` leaves the branch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SwitchAt {
+    /// At the first period doubling: the period-2 branch.
+    #[value(name = "PD")]
+    PeriodDoubling,
+    /// At the first branch point: the branch crossing there.
+    #[value(name = "BP")]
+    BranchPoint,
+}
+
 /// Formats of the derivation document.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum DeriveFormat {
@@ -335,9 +346,9 @@ pub enum Command {
         /// The first step in arclength, in the units of (state at time 0, period, parameter); steps stay within H/1e4 and 4 H (default |TO - FROM|/50).
         #[arg(long, allow_negative_numbers = true)]
         step: Option<f64>,
-        /// At the first period doubling found, switch to the period-2 branch and follow it too.
-        #[arg(long)]
-        switch: bool,
+        /// Switch branches and follow the new one too: `PD` (the default) at the first period doubling found, to the period-2 branch; `BP` at the first branch point, to the branch crossing there.
+        #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "PD")]
+        switch: Option<SwitchAt>,
         /// Forced models: shoot each orbit on K equal segments of its period (multiple shooting, for strongly unstable orbits; default 1, single shooting).
         #[arg(long, default_value_t = 1)]
         segments: usize,

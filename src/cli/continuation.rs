@@ -4,7 +4,7 @@
 //! figure written. A branch that stops early is written too, and the exit
 //! code is 4.
 
-use super::args::{Assignments, ChartFormat, ChartOutput, Command};
+use super::args::{Assignments, ChartFormat, ChartOutput, Command, SwitchAt};
 use super::{option_error, variant_of};
 use crate::analysis::continuation::{self, Continuation, ContinuationRequest, Family};
 use crate::derive::Forcing;
@@ -120,15 +120,6 @@ pub(super) fn run(c: Command) -> Result<()> {
         }
         Picked::Family(f) => f,
     };
-    if segments > 1 && !matches!(family, Family::Forced(_)) {
-        return Err(option_error(
-            "--segments",
-            format!(
-                "{} is autonomous: multiple shooting is for forced orbits (their period known)",
-                model.display()
-            ),
-        ));
-    }
     let (family, period_guess) = match family {
         Family::Forced(_) => {
             let p = super::chart::period(period.as_deref(), &params)?;
@@ -169,6 +160,15 @@ pub(super) fn run(c: Command) -> Result<()> {
             format!("the period guess is {t}, not a positive number"),
         ));
     }
+    if segments > 1 && !matches!(family, Family::Forced(_)) {
+        return Err(option_error(
+            "--segments",
+            format!(
+                "{} is autonomous: multiple shooting is for forced orbits (their period known)",
+                model.display()
+            ),
+        ));
+    }
     let request = ContinuationRequest {
         vary: name.clone(),
         from,
@@ -186,14 +186,24 @@ pub(super) fn run(c: Command) -> Result<()> {
     let analysis = |e| super::chart::analysis_error(&model, e);
     let first = continuation::continuation(&problem, &request).map_err(analysis)?;
     let mut branches = vec![first];
-    if switch {
-        match continuation::switch(&problem, &request, &branches[0]).map_err(analysis)? {
+    if let Some(at) = switch {
+        let (switched, what) = match at {
+            SwitchAt::PeriodDoubling => (
+                continuation::switch(&problem, &request, &branches[0]),
+                "period doubling",
+            ),
+            SwitchAt::BranchPoint => (
+                continuation::switch_at_branch_point(&problem, &request, &branches[0]),
+                "branch point",
+            ),
+        };
+        match switched.map_err(analysis)? {
             Some(b) => branches.push(b),
             None => {
                 return Err(option_error(
                     "--switch",
                     format!(
-                        "no period doubling was found on the branch from {name} = {from}: nothing to switch to"
+                        "no {what} was found on the branch from {name} = {from}: nothing to switch to"
                     ),
                 ));
             }
@@ -361,7 +371,7 @@ fn command_line<const N: usize>(
     vary: &(String, f64, f64),
     set: Option<&Assignments>,
     options: [(&str, Option<String>); N],
-    switch: bool,
+    switch: Option<SwitchAt>,
 ) -> String {
     let mut c = format!(
         "pendula continue {} --vary {}={}:{}",
@@ -378,8 +388,10 @@ fn command_line<const N: usize>(
             c += &format!(" {flag} {v}");
         }
     }
-    if switch {
-        c += " --switch";
+    match switch {
+        Some(SwitchAt::PeriodDoubling) => c += " --switch",
+        Some(SwitchAt::BranchPoint) => c += " --switch BP",
+        None => {}
     }
     c
 }

@@ -4,6 +4,7 @@
 //! multipliers, the eigenvalues of the monodromy matrix ([`floquet`]). Every
 //! right-hand side is a [`crate::compile::system::System`]; no Symbolica call.
 
+pub mod branching;
 pub mod continuation;
 pub mod dop853;
 pub mod floquet;

@@ -79,7 +79,9 @@ pub struct ContinuationJson {
     pub complete: bool,
     /// Why the first branch ended.
     pub reason: String,
-    /// The branch from the start, then the one switched to.
+    /// The branch from the start, then the one switched to: with `--switch`
+    /// (`PD`) the period-2 branch from the first period doubling, with
+    /// `--switch BP` the branch crossing at the first branch point.
     pub branches: Vec<BranchJson>,
 }
 
@@ -151,13 +153,21 @@ pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure 
     let backbone = h.family.starts_with("backbone");
     let y = |p: &PointJson| if backbone { p.period } else { p.max[0] };
     let q = &h.state[0];
+    let crossed = doc.branches.first().and_then(|b| {
+        b.points
+            .iter()
+            .find(|p| p.tag == "BP")
+            .map(|p| format!("period-1 orbits crossing at BP {} = {:.5}", h.vary, p.value))
+    });
     let branches = doc
         .branches
         .iter()
-        .map(|b| {
-            let name = match b.multiple {
-                1 => "period-1 orbits".to_string(),
-                k => format!("period-{k} orbits"),
+        .enumerate()
+        .map(|(i, b)| {
+            let name = match (b.multiple, i, &crossed) {
+                (1, 1.., Some(crossing)) => crossing.clone(),
+                (1, _, _) => "period-1 orbits".to_string(),
+                (k, _, _) => format!("period-{k} orbits"),
             };
             (
                 name,

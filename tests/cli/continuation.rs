@@ -38,6 +38,14 @@ fn csv_list(v: &[f64]) -> String {
 /// |y(2π) − y₀| and |y(4π) − y₀| (max norm) from `y0` under `set`, by
 /// `simulate` (DOP853, rtol 1e-12): one and two forcing periods.
 fn gaps_after_one_and_two_periods(model: &str, set: &str, y0: &[f64]) -> (f64, f64) {
+    let rows = flow(model, set, y0, 2.0 * TAU, 2);
+    let gap = |r: &[f64]| (r[0] - y0[0]).abs().max((r[1] - y0[1]).abs());
+    (gap(&rows[1]), gap(&rows[2]))
+}
+
+/// The states of a long integration (`simulate`, DOP853 at rtol 1e-12) from
+/// `y0` at `samples` + 1 equally spaced times from 0 to `t_end`.
+fn flow(model: &str, set: &str, y0: &[f64], t_end: f64, samples: usize) -> Vec<Vec<f64>> {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("sim.csv");
     let o = pendula(&[
@@ -48,23 +56,30 @@ fn gaps_after_one_and_two_periods(model: &str, set: &str, y0: &[f64]) -> (f64, f
         "--initial",
         &csv_list(y0),
         "--t-end",
-        &(2.0 * TAU).to_string(),
+        &t_end.to_string(),
         "--samples",
-        "2",
+        &samples.to_string(),
         "--rtol",
         "1e-12",
         "--out",
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let rows: Vec<Vec<f64>> = std::fs::read_to_string(&out)
+    std::fs::read_to_string(&out)
         .unwrap()
         .lines()
         .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
-    let gap = |r: &[f64]| (r[1] - y0[0]).abs().max((r[2] - y0[1]).abs());
-    (gap(&rows[1]), gap(&rows[2]))
+        .map(|l| l.split(',').skip(1).map(|x| x.parse().unwrap()).collect())
+        .collect()
+}
+
+/// |S y₀ − y₀| for the driven pendulum's symmetry S: θ → −θ, τ → τ + π,
+/// S y₀ = −y(π): zero for an S-symmetric orbit (θ(τ + π) = −θ(τ)).
+fn asymmetry(set_f: &str, y0: &[f64]) -> (f64, Vec<f64>) {
+    let rows = flow(DRIVEN, set_f, y0, TAU / 2.0, 1);
+    let image: Vec<f64> = rows[1].iter().map(|v| -v).collect();
+    let gap = (image[0] - y0[0]).abs().max((image[1] - y0[1]).abs());
+    (gap, image)
 }
 
 /// The damped driven pendulum of the doubling tests, Ω = 2, δ = 0.2.
@@ -90,6 +105,90 @@ fn driven_branch(extra: &[&str]) -> (std::process::Output, Value) {
     let text = std::fs::read_to_string(&out)
         .unwrap_or_else(|_| panic!("no document: {}", String::from_utf8_lossy(&o.stderr)));
     (o, serde_json::from_str(&text).unwrap())
+}
+
+/// Its branch from rest with `--switch BP`: branch 0 the S-symmetric orbits,
+/// branch 1 the orbits crossing them at the first branch point.
+fn asymmetric_branch() -> Value {
+    let (o, doc) = driven_branch(&["--switch", "BP"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    doc
+}
+
+/// The first point of `branch` tagged `tag` with the parameter in `range`.
+fn first_tagged(run: &[Value], tag: &str, range: std::ops::Range<f64>) -> usize {
+    run.iter()
+        .position(|p| p["tag"] == tag && range.contains(&num(&p["value"])))
+        .unwrap_or_else(|| panic!("no {tag} in {range:?}"))
+}
+
+/// The damped driven pendulum is symmetric under S: θ → −θ, τ → τ + π. Its
+/// branch from rest is of S-symmetric orbits; near f = 0.762 a multiplier
+/// reaches +1 and the continuation locates a branch point there, staying on
+/// the symmetric orbits (f grows through it; the orbits after it are
+/// S-symmetric too). `--switch BP` follows the branch crossing there: its
+/// orbits close after 2π, are not S-symmetric, and their S-images are other
+/// orbits of the same f; its first period doubling is near f = 0.79 (a
+/// multiplier −1), and it turns at the branch points where it meets the
+/// symmetric orbits shifted by 2π, each located.
+#[test]
+fn the_driven_pendulum_breaks_its_symmetry_at_a_branch_point_switched_to() {
+    let doc = asymmetric_branch();
+    let run = points(&doc, 0);
+    assert_eq!(
+        tagged(&doc, 0, "BP").len(),
+        1,
+        "{:?}",
+        tagged(&doc, 0, "BP")
+    );
+    let bp = first_tagged(run, "BP", 0.7..0.8);
+    let value = |i: usize| num(&run[i]["value"]);
+    assert!(value(bp - 1) < value(bp) && value(bp) < value(bp + 1));
+    let m = &run[bp]["multipliers"];
+    let one = (0..2).any(|k| (num(&m[k]["re"]) - 1.0).abs() < 1e-4 && num(&m[k]["im"]) == 0.0);
+    assert!(one, "multipliers at the branch point: {m}");
+    for i in [bp - 2, bp, bp + 2] {
+        let set_f = format!("{DRIVEN_SET},f={}", value(i));
+        let (gap, _) = asymmetry(&set_f, &state(&run[i]));
+        assert!(
+            gap < 1e-6,
+            "the orbit at f = {} is not symmetric: {gap:e}",
+            value(i)
+        );
+    }
+    let crossing = points(&doc, 1);
+    assert_eq!(doc["branches"][1]["multiple"], 1);
+    assert!((num(&crossing[0]["value"]) - value(bp)).abs() < 1e-3);
+    let p = &crossing[5];
+    let set_f = format!("{DRIVEN_SET},f={}", num(&p["value"]));
+    let y0 = state(p);
+    let (gap, image) = asymmetry(&set_f, &y0);
+    assert!(
+        gap > 1e-3,
+        "the crossing branch's orbit is symmetric: {gap:e}"
+    );
+    for y in [&y0, &image] {
+        let (one, _) = gaps_after_one_and_two_periods(DRIVEN, &set_f, y);
+        assert!(one < 1e-8, "{y:?} does not close after 2π: {one:e}");
+    }
+    let first = crossing
+        .iter()
+        .position(|p| p["tag"] != "")
+        .expect("a bifurcation on the crossing branch");
+    assert_eq!(crossing[first]["tag"], "PD", "{}", crossing[first]);
+    assert!((0.78..0.80).contains(&num(&crossing[first]["value"])));
+    let m = &crossing[first]["multipliers"];
+    let minus_one = (0..2).any(|k| (num(&m[k]["re"]) + 1.0).abs() < 1e-6);
+    assert!(minus_one, "{m}");
+    // the crossing branch turns at the branch points where it meets the
+    // symmetric orbits shifted by 2π (f ≈ 6.481 and 0.762), each pass
+    // located there, none passed onto the other branch unseen (whose own
+    // fold is at f ≈ 6.4875)
+    let turns = tagged(&doc, 1, "BP");
+    let near = |x: f64| turns.iter().filter(|b| (*b - x).abs() < 1e-3).count();
+    assert!(near(6.481) >= 2 && near(0.7623) >= 1, "{turns:?}");
+    let folds = tagged(&doc, 1, "fold");
+    assert!(folds.iter().all(|f| (f - 6.4875).abs() > 1e-3), "{folds:?}");
 }
 
 /// max |X| over the last `periods` forcing periods of a long integration
@@ -265,31 +364,54 @@ fn the_pendulum_backbone_has_the_exact_period_from_0_05_to_3() {
     }
 }
 
+/// A point of `run` before its doubling at `pd` by more than 0.02 in f.
+fn before_the_doubling(run: &[Value], pd: usize) -> usize {
+    (0..pd)
+        .rev()
+        .find(|&i| num(&run[i]["value"]) < num(&run[pd]["value"]) - 0.02)
+        .expect("a point before the doubling")
+}
+
+/// From a point of the crossing branch before its doubling near f = 0.79,
+/// toward f = 8 with `--switch`: the process's output and its document.
+fn period_two_run() -> (std::process::Output, Value) {
+    let whole = asymmetric_branch();
+    let run = points(&whole, 1);
+    let start = &run[before_the_doubling(run, first_tagged(run, "PD", 0.75..0.85))];
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("two.json");
+    let o = pendula(&[
+        "continue",
+        DRIVEN,
+        "--vary",
+        &format!("f={}:8", num(&start["value"])),
+        "--set",
+        DRIVEN_SET,
+        "--initial",
+        &csv_list(&state(start)),
+        "--switch",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&out)
+        .unwrap_or_else(|_| panic!("no document: {}", String::from_utf8_lossy(&o.stderr)));
+    (o, serde_json::from_str(&text).unwrap())
+}
+
 /// The damped driven pendulum θ'' + δθ' + Ω² sin θ = f cos τ (Ω = 2, δ =
-/// 0.2) on its large-amplitude branch (max |θ| ≈ 3, past two folds): a
-/// period doubling near f = 0.79 where a real multiplier is −1; `--switch`
+/// 0.2) on the branch crossing its symmetric orbits at f ≈ 0.762 (max |θ| ≈
+/// 3): a period doubling near f = 0.79 where a real multiplier is −1; `--switch`
 /// finds the period-2 orbit, of period 4π, that closes after two forcing
 /// periods and not after one, with the multipliers' product Liouville's
 /// e^(−4πδ).
 #[test]
 fn a_period_doubling_of_the_driven_pendulum_switches_to_its_period_2_orbit() {
     let (model, set) = (DRIVEN, DRIVEN_SET);
-    let (o, whole) = driven_branch(&[]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let run = points(&whole, 0);
-    let folds: Vec<usize> = (0..run.len())
-        .filter(|&i| run[i]["tag"] == "fold")
-        .collect();
-    assert!(folds.len() >= 2, "{folds:?}");
-    let pd = (folds[1]..run.len())
-        .find(|&i| run[i]["tag"] == "PD")
-        .expect("a period doubling after the second fold");
+    let whole = asymmetric_branch();
+    let run = points(&whole, 1);
+    let pd = first_tagged(run, "PD", 0.75..0.85);
     assert!(num(&run[pd]["max"][0]) > 2.5, "{}", run[pd]);
-    // a start between the fold and the doubling
-    let before = (folds[1] + 1..pd)
-        .rev()
-        .find(|&i| num(&run[i]["value"]) < num(&run[pd]["value"]) - 0.02)
-        .expect("a point between the fold and the doubling");
+    let before = before_the_doubling(run, pd);
     let from = num(&run[before]["value"]);
     let doc = json_document(&[
         "continue",
@@ -490,7 +612,7 @@ fn model1_branches_are_the_closed_form_series_within_its_error() {
 /// single shooting loses the orbit.
 #[test]
 fn a_continuation_that_stops_early_writes_its_points_and_exits_4() {
-    let (o, doc) = driven_branch(&["--switch"]);
+    let (o, doc) = period_two_run();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(4), "{stderr}");
     assert!(
@@ -563,7 +685,7 @@ fn multiple_shooting_follows_the_period_2_branch_where_single_shooting_stops() {
         let doc: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         (o.status.code(), doc)
     };
-    let (_, whole) = driven_branch(&["--switch"]);
+    let (_, whole) = period_two_run();
     let doubled = points(&whole, 1);
     let p = doubled
         .iter()
@@ -638,9 +760,8 @@ fn multiple_shooting_follows_the_period_2_branch_where_single_shooting_stops() {
 #[test]
 fn multiple_shooting_switches_at_the_doubling_single_shooting_cannot() {
     let (model, set) = (DRIVEN, DRIVEN_SET);
-    let (o, whole) = driven_branch(&[]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let run = points(&whole, 0);
+    let whole = asymmetric_branch();
+    let run = points(&whole, 1);
     let pd = run
         .iter()
         .position(|p| p["tag"] == "PD" && num(&p["value"]) > 5.0)

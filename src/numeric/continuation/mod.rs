@@ -27,7 +27,10 @@
 //! the last two, the step is halved until the edges are bracketed one by
 //! one (or the step is 8 times its minimum).
 
+mod locate;
+
 use super::floquet::{ShootingError, multipliers};
+use locate::{crosses_unseen, dips_through_zero, locate_all};
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// F at (x, λ), with ∂F/∂x and the monodromy matrix of the orbit.
@@ -126,6 +129,10 @@ pub struct Point {
 struct Tests {
     fold: f64,
     branch: Option<f64>,
+    /// The smallest singular value of J (m × (m + 1), rank m − 1 at a
+    /// branch point): to first order proportional to the distance to a
+    /// branch point, whichever branch the point is on.
+    nearness: Option<f64>,
     doubling: f64,
     torus: Option<(f64, usize)>,
 }
@@ -219,6 +226,17 @@ pub fn continuation_along(
             h *= 0.5;
             continue;
         }
+        // a branch point ahead within the step by the trend of its
+        // nearness, yet no change of sign: the corrector may have landed on
+        // the crossing branch; a shorter step stays on this one
+        if bound.is_none()
+            && h > 8.0 * settings.min_step
+            && points.len() >= 2
+            && crosses_unseen(&points[points.len() - 2], &a, &b)
+        {
+            h *= 0.5;
+            continue;
+        }
         let Some(found) = locate_all(branch, &a, &b, h, settings) else {
             // a bifurcation passed but not located: a shorter step
             h *= 0.5;
@@ -278,7 +296,7 @@ struct Corrected {
 }
 
 /// J = (∂F/∂x | ∂F/∂λ) at z, ∂F/∂λ by central differences.
-fn jacobian(
+pub(super) fn jacobian(
     branch: &mut dyn Branch,
     z: &[f64],
     e: &Evaluation,
@@ -375,13 +393,17 @@ fn point(c: Corrected, previous: &[f64], s: &Settings) -> Result<Point, Shooting
     let kept = without_trivial(all, s.trivial);
     let n = c.monodromy.nrows();
     let doubling = (c.monodromy.clone() + DMatrix::<f64>::identity(n, n)).determinant();
-    let branch_test = (c.jacobian.nrows() == m).then(|| {
+    let augmented = (c.jacobian.nrows() == m).then(|| {
         let mut a = c.jacobian.clone().insert_row(m, 0.0);
         for k in 0..=m {
             a[(m, k)] = t[k];
         }
-        a.determinant()
+        a
     });
+    let branch_test = augmented.as_ref().map(|a| a.determinant());
+    let nearness = augmented
+        .is_some()
+        .then(|| c.jacobian.singular_values().min());
     let torus = s.dissipative.then(|| {
         let pairs: Vec<&Complex<f64>> = kept.iter().filter(|z| z.im > 1e-7).collect();
         let product = pairs.iter().map(|z| z.norm_sqr() - 1.0).product();
@@ -393,6 +415,7 @@ fn point(c: Corrected, previous: &[f64], s: &Settings) -> Result<Point, Shooting
         tests: Tests {
             fold: t[m],
             branch: branch_test,
+            nearness,
             doubling,
             torus,
         },
@@ -413,142 +436,6 @@ fn without_trivial(mut all: Vec<Complex<f64>>, k: usize) -> Vec<Complex<f64>> {
         all.remove(i);
     }
     all
-}
-
-/// Whether the parabola through det(M + I) at `p`, `a`, `b` (on their
-/// chord lengths) has its vertex between `a` and `b` on the other side of
-/// zero than both: a real multiplier through −1 and back within the step.
-fn dips_through_zero(p: &Point, a: &Point, b: &Point) -> bool {
-    let (g0, g1, g2) = (p.tests.doubling, a.tests.doubling, b.tests.doubling);
-    if g1 * g2 <= 0.0 || g0 * g1 <= 0.0 {
-        return false;
-    }
-    let (za, zb) = (z_of(a), z_of(b));
-    let chord = |x: &[f64], y: &[f64]| {
-        x.iter()
-            .zip(y)
-            .map(|(u, v)| (u - v).powi(2))
-            .sum::<f64>()
-            .sqrt()
-    };
-    let (s0, s1, s2) = (-chord(&z_of(p), &za), 0.0, chord(&za, &zb));
-    // Newton's divided differences: g = g0 + d1 (s − s0) + d2 (s − s0)(s − s1)
-    let d01 = (g1 - g0) / (s1 - s0);
-    let d12 = (g2 - g1) / (s2 - s1);
-    let d2 = (d12 - d01) / (s2 - s0);
-    if d2 == 0.0 || !d2.is_finite() {
-        return false;
-    }
-    let vertex = 0.5 * (s0 + s1) - d01 / (2.0 * d2);
-    if !(vertex > s1 && vertex < s2) {
-        return false;
-    }
-    let at = g0 + d01 * (vertex - s0) + d2 * (vertex - s0) * (vertex - s1);
-    at * g1 < 0.0
-}
-
-/// The test functions that change sign from `a` to `b`.
-fn changes(a: &Tests, b: &Tests) -> Vec<Tag> {
-    let flips = |x: f64, y: f64| x * y < 0.0;
-    let mut out = Vec::new();
-    if flips(a.fold, b.fold) {
-        out.push(Tag::Fold);
-    }
-    if let (Some(x), Some(y)) = (a.branch, b.branch)
-        && flips(x, y)
-        && !flips(a.fold, b.fold)
-    {
-        out.push(Tag::BranchPoint);
-    }
-    if flips(a.doubling, b.doubling) {
-        out.push(Tag::PeriodDoubling);
-    }
-    if let (Some((x, n)), Some((y, k))) = (a.torus, b.torus)
-        && n == k
-        && n > 0
-        && flips(x, y)
-    {
-        out.push(Tag::NeimarkSacker);
-    }
-    out
-}
-
-fn test_of(t: &Tests, tag: Tag) -> f64 {
-    match tag {
-        Tag::Fold => t.fold,
-        Tag::BranchPoint => t.branch.unwrap_or(f64::NAN),
-        Tag::PeriodDoubling => t.doubling,
-        Tag::NeimarkSacker => t.torus.map_or(f64::NAN, |(v, _)| v),
-    }
-}
-
-/// Every bifurcation between `a` and `b` (a step of arclength `h` from `a`),
-/// located, in order of arclength; `None` where one could not be located.
-fn locate_all(
-    branch: &mut dyn Branch,
-    a: &Point,
-    b: &Point,
-    h: f64,
-    s: &Settings,
-) -> Option<Vec<Point>> {
-    let mut found = Vec::new();
-    for tag in changes(&a.tests, &b.tests) {
-        found.push(locate(branch, a, b, h, tag, s)?);
-    }
-    found.sort_by(|x, y| x.0.total_cmp(&y.0));
-    Some(found.into_iter().map(|(_, p)| p).collect())
-}
-
-/// The zero of the test function of `tag` on the step from `a`, by the
-/// Illinois method on the step's arclength, to 1e-10 (1 + h) in arclength:
-/// (its arclength, the point tagged), or `None` where a corrector fails.
-fn locate(
-    branch: &mut dyn Branch,
-    a: &Point,
-    b: &Point,
-    h: f64,
-    tag: Tag,
-    s: &Settings,
-) -> Option<(f64, Point)> {
-    let za = z_of(a);
-    let (mut lo, mut hi) = ((0.0, test_of(&a.tests, tag)), (h, test_of(&b.tests, tag)));
-    let mut best: Option<(f64, Point)> = None;
-    let mut side = 0i32;
-    for _ in 0..40 {
-        if (hi.0 - lo.0).abs() < 1e-10 * (1.0 + h) {
-            break;
-        }
-        let mut at = (lo.0 * hi.1 - hi.0 * lo.1) / (hi.1 - lo.1);
-        if !(at > lo.0.min(hi.0) && at < lo.0.max(hi.0)) {
-            at = 0.5 * (lo.0 + hi.0);
-        }
-        let pred: Vec<f64> = za.iter().zip(&a.tangent).map(|(z, t)| z + at * t).collect();
-        let p = correct(branch, &pred, &a.tangent, s)
-            .and_then(|c| point(c, &a.tangent, s))
-            .ok()?;
-        let g = test_of(&p.tests, tag);
-        if g * lo.1 > 0.0 {
-            lo = (at, g);
-            if side == -1 {
-                hi.1 *= 0.5;
-            }
-            side = -1;
-        } else {
-            hi = (at, g);
-            if side == 1 {
-                lo.1 *= 0.5;
-            }
-            side = 1;
-        }
-        best = Some((at, p));
-        if g == 0.0 {
-            break;
-        }
-    }
-    best.map(|(at, mut p)| {
-        p.tag = Some(tag);
-        (at, p)
-    })
 }
 
 /// The point where the branch from `a` to `b` crosses λ = `bound`: the
