@@ -479,21 +479,6 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
     (
         &[
             "continue",
-            "derivations/van_der_pol.toml",
-            "--vary",
-            "eps=0.5:1",
-            "--initial",
-            "2,0",
-            "--segments",
-            "4",
-            "--out",
-            "OUT",
-        ],
-        "--segments: derivations/van_der_pol.toml is autonomous: multiple shooting is for forced orbits (their period known)",
-    ),
-    (
-        &[
-            "continue",
             "derivations/damped_duffing.toml",
             "--vary",
             "zz=0:1",

@@ -15,19 +15,18 @@
 //! Single shooting by default: the models here have a few degrees of
 //! freedom and periods of a few natural periods. Where an orbit is strongly
 //! unstable (multipliers beyond about 10⁴) single shooting loses it and the
-//! step shrinks until the run stops, saying where; a forced orbit can then
-//! be shot on K segments (`segments`, multiple shooting: the unknowns are
-//! the K segment starts, each integrated over T/K), which divides the
-//! exponent of the growth by K.
+//! step shrinks until the run stops, saying where; the orbit can then be
+//! shot on K segments (`segments`, multiple shooting: the unknowns are the
+//! K segment starts, each integrated over T/K, and T where it is free; the
+//! family's conditions on the first), which divides the exponent of the
+//! growth by K.
 
 use super::AnalysisError;
 use super::orbit::{OrbitProblem, Period, Start};
 pub use super::switch::{switch, switch_at_branch_point};
 use crate::compile::system::System;
 use crate::numeric::continuation::{self as numeric, Branch, Evaluation, Run, Settings, Tag};
-use crate::numeric::floquet::{
-    ShootingError, flow, flow_over, monodromy, monodromy_over, shooting_options,
-};
+use crate::numeric::floquet::{ShootingError, flow_over, monodromy_over, shooting_options};
 use crate::numeric::integrate::{Options, dop853};
 use nalgebra::{Complex, DMatrix};
 use std::collections::HashMap;
@@ -148,9 +147,9 @@ pub struct ContinuationRequest {
     pub rtol: f64,
     /// Whether the model dissipates (Neimark–Sacker points are looked for).
     pub dissipative: bool,
-    /// Shooting segments of a forced orbit: 1, single shooting; K > 1,
-    /// multiple shooting on K equal segments of the period (the unknowns
-    /// the K segment starts).
+    /// Shooting segments: 1, single shooting; K > 1, multiple shooting on K
+    /// equal segments of the period (the unknowns the K segment starts, and
+    /// the period where it is one).
     pub segments: usize,
 }
 
@@ -277,26 +276,35 @@ impl Orbits<'_> {
         }
     }
 
-    /// The forced residual on K segments of the period, h = T/K: Fᵢ =
-    /// Φ_(ih, (i+1)h)(yᵢ) − y₍ᵢ₊₁₎ mod K, ∂Fᵢ/∂yᵢ = Mᵢ, ∂Fᵢ/∂yᵢ₊₁ = −I, the
-    /// orbit's monodromy M₍K−1₎⋯M₀ (with `jacobian`; else F alone).
+    /// The residual on K segments of the period, h = T/K (K = 1: single
+    /// shooting): Fᵢ = Φ_(ih, (i+1)h)(yᵢ) − y₍ᵢ₊₁₎ mod K, ∂Fᵢ/∂yᵢ = Mᵢ,
+    /// ∂Fᵢ/∂yᵢ₊₁ = −I, and for a free period ∂Fᵢ/∂T = f(Φ(yᵢ))/K (the flow
+    /// of an autonomous model depends on the span's length only), then the
+    /// family's conditions on y₀; the orbit's monodromy M₍K−1₎⋯M₀ (with
+    /// `jacobian`; else F alone).
     fn segments(
         &self,
         x: &[f64],
         lambda: f64,
         jacobian: bool,
     ) -> Result<Evaluation, ShootingError> {
-        let (mut sys, t) = self.system(lambda)?;
-        let t = t.expect("a forced period");
+        let (states, free_t) = self.split(x)?;
+        let (mut sys, forced_t) = self.system(lambda)?;
+        let t = free_t.or(forced_t).expect("a period");
         let n = self.problem.state.len();
         let k = self.segments;
         let h = t / k as f64;
+        let conditions = self.conditions(&states[..n], lambda);
         let mut f = vec![0.0; n * k];
-        let size = if jacobian { n * k } else { 0 };
-        let mut fx = DMatrix::zeros(size, size);
+        let (rows, cols) = match jacobian {
+            true => (n * k + conditions.len(), self.unknowns()),
+            false => (0, 0),
+        };
+        let mut fx = DMatrix::zeros(rows, cols);
         let mut mono = DMatrix::<f64>::identity(n, n);
+        let mut f_end = vec![0.0; n];
         for i in 0..k {
-            let (y, next) = (&x[i * n..(i + 1) * n], (i + 1) % k * n);
+            let (y, next) = (&states[i * n..(i + 1) * n], (i + 1) % k * n);
             let span = (i as f64 * h, (i + 1) as f64 * h);
             let end = if jacobian {
                 let (end, m) = monodromy_over(sys.as_mut(), span, y, &self.opts)?;
@@ -306,14 +314,33 @@ impl Orbits<'_> {
                     }
                     fx[(i * n + r, next + r)] -= 1.0;
                 }
+                if free_t.is_some() {
+                    sys.rhs(span.1, &end, &mut f_end);
+                    for r in 0..n {
+                        fx[(i * n + r, n * k)] = f_end[r] / k as f64;
+                    }
+                }
                 mono = m * mono;
                 end
             } else {
                 flow_over(sys.as_mut(), span, y, &self.opts)?
             };
             for r in 0..n {
-                f[i * n + r] = end[r] - x[next + r];
+                f[i * n + r] = end[r] - states[next + r];
             }
+        }
+        for (r, (row, value)) in conditions.into_iter().enumerate() {
+            if jacobian {
+                match row {
+                    Row::Unit(column) => fx[(n * k + r, column)] = 1.0,
+                    Row::Gradient(g) => {
+                        for (column, v) in g.into_iter().enumerate() {
+                            fx[(n * k + r, column)] = v;
+                        }
+                    }
+                }
+            }
+            f.push(value);
         }
         Ok(Evaluation {
             f,
@@ -344,64 +371,16 @@ impl Branch for Orbits<'_> {
         let n = self.problem.state.len();
         match self.family {
             Family::Forced(_) => n * self.segments,
-            _ => n + 1,
+            _ => n * self.segments + 1,
         }
     }
 
     fn evaluate(&mut self, x: &[f64], lambda: f64) -> Result<Evaluation, ShootingError> {
-        if let Family::Forced(_) = self.family {
-            return self.segments(x, lambda, true);
-        }
-        let (y, free_t) = self.split(x)?;
-        let (mut sys, forced_t) = self.system(lambda)?;
-        let t = free_t.or(forced_t).expect("a period");
-        let (end, m) = monodromy(sys.as_mut(), t, y, &self.opts)?;
-        let n = y.len();
-        let conditions = self.conditions(y, lambda);
-        let cols = self.unknowns();
-        let mut f: Vec<f64> = end.iter().zip(y).map(|(a, b)| a - b).collect();
-        let mut fx = DMatrix::zeros(n + conditions.len(), cols);
-        for i in 0..n {
-            for j in 0..n {
-                fx[(i, j)] = m[(i, j)] - f64::from(i == j);
-            }
-        }
-        if free_t.is_some() {
-            let mut f_end = vec![0.0; n];
-            sys.rhs(t, &end, &mut f_end);
-            for i in 0..n {
-                fx[(i, n)] = f_end[i];
-            }
-        }
-        for (r, (row, value)) in conditions.into_iter().enumerate() {
-            match row {
-                Row::Unit(column) => fx[(n + r, column)] = 1.0,
-                Row::Gradient(g) => {
-                    for (column, v) in g.into_iter().enumerate() {
-                        fx[(n + r, column)] = v;
-                    }
-                }
-            }
-            f.push(value);
-        }
-        Ok(Evaluation {
-            f,
-            fx,
-            monodromy: m,
-        })
+        self.segments(x, lambda, true)
     }
 
     fn value(&mut self, x: &[f64], lambda: f64) -> Result<Vec<f64>, ShootingError> {
-        if let Family::Forced(_) = self.family {
-            return Ok(self.segments(x, lambda, false)?.f);
-        }
-        let (y, free_t) = self.split(x)?;
-        let (mut sys, forced_t) = self.system(lambda)?;
-        let t = free_t.or(forced_t).expect("a period");
-        let end = flow(sys.as_mut(), t, y, &self.opts)?;
-        let mut f: Vec<f64> = end.iter().zip(y).map(|(a, b)| a - b).collect();
-        f.extend(self.conditions(y, lambda).into_iter().map(|(_, v)| v));
-        Ok(f)
+        Ok(self.segments(x, lambda, false)?.f)
     }
 }
 
@@ -464,7 +443,7 @@ pub(super) fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, 
         let (mut sys, forced_t) = orbits
             .system(p.lambda)
             .map_err(crate::numeric::NumericError::from)?;
-        let period = forced_t.unwrap_or_else(|| p.x[n]);
+        let period = forced_t.unwrap_or_else(|| p.x[p.x.len() - 1]);
         let state = p.x[..n].to_vec();
         let max = extent(sys.as_mut(), period, &state, &orbits.opts)?;
         points.push(BranchPoint {

@@ -83,7 +83,7 @@ pub(super) fn first_orbit(
     };
     let o = crate::numeric::free::free_orbit(sys.as_mut(), &guess, period_guess, cond, energy_fn)
         .map_err(crate::numeric::NumericError::from)?;
-    let mut x = o.initial;
+    let mut x = segment_starts(problem, request, o.period, o.initial)?;
     x.push(o.period);
     Ok(x)
 }
@@ -96,7 +96,9 @@ fn segment_starts(
     y0: Vec<f64>,
 ) -> Result<Vec<f64>, AnalysisError> {
     let mut values = request.fixed.clone();
-    values.insert(request.vary.clone(), request.from);
+    if !matches!(request.family, Family::Backbone { .. }) {
+        values.insert(request.vary.clone(), request.from);
+    }
     let mut sys = problem.system(&problem.param_vector(&values)?);
     let opts = orbits(problem, request, 1).opts;
     let k = request.segments.max(1);

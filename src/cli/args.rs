@@ -349,7 +349,7 @@ pub enum Command {
         /// Switch branches and follow the new one too: `PD` (the default) at the first period doubling found, to the period-2 branch; `BP` at the first branch point, to the branch crossing there.
         #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "PD")]
         switch: Option<SwitchAt>,
-        /// Forced models: shoot each orbit on K equal segments of its period (multiple shooting, for strongly unstable orbits; default 1, single shooting).
+        /// Shoot each orbit on K equal segments of its period (multiple shooting, for strongly unstable orbits; the period an unknown of autonomous ones; default 1, single shooting).
         #[arg(long, default_value_t = 1)]
         segments: usize,
         /// The shooting integration's relative tolerance (default 1e-12; Newton stops at 10 rtol).

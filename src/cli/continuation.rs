@@ -160,15 +160,6 @@ pub(super) fn run(c: Command) -> Result<()> {
             format!("the period guess is {t}, not a positive number"),
         ));
     }
-    if segments > 1 && !matches!(family, Family::Forced(_)) {
-        return Err(option_error(
-            "--segments",
-            format!(
-                "{} is autonomous: multiple shooting is for forced orbits (their period known)",
-                model.display()
-            ),
-        ));
-    }
     let request = ContinuationRequest {
         vary: name.clone(),
         from,
@@ -438,15 +429,25 @@ fn write(
         write_figure(plot, &crate::report::continuation::figure(&doc))?;
     }
     super::emit(&text, o.out.as_deref())?;
-    if !doc.complete {
+    if let Some(b) = doc.branches.iter().find(|b| !b.complete) {
         let points: usize = doc.branches.iter().map(|b| b.points.len()).sum();
-        return Err(Error::Unfinished(format!(
-            "{}: the continuation stopped before its end ({}); the {points} points found are written",
-            model.display(),
-            doc.branches
+        // single shooting loses orbits whose multipliers pass about 10⁴
+        let largest = b.points.last().map_or(0.0, |p| {
+            p.multipliers
                 .iter()
-                .find(|b| !b.complete)
-                .map_or("", |b| b.reason.as_str())
+                .map(|m| m.re.hypot(m.im))
+                .fold(0.0, f64::max)
+        });
+        let hint = match largest > 1e4 {
+            true => format!(
+                "; the largest multiplier there is {largest:.1e}: more shooting segments (--segments K) may follow it"
+            ),
+            false => String::new(),
+        };
+        return Err(Error::Unfinished(format!(
+            "{}: the continuation stopped before its end ({}){hint}; the {points} points found are written",
+            model.display(),
+            b.reason
         )));
     }
     Ok(())

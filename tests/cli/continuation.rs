@@ -892,3 +892,72 @@ fn pendulum_orbits_of_one_energy_have_the_exact_period_as_mu_varies() {
         );
     }
 }
+
+/// Multiple shooting of an autonomous orbit, its period an unknown: the Van
+/// der Pol oscillator at ε < 0 is the time reversal of the one at −ε, its
+/// limit cycle unstable (the multiplier about e^(2π|ε|) for small |ε|).
+/// From ε = −0.5 toward −3, single shooting stops before ε = −2 (exit 4, a
+/// multiplier beyond 10⁴); on 8 segments the branch reaches ε = −3. There and
+/// at ε = −1.5 its period is that of the stable cycle at +|ε| (single
+/// shooting of another orbit) to 1e-12, and at ±1.5 the two multipliers are
+/// each other's inverse to 1e-7.
+#[test]
+fn multiple_shooting_follows_an_unstable_limit_cycle_single_shooting_loses() {
+    let vdp = "derivations/van_der_pol.toml";
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("single.json");
+    let o = pendula(&[
+        "continue",
+        vdp,
+        "--vary",
+        "eps=-0.5:-3",
+        "--initial",
+        "2,0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(4),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let single: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let end = points(&single, 0).last().unwrap();
+    assert!(num(&end["value"]) > -2.0, "{end}");
+    assert!(num(&end["multipliers"][0]["re"]) > 1e4, "{end}");
+    let last = |args: &[&str]| {
+        let doc = json_document(args);
+        assert_eq!(doc["complete"], true);
+        points(&doc, 0).last().unwrap().clone()
+    };
+    for eps in [3.0, 1.5] {
+        let unstable = last(&[
+            "continue",
+            vdp,
+            "--vary",
+            &format!("eps=-0.5:-{eps}"),
+            "--initial",
+            "2,0",
+            "--segments",
+            "8",
+        ]);
+        let stable = last(&[
+            "continue",
+            vdp,
+            "--vary",
+            &format!("eps=0.5:{eps}"),
+            "--initial",
+            "2,0",
+        ]);
+        assert_eq!(num(&unstable["value"]), -eps);
+        assert_eq!(num(&stable["value"]), eps);
+        let (tu, ts) = (num(&unstable["period"]), num(&stable["period"]));
+        assert!((tu - ts).abs() < 1e-12 * ts, "{tu} against {ts}");
+        if eps == 1.5 {
+            let product =
+                num(&unstable["multipliers"][0]["re"]) * num(&stable["multipliers"][0]["re"]);
+            assert!((product - 1.0).abs() < 1e-7, "{product}");
+        }
+    }
+}
