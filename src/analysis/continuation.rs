@@ -445,7 +445,16 @@ pub(super) fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, 
             .map_err(crate::numeric::NumericError::from)?;
         let period = forced_t.unwrap_or_else(|| p.x[p.x.len() - 1]);
         let state = p.x[..n].to_vec();
-        let max = extent(sys.as_mut(), period, &state, &orbits.opts)?;
+        // each segment from its own start: one integration over the whole
+        // period of an orbit multiple shooting was needed for leaves it
+        let k = orbits.segments;
+        let h = period / k as f64;
+        let mut max = vec![0.0_f64; n / 2];
+        for i in 0..k {
+            let span = (i as f64 * h, (i + 1) as f64 * h);
+            let part = extent(sys.as_mut(), span, &p.x[i * n..(i + 1) * n], &orbits.opts)?;
+            max.iter_mut().zip(part).for_each(|(m, v)| *m = m.max(v));
+        }
         points.push(BranchPoint {
             value: p.lambda,
             period,
@@ -476,8 +485,14 @@ pub(super) fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, 
         // the numeric layer's λ by its name
         reason: {
             let mut r = run.reason.replace('λ', &orbits.vary);
-            if !run.complete && orbits.segments == 1 && matches!(orbits.family, Family::Forced(_)) {
-                r += "; an orbit this unstable may need multiple shooting (segments K > 1)";
+            // single shooting loses orbits whose multipliers pass about 10⁴
+            let largest = run.points.last().map_or(0.0, |p| {
+                p.multipliers.iter().map(|z| z.norm()).fold(0.0, f64::max)
+            });
+            if !run.complete && orbits.segments == 1 && largest > 1e4 {
+                r += &format!(
+                    "; the largest multiplier there is {largest:.1e}: an orbit this unstable may need multiple shooting (segments K > 1)"
+                );
             }
             r
         },
@@ -489,7 +504,7 @@ pub(super) fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, 
 /// of every step.
 fn extent(
     sys: &mut dyn System,
-    period: f64,
+    (t0, t1): (f64, f64),
     y0: &[f64],
     opts: &Options,
 ) -> Result<Vec<f64>, AnalysisError> {
@@ -501,9 +516,9 @@ fn extent(
     };
     dop853(
         |t, y: &[f64], dy: &mut [f64]| sys.rhs(t, y, dy),
-        0.0,
+        t0,
         y0,
-        period,
+        t1,
         &dense,
         |s| {
             for k in 1..=16 {

@@ -431,21 +431,8 @@ fn write(
     super::emit(&text, o.out.as_deref())?;
     if let Some(b) = doc.branches.iter().find(|b| !b.complete) {
         let points: usize = doc.branches.iter().map(|b| b.points.len()).sum();
-        // single shooting loses orbits whose multipliers pass about 10⁴
-        let largest = b.points.last().map_or(0.0, |p| {
-            p.multipliers
-                .iter()
-                .map(|m| m.re.hypot(m.im))
-                .fold(0.0, f64::max)
-        });
-        let hint = match largest > 1e4 {
-            true => format!(
-                "; the largest multiplier there is {largest:.1e}: more shooting segments (--segments K) may follow it"
-            ),
-            false => String::new(),
-        };
         return Err(Error::Unfinished(format!(
-            "{}: the continuation stopped before its end ({}){hint}; the {points} points found are written",
+            "{}: the continuation stopped before its end ({}); the {points} points found are written",
             model.display(),
             b.reason
         )));

@@ -899,8 +899,8 @@ fn pendulum_orbits_of_one_energy_have_the_exact_period_as_mu_varies() {
 /// From ε = −0.5 toward −3, single shooting stops before ε = −2 (exit 4, a
 /// multiplier beyond 10⁴); on 8 segments the branch reaches ε = −3. There and
 /// at ε = −1.5 its period is that of the stable cycle at +|ε| (single
-/// shooting of another orbit) to 1e-12, and at ±1.5 the two multipliers are
-/// each other's inverse to 1e-7.
+/// shooting of another orbit) to 1e-12, and so is its largest |x| to 1e-9;
+/// at ±1.5 the two multipliers are each other's inverse to 1e-7.
 #[test]
 fn multiple_shooting_follows_an_unstable_limit_cycle_single_shooting_loses() {
     let vdp = "derivations/van_der_pol.toml";
@@ -954,6 +954,9 @@ fn multiple_shooting_follows_an_unstable_limit_cycle_single_shooting_loses() {
         assert_eq!(num(&stable["value"]), eps);
         let (tu, ts) = (num(&unstable["period"]), num(&stable["period"]));
         assert!((tu - ts).abs() < 1e-12 * ts, "{tu} against {ts}");
+        // the extent over the orbit, segment by segment
+        let (xu, xs) = (num(&unstable["max"][0]), num(&stable["max"][0]));
+        assert!((xu - xs).abs() < 1e-9, "max |x| {xu} against {xs}");
         if eps == 1.5 {
             let product =
                 num(&unstable["multipliers"][0]["re"]) * num(&stable["multipliers"][0]["re"]);
