@@ -153,11 +153,16 @@ pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure 
     let backbone = h.family.starts_with("backbone");
     let y = |p: &PointJson| if backbone { p.period } else { p.max[0] };
     let q = &h.state[0];
+    // "period-k" counts forcing periods: autonomous orbits are just orbits
+    let orbits = match h.family == "forced" {
+        true => "period-1 orbits",
+        false => "orbits",
+    };
     let crossed = doc.branches.first().and_then(|b| {
         b.points
             .iter()
             .find(|p| p.tag == "BP")
-            .map(|p| format!("period-1 orbits crossing at BP {} = {:.5}", h.vary, p.value))
+            .map(|p| format!("{orbits} crossing at BP {} = {:.5}", h.vary, p.value))
     });
     let branches = doc
         .branches
@@ -166,7 +171,7 @@ pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure 
         .map(|(i, b)| {
             let name = match (b.multiple, i, &crossed) {
                 (1, 1.., Some(crossing)) => crossing.clone(),
-                (1, _, _) => "period-1 orbits".to_string(),
+                (1, _, _) => orbits.to_string(),
                 (k, _, _) => format!("period-{k} orbits"),
             };
             (
