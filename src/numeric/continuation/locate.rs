@@ -13,14 +13,7 @@ pub(super) fn dips_through_zero(p: &Point, a: &Point, b: &Point) -> bool {
         return false;
     }
     let (za, zb) = (z_of(a), z_of(b));
-    let chord = |x: &[f64], y: &[f64]| {
-        x.iter()
-            .zip(y)
-            .map(|(u, v)| (u - v).powi(2))
-            .sum::<f64>()
-            .sqrt()
-    };
-    let (s0, s1, s2) = (-chord(&z_of(p), &za), 0.0, chord(&za, &zb));
+    let (s0, s1, s2) = (-dist(&z_of(p), &za), 0.0, dist(&za, &zb));
     // Newton's divided differences: g = g0 + d1 (s − s0) + d2 (s − s0)(s − s1)
     let d01 = (g1 - g0) / (s1 - s0);
     let d12 = (g2 - g1) / (s2 - s1);
