@@ -27,7 +27,6 @@ fn duffing() -> ContinuationRequest {
         step: Some(0.004),
         max_points: 200,
         rtol: 1e-12,
-        dissipative: true,
         ..ContinuationRequest::new("Omega", (1.6, 0.2), fixed, Family::Forced(Period::Forcing))
     }
 }

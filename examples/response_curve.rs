@@ -21,7 +21,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let request = ContinuationRequest {
         start: Start::Zero,
         rtol: 1e-10,
-        dissipative: true,
         ..ContinuationRequest::new("Omega", (from, to), fixed, Family::Forced(Period::Forcing))
     };
     let branch = continuation(&problem, &request)?;

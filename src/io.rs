@@ -63,10 +63,24 @@ pub fn remove_stale_temporaries(dir: &Path) {
         let Some(pid) = rest.split('-').next().and_then(|p| p.parse::<u32>().ok()) else {
             continue;
         };
-        if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+        if pid != std::process::id() && !running(pid) {
             // best effort: a file another cleaner removed first is fine
             let _ = std::fs::remove_file(e.path());
         }
+    }
+}
+
+/// Whether process `pid` runs: its `/proc` entry exists and it is not a
+/// zombie (a killed process its parent has not reaped yet keeps its entry,
+/// in state `Z`, but writes nothing more).
+fn running(pid: u32) -> bool {
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        // "PID (COMM) STATE ...": COMM may hold spaces and parentheses
+        Ok(stat) => stat
+            .rsplit_once(')')
+            .and_then(|(_, rest)| rest.split_whitespace().next())
+            .is_none_or(|state| state != "Z" && state != "X"),
+        Err(_) => Path::new(&format!("/proc/{pid}")).exists(),
     }
 }
 
@@ -211,4 +225,34 @@ pub fn toml_files(dir: &Path) -> Vec<PathBuf> {
         .unwrap_or_default();
     v.sort();
     v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{TEMP_PREFIX, remove_stale_temporaries};
+    use std::process::Command;
+
+    #[test]
+    fn a_killed_unreaped_writer_counts_as_dead_and_a_live_one_does_not() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut zombie = Command::new("sleep").arg("60").spawn().unwrap();
+        let mut live = Command::new("sleep").arg("60").spawn().unwrap();
+        zombie.kill().unwrap();
+        // not reaped: its /proc entry stays, in state Z
+        let stat = format!("/proc/{}/stat", zombie.id());
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
+        while !std::fs::read_to_string(&stat).unwrap().contains(") Z") {
+            assert!(std::time::Instant::now() < deadline, "no zombie in 10 s");
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        let of = |pid: u32| dir.path().join(format!("{TEMP_PREFIX}{pid}-x"));
+        std::fs::write(of(zombie.id()), "half").unwrap();
+        std::fs::write(of(live.id()), "half").unwrap();
+        remove_stale_temporaries(dir.path());
+        assert!(!of(zombie.id()).exists(), "the zombie's temporary stayed");
+        assert!(of(live.id()).exists(), "the live writer's temporary went");
+        live.kill().unwrap();
+        live.wait().unwrap();
+        zombie.wait().unwrap();
+    }
 }

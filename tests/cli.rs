@@ -17,6 +17,8 @@ fn root() -> PathBuf {
 
 #[path = "cli/charts.rs"]
 mod charts;
+#[path = "cli/conservative.rs"]
+mod conservative;
 #[path = "cli/continuation.rs"]
 mod continuation;
 #[path = "cli/lindstedt.rs"]
@@ -97,6 +99,18 @@ fn bad_model_files() -> Vec<(String, String)> {
 /// Bad command-line options: the arguments and the whole line expected.
 /// `OUT` stands for the output file, which must not be written.
 const BAD_OPTIONS: &[(&[&str], &str)] = &[
+    // a misspelt option keeps clap's tip on its one line
+    (
+        &[
+            "continue",
+            "derivations/damped_duffing.toml",
+            "--vray",
+            "Omega=1.5:1.6",
+            "--out",
+            "OUT",
+        ],
+        "unexpected argument '--vray' found; did you mean '--vary'?",
+    ),
     (
         &[
             "solve",
@@ -3416,7 +3430,7 @@ fn every_json_document_follows_its_schema() {
         (
             &[
                 "solve",
-                "tests/models/van_der_pol_scaled.toml",
+                "derivations/van_der_pol_weak.toml",
                 "--lindstedt",
                 "q:A",
                 "--order",
@@ -3858,4 +3872,103 @@ fn solve_goes_to_the_models_declared_order_and_the_option_overrides_it() {
     };
     assert_eq!(orders(&[]), [2, 2, 2]);
     assert_eq!(orders(&["--order", "0"]), [1, 1, 1]);
+}
+
+/// A declared parameter that no expression of the physics uses is a
+/// warning naming it (file and field), and the run still succeeds; one the
+/// scaling alone puts into the equations is used.
+#[test]
+fn a_declared_parameter_used_nowhere_is_a_warning() {
+    let tmp = tempfile::tempdir().unwrap();
+    let model = tmp.path().join("spare.toml");
+    let text = std::fs::read_to_string(root().join("derivations/simple_pendulum.toml")).unwrap();
+    let spare = text.replacen("parameters = [", "parameters = [\"k\", ", 1);
+    assert_ne!(spare, text, "no parameters line");
+    std::fs::write(&model, spare).unwrap();
+    let out = tmp.path().join("d.txt");
+    let o = pendula(&[
+        "derive",
+        model.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let warnings: Vec<&str> = stderr.lines().filter(|l| l.contains("warning")).collect();
+    assert_eq!(warnings.len(), 1, "{stderr}");
+    assert!(
+        warnings[0].contains("parameters: 'k' is declared but appears in no body"),
+        "{stderr}"
+    );
+    // the bundled file itself: none (its l and g reach the equations
+    // through the bodies and the scaling)
+    let o = pendula(&[
+        "derive",
+        "derivations/simple_pendulum.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("warning"));
+}
+
+/// `solve --set` with μ gives the state at τ = 0 the series sums to: the
+/// harmonics it prints summed here (cos terms at τ = 0, n times the sin
+/// terms for the velocity, each order times μ⁻ᵏ), and within the series'
+/// error (its first omitted term, O(μ⁻³)) of the orbit `stability` finds by
+/// Newton from it.
+#[test]
+fn solve_with_values_gives_the_state_the_series_sums_to() {
+    let set = "Omega=2.5,nu=0.8,mu=50";
+    let sol = json_document(&[
+        "solve",
+        "derivations/elliptic_pendulum.toml",
+        "--order",
+        "2",
+        "--set",
+        set,
+        "--format",
+        "json",
+    ]);
+    let values = &sol["values"];
+    let mu = 50.0f64;
+    let mut summed = [0.0f64; 2];
+    for order in values["solutions"][0]["orders"].as_array().unwrap() {
+        let k = order["order"].as_u64().unwrap() as i32;
+        for h in order["harmonics"].as_array().unwrap() {
+            let (n, v) = (h["n"].as_f64().unwrap(), h["value"].as_f64().unwrap());
+            match h["kind"].as_str().unwrap() {
+                "cos" => summed[0] += v * mu.powi(-k),
+                _ => summed[1] += n * v * mu.powi(-k),
+            }
+        }
+    }
+    let state: Vec<f64> = values["state"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["value"].as_f64().unwrap())
+        .collect();
+    assert_eq!(values["state"][1]["name"], "phi_t");
+    for i in 0..2 {
+        assert!(
+            (state[i] - summed[i]).abs() < 1e-14,
+            "{state:?} against {summed:?}"
+        );
+    }
+    let st = json_document(&[
+        "stability",
+        "derivations/elliptic_pendulum.toml",
+        "--set",
+        set,
+        "--format",
+        "json",
+    ]);
+    for i in 0..2 {
+        let orbit = st["initial_state"][i].as_f64().unwrap();
+        assert!(
+            (orbit - state[i]).abs() < 5.0 / mu.powi(3),
+            "{i}: {orbit} against {}",
+            state[i]
+        );
+    }
 }

@@ -138,15 +138,15 @@ pub struct ContinuationRequest {
     pub start: Start,
     /// A guess of the first orbit's period (autonomous families).
     pub period_guess: Option<f64>,
-    /// The first step in arclength (default |to − from|/50); steps stay
-    /// between step/10⁴ and 4 step.
+    /// The first step in arclength H (default |to − from|/50); steps stay
+    /// between H/10⁴ and 4H, and, with the default, 4H/max(|t_λ|, 0.1), t
+    /// the unit tangent at the first point (a branch steep in the state
+    /// needs longer steps to move λ as far).
     pub step: Option<f64>,
     /// Most points.
     pub max_points: usize,
     /// The integration's relative tolerance; Newton stops at 10 rtol.
     pub rtol: f64,
-    /// Whether the model dissipates (Neimark–Sacker points are looked for).
-    pub dissipative: bool,
     /// Shooting segments: 1, single shooting; K > 1, multiple shooting on K
     /// equal segments of the period (the unknowns the K segment starts, and
     /// the period where it is one).
@@ -156,8 +156,8 @@ pub struct ContinuationRequest {
 impl ContinuationRequest {
     /// A run of `family` in `vary` from `from` to `to` with the command
     /// line's defaults: from the series, no period guess, the default step,
-    /// at most 400 points, [`crate::numeric::floquet::RTOL`], no
-    /// dissipation, single shooting.
+    /// at most 400 points, [`crate::numeric::floquet::RTOL`], single
+    /// shooting.
     pub fn new(
         vary: &str,
         (from, to): (f64, f64),
@@ -175,7 +175,6 @@ impl ContinuationRequest {
             step: None,
             max_points: 400,
             rtol: crate::numeric::floquet::RTOL,
-            dissipative: false,
             segments: 1,
         }
     }
@@ -208,9 +207,11 @@ pub struct Continuation {
     /// The periods of the forcing per orbit period: 1, or 2 on a branch
     /// switched to at a period doubling.
     pub multiple: usize,
-    /// Whether it reached where it was asked (λ = to, the start's λ again
-    /// or the most points).
+    /// Whether it reached where it was asked (λ = to, or the start's λ
+    /// again); a run stopped by its point limit short of them is not.
     pub complete: bool,
+    /// How it ended.
+    pub end: crate::numeric::continuation::End,
     /// Why it ended.
     pub reason: String,
     pub(super) run: Run,
@@ -429,9 +430,9 @@ pub(super) fn settings(request: &ContinuationRequest, from: f64, to: f64) -> Set
         min_step: step * 1e-4,
         max_step: step * 4.0,
         max_points: request.max_points,
+        per_lambda: request.step.is_none(),
         tolerance: 10.0 * request.rtol,
         trivial: request.family.trivial(),
-        dissipative: request.dissipative,
     }
 }
 
@@ -482,6 +483,7 @@ pub(super) fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, 
         points,
         multiple: orbits.multiple,
         complete: run.complete,
+        end: run.end,
         // the numeric layer's λ by its name
         reason: {
             let mut r = run.reason.replace('λ', &orbits.vary);

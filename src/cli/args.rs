@@ -41,7 +41,7 @@ pub enum DeriveFormat {
     Text,
     /// LaTeX (amsmath).
     Latex,
-    /// JSON (schema in derivations/README.md).
+    /// JSON (schema: schemas/derivation.schema.json).
     Json,
 }
 
@@ -52,7 +52,7 @@ pub enum SolveFormat {
     Text,
     /// LaTeX (amsmath).
     Latex,
-    /// JSON (schema in derivations/README.md).
+    /// JSON (schema: schemas/solution.schema.json).
     Json,
     /// A self-contained Rust module `solution(tau, params, out)`.
     Rust,
@@ -63,7 +63,7 @@ pub enum SolveFormat {
 pub enum StabilityFormat {
     /// Plain text.
     Text,
-    /// JSON (schema in derivations/README.md).
+    /// JSON (schema: schemas/stability.schema.json).
     Json,
 }
 
@@ -74,7 +74,7 @@ pub enum TablesFormat {
     Md,
     /// CSV, one row per printed row.
     Csv,
-    /// JSON (schema in derivations/README.md).
+    /// JSON (schema: schemas/tables.schema.json).
     Json,
 }
 
@@ -99,9 +99,9 @@ pub enum RhsKind {
 /// Formats of `chart`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ChartFormat {
-    /// `{"header": {..}, "cells": [..]}`.
+    /// JSON: a header, then the chart's cells (chart, merge), the branches (continue) or the response's pieces (response); schemas in schemas/.
     Json,
-    /// One row per cell.
+    /// CSV: one row per cell (chart, merge) or per point (continue, response).
     Csv,
 }
 
@@ -114,7 +114,7 @@ pub struct ChartOutput {
     /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Draw the chart to FILE.png or FILE.svg.
+    /// Draw the figure to FILE.png or FILE.svg: the chart (chart, merge), the branches (continue) or the response curve (response).
     #[arg(long)]
     pub plot: Option<PathBuf>,
 }
@@ -153,7 +153,7 @@ pub enum Convention {
 pub enum Command {
     /// Derive the equations of motion and their series in 1/mu.
     Derive {
-        /// Model file (derivations/*.toml).
+        /// The model file (TOML, at any path).
         model: PathBuf,
         /// Variant of the model (default: the base variant).
         #[arg(long)]
@@ -177,7 +177,7 @@ pub enum Command {
         about = "Run the model file's [[checks]] and the Euler-Lagrange check; a verdict per check"
     )]
     Check {
-        /// Model file (derivations/*.toml).
+        /// The model file (TOML, at any path).
         model: PathBuf,
         /// Variant of the model (default: the base variant).
         #[arg(long)]
@@ -188,7 +188,7 @@ pub enum Command {
     },
     /// Solve the perturbation hierarchy for the periodic, non-resonant solution.
     Solve {
-        /// Model file (derivations/*.toml).
+        /// The model file (TOML, at any path).
         model: PathBuf,
         /// Variant of the model (default: the base variant).
         #[arg(long)]
@@ -229,7 +229,7 @@ pub enum Command {
     },
     /// The periodic orbit of the exact scaled equations and its Floquet multipliers.
     Stability {
-        /// Model file (derivations/*.toml).
+        /// The model file (TOML, at any path).
         model: PathBuf,
         /// Parameter values NAME=VALUE,...
         #[arg(long, value_parser = parse_set)]
@@ -270,7 +270,7 @@ pub enum Command {
     },
     /// A stability chart over one or two parameters: the periodic orbit and its largest Floquet modulus at every cell, on every core.
     Chart {
-        /// Model file (derivations/*.toml); none with --plan.
+        /// The model file (TOML, at any path); none with --plan.
         model: Option<PathBuf>,
         /// The horizontal parameter, NAME=FROM:TO:N (N >= 2 values).
         #[arg(long, value_parser = parse_axis, allow_hyphen_values = true)]
@@ -317,7 +317,7 @@ pub enum Command {
     },
     /// Follow a branch of periodic orbits in one parameter (pseudo-arclength), folds, period doublings, Neimark-Sacker and branch points located
     Continue {
-        /// Model file (derivations/*.toml).
+        /// The model file (TOML, at any path).
         model: PathBuf,
         /// The parameter varied and its range, NAME=FROM:TO (a coordinate's name for a conservative family's backbone, e.g. q=0.05:3).
         #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
@@ -343,7 +343,7 @@ pub enum Command {
         /// Most points on a branch.
         #[arg(long, default_value_t = 400)]
         max_points: usize,
-        /// The first step in arclength, in the units of (state at time 0, period, parameter); steps stay within H/1e4 and 4 H (default |TO - FROM|/50).
+        /// The first step in arclength, in the units of (state at time 0, period, parameter); steps stay within H/1e4 and 4 H (default H = |TO - FROM|/50, with steps up to 4 H over the first tangent's parameter component, at most 40 H, on a branch steep in the state).
         #[arg(long, allow_negative_numbers = true)]
         step: Option<f64>,
         /// Switch branches and follow the new one too: `PD` (the default) at the first period doubling found, to the period-2 branch; `BP` at the first branch point, to the branch crossing there.
@@ -361,7 +361,7 @@ pub enum Command {
     },
     /// The closed-form response near a resonance (multiple scales): the slow flow's fixed points over a range of the detuning, stable and unstable told apart, with the backbone
     Response {
-        /// Model file (derivations/*.toml).
+        /// The model file (TOML, at any path).
         model: PathBuf,
         /// The resonance, "P = P0 + SIGMA*mu^-K" as for `solve --resonance`.
         #[arg(long, value_name = "P = P0 + SIGMA*mu^-K", allow_hyphen_values = true)]
@@ -411,7 +411,7 @@ pub enum Command {
     },
     /// Export a model as a self-contained Rust module or a standalone LaTeX document.
     Export {
-        /// Model file (derivations/*.toml).
+        /// The model file (TOML, at any path).
         model: PathBuf,
         /// Variant of the model (default: the base variant).
         #[arg(long)]
@@ -447,7 +447,7 @@ pub enum Command {
     },
     /// Integrate a model's equations of motion and write the time series.
     Simulate {
-        /// Model file (derivations/*.toml).
+        /// The model file (TOML, at any path).
         model: PathBuf,
         /// Parameter values NAME=VALUE,...
         #[arg(long, value_parser = parse_set)]

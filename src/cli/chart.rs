@@ -10,7 +10,6 @@ use super::{option_error, variant_of};
 use crate::analysis::orbit::Period;
 use crate::analysis::{Axis, ChartRequest, Filter, PortableProblem};
 use crate::error::{Error, Result};
-use crate::model::Model;
 use crate::report::chart::{ChartHeader, ChartJson, Fixed, PlanJson, cells_json_open, csv_head};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -223,7 +222,7 @@ pub(super) fn fixed_values(
 
 /// Run `pendula chart`.
 fn chart(model: &Path, o: ChartOptions) -> Result<()> {
-    let m = Model::load(model)?;
+    let m = super::load_model(model)?;
     let variant = variant_of(&m, o.variant.as_deref())?;
     let order = if m.scaling.physical {
         0

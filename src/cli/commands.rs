@@ -7,7 +7,6 @@ use super::args::{
 use super::{bundled_path, check_order, emit, option_error, parameter_values, variant_of};
 use crate::derive::derive;
 use crate::error::{Error, Result};
-use crate::model::Model;
 use crate::numeric::NumericError;
 use crate::numeric::simulate::Method;
 use crate::paper;
@@ -163,7 +162,7 @@ pub(super) fn solve_error(model: &Path, source: crate::solve::PerturbationError)
 /// Euler–Lagrange equations against exact derivatives, a verdict per check on
 /// the document; a failed check is an error (after the document is printed).
 fn check(model: &Path, variant: Option<&str>, out: Option<&Path>) -> Result<()> {
-    let m = Model::load(model)?;
+    let m = super::load_model(model)?;
     let variant = variant_of(&m, variant)?;
     let d = crate::derive::derive_unchecked(&m, &variant, 0)?;
     let textbook = crate::derive::check::textbook(&d.model, &d.accelerations);
@@ -195,7 +194,7 @@ fn derive_command(
     compare_paper: bool,
     out: Option<&Path>,
 ) -> Result<()> {
-    let m = Model::load(model)?;
+    let m = super::load_model(model)?;
     let order = match (order, m.scaling.physical) {
         (Some(_), true) => {
             return Err(option_error(
@@ -254,7 +253,7 @@ fn solve(
     out: Option<&Path>,
 ) -> Result<()> {
     order.map(check_order).transpose()?;
-    let m = Model::load(model)?;
+    let m = super::load_model(model)?;
     super::require_scaling(
         &m,
         "the periodic solution is a series in 1/mu, and this model has no [scaling] (no large parameter): see `derive`, `simulate` and `stability`",
@@ -380,7 +379,7 @@ fn tables(
 ) -> Result<()> {
     let derivations = bundled_path(derivations, "--derivations", "derivations")?;
     let data = bundled_path(data, "--data", "data/paper_tables.csv")?;
-    let m = Model::load(&derivations.join(paper::MODEL1_FILE))?;
+    let m = super::load_model(&derivations.join(paper::MODEL1_FILE))?;
     let rows = paper::tables::load_paper_rows(&data)?;
     let computed = paper::tables::compute(&m, &rows)?;
     let doc = match format {
@@ -401,7 +400,7 @@ fn export(
     out: Option<&Path>,
 ) -> Result<()> {
     check_order(order)?;
-    let m = Model::load(model)?;
+    let m = super::load_model(model)?;
     let variant = variant_of(&m, variant)?;
     let d = derive(&m, &variant, order)?;
     let sol = crate::solve::solve(&d.series, &d.quasilinear);
@@ -451,7 +450,7 @@ fn simulate(
     opts: SimulateOptions<'_>,
     out: Option<&Path>,
 ) -> Result<()> {
-    let m = Model::load(model)?;
+    let m = super::load_model(model)?;
     let variant = variant_of(&m, variant)?;
     let d = derive(&m, &variant, crate::export::BUNDLED_ORDER)?;
     let truncate = d.rhs_truncation();

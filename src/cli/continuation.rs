@@ -10,6 +10,7 @@ use crate::analysis::continuation::{self, Continuation, ContinuationRequest, Fam
 use crate::derive::Forcing;
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::numeric::continuation::End;
 use crate::report::chart::Fixed;
 use crate::report::continuation::{ContinuationHeader, ContinuationJson};
 use std::collections::HashMap;
@@ -57,7 +58,7 @@ pub(super) fn run(c: Command) -> Result<()> {
     if let Some(p) = &output.plot {
         figure_kind(p)?;
     }
-    let m = Model::load(&model)?;
+    let m = super::load_model(&model)?;
     let variant = variant_of(&m, variant.as_deref())?;
     let order = if m.scaling.physical {
         0
@@ -171,7 +172,6 @@ pub(super) fn run(c: Command) -> Result<()> {
         step,
         max_points,
         rtol,
-        dissipative: !conservative,
         segments,
     };
     let analysis = |e| super::chart::analysis_error(&model, e);
@@ -229,7 +229,7 @@ pub(super) fn run(c: Command) -> Result<()> {
         model_hash: format!("{:016x}", crate::compile::native::source_hash(&m.source)),
         version: env!("CARGO_PKG_VERSION").to_string(),
     };
-    write(&model, &branches, header, &output)
+    write(&model, &branches, header, &output, max_points)
 }
 
 /// The variant for the command line: given only when it is not the base one.
@@ -410,6 +410,7 @@ pub(super) fn write_figure(
         "svg" => crate::io::write_atomic(plot, &svg)?,
         _ => crate::io::write_atomic_bytes(plot, &png)?,
     }
+    eprintln!("pendula: drew {}", plot.display());
     Ok(())
 }
 
@@ -419,20 +420,30 @@ fn write(
     branches: &[Continuation],
     header: ContinuationHeader,
     o: &ChartOutput,
+    max_points: usize,
 ) -> Result<()> {
     let doc: ContinuationJson = crate::report::continuation::json(header, branches);
     let text = match o.format {
         ChartFormat::Json => crate::report::json_text(&doc),
         ChartFormat::Csv => crate::report::continuation::csv(&doc),
     };
+    for line in crate::report::continuation::summary(&doc) {
+        eprintln!("pendula: {line}");
+    }
     if let Some(plot) = &o.plot {
         write_figure(plot, &crate::report::continuation::figure(&doc))?;
     }
     super::emit(&text, o.out.as_deref())?;
-    if let Some(b) = doc.branches.iter().find(|b| !b.complete) {
+    if let Some(b) = branches.iter().find(|b| !b.complete) {
         let points: usize = doc.branches.iter().map(|b| b.points.len()).sum();
+        let hint = match b.end {
+            End::PointLimit => {
+                format!("; to go on, raise --max-points (now {max_points}) or lengthen --step")
+            }
+            _ => String::new(),
+        };
         return Err(Error::Unfinished(format!(
-            "{}: the continuation stopped before its end ({}); the {points} points found are written",
+            "{}: the continuation stopped before its end ({}){hint}; the {points} points found are written",
             model.display(),
             b.reason
         )));

@@ -7,7 +7,6 @@ use super::commands::solve_error;
 use super::{check_order, emit, option_error, parameter_values, variant_of};
 use crate::derive::derive;
 use crate::error::Result;
-use crate::model::Model;
 use crate::report;
 use crate::solve::lindstedt::{Amplitude, FreeOscillation, LindstedtOptions, lindstedt};
 
@@ -28,10 +27,22 @@ pub(super) fn run(c: Command) -> Result<()> {
         unreachable!("dispatched on solve --lindstedt")
     };
     let order = check_order(order.unwrap_or(super::commands::DEFAULT_ORDER))?;
-    let m = Model::load(&model)?;
+    let m = super::load_model(&model)?;
+    // the numeric route the model takes: a family by its amplitude where it
+    // is conservative, a limit cycle from a start where it is not
+    let numeric = match super::stability::conservative(&m) {
+        true => {
+            "`stability --amplitude NAME=A` and `continue --amplitude NAME=A` find its free oscillations without a series"
+        }
+        false => {
+            "`stability --initial a,b,...` and `continue --initial a,b,...` find its limit cycles without a series"
+        }
+    };
     super::require_scaling(
         &m,
-        "Lindstedt-Poincare solves a series in 1/mu, and this model has no [scaling] (no large parameter): see `stability --amplitude` and `continue` for its free oscillations",
+        &format!(
+            "Lindstedt-Poincare solves a series in 1/mu, and this model has no [scaling] (no large parameter): add one that puts the nonlinearity at a higher order of 1/mu, by small amplitudes (coordinates = {{ x = \"q/mu\" }}) or a weak coefficient (substitute = {{ eps = \"1/mu\" }}, as derivations/van_der_pol_weak.toml does); {numeric}"
+        ),
     )?;
     let variant = variant_of(&m, variant.as_deref())?;
     let d = derive(&m, &variant, order)?;

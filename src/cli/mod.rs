@@ -101,11 +101,36 @@ fn exit_on_clap_error(e: clap::Error) -> ! {
             if let Some(ContextValue::Strings(valid)) = e.get(ContextKind::ValidValue) {
                 line += &format!(" (possible values: {})", valid.join(", "));
             }
+            // clap's tip for a misspelt option or subcommand, on the same line
+            match (
+                e.get(ContextKind::SuggestedArg),
+                e.get(ContextKind::SuggestedSubcommand),
+            ) {
+                (Some(ContextValue::String(a)), _) => line += &format!("; did you mean '{a}'?"),
+                (_, Some(ContextValue::String(c))) => line += &format!("; did you mean '{c}'?"),
+                (_, Some(ContextValue::Strings(c))) if !c.is_empty() => {
+                    line += &format!("; did you mean '{}'?", c.join("' or '"))
+                }
+                _ => {}
+            }
             line
         }
     };
     eprintln!("pendula: {line}");
     std::process::exit(2);
+}
+
+/// Load a model file, with a warning on stderr for each declared parameter
+/// that its physics does not use.
+pub(super) fn load_model(path: &Path) -> Result<Model> {
+    let m = Model::load(path)?;
+    for p in m.unused_parameters() {
+        eprintln!(
+            "pendula: warning: {}: parameters: '{p}' is declared but appears in no body, potential, force, dissipation or scaling",
+            path.display()
+        );
+    }
+    Ok(m)
 }
 
 /// Run one subcommand.
@@ -236,7 +261,11 @@ pub fn bundled_path(given: Option<&Path>, option: &'static str, relative: &str) 
 /// The document to `--out` (atomically) or to standard output.
 pub(super) fn emit(doc: &str, out: Option<&Path>) -> Result<()> {
     match out {
-        Some(p) => Ok(crate::io::write_atomic(p, doc)?),
+        Some(p) => {
+            crate::io::write_atomic(p, doc)?;
+            eprintln!("pendula: wrote {}", p.display());
+            Ok(())
+        }
         None => {
             print!("{doc}");
             Ok(())

@@ -62,7 +62,7 @@ pub(super) fn run(c: Command) -> Result<()> {
     else {
         unreachable!("dispatched on solve --resonance")
     };
-    let m = Model::load(&model)?;
+    let m = super::load_model(&model)?;
     if set.is_some() {
         return Err(option_error(
             "--set",

@@ -51,7 +51,7 @@ pub(super) fn run(c: Command) -> Result<()> {
     if let Some(p) = &output.plot {
         super::continuation::figure_kind(p)?;
     }
-    let m = Model::load(&model)?;
+    let m = super::load_model(&model)?;
     let variant = super::variant_of(&m, variant.as_deref())?;
     let (d, flow) = super::resonance::flow_of(&model, &m, &variant, &resonance)?;
     let sigma = flow.detuning.detuning.clone();
@@ -142,7 +142,22 @@ pub(super) fn run(c: Command) -> Result<()> {
     if let Some(plot) = &output.plot {
         super::continuation::write_figure(plot, &figure(&doc, &d.scaled.large_parameter))?;
     }
-    super::emit(&text, output.out.as_deref())
+    super::emit(&text, output.out.as_deref())?;
+    let folds: Vec<String> = doc
+        .folds
+        .iter()
+        .map(|p| format!("{} = {:.6} (a = {:.6})", vary.0, p.sigma, p.amplitude))
+        .collect();
+    let points: usize = doc.branches.iter().map(Vec::len).sum();
+    eprintln!(
+        "pendula: {points} fixed points on {} curves, {}",
+        doc.branches.len(),
+        match folds.is_empty() {
+            true => "no fold".to_string(),
+            false => format!("folds at {}", folds.join(", ")),
+        }
+    );
+    Ok(())
 }
 
 /// `--set` against the slow flow's parameters: each named, each given.

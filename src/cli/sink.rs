@@ -22,6 +22,8 @@ pub(super) struct Sink {
     state: usize,
     cells: usize,
     live: usize,
+    /// Cells per class: stable, unstable, filtered, failed.
+    classes: [usize; 4],
     plot: Option<Vec<Cell>>,
 }
 
@@ -52,6 +54,7 @@ impl Sink {
             state,
             cells: 0,
             live: 0,
+            classes: [0; 4],
             plot: o.plot.as_ref().map(|_| Vec::new()),
         })
     }
@@ -66,6 +69,12 @@ impl Sink {
             };
             self.cells += 1;
             self.live += usize::from(c.class != CellClass::Failed);
+            self.classes[match c.class {
+                CellClass::Stable => 0,
+                CellClass::Unstable => 1,
+                CellClass::Filtered => 2,
+                CellClass::Failed => 3,
+            }] += 1;
             if let Some(p) = &mut self.plot {
                 p.push(Cell {
                     state: Vec::new(),
@@ -110,10 +119,26 @@ impl Sink {
             };
             draw(header, &chart, path)?;
         }
+        let [stable, unstable, filtered, failed] = self.classes;
+        let filtered = match filtered {
+            0 => String::new(),
+            n => format!(", {n} left out by a filter"),
+        };
+        eprintln!(
+            "pendula: {} cells: {stable} stable, {unstable} unstable{filtered}, {failed} with no orbit found",
+            self.cells
+        );
+        if let Some(plot) = &o.plot {
+            eprintln!("pendula: drew {}", plot.display());
+        }
         match self.doc {
             Doc::File(mut f) => {
                 f.write(end.as_bytes())?;
-                Ok(f.commit()?)
+                f.commit()?;
+                if let Some(out) = &o.out {
+                    eprintln!("pendula: wrote {}", out.display());
+                }
+                Ok(())
             }
             Doc::Memory(s) => {
                 print!("{s}{end}");

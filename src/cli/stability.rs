@@ -57,7 +57,7 @@ pub(super) fn run(c: Command) -> Result<()> {
             format!("must be a finite number, got {e}"),
         ));
     }
-    let m = Model::load(&model)?;
+    let m = super::load_model(&model)?;
     let variant = variant_of(&m, variant.as_deref())?;
     let d = derive(&m, &variant, crate::export::BUNDLED_ORDER)?;
     let params = parameter_values(&set, &d.scaled.parameters, &d.scaled.large_parameter, true)?;

@@ -88,14 +88,42 @@ pub fn latex_document(
     o += &rows.join(" \\\\\n");
     o += "\n\\end{align*}\n";
     let s = &m.scaling;
-    o += &format!(
-        "Scaling: ${} = {}\\, {}$, large parameter ${}$, parameters {}.\n\n",
-        latex_name(&s.time),
-        p.print(&atom(&s.time_factor.expr), Style::Latex),
-        latex_name(&m.time),
-        latex_name(&s.large_parameter),
-        names(&s.parameters)
-    );
+    if s.physical {
+        o +=
+            "No scaling: the equations are in the physical variables, with no large parameter.\n\n";
+    } else {
+        // the scaled names and parameters defined as the text output defines them
+        let defined = s
+            .coordinates
+            .iter()
+            .map(|(q, _, e)| {
+                format!(
+                    "${} = {}$",
+                    latex_name(q),
+                    p.print(&atom(&e.expr), Style::Latex)
+                )
+            })
+            .chain(s.substitute.iter().map(|(k, v)| {
+                format!(
+                    "${} = {}$",
+                    latex_name(k),
+                    p.print(&atom(&v.expr), Style::Latex)
+                )
+            }))
+            .map(|d| format!("; {d}"))
+            .collect::<String>();
+        o += &format!(
+            "Scaling: ${} = {}\\, {}${}; large parameter ${}$, parameters {}. Dots are derivatives in ${}$, primes in ${}$.\n\n",
+            latex_name(&s.time),
+            p.print(&atom(&s.time_factor.expr), Style::Latex),
+            latex_name(&m.time),
+            defined,
+            latex_name(&s.large_parameter),
+            names(&s.parameters),
+            latex_name(&m.time),
+            latex_name(&s.time),
+        );
+    }
     o += "\\section{Lagrangian, exact equations and their series}\n";
     o += &crate::report::latex_rows(d);
     o += "\n\\section{Periodic solution}\n";

@@ -50,12 +50,26 @@ pub(crate) fn check_numbers(function: &str, exprs: &[Atom]) -> Result<(), Export
     Ok(())
 }
 
+/// The model file as an export names it: `derivations/NAME.toml` for a
+/// model bundled with pendula (whatever path reached it), the path as given
+/// otherwise.
 pub(crate) fn file_name(d: &Derivation) -> String {
-    d.model
-        .file
-        .file_name()
-        .map(|f| format!("derivations/{}", f.to_string_lossy()))
-        .unwrap_or_default()
+    provenance(&d.model.file)
+}
+
+fn provenance(file: &std::path::Path) -> String {
+    let bundled = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations");
+    let parent = file.parent().map(|p| match p.as_os_str().is_empty() {
+        true => std::path::PathBuf::from("."),
+        false => p.to_path_buf(),
+    });
+    let same = |a: &std::path::Path, b: &std::path::Path| matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y);
+    match (parent, file.file_name()) {
+        (Some(p), Some(name)) if same(&p, &bundled) => {
+            format!("derivations/{}", name.to_string_lossy())
+        }
+        _ => file.display().to_string(),
+    }
 }
 
 /// The file name of a generated module.
@@ -148,4 +162,23 @@ pub fn bundled(dir: &std::path::Path) -> Result<Vec<(String, String)>, ExportErr
     registry += "];\n";
     out.push(("mod.rs".into(), registry));
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::provenance;
+    use std::path::Path;
+
+    #[test]
+    fn a_bundled_model_is_named_in_derivations_and_any_other_by_its_path() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let bundled = root.join("derivations/mathieu.toml");
+        assert_eq!(provenance(&bundled), "derivations/mathieu.toml");
+        let elsewhere = root.join("tests/models/forced_mathieu.toml");
+        assert_eq!(provenance(&elsewhere), elsewhere.display().to_string());
+        assert_eq!(
+            provenance(Path::new("my_models/shaken.toml")),
+            "my_models/shaken.toml"
+        );
+    }
 }

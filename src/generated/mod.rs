@@ -43,6 +43,8 @@ pub mod spring_body_ellipse_h_over_d;
 pub mod spring_pendulum_xy_exact;
 #[rustfmt::skip]
 pub mod van_der_pol_exact;
+#[rustfmt::skip]
+pub mod van_der_pol_weak_exact;
 
 /// `f(t, state, params, out)`.
 pub type StateFn = fn(f64, &[f64], &[f64], &mut [f64]);
@@ -304,5 +306,16 @@ pub const ALL: &[Compiled] = &[
         rhs: van_der_pol_exact::rhs,
         jacobian: van_der_pol_exact::jacobian,
         solution: None,
+    },
+    Compiled {
+        model: "van_der_pol_weak",
+        variant: "exact",
+        source_hash: van_der_pol_weak_exact::SOURCE_HASH,
+        state: van_der_pol_weak_exact::STATE,
+        params: van_der_pol_weak_exact::PARAMS,
+        rhs_order: van_der_pol_weak_exact::RHS_ORDER,
+        rhs: van_der_pol_weak_exact::rhs,
+        jacobian: van_der_pol_weak_exact::jacobian,
+        solution: Some((van_der_pol_weak_exact::SOLUTION_ORDER, van_der_pol_weak_exact::solution)),
     },
 ];

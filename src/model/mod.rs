@@ -10,6 +10,7 @@ mod forces;
 mod parametric;
 mod scaling;
 mod schema;
+mod suggest;
 mod validate;
 
 pub use error::ModelError;
@@ -251,6 +252,44 @@ pub fn potential_exprs(p: &Potential) -> Vec<&Located> {
 }
 
 impl Model {
+    /// The declared parameters that no expression of the physics uses
+    /// (bodies, potentials, also a variant's, dissipation, forces, the
+    /// scaling's time factor, substitutions and coordinate scalings): most
+    /// likely a slip, such as a stiffness
+    /// declared and then written as a number. Checks do not count: they
+    /// state answers, not physics.
+    pub fn unused_parameters(&self) -> Vec<String> {
+        let mut exprs: Vec<&Located> = Vec::new();
+        for b in &self.bodies {
+            exprs.push(&b.mass);
+            exprs.extend(&b.position);
+            if let Some((angle, inertia)) = &b.rotation {
+                exprs.extend([angle, inertia]);
+            }
+        }
+        let variant_potentials = self.variants.values().filter_map(|v| v.potentials.as_ref());
+        for p in self.potentials.iter().chain(variant_potentials.flatten()) {
+            exprs.extend(potential_exprs(p));
+        }
+        exprs.extend(&self.dissipation);
+        exprs.extend(self.forces.iter().map(|f| &f.force));
+        exprs.push(&self.scaling.time_factor);
+        // a parameter the scaling puts into the equations is used
+        exprs.extend(self.scaling.substitute.values());
+        exprs.extend(self.scaling.coordinates.iter().map(|(_, _, e)| e));
+        exprs.extend(self.variants.values().flat_map(|v| v.substitute.values()));
+        let used: std::collections::BTreeSet<String> = exprs
+            .iter()
+            .flat_map(|l| l.expr.symbols())
+            .map(|(s, _)| s)
+            .collect();
+        self.parameters
+            .iter()
+            .filter(|p| !used.contains(*p))
+            .cloned()
+            .collect()
+    }
+
     /// Read and validate a model file.
     pub fn load(path: &Path) -> Result<Model, ModelError> {
         let file = path.display().to_string();

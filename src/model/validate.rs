@@ -94,10 +94,13 @@ impl Ctx<'_> {
     ) -> Result<(), ModelError> {
         for (s, span) in l.expr.symbols() {
             if !allowed.contains(&s) {
+                let near = super::suggest::nearest(&s, allowed)
+                    .map(|n| format!("; did you mean '{n}'?"))
+                    .unwrap_or_default();
                 return Err(self.err(
                     Some(l.offset + span.0),
                     &l.field,
-                    format!("unknown symbol '{s}' ({what})"),
+                    format!("unknown symbol '{s}' ({what}){near}"),
                 ));
             }
         }
@@ -328,6 +331,14 @@ impl Model {
             file: path.display().to_string(),
             src,
         };
+        // nothing but comments and blanks
+        if toml::from_str::<toml::Table>(src).is_ok_and(|t| t.is_empty()) {
+            return Err(cx.err(
+                None,
+                "file",
+                "is empty: a model file declares at least `name`, `time`, `coordinates`, `parameters` and `[[bodies]]` (see derivations/README.md of the pendula checkout)".to_string(),
+            ));
+        }
         let raw: RawModel = toml::from_str(src).map_err(|e| {
             let off = e.span().map(|s| s.start);
             let msg = e

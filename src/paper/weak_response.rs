@@ -46,7 +46,6 @@ pub fn weak_response(model: &Model, mu: f64) -> Result<WeakResponse, PaperError>
         start: Start::Zero,
         step: Some(0.01),
         max_points: 2000,
-        dissipative: true,
         ..ContinuationRequest::new(
             "Omega",
             (1.0 + 1.0 / (mu * mu), 1.0 - 4.0 / (mu * mu)),

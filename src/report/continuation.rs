@@ -50,8 +50,10 @@ pub struct PointJson {
     pub multipliers: Vec<Complex>,
     /// No multiplier outside the unit circle (to 1e-6).
     pub stable: bool,
-    /// The bifurcation located at this point: `fold`, `PD`, `NS` or `BP`,
-    /// or empty.
+    /// The bifurcation located at this point: `fold`, `PD`, `NS` (a complex
+    /// pair through the unit circle of an orbit that does not preserve
+    /// volume), `BP`, `Krein` (two pairs colliding on the unit circle of a
+    /// volume-preserving orbit, leaving it or coming back), or empty.
     pub tag: String,
 }
 
@@ -61,8 +63,8 @@ pub struct BranchJson {
     /// Forcing periods per orbit period: 1, or 2 on the branch switched to
     /// at a period doubling (`--switch`).
     pub multiple: usize,
-    /// Whether it got where it was asked (`to`, the start's value again, or
-    /// `--max-points`).
+    /// Whether it got where it was asked (`to`, or the start's value
+    /// again); a branch stopped by `--max-points` short of them is not.
     pub complete: bool,
     /// Why it ended.
     pub reason: String,
@@ -145,13 +147,19 @@ pub fn csv(doc: &ContinuationJson) -> String {
     out
 }
 
-/// The figure: max |q₀| (a backbone: the period) against the varied
-/// parameter, every branch, its bifurcations named.
+/// The figure: max |q₀| of forced orbits (the period of autonomous ones)
+/// against the varied parameter (a backbone: its amplitude), every branch,
+/// its bifurcations named; the title names the family and the fixed values.
 #[cfg(feature = "figures")]
 pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure {
     let h = &doc.header;
     let backbone = h.family.starts_with("backbone");
-    let y = |p: &PointJson| if backbone { p.period } else { p.max[0] };
+    // what tells the orbits apart: a forced orbit's extent (its period is
+    // the forcing's), an autonomous one's period (a limit cycle's extent
+    // barely moves while its period grows; a family member's amplitude is
+    // fixed)
+    let by_period = h.family != "forced";
+    let y = |p: &PointJson| if by_period { p.period } else { p.max[0] };
     let q = &h.state[0];
     // "period-k" counts forcing periods: autonomous orbits are just orbits
     let orbits = match h.family == "forced" {
@@ -193,13 +201,32 @@ pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure 
             )
         })
         .collect();
+    let family = match h.family.as_str() {
+        "forced" => "forced orbits".to_string(),
+        "isolated" => "limit cycles".to_string(),
+        f => format!("the {f} family"),
+    };
+    let fixed: Vec<String> = h
+        .fixed
+        .iter()
+        .map(|f| format!("{} = {}", f.name, f.value))
+        .collect();
+    let title = match fixed.is_empty() {
+        true => format!("{} ({}): {family}", h.model, h.variant),
+        false => format!(
+            "{} ({}): {family}, {}",
+            h.model,
+            h.variant,
+            fixed.join(", ")
+        ),
+    };
     crate::report::figures::ResponseFigure {
-        title: format!("{} ({}): {}", h.model, h.variant, h.family),
+        title,
         x_axis: match backbone {
             true => format!("amplitude {q}(0)"),
             false => h.vary.clone(),
         },
-        y_axis: match backbone {
+        y_axis: match by_period {
             true => "period".into(),
             false => format!("max |{q}| over the orbit"),
         },
@@ -207,6 +234,36 @@ pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure 
         marks,
         curves: vec![],
         stability: true,
-        from_zero: true,
+        // the values as they are: a cascade within 3.10..3.25 is not flat
+        from_zero: false,
     }
+}
+
+/// What a run found, a line per branch: its points, the bifurcations
+/// located (tag and parameter value) and why it ended.
+pub fn summary(doc: &ContinuationJson) -> Vec<String> {
+    let vary = &doc.header.vary;
+    doc.branches
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let tags: Vec<String> = b
+                .points
+                .iter()
+                .filter(|p| !p.tag.is_empty())
+                .map(|p| format!("{} {vary} = {:.6}", p.tag, p.value))
+                .collect();
+            let located = match tags.is_empty() {
+                true => "no bifurcation located".to_string(),
+                false => tags.join(", "),
+            };
+            let stable = b.points.iter().filter(|p| p.stable).count();
+            format!(
+                "branch {}: {} points ({stable} stable), {located}; {}",
+                i + 1,
+                b.points.len(),
+                b.reason
+            )
+        })
+        .collect()
 }

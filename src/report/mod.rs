@@ -36,17 +36,24 @@ pub enum Format {
 
 fn printers(d: &Derivation) -> (Printer, Printer) {
     let m = &d.model;
-    let physical = Printer::new(
-        m.coordinates
-            .iter()
-            .flat_map(|q| [q.clone(), velocity(q), acceleration(q)]),
-    );
+    // derivatives in the physical time dotted, in the scaled time primed
+    let physical = Printer {
+        dots: true,
+        ..Printer::new(
+            m.coordinates
+                .iter()
+                .flat_map(|q| [q.clone(), velocity(q), acceleration(q)]),
+        )
+    };
     let s = &d.scaled;
-    let scaled = Printer::new(
-        s.coordinates
-            .iter()
-            .flat_map(|q| [q.clone(), velocity(q), acceleration(q)]),
-    );
+    let scaled = Printer {
+        dots: m.scaling.physical,
+        ..Printer::new(
+            s.coordinates
+                .iter()
+                .flat_map(|q| [q.clone(), velocity(q), acceleration(q)]),
+        )
+    };
     (physical, scaled)
 }
 
@@ -223,18 +230,23 @@ pub fn text(d: &Derivation) -> String {
         o += &format!("  {name} = {}\n", pp.print(a, Style::Plain));
     }
     o += "\n";
-    o += "Equations of motion M q_tt = f (physical variables):\n";
+    // the matrix's and the forces' names clash with no name of the model's
+    let (mass, force) = (
+        unused(m, &["M", "Mass", "MassMatrix"]),
+        unused(m, &["f", "F_q", "Force"]),
+    );
+    o += &format!("Equations of motion {mass} q_tt = {force} (physical variables):\n");
     for (i, qi) in m.coordinates.iter().enumerate() {
         for (j, qj) in m.coordinates.iter().enumerate() {
             o += &format!(
-                "  M[{qi},{qj}] = {}\n",
+                "  {mass}[{qi},{qj}] = {}\n",
                 pp.print(&d.equations.mass_matrix[i][j], Style::Plain)
             );
         }
     }
     for (i, qi) in m.coordinates.iter().enumerate() {
         o += &format!(
-            "  f[{qi}] = {}\n",
+            "  {force}[{qi}] = {}\n",
             pp.print(&d.equations.forcing[i], Style::Plain)
         );
     }
@@ -317,7 +329,7 @@ pub(crate) fn latex_rows(d: &Derivation) -> String {
                 };
                 o += &format!(
                     "{} &= {factor}\\frac{{\\mathcal{{N}}_{{{q}}}}}{{\\mathcal{{D}}}} \\\\\n",
-                    latex_name(&acceleration(q)),
+                    scaled_latex_name(d, &acceleration(q)),
                     q = latex_name(q)
                 );
             }
@@ -337,7 +349,7 @@ pub(crate) fn latex_rows(d: &Derivation) -> String {
             for (q, a) in s.coordinates.iter().zip(&s.accelerations) {
                 o += &format!(
                     "{} &= {} \\\\\n",
-                    latex_name(&acceleration(q)),
+                    scaled_latex_name(d, &acceleration(q)),
                     sp.print(a, Style::Latex)
                 );
             }
@@ -465,5 +477,24 @@ pub fn render(d: &Derivation, f: Format) -> String {
         Format::Text => text(d),
         Format::Latex => latex(d),
         Format::Json => json_text(&json(d)),
+    }
+}
+
+/// The first of `candidates` that is no parameter, coordinate or time of `m`.
+fn unused<'a>(m: &crate::model::Model, candidates: &[&'a str]) -> &'a str {
+    let taken = |c: &str| m.parameters.iter().chain(&m.coordinates).any(|n| n == c) || m.time == c;
+    candidates
+        .iter()
+        .copied()
+        .find(|c| !taken(c))
+        .unwrap_or(candidates[candidates.len() - 1])
+}
+
+/// A scaled variable's LaTeX name: its time derivatives primed (τ), dotted
+/// where the model has no scaling (its time is the physical one).
+fn scaled_latex_name(d: &Derivation, n: &str) -> String {
+    match d.model.scaling.physical {
+        true => crate::symbolic::latex_name_dotted(n),
+        false => latex_name(n),
     }
 }

@@ -365,8 +365,17 @@ fn method_line(sol: &PeriodicSolution, i: usize) -> String {
         .join("; ")
 }
 
-/// Numeric coefficients per coordinate, order and term: `(kind, n, value)`.
-pub type Coefficients = Vec<Vec<Vec<(Kind, u32, f64)>>>;
+/// Numeric coefficients per coordinate, order and term: `(kind, n, value)`,
+/// and the state the series sums to at τ = 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Coefficients {
+    /// Per coordinate, per order, per term.
+    pub harmonics: Vec<Vec<Vec<(Kind, u32, f64)>>>,
+    /// (q(0), q'(0)) of the series summed through its order: coordinates,
+    /// then velocities (what `stability` starts Newton from); `None`
+    /// without a value of the large parameter.
+    pub state: Option<Vec<f64>>,
+}
 
 /// The numeric value of every coefficient at `values`, per coordinate and
 /// order: `(kind, n, value)` in the order of the terms. An error names the
@@ -380,7 +389,8 @@ pub fn numeric_coefficients(
         v.sort();
         v.join(", ")
     };
-    sol.coordinates
+    let harmonics = sol
+        .coordinates
         .iter()
         .enumerate()
         .map(|(i, q)| {
@@ -409,7 +419,14 @@ pub fn numeric_coefficients(
                 })
                 .collect()
         })
-        .collect()
+        .collect::<Result<_, PerturbationError>>()?;
+    Ok(Coefficients {
+        harmonics,
+        state: match values.contains_key(&sol.large_parameter) {
+            true => Some(sol.state_at(0.0, values)?),
+            false => None,
+        },
+    })
 }
 
 /// The coefficients of [`numeric_coefficients`] as text.
@@ -422,28 +439,44 @@ pub fn values_text(
     names.sort();
     let mut o = format!("\nNumeric coefficients at {}:\n", names.join(", "));
     for (i, q) in sol.coordinates.iter().enumerate() {
-        for (k, terms) in numbers[i].iter().enumerate() {
-            let parts: Vec<String> = terms
-                .iter()
-                .map(|&(kind, n, v)| {
-                    let h = harmonic(kind, n, &sol.time, Style::Plain);
-                    if h.is_empty() {
-                        format!("{v:.10e}")
-                    } else {
-                        format!("{v:.10e}*{h}")
-                    }
-                })
-                .collect();
+        for (k, terms) in numbers.harmonics[i].iter().enumerate() {
+            // a term's sign joins it to the one before: `a - b`, not `a + -b`
+            let mut sum = String::new();
+            for (j, &(kind, n, v)) in terms.iter().enumerate() {
+                let h = harmonic(kind, n, &sol.time, Style::Plain);
+                let magnitude = match (j, h.is_empty()) {
+                    (0, true) => format!("{v:.10e}"),
+                    (0, false) => format!("{v:.10e}*{h}"),
+                    (_, true) => format!("{:.10e}", v.abs()),
+                    (_, false) => format!("{:.10e}*{h}", v.abs()),
+                };
+                if j > 0 {
+                    sum += if v < 0.0 { " - " } else { " + " };
+                }
+                sum += &magnitude;
+            }
             o += &format!(
                 "  {q}_{k} = {}\n",
-                if parts.is_empty() {
-                    "0".into()
-                } else {
-                    parts.join(" + ")
-                }
+                if sum.is_empty() { "0".into() } else { sum }
             );
         }
     }
+    let Some(y0) = &numbers.state else {
+        return o;
+    };
+    let names = crate::symbolic::names::state_names(&sol.coordinates);
+    let state: Vec<String> = names
+        .iter()
+        .zip(y0)
+        .map(|(n, v)| format!("{n} = {v:.10e}"))
+        .collect();
+    o += &format!(
+        "State at {} = 0, the series summed through {}^-{} (where `stability` starts Newton):\n  {}\n",
+        sol.time,
+        sol.large_parameter,
+        sol.order,
+        state.join(", ")
+    );
     o
 }
 
@@ -483,6 +516,9 @@ pub struct ValuesJson {
     pub parameters: Vec<crate::report::stability::Value>,
     /// Per coordinate.
     pub solutions: Vec<CoordinateValues>,
+    /// The state at τ = 0 the series sums to, by name (coordinates, then
+    /// velocities), when the large parameter has a value.
+    pub state: Option<Vec<crate::report::stability::Value>>,
 }
 
 /// The coefficients of [`numeric_coefficients`] as JSON.
@@ -507,7 +543,7 @@ pub fn values_json(
             .enumerate()
             .map(|(i, q)| CoordinateValues {
                 coordinate: q.clone(),
-                orders: numbers[i]
+                orders: numbers.harmonics[i]
                     .iter()
                     .enumerate()
                     .map(|(k, terms)| OrderValues {
@@ -524,5 +560,12 @@ pub fn values_json(
                     .collect(),
             })
             .collect(),
+        state: numbers.state.as_ref().map(|y0| {
+            crate::symbolic::names::state_names(&sol.coordinates)
+                .into_iter()
+                .zip(y0)
+                .map(|(name, &value)| crate::report::stability::Value { name, value })
+                .collect()
+        }),
     }
 }

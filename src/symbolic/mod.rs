@@ -13,7 +13,9 @@ pub mod profile;
 pub mod session;
 
 pub use layout::break_long_rows;
-pub use print::{Printer, Style, f64_literal, latex_name, latex_subscript, non_finite_number};
+pub use print::{
+    Printer, Style, f64_literal, latex_name, latex_name_dotted, latex_subscript, non_finite_number,
+};
 
 use crate::expr::{self, Expr};
 use std::collections::{BTreeSet, HashMap};

@@ -67,6 +67,9 @@ pub struct Printer {
     pub dynamic: BTreeSet<String>,
     /// Highest degree first (polynomials in the parameters, `Omega^2 - 4`).
     pub descending: bool,
+    /// LaTeX: time derivatives `q_t`, `q_tt` as \dot q, \ddot q (the physical
+    /// time's) instead of primes (the scaled time's).
+    pub dots: bool,
 }
 
 struct Term {
@@ -81,6 +84,7 @@ impl Printer {
         Printer {
             dynamic: dynamic.into_iter().collect(),
             descending: false,
+            dots: false,
         }
     }
 
@@ -353,6 +357,7 @@ impl Printer {
                 let n = name_of(x.get_symbol());
                 match style {
                     Style::Plain | Style::Rust => n,
+                    Style::Latex if self.dots => latex_name_dotted(&n),
                     Style::Latex => latex_name(&n),
                 }
             }
@@ -426,7 +431,8 @@ const GREEK: &[&str] = &[
 ];
 
 /// LaTeX for a symbol name: Greek letters as Greek, `q_t` as `q'`, `q_tt` as `q''`,
-/// a trailing digit group or `_x` as a subscript, `ell` as `\ell`.
+/// a trailing digit group or `_x` as a subscript, `ell` as `\ell`, `lam` and `eps`
+/// as `\lambda` and `\varepsilon`.
 pub fn latex_name(n: &str) -> String {
     if let Some(b) = n.strip_suffix("_tt") {
         return format!("{}''", latex_name(b));
@@ -445,10 +451,26 @@ pub fn latex_name(n: &str) -> String {
     match n {
         "phi" => "\\varphi".into(),
         "ell" => "\\ell".into(),
+        // the usual abbreviations of Greek names
+        "lam" => "\\lambda".into(),
+        "eps" => "\\varepsilon".into(),
         _ if GREEK.contains(&n) => format!("\\{n}"),
         _ if n.len() > 1 => format!("\\mathrm{{{n}}}"),
         _ => n.to_string(),
     }
+}
+
+/// [`latex_name`] with time derivatives dotted: `q_t` as `\dot{q}`, `q_tt` as
+/// `\ddot{q}` (derivatives in the physical time, told apart from the primes
+/// of the scaled time's).
+pub fn latex_name_dotted(n: &str) -> String {
+    if let Some(b) = n.strip_suffix("_tt") {
+        return format!("\\ddot{{{}}}", latex_name(b));
+    }
+    if let Some(b) = n.strip_suffix("_t") {
+        return format!("\\dot{{{}}}", latex_name(b));
+    }
+    latex_name(n)
 }
 
 /// `name` (LaTeX) with the subscript `sub`: `q_{2}`, or `{x_{1}}_{2}` where

@@ -108,10 +108,17 @@ fn driven_branch(extra: &[&str]) -> (std::process::Output, Value) {
 }
 
 /// Its branch from rest with `--switch BP`: branch 0 the S-symmetric orbits,
-/// branch 1 the orbits crossing them at the first branch point.
+/// complete at f = 8, branch 1 the orbits crossing them at the first branch
+/// point, which turns back and forth between the branch points where it
+/// meets the symmetric orbits shifted by 2π, never reaching f = 8: it stops
+/// at its 400 points, incomplete (exit code 4).
 fn asymmetric_branch() -> Value {
     let (o, doc) = driven_branch(&["--switch", "BP"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(4), "{stderr}");
+    assert!(stderr.contains("raise --max-points (now 400)"), "{stderr}");
+    assert_eq!(doc["branches"][0]["complete"], true);
+    assert_eq!(points(&doc, 1).len(), 400);
     doc
 }
 
@@ -963,4 +970,92 @@ fn multiple_shooting_follows_an_unstable_limit_cycle_single_shooting_loses() {
             assert!((product - 1.0).abs() < 1e-7, "{product}");
         }
     }
+}
+
+/// The folds of the weak damped Duffing oscillator's first-order response
+/// a²(4(σ + 3β₃a²/8)² + δ²) = f² (multiple scales, Ω = 1 + σ/μ²), in σ:
+/// the extremes of σ(a) = −3a²/8 − √(f²/a² − δ²)/2 over 0 < a < f/δ, at
+/// β₃ = 1, δ = 0.5, f = 1, by golden-section search on each side of the peak.
+fn weak_duffing_folds() -> [f64; 2] {
+    let (delta, f) = (0.5f64, 1.0f64);
+    let sigma = |a: f64| -3.0 * a * a / 8.0 - (f * f / (a * a) - delta * delta).sqrt() / 2.0;
+    let extreme = |(mut lo, mut hi): (f64, f64), max: bool| {
+        let g = (5f64.sqrt() - 1.0) / 2.0;
+        let v = |a: f64| if max { -sigma(a) } else { sigma(a) };
+        for _ in 0..200 {
+            let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if v(x1) < v(x2) { hi = x2 } else { lo = x1 }
+        }
+        sigma(0.5 * (lo + hi))
+    };
+    // σ(a) rises to a local maximum, then falls to a minimum before f/δ
+    [
+        extreme((0.3, 1.4), true),
+        extreme((1.4, f / delta - 1e-9), false),
+    ]
+}
+
+const WEAK_DUFFING: [&str; 8] = [
+    "continue",
+    "derivations/damped_duffing.toml",
+    "--variant",
+    "weak",
+    "--vary",
+    "Omega=1.01:0.96",
+    "--set",
+    "delta=0.5,f=1,beta3=1,mu=10",
+];
+
+/// The default step is sized to the branch, state and parameter together:
+/// a branch steep in the state (the weak Duffing oscillator near its
+/// resonance at μ = 10, where 400 steps of |TO − FROM|/50 in arclength
+/// stopped at Ω = 0.9906) reaches TO with both folds, each within the
+/// first-order error of multiple scales (O(μ⁻⁴) in Ω; measured 1.3e-4).
+#[test]
+fn the_default_step_follows_a_branch_steep_in_the_state_through_both_folds() {
+    let doc = json_document(&WEAK_DUFFING);
+    assert_eq!(doc["complete"], true, "{}", doc["reason"]);
+    let last = points(&doc, 0).last().unwrap();
+    assert!((num(&last["value"]) - 0.96).abs() < 1e-12, "{last}");
+    let mut folds = tagged(&doc, 0, "fold");
+    folds.sort_by(f64::total_cmp);
+    assert_eq!(folds.len(), 2, "{folds:?}");
+    let mu: f64 = 10.0;
+    let mut expected = weak_duffing_folds().map(|s| 1.0 + s / (mu * mu));
+    expected.sort_by(f64::total_cmp);
+    for (got, want) in folds.iter().zip(expected) {
+        assert!(
+            (got - want).abs() < 2.0 / mu.powi(4),
+            "fold {got} against {want}"
+        );
+    }
+}
+
+/// A run that has `--max-points` points short of TO is not complete: exit
+/// code 4, "complete": false, the points written, and a line naming where it
+/// stopped and the options that go on.
+#[test]
+fn a_run_stopped_by_its_point_limit_short_of_to_is_incomplete() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("branch.json");
+    let args = [
+        &WEAK_DUFFING[..],
+        &["--max-points", "50", "--out", out.to_str().unwrap()],
+    ]
+    .concat();
+    let o = pendula(&args);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(4), "{stderr}");
+    assert!(stderr.contains("raise --max-points (now 50)"), "{stderr}");
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(doc["complete"], false);
+    assert_eq!(doc["branches"][0]["complete"], false);
+    let run = points(&doc, 0);
+    assert_eq!(run.len(), 50);
+    let stopped = num(&run[49]["value"]);
+    assert!(stopped > 0.96 + 1e-3, "{stopped}");
+    assert!(
+        stderr.contains(&format!("at Omega = {stopped}")),
+        "{stderr}"
+    );
 }

@@ -323,7 +323,7 @@ fn van_der_pol_cycle_agrees_with_the_numerical_orbit() {
         (2usize, 17.0 / 3072.0, [0.2, 0.3]),
         (4, 35.0 / 884736.0, [0.15, 0.2]),
     ] {
-        let doc = lindstedt("tests/models/van_der_pol_scaled.toml", n, &[]);
+        let doc = lindstedt("derivations/van_der_pol_weak.toml", n, &[]);
         let cycle = &doc["amplitude"]["limit_cycle"];
         assert_eq!(cycle["order"], 1);
         // the solvability condition's root, and the published frequency
@@ -467,7 +467,7 @@ fn latex_of_a_free_oscillation_compiles_and_names_the_amplitude() {
     let tex = tmp.path().join("free.tex");
     let o = pendula(&[
         "solve",
-        "tests/models/van_der_pol_scaled.toml",
+        "derivations/van_der_pol_weak.toml",
         "--lindstedt",
         "q:A",
         "--order",
@@ -484,4 +484,65 @@ fn latex_of_a_free_oscillation_compiles_and_names_the_amplitude() {
         "{body}"
     );
     super::compiled::pdflatex(tmp.path(), &body);
+}
+
+/// A model without `[scaling]` (the bundled `van_der_pol.toml`, ε as it
+/// is) cannot be solved by Lindstedt–Poincaré: the error names the scaling
+/// to add and the bundled scaled model, and hints only at commands this
+/// model takes: `stability --initial` finds its limit cycle (a period near
+/// 2π at ε = 0.1, the cycle of amplitude near 2), and the bundled scaled
+/// model solves.
+#[test]
+fn lindstedt_without_a_scaling_says_what_to_add_and_hints_at_commands_that_run() {
+    let o = pendula(&[
+        "solve",
+        "derivations/van_der_pol.toml",
+        "--lindstedt",
+        "x:A",
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    let line = stderr.lines().find(|l| l.starts_with("pendula: ")).unwrap();
+    assert!(line.contains(r#"substitute = { eps = "1/mu" }"#), "{line}");
+    assert!(line.contains("derivations/van_der_pol_weak.toml"), "{line}");
+    assert!(
+        !line.contains("--amplitude"),
+        "hints at a command the model refuses: {line}"
+    );
+    assert!(line.contains("`stability --initial a,b,...`"), "{line}");
+    // the hinted command runs on this model
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("cycle.json");
+    let run = pendula(&[
+        "stability",
+        "derivations/van_der_pol.toml",
+        "--set",
+        "eps=0.1",
+        "--initial",
+        "2,0",
+        "--format",
+        "json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let period = doc["period"].as_f64().unwrap_or_else(|| panic!("{doc}"));
+    // T = 2π (1 + ε²/16 + O(ε⁴)) for van der Pol's cycle
+    let expected = std::f64::consts::TAU * (1.0 + 0.01 / 16.0);
+    assert!(
+        (period - expected).abs() < 1e-4,
+        "{period} against {expected}"
+    );
+    // and the bundled scaled model solves
+    let doc = lindstedt("derivations/van_der_pol_weak.toml", 2, &[]);
+    assert!(
+        doc["frequency"].is_array() || doc["frequency"].is_object(),
+        "{doc}"
+    );
 }

@@ -22,7 +22,7 @@ fn cases() -> Vec<(pendula::Model, i64, Amplitude)> {
         (crate::model("simple_pendulum"), 6, Amplitude::Initial),
         (test_model("duffing_scaled"), 4, Amplitude::Initial),
         (
-            test_model("van_der_pol_scaled"),
+            crate::model("van_der_pol_weak"),
             4,
             Amplitude::FirstHarmonic,
         ),

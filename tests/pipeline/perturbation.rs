@@ -62,6 +62,9 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
     ),
     ("spring_pendulum_xy", "exact", Expect::Solves),
     ("van_der_pol", "exact", Expect::Refused("no [scaling]")),
+    // autonomous: a forcing-free hierarchy (its free oscillation is
+    // Lindstedt's, tests/pipeline/lindstedt.rs)
+    ("van_der_pol_weak", "exact", Expect::Solves),
 ];
 
 /// The residual certificate of every bundled model and variant whose
@@ -123,7 +126,7 @@ fn the_solution_satisfies_the_expanded_equations_exactly_through_its_order() {
         .iter()
         .filter(|e| matches!(e.2, Expect::Solves))
         .count();
-    assert_eq!((certified, solving), (12, 12));
+    assert_eq!((certified, solving), (13, 13));
 }
 
 /// The damped harmonic solve (cos and sin of a harmonic together) leaves a

@@ -75,9 +75,20 @@ fn derivation_documents(d: &Derivation) -> usize {
     reads_back(&what, line_after(&text, "  T = "), &d.lagrangian.kinetic);
     reads_back(&what, line_after(&text, "  V = "), &d.lagrangian.potential);
     let qs = &d.equations.coordinates;
+    // the names the header gives the mass matrix and the forces (`Mass`
+    // where a model's parameter is `M`)
+    let header = line_after(&text, "Equations of motion ");
+    let mut names = header.split(' ');
+    let mass = names.next().unwrap();
+    let force = names.nth(2).unwrap();
+    let model_names: Vec<&String> = d.model.parameters.iter().chain(qs).collect();
+    assert!(
+        !model_names.contains(&&mass.to_string()) && !model_names.contains(&&force.to_string()),
+        "{what}: '{header}' names the matrix or the forces as the model names something"
+    );
     for (i, qi) in qs.iter().enumerate() {
         for (j, qj) in qs.iter().enumerate() {
-            let prefix = format!("  M[{qi},{qj}] = ");
+            let prefix = format!("  {mass}[{qi},{qj}] = ");
             reads_back(
                 &what,
                 line_after(&text, &prefix),
@@ -86,7 +97,7 @@ fn derivation_documents(d: &Derivation) -> usize {
         }
         reads_back(
             &what,
-            line_after(&text, &format!("  f[{qi}] = ")),
+            line_after(&text, &format!("  {force}[{qi}] = ")),
             &d.equations.forcing[i],
         );
     }
@@ -184,7 +195,7 @@ fn every_printed_expression_reads_back_to_its_value() {
             "{name}: {with_solution:?}"
         );
     }
-    assert_eq!(with_solution.len(), 14, "{with_solution:?}");
+    assert_eq!(with_solution.len(), 15, "{with_solution:?}");
 }
 
 #[test]

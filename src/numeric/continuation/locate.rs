@@ -2,13 +2,25 @@
 //! located on the step, and the two guards on a step: a narrow doubling
 //! tongue crossed whole, a branch point passed unseen.
 
+use super::circle::TORUS_TOLERANCE;
 use super::{Branch, Point, Settings, Tag, Tests, correct, dist, point, z_of};
 
-/// Whether the parabola through det(M + I) at `p`, `a`, `b` (on their
-/// chord lengths) has its vertex between `a` and `b` on the other side of
-/// zero than both: a real multiplier through −1 and back within the step.
+/// Whether det(M + I) or Krein's discriminant dips through zero and back
+/// within the step from `a` to `b` ([`dips`]): a real multiplier through
+/// −1 and back, or two pairs off the unit circle and back on it.
 pub(super) fn dips_through_zero(p: &Point, a: &Point, b: &Point) -> bool {
-    let (g0, g1, g2) = (p.tests.doubling, a.tests.doubling, b.tests.doubling);
+    let krein = |q: &Point| q.tests.krein.map(|(d, _)| d);
+    let doubling = |q: &Point| Some(q.tests.doubling);
+    [dips(p, a, b, doubling), dips(p, a, b, krein)].contains(&true)
+}
+
+/// Whether the parabola through the test `g` at `p`, `a`, `b` (on their
+/// chord lengths) has its vertex between `a` and `b` on the other side of
+/// zero than both.
+fn dips(p: &Point, a: &Point, b: &Point, g: impl Fn(&Point) -> Option<f64>) -> bool {
+    let (Some(g0), Some(g1), Some(g2)) = (g(p), g(a), g(b)) else {
+        return false;
+    };
     if g1 * g2 <= 0.0 || g0 * g1 <= 0.0 {
         return false;
     }
@@ -64,12 +76,20 @@ fn changes(a: &Tests, b: &Tests) -> Vec<Tag> {
     if flips(a.doubling, b.doubling) {
         out.push(Tag::PeriodDoubling);
     }
+    // beyond rounding at one end at least: pairs that sit on the circle
+    // to 1e-14 flip the sign of the product by chance
     if let (Some((x, n)), Some((y, k))) = (a.torus, b.torus)
         && n == k
         && n > 0
         && flips(x, y)
+        && x.abs().max(y.abs()) > TORUS_TOLERANCE
     {
         out.push(Tag::NeimarkSacker);
+    }
+    if let (Some((x, _)), Some((y, _))) = (a.krein, b.krein)
+        && flips(x, y)
+    {
+        out.push(Tag::Krein);
     }
     out
 }
@@ -80,6 +100,7 @@ fn test_of(t: &Tests, tag: Tag) -> f64 {
         Tag::BranchPoint => t.branch.unwrap_or(f64::NAN),
         Tag::PeriodDoubling => t.doubling,
         Tag::NeimarkSacker => t.torus.map_or(f64::NAN, |(v, _)| v),
+        Tag::Krein => t.krein.map_or(f64::NAN, |(v, _)| v),
     }
 }
 
@@ -106,6 +127,10 @@ pub(super) fn locate_all(
         .collect();
     found.retain(|(at, p)| {
         p.tag != Some(Tag::Fold) || bp.iter().all(|b| (b - at).abs() > 1e-3 * (1.0 + h))
+    });
+    // two real pairs off the circle meeting (|ρ| ≥ 2) change no stability
+    found.retain(|(_, p)| {
+        p.tag != Some(Tag::Krein) || p.tests.krein.is_some_and(|(_, rho)| rho.abs() < 2.0)
     });
     Some(found.into_iter().map(|(_, p)| p).collect())
 }

@@ -17,16 +17,21 @@
 //! - branch point: det [J; tᵀ] (square problems only);
 //! - period doubling: det(M + I), M the monodromy matrix (a real multiplier
 //!   through −1);
-//! - Neimark–Sacker: Π (|μ|² − 1) over the complex pairs of multipliers
-//!   (dissipative problems only: in conservative ones stable multipliers lie
-//!   on the unit circle, and leaving it at ±1 is a PD, a fold or a BP).
+//! - Neimark–Sacker: Π (|μ|² − 1) over the complex pairs of multipliers, on
+//!   orbits that do not preserve volume (det M ≠ 1), a change counted only
+//!   where the test is beyond rounding at one end at least;
+//! - Krein collision: on volume-preserving orbits (det M = 1, decided at each
+//!   point from its monodromy, not from the model file), the discriminant
+//!   of the multipliers' polynomial in ρ = λ + 1/λ, where two pairs on the
+//!   unit circle collide and leave it (`circle.rs` has the maths).
 //!
-//! A narrow period-doubling tongue can lie within one step, both edges at
-//! once, so that det(M + I) has the same sign at both ends: where the
-//! parabola through it at the last three points dips through zero between
-//! the last two, the step is halved until the edges are bracketed one by
-//! one (or the step is 8 times its minimum).
+//! A narrow period-doubling tongue or Krein instability interval can lie
+//! within one step, both edges at once, so that its test has the same sign
+//! at both ends: where the parabola through it at the last three points
+//! dips through zero between the last two, the step is halved until the
+//! edges are bracketed one by one (or the step is 8 times its minimum).
 
+mod circle;
 mod locate;
 
 use super::floquet::{ShootingError, multipliers};
@@ -70,6 +75,12 @@ pub struct Settings {
     pub min_step: f64,
     /// The largest step.
     pub max_step: f64,
+    /// Whether the largest step is given per unit of λ, to be sized to the
+    /// branch: at the first point it is divided by max(|t_λ|, 0.1), the
+    /// tangent's λ component, so that steps can grow to move λ about as
+    /// much on a branch steep in the state as on a flat one (the first and
+    /// the smallest step stay as given: the start is as careful as before).
+    pub per_lambda: bool,
     /// Most points.
     pub max_points: usize,
     /// Newton's tolerance: |F| < tolerance (1 + |x|) in the max norm.
@@ -77,8 +88,6 @@ pub struct Settings {
     /// How many multipliers equal 1 whatever the orbit (left out of the
     /// multipliers reported).
     pub trivial: usize,
-    /// Whether Neimark–Sacker points are looked for.
-    pub dissipative: bool,
 }
 
 /// A bifurcation found between two points and located.
@@ -92,16 +101,20 @@ pub enum Tag {
     NeimarkSacker,
     /// A branch point (another branch crosses).
     BranchPoint,
+    /// Two pairs of multipliers colliding on the unit circle of a
+    /// volume-preserving orbit, leaving it (or coming back to it).
+    Krein,
 }
 
 impl Tag {
-    /// The short name: `fold`, `PD`, `NS`, `BP`.
+    /// The short name: `fold`, `PD`, `NS`, `BP`, `Krein`.
     pub fn name(self) -> &'static str {
         match self {
             Tag::Fold => "fold",
             Tag::PeriodDoubling => "PD",
             Tag::NeimarkSacker => "NS",
             Tag::BranchPoint => "BP",
+            Tag::Krein => "Krein",
         }
     }
 }
@@ -134,7 +147,24 @@ struct Tests {
     /// branch point, whichever branch the point is on.
     nearness: Option<f64>,
     doubling: f64,
+    /// Π (|μ|² − 1) over the complex pairs and their count, on an orbit
+    /// that does not preserve volume.
     torus: Option<(f64, usize)>,
+    /// Krein's discriminant and where its closest roots ρ meet, on a
+    /// volume-preserving orbit.
+    krein: Option<(f64, f64)>,
+}
+
+/// How a continuation run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum End {
+    /// It reached λ = `to`, or turned back to the start's λ: complete.
+    Reached,
+    /// It had `max_points` points short of that: the branch goes on.
+    PointLimit,
+    /// The step fell below its minimum: no orbit near the prediction, or a
+    /// bifurcation that could not be located.
+    StepLimit,
 }
 
 /// A continuation run: its points, and whether it got where it was asked.
@@ -142,8 +172,11 @@ struct Tests {
 pub struct Run {
     /// The points in order of arclength.
     pub points: Vec<Point>,
-    /// Whether it reached `to`, the start's λ again or `max_points`.
+    /// Whether it reached `to` or the start's λ again (not where it stopped
+    /// at `max_points`, short of them).
     pub complete: bool,
+    /// How it ended.
+    pub end: End,
     /// Why it ended.
     pub reason: String,
 }
@@ -174,16 +207,37 @@ pub fn continuation_along(
     z0.push(settings.from);
     let first = correct(branch, &z0, seed, settings)?;
     let mut points = vec![point(first, seed, settings)?];
+    let sized;
+    let settings = match settings.per_lambda {
+        true => {
+            let k = 1.0 / points[0].tangent[points[0].x.len()].abs().max(0.1);
+            sized = Settings {
+                max_step: k * settings.max_step,
+                per_lambda: false,
+                ..*settings
+            };
+            &sized
+        }
+        false => settings,
+    };
     let mut h = settings.step;
-    let end = |reason: String, complete: bool, points: Vec<Point>| Run {
+    let end = |reason: String, end: End, points: Vec<Point>| Run {
         points,
-        complete,
+        complete: end == End::Reached,
+        end,
         reason,
     };
     loop {
+        // the point limit short of `to` is an incomplete run: the branch
+        // goes on, and more points or longer steps follow it
         if points.len() >= settings.max_points {
-            let reason = format!("{} points, the most asked for", points.len());
-            return Ok(end(reason, true, points));
+            let at = points.last().map_or(settings.from, |p| p.lambda);
+            let reason = format!(
+                "it reached the most points asked for ({}) at λ = {at}, short of λ = {} (more points or a longer step go on)",
+                points.len(),
+                settings.to
+            );
+            return Ok(end(reason, End::PointLimit, points));
         }
         let a = points.last().expect("a point").clone();
         let za = z_of(&a);
@@ -203,7 +257,7 @@ pub fn continuation_along(
                         "the step fell below its minimum {:e} at λ = {} (no orbit near the prediction)",
                         settings.min_step, a.lambda
                     );
-                    return Ok(end(reason, false, points));
+                    return Ok(end(reason, End::StepLimit, points));
                 }
                 continue;
             }
@@ -216,8 +270,9 @@ pub fn continuation_along(
         } else {
             (b, None)
         };
-        // a narrow doubling tongue crossed whole: det(M + I) dips through
-        // zero and back within the step; a shorter step resolves it
+        // a narrow doubling tongue or Krein interval crossed whole: its
+        // test dips through zero and back within the step; a shorter step
+        // resolves it
         if bound.is_none()
             && h > 8.0 * settings.min_step
             && points.len() >= 2
@@ -245,7 +300,7 @@ pub fn continuation_along(
                     "a bifurcation between λ = {} and λ = {} could not be located (the step fell below its minimum {:e})",
                     a.lambda, b.lambda, settings.min_step
                 );
-                return Ok(end(reason, false, points));
+                return Ok(end(reason, End::StepLimit, points));
             }
             continue;
         };
@@ -263,7 +318,7 @@ pub fn continuation_along(
                 true => format!("the branch turned back to the start's λ = {lambda}"),
                 false => format!("reached λ = {lambda}"),
             };
-            return Ok(end(reason, true, points));
+            return Ok(end(reason, End::Reached, points));
         }
     }
 }
@@ -390,7 +445,7 @@ fn point(c: Corrected, previous: &[f64], s: &Settings) -> Result<Point, Shooting
     let m = c.z.len() - 1;
     let t = tangent(&c.jacobian, previous)?;
     let all = multipliers(&c.monodromy);
-    let kept = without_trivial(all, s.trivial);
+    let kept = without_trivial(all.clone(), s.trivial);
     let n = c.monodromy.nrows();
     let doubling = (c.monodromy.clone() + DMatrix::<f64>::identity(n, n)).determinant();
     let augmented = (c.jacobian.nrows() == m).then(|| {
@@ -404,11 +459,9 @@ fn point(c: Corrected, previous: &[f64], s: &Settings) -> Result<Point, Shooting
     let nearness = augmented
         .is_some()
         .then(|| c.jacobian.singular_values().min());
-    let torus = s.dissipative.then(|| {
-        let pairs: Vec<&Complex<f64>> = kept.iter().filter(|z| z.im > 1e-7).collect();
-        let product = pairs.iter().map(|z| z.norm_sqr() - 1.0).product();
-        (product, pairs.len())
-    });
+    let preserving = circle::volume_preserving(&c.monodromy, &all);
+    let torus = (!preserving).then(|| circle::torus(&kept));
+    let krein = preserving.then(|| circle::krein(&kept));
     Ok(Point {
         lambda: c.z[m],
         x: c.z[..m].to_vec(),
@@ -418,6 +471,7 @@ fn point(c: Corrected, previous: &[f64], s: &Settings) -> Result<Point, Shooting
             nearness,
             doubling,
             torus,
+            krein,
         },
         tangent: t,
         multipliers: kept,

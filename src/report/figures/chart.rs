@@ -90,7 +90,18 @@ impl Figure for StabilityChart {
         let (o0, o1) = (self.x[0] - ho, self.x[self.x.len() - 1] + ho);
         let (n0, n1) = (self.y[0] - hn, self.y[self.y.len() - 1] + hn);
         let titled = area.titled(&self.title, ("sans-serif", 20)).map_err(err)?;
-        let (area, side) = titled.split_horizontally(1000);
+        // the legend's panel as wide as its longest entry (about 7 px a
+        // character beside a 50 px key), so that no equation is cut
+        let longest = self
+            .curves
+            .iter()
+            .map(|c| c.0.chars().count())
+            .chain([self.filtered_means.chars().count() + 12, 30])
+            .max()
+            .unwrap_or(30);
+        let side = (7 * longest as u32 + 70).clamp(300, 640);
+        let width = titled.dim_in_pixel().0;
+        let (area, side) = titled.split_horizontally(width.saturating_sub(side));
         let mut c = ChartBuilder::on(&area)
             .margin(12)
             .x_label_area_size(50)

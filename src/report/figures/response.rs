@@ -143,23 +143,41 @@ impl Figure for ResponseFigure {
                 (u - x).abs() < 0.02 * (xs.1 - xs.0) && (v - y).abs() < 0.02 * (ys.1 - ys.0)
             });
             match near {
+                // a bifurcation passed again (a branch that turns back) once
+                Some(m) if m.2.split("; ").any(|n| n == name) => {}
                 Some(m) => m.2 = format!("{}; {name}", m.2),
                 None => marks.push((*x, *y, name.clone())),
             }
         }
+        // each label beside its mark, inside the plot, on no label placed
+        // before it (about 8 px a character, 16 px a line)
+        let (px, py) = c.plotting_area().get_pixel_range();
+        let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
         for (x, y, name) in &marks {
             let font = ("sans-serif", 15).into_font().color(&BLACK);
-            // right of the mark, or left of it in the plot's right quarter
-            // (about 8 px a character), so that the label stays inside
-            let dx = if (x - xs.0) / (xs.1 - xs.0) > 0.75 {
-                -8 - 8 * name.chars().count() as i32
-            } else {
-                8
+            let (u, v) = c.backend_coord(&(*x, *y));
+            let w = 8 * name.chars().count() as i32;
+            let dx = match u + 8 + w > px.end {
+                true => (px.start - u).max(-8 - w),
+                false => 8,
             };
+            let free = |dy: i32| {
+                let (l, t) = (u + dx, v + dy);
+                let inside = t >= py.start && t + 16 <= py.end;
+                inside
+                    && placed
+                        .iter()
+                        .all(|&(a, b, c, d)| l + w <= a || c <= l || t + 16 <= b || d <= t)
+            };
+            let dy = [-18, 6, -34, 22, -50, 38, -66, 54]
+                .into_iter()
+                .find(|&dy| free(dy))
+                .unwrap_or(-18);
+            placed.push((u + dx, v + dy, u + dx + w, v + dy + 16));
             c.draw_series(std::iter::once(
                 EmptyElement::at((*x, *y))
                     + Circle::new((0, 0), 5, BLACK.filled())
-                    + Text::new(name.clone(), (dx, -18), font),
+                    + Text::new(name.clone(), (dx, dy), font),
             ))
             .map_err(err)?;
         }
