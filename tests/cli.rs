@@ -29,6 +29,8 @@ mod orbits;
 mod resonance;
 #[path = "cli/shards.rs"]
 mod shards;
+#[path = "cli/torus.rs"]
+mod torus;
 
 fn pendula(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_pendula"))

@@ -28,6 +28,18 @@ fn harmonic(kind: Kind, n: u32, time: &str, style: Style) -> String {
     }
 }
 
+/// A numerator of a few terms factored over the rationals (`f*(Omega^2 - 1)`,
+/// not `Omega^2*f - f`); a long one as it is (factoring it would cost more
+/// than it shows).
+fn factored(num: &symbolica::atom::Atom) -> symbolica::atom::Atom {
+    match num.as_view() {
+        symbolica::atom::AtomView::Add(terms) if terms.iter().count() <= 12 => {
+            symbolica::atom::AtomCore::factor(num)
+        }
+        _ => num.clone(),
+    }
+}
+
 /// A coefficient as numerator / Π Dₙ^eₙ (eq. 8 style) when that form checks out.
 pub fn coefficient_text(
     c: &symbolica::atom::Atom,
@@ -37,7 +49,12 @@ pub fn coefficient_text(
 ) -> String {
     let Some((num, powers)) = crate::solve::resonance_form(c, &sol.resonances, &sol.parameters)
     else {
-        return p.print(c, style);
+        // numerator and denominator factored where short (`f*(Omega^2 - 1)`)
+        let plain = p.print(c, Style::Plain);
+        return match plain.len() < 300 {
+            true => p.print(&symbolica::atom::AtomCore::factor(c), style),
+            false => p.print(c, style),
+        };
     };
     if powers.is_empty() {
         return p.print(&num, style);
@@ -63,7 +80,7 @@ pub fn coefficient_text(
     } else {
         factors
     };
-    let n = p.print(&num, style);
+    let n = p.print(&factored(&num), style);
     let sum =
         n.trim_start_matches('-').contains(" + ") || n.trim_start_matches('-').contains(" - ");
     match style {
