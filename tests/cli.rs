@@ -2123,14 +2123,21 @@ fn reproduce_from_another_folder_writes_tables_figures_latex_and_an_index_byte_f
         let svg = std::fs::read_to_string(out.join(format!("figures/{stem}.svg"))).unwrap();
         assert!(svg.contains("<svg") && svg.contains("Model"), "{stem}.svg");
     }
-    // no label of any figure runs into another
+    // no label of any figure runs into another, and labels were read: a
+    // title, axis descriptions and ticks at least (none parsed would pass
+    // the overlap check with nothing checked)
+    let mut checked = 0;
     for f in walk(&out) {
         if f.extension().is_some_and(|e| e == "svg") {
             let svg = std::fs::read_to_string(&f).unwrap();
+            let read = labels::boxes(&svg).len();
+            assert!(read >= 8, "{}: {read} labels read", f.display());
+            checked += 1;
             let clashes = labels::overlaps(&svg);
             assert!(clashes.is_empty(), "{}: {clashes:?}", f.display());
         }
     }
+    assert!(checked >= 17, "{checked} figures checked");
     for k in 1..=4 {
         let csv = std::fs::read_to_string(out.join(format!("figures/model2_case{k}.csv"))).unwrap();
         let mut lines = csv.lines();
@@ -3272,6 +3279,53 @@ fn a_model_without_scaling_derives_simulates_and_finds_orbits_in_physical_variab
     let expected = (-0.5 * std::f64::consts::PI).exp();
     let det = j["determinant"].as_f64().unwrap();
     assert!((det - expected).abs() < 1e-9, "{det} vs {expected}");
+    // Liouville holds for any trajectory: the orbit itself is checked too.
+    // It closes after T = π (simulate from its state, DOP853)...
+    let y0: Vec<f64> = (0..2)
+        .map(|i| j["initial_state"][i].as_f64().unwrap())
+        .collect();
+    let o = run(&[
+        "simulate",
+        model,
+        "--set",
+        set,
+        "--initial",
+        &format!("{:e},{:e}", y0[0], y0[1]),
+        "--t-end",
+        &period,
+        "--samples",
+        "1",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let last: Vec<f64> = out[out.find("t,theta,theta_t").unwrap()..]
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let gap = (last[1] - y0[0]).abs().max((last[2] - y0[1]).abs());
+    assert!(gap < 1e-8, "the orbit does not close after π: {gap:e}");
+    // ...and θ(0) is the one-harmonic response of θ'' + cθ' + g sin θ =
+    // F cos wt (m = l = 1): sin(A cos) has the first harmonic 2J₁(A), so the
+    // stiffness is k(A) = 2gJ₁(A)/A, A² ((k − w²)² + (cw)²) = F², θ(0) =
+    // F (k − w²)/((k − w²)² + (cw)²); the third harmonic it leaves out is
+    // about gA³/(24 (9w² − k)) = 8e-5 (the linear response, k = g, is 1e-3 off)
+    let (g, c, f, w) = (9.81f64, 0.5, 1.0, 2.0);
+    let j1 = |x: f64| x / 2.0 - x.powi(3) / 16.0 + x.powi(5) / 384.0 - x.powi(7) / 18432.0;
+    let mut a = f / (g - w * w);
+    let mut k = g;
+    for _ in 0..50 {
+        k = 2.0 * g * j1(a) / a;
+        a = f / ((k - w * w).powi(2) + (c * w).powi(2)).sqrt();
+    }
+    let theta0 = f * (k - w * w) / ((k - w * w).powi(2) + (c * w).powi(2));
+    assert!(
+        (y0[0] - theta0).abs() < 3e-4,
+        "θ(0) = {} against {theta0}",
+        y0[0]
+    );
     // the exported document says why it has no periodic solution
     let o = run(&["export", model, "--to", "latex"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -131,7 +131,11 @@ fn an_undamped_driven_pair_has_no_torus_points_and_its_krein_interval_located() 
     assert_eq!(krein.len(), 2, "{tags:?}");
     let at = |i: usize| points[i]["value"].as_f64().unwrap();
     let (enter, leave) = (at(krein[0]), at(krein[1]));
-    assert!(enter < leave && leave - enter < 0.05, "{enter} .. {leave}");
+    // where the hand computation below puts them to 1e-4 (the docs quote them)
+    assert!(
+        (enter - 1.080).abs() < 5e-3 && (leave - 1.091).abs() < 5e-3,
+        "{enter} .. {leave}"
+    );
     // inside: unstable, pendula's largest multiplier the hand-computed one
     let inside: Vec<usize> = (krein[0] + 1..krein[1]).collect();
     assert!(!inside.is_empty(), "no point between the collisions");

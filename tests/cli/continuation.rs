@@ -681,7 +681,7 @@ fn a_user_models_continuation_locates_the_mathieu_characteristic_values() {
 /// multiplier near −6·10³) stops before f = 1.6 with one segment (exit 4)
 /// and reaches f = 2.5 with 4 and with 8, where the two agree on the largest
 /// multiplier (beyond 10⁵) to 1e-8, the product of the multipliers is
-/// Liouville's e^(−4πδ) to 1e-3, and the state comes back after 4π.
+/// Liouville's e^(−4πδ) to 1e-4, and the state comes back after 4π (to 3e-7).
 #[test]
 fn multiple_shooting_follows_the_period_2_branch_where_single_shooting_stops() {
     let (model, set) = (DRIVEN, DRIVEN_SET);
@@ -749,13 +749,15 @@ fn multiple_shooting_follows_the_period_2_branch_where_single_shooting_stops() {
     let product = m4 * num(&e4["multipliers"][1]["re"]);
     let liouville = (-0.2 * 2.0 * TAU).exp();
     assert!(
-        (product - liouville).abs() < 1e-3 * liouville,
+        (product - liouville).abs() < 1e-4 * liouville,
         "{product} against {liouville}"
     );
     // the state at the end comes back after 4π
     let y0 = state(&e4);
     let (_, two) = gaps_after_one_and_two_periods(model, &format!("{set},f=2.5"), &y0);
-    assert!(two < 1e-4, "after 4π the state is {two:e} away");
+    // measured 2026-12-23: 3.1e-8 (Liouville's product 1.6e-5 off, the
+    // small multiplier 1e-5 beside one of 1e5)
+    assert!(two < 3e-7, "after 4π the state is {two:e} away");
 }
 
 /// The driven pendulum's period doubling near f = 6.48, on an orbit that

@@ -462,7 +462,7 @@ fn exported_rust_module_evaluates_the_frequency_and_the_solution() {
 }
 
 #[test]
-fn latex_of_a_free_oscillation_compiles_and_names_the_amplitude() {
+fn latex_of_a_free_oscillation_compiles_within_the_page_and_names_the_amplitude() {
     let tmp = tempfile::tempdir().unwrap();
     let tex = tmp.path().join("free.tex");
     let o = pendula(&[
@@ -483,7 +483,14 @@ fn latex_of_a_free_oscillation_compiles_and_names_the_amplitude() {
         body.contains("limit cycle") && body.contains("\\omega_{2} &= -\\frac{1}{16}"),
         "{body}"
     );
-    super::compiled::pdflatex(tmp.path(), &body);
+    let log = super::compiled::pdflatex(tmp.path(), &body);
+    let widest = super::compiled::widest_overfull(&log);
+    assert!(widest <= 10.0, "a row {widest} pt past the margin:\n{log}");
+    // the check reads pdflatex's overfull boxes: a row planted 3 cm too
+    // long is caught
+    let planted = format!("{body}\\[\\hbox to \\dimexpr\\textwidth+3cm\\relax{{x\\hfil}}\\]\n");
+    let log = super::compiled::pdflatex(tmp.path(), &planted);
+    assert!(super::compiled::widest_overfull(&log) > 80.0, "{log}");
 }
 
 /// A model without `[scaling]` (the bundled `van_der_pol.toml`, ε as it

@@ -660,15 +660,8 @@ fn latex_of_slow_flows_compiles_within_the_page() {
         body += &part;
     }
     let log = super::compiled::pdflatex(tmp.path(), &body);
-    for line in log.lines().filter(|l| l.starts_with("Overfull \\hbox")) {
-        let pt: f64 = line
-            .split('(')
-            .nth(1)
-            .and_then(|r| r.split("pt").next())
-            .and_then(|x| x.parse().ok())
-            .unwrap_or(f64::INFINITY);
-        assert!(pt <= 10.0, "{line}");
-    }
+    let widest = super::compiled::widest_overfull(&log);
+    assert!(widest <= 10.0, "a row {widest} pt past the margin:\n{log}");
 }
 
 /// The weak variants of the damped driven pendulum and of model 1 (the

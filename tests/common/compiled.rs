@@ -61,3 +61,18 @@ pub fn pdflatex(dir: &Path, body: &str) -> String {
     );
     log
 }
+
+/// The widest overfull box of a pdflatex log, in pt (0 where none): a row
+/// that runs past the margin.
+pub fn widest_overfull(log: &str) -> f64 {
+    log.lines()
+        .filter(|l| l.starts_with("Overfull \\hbox"))
+        .map(|line| {
+            line.split('(')
+                .nth(1)
+                .and_then(|r| r.split("pt").next())
+                .and_then(|x| x.parse().ok())
+                .unwrap_or(f64::INFINITY)
+        })
+        .fold(0.0, f64::max)
+}

@@ -365,12 +365,7 @@ fn latex_document_compiles_with_pdflatex() {
     // own, x1, once gave x_{1}_{0}: a double subscript TeX refuses): the
     // standalone document, and the derivation's and the solution's fragments
     // in a default article (345 pt of text, narrower than the document's 16 cm)
-    let worst = |log: &str| {
-        log.lines()
-            .filter(|l| l.starts_with("Overfull \\hbox"))
-            .filter_map(|l| l.split('(').nth(1)?.split("pt").next()?.parse::<f64>().ok())
-            .fold(0.0f64, f64::max)
-    };
+    let worst = crate::compiled::widest_overfull;
     let (mut compiled, mut overfull) = (0, Vec::<String>::new());
     for m in crate::models() {
         let name = m.name.clone();

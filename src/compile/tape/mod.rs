@@ -545,4 +545,47 @@ mod tests {
         let e = Tape::compile(&inputs, 0, &[], &names(&["x +"])).unwrap_err();
         assert!(matches!(e, TapeError::Syntax { .. }), "{e}");
     }
+
+    /// Resident memory of this process, bytes (`/proc/self/statm`).
+    fn resident() -> usize {
+        let statm = std::fs::read_to_string("/proc/self/statm").unwrap();
+        let pages: usize = statm.split_whitespace().nth(1).unwrap().parse().unwrap();
+        pages * 4096
+    }
+
+    #[test]
+    fn machine_code_is_freed_with_its_tape() {
+        // 64 outputs of a few dozen operations each: each module's code and
+        // data take pages of their own
+        let inputs = names(&["t", "x", "y"]);
+        let outputs: Vec<String> = (0..64)
+            .map(|k| format!("sin({k}*x + t)*cos(y - {k}) + (x*y + {k})^3/(1 + x^2) + exp(-{k}*t)"))
+            .collect();
+        let compile = || {
+            let tape = Tape::compile(&inputs, 0, &[], &outputs).unwrap();
+            assert!(tape.is_native() || std::env::var_os("PENDULA_INTERPRET").is_some());
+            let mut regs = tape.registers(&[]);
+            tape.set_inputs(&mut regs, 0, &[0.1, 0.2, 0.3]);
+            let mut out = vec![0.0; outputs.len()];
+            tape.run(&mut regs, &mut out);
+            assert!(out.iter().all(|v| v.is_finite()));
+        };
+        // warm up the allocator and Cranelift's own caches
+        for _ in 0..20 {
+            compile();
+        }
+        let before = resident();
+        for _ in 0..400 {
+            compile();
+        }
+        let grown = resident().saturating_sub(before);
+        // measured (2026-12-23): 36 kB with the modules freed; 8 MB (20 kB
+        // a module) when the module is dropped without `free_memory`, 13 MB
+        // when it is leaked whole
+        assert!(
+            grown < 2 << 20,
+            "resident memory grew by {} kB over 400 tapes",
+            grown >> 10
+        );
+    }
 }
