@@ -103,8 +103,10 @@ fn an_initial_state_of_expressions_is_the_state_they_evaluate_to() {
 }
 
 /// `--rtol` loosens the shooting: at rtol 1e-8 each cell's modulus is the
-/// one at the default 1e-12 to within 1e-5 relative (the integration error
-/// of the monodromy matrix), and the class the same away from |λ| = 1.
+/// one at the default 1e-12 to within 3.5e-8 relative (the integration error
+/// of the monodromy matrix: measured 2026-12-23 at most 3.5e-9, 10 times
+/// that), it differs somewhere (the option reaches the integration), and
+/// the class is the same away from |λ| = 1.
 #[test]
 fn a_looser_rtol_gives_the_same_chart_to_its_tolerance() {
     let run = |extra: &[&str]| {
@@ -127,8 +129,14 @@ fn a_looser_rtol_gives_the_same_chart_to_its_tolerance() {
     };
     let (fine, loose) = (run(&[]), run(&["--rtol", "1e-8"]));
     assert_eq!(fine.len(), 9);
+    let largest = fine
+        .iter()
+        .zip(&loose)
+        .map(|(a, b)| (a.1 - b.1).abs() / a.1)
+        .fold(0.0, f64::max);
+    assert!(largest > 1e-12, "--rtol changed nothing: {largest:e}");
     for (a, b) in fine.iter().zip(&loose) {
-        assert!((a.1 - b.1).abs() < 1e-5 * a.1, "{a:?} vs {b:?}");
+        assert!((a.1 - b.1).abs() < 3.5e-8 * a.1, "{a:?} vs {b:?}");
         // away from a boundary (|lambda| not within 1e-4 of 1) the class is the same
         if (a.1 - 1.0).abs() > 1e-4 {
             assert_eq!(a.0, b.0);
