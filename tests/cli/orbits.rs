@@ -136,7 +136,11 @@ fn van_der_pols_limit_cycle_agrees_with_a_long_integration() {
         assert!((v["liouville"].as_f64().unwrap() - lambda).abs() < 1e-6 * (1.0 + lambda));
         assert_eq!(v["stable"], true);
     }
-    // the weak-nonlinearity expansion: T = 2 pi (1 + eps^2/16) + O(eps^4)
+    // the weak-nonlinearity expansion, published through eps^6 (Andersen
+    // and Geer, SIAM J. Appl. Math. 42, 1982): omega = 1 - eps^2/16 +
+    // 17 eps^4/3072 + 35 eps^6/884736 + O(eps^8); at eps = 0.1 the eps^4
+    // term moves T by 1e-6, the eps^6 one by 2.5e-10 (measured gap
+    // 2026-12-23: 8e-12)
     let t = stability(&[
         "derivations/van_der_pol.toml",
         "--set",
@@ -147,7 +151,14 @@ fn van_der_pols_limit_cycle_agrees_with_a_long_integration() {
         .as_f64()
         .unwrap();
     let two_pi = 2.0 * std::f64::consts::PI;
-    assert!((t - two_pi * (1.0 + 0.01 / 16.0)).abs() < 1e-5, "{t}");
+    let eps: f64 = 0.1;
+    let omega =
+        1.0 - eps.powi(2) / 16.0 + 17.0 * eps.powi(4) / 3072.0 + 35.0 * eps.powi(6) / 884736.0;
+    assert!(
+        (t - two_pi / omega).abs() < 1e-10,
+        "{t} against {}",
+        two_pi / omega
+    );
 }
 
 #[test]
@@ -172,7 +183,8 @@ fn the_double_pendulums_normal_modes_have_the_linear_frequencies() {
             "omega^2 = {w2}: {t} against {want}"
         );
         let q2 = v["initial_state"][1].as_f64().unwrap();
-        assert!((q2 - shape).abs() < 1e-3, "the mode's shape: {q2}");
+        // the amplitude's O(1e-6) shift (measured 2026-12-23: 3.4e-7, 2.0e-7)
+        assert!((q2 - shape).abs() < 2e-6, "the mode's shape: {q2}");
         // a conservative 2-dof family: two trivial multipliers, two on the circle
         assert_eq!(v["trivial_multipliers"].as_array().unwrap().len(), 2);
         for z in v["multipliers"].as_array().unwrap() {
