@@ -10,6 +10,8 @@ mod compiled;
 mod fuzz;
 #[path = "common/labels.rs"]
 mod labels;
+#[path = "common/shooting.rs"]
+mod shooting;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

@@ -8,7 +8,7 @@
 //! by a hand-written RK4 and Newton's method, without pendula.
 
 use super::json_document;
-use nalgebra::{DMatrix, Matrix2, Vector2};
+use nalgebra::{Matrix2, Vector2};
 use serde_json::Value;
 use std::f64::consts::TAU;
 
@@ -26,68 +26,13 @@ fn rhs(w: f64, t: f64, y: &[f64; 4]) -> [f64; 4] {
     [v, om, a[0], a[1]]
 }
 
-/// y(T) from y(0) by RK4 on `steps` steps of one forcing period T = 2π/w.
-fn flow(w: f64, y0: &[f64; 4], steps: usize) -> [f64; 4] {
-    let h = TAU / w / steps as f64;
-    let mut y = *y0;
-    let add = |y: &[f64; 4], k: &[f64; 4], a: f64| std::array::from_fn(|i| y[i] + a * k[i]);
-    for n in 0..steps {
-        let t = n as f64 * h;
-        let k1 = rhs(w, t, &y);
-        let k2 = rhs(w, t + h / 2.0, &add(&y, &k1, h / 2.0));
-        let k3 = rhs(w, t + h / 2.0, &add(&y, &k2, h / 2.0));
-        let k4 = rhs(w, t + h, &add(&y, &k3, h));
-        y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
-    }
-    y
-}
-
-/// The monodromy matrix by central differences of the flow.
-fn monodromy(w: f64, y0: &[f64; 4]) -> DMatrix<f64> {
-    let eps = 1e-6;
-    let mut m = DMatrix::zeros(4, 4);
-    for j in 0..4 {
-        let (mut up, mut down) = (*y0, *y0);
-        up[j] += eps;
-        down[j] -= eps;
-        let (a, b) = (flow(w, &up, 3000), flow(w, &down, 3000));
-        for i in 0..4 {
-            m[(i, j)] = (a[i] - b[i]) / (2.0 * eps);
-        }
-    }
-    m
-}
-
-/// The periodic orbit at `w` by Newton on y(T) − y(0) from `guess`, and the
-/// moduli of its multipliers, largest first.
+/// The periodic orbit at `w` near `guess` (tests/common/shooting.rs: RK4 on
+/// 3000 steps a period, Newton) and the moduli of its multipliers, largest
+/// first.
 fn orbit(w: f64, guess: &[f64; 4]) -> ([f64; 4], Vec<f64>) {
-    let mut y = *guess;
-    for _ in 0..8 {
-        let gap: Vec<f64> = flow(w, &y, 3000)
-            .iter()
-            .zip(&y)
-            .map(|(a, b)| a - b)
-            .collect();
-        if gap.iter().all(|g| g.abs() < 1e-12) {
-            break;
-        }
-        let j = monodromy(w, &y) - DMatrix::identity(4, 4);
-        let dy = j.lu().solve(&nalgebra::DVector::from_vec(gap)).unwrap();
-        y = std::array::from_fn(|i| y[i] - dy[i]);
-    }
-    let closure = flow(w, &y, 3000)
-        .iter()
-        .zip(&y)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    assert!(closure < 1e-10, "no orbit at w = {w}: closure {closure:e}");
-    let mut moduli: Vec<f64> = monodromy(w, &y)
-        .complex_eigenvalues()
-        .iter()
-        .map(|z| z.norm())
-        .collect();
-    moduli.sort_by(|a, b| b.total_cmp(a));
-    (y, moduli)
+    let f = move |t: f64, y: &[f64; 4]| rhs(w, t, y);
+    let (y, m) = super::shooting::orbit(&f, TAU / w, guess, (3000, 1e-10));
+    (y, super::shooting::moduli(&m))
 }
 
 fn state(p: &Value) -> [f64; 4] {

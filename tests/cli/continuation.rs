@@ -1061,3 +1061,81 @@ fn a_run_stopped_by_its_point_limit_short_of_to_is_incomplete() {
         "{stderr}"
     );
 }
+
+/// The damped driven pendulum θ'' + δθ' + Ω² sin θ = f cos τ (Ω = 2,
+/// δ = 0.2, μ = 1) by hand (tests/common/shooting.rs).
+fn pendulum_rhs(f: f64) -> impl Fn(f64, &[f64; 2]) -> [f64; 2] {
+    move |t, y| [y[1], -0.2 * y[1] - 4.0 * y[0].sin() + f * t.cos()]
+}
+
+/// The zero in f of `test` (a function of the monodromy matrix) between
+/// two orbits of the branch, by bisection, each orbit by Newton from the
+/// last one found: the bifurcation located without pendula.
+fn hand_zero(
+    (fa, ya): (f64, [f64; 2]),
+    (fb, yb): (f64, [f64; 2]),
+    test: impl Fn(&nalgebra::DMatrix<f64>) -> f64,
+) -> f64 {
+    let at = |f: f64, guess: &[f64; 2]| {
+        let rhs = pendulum_rhs(f);
+        super::shooting::orbit(&rhs, TAU, guess, (4000, 1e-8))
+    };
+    let ((mut lo, mut ylo), (mut hi, yhi)) = ((fa, at(fa, &ya).0), (fb, at(fb, &yb).0));
+    let (_, m) = at(lo, &ylo);
+    let (_, mh) = at(hi, &yhi);
+    let sign = test(&m);
+    assert!(
+        sign * test(&mh) < 0.0,
+        "no change of sign between f = {fa} and {fb}"
+    );
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        let (y, m) = at(mid, &ylo);
+        if test(&m) * sign > 0.0 {
+            (lo, ylo) = (mid, y);
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The symmetry-breaking branch point and the first period doubling of the
+/// driven pendulum, located by hand: a real multiplier through +1 on the
+/// branch from rest (det(M − I) changes sign) and through −1 on the
+/// crossing branch (det(M + I)), between the orbits next to the tagged
+/// points; `continue` locates each where the hand computation does, to 1e-6.
+#[test]
+fn the_driven_pendulums_branch_point_and_doubling_are_where_a_hand_shooting_puts_them() {
+    let doc = asymmetric_branch();
+    let around = |run: &[Value], i: usize| {
+        let y = |k: usize| {
+            let s = state(&run[k]);
+            (num(&run[k]["value"]), [s[0], s[1]])
+        };
+        (y(i - 1), y(i + 1))
+    };
+    let det_shifted = |shift: f64| {
+        move |m: &nalgebra::DMatrix<f64>| {
+            (m - shift * nalgebra::DMatrix::identity(2, 2)).determinant()
+        }
+    };
+    let run = points(&doc, 0);
+    let bp = first_tagged(run, "BP", 0.7..0.8);
+    let (a, b) = around(run, bp);
+    let by_hand = hand_zero(a, b, det_shifted(1.0));
+    let tool = num(&run[bp]["value"]);
+    assert!(
+        (tool - by_hand).abs() < 1e-6,
+        "BP: {tool} against {by_hand} by hand"
+    );
+    let crossing = points(&doc, 1);
+    let pd = first_tagged(crossing, "PD", 0.75..0.85);
+    let (a, b) = around(crossing, pd);
+    let by_hand = hand_zero(a, b, det_shifted(-1.0));
+    let tool = num(&crossing[pd]["value"]);
+    assert!(
+        (tool - by_hand).abs() < 1e-6,
+        "PD: {tool} against {by_hand} by hand"
+    );
+}

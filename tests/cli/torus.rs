@@ -14,10 +14,11 @@ use std::f64::consts::TAU;
 const MODEL: &str = "tests/models/forced_van_der_pol.toml";
 const SIGMA: f64 = 0.5;
 
-/// The orbit from (x, x') over one forcing period by RK4 (20000 steps),
-/// with ∫ ε(1 − x²) dt alongside: the trace of the Jacobian of the flow.
+/// The orbit from (x, x') over one forcing period by RK4 (20000 steps,
+/// tests/common/shooting.rs), with ∫ ε(1 − x²) dt alongside: the trace of
+/// the Jacobian of the flow; exp of it, and the end state.
 fn liouville(eps: f64, f: f64, w: f64, y0: [f64; 2]) -> (f64, [f64; 2]) {
-    let rhs = |t: f64, y: [f64; 3]| {
+    let rhs = move |t: f64, y: &[f64; 3]| {
         let (x, v) = (y[0], y[1]);
         [
             v,
@@ -25,19 +26,7 @@ fn liouville(eps: f64, f: f64, w: f64, y0: [f64; 2]) -> (f64, [f64; 2]) {
             eps * (1.0 - x * x),
         ]
     };
-    let steps = 20000;
-    let h = TAU / w / steps as f64;
-    let mut y = [y0[0], y0[1], 0.0];
-    let add =
-        |y: [f64; 3], k: [f64; 3], a: f64| [y[0] + a * k[0], y[1] + a * k[1], y[2] + a * k[2]];
-    for n in 0..steps {
-        let t = n as f64 * h;
-        let k1 = rhs(t, y);
-        let k2 = rhs(t + h / 2.0, add(y, k1, h / 2.0));
-        let k3 = rhs(t + h / 2.0, add(y, k2, h / 2.0));
-        let k4 = rhs(t + h, add(y, k3, h));
-        y = std::array::from_fn(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
-    }
+    let y = super::shooting::flow(&rhs, TAU / w, &[y0[0], y0[1], 0.0], 20000);
     (y[2].exp(), [y[0], y[1]])
 }
 
