@@ -37,23 +37,7 @@ pub(super) fn run(c: Command) -> Result<()> {
     else {
         unreachable!("called for `pendula continue` only")
     };
-    if let Some(h) = step
-        && !(h.is_finite() && h > 0.0)
-    {
-        return Err(option_error(
-            "--step",
-            format!("must be a positive number, got {h}"),
-        ));
-    }
-    if !(1..=64).contains(&segments) {
-        return Err(option_error(
-            "--segments",
-            format!("must lie in 1..=64, got {segments}"),
-        ));
-    }
-    if max_points < 2 {
-        return Err(option_error("--max-points", "must be at least 2"));
-    }
+    check_steps(step, segments, max_points)?;
     let rtol = super::chart::rtol(rtol)?;
     if let Some(p) = &output.plot {
         figure_kind(p)?;
@@ -97,28 +81,7 @@ pub(super) fn run(c: Command) -> Result<()> {
         at_from.insert(name.clone(), from);
     }
     let family = match family {
-        Picked::Energy(value) => {
-            let coordinate = 0;
-            let mut e = crate::analysis::energy::Energy::with_free(&d, &at_from, Some(&name))
-                .map_err(|e| option_error("--energy", e.to_string()))?;
-            if start == crate::analysis::Start::Series {
-                // no series of a free family: the turning point of that energy
-                let mut at = |y: &[f64]| e.at_with(y, from).0;
-                let y = super::stability::turning_point(
-                    &mut at,
-                    state.len(),
-                    coordinate,
-                    value,
-                    &coordinates[coordinate],
-                )?;
-                start = crate::analysis::Start::State(y);
-            }
-            Family::Energy {
-                coordinate,
-                value,
-                energy: continuation::EnergyOf::new(move |y, lambda| e.at_with(y, lambda)),
-            }
-        }
+        Picked::Energy(value) => energy_family(&d, (&name, from, &at_from), value, &mut start)?,
         Picked::Family(f) => f,
     };
     let (family, period_guess) = match family {
@@ -139,28 +102,7 @@ pub(super) fn run(c: Command) -> Result<()> {
         }
     };
     let problem = super::start::problem(&model, &d)?;
-    if let Family::Forced(p) = &family {
-        // the period at the start: positive, or refused before any work
-        problem
-            .period(p, &at_from)
-            .map_err(|e| option_error("--period", e.to_string()))?;
-        if start == crate::analysis::Start::Series {
-            for w in problem
-                .check_resonances(&at_from)
-                .map_err(|e| super::commands::solve_error(&model, e))?
-            {
-                eprintln!("pendula: warning: {w}");
-            }
-        }
-    }
-    if let Some(t) = period_guess
-        && !(t.is_finite() && t > 0.0)
-    {
-        return Err(option_error(
-            "--period",
-            format!("the period guess is {t}, not a positive number"),
-        ));
-    }
+    check_periods(&model, &problem, (&family, period_guess), &at_from, &start)?;
     let request = ContinuationRequest {
         vary: name.clone(),
         from,
@@ -178,27 +120,13 @@ pub(super) fn run(c: Command) -> Result<()> {
     let first = continuation::continuation(&problem, &request).map_err(analysis)?;
     let mut branches = vec![first];
     if let Some(at) = switch {
-        let (switched, what) = match at {
-            SwitchAt::PeriodDoubling => (
-                continuation::switch(&problem, &request, &branches[0]),
-                "period doubling",
+        branches.push(switched(&problem, &request, &branches[0], at).map_err(|e| match e {
+            Switch::Analysis(e) => analysis(e),
+            Switch::Nothing(what) => option_error(
+                "--switch",
+                format!("no {what} was found on the branch from {name} = {from}: nothing to switch to"),
             ),
-            SwitchAt::BranchPoint => (
-                continuation::switch_at_branch_point(&problem, &request, &branches[0]),
-                "branch point",
-            ),
-        };
-        match switched.map_err(analysis)? {
-            Some(b) => branches.push(b),
-            None => {
-                return Err(option_error(
-                    "--switch",
-                    format!(
-                        "no {what} was found on the branch from {name} = {from}: nothing to switch to"
-                    ),
-                ));
-            }
-        }
+        })?);
     }
     let header = ContinuationHeader {
         command: command_line(
@@ -230,6 +158,127 @@ pub(super) fn run(c: Command) -> Result<()> {
         version: env!("CARGO_PKG_VERSION").to_string(),
     };
     write(&model, &branches, header, &output, max_points)
+}
+
+/// The members of energy `value` as the parameter `name` varies from
+/// `from` (`at_from` the values there), the energy compiled with it free;
+/// without a start of the user's, the first orbit from the turning point
+/// of the first coordinate at that energy.
+fn energy_family(
+    d: &crate::derive::Derivation,
+    (name, from, at_from): (&str, f64, &HashMap<String, f64>),
+    value: f64,
+    start: &mut crate::analysis::Start,
+) -> Result<Family> {
+    let coordinate = 0;
+    let coordinates = &d.scaled.coordinates;
+    let mut e = crate::analysis::energy::Energy::with_free(d, at_from, Some(name))
+        .map_err(|e| option_error("--energy", e.to_string()))?;
+    if *start == crate::analysis::Start::Series {
+        // no series of a free family: the turning point of that energy
+        let mut at = |y: &[f64]| e.at_with(y, from).0;
+        let y = super::stability::turning_point(
+            &mut at,
+            2 * coordinates.len(),
+            coordinate,
+            value,
+            &coordinates[coordinate],
+        )?;
+        *start = crate::analysis::Start::State(y);
+    }
+    Ok(Family::Energy {
+        coordinate,
+        value,
+        energy: continuation::EnergyOf::new(move |y, lambda| e.at_with(y, lambda)),
+    })
+}
+
+/// The period at the start, positive (a forced family's, with a warning
+/// near a resonance of the series it starts from), or an autonomous one's
+/// guess, positive: refused before any work.
+fn check_periods(
+    model: &Path,
+    problem: &crate::analysis::OrbitProblem,
+    (family, period_guess): (&Family, Option<f64>),
+    at_from: &HashMap<String, f64>,
+    start: &crate::analysis::Start,
+) -> Result<()> {
+    if let Family::Forced(p) = &family {
+        // the period at the start: positive, or refused before any work
+        problem
+            .period(p, at_from)
+            .map_err(|e| option_error("--period", e.to_string()))?;
+        if *start == crate::analysis::Start::Series {
+            for w in problem
+                .check_resonances(at_from)
+                .map_err(|e| super::commands::solve_error(model, e))?
+            {
+                eprintln!("pendula: warning: {w}");
+            }
+        }
+    }
+    if let Some(t) = period_guess
+        && !(t.is_finite() && t > 0.0)
+    {
+        return Err(option_error(
+            "--period",
+            format!("the period guess is {t}, not a positive number"),
+        ));
+    }
+    Ok(())
+}
+
+/// `--step`, `--segments` and `--max-points` in range, before any work.
+fn check_steps(step: Option<f64>, segments: usize, max_points: usize) -> Result<()> {
+    if let Some(h) = step
+        && !(h.is_finite() && h > 0.0)
+    {
+        return Err(option_error(
+            "--step",
+            format!("must be a positive number, got {h}"),
+        ));
+    }
+    if !(1..=64).contains(&segments) {
+        return Err(option_error(
+            "--segments",
+            format!("must lie in 1..=64, got {segments}"),
+        ));
+    }
+    if max_points < 2 {
+        return Err(option_error("--max-points", "must be at least 2"));
+    }
+    Ok(())
+}
+
+/// Why no branch was switched to.
+enum Switch {
+    /// The switch failed.
+    Analysis(crate::analysis::AnalysisError),
+    /// The first branch has no such bifurcation (its name).
+    Nothing(&'static str),
+}
+
+/// The branch switched to at the first period doubling or branch point of
+/// `first`.
+fn switched(
+    problem: &crate::analysis::OrbitProblem,
+    request: &ContinuationRequest,
+    first: &Continuation,
+    at: SwitchAt,
+) -> std::result::Result<Continuation, Switch> {
+    let (branch, what) = match at {
+        SwitchAt::PeriodDoubling => (
+            continuation::switch(problem, request, first),
+            "period doubling",
+        ),
+        SwitchAt::BranchPoint => (
+            continuation::switch_at_branch_point(problem, request, first),
+            "branch point",
+        ),
+    };
+    branch
+        .map_err(Switch::Analysis)?
+        .ok_or(Switch::Nothing(what))
 }
 
 /// The variant for the command line: given only when it is not the base one.

@@ -8,6 +8,7 @@ mod checks;
 mod error;
 mod forces;
 mod parametric;
+mod parts;
 mod scaling;
 mod schema;
 mod suggest;

@@ -10,6 +10,9 @@ use crate::expr::{BinOp, ExprKind};
 use std::collections::BTreeSet;
 use toml::Spanned;
 
+/// What a symbol of the physics may be, for its error.
+pub(super) const PHYSICAL_SYMBOLS: &str = "not the time, a coordinate or a parameter";
+
 /// Names no model may declare.
 pub(super) const RESERVED: &[&str] = &["pi", "e", "i", "E", "I"];
 
@@ -189,7 +192,7 @@ impl Ctx<'_> {
         dim: usize,
         allowed: &BTreeSet<String>,
     ) -> Result<Vec<Potential>, ModelError> {
-        let what = "not the time, a coordinate or a parameter";
+        let what = PHYSICAL_SYMBOLS;
         raw.iter()
             .enumerate()
             .map(|(i, p)| {
@@ -331,64 +334,13 @@ impl Model {
             file: path.display().to_string(),
             src,
         };
-        // nothing but comments and blanks
-        if toml::from_str::<toml::Table>(src).is_ok_and(|t| t.is_empty()) {
-            return Err(cx.err(
-                None,
-                "file",
-                "is empty: a model file declares at least `name`, `time`, `coordinates`, `parameters` and `[[bodies]]` (see derivations/README.md of the pendula checkout)".to_string(),
-            ));
-        }
-        let raw: RawModel = toml::from_str(src).map_err(|e| {
-            let off = e.span().map(|s| s.start);
-            let msg = e
-                .message()
-                .lines()
-                .next()
-                .unwrap_or("invalid TOML")
-                .to_string();
-            cx.err(off, "toml", msg)
-        })?;
+        let raw = cx.raw_model()?;
         let name = raw.name.get_ref().clone();
-        let time = cx.name(&raw.time, "time")?;
-        let mut declared: BTreeMap<String, String> = BTreeMap::new();
-        let mut declare = |n: &str, field: &str, off: usize| -> Result<(), ModelError> {
-            if let Some(prev) = declared.insert(n.to_string(), field.to_string()) {
-                return Err(cx.err(
-                    Some(off),
-                    field,
-                    format!("'{n}' is already declared in {prev}"),
-                ));
-            }
-            Ok(())
-        };
-        declare(&time, "time", raw.time.span().start)?;
-        if raw.coordinates.get_ref().is_empty() {
-            return Err(cx.err(
-                Some(raw.coordinates.span().start),
-                "coordinates",
-                "a model needs at least one coordinate",
-            ));
-        }
-        let mut coordinates = Vec::new();
-        for (i, c) in raw.coordinates.get_ref().iter().enumerate() {
-            let f = format!("coordinates[{i}]");
-            let n = cx.name(c, &f)?;
-            declare(&n, &f, c.span().start)?;
-            coordinates.push(n);
-        }
-        let mut parameters = Vec::new();
-        for (i, c) in raw.parameters.get_ref().iter().enumerate() {
-            let f = format!("parameters[{i}]");
-            let n = cx.name(c, &f)?;
-            declare(&n, &f, c.span().start)?;
-            parameters.push(n);
-        }
+        let (time, coordinates, parameters) = cx.declared_names(&raw)?;
         let physical: BTreeSet<String> = std::iter::once(time.clone())
             .chain(coordinates.iter().cloned())
             .chain(parameters.iter().cloned())
             .collect();
-        let what = "not the time, a coordinate or a parameter";
 
         if raw.bodies.get_ref().is_empty() {
             return Err(cx.err(
@@ -398,69 +350,22 @@ impl Model {
             ));
         }
         let dim = raw.bodies.get_ref()[0].position.get_ref().len();
-        let mut bodies = Vec::new();
-        for (i, b) in raw.bodies.get_ref().iter().enumerate() {
-            let f = format!("bodies[{i}]");
-            let mass = cx.expr(&b.mass, &format!("{f}.mass"))?;
-            let position = cx.vector(&b.position, &format!("{f}.position"), Some(dim))?;
-            let rotation = match (&b.angle, &b.inertia) {
-                (Some(a), Some(j)) => Some((
-                    cx.expr(a, &format!("{f}.angle"))?,
-                    cx.expr(j, &format!("{f}.inertia"))?,
-                )),
-                (None, None) => None,
-                (Some(a), None) => {
-                    return Err(cx.err(
-                        Some(a.span().start),
-                        &format!("{f}.angle"),
-                        "a rigid body needs both 'angle' and 'inertia'",
-                    ));
-                }
-                (None, Some(j)) => {
-                    return Err(cx.err(
-                        Some(j.span().start),
-                        &format!("{f}.inertia"),
-                        "a rigid body needs both 'angle' and 'inertia'",
-                    ));
-                }
-            };
-            for l in std::iter::once(&mass)
-                .chain(&position)
-                .chain(rotation.iter().flat_map(|(a, j)| [a, j]))
-            {
-                cx.check_symbols(l, &physical, what)?;
-            }
-            bodies.push(Body {
-                name: b.name.clone(),
-                mass,
-                position,
-                rotation,
-            });
-        }
+        let bodies = raw
+            .bodies
+            .get_ref()
+            .iter()
+            .enumerate()
+            .map(|(i, b)| cx.body(i, b, dim, &physical))
+            .collect::<Result<Vec<_>, _>>()?;
         let potentials = cx.potentials(&raw.potentials, "potentials", dim, &physical)?;
 
-        // Every coordinate must enter the kinetic or potential energy.
-        let mut used = BTreeSet::new();
-        for b in &bodies {
-            for l in b.position.iter().chain(b.rotation.iter().map(|r| &r.0)) {
-                used.extend(l.expr.symbols().into_iter().map(|s| s.0));
-            }
-        }
-        for p in &potentials {
-            for l in potential_exprs(p) {
-                used.extend(l.expr.symbols().into_iter().map(|s| s.0));
-            }
-        }
-        for (i, c) in coordinates.iter().enumerate() {
-            if !used.contains(c) {
-                let off = raw.coordinates.get_ref()[i].span().start;
-                return Err(cx.err(
-                    Some(off),
-                    &format!("coordinates[{i}]"),
-                    format!("coordinate '{c}' appears in no position, angle or potential"),
-                ));
-            }
-        }
+        let spans: Vec<usize> = raw
+            .coordinates
+            .get_ref()
+            .iter()
+            .map(|c| c.span().start)
+            .collect();
+        cx.coordinates_enter(&coordinates, &spans, &bodies, &potentials)?;
 
         let scaling = match &raw.scaling {
             Some(sc) => {
@@ -476,47 +381,17 @@ impl Model {
             .map_or("exact".to_string(), |s| s.get_ref().clone());
         let scaled_names: BTreeSet<String> = scaling.parameters.iter().cloned().collect();
         for (vname, spanned) in &raw.variants {
-            let v = spanned.get_ref();
-            let f = format!("variants.{vname}");
             if *vname == default_variant {
                 return Err(cx.err(
                     Some(spanned.span().start),
-                    &f,
+                    &format!("variants.{vname}"),
                     format!("'{vname}' is the name of the base variant"),
                 ));
             }
-            let potentials = match &v.potentials {
-                Some(p) => Some(cx.potentials(p, &format!("{f}.potentials"), dim, &physical)?),
-                None => None,
-            };
-            let substitute = super::scaling::substitutions(
-                &cx,
-                &v.substitute,
-                &format!("{f}.substitute"),
-                &parameters,
-                &scaled_names,
-                &physical,
-            )?;
-            let truncate = match &v.truncate {
-                Some(t) if *t.get_ref() < 0 => {
-                    return Err(cx.err(
-                        Some(t.span().start),
-                        &format!("{f}.truncate"),
-                        "must be a non-negative order",
-                    ));
-                }
-                Some(t) => Some(*t.get_ref()),
-                None => None,
-            };
+            let names = (parameters.as_slice(), &scaled_names, &physical);
             variants.insert(
                 vname.clone(),
-                Variant {
-                    description: v.description.clone(),
-                    potentials,
-                    substitute,
-                    truncate,
-                    checks: None,
-                },
+                cx.variant(vname, spanned.get_ref(), dim, names)?,
             );
         }
 
