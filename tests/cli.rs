@@ -8,6 +8,8 @@ use std::process::Command;
 mod compiled;
 #[path = "fuzz/fuzz.rs"]
 mod fuzz;
+#[path = "common/hand_written.rs"]
+mod hand_written;
 #[path = "common/labels.rs"]
 mod labels;
 #[path = "common/shooting.rs"]
@@ -1994,7 +1996,33 @@ fn stability_json_follows_the_schema() {
         z[0].0 * z[1].1 + z[0].1 * z[1].0,
     );
     assert!((re - 1.0).abs() < 1e-6 && im.abs() < 1e-6, "{z:?}");
-    assert!((z[0].0 + 1.0).abs() < 1e-3);
+    // the same multipliers by the hand shooting on the equation written by
+    // hand, from the leading-order orbit phi = sin(tau)/(Omega^2 - 1)
+    let (omega, nu, mu) = (2.5, 0.8, 50.0);
+    let rhs = |t: f64, y: &[f64; 2]| {
+        let mut dy = [0.0; 2];
+        hand_written::model1_exact_rhs(t, y, &[omega, nu, mu], &mut dy);
+        dy
+    };
+    let guess = [0.0, 1.0 / (omega * omega - 1.0)];
+    let (_, mm) = shooting::orbit(&rhs, std::f64::consts::TAU, &guess, (4000, 1e-10));
+    for w in mm.complex_eigenvalues().iter() {
+        let nearest = z
+            .iter()
+            .map(|(re, im)| (w.re - re).hypot(w.im - im))
+            .fold(f64::INFINITY, f64::min);
+        assert!(nearest < 1e-6, "{w} against {z:?}");
+    }
+    // near -1: the variational equation is d'' + (Omega^2 cos(phi/mu) + nu
+    // cos(tau)/mu + ...) d = 0, whose multipliers are exp(+-2 pi i w) with w
+    // = Omega = 5/2 up to O((nu/mu)^2, (phi/mu)^2) ~ 3e-4
+    for (re, im) in &z {
+        let angle = im.atan2(*re).abs();
+        assert!(
+            (angle - std::f64::consts::PI).abs() < 2.0 * std::f64::consts::PI * 1e-3,
+            "{re} + {im} i"
+        );
+    }
 }
 
 #[test]
@@ -2941,14 +2969,21 @@ fn stages_import_only_stages_below_them() {
 
 /// Model 2: `solve --set` reaches its Hill operator by harmonic balance, and
 /// the orbit `stability` finds (Newton from the closed form in b, the
-/// model's `[solve] parametric`) is the one that series describes (through
-/// μ⁻¹ at μ = 10: within 10 % of Φ's amplitude), not a larger coexisting
-/// orbit; a conservative system's multipliers lie on the unit circle.
+/// model's `[solve] parametric`) is the one that series describes: its gap
+/// to the series through μ⁻¹ is the μ⁻² term's size (within 1.5 times it,
+/// measured 1.1–1.3), and through μ⁻² the gap is less than a third of that;
+/// a conservative system's multipliers lie on the unit circle. At μ = 40:
+/// at μ = 10 the series converges slowly (Φ(0)'s terms −0.138, 6.1e-3,
+/// 8.1e-4, 7.4e-4, 5.6e-4, measured), the denominator 4(G + γ) − Gσ² =
+/// 0.71 of the harmonic 2 being small at σ = 2.3.
 #[test]
 fn model2_stability_finds_the_orbit_the_harmonic_balance_series_describes() {
     let tmp = tempfile::tempdir().unwrap();
     // (1e-1: every number syntax --set takes reaches the exact substitution)
-    let set = "a=1e-1,b=0.1,h=1,G=1,omega_n=3.2,gamma=0.5,sigma=2.3,mu=10";
+    let (mu, set) = (
+        40f64,
+        "a=1e-1,b=0.1,h=1,G=1,omega_n=3.2,gamma=0.5,sigma=2.3,mu=40",
+    );
     let (sol, st) = (tmp.path().join("sol.json"), tmp.path().join("st.json"));
     let model = "derivations/spring_body_ellipse.toml";
     for args in [
@@ -2956,7 +2991,7 @@ fn model2_stability_finds_the_orbit_the_harmonic_balance_series_describes() {
             "solve",
             model,
             "--order",
-            "1",
+            "2",
             "--set",
             set,
             "--format",
@@ -2997,29 +3032,35 @@ fn model2_stability_finds_the_orbit_the_harmonic_balance_series_describes() {
             "{o}"
         );
     }
-    // Φ(0) of the series: the cosine harmonics, μ⁻ᵏ-weighted
-    let values = &sol["values"]["solutions"][2]["orders"];
-    let phi0: f64 = values
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|o| {
-            let k = o["order"].as_i64().unwrap() as i32;
-            o["harmonics"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .filter(|h| h["kind"] == "cos")
-                .map(|h| h["value"].as_f64().unwrap())
-                .sum::<f64>()
-                * 10f64.powi(-k)
-        })
-        .sum();
-    let orbit = st["initial_state"][2].as_f64().unwrap();
-    assert!(
-        (orbit - phi0).abs() < 0.1 * phi0.abs() && phi0.abs() > 0.05,
-        "the orbit's Phi(0) = {orbit}, the series' {phi0}"
-    );
+    for (c, name) in ["beta", "Theta", "Phi"].iter().enumerate() {
+        // each order's term at tau = 0: its cosine harmonics, mu^-k-weighted
+        let values = sol["values"]["solutions"][c]["orders"].as_array().unwrap();
+        let terms: Vec<f64> = values
+            .iter()
+            .map(|o| {
+                let k = o["order"].as_i64().unwrap() as i32;
+                o["harmonics"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .filter(|h| h["kind"] == "cos")
+                    .map(|h| h["value"].as_f64().unwrap())
+                    .sum::<f64>()
+                    * mu.powi(-k)
+            })
+            .collect();
+        assert_eq!(terms.len(), 3, "{name}: orders 0, 1, 2");
+        let orbit = st["initial_state"][c].as_f64().unwrap();
+        let (gap1, gap2) = (
+            (orbit - terms[0] - terms[1]).abs(),
+            (orbit - terms[0] - terms[1] - terms[2]).abs(),
+        );
+        eprintln!("{name}(0): orbit {orbit}, terms {terms:?}, gaps {gap1:e}, {gap2:e}");
+        assert!(
+            gap1 < 1.5 * terms[2].abs() && gap2 < gap1 / 3.0,
+            "{name}(0): the orbit's {orbit}, the series' terms {terms:?}"
+        );
+    }
     for m in st["multipliers"].as_array().unwrap() {
         let (re, im) = (m["re"].as_f64().unwrap(), m["im"].as_f64().unwrap());
         assert!(((re * re + im * im).sqrt() - 1.0).abs() < 1e-6, "{m}");
@@ -3658,6 +3699,44 @@ fn the_front_page_runs_as_written() {
         printed += 1;
     }
     assert_eq!(printed, 2, "derive and solve with their output");
+    // a pin shows the page is current; what the pinned blocks say is
+    // checked against the model by hand: the exact acceleration from the
+    // positions (theta'' = (b omega^2 cos(omega t) cos(theta) - g
+    // sin(theta))/l, scaled), and phi_2 from phi_0 = A cos(tau), A = 1/(Omega^2
+    // - 1): the mu^-2 forcing is A^2 (3 - 2 Omega^2)/(6 (Omega^2 - 1)) cos^3(tau),
+    // cos^3 = (3 cos(tau) + cos(3 tau))/4, each harmonic h over Omega^2 - h^2
+    let line = |start: &str| -> String {
+        let l = blocks
+            .iter()
+            .filter(|b| b.0 == "text")
+            .flat_map(|b| b.1.lines())
+            .find(|l| l.trim_start().starts_with(start))
+            .unwrap_or_else(|| panic!("no line {start:?} in the README's output"));
+        l.split_once(" = ").unwrap().1.to_string()
+    };
+    let (exact, phi2) = (line("phi_tt = "), line("phi_2 = "));
+    let at = |text: &str, v: &[(&str, f64)]| -> f64 {
+        let env = v.iter().map(|(k, x)| (k.to_string(), *x)).collect();
+        pendula::expr::parse(text).unwrap().eval(&env).unwrap()
+    };
+    for (w, tau, phi, mu) in [(2.5f64, 0.3f64, 0.7f64, 20.0f64), (0.4, 2.1, -1.3, 5.0)] {
+        let by_hand = tau.cos() * (phi / mu).cos() - mu * w * w * (phi / mu).sin();
+        let got = at(
+            &exact,
+            &[("Omega", w), ("tau", tau), ("phi", phi), ("mu", mu)],
+        );
+        assert!(
+            (got - by_hand).abs() < 1e-12,
+            "{exact}: {got} against {by_hand}"
+        );
+        let (w2, c) = (w * w, (3.0 - 2.0 * w * w) / (6.0 * (w * w - 1.0).powi(3)));
+        let by_hand = 0.75 * c / (w2 - 1.0) * tau.cos() + 0.25 * c / (w2 - 9.0) * (3.0 * tau).cos();
+        let got = at(&phi2, &[("Omega", w), ("tau", tau)]);
+        assert!(
+            (got - by_hand).abs() < 1e-12 * by_hand.abs().max(1.0),
+            "{phi2}: {got} against {by_hand}"
+        );
+    }
     // every command quoted in the prose runs (the model's folder as working folder)
     let text = prose(&readme);
     let quoted: Vec<String> = text

@@ -345,39 +345,8 @@ impl Dop853 {
         let mut t = t0;
         f(t, &y, &mut self.k[0]);
         stats.evaluations += 1;
-        let scale =
-            |y: &[f64], z: &[f64], i: usize| opts.atol + opts.rtol * y[i].abs().max(z[i].abs());
-        // initial step (Hairer): h₀ = 0.01 ‖y‖/‖f‖, refined by a second derivative estimate
-        let norm = |v: &[f64], y: &[f64]| {
-            (v.iter()
-                .enumerate()
-                .map(|(i, x)| (x / scale(y, y, i)).powi(2))
-                .sum::<f64>()
-                / n.max(1) as f64)
-                .sqrt()
-        };
-        let (d0, d1) = (norm(&y, &y), norm(&self.k[0], &y));
-        let mut h = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6
-        } else {
-            0.01 * d0 / d1
-        };
-        h = h.min(t1 - t0).min(opts.h_max);
-        {
-            for i in 0..n {
-                self.tmp[i] = y[i] + h * self.k[0][i];
-            }
-            f(t + h, &self.tmp, &mut self.k[1]);
-            stats.evaluations += 1;
-            let diff: Vec<f64> = (0..n).map(|i| (self.k[1][i] - self.k[0][i]) / h).collect();
-            let d2 = norm(&diff, &y);
-            let h1 = if d1.max(d2) <= 1e-15 {
-                (h * 1e-3).max(1e-6)
-            } else {
-                (0.01 / d1.max(d2)).powf(1.0 / 8.0)
-            };
-            h = (100.0 * h).min(h1).min(t1 - t0).min(opts.h_max);
-        }
+        let mut h = self.initial_step(&mut f, (t, &y), t1 - t0, opts);
+        stats.evaluations += 1;
         let mut rejected_last = false;
         // one step value, updated in place (no allocation per step)
         let mut step = DenseStep {
@@ -401,38 +370,8 @@ impl Dop853 {
             if last {
                 h = t1 - t;
             }
-            for s in 1..12 {
-                self.stage(&mut f, s, t, h, &y);
-            }
-            // the 8th-order solution (row 12 of A is B)
-            self.y_new.copy_from_slice(&y);
-            for &(_, j, b) in &A[ROWS[12]..ROWS[13]] {
-                for (yn, kj) in self.y_new.iter_mut().zip(&self.k[j]) {
-                    *yn += h * b * kj;
-                }
-            }
+            let err = self.trial(&mut f, t, h, &y, opts);
             stats.evaluations += 11;
-            let (mut e5, mut e3) = (0.0, 0.0);
-            for i in 0..n {
-                let sc = scale(&y, &self.y_new, i);
-                let mut a5 = 0.0;
-                for &(j, w) in &E5 {
-                    a5 += w * self.k[j][i];
-                }
-                let mut a3 = self.y_new[i] - y[i];
-                a3 /= h;
-                for &(j, w) in &E3_SHIFT {
-                    a3 -= w * self.k[j][i];
-                }
-                e5 += (a5 / sc).powi(2);
-                e3 += (a3 / sc).powi(2);
-            }
-            let denom = e5 + 0.01 * e3;
-            let err = if denom > 0.0 {
-                h.abs() * e5 / (denom * n as f64).sqrt()
-            } else {
-                0.0
-            };
             if !err.is_finite() || self.y_new.iter().any(|x| !x.is_finite()) {
                 // a non-finite trial state: shrink, and give up when h underflows
                 h *= 0.2;
@@ -459,21 +398,8 @@ impl Dop853 {
             step.y0.copy_from_slice(&y);
             step.y1.copy_from_slice(&self.y_new);
             if opts.dense {
-                for s in 13..16 {
-                    self.stage(&mut f, s, t, h, &y);
-                }
+                self.dense(&mut f, (t, h), &y, &mut step);
                 stats.evaluations += 3;
-                for i in 0..n {
-                    let dy = self.y_new[i] - y[i];
-                    let (f0, f1) = (self.k[0][i], self.k[12][i]);
-                    let fi = &mut step.f[i];
-                    fi[0] = dy;
-                    fi[1] = h * f0 - dy;
-                    fi[2] = 2.0 * dy - h * (f1 + f0);
-                    for (r, row) in D.iter().enumerate() {
-                        fi[3 + r] = h * row.iter().map(|&(j, d)| d * self.k[j][i]).sum::<f64>();
-                    }
-                }
             } else {
                 for i in 0..n {
                     step.f[i][0] = self.y_new[i] - y[i];
@@ -493,6 +419,118 @@ impl Dop853 {
         }
         Ok((y, stats))
     }
+
+    /// Hairer's initial step: h₀ = 0.01 ‖y‖/‖f‖, refined by an estimate of
+    /// the second derivative from one Euler step (one evaluation, into k₁);
+    /// k₀ = f(t, y) on entry.
+    fn initial_step<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        f: &mut F,
+        (t, y): (f64, &[f64]),
+        span: f64,
+        opts: &Options,
+    ) -> f64 {
+        let n = y.len();
+        let norm = |v: &[f64]| {
+            (v.iter()
+                .enumerate()
+                .map(|(i, x)| (x / scale(opts, y, y, i)).powi(2))
+                .sum::<f64>()
+                / n.max(1) as f64)
+                .sqrt()
+        };
+        let (d0, d1) = (norm(y), norm(&self.k[0]));
+        let mut h = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        };
+        h = h.min(span).min(opts.h_max);
+        for i in 0..n {
+            self.tmp[i] = y[i] + h * self.k[0][i];
+        }
+        f(t + h, &self.tmp, &mut self.k[1]);
+        let diff: Vec<f64> = (0..n).map(|i| (self.k[1][i] - self.k[0][i]) / h).collect();
+        let d2 = norm(&diff);
+        let h1 = if d1.max(d2) <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / d1.max(d2)).powf(1.0 / 8.0)
+        };
+        (100.0 * h).min(h1).min(span).min(opts.h_max)
+    }
+
+    /// One trial step of size h from (t, y): stages 1–11, the 8th-order
+    /// solution into `y_new` (row 12 of A is B), and the error norm of the
+    /// 5th- and 3rd-order estimates combined (≤ 1 accepts).
+    fn trial<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        f: &mut F,
+        t: f64,
+        h: f64,
+        y: &[f64],
+        opts: &Options,
+    ) -> f64 {
+        let n = y.len();
+        for s in 1..12 {
+            self.stage(f, s, t, h, y);
+        }
+        self.y_new.copy_from_slice(y);
+        for &(_, j, b) in &A[ROWS[12]..ROWS[13]] {
+            for (yn, kj) in self.y_new.iter_mut().zip(&self.k[j]) {
+                *yn += h * b * kj;
+            }
+        }
+        let (mut e5, mut e3) = (0.0, 0.0);
+        for i in 0..n {
+            let sc = scale(opts, y, &self.y_new, i);
+            let mut a5 = 0.0;
+            for &(j, w) in &E5 {
+                a5 += w * self.k[j][i];
+            }
+            let mut a3 = self.y_new[i] - y[i];
+            a3 /= h;
+            for &(j, w) in &E3_SHIFT {
+                a3 -= w * self.k[j][i];
+            }
+            e5 += (a5 / sc).powi(2);
+            e3 += (a3 / sc).powi(2);
+        }
+        let denom = e5 + 0.01 * e3;
+        if denom > 0.0 {
+            h.abs() * e5 / (denom * n as f64).sqrt()
+        } else {
+            0.0
+        }
+    }
+
+    /// The accepted step's dense-output coefficients (stages 13–15).
+    fn dense<F: FnMut(f64, &[f64], &mut [f64])>(
+        &mut self,
+        f: &mut F,
+        (t, h): (f64, f64),
+        y: &[f64],
+        step: &mut DenseStep,
+    ) {
+        for s in 13..16 {
+            self.stage(f, s, t, h, y);
+        }
+        for (i, fi) in step.f.iter_mut().enumerate() {
+            let dy = self.y_new[i] - y[i];
+            let (f0, f1) = (self.k[0][i], self.k[12][i]);
+            fi[0] = dy;
+            fi[1] = h * f0 - dy;
+            fi[2] = 2.0 * dy - h * (f1 + f0);
+            for (r, row) in D.iter().enumerate() {
+                fi[3 + r] = h * row.iter().map(|&(j, d)| d * self.k[j][i]).sum::<f64>();
+            }
+        }
+    }
+}
+
+/// The error scale of component i: atol + rtol max(|yᵢ|, |zᵢ|).
+fn scale(opts: &Options, y: &[f64], z: &[f64], i: usize) -> f64 {
+    opts.atol + opts.rtol * y[i].abs().max(z[i].abs())
 }
 
 /// Integrate y' = f(t, y) from (t0, y0) to t1 with DOP853 (see [`Dop853::integrate`]).

@@ -8,6 +8,7 @@
 
 pub mod backbone;
 pub mod equations;
+mod model1_report;
 pub mod model2;
 pub mod motion;
 pub mod reproduce;

@@ -1138,4 +1138,73 @@ fn the_driven_pendulums_branch_point_and_doubling_are_where_a_hand_shooting_puts
         (tool - by_hand).abs() < 1e-6,
         "PD: {tool} against {by_hand} by hand"
     );
+    // where the crossing branch turns back near f = 6.481 it meets orbits
+    // symmetric under θ → −θ + 2πk, τ → τ + π (θ is an angle: the symmetry
+    // about θ = πk, here k = −1): on those, the half map P = S φ_π has an
+    // eigenvalue −1 (a symmetry-breaking pitchfork), det(Dφ_π − I) = 0;
+    // located by hand on such orbits alone (Newton on φ_π(y) + y = (2πk, 0))
+    let turns: Vec<usize> = (0..crossing.len())
+        .filter(|&i| {
+            crossing[i]["tag"] == "BP" && (6.47..6.49).contains(&num(&crossing[i]["value"]))
+        })
+        .collect();
+    assert!(turns.len() >= 2, "{turns:?}");
+    for i in turns {
+        let tool = num(&crossing[i]["value"]);
+        let s = state(&crossing[i]);
+        let by_hand = symmetric_pitchfork((tool - 5e-4, tool + 5e-4), [s[0], s[1]]);
+        assert!(
+            (tool - by_hand).abs() < 1e-6,
+            "BP near 6.481: {tool} against {by_hand} by hand"
+        );
+    }
+}
+
+/// The orbit of [`pendulum_rhs`] at `f` near `guess` symmetric under θ →
+/// 2πk − θ, τ → τ + π, k the guess's (Newton on φ_π(y) + y = (2πk, 0):
+/// θ(π) = 2πk − θ(0), θ'(π) = −θ'(0)), and Dφ_π there.
+fn symmetric_orbit(f: f64, guess: [f64; 2]) -> ([f64; 2], nalgebra::DMatrix<f64>) {
+    let rhs = pendulum_rhs(f);
+    let half = |y: &[f64; 2]| super::shooting::flow(&rhs, PI, y, 2000);
+    let shift = ((half(&guess)[0] + guess[0]) / TAU).round() * TAU;
+    let residual = |y: &[f64; 2]| {
+        let end = half(y);
+        nalgebra::DVector::from_vec(vec![end[0] + y[0] - shift, end[1] + y[1]])
+    };
+    let mut y = guess;
+    for _ in 0..20 {
+        let g = residual(&y);
+        if g.amax() < 1e-12 {
+            break;
+        }
+        let j = super::shooting::monodromy(&rhs, PI, &y, 2000) + nalgebra::DMatrix::identity(2, 2);
+        let dy = j.lu().solve(&g).expect("a regular Newton step");
+        y = [y[0] - dy[0], y[1] - dy[1]];
+    }
+    let closure = residual(&y).amax();
+    assert!(closure < 1e-9, "no symmetric orbit at f = {f}: {closure:e}");
+    (y, super::shooting::monodromy(&rhs, PI, &y, 2000))
+}
+
+/// The f in `(lo, hi)` where det(Dφ_π − I) of the symmetric orbits changes
+/// sign, by bisection, each orbit by Newton from the last.
+fn symmetric_pitchfork((mut lo, mut hi): (f64, f64), guess: [f64; 2]) -> f64 {
+    let test = |m: &nalgebra::DMatrix<f64>| (m - nalgebra::DMatrix::identity(2, 2)).determinant();
+    let (mut y, m) = symmetric_orbit(lo, guess);
+    let sign = test(&m);
+    let (_, mh) = symmetric_orbit(hi, guess);
+    assert!(
+        sign * test(&mh) < 0.0,
+        "no change of sign between f = {lo} and {hi}"
+    );
+    for _ in 0..30 {
+        let mid = 0.5 * (lo + hi);
+        let (ym, m) = symmetric_orbit(mid, y);
+        if test(&m) * sign > 0.0 {
+            (lo, y) = (mid, ym);
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }

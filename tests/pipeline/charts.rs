@@ -2,9 +2,14 @@
 //! report names (model 1 at ν = 1; model 2 at b = 0.3), edge by edge to the
 //! grid's resolution, and one edge of each located independently here by
 //! bisection on the trace of the monodromy matrix (a period doubling: a
-//! multiplier through −1, tr M + 2 changes sign for a 2×2 Hamiltonian map).
+//! multiplier through −1, tr M + 2 changes sign for a 2×2 Hamiltonian map)
+//! or on det(M + I), and again by the period doubling that pseudo-arclength
+//! continuation (its own test function and locator) tags: the two agree to
+//! 1e-5.
 
+use pendula::analysis::{ContinuationRequest, Family, OrbitProblem, Period, continuation};
 use pendula::compile::system::Native;
+use pendula::numeric::continuation::Tag;
 use pendula::numeric::floquet::periodic_orbit;
 use pendula::report::figures::StabilityCell;
 use std::collections::BTreeMap;
@@ -44,6 +49,28 @@ fn bisect(mut a: f64, mut b: f64, tol: f64, mut g: impl FnMut(f64) -> f64) -> f6
         }
     }
     0.5 * (a + b)
+}
+
+/// The period doublings continuation tags on the branch of `model`'s
+/// 2π-periodic orbits from `from` to `to` in `vary`, the others `fixed`
+/// (Newton's first start: the closed-form series).
+fn continued_doublings(
+    model: &pendula::Model,
+    vary: &str,
+    (from, to): (f64, f64),
+    fixed: std::collections::HashMap<String, f64>,
+) -> Vec<f64> {
+    let d = pendula::derive(model, &model.default_variant, 0).unwrap();
+    let problem = OrbitProblem::new(&d).unwrap();
+    let family = Family::Forced(Period::Forcing);
+    let mut request = ContinuationRequest::new(vary, (from, to), fixed, family);
+    request.step = Some((to - from).abs() / 40.0);
+    let run = continuation(&problem, &request).unwrap();
+    run.points
+        .iter()
+        .filter(|p| p.tag == Some(Tag::PeriodDoubling))
+        .map(|p| p.value)
+        .collect()
 }
 
 fn close(a: f64, b: f64) -> bool {
@@ -89,9 +116,19 @@ fn model1_chart_tongues_have_the_edges_the_report_names() {
         let (_, mm) = periodic_orbit(&mut sys, TAU, &guess).unwrap();
         mm.trace() + 2.0
     };
-    let edge = bisect(0.400, 0.425, 1e-6, trace);
-    eprintln!("model 1: the tongue's left edge at Omega = {edge:.6}");
+    let edge = bisect(0.400, 0.425, 1e-9, trace);
+    eprintln!("model 1: the tongue's left edge at Omega = {edge:.9}");
     assert!(edge > 0.400 && edge < 0.425, "{edge}");
+    // the second method: the period doubling continuation in Omega tags
+    let fixed = [("mu".to_string(), 5.0), ("nu".to_string(), 1.0)].into();
+    let doublings = continued_doublings(&m, "Omega", (0.38, 0.45), fixed);
+    eprintln!("model 1: continuation's period doublings {doublings:?}");
+    assert_eq!(doublings.len(), 1, "{doublings:?}");
+    assert!(
+        (doublings[0] - edge).abs() < 1e-5,
+        "continuation {} against bisection {edge}",
+        doublings[0]
+    );
     // the README quotes it to four digits
     assert!((edge - 0.4135).abs() < 5e-5, "{edge}");
 }
@@ -149,9 +186,11 @@ fn model2_chart_tongues_have_the_edges_the_report_names() {
             assert!(narrow.is_empty(), "b = {b}: {:?}", runs[j]);
         }
     }
-    // the principal tongue's left edge: a multiplier of the 6x6 map through
-    // -1; bisection on the stability verdict of the orbit from the series
-    let unstable = move |sigma: f64| {
+    // the principal tongue's left edge: a pair of multipliers of the 6x6
+    // symplectic map meets at -1 and leaves the circle along the negative
+    // axis, so det(M + I) = prod(1 + lambda) goes from > 0 ((1 + e^{i t})(1 +
+    // e^{-i t}) = 2 + 2 cos t) to < 0 ((1 - r)(1 - 1/r)): bisection on it
+    let det_m_plus_i = move |sigma: f64| {
         let p = crate::model2_params(0.1, 0.3, sigma, 20.0);
         let guess = cf.state(0.0, &p).unwrap();
         let mut sys = Native {
@@ -159,11 +198,30 @@ fn model2_chart_tongues_have_the_edges_the_report_names() {
             params: exact.param_vector(&p).unwrap(),
         };
         let o = pendula::numeric::floquet::floquet(&mut sys, TAU, &guess).unwrap();
-        o.largest() - (1.0 + 1e-6)
+        let (mut re, mut im) = (1.0, 0.0);
+        for l in &o.multipliers {
+            (re, im) = (re * (1.0 + l.re) - im * l.im, re * l.im + im * (1.0 + l.re));
+        }
+        assert!(im.abs() < 1e-9 * re.abs().max(1.0), "{re} + {im} i");
+        re
     };
-    let edge = bisect(0.5375, 0.55, 1e-5, unstable);
-    eprintln!("model 2: the principal tongue's left edge at sigma = {edge:.5}");
+    let edge = bisect(0.5375, 0.55, 1e-9, det_m_plus_i);
+    eprintln!("model 2: the principal tongue's left edge at sigma = {edge:.9}");
     assert!(edge > 0.5375 && edge < 0.55, "{edge}");
+    // the second method: the period doubling continuation in sigma tags
+    let mut fixed = crate::model2_params(0.1, 0.3, 0.0, 20.0);
+    fixed.remove("sigma");
+    let doublings = continued_doublings(&m, "sigma", (0.50, 0.60), fixed);
+    eprintln!("model 2: continuation's period doublings {doublings:?}");
+    let nearest = doublings
+        .iter()
+        .copied()
+        .min_by(|a, b| (a - edge).abs().total_cmp(&(b - edge).abs()))
+        .expect("a period doubling between sigma = 0.50 and 0.60");
+    assert!(
+        (nearest - edge).abs() < 1e-5,
+        "continuation {nearest} against bisection {edge}"
+    );
 }
 
 /// Characteristic values of Mathieu's equation by Hill's method, written

@@ -15,6 +15,8 @@ mod properties;
 mod round_trip;
 mod scales;
 mod series;
+#[path = "../common/shooting.rs"]
+mod shooting;
 mod snapshots;
 mod studies;
 

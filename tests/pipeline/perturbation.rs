@@ -449,9 +449,37 @@ fn floquet_verdicts_agree_with_long_integrations_of_a_perturbed_orbit() {
             (product.re - 1.0).abs() < 1e-8 && product.im.abs() < 1e-8,
             "{product}"
         );
+        // the same orbit and multipliers by the hand shooting (RK4 on 4000
+        // steps, central differences) on the equation written by hand
+        let rhs = |t: f64, y: &[f64; 2]| {
+            let mut dy = [0.0; 2];
+            crate::hand_written::model1_exact_rhs(t, y, &[omega, 1.0, 5.0], &mut dy);
+            dy
+        };
+        let guess = [0.0, 1.0 / (omega * omega - 1.0)];
+        let (y0, mm) = crate::shooting::orbit(&rhs, std::f64::consts::TAU, &guess, (4000, 1e-10));
+        let by_hand = mm.complex_eigenvalues();
+        for z in &orbit.multipliers {
+            let nearest = by_hand
+                .iter()
+                .map(|w| (w.re - z.re).hypot(w.im - z.im))
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest < 1e-6, "Omega = {omega}: {z} against {by_hand:?}");
+        }
+        let gap = (0..2)
+            .map(|i| (y0[i] - orbit.initial[i]).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            gap < 1e-8,
+            "Omega = {omega}: {y0:?} against {:?}",
+            orbit.initial
+        );
+        let largest = crate::shooting::moduli(&mm)[0];
+        assert!((largest - orbit.largest()).abs() < 1e-6, "{largest}");
         if !expect_stable {
-            // the figures the README quotes
-            let mut re: Vec<f64> = orbit.multipliers.iter().map(|z| z.re).collect();
+            // the figures the docs quote (docs/commands.md, docs/findings.md)
+            // against the hand shooting's
+            let mut re: Vec<f64> = by_hand.iter().map(|z| z.re).collect();
             re.sort_by(f64::total_cmp);
             assert!(
                 (re[0] + 1.854).abs() < 5e-4 && (re[1] + 0.539).abs() < 5e-4,

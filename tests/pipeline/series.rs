@@ -537,10 +537,105 @@ fn model2_printed_solution_audit() {
     ] {
         assert!(text.contains(expected), "missing {expected:?} in\n{text}");
     }
+    // the derived column against the periodic orbit of the hand-written
+    // equations: the orbit's harmonics tend to the order-0 coefficients as
+    // O(1/mu) (gap within 1 % at mu = 1000, over three times smaller at mu =
+    // 4000); the printed column stays away from them
+    let row = |heading: &str, harmonic: &str| -> (String, String) {
+        let section = text.split("## ").find(|s| s.starts_with(heading)).unwrap();
+        let cells: Vec<&str> = section
+            .lines()
+            .find(|l| l.starts_with(&format!("| 0 | `{harmonic}`")))
+            .unwrap_or_else(|| panic!("no order-0 {harmonic} row under {heading}"))
+            .split('|')
+            .map(|c| c.trim().trim_matches('`'))
+            .collect();
+        (cells[3].to_string(), cells[4].to_string())
+    };
+    let (near, far) = (
+        model2_orbit_harmonics(1000.0),
+        model2_orbit_harmonics(4000.0),
+    );
+    for (k, (heading, harmonic)) in [
+        ("eq. (22), Theta", "cos(1*tau)"),
+        ("eq. (22), Phi", "cos(1*tau)"),
+        ("eq. (22), Phi", "sin(2*tau)"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let (derived, printed) = row(heading, harmonic);
+        let (d, p) = (
+            value_at(&derived, &MODEL2_AT),
+            value_at(&printed, &MODEL2_AT),
+        );
+        let gaps = [(d - near[k]).abs(), (d - far[k]).abs()];
+        eprintln!(
+            "{heading} {harmonic}: derived {d:e}, printed {p:e}; orbit {:e} (mu = 1000), {:e} (mu = 4000)",
+            near[k], far[k]
+        );
+        assert!(
+            gaps[0] < 1e-2 * d.abs() && gaps[1] < gaps[0] / 3.0,
+            "{heading}, {harmonic}: derived {derived} = {d}: gaps to the orbit {gaps:?}"
+        );
+        assert!(
+            (p - far[k]).abs() > 0.1 * d.abs(),
+            "{heading}, {harmonic}: printed {printed} = {p} is the orbit's {}",
+            far[k]
+        );
+    }
     let mut settings = insta::Settings::clone_current();
     settings.set_snapshot_path("../../snapshots");
     settings.set_prepend_module_to_snapshot(false);
     settings.bind(|| insta::assert_snapshot!("spring_body_ellipse.solutions_audit", text));
+}
+
+/// Model 2's parameters for the audit's check (μ is the orbit's): b small,
+/// so that what the series in b leaves out is far below the O(1/μ) gap (at
+/// b = 0.01 a floor of 1.3e-5 in Φ's cos τ showed).
+const MODEL2_AT: [(&str, f64); 7] = [
+    ("a", 0.1),
+    ("b", 0.001),
+    ("h", 1.0),
+    ("G", 1.0),
+    ("omega_n", 3.2),
+    ("gamma", 0.5),
+    ("sigma", 2.3),
+];
+
+/// The 2π-periodic orbit of the hand-written model-2 equations at
+/// [`MODEL2_AT`] and `mu` by the hand shooting, from β₀ = −γ/ωₙ² + b sin τ/(ωₙ² − 1),
+/// Θ = Φ = 0; its harmonics (1/π)∮Θ cos τ, (1/π)∮Φ cos τ, (1/π)∮Φ sin 2τ
+/// by the trapezoidal rule on 400 points (spectrally accurate on a
+/// periodic orbit).
+fn model2_orbit_harmonics(mu: f64) -> [f64; 3] {
+    let mut p: Vec<f64> = MODEL2_AT.iter().map(|(_, v)| *v).collect();
+    p.push(mu);
+    let rhs_at = |offset: f64| {
+        let p = p.clone();
+        move |t: f64, y: &[f64; 6]| {
+            let mut dy = [0.0; 6];
+            crate::hand_written::model2_exact_rhs(t + offset, y, &p, &mut dy);
+            dy
+        }
+    };
+    let (b, wn, gamma) = (p[1], p[4], p[5]);
+    let guess = [-gamma / (wn * wn), 0.0, 0.0, b / (wn * wn - 1.0), 0.0, 0.0];
+    let tau = std::f64::consts::TAU;
+    let (y0, mm) = crate::shooting::orbit(&rhs_at(0.0), tau, &guess, (4000, 1e-9));
+    // a conservative system: the multipliers on the unit circle
+    let moduli = crate::shooting::moduli(&mm);
+    assert!((moduli[0] - 1.0).abs() < 1e-4, "{moduli:?}");
+    let n = 400;
+    let (mut y, mut sums) = (y0, [0.0; 3]);
+    for k in 0..n {
+        let t = tau * k as f64 / n as f64;
+        sums[0] += y[1] * t.cos();
+        sums[1] += y[2] * t.cos();
+        sums[2] += y[2] * (2.0 * t).sin();
+        y = crate::shooting::flow(&rhs_at(t), tau / n as f64, &y, 10);
+    }
+    sums.map(|s| s * 2.0 / n as f64)
 }
 
 /// The value of a printed term at a point, through our own parser.

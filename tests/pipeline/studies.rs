@@ -143,10 +143,19 @@ fn motion_drawing_of_model2_keeps_the_spring_and_arm_lengths() {
     }
 }
 
+/// Model 2 at μ = 10 has two coexisting 2π-periodic orbits. Newton from
+/// the closed-form series finds the one that continues in μ, without a
+/// bifurcation, from μ = 40, where the orbit is the series' to its first
+/// omitted term (`tests/cli.rs`
+/// `model2_stability_finds_the_orbit_the_harmonic_balance_series_describes`:
+/// the gap through μ⁻¹ within 1.5 times the μ⁻² term); at μ = 10 itself the
+/// series converges too slowly for that bound (Φ(0)'s terms fall by only
+/// 0.75–0.9 past μ⁻²). Newton from rest finds another orbit, far from the
+/// series. Both verdicts (stable, unstable) are confirmed by long
+/// integrations of the perturbed orbits.
 #[test]
 fn model2_newton_from_rest_and_from_the_series_at_mu_10() {
-    // the orbit that continues from the static equilibrium is the one Newton
-    // finds from the series; from the zero state it may find another
+    use pendula::analysis::{ContinuationRequest, Family, OrbitProblem, Period, continuation};
     let m = crate::model("spring_body_ellipse");
     let mut cf = ClosedForm::new(&m, ORDER, PARAMETRIC).unwrap();
     let exact = exact_module(&m).unwrap();
@@ -158,14 +167,43 @@ fn model2_newton_from_rest_and_from_the_series_at_mu_10() {
     };
     let from_series = floquet(&mut sys, TAU, &guess).unwrap();
     let from_rest = floquet(&mut sys, TAU, &[0.0; 6]).unwrap();
-    // from the series: the small orbit (Phi(0) = -0.128), stable
+    // the branch from the series at mu = 40 down to mu = 10
+    let d = pendula::derive(&m, &m.default_variant, 0).unwrap();
+    let problem = OrbitProblem::new(&d).unwrap();
+    let mut fixed = crate::model2_params(0.1, 0.1, 2.3, 0.0);
+    fixed.remove("mu");
+    let family = Family::Forced(Period::Forcing);
+    let run = continuation(
+        &problem,
+        &ContinuationRequest::new("mu", (40.0, 10.0), fixed, family),
+    )
+    .unwrap();
+    assert!(run.complete, "{}", run.reason);
     assert!(
-        (from_series.initial[2] + 0.128).abs() < 2e-3,
+        run.points.iter().all(|q| q.tag.is_none()),
+        "a bifurcation on the way"
+    );
+    let last = run.points.last().unwrap();
+    assert!((last.value - 10.0).abs() < 1e-9, "{}", last.value);
+    let gap = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    let continued = gap(&last.state, &from_series.initial);
+    assert!(
+        continued < 1e-7,
+        "the branch ends {continued:e} from Newton's orbit"
+    );
+    // from rest: another orbit (measured Phi(0) = -0.77), not that branch's end
+    assert!(
+        gap(&from_rest.initial, &from_series.initial) > 0.5,
         "{:?}",
-        from_series.initial
+        from_rest.initial
     );
     assert!(from_series.stable(1e-6), "{:?}", from_series.multipliers);
-    // from rest: a larger, coexisting orbit (Phi(0) = -0.77), unstable
-    assert!(from_rest.initial[2].abs() > 0.5, "{:?}", from_rest.initial);
-    assert!(from_rest.largest() > 1.05, "{:?}", from_rest.multipliers);
+    assert!(!from_rest.stable(1e-6), "{:?}", from_rest.multipliers);
+    crate::confirm_verdict(&mut sys, TAU, &from_series, "model 2 from the series");
+    crate::confirm_verdict(&mut sys, TAU, &from_rest, "model 2 from rest");
 }

@@ -79,33 +79,13 @@ pub fn lindstedt(
     if sys.large_parameter == crate::model::NO_LARGE_PARAMETER {
         return Err(PerturbationError::NoLargeParameter);
     }
-    let n = sys.coordinates.len();
-    let p = sys
-        .coordinates
-        .iter()
-        .position(|q| *q == options.coordinate)
-        .ok_or_else(|| PerturbationError::NotOscillator {
-            coordinate: options.coordinate.clone(),
-            what: format!(
-                "it is not a scaled coordinate (those are {})",
-                sys.coordinates.join(", ")
-            ),
-        })?;
+    let p = oscillator(sys, &options.coordinate)?;
     let state = crate::symbolic::names::interleaved_state(&sys.coordinates);
     let a_name = &options.amplitude;
-    let taken: Vec<&String> = state
-        .iter()
-        .chain(&sys.parameters)
-        .chain(std::iter::once(&sys.time))
-        .collect();
-    let phase = ["theta", "vartheta", "phase"]
-        .into_iter()
-        .find(|c| !taken.iter().any(|t| t == c) && a_name != c)
-        .expect("three distinct names")
-        .to_string();
+    let phase = phase_name(sys, &state, a_name);
     let printer = Printer::new(state.iter().cloned());
     let w0 = check_leading(sys, quasi, p, &printer)?;
-    let mut higher = Vec::with_capacity(n);
+    let mut higher = Vec::with_capacity(sys.coordinates.len());
     for (i, f) in quasi.forcing.iter().enumerate() {
         let q = &sys.coordinates[i];
         let mut per = Vec::new();
@@ -114,132 +94,46 @@ pub fn lindstedt(
         }
         higher.push(per);
     }
-    // time reversal τ → −τ maps the equations to themselves: no limit cycle
-    let reversible = quasi.damping.iter().flatten().all(Atom::is_zero)
-        && higher.iter().flatten().all(|(_, monos)| {
-            monos.iter().all(|m| {
-                m.exponents
-                    .iter()
-                    .skip(1)
-                    .step_by(2)
-                    .sum::<u32>()
-                    .is_multiple_of(2)
-            })
-        });
+    let reversible = reversible(quasi, &higher);
     let strained = Strained {
         coordinates: &sys.coordinates,
         damping: &quasi.damping,
         higher,
     };
     let mut slaved = Slaved::new(sys, quasi, p, &w0);
-    let a = var(a_name);
-    let mut amp = a.clone();
-    let mut x: Vec<Vec<Trig>> = (0..n)
-        .map(|i| {
-            vec![if i == p {
-                Trig::single(1, Kind::Cos, a.clone())
-            } else {
-                Trig::zero()
-            }]
-        })
-        .collect();
-    let mut omega = vec![w0.clone()];
-    let mut pending: Vec<usize> = Vec::new();
-    let mut cycle: Option<LimitCycle> = None;
-    let mut notes = Vec::new();
+    let mut h = Progress::new(sys.coordinates.len(), p, a_name, &w0);
     let w02 = (&w0 * &w0).expand();
     for k in 1..=series.order.max(0) as usize {
-        let mut r = strained.forcing(&x, &omega, k);
-        let sin1 = coefficient(&r[p], Kind::Sin);
-        if !sin1.is_zero() {
-            let fixed = match &cycle {
-                None => {
-                    let root = amplitude_root(&sin1, a_name).ok_or_else(|| {
-                        PerturbationError::AmplitudeCondition {
-                            amplitude: a_name.clone(),
-                            condition: printer.print(&sin1, Style::Plain),
-                            order: k as i64,
-                        }
-                    })?;
-                    cycle = Some(LimitCycle {
-                        condition: sin1.clone(),
-                        order: k as i64,
-                        amplitude: vec![root.clone()],
-                    });
-                    amp = root.clone();
-                    (a_name.clone(), root)
-                }
-                Some(c) => {
-                    let j = k - c.order as usize;
-                    let s = correction(j);
-                    let value = linear_root(&sin1, &s).ok_or_else(|| {
-                        PerturbationError::NotOscillator {
-                            coordinate: sys.coordinates[p].clone(),
-                            what: format!(
-                                "the limit cycle is not hyperbolic: the amplitude correction of order {j} is not fixed by order {k} ({} = 0)",
-                                printer.print(&sin1, Style::Plain)
-                            ),
-                        }
-                    })?;
-                    (s, value)
-                }
-            };
-            substitute(&fixed, &mut x, &mut omega, &mut r);
-            if fixed.0 != *a_name {
-                pending.retain(|j| correction(*j) != fixed.0);
-                if let Some(c) = cycle.as_mut() {
-                    c.amplitude.push(fixed.1.clone());
-                }
-            }
-        }
+        let mut r = strained.forcing(&h.x, &h.omega, k);
+        h.solvability(&mut r, k, (a_name, &sys.coordinates[p]), &printer)?;
         let cos1 = coefficient(&r[p], Kind::Cos);
-        let wk = (-(&cos1) / (Atom::num(2) * &w0 * &amp)).together();
+        let wk = (-(&cos1) / (Atom::num(2) * &w0 * &h.amp)).together();
         r[p].terms.remove(&(1, Kind::Cos));
         r[p].terms.remove(&(1, Kind::Sin));
         let mut qk = Trig::zero();
-        for (&(h, kind), c) in &r[p].terms {
-            let nn = Atom::num(1 - (h as i64) * (h as i64));
-            qk.add_term(h as i64, kind, (c / (&w02 * nn)).together());
+        for (&(n, kind), c) in &r[p].terms {
+            let nn = Atom::num(1 - (n as i64) * (n as i64));
+            qk.add_term(n as i64, kind, (c / (&w02 * nn)).together());
         }
         if !reversible {
             qk.add_term(1, Kind::Cos, var(&correction(k)));
-            pending.push(k);
+            h.pending.push(k);
         } else if options.convention == Amplitude::Initial {
             qk.add_term(1, Kind::Cos, -at_zero(&qk));
         }
         let others = slaved.solve(&r, k as i64)?;
-        for (i, o) in x.iter_mut().enumerate() {
+        for (i, o) in h.x.iter_mut().enumerate() {
             o.push(if i == p {
                 qk.clone()
             } else {
                 others[i].clone()
             });
         }
-        omega.push(wk);
+        h.omega.push(wk);
     }
     let top = series.order.max(0);
-    let has_cycle = cycle.is_some();
-    for j in std::mem::take(&mut pending) {
-        let s = correction(j);
-        let value = if has_cycle {
-            notes.push(Note {
-                order: j as i64,
-                text: format!(
-                    "the amplitude correction of order {j} is fixed at order {}: set to 0 here",
-                    j as i64 + cycle.as_ref().map_or(0, |c| c.order)
-                ),
-                open: true,
-            });
-            Atom::num(0)
-        } else if options.convention == Amplitude::Initial {
-            let rest = subs_trig(&x[p][j], &s, &Atom::num(0));
-            -at_zero(&rest)
-        } else {
-            Atom::num(0)
-        };
-        let mut none = Vec::new();
-        substitute(&(s, value), &mut x, &mut omega, &mut none);
-    }
+    let mut notes = h.close_pending(options.convention);
+    let has_cycle = h.cycle.is_some();
     if !reversible && !has_cycle && top >= 1 {
         notes.push(Note {
             order: top,
@@ -263,12 +157,180 @@ pub fn lindstedt(
         amplitude: a_name.clone(),
         convention: options.convention,
         order: top,
-        frequency: omega,
-        orders: x,
-        limit_cycle: cycle,
+        frequency: h.omega,
+        orders: h.x,
+        limit_cycle: h.cycle,
         resonances: slaved.resonances,
         notes,
     })
+}
+
+/// The index of the oscillating coordinate among the scaled ones.
+fn oscillator(
+    sys: &crate::derive::scaling::ScaledSystem,
+    coordinate: &str,
+) -> Result<usize, PerturbationError> {
+    sys.coordinates
+        .iter()
+        .position(|q| q == coordinate)
+        .ok_or_else(|| PerturbationError::NotOscillator {
+            coordinate: coordinate.to_string(),
+            what: format!(
+                "it is not a scaled coordinate (those are {})",
+                sys.coordinates.join(", ")
+            ),
+        })
+}
+
+/// The phase's name θ = ωτ: the first of theta, vartheta, phase not taken.
+fn phase_name(sys: &crate::derive::scaling::ScaledSystem, state: &[String], a: &str) -> String {
+    let taken: Vec<&String> = state
+        .iter()
+        .chain(&sys.parameters)
+        .chain(std::iter::once(&sys.time))
+        .collect();
+    ["theta", "vartheta", "phase"]
+        .into_iter()
+        .find(|c| !taken.iter().any(|t| t == c) && a != *c)
+        .expect("three distinct names")
+        .to_string()
+}
+
+/// Time reversal τ → −τ maps the equations to themselves (no damping, every
+/// term even in the velocities): then there is no limit cycle.
+fn reversible(quasi: &QuasiLinear, higher: &[Vec<(i64, Vec<Monomial>)>]) -> bool {
+    quasi.damping.iter().flatten().all(Atom::is_zero)
+        && higher.iter().flatten().all(|(_, monos)| {
+            monos.iter().all(|m| {
+                m.exponents
+                    .iter()
+                    .skip(1)
+                    .step_by(2)
+                    .sum::<u32>()
+                    .is_multiple_of(2)
+            })
+        })
+}
+
+/// The solution so far: each coordinate's orders, ω's, the amplitude
+/// corrections not yet fixed, the limit cycle once found.
+struct Progress {
+    /// The oscillating coordinate's index.
+    p: usize,
+    x: Vec<Vec<Trig>>,
+    omega: Vec<Atom>,
+    pending: Vec<usize>,
+    cycle: Option<LimitCycle>,
+    /// The first-harmonic amplitude: A, or A₀ on a limit cycle.
+    amp: Atom,
+}
+
+impl Progress {
+    /// Order 0: x_p = A cos θ, the others zero, ω = ω₀.
+    fn new(n: usize, p: usize, a_name: &str, w0: &Atom) -> Self {
+        let a = var(a_name);
+        let x = (0..n)
+            .map(|i| {
+                vec![if i == p {
+                    Trig::single(1, Kind::Cos, a.clone())
+                } else {
+                    Trig::zero()
+                }]
+            })
+            .collect();
+        Progress {
+            p,
+            x,
+            omega: vec![w0.clone()],
+            pending: Vec::new(),
+            cycle: None,
+            amp: a,
+        }
+    }
+
+    /// The sin θ coefficient of rₖ must vanish: its first appearance fixes
+    /// the limit cycle's amplitude A₀, later ones the pending amplitude
+    /// corrections; the value found is substituted everywhere.
+    fn solvability(
+        &mut self,
+        r: &mut [Trig],
+        k: usize,
+        (a_name, coordinate): (&String, &String),
+        printer: &Printer,
+    ) -> Result<(), PerturbationError> {
+        let sin1 = coefficient(&r[self.p], Kind::Sin);
+        if sin1.is_zero() {
+            return Ok(());
+        }
+        let fixed = match &self.cycle {
+            None => {
+                let root = amplitude_root(&sin1, a_name).ok_or_else(|| {
+                    PerturbationError::AmplitudeCondition {
+                        amplitude: a_name.clone(),
+                        condition: printer.print(&sin1, Style::Plain),
+                        order: k as i64,
+                    }
+                })?;
+                self.cycle = Some(LimitCycle {
+                    condition: sin1.clone(),
+                    order: k as i64,
+                    amplitude: vec![root.clone()],
+                });
+                self.amp = root.clone();
+                (a_name.clone(), root)
+            }
+            Some(c) => {
+                let j = k - c.order as usize;
+                let s = correction(j);
+                let value = linear_root(&sin1, &s).ok_or_else(|| {
+                    PerturbationError::NotOscillator {
+                        coordinate: coordinate.clone(),
+                        what: format!(
+                            "the limit cycle is not hyperbolic: the amplitude correction of order {j} is not fixed by order {k} ({} = 0)",
+                            printer.print(&sin1, Style::Plain)
+                        ),
+                    }
+                })?;
+                (s, value)
+            }
+        };
+        substitute(&fixed, &mut self.x, &mut self.omega, r);
+        if fixed.0 != *a_name {
+            self.pending.retain(|j| correction(*j) != fixed.0);
+            if let Some(c) = self.cycle.as_mut() {
+                c.amplitude.push(fixed.1.clone());
+            }
+        }
+        Ok(())
+    }
+
+    /// The amplitude corrections no order fixed: 0 on a limit cycle (with a
+    /// note), else by the convention (x_p(0) = A for `Initial`).
+    fn close_pending(&mut self, convention: Amplitude) -> Vec<Note> {
+        let mut notes = Vec::new();
+        for j in std::mem::take(&mut self.pending) {
+            let s = correction(j);
+            let value = if let Some(c) = &self.cycle {
+                notes.push(Note {
+                    order: j as i64,
+                    text: format!(
+                        "the amplitude correction of order {j} is fixed at order {}: set to 0 here",
+                        j as i64 + c.order
+                    ),
+                    open: true,
+                });
+                Atom::num(0)
+            } else if convention == Amplitude::Initial {
+                let rest = subs_trig(&self.x[self.p][j], &s, &Atom::num(0));
+                -at_zero(&rest)
+            } else {
+                Atom::num(0)
+            };
+            let mut none = Vec::new();
+            substitute(&(s, value), &mut self.x, &mut self.omega, &mut none);
+        }
+        notes
+    }
 }
 
 /// The O(1) equation of p is p'' = −ω₀² p with ω₀ a positive rational, no

@@ -111,7 +111,6 @@ pub fn slow_flow(
     det: &Detuning,
 ) -> Result<SlowFlow, PerturbationError> {
     let sys = &series.system;
-    let ordering = |why: String| PerturbationError::Ordering { why };
     if sys.large_parameter == crate::model::NO_LARGE_PARAMETER {
         return Err(PerturbationError::NoLargeParameter);
     }
@@ -125,9 +124,87 @@ pub fn slow_flow(
     let at0 = |a: &Atom| subs(a, &det.parameter, &det.value).together();
     // the O(1) operator at P₀: q'' + n² q
     let k_full = &quasi.stiffness[0][0];
-    let k0 = at0(k_full);
-    // n = p/r: the orbit's period is r forcing periods, q ~ cos(p τ/r)
-    let (p, r) = rational((-&k0).as_view())
+    let (p, r) = resonant_ratio(&at0(k_full), det, q, &print)?;
+    let slope = at0(&diff(k_full, &det.parameter));
+    if slope.is_zero() {
+        return Err(PerturbationError::NotResonant {
+            why: format!(
+                "{} does not enter the O(1) operator {q}'' + ({})*{q}: detuning it detunes nothing",
+                det.parameter,
+                print(&(-k_full).together())
+            ),
+        });
+    }
+    let k = det.order;
+    let Ordered { at_k, hard } = ordered_forcing(series, quasi, (&state, (p, r)), k, &print)?;
+    let particular = particular_response(&at0(&hard), (p, r), &sys.time, q)?;
+    let forcing = (var(&det.detuning) * &slope * var(q) + at0(&at_k)).expand();
+    let monos = monomials(&forcing, &state, &sys.time, q, k)?;
+    let mut taken: Vec<&String> = state.iter().chain(&sys.parameters).collect();
+    taken.push(&det.detuning);
+    taken.push(&sys.time);
+    let cartesian = pair(&[["X", "Y"], ["U", "V"], ["X_slow", "Y_slow"]], &taken);
+    let polar = pair(
+        &[["a", "beta"], ["r", "psi"], ["a_slow", "beta_slow"]],
+        &taken,
+    );
+    let slow_time = fresh(&["T", "T_slow"], &taken);
+    let xy = (var(&cartesian[0]), var(&cartesian[1]));
+    let lambda = particular.as_ref().map_or_else(Trig::zero, |l| l.1.clone());
+    let cartesian_flow = averaged_flow(&monos, (p, r), (&xy.0, &xy.1), &lambda);
+    let jacobian = [0, 1]
+        .map(|i| [&cartesian[0], &cartesian[1]].map(|v| diff(&cartesian_flow[i], v).together()));
+    let to_polar = |f: &[Atom; 2]| polar_form(f, (&cartesian, &polar), q, k);
+    let [radial, angular] = to_polar(&cartesian_flow)?;
+    let response = response_relation(&radial, &angular, &polar[0], &det.detuning);
+    // the backbone: no damping (odd in q'), no forcing (τ-dependent)
+    let free: Vec<Monomial> = monos
+        .into_iter()
+        .filter(|m| m.exponents[1] % 2 == 0)
+        .filter_map(|m| {
+            let c = m.coefficient.terms.get(&(0, Kind::Cos))?.clone();
+            Some(Monomial {
+                exponents: m.exponents,
+                coefficient: Trig::constant(c),
+            })
+        })
+        .collect();
+    let free_flow = averaged_flow(&free, (p, r), (&xy.0, &xy.1), &Trig::zero());
+    let [_, free_angular] = to_polar(&free_flow)?;
+    let q0 = free_angular
+        .terms
+        .get(&(0, Kind::Cos))
+        .cloned()
+        .unwrap_or_else(|| Atom::num(0));
+    let backbone = crate::solve::lindstedt::linear_root(&q0, &det.detuning);
+    Ok(SlowFlow {
+        coordinate: q.clone(),
+        detuning: det.clone(),
+        harmonic: p,
+        periods: r,
+        forcing,
+        particular: particular.map(|l| l.0),
+        hard_forcing: (!hard.is_zero()).then(|| at0(&hard)),
+        cartesian,
+        cartesian_flow,
+        polar: polar.clone(),
+        polar_flow: [radial.to_atom(&polar[1]), angular.to_atom(&polar[1])],
+        jacobian,
+        response,
+        backbone,
+        slow_time,
+    })
+}
+
+/// n = p/r with n² = −k₀, the O(1) stiffness at P₀: the orbit's period is r
+/// forcing periods, q ~ cos(p τ/r); r ≤ 8.
+fn resonant_ratio(
+    k0: &Atom,
+    det: &Detuning,
+    q: &str,
+    print: &dyn Fn(&Atom) -> String,
+) -> Result<(u32, u32), PerturbationError> {
+    rational((-k0).as_view())
         .filter(num_traits::Signed::is_positive)
         .and_then(|w2| {
             let (a, b) = (w2.numer().sqrt(), w2.denom().sqrt());
@@ -146,22 +223,30 @@ pub fn slow_flow(
                 "at {} = {} the O(1) operator is {q}'' + ({})*{q}: its frequency is not a rational multiple p/r (r <= 8) of the forcing frequency",
                 det.parameter,
                 det.value,
-                print(&(-&k0).together())
+                print(&(-k0).together())
             ),
-        })?;
-    let slope = at0(&diff(k_full, &det.parameter));
-    if slope.is_zero() {
-        return Err(PerturbationError::NotResonant {
-            why: format!(
-                "{} does not enter the O(1) operator {q}'' + ({})*{q}: detuning it detunes nothing",
-                det.parameter,
-                print(&(-k_full).together())
-            ),
-        });
-    }
-    let k = det.order;
-    // everything enters first at order k: what does not is named
-    let mu = &sys.large_parameter;
+        })
+}
+
+/// The forcing side sorted by order: what enters at the detuning's order k,
+/// and the hard forcing (of τ alone, at O(1)).
+struct Ordered {
+    at_k: Atom,
+    hard: Atom,
+}
+
+/// Everything must enter first at order k, with the detuning: what does not
+/// is named in the error.
+fn ordered_forcing(
+    series: &SeriesSystem,
+    quasi: &QuasiLinear,
+    (state, (p, r)): (&[String], (u32, u32)),
+    k: i64,
+    print: &dyn Fn(&Atom) -> String,
+) -> Result<Ordered, PerturbationError> {
+    let sys = &series.system;
+    let ordering = |why: String| PerturbationError::Ordering { why };
+    let (q, mu) = (&sys.coordinates[0], &sys.large_parameter);
     let mut misplaced = Vec::new();
     let damping = &quasi.damping[0][0];
     if !damping.is_zero() {
@@ -190,7 +275,7 @@ pub fn slow_flow(
             continue;
         }
         if *m < k {
-            let what = if symbols(a).contains(&sys.time) {
+            let what = if sym.contains(&sys.time) {
                 "forcing"
             } else {
                 "term"
@@ -224,101 +309,63 @@ pub fn slow_flow(
             ),
         }));
     }
-    let particular = particular_response(&at0(&hard), (p, r), &sys.time, q)?;
-    let forcing = (var(&det.detuning) * &slope * var(q) + at0(&at_k)).expand();
-    let monos = monomials(&forcing, &state, &sys.time, q, k)?;
-    let mut taken: Vec<&String> = state.iter().chain(&sys.parameters).collect();
-    taken.push(&det.detuning);
-    taken.push(&sys.time);
-    let cartesian = pair(&[["X", "Y"], ["U", "V"], ["X_slow", "Y_slow"]], &taken);
-    let polar = pair(
-        &[["a", "beta"], ["r", "psi"], ["a_slow", "beta_slow"]],
-        &taken,
-    );
-    let slow_time = fresh(&["T", "T_slow"], &taken);
-    let (x, y) = (var(&cartesian[0]), var(&cartesian[1]));
-    // the means over r forcing periods, in s = τ/r: dX/dT = −⟨g sin ps⟩/n
-    let lambda = particular.as_ref().map_or_else(Trig::zero, |l| l.1.clone());
-    let flow = |monos: &[Monomial], lambda: &Trig| -> [Atom; 2] {
-        let g = averaged_forcing(monos, (p, r), (&x, &y), lambda);
-        let n = Atom::num(p as i64) / Atom::num(r as i64);
-        let h = p as i64;
-        [
-            (-mean(&g.mul(&Trig::single(h, Kind::Sin, Atom::num(1)))) / &n).together(),
-            (mean(&g.mul(&Trig::single(h, Kind::Cos, Atom::num(1)))) / &n).together(),
-        ]
-    };
-    let cartesian_flow = flow(&monos, &lambda);
-    let jacobian = [0, 1]
-        .map(|i| [&cartesian[0], &cartesian[1]].map(|v| diff(&cartesian_flow[i], v).together()));
+    Ok(Ordered { at_k, hard })
+}
+
+/// The means over r forcing periods, in s = τ/r: dX/dT = −⟨g sin ps⟩/n,
+/// dY/dT = ⟨g cos ps⟩/n, with g the forcing averaged on q = X cos ps +
+/// Y sin ps + Λ.
+fn averaged_flow(
+    monos: &[Monomial],
+    (p, r): (u32, u32),
+    (x, y): (&Atom, &Atom),
+    lambda: &Trig,
+) -> [Atom; 2] {
+    let g = averaged_forcing(monos, (p, r), (x, y), lambda);
+    let n = Atom::num(p as i64) / Atom::num(r as i64);
+    let h = p as i64;
+    [
+        (-mean(&g.mul(&Trig::single(h, Kind::Sin, Atom::num(1)))) / &n).together(),
+        (mean(&g.mul(&Trig::single(h, Kind::Cos, Atom::num(1)))) / &n).together(),
+    ]
+}
+
+/// The flow (dX/dT, dY/dT) in polar form X = a cos β, Y = a sin β:
+/// (da/dT, a dβ/dT) as trigonometric polynomials in β.
+fn polar_form(
+    f: &[Atom; 2],
+    (cartesian, polar): (&[String; 2], &[String; 2]),
+    q: &str,
+    k: i64,
+) -> Result<[Trig; 2], PerturbationError> {
     let a = var(&polar[0]);
-    let polar_of = |f: &[Atom; 2]| -> Result<[Trig; 2], PerturbationError> {
-        let xy = |e: &Atom| {
-            let e = subs(
-                e,
-                &cartesian[0],
-                &(&a * crate::symbolic::parse(&format!("cos({})", polar[1]))),
-            );
-            subs(
-                &e,
-                &cartesian[1],
-                &(&a * crate::symbolic::parse(&format!("sin({})", polar[1]))),
-            )
-            .expand()
-        };
-        let (fx, fy) = (xy(&f[0]), xy(&f[1]));
-        let (cx, sy) = (xy(&x), xy(&y));
-        let radial = ((&cx * &fx + &sy * &fy) / &a).expand();
-        let angular = ((&cx * &fy - &sy * &fx) / &a).expand();
-        let trig = |e: &Atom| {
-            Trig::from_atom(e, &polar[1])
-                .map(|t| t.together())
-                .map_err(|source| PerturbationError::NotTrig {
-                    coordinate: q.clone(),
-                    order: k,
-                    source,
-                })
-        };
-        Ok([trig(&radial)?, trig(&angular)?])
+    let xy = |e: &Atom| {
+        let e = subs(
+            e,
+            &cartesian[0],
+            &(&a * crate::symbolic::parse(&format!("cos({})", polar[1]))),
+        );
+        subs(
+            &e,
+            &cartesian[1],
+            &(&a * crate::symbolic::parse(&format!("sin({})", polar[1]))),
+        )
+        .expand()
     };
-    let [radial, angular] = polar_of(&cartesian_flow)?;
-    let response = response_relation(&radial, &angular, &polar[0], &det.detuning);
-    // the backbone: no damping (odd in q'), no forcing (τ-dependent)
-    let free: Vec<Monomial> = monos
-        .into_iter()
-        .filter(|m| m.exponents[1] % 2 == 0)
-        .filter_map(|m| {
-            let c = m.coefficient.terms.get(&(0, Kind::Cos))?.clone();
-            Some(Monomial {
-                exponents: m.exponents,
-                coefficient: Trig::constant(c),
+    let (fx, fy) = (xy(&f[0]), xy(&f[1]));
+    let (cx, sy) = (xy(&var(&cartesian[0])), xy(&var(&cartesian[1])));
+    let radial = ((&cx * &fx + &sy * &fy) / &a).expand();
+    let angular = ((&cx * &fy - &sy * &fx) / &a).expand();
+    let trig = |e: &Atom| {
+        Trig::from_atom(e, &polar[1])
+            .map(|t| t.together())
+            .map_err(|source| PerturbationError::NotTrig {
+                coordinate: q.to_string(),
+                order: k,
+                source,
             })
-        })
-        .collect();
-    let [_, free_angular] = polar_of(&flow(&free, &Trig::zero()))?;
-    let q0 = free_angular
-        .terms
-        .get(&(0, Kind::Cos))
-        .cloned()
-        .unwrap_or_else(|| Atom::num(0));
-    let backbone = crate::solve::lindstedt::linear_root(&q0, &det.detuning);
-    Ok(SlowFlow {
-        coordinate: q.clone(),
-        detuning: det.clone(),
-        harmonic: p,
-        periods: r,
-        forcing,
-        particular: particular.map(|l| l.0),
-        hard_forcing: (!hard.is_zero()).then(|| at0(&hard)),
-        cartesian,
-        cartesian_flow,
-        polar: polar.clone(),
-        polar_flow: [radial.to_atom(&polar[1]), angular.to_atom(&polar[1])],
-        jacobian,
-        response,
-        backbone,
-        slow_time,
-    })
+    };
+    Ok([trig(&radial)?, trig(&angular)?])
 }
 
 /// Λ(τ), the periodic response to the hard forcing f₀(τ) of q'' + n² q =
