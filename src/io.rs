@@ -179,19 +179,21 @@ impl AtomicFile {
     }
 }
 
-/// Fault injection for the tests: `PENDULA_TEST_PAUSE_IN_WRITE_MS` pauses
-/// every write while its temporary file exists (complete, not yet renamed),
-/// so that a test can kill a run at that moment.
+static WRITE_PAUSE_MS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// Fault injection for the tests: pause every write for `ms` milliseconds
+/// while its temporary file exists (complete, not yet renamed), so that a
+/// test can kill a run at that moment; 0 (the default) does not pause. The
+/// command line sets it from `PENDULA_TEST_PAUSE_IN_WRITE_MS`; the library
+/// reads no environment.
+pub fn pause_in_write(ms: u64) {
+    WRITE_PAUSE_MS.store(ms, std::sync::atomic::Ordering::Relaxed);
+}
+
 fn pause_for_tests() {
-    static PAUSE: std::sync::OnceLock<Option<std::time::Duration>> = std::sync::OnceLock::new();
-    let pause = PAUSE.get_or_init(|| {
-        std::env::var("PENDULA_TEST_PAUSE_IN_WRITE_MS")
-            .ok()
-            .and_then(|v| v.parse::<u64>().ok())
-            .map(std::time::Duration::from_millis)
-    });
-    if let Some(d) = pause {
-        std::thread::sleep(*d);
+    let ms = WRITE_PAUSE_MS.load(std::sync::atomic::Ordering::Relaxed);
+    if ms > 0 {
+        std::thread::sleep(std::time::Duration::from_millis(ms));
     }
 }
 

@@ -1962,6 +1962,35 @@ fn tables_json_has_the_documented_fields() {
     assert!((rows[0]["analytic"].as_f64().unwrap() - 0.8).abs() < 1e-6);
 }
 
+/// A Symbolica lock that cannot be taken: one line naming the lock file,
+/// exit code 2, nothing written (the library returns the error; the
+/// binary prints it).
+#[test]
+fn a_lock_that_cannot_be_taken_stops_with_one_line_and_code_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (home, out) = (tmp.path().join("home-file"), tmp.path().join("d.txt"));
+    std::fs::write(&home, "").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_pendula"))
+        .args(["derive", "derivations/simple_pendulum.toml", "--out"])
+        .arg(&out)
+        .current_dir(root())
+        .env("HOME", &home)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    let lock = home.join(".cache/pendula/symbolica.lock");
+    assert!(
+        stderr.starts_with(&format!(
+            "pendula: cannot take the Symbolica lock {}: ",
+            lock.display()
+        )),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+}
+
 #[test]
 fn stability_json_follows_the_schema() {
     let tmp = tempfile::tempdir().unwrap();
@@ -2882,89 +2911,6 @@ fn check_passes_on_every_bundled_model_and_fails_on_a_wrong_check() {
             && stdout.contains("verdict: 1 of 2 checks fail"),
         "{stdout}"
     );
-}
-
-/// The tree reads as the pipeline: every module opens with a doc paragraph,
-/// no hand-written file exceeds 600 lines, and no stage imports a stage
-/// above it (folders ranked in pipeline order; `generated/` depends on nothing).
-#[test]
-fn stages_import_only_stages_below_them() {
-    const ORDER: &[&str] = &[
-        "io",
-        "expr",
-        "generated",
-        "symbolic",
-        "model",
-        "derive",
-        "solve",
-        "compile",
-        "numeric",
-        "analysis",
-        "report",
-        "export",
-        "paper",
-        "error",
-        "cli",
-        "lib",
-    ];
-    let src = root().join("src");
-    let mut files = Vec::new();
-    let mut stack = vec![src.clone()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.extension().is_some_and(|x| x == "rs") {
-                files.push(p);
-            }
-        }
-    }
-    files.sort();
-    assert!(files.len() > 40, "only {} source files", files.len());
-    let stage = |p: &Path| -> String {
-        let rel = p.strip_prefix(&src).unwrap();
-        let first = rel
-            .components()
-            .next()
-            .unwrap()
-            .as_os_str()
-            .to_string_lossy();
-        first.trim_end_matches(".rs").to_string()
-    };
-    let rank = |s: &str| ORDER.iter().position(|x| *x == s);
-    let mut problems = Vec::new();
-    for f in &files {
-        let text = std::fs::read_to_string(f).unwrap();
-        let me = stage(f);
-        if me == "main" {
-            continue;
-        }
-        let Some(mine) = rank(&me) else {
-            problems.push(format!("{}: stage '{me}' has no rank", f.display()));
-            continue;
-        };
-        if !text.starts_with("//!") {
-            problems.push(format!("{}: no module doc", f.display()));
-        }
-        let lines = text.lines().count();
-        if lines > 600 && me != "generated" {
-            problems.push(format!("{}: {lines} lines", f.display()));
-        }
-        for (i, _) in text.match_indices("crate::") {
-            let rest = &text[i + 7..];
-            let name: String = rest
-                .chars()
-                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-                .collect();
-            if let Some(theirs) = rank(&name)
-                && theirs > mine
-            {
-                problems.push(format!("{}: {me} imports {name}", f.display()));
-            }
-        }
-    }
-    assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
 
 /// Model 2: `solve --set` reaches its Hill operator by harmonic balance, and

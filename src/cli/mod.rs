@@ -29,6 +29,20 @@ use std::path::{Path, PathBuf};
 /// Run the command line: parse the arguments, run the subcommand, and exit
 /// with code 2 and one line on stderr on any error.
 pub fn main() {
+    // the switches the tests and benchmarks set in the environment, read
+    // here: the library reads none
+    if std::env::var_os("PENDULA_PROFILE").is_some() {
+        crate::symbolic::profile::enable(true);
+    }
+    if std::env::var_os("PENDULA_INTERPRET").is_some() {
+        crate::compile::interpret_only(true);
+    }
+    if let Some(ms) = std::env::var("PENDULA_TEST_PAUSE_IN_WRITE_MS")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+    {
+        crate::io::pause_in_write(ms);
+    }
     let args = match Args::try_parse() {
         Ok(a) => a,
         Err(e) => exit_on_clap_error(e),

@@ -14,3 +14,17 @@ pub mod native;
 pub mod portable;
 pub mod system;
 pub(crate) mod tape;
+
+static INTERPRETED_ONLY: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Compile no machine code from now on in this process: every tape runs on
+/// the interpreter (the command line sets it from `PENDULA_INTERPRET`; the
+/// library reads no environment). For comparing the two routes.
+pub fn interpret_only(on: bool) {
+    INTERPRETED_ONLY.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Whether [`interpret_only`] is set.
+pub fn interpreted_only() -> bool {
+    INTERPRETED_ONLY.load(std::sync::atomic::Ordering::Relaxed)
+}

@@ -17,8 +17,9 @@
 //! Each tape runs as machine code, compiled when the model is (Cranelift),
 //! bit for bit what the tape's interpreter computes;
 //! [`CompiledModel::interpreted`] runs the interpreter instead, as does a
-//! host without a Cranelift back end or a process with `PENDULA_INTERPRET`
-//! set.
+//! host without a Cranelift back end or a process that called
+//! [`crate::compile::interpret_only`] (the command line does with
+//! `PENDULA_INTERPRET` set).
 
 use super::assembly::{self, Column, assemble, eliminate};
 use super::cse::cse;
@@ -313,7 +314,8 @@ impl CompiledModel {
     }
 
     /// Whether every tape runs as machine code (the native route: a host
-    /// with a Cranelift back end, `PENDULA_INTERPRET` unset).
+    /// with a Cranelift back end, [`crate::compile::interpret_only`]
+    /// not set).
     pub fn is_native(&self) -> bool {
         let (rhs, jacobian) = self.0.rhs.tapes();
         rhs.is_native()

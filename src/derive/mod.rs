@@ -28,6 +28,9 @@ pub enum DeriveError {
     /// Scaling and series.
     #[error(transparent)]
     Expansion(#[from] ExpansionError),
+    /// The Symbolica lock (one instance per user) could not be taken.
+    #[error(transparent)]
+    Lock(#[from] crate::symbolic::session::LockError),
 }
 
 /// Everything derived for one model, variant and order.
@@ -280,7 +283,7 @@ pub fn derive_unchecked(
     variant: &str,
     order: i64,
 ) -> Result<Derivation, DeriveError> {
-    crate::symbolic::session::ensure();
+    crate::symbolic::session::acquire_lock()?;
     if !(0..=expansion::MAX_ORDER).contains(&order) {
         return Err(ExpansionError::Order {
             order,

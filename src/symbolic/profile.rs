@@ -1,14 +1,21 @@
-//! Where a derivation and its hierarchy spend their time: with `PENDULA_PROFILE` set, each
-//! stage's wall time on stderr, one line each (`profile: <stage> <seconds>`),
-//! for measuring, never for output a test reads.
+//! Where a derivation and its hierarchy spend their time: with profiling on
+//! ([`enable`]; the command line turns it on when `PENDULA_PROFILE` is set),
+//! each stage's wall time on stderr, one line each (`profile: <stage>
+//! <seconds>`), for measuring, never for output a test reads.
 
-use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-/// Whether `PENDULA_PROFILE` is set (read once).
+static ON: AtomicBool = AtomicBool::new(false);
+
+/// Turn profiling on or off for the rest of the process.
+pub fn enable(on: bool) {
+    ON.store(on, Ordering::Relaxed);
+}
+
+/// Whether profiling is on.
 pub fn enabled() -> bool {
-    static ON: OnceLock<bool> = OnceLock::new();
-    *ON.get_or_init(|| std::env::var_os("PENDULA_PROFILE").is_some())
+    ON.load(Ordering::Relaxed)
 }
 
 /// `f()`, its wall time reported under `stage()` when profiling.

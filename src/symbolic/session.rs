@@ -15,11 +15,13 @@
 //!
 //! Processes that never call Symbolica (a test binary that only spawns
 //! `pendula`) never take the lock. Symbolica's own limit is left as it is.
+//! The library never exits the process: a lock that cannot be taken is a
+//! [`LockError`].
 
 use std::fs::File;
 use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::PathBuf;
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 use std::time::Duration;
 
 static LOCK: OnceLock<File> = OnceLock::new();
@@ -32,20 +34,47 @@ pub fn lock_path() -> PathBuf {
         .join(".cache/pendula/symbolica.lock")
 }
 
+/// Why the lock could not be taken.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("cannot take the Symbolica lock {path}: {reason}")]
+pub struct LockError {
+    /// The lock file.
+    pub path: String,
+    /// What the file system said.
+    pub reason: String,
+}
+
+/// Serialises the first acquisition: two threads must not open the lock
+/// file twice (a second descriptor of this process would wait on the first).
+static INIT: Mutex<()> = Mutex::new(());
+
 /// Take the lock for the rest of the process's life (idempotent, cheap after
-/// the first call). A process that cannot take it stops with exit code 2:
-/// starting Symbolica without it could abort this or another process.
+/// the first call); a failure is returned, and the next call tries again.
+/// `derive` calls it first, so its failure reaches the caller as the
+/// derivation's error `DeriveError::Lock`.
+pub fn acquire_lock() -> Result<(), LockError> {
+    if LOCK.get().is_some() {
+        return Ok(());
+    }
+    let _first = INIT.lock().unwrap_or_else(|e| e.into_inner());
+    if LOCK.get().is_none() {
+        let f = acquire().map_err(|e| LockError {
+            path: lock_path().display().to_string(),
+            reason: e.to_string(),
+        })?;
+        let _ = LOCK.set(f);
+    }
+    Ok(())
+}
+
+/// [`acquire_lock`] where no error can be returned (the symbol and parse
+/// helpers): a failure panics, which an embedding host can catch; it never
+/// exits the process. Starting Symbolica without the lock could abort this
+/// or another process.
 pub fn ensure() {
-    LOCK.get_or_init(|| match acquire() {
-        Ok(f) => f,
-        Err(e) => {
-            eprintln!(
-                "pendula: cannot take the Symbolica lock {}: {e}",
-                lock_path().display()
-            );
-            std::process::exit(2);
-        }
-    });
+    if let Err(e) = acquire_lock() {
+        panic!("pendula: {e}");
+    }
 }
 
 /// Whether this process holds the lock.

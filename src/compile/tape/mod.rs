@@ -13,8 +13,9 @@
 //! (each with its own [`Registers`]).
 //!
 //! [`Tape::run`] runs the tape's machine code (`jit`, compiled with the
-//! tape unless `PENDULA_INTERPRET` is set or the host has no Cranelift back
-//! end) or else interprets it (`exec`): the two agree bit for bit.
+//! tape unless [`crate::compile::interpret_only`] is set, as the command line does with
+//! `PENDULA_INTERPRET`, or the host has no Cranelift back end) or else
+//! interprets it (`exec`): the two agree bit for bit.
 
 mod build;
 mod fuse;
@@ -183,7 +184,7 @@ impl Tape {
             out.push(b.reg(r));
         }
         let mut tape = b.finish(out);
-        if native && std::env::var_os("PENDULA_INTERPRET").is_none() {
+        if native && !crate::compile::interpreted_only() {
             // a host without a back end runs the interpreter
             tape.native = jit::compile(&tape).ok().map(std::sync::Arc::new);
         }
@@ -563,7 +564,7 @@ mod tests {
             .collect();
         let compile = || {
             let tape = Tape::compile(&inputs, 0, &[], &outputs).unwrap();
-            assert!(tape.is_native() || std::env::var_os("PENDULA_INTERPRET").is_some());
+            assert!(tape.is_native() || crate::compile::interpreted_only());
             let mut regs = tape.registers(&[]);
             tape.set_inputs(&mut regs, 0, &[0.1, 0.2, 0.3]);
             let mut out = vec![0.0; outputs.len()];
