@@ -302,22 +302,21 @@ fn solve(
             ),
         ));
     }
-    let mut options = crate::solve::SolveOptions {
+    let options = crate::solve::SolveOptions {
         parametric,
         harmonic_balance: None,
     };
     let next = || derive(&m, &variant, order + 1);
-    let mut sol = crate::solve::solve_fixing_constants(&d, &options, None, next)?;
-    // a Hill operator at given values: harmonic balance on the equations with
-    // the values substituted (exactly, as the decimals given)
-    if let (Err(crate::solve::PerturbationError::TimeDependentOperator { .. }), Some(set), None) =
-        (&sol, set, &options.parametric)
-    {
-        parameter_values(set, &d.scaled.parameters, &d.scaled.large_parameter, false)?;
-        options.harmonic_balance = Some(HARMONICS);
-        let values = set.exact_values(&d.scaled.large_parameter);
-        sol = crate::solve::solve_fixing_constants(&d, &options, Some(&values), next)?;
-    }
+    // a Hill operator at given values: harmonic balance on the equations
+    // with the values substituted (exactly, as the decimals given)
+    let values = match set {
+        Some(s) => {
+            parameter_values(s, &d.scaled.parameters, &d.scaled.large_parameter, false)?;
+            Some(s.exact_values(&d.scaled.large_parameter))
+        }
+        None => None,
+    };
+    let sol = crate::solve::solve_at(&d, &options, values.as_deref(), next)?;
     let sol = sol.map_err(|e| {
         // a series that starts below O(1): what the coordinate's forced size gives
         let resized = crate::solve::resize::larger_scaling(&m, &variant, &e, order, &options);
@@ -366,9 +365,6 @@ fn solve(
 /// The series order of `derive` and `solve` without `--order` (for `solve`,
 /// when the model names no `[solve] order` either).
 pub(super) const DEFAULT_ORDER: i64 = 3;
-
-/// Harmonics of the harmonic balance of `solve --set` on a Hill operator.
-pub(super) const HARMONICS: u32 = 12;
 
 /// `pendula tables`: Tables 1–5 recomputed.
 fn tables(

@@ -273,6 +273,36 @@ pub fn solve_fixing_constants<E>(
     Ok(on())
 }
 
+/// Harmonics of the harmonic balance that [`solve_at`] uses on an operator
+/// with periodic coefficients at given values.
+pub const HARMONICS: u32 = 12;
+
+/// The periodic solution as `pendula solve` gives it: the hierarchy with
+/// `options` (constants fixed by `next()`, as [`solve_fixing_constants`]);
+/// where an operator has periodic coefficients (a Hill operator), no
+/// `parametric` series is asked for and `values` are given, the hierarchy
+/// again on the equations with the values substituted exactly, each Hill
+/// operator solved by harmonic balance on [`HARMONICS`] harmonics. Outer
+/// error: `next` failed.
+pub fn solve_at<E>(
+    d: &crate::derive::Derivation,
+    options: &SolveOptions,
+    values: Option<&[(String, Atom)]>,
+    next: impl Fn() -> Result<crate::derive::Derivation, E>,
+) -> Result<Result<PeriodicSolution, PerturbationError>, E> {
+    let sol = solve_fixing_constants(d, options, None, &next)?;
+    match (&sol, values, &options.parametric) {
+        (Err(PerturbationError::TimeDependentOperator { .. }), Some(v), None) => {
+            let balanced = SolveOptions {
+                harmonic_balance: Some(HARMONICS),
+                ..options.clone()
+            };
+            solve_fixing_constants(d, &balanced, Some(v), &next)
+        }
+        _ => Ok(sol),
+    }
+}
+
 /// The solution through one order below the series' order N, whose free
 /// constants (of coordinates without restoring term) order N fixes: order N
 /// is solved only as far as that needs.

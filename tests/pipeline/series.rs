@@ -708,3 +708,51 @@ fn every_reading_of_mu_is_audited_with_what_its_hierarchy_can_do() {
         "no change of scale mends it: with phi mu^2 larger, Phi = phi/mu would grow like mu^1"
     );
 }
+
+/// [`pendula::solve::solve_at`], the policy `pendula solve` follows: model
+/// 2's Hill operator has no closed form as it stands (the error names it);
+/// at given values it is solved by harmonic balance on
+/// [`pendula::solve::HARMONICS`] harmonics, and that solution's state at τ =
+/// 0 is the closed form's with Φ's Hill operator as a series in b through
+/// b² (another method), to the b³ that series leaves out (b = 0.001).
+#[test]
+fn solve_at_values_balances_the_hill_operator_that_the_series_in_b_solves() {
+    use pendula::solve::{PerturbationError, SolveOptions, solve_at};
+    let m = crate::model("spring_body_ellipse");
+    let d = derive(&m, "exact", 1).unwrap();
+    let next = || derive(&m, "exact", 2);
+    let none = SolveOptions::default();
+    let e = solve_at(&d, &none, None, next).unwrap().unwrap_err();
+    assert!(
+        matches!(e, PerturbationError::TimeDependentOperator { .. }),
+        "{e}"
+    );
+    let mut at: std::collections::HashMap<String, f64> =
+        MODEL2_AT.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+    at.insert("mu".into(), 20.0);
+    let values: Vec<(String, symbolica::atom::Atom)> = at
+        .iter()
+        .filter(|(k, _)| *k != "mu")
+        .map(|(k, v)| (k.clone(), pendula::solve::hill::decimal(*v)))
+        .collect();
+    let balanced = solve_at(&d, &none, Some(&values), next).unwrap().unwrap();
+    let series_in_b = SolveOptions {
+        parametric: Some(("b".into(), 2)),
+        ..Default::default()
+    };
+    let closed = solve_at(&d, &series_in_b, Some(&values), next)
+        .unwrap()
+        .unwrap();
+    let (x, y) = (
+        balanced.state_at(0.0, &at).unwrap(),
+        closed.state_at(0.0, &at).unwrap(),
+    );
+    let gap = x
+        .iter()
+        .zip(&y)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    eprintln!("harmonic balance {x:?}\nseries in b {y:?}\ngap {gap:e}");
+    assert!(gap < 1e-8, "gap {gap:e}");
+    assert!(x.iter().any(|v| v.abs() > 1e-3), "{x:?}");
+}
