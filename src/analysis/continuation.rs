@@ -207,14 +207,19 @@ pub struct Continuation {
     /// The periods of the forcing per orbit period: 1, or 2 on a branch
     /// switched to at a period doubling.
     pub multiple: usize,
-    /// Whether it reached where it was asked (λ = to, or the start's λ
-    /// again); a run stopped by its point limit short of them is not.
-    pub complete: bool,
-    /// How it ended.
+    /// How it ended ([`Continuation::complete`]).
     pub end: crate::numeric::continuation::End,
     /// Why it ended.
     pub reason: String,
     pub(super) run: Run,
+}
+
+impl Continuation {
+    /// Whether it reached where it was asked (λ = to, or the start's λ
+    /// again); a run stopped by its point limit short of them is not.
+    pub fn complete(&self) -> bool {
+        self.end == crate::numeric::continuation::End::Reached
+    }
 }
 
 /// The shooting residual of a family at parameter values.
@@ -482,7 +487,6 @@ pub(super) fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, 
     Ok(Continuation {
         points,
         multiple: orbits.multiple,
-        complete: run.complete,
         end: run.end,
         // the numeric layer's λ by its name
         reason: {
@@ -491,7 +495,7 @@ pub(super) fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, 
             let largest = run.points.last().map_or(0.0, |p| {
                 p.multipliers.iter().map(|z| z.norm()).fold(0.0, f64::max)
             });
-            if !run.complete && orbits.segments == 1 && largest > 1e4 {
+            if !run.complete() && orbits.segments == 1 && largest > 1e4 {
                 r += &format!(
                     "; the largest multiplier there is {largest:.1e}: an orbit this unstable may need multiple shooting (segments K > 1)"
                 );

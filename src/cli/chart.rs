@@ -119,13 +119,7 @@ fn filters(
         out.push(Filter::MaxState(of_parameters("--max-state", t, params)?));
     }
     if let Some(d) = max_shift {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(option_error(
-                "--max-shift",
-                format!("must be a positive number, got {d}"),
-            ));
-        }
-        out.push(Filter::MaxShift(d));
+        out.push(Filter::MaxShift(super::positive("--max-shift", d)?));
     }
     Ok(out)
 }

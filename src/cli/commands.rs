@@ -452,12 +452,7 @@ fn simulate(
     let truncate = d.rhs_truncation();
     let f = crate::compile::evaluate::first_order(&d, truncate);
     let params = parameter_values(set, &f.params, &d.scaled.large_parameter, true)?;
-    if !(opts.t_end.is_finite() && opts.t_end > 0.0) {
-        return Err(option_error(
-            "--t-end",
-            format!("must be a positive number, got {}", opts.t_end),
-        ));
-    }
+    super::positive("--t-end", opts.t_end)?;
     if opts.samples == 0 {
         return Err(option_error("--samples", "must be at least 1"));
     }

@@ -230,14 +230,7 @@ fn check_periods(
 
 /// `--step`, `--segments` and `--max-points` in range, before any work.
 fn check_steps(step: Option<f64>, segments: usize, max_points: usize) -> Result<()> {
-    if let Some(h) = step
-        && !(h.is_finite() && h > 0.0)
-    {
-        return Err(option_error(
-            "--step",
-            format!("must be a positive number, got {h}"),
-        ));
-    }
+    step.map(|h| super::positive("--step", h)).transpose()?;
     if !(1..=64).contains(&segments) {
         return Err(option_error(
             "--segments",
@@ -483,7 +476,7 @@ fn write(
         write_figure(plot, &crate::report::continuation::figure(&doc))?;
     }
     super::emit(&text, o.out.as_deref())?;
-    if let Some(b) = branches.iter().find(|b| !b.complete) {
+    if let Some(b) = branches.iter().find(|b| !b.complete()) {
         let points: usize = doc.branches.iter().map(|b| b.points.len()).sum();
         let hint = match b.end {
             End::PointLimit => {

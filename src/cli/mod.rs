@@ -160,6 +160,17 @@ pub fn option_error(option: &'static str, message: impl Into<String>) -> Error {
     }
 }
 
+/// `value` of `option` must be a positive finite number.
+pub(crate) fn positive(option: &'static str, value: f64) -> Result<f64> {
+    match value.is_finite() && value > 0.0 {
+        true => Ok(value),
+        false => Err(option_error(
+            option,
+            format!("must be a positive number, got {value}"),
+        )),
+    }
+}
+
 /// A model without `[scaling]` is an error at that key, `why` saying what
 /// needs the large parameter.
 pub fn require_scaling(m: &Model, why: &str) -> Result<()> {

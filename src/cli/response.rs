@@ -34,14 +34,9 @@ pub(super) fn run(c: Command) -> Result<()> {
             format!("the range {from}:{to} must be finite and increasing"),
         ));
     }
-    if let Some(a) = amplitude_max
-        && !(a.is_finite() && a > 0.0)
-    {
-        return Err(option_error(
-            "--amplitude-max",
-            format!("must be a positive number, got {a}"),
-        ));
-    }
+    amplitude_max
+        .map(|a| super::positive("--amplitude-max", a))
+        .transpose()?;
     if !(10..=1_000_000).contains(&points) {
         return Err(option_error(
             "--points",

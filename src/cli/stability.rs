@@ -34,12 +34,9 @@ pub(super) fn run(c: Command) -> Result<()> {
     else {
         unreachable!("called for `pendula stability` only")
     };
-    if let Some(p) = period_guess.filter(|p| !(p.is_finite() && *p > 0.0)) {
-        return Err(option_error(
-            "--period-guess",
-            format!("must be a positive number, got {p}"),
-        ));
-    }
+    period_guess
+        .map(|p| super::positive("--period-guess", p))
+        .transpose()?;
     let picks = [amplitude.is_some(), energy.is_some(), period.is_some()];
     if picks.iter().filter(|p| **p).count() > 1 {
         return Err(option_error(
@@ -172,11 +169,7 @@ fn period_value(text: &str, names: &[String], params: &HashMap<String, f64>) -> 
     let mut env = params.clone();
     env.insert("pi".into(), std::f64::consts::PI);
     match e.eval(&env) {
-        Ok(p) if p.is_finite() && p > 0.0 => Ok(p),
-        Ok(p) => Err(option_error(
-            "--period",
-            format!("must be a positive number, got {p}"),
-        )),
+        Ok(p) => super::positive("--period", p),
         Err(err) => Err(option_error("--period", format!("'{text}': {err}"))),
     }
 }

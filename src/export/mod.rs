@@ -58,7 +58,9 @@ pub(crate) fn file_name(d: &Derivation) -> String {
 }
 
 fn provenance(file: &std::path::Path) -> String {
-    let bundled = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("derivations");
+    let Some(bundled) = crate::io::checkout_root().map(|r| r.join("derivations")) else {
+        return file.display().to_string();
+    };
     let parent = file.parent().map(|p| match p.as_os_str().is_empty() {
         true => std::path::PathBuf::from("."),
         false => p.to_path_buf(),

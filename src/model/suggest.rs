@@ -4,7 +4,8 @@ use std::collections::BTreeSet;
 
 /// The allowed name nearest to `s`: the same but for case (`L` for `l`), or,
 /// for names of three letters or more, one edit away (a letter changed,
-/// added or dropped, two swapped: `omgea` for `omega`).
+/// added or dropped, two swapped: `omgea` for `omega`; the optimal string
+/// alignment distance).
 pub(super) fn nearest<'a>(s: &str, allowed: &'a BTreeSet<String>) -> Option<&'a String> {
     let lower = s.to_lowercase();
     allowed
@@ -13,7 +14,7 @@ pub(super) fn nearest<'a>(s: &str, allowed: &'a BTreeSet<String>) -> Option<&'a 
         .map(|a| {
             let d = match a.to_lowercase() == lower {
                 true => 0,
-                false => edits(&lower, &a.to_lowercase()),
+                false => strsim::osa_distance(&lower, &a.to_lowercase()),
             };
             (d, a)
         })
@@ -21,30 +22,6 @@ pub(super) fn nearest<'a>(s: &str, allowed: &'a BTreeSet<String>) -> Option<&'a 
         .filter(|(d, _)| *d == 0 || (*d == 1 && lower.chars().count() > 2))
         .min()
         .map(|(_, a)| a)
-}
-
-/// The optimal-string-alignment distance between `a` and `b`.
-fn edits(a: &str, b: &str) -> usize {
-    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
-    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
-    for (i, row) in d.iter_mut().enumerate() {
-        row[0] = i;
-    }
-    for (j, cell) in d[0].iter_mut().enumerate() {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            d[i][j] = (d[i - 1][j] + 1)
-                .min(d[i][j - 1] + 1)
-                .min(d[i - 1][j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
-            }
-        }
-    }
-    d[a.len()][b.len()]
 }
 
 #[cfg(test)]

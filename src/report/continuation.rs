@@ -109,7 +109,7 @@ pub fn json(header: ContinuationHeader, branches: &[Continuation]) -> Continuati
         .iter()
         .map(|b| BranchJson {
             multiple: b.multiple,
-            complete: b.complete,
+            complete: b.complete(),
             reason: b.reason.clone(),
             points: b.points.iter().map(point).collect(),
         })

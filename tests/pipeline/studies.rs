@@ -178,7 +178,7 @@ fn model2_newton_from_rest_and_from_the_series_at_mu_10() {
         &ContinuationRequest::new("mu", (40.0, 10.0), fixed, family),
     )
     .unwrap();
-    assert!(run.complete, "{}", run.reason);
+    assert!(run.complete(), "{}", run.reason);
     assert!(
         run.points.iter().all(|q| q.tag.is_none()),
         "a bifurcation on the way"

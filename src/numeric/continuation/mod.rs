@@ -172,13 +172,18 @@ pub enum End {
 pub struct Run {
     /// The points in order of arclength.
     pub points: Vec<Point>,
-    /// Whether it reached `to` or the start's λ again (not where it stopped
-    /// at `max_points`, short of them).
-    pub complete: bool,
     /// How it ended.
     pub end: End,
     /// Why it ended.
     pub reason: String,
+}
+
+impl Run {
+    /// Whether it reached `to` or the start's λ again (not where it stopped
+    /// at `max_points`, short of them).
+    pub fn complete(&self) -> bool {
+        self.end == End::Reached
+    }
 }
 
 /// Continue the branch through (x₀, λ₀ = `settings.from`), a zero of F (the
@@ -223,7 +228,6 @@ pub fn continuation_along(
     let mut h = settings.step;
     let end = |reason: String, end: End, points: Vec<Point>| Run {
         points,
-        complete: end == End::Reached,
         end,
         reason,
     };
