@@ -59,7 +59,7 @@ fn bench(c: &mut Criterion) {
     ] {
         let p = problem(path);
         let run = continuation(&p, &request).unwrap();
-        assert_eq!(run.points.len(), points, "{name}: {}", run.reason);
+        assert_eq!(run.points.len(), points, "{name}: {}", run.stop);
         let mut g = c.benchmark_group(name);
         g.throughput(Throughput::Elements(points as u64));
         g.sample_size(10);

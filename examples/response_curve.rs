@@ -29,6 +29,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let tag = p.tag.map_or("", |t| t.name());
         println!("{:<14.8} {:<13.6} {:<7} {tag}", p.value, p.max[0], p.stable);
     }
-    println!("{} points; {}", branch.points.len(), branch.reason);
+    println!("{} points; {}", branch.points.len(), branch.reason());
     Ok(())
 }

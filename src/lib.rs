@@ -68,8 +68,12 @@
 //! | read a model file | [`Model`], [`ModelError`] |
 //! | derive | [`derive()`], [`Derivation`] |
 //! | solve in closed form | [`solve()`], [`solve_with`], [`SolveOptions`], [`PeriodicSolution`] |
+//! | free oscillations (Lindstedt–Poincaré) | [`LindstedtOptions`], [`lindstedt()`], [`FreeOscillation`] |
 //! | evaluate | [`Formulas`], [`Evaluator`], [`Backend`], [`System`], [`PortableModel`] (no Symbolica) |
-//! | orbits and charts | [`OrbitProblem`], [`ChartRequest`], [`Axis`], [`chart()`] |
+//! | one periodic orbit and its multipliers | [`StabilityRequest`], [`stability()`], [`PeriodicOrbit`], [`Member`], [`OrbitKind`] |
+//! | follow a branch of orbits | [`ContinuationRequest`], [`Family`], [`continuation()`], [`Continuation`] |
+//! | a trajectory | [`SimulateRequest`], [`simulate()`], [`Simulation`] |
+//! | charts of stability | [`OrbitProblem`], [`ChartRequest`], [`Axis`], [`chart()`] |
 //! | export | [`rust_module`], [`latex_document`] |
 //! | errors | [`Error`], [`Result`] |
 //!
@@ -110,12 +114,17 @@ pub mod symbolic;
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
+pub use analysis::continuation::{Continuation, ContinuationRequest, Family, continuation};
 pub use analysis::{Axis, ChartRequest, OrbitProblem, chart};
+pub use analysis::{Member, OrbitKind, PeriodicOrbit, StabilityRequest, stability};
+pub use analysis::{SimulateRequest, Simulation, simulate};
 pub use compile::evaluate::{Backend, Evaluator, Formulas};
+pub use compile::interpret_only;
 pub use compile::portable::PortableModel;
 pub use compile::system::System;
 pub use derive::{Derivation, derive};
 pub use error::{Error, Result};
 pub use export::{latex_document, rust_module};
 pub use model::{Model, ModelError};
+pub use solve::lindstedt::{FreeOscillation, LindstedtOptions, lindstedt};
 pub use solve::{PeriodicSolution, SolveOptions, solve, solve_with};

@@ -221,3 +221,30 @@ fn only_the_command_line_reads_the_environment_or_exits() {
     );
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
+
+/// The command line parses, calls the library's questions and prints: it
+/// reaches neither the numeric core (`numeric::`) nor the compiled forms
+/// (`compile::`) itself, but through `analysis::` and the crate root; each
+/// command takes its own options struct, so no command destructures the
+/// whole grammar again behind an `unreachable!`.
+#[test]
+fn the_command_line_imports_neither_numeric_nor_compile_nor_destructures_twice() {
+    let cli = root().join("src").join("cli");
+    let mut problems = Vec::new();
+    let mut files = 0;
+    for f in rust_files(&cli) {
+        files += 1;
+        let text = std::fs::read_to_string(&f).unwrap();
+        for (n, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap();
+            if code.contains("numeric::")
+                || code.contains("compile::")
+                || code.contains("unreachable!")
+            {
+                problems.push(format!("{}:{}: {}", f.display(), n + 1, line.trim()));
+            }
+        }
+    }
+    assert!(files >= 10, "the command line's files ({files} found)");
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}

@@ -25,7 +25,8 @@ use super::AnalysisError;
 use super::orbit::{OrbitProblem, Period, Start};
 pub use super::switch::{switch, switch_at_branch_point};
 use crate::compile::system::System;
-use crate::numeric::continuation::{self as numeric, Branch, Evaluation, Run, Settings, Tag};
+use crate::numeric::continuation::{self as numeric, Branch, Evaluation, Run, Settings};
+pub use crate::numeric::continuation::{Stop, Tag};
 use crate::numeric::floquet::{ShootingError, flow_over, monodromy_over, shooting_options};
 use crate::numeric::integrate::{Options, dop853};
 use nalgebra::{Complex, DMatrix};
@@ -182,7 +183,7 @@ impl ContinuationRequest {
 
 /// A point of a branch.
 #[derive(Clone, Debug, PartialEq)]
-pub struct BranchPoint {
+pub struct BranchOrbit {
     /// The varied parameter.
     pub value: f64,
     /// The orbit's period.
@@ -203,22 +204,39 @@ pub struct BranchPoint {
 #[derive(Clone, Debug)]
 pub struct Continuation {
     /// Its points in order of arclength.
-    pub points: Vec<BranchPoint>,
+    pub points: Vec<BranchOrbit>,
     /// The periods of the forcing per orbit period: 1, or 2 on a branch
     /// switched to at a period doubling.
     pub multiple: usize,
-    /// How it ended ([`Continuation::complete`]).
-    pub end: crate::numeric::continuation::End,
-    /// Why it ended.
-    pub reason: String,
+    /// Why it stopped.
+    pub stop: Stop,
+    /// The parameter varied, as [`Continuation::reason`] names it.
+    pub vary: String,
+    /// Where a run on one shooting segment stopped short at an orbit whose
+    /// largest multiplier passed 10⁴, that modulus: such an orbit may need
+    /// multiple shooting.
+    pub unstable: Option<f64>,
     pub(super) run: Run,
 }
 
 impl Continuation {
     /// Whether it reached where it was asked (λ = to, or the start's λ
-    /// again); a run stopped by its point limit short of them is not.
+    /// again); a run stopped short of them (by its point limit, or the step
+    /// falling below its minimum) is not.
     pub fn complete(&self) -> bool {
-        self.end == crate::numeric::continuation::End::Reached
+        self.stop.complete()
+    }
+
+    /// Why it stopped, in words, with a hint where single shooting lost a
+    /// strongly unstable orbit.
+    pub fn reason(&self) -> String {
+        let mut r = self.stop.describe(&self.vary);
+        if let Some(largest) = self.unstable {
+            r += &format!(
+                "; the largest multiplier there is {largest:.1e}: an orbit this unstable may need multiple shooting (segments K > 1)"
+            );
+        }
+        r
     }
 }
 
@@ -391,12 +409,33 @@ impl Branch for Orbits<'_> {
 }
 
 /// Follow the branch of `request` from its start.
+///
+/// ```
+/// # pendula::symbolic::session::ensure();
+/// use pendula::analysis::{ContinuationRequest, Family, OrbitProblem, Start, continuation};
+/// let file = concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/simple_pendulum.toml");
+/// let m = pendula::Model::load(std::path::Path::new(file)).unwrap();
+/// let d = pendula::derive(&m, &m.default_variant, 1).unwrap();
+/// let problem = OrbitProblem::new(&d).unwrap();
+/// // the pendulum's backbone: the period against the amplitude q(0) = μ θ₀
+/// let fixed = [("mu".to_string(), 10.0)].into();
+/// let family = Family::Backbone { coordinate: 0 };
+/// let request = ContinuationRequest::new("q", (0.2, 1.0), fixed, family);
+/// let branch = continuation(&problem, &request).unwrap();
+/// assert!(branch.complete() && branch.points.len() > 5);
+/// for p in &branch.points {
+///     // T = 2π (1 + θ₀²/16 + 11 θ₀⁴/3072 + O(θ₀⁶)), θ₀ = q(0)/μ ≤ 0.1
+///     let theta = p.value / 10.0;
+///     let t = std::f64::consts::TAU * (1.0 + theta.powi(2) / 16.0 + 11.0 * theta.powi(4) / 3072.0);
+///     assert!((p.period - t).abs() < 1e-7 * t, "{} {}", p.value, p.period);
+/// }
+/// ```
 pub fn continuation(
     problem: &OrbitProblem,
     request: &ContinuationRequest,
 ) -> Result<Continuation, AnalysisError> {
     let mut orbits = orbits(problem, request, 1);
-    let x0 = super::first::first_orbit(problem, request)?;
+    let x0 = super::branch_start::first_orbit(problem, request)?;
     let settings = settings(request, request.from, request.to);
     let run = numeric::continuation(&mut orbits, &x0, &settings)
         .map_err(crate::numeric::NumericError::from)?;
@@ -461,7 +500,7 @@ pub(super) fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, 
             let part = extent(sys.as_mut(), span, &p.x[i * n..(i + 1) * n], &orbits.opts)?;
             max.iter_mut().zip(part).for_each(|(m, v)| *m = m.max(v));
         }
-        points.push(BranchPoint {
+        points.push(BranchOrbit {
             value: p.lambda,
             period,
             max,
@@ -487,20 +526,14 @@ pub(super) fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, 
     Ok(Continuation {
         points,
         multiple: orbits.multiple,
-        end: run.end,
-        // the numeric layer's λ by its name
-        reason: {
-            let mut r = run.reason.replace('λ', &orbits.vary);
-            // single shooting loses orbits whose multipliers pass about 10⁴
+        stop: run.stop,
+        vary: orbits.vary.clone(),
+        // single shooting loses orbits whose multipliers pass about 10⁴
+        unstable: {
             let largest = run.points.last().map_or(0.0, |p| {
                 p.multipliers.iter().map(|z| z.norm()).fold(0.0, f64::max)
             });
-            if !run.complete() && orbits.segments == 1 && largest > 1e4 {
-                r += &format!(
-                    "; the largest multiplier there is {largest:.1e}: an orbit this unstable may need multiple shooting (segments K > 1)"
-                );
-            }
-            r
+            (!run.complete() && orbits.segments == 1 && largest > 1e4).then_some(largest)
         },
         run,
     })

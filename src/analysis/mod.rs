@@ -6,19 +6,26 @@
 //! the orbits themselves run on generated modules or on the portable form
 //! ([`crate::compile::portable`]), from any number of threads.
 
+mod branch_start;
 pub mod chart;
 pub mod continuation;
 pub mod energy;
-mod first;
+pub mod family;
 pub mod orbit;
 pub mod plan;
 pub mod response;
+pub mod simulate;
+pub mod stability;
 mod switch;
 
+pub use crate::numeric::floquet::{Limits, RTOL};
 pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, Filter, chart, chart_rows};
 pub use continuation::{Continuation, ContinuationRequest, Family, continuation};
+pub use family::{Member, OrbitKind, PickError};
 pub use orbit::{Orbit, OrbitProblem, Period, SURVEY, Start};
 pub use plan::PortableProblem;
+pub use simulate::{Method, SimulateRequest, Simulation, simulate};
+pub use stability::{PeriodSource, PeriodicOrbit, StabilityRequest, stability};
 
 /// Why an orbit or a chart could not be computed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -58,6 +65,20 @@ pub enum AnalysisError {
     /// The energy of a model could not be formed or evaluated.
     #[error("{0}")]
     Energy(String),
+    /// A request's field is out of range.
+    #[error("{field}: {why}")]
+    Invalid {
+        /// The field, as the request names it.
+        field: &'static str,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// The closed-form series the start comes from is resonant here.
+    #[error(transparent)]
+    Resonant(Box<crate::solve::PerturbationError>),
+    /// The request picks no orbit of the model.
+    #[error(transparent)]
+    Pick(#[from] PickError),
     /// Every cell of a chart failed.
     #[error("no cell of the chart has an orbit ({cells} cells failed)")]
     AllFailed {

@@ -187,204 +187,15 @@ pub enum Command {
         out: Option<PathBuf>,
     },
     /// Solve the perturbation hierarchy for the periodic, non-resonant solution.
-    Solve {
-        /// The model file (TOML, at any path).
-        model: PathBuf,
-        /// Variant of the model (default: the base variant).
-        #[arg(long)]
-        variant: Option<String>,
-        /// Highest order of the solution in 1/mu (default: the model's
-        /// `[solve] order`, else 3).
-        #[arg(long, allow_negative_numbers = true)]
-        order: Option<i64>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = SolveFormat::Text)]
-        format: SolveFormat,
-        /// Compare every variant's solution with the paper's printed solution (derivations/paper/).
-        #[arg(long)]
-        compare_paper: bool,
-        /// Evaluate at parameter values NAME=VALUE,... (an error at a resonance, a warning near one).
-        #[arg(long, value_parser = parse_set)]
-        set: Option<Assignments>,
-        /// Solve operators with periodic coefficients (Hill equations) that vanish
-        /// with the parameter NAME as series in it through NAME^ORDER.
-        #[arg(long, value_parser = parse_parametric, value_name = "NAME:ORDER")]
-        parametric: Option<(String, u32)>,
-        /// The free oscillation of the scaled coordinate Q of an autonomous model
-        /// by Lindstedt-Poincare, with amplitude A (a new name): the frequency
-        /// omega(A) and the solution in the strained time theta = omega*tau.
-        #[arg(long, value_parser = parse_lindstedt, value_name = "Q:A", conflicts_with_all = ["parametric", "compare_paper"])]
-        lindstedt: Option<(String, String)>,
-        /// The slow flow near a resonance by multiple scales: "P = P0 + SIGMA*mu^-K"
-        /// detunes the scaled parameter P from its resonant value P0 by SIGMA (a new
-        /// name) at order K, where damping, forcing and nonlinearity must enter too.
-        #[arg(long, value_name = "P = P0 + SIGMA*mu^-K", conflicts_with_all = ["parametric", "compare_paper", "lindstedt"])]
-        resonance: Option<String>,
-        /// Which amplitude A of --lindstedt is: the first harmonic's, or the turning point q(0).
-        #[arg(long, value_enum, default_value_t = Convention::FirstHarmonic, requires = "lindstedt")]
-        convention: Convention,
-        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    Solve(SolveArgs),
     /// The periodic orbit of the exact scaled equations and its Floquet multipliers.
-    Stability {
-        /// The model file (TOML, at any path).
-        model: PathBuf,
-        /// Parameter values NAME=VALUE,...
-        #[arg(long, value_parser = parse_set)]
-        set: Assignments,
-        /// Variant of the model (default: the base variant).
-        #[arg(long)]
-        variant: Option<String>,
-        /// Period of the orbit in the scaled time, a number or an expression of
-        /// the parameters (`pi` allowed; default: the forcing period of the
-        /// equations; of autonomous ones, found). For a conservative
-        /// autonomous model it picks the family member of that period.
-        #[arg(long, allow_hyphen_values = true)]
-        period: Option<String>,
-        /// Autonomous conservative models: the family member with this
-        /// turning point, NAME=A (q(0) = A, q'(0) = 0; NAME a scaled coordinate).
-        #[arg(long, allow_hyphen_values = true)]
-        amplitude: Option<String>,
-        /// Autonomous conservative models: the family member of this energy,
-        /// E = (h - h(rest)) / (d^2 h / dq0'^2 at rest), h the scaled energy
-        /// function (zero at rest; 1/2 q0'^2 + ... for the first coordinate).
-        #[arg(long, allow_negative_numbers = true)]
-        energy: Option<f64>,
-        /// Autonomous models: where Newton starts for the unknown period
-        /// (default: the time the flow from the start takes to come round).
-        #[arg(long, allow_negative_numbers = true)]
-        period_guess: Option<f64>,
-        /// The start of Newton: `series` (the closed form, or rest where there
-        /// is none; the default), `zero`, or a state a,b,... (coordinates, then
-        /// velocities) of numbers or expressions of the parameters.
-        #[arg(long, allow_hyphen_values = true)]
-        initial: Option<String>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = StabilityFormat::Text)]
-        format: StabilityFormat,
-        /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    Stability(StabilityArgs),
     /// A stability chart over one or two parameters: the periodic orbit and its largest Floquet modulus at every cell, on every core.
-    Chart {
-        /// The model file (TOML, at any path); none with --plan.
-        model: Option<PathBuf>,
-        /// The horizontal parameter, NAME=FROM:TO:N (N >= 2 values).
-        #[arg(long, value_parser = parse_axis, allow_hyphen_values = true)]
-        x: Option<crate::analysis::Axis>,
-        /// The vertical parameter, NAME=FROM:TO:M (omitted: a one-parameter sweep).
-        #[arg(long, value_parser = parse_axis, allow_hyphen_values = true)]
-        y: Option<crate::analysis::Axis>,
-        /// Every other parameter's value, NAME=VALUE,...
-        #[arg(long, value_parser = parse_set)]
-        set: Option<Assignments>,
-        /// Variant of the model (default: the base variant).
-        #[arg(long)]
-        variant: Option<String>,
-        /// The period of the orbits: an expression of the parameters (`pi` allowed, e.g. 2*pi/w); default: the forcing period.
-        #[arg(long, allow_hyphen_values = true)]
-        period: Option<String>,
-        /// Where Newton starts at every cell: `series` (the closed form, default), `zero`, or a state a,b,... of numbers or expressions of the parameters (e.g. 0,1/(Omega^2-1)).
-        #[arg(long, allow_hyphen_values = true)]
-        initial: Option<String>,
-        /// The shooting integration's relative tolerance (default 1e-12; Newton stops at 10 rtol).
-        #[arg(long)]
-        rtol: Option<f64>,
-        /// Leave out (class `filtered`) orbits with a state component beyond this bound, an expression of the parameters (e.g. 10*mu).
-        #[arg(long, allow_hyphen_values = true)]
-        max_state: Option<String>,
-        /// Leave out (class `filtered`) orbits farther than this from their start (max norm): another orbit than the start's.
-        #[arg(long, allow_negative_numbers = true)]
-        max_shift: Option<f64>,
-        /// Threads (default: one per core).
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Where the chart goes.
-        #[command(flatten)]
-        output: ChartOutput,
-        /// Derive once and write the chart's plan to PLAN (for --plan ... --shard I/N on any machine) instead of computing it.
-        #[arg(long)]
-        prepare: Option<PathBuf>,
-        /// Compute the chart of a plan written by --prepare, without Symbolica (all of it, or one shard).
-        #[arg(long)]
-        plan: Option<PathBuf>,
-        /// With --plan: compute shard I of N (rows I, I + N, ... of y values) and write a part for `pendula merge`.
-        #[arg(long, value_parser = parse_shard)]
-        shard: Option<crate::report::chart::Shard>,
-    },
+    Chart(ChartArgs),
     /// Follow a branch of periodic orbits in one parameter (pseudo-arclength), folds, period doublings, Neimark-Sacker and branch points located
-    Continue {
-        /// The model file (TOML, at any path).
-        model: PathBuf,
-        /// The parameter varied and its range, NAME=FROM:TO (a coordinate's name for a conservative family's backbone, e.g. q=0.05:3).
-        #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
-        vary: (String, f64, f64),
-        /// Every other parameter's value, NAME=VALUE,...
-        #[arg(long, value_parser = parse_set)]
-        set: Option<Assignments>,
-        /// Variant of the model (default: the base variant).
-        #[arg(long)]
-        variant: Option<String>,
-        /// Where Newton starts at FROM: `series` (default), `zero`, or a state a,b,... of numbers or expressions of the parameters.
-        #[arg(long, allow_hyphen_values = true)]
-        initial: Option<String>,
-        /// A conservative autonomous model: follow the members at the turning point NAME=A (NAME a coordinate) as the parameter varies.
-        #[arg(long, allow_hyphen_values = true, conflicts_with = "energy")]
-        amplitude: Option<String>,
-        /// A conservative autonomous model: follow the members of energy E (E = 0 at rest, normalised as `stability --energy`) as the parameter varies.
-        #[arg(long, allow_negative_numbers = true)]
-        energy: Option<f64>,
-        /// Forced models: the period, an expression of the parameters (default: the forcing period); autonomous ones: a guess of the first orbit's period.
-        #[arg(long, allow_hyphen_values = true)]
-        period: Option<String>,
-        /// Most points on a branch.
-        #[arg(long, default_value_t = 400)]
-        max_points: usize,
-        /// The first step in arclength, in the units of (state at time 0, period, parameter); steps stay within H/1e4 and 4 H (default H = |TO - FROM|/50, with steps up to 4 H over the first tangent's parameter component, at most 40 H, on a branch steep in the state).
-        #[arg(long, allow_negative_numbers = true)]
-        step: Option<f64>,
-        /// Switch branches and follow the new one too: `PD` (the default) at the first period doubling found, to the period-2 branch; `BP` at the first branch point, to the branch crossing there.
-        #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "PD")]
-        switch: Option<SwitchAt>,
-        /// Shoot each orbit on K equal segments of its period (multiple shooting, for strongly unstable orbits; the period an unknown of autonomous ones; default 1, single shooting).
-        #[arg(long, default_value_t = 1)]
-        segments: usize,
-        /// The shooting integration's relative tolerance (default 1e-12; Newton stops at 10 rtol).
-        #[arg(long)]
-        rtol: Option<f64>,
-        /// Where the branch goes.
-        #[command(flatten)]
-        output: ChartOutput,
-    },
+    Continue(ContinueArgs),
     /// The closed-form response near a resonance (multiple scales): the slow flow's fixed points over a range of the detuning, stable and unstable told apart, with the backbone
-    Response {
-        /// The model file (TOML, at any path).
-        model: PathBuf,
-        /// The resonance, "P = P0 + SIGMA*mu^-K" as for `solve --resonance`.
-        #[arg(long, value_name = "P = P0 + SIGMA*mu^-K", allow_hyphen_values = true)]
-        resonance: String,
-        /// The detuning's range, SIGMA=FROM:TO (SIGMA the name --resonance declares).
-        #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
-        vary: (String, f64, f64),
-        /// The value of every parameter the slow flow has, NAME=VALUE,...
-        #[arg(long, value_parser = parse_set)]
-        set: Option<Assignments>,
-        /// Variant of the model (default: the base variant).
-        #[arg(long)]
-        variant: Option<String>,
-        /// The largest amplitude traced (default: 1.1 times the largest with a fixed point in the range).
-        #[arg(long, allow_negative_numbers = true)]
-        amplitude_max: Option<f64>,
-        /// Amplitudes traced, equal steps of (0, amplitude-max].
-        #[arg(long, default_value_t = 1000)]
-        points: usize,
-        /// Where the response goes.
-        #[command(flatten)]
-        output: ChartOutput,
-    },
+    Response(ResponseArgs),
     /// Join the parts of a sharded chart into the chart an unsharded run writes.
     Merge {
         /// The parts (`pendula chart --plan PLAN --shard I/N --out PART`), every shard once.
@@ -497,4 +308,213 @@ pub enum Command {
         #[arg(long, default_value_t = 3)]
         order: i64,
     },
+}
+
+/// The options of `pendula solve`.
+#[derive(clap::Args, Debug)]
+pub struct SolveArgs {
+    /// The model file (TOML, at any path).
+    pub model: PathBuf,
+    /// Variant of the model (default: the base variant).
+    #[arg(long)]
+    pub variant: Option<String>,
+    /// Highest order of the solution in 1/mu (default: the model's
+    /// `[solve] order`, else 3).
+    #[arg(long, allow_negative_numbers = true)]
+    pub order: Option<i64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = SolveFormat::Text)]
+    pub format: SolveFormat,
+    /// Compare every variant's solution with the paper's printed solution (derivations/paper/).
+    #[arg(long)]
+    pub compare_paper: bool,
+    /// Evaluate at parameter values NAME=VALUE,... (an error at a resonance, a warning near one).
+    #[arg(long, value_parser = parse_set)]
+    pub set: Option<Assignments>,
+    /// Solve operators with periodic coefficients (Hill equations) that vanish
+    /// with the parameter NAME as series in it through NAME^ORDER.
+    #[arg(long, value_parser = parse_parametric, value_name = "NAME:ORDER")]
+    pub parametric: Option<(String, u32)>,
+    /// The free oscillation of the scaled coordinate Q of an autonomous model
+    /// by Lindstedt-Poincare, with amplitude A (a new name): the frequency
+    /// omega(A) and the solution in the strained time theta = omega*tau.
+    #[arg(long, value_parser = parse_lindstedt, value_name = "Q:A", conflicts_with_all = ["parametric", "compare_paper"])]
+    pub lindstedt: Option<(String, String)>,
+    /// The slow flow near a resonance by multiple scales: "P = P0 + SIGMA*mu^-K"
+    /// detunes the scaled parameter P from its resonant value P0 by SIGMA (a new
+    /// name) at order K, where damping, forcing and nonlinearity must enter too.
+    #[arg(long, value_name = "P = P0 + SIGMA*mu^-K", conflicts_with_all = ["parametric", "compare_paper", "lindstedt"])]
+    pub resonance: Option<String>,
+    /// Which amplitude A of --lindstedt is: the first harmonic's, or the turning point q(0).
+    #[arg(long, value_enum, default_value_t = Convention::FirstHarmonic, requires = "lindstedt")]
+    pub convention: Convention,
+    /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// The options of `pendula stability`.
+#[derive(clap::Args, Debug)]
+pub struct StabilityArgs {
+    /// The model file (TOML, at any path).
+    pub model: PathBuf,
+    /// Parameter values NAME=VALUE,...
+    #[arg(long, value_parser = parse_set)]
+    pub set: Assignments,
+    /// Variant of the model (default: the base variant).
+    #[arg(long)]
+    pub variant: Option<String>,
+    /// Period of the orbit in the scaled time, a number or an expression of
+    /// the parameters (`pi` allowed; default: the forcing period of the
+    /// equations; of autonomous ones, found). For a conservative
+    /// autonomous model it picks the family member of that period.
+    #[arg(long, allow_hyphen_values = true)]
+    pub period: Option<String>,
+    /// Autonomous conservative models: the family member with this
+    /// turning point, NAME=A (q(0) = A, q'(0) = 0; NAME a scaled coordinate).
+    #[arg(long, allow_hyphen_values = true)]
+    pub amplitude: Option<String>,
+    /// Autonomous conservative models: the family member of this energy,
+    /// E = (h - h(rest)) / (d^2 h / dq0'^2 at rest), h the scaled energy
+    /// function (zero at rest; 1/2 q0'^2 + ... for the first coordinate).
+    #[arg(long, allow_negative_numbers = true)]
+    pub energy: Option<f64>,
+    /// Autonomous models: where Newton starts for the unknown period
+    /// (default: the time the flow from the start takes to come round).
+    #[arg(long, allow_negative_numbers = true)]
+    pub period_guess: Option<f64>,
+    /// The start of Newton: `series` (the closed form, or rest where there
+    /// is none; the default), `zero`, or a state a,b,... (coordinates, then
+    /// velocities) of numbers or expressions of the parameters.
+    #[arg(long, allow_hyphen_values = true)]
+    pub initial: Option<String>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = StabilityFormat::Text)]
+    pub format: StabilityFormat,
+    /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// The options of `pendula chart`.
+#[derive(clap::Args, Debug)]
+pub struct ChartArgs {
+    /// The model file (TOML, at any path); none with --plan.
+    pub model: Option<PathBuf>,
+    /// The horizontal parameter, NAME=FROM:TO:N (N >= 2 values).
+    #[arg(long, value_parser = parse_axis, allow_hyphen_values = true)]
+    pub x: Option<crate::analysis::Axis>,
+    /// The vertical parameter, NAME=FROM:TO:M (omitted: a one-parameter sweep).
+    #[arg(long, value_parser = parse_axis, allow_hyphen_values = true)]
+    pub y: Option<crate::analysis::Axis>,
+    /// Every other parameter's value, NAME=VALUE,...
+    #[arg(long, value_parser = parse_set)]
+    pub set: Option<Assignments>,
+    /// Variant of the model (default: the base variant).
+    #[arg(long)]
+    pub variant: Option<String>,
+    /// The period of the orbits: an expression of the parameters (`pi` allowed, e.g. 2*pi/w); default: the forcing period.
+    #[arg(long, allow_hyphen_values = true)]
+    pub period: Option<String>,
+    /// Where Newton starts at every cell: `series` (the closed form, default), `zero`, or a state a,b,... of numbers or expressions of the parameters (e.g. 0,1/(Omega^2-1)).
+    #[arg(long, allow_hyphen_values = true)]
+    pub initial: Option<String>,
+    /// The shooting integration's relative tolerance (default 1e-12; Newton stops at 10 rtol).
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// Leave out (class `filtered`) orbits with a state component beyond this bound, an expression of the parameters (e.g. 10*mu).
+    #[arg(long, allow_hyphen_values = true)]
+    pub max_state: Option<String>,
+    /// Leave out (class `filtered`) orbits farther than this from their start (max norm): another orbit than the start's.
+    #[arg(long, allow_negative_numbers = true)]
+    pub max_shift: Option<f64>,
+    /// Threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Where the chart goes.
+    #[command(flatten)]
+    pub output: ChartOutput,
+    /// Derive once and write the chart's plan to PLAN (for --plan ... --shard I/N on any machine) instead of computing it.
+    #[arg(long)]
+    pub prepare: Option<PathBuf>,
+    /// Compute the chart of a plan written by --prepare, without Symbolica (all of it, or one shard).
+    #[arg(long)]
+    pub plan: Option<PathBuf>,
+    /// With --plan: compute shard I of N (rows I, I + N, ... of y values) and write a part for `pendula merge`.
+    #[arg(long, value_parser = parse_shard)]
+    pub shard: Option<crate::report::chart::Shard>,
+}
+
+/// The options of `pendula continue`.
+#[derive(clap::Args, Debug)]
+pub struct ContinueArgs {
+    /// The model file (TOML, at any path).
+    pub model: PathBuf,
+    /// The parameter varied and its range, NAME=FROM:TO (a coordinate's name for a conservative family's backbone, e.g. q=0.05:3).
+    #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
+    pub vary: (String, f64, f64),
+    /// Every other parameter's value, NAME=VALUE,...
+    #[arg(long, value_parser = parse_set)]
+    pub set: Option<Assignments>,
+    /// Variant of the model (default: the base variant).
+    #[arg(long)]
+    pub variant: Option<String>,
+    /// Where Newton starts at FROM: `series` (default), `zero`, or a state a,b,... of numbers or expressions of the parameters.
+    #[arg(long, allow_hyphen_values = true)]
+    pub initial: Option<String>,
+    /// A conservative autonomous model: follow the members at the turning point NAME=A (NAME a coordinate) as the parameter varies.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "energy")]
+    pub amplitude: Option<String>,
+    /// A conservative autonomous model: follow the members of energy E (E = 0 at rest, normalised as `stability --energy`) as the parameter varies.
+    #[arg(long, allow_negative_numbers = true)]
+    pub energy: Option<f64>,
+    /// Forced models: the period, an expression of the parameters (default: the forcing period); autonomous ones: a guess of the first orbit's period.
+    #[arg(long, allow_hyphen_values = true)]
+    pub period: Option<String>,
+    /// Most points on a branch.
+    #[arg(long, default_value_t = 400)]
+    pub max_points: usize,
+    /// The first step in arclength, in the units of (state at time 0, period, parameter); steps stay within H/1e4 and 4 H (default H = |TO - FROM|/50, with steps up to 4 H over the first tangent's parameter component, at most 40 H, on a branch steep in the state).
+    #[arg(long, allow_negative_numbers = true)]
+    pub step: Option<f64>,
+    /// Switch branches and follow the new one too: `PD` (the default) at the first period doubling found, to the period-2 branch; `BP` at the first branch point, to the branch crossing there.
+    #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "PD")]
+    pub switch: Option<SwitchAt>,
+    /// Shoot each orbit on K equal segments of its period (multiple shooting, for strongly unstable orbits; the period an unknown of autonomous ones; default 1, single shooting).
+    #[arg(long, default_value_t = 1)]
+    pub segments: usize,
+    /// The shooting integration's relative tolerance (default 1e-12; Newton stops at 10 rtol).
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// Where the branch goes.
+    #[command(flatten)]
+    pub output: ChartOutput,
+}
+
+/// The options of `pendula response`.
+#[derive(clap::Args, Debug)]
+pub struct ResponseArgs {
+    /// The model file (TOML, at any path).
+    pub model: PathBuf,
+    /// The resonance, "P = P0 + SIGMA*mu^-K" as for `solve --resonance`.
+    #[arg(long, value_name = "P = P0 + SIGMA*mu^-K", allow_hyphen_values = true)]
+    pub resonance: String,
+    /// The detuning's range, SIGMA=FROM:TO (SIGMA the name --resonance declares).
+    #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
+    pub vary: (String, f64, f64),
+    /// The value of every parameter the slow flow has, NAME=VALUE,...
+    #[arg(long, value_parser = parse_set)]
+    pub set: Option<Assignments>,
+    /// Variant of the model (default: the base variant).
+    #[arg(long)]
+    pub variant: Option<String>,
+    /// The largest amplitude traced (default: 1.1 times the largest with a fixed point in the range).
+    #[arg(long, allow_negative_numbers = true)]
+    pub amplitude_max: Option<f64>,
+    /// Amplitudes traced, equal steps of (0, amplitude-max].
+    #[arg(long, default_value_t = 1000)]
+    pub points: usize,
+    /// Where the response goes.
+    #[command(flatten)]
+    pub output: ChartOutput,
 }

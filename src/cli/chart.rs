@@ -31,8 +31,8 @@ struct ChartOptions {
 }
 
 /// Dispatch `Command::Chart`.
-pub(super) fn run(c: super::args::Command) -> Result<()> {
-    let super::args::Command::Chart {
+pub(super) fn run(a: super::args::ChartArgs) -> Result<()> {
+    let super::args::ChartArgs {
         model,
         x,
         y,
@@ -48,10 +48,7 @@ pub(super) fn run(c: super::args::Command) -> Result<()> {
         prepare,
         plan,
         shard,
-    } = c
-    else {
-        unreachable!("called for `pendula chart` only")
-    };
+    } = a;
     if threads == Some(0) {
         return Err(option_error("--threads", "must be at least 1"));
     }
@@ -125,18 +122,18 @@ fn filters(
 }
 
 /// `--rtol` as Newton's limits: [`crate::analysis::SURVEY`] at that tolerance.
-fn limits(rtol: Option<f64>) -> Result<crate::numeric::floquet::Limits> {
-    Ok(crate::numeric::floquet::Limits {
+fn limits(rtol: Option<f64>) -> Result<crate::analysis::Limits> {
+    Ok(crate::analysis::Limits {
         rtol: self::rtol(rtol)?,
         ..crate::analysis::SURVEY
     })
 }
 
 /// `--rtol` checked to lie in [1e-14, 1e-3]; default
-/// [`crate::numeric::floquet::RTOL`].
+/// [`crate::analysis::RTOL`].
 pub(super) fn rtol(rtol: Option<f64>) -> Result<f64> {
     match rtol {
-        None => Ok(crate::numeric::floquet::RTOL),
+        None => Ok(crate::analysis::RTOL),
         Some(r) if r.is_finite() && (1e-14..=1e-3).contains(&r) => Ok(r),
         Some(r) => Err(option_error(
             "--rtol",
@@ -290,7 +287,7 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
         fixed,
         filters: request.filters.clone(),
         resonances: problem.resonances.clone(),
-        model_hash: format!("{:016x}", crate::compile::native::source_hash(&m.source)),
+        model_hash: format!("{:016x}", crate::model::source_hash(&m.source)),
         version: env!("CARGO_PKG_VERSION").to_string(),
     };
     if let Some(plan) = &o.prepare {

@@ -5,10 +5,9 @@ use super::args::{
     SolveFormat, TablesFormat,
 };
 use super::{bundled_path, check_order, emit, option_error, parameter_values, variant_of};
+use crate::analysis::{AnalysisError, Method, SimulateRequest, Start};
 use crate::derive::derive;
 use crate::error::{Error, Result};
-use crate::numeric::NumericError;
-use crate::numeric::simulate::Method;
 use crate::paper;
 use crate::report::{self, Format};
 use std::path::Path;
@@ -43,33 +42,21 @@ pub fn run(command: Command) -> Result<()> {
             variant,
             out,
         } => check(&model, variant.as_deref(), out.as_deref()),
-        c @ Command::Solve {
-            lindstedt: Some(_), ..
-        } => super::free::run(c),
-        c @ Command::Solve {
-            resonance: Some(_), ..
-        } => super::resonance::run(c),
-        Command::Solve {
-            model,
-            variant,
-            order,
-            format,
-            compare_paper,
-            set,
-            parametric,
-            out,
-            ..
-        } => solve(
-            &model,
-            variant.as_deref(),
-            order,
-            format,
-            compare_paper,
-            set.as_ref(),
-            parametric,
-            out.as_deref(),
-        ),
-        c @ Command::Stability { .. } => super::stability::run(c),
+        Command::Solve(a) => match (a.lindstedt.clone(), a.resonance.clone()) {
+            (Some(free), _) => super::lindstedt::run(a, free),
+            (None, Some(resonance)) => super::resonance::run(a, resonance),
+            (None, None) => solve(
+                &a.model,
+                a.variant.as_deref(),
+                a.order,
+                a.format,
+                a.compare_paper,
+                a.set.as_ref(),
+                a.parametric,
+                a.out.as_deref(),
+            ),
+        },
+        Command::Stability(a) => super::stability::run(a),
         Command::Tables {
             format,
             derivations,
@@ -123,9 +110,9 @@ pub fn run(command: Command) -> Result<()> {
                 out.as_deref(),
             )
         }
-        c @ Command::Chart { .. } => super::chart::run(c),
-        c @ Command::Continue { .. } => super::continuation::run(c),
-        c @ Command::Response { .. } => super::response::run(c),
+        Command::Chart(a) => super::chart::run(a),
+        Command::Continue(a) => super::continuation::run(a),
+        Command::Response(a) => super::response::run(a),
         Command::Merge { parts, output } => super::shard::merge(&parts, output),
         Command::Schemas { out } => super::schemas(out.as_deref()),
         Command::Reproduce {
@@ -428,6 +415,30 @@ fn generate(derivations: Option<&Path>, out: Option<&Path>) -> Result<()> {
     Ok(())
 }
 
+/// A failure of the library's simulation, for the command line.
+fn simulate_error(model: &Path, set: &Assignments, e: AnalysisError) -> Error {
+    match e {
+        AnalysisError::Invalid { field, why } => {
+            let option = match field {
+                "t_end" => "--t-end",
+                "samples" => "--samples",
+                "steps_per_period" => "--steps",
+                _ => "--rtol",
+            };
+            option_error(option, why)
+        }
+        AnalysisError::Start(_) | AnalysisError::InitialLength { .. } => {
+            option_error("--initial", e.to_string())
+        }
+        AnalysisError::Resonant(e) => solve_error(model, *e),
+        AnalysisError::Numeric(source) => Error::Numeric {
+            context: format!("{} at {set}", model.display()),
+            source,
+        },
+        e => super::chart::analysis_error(model, e),
+    }
+}
+
 /// Options of `pendula simulate`.
 struct SimulateOptions<'a> {
     method: Method,
@@ -449,53 +460,23 @@ fn simulate(
     let m = super::load_model(model)?;
     let variant = variant_of(&m, variant)?;
     let d = derive(&m, &variant, crate::export::BUNDLED_ORDER)?;
-    let truncate = d.rhs_truncation();
-    let f = crate::compile::evaluate::first_order(&d, truncate);
-    let params = parameter_values(set, &f.params, &d.scaled.large_parameter, true)?;
-    super::positive("--t-end", opts.t_end)?;
-    if opts.samples == 0 {
-        return Err(option_error("--samples", "must be at least 1"));
-    }
-    match opts.method {
-        Method::Rk4 {
-            steps_per_period: 0,
-        } => return Err(option_error("--steps", "must be at least 1")),
-        Method::Dop853 { rtol } if !(rtol > 0.0 && rtol < 1.0) => {
-            return Err(option_error(
-                "--rtol",
-                format!("must lie strictly between 0 and 1, got {rtol}"),
-            ));
-        }
-        _ => {}
-    }
-    let start = super::start::parse(opts.initial.map(String::as_str), &f.state, &f.params)?;
-    let at = (model, d.scaled.time.as_str());
-    // the orbit problem (Symbolica work) only for a series start
-    let given = start
-        .given(&params, &f.state)
-        .map_err(|e| option_error("--initial", e.to_string()))?;
-    let y0 = match given {
-        Some(y) => super::start::finite(at, y)?,
-        None => {
-            let problem = super::start::problem(model, &d)?;
-            super::start::initial_state(at, &problem, &params, &start, None)?
-        }
+    let (parameters, state) = crate::analysis::simulate::variables(&d);
+    let values = parameter_values(set, &parameters, &d.scaled.large_parameter, true)?;
+    let mut request = SimulateRequest {
+        values,
+        start: Start::Series,
+        t_end: opts.t_end,
+        samples: opts.samples,
+        method: opts.method,
     };
-    let numeric = |source: NumericError| Error::Numeric {
-        context: format!("{} at {set}", model.display()),
-        source,
-    };
-    let mut sys =
-        crate::compile::system::system_for(&d, truncate, &params).map_err(|e| numeric(e.into()))?;
-    let rows = crate::numeric::simulate::simulate(
-        sys.as_mut(),
-        &y0,
-        opts.t_end,
-        opts.method,
-        opts.samples,
-    )
-    .map_err(|e| numeric(e.into()))?;
-    let series = report::trajectory::Trajectory::new(&f.time, &f.state, rows);
+    let fail = |e| simulate_error(model, set, e);
+    request.check().map_err(fail)?;
+    request.start = super::start::parse(opts.initial.map(String::as_str), &state, &parameters)?;
+    let run = crate::analysis::simulate(&d, &request).map_err(fail)?;
+    for w in &run.warnings {
+        eprintln!("pendula: warning: {w}");
+    }
+    let series = report::trajectory::Trajectory::new(&run.time, &run.state, run.samples);
     let doc = match opts.format {
         SimulateFormat::Csv => series.csv(),
         SimulateFormat::Json => report::json_text(&series),

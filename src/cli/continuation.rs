@@ -4,21 +4,21 @@
 //! figure written. A branch that stops early is written too, and the exit
 //! code is 4.
 
-use super::args::{Assignments, ChartFormat, ChartOutput, Command, SwitchAt};
+use super::args::{Assignments, ChartFormat, ChartOutput, SwitchAt};
 use super::{option_error, variant_of};
-use crate::analysis::continuation::{self, Continuation, ContinuationRequest, Family};
-use crate::derive::Forcing;
+use crate::analysis::continuation::{self, Continuation, ContinuationRequest, Family, Stop};
+use crate::analysis::family::Given;
+use crate::analysis::{AnalysisError, Member, OrbitKind, PickError};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::numeric::continuation::End;
 use crate::report::chart::Fixed;
 use crate::report::continuation::{ContinuationHeader, ContinuationJson};
 use std::collections::HashMap;
 use std::path::Path;
 
 /// Dispatch `Command::Continue`.
-pub(super) fn run(c: Command) -> Result<()> {
-    let Command::Continue {
+pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
+    let super::args::ContinueArgs {
         model,
         vary,
         set,
@@ -33,10 +33,7 @@ pub(super) fn run(c: Command) -> Result<()> {
         segments,
         rtol,
         output,
-    } = c
-    else {
-        unreachable!("called for `pendula continue` only")
-    };
+    } = a;
     check_steps(step, segments, max_points)?;
     let rtol = super::chart::rtol(rtol)?;
     if let Some(p) = &output.plot {
@@ -53,37 +50,36 @@ pub(super) fn run(c: Command) -> Result<()> {
     let params = d.scaled.parameters.clone();
     let coordinates = d.scaled.coordinates.clone();
     let (name, from, to) = vary.clone();
-    let autonomous = d.forcing() == Forcing::Autonomous;
-    let conservative = super::stability::conservative(&m);
+    let member = match (amplitude.as_deref(), energy) {
+        (Some(a), _) => {
+            let (coordinate, value) = super::stability::parse_amplitude(a, &coordinates)?;
+            Some(Member::Amplitude { coordinate, value })
+        }
+        (None, Some(e)) => Some(Member::Energy(e)),
+        (None, None) => None,
+    };
     if let Some(e) = energy.filter(|e| !e.is_finite()) {
         return Err(option_error(
             "--energy",
             format!("must be a finite number, got {e}"),
         ));
     }
-    let family = family(
-        &model,
-        (&name, &params, &coordinates),
-        (autonomous, conservative),
-        (amplitude.as_deref(), energy),
-    )?;
+    Family::check(&d, &name, member).map_err(|e| family_error(&model, &d, e.into()))?;
     let fixed = super::chart::fixed_values(
         set.as_ref(),
         (&[name.as_str()], "is varied by --vary"),
         &params,
     )?;
-    let state = crate::symbolic::names::state_names(&coordinates);
-    let mut start = super::start::parse(initial.as_deref(), &state, &params)?;
     // the parameters at the start (`pi` is added where an expression is
     // evaluated, not listed among them in messages)
     let mut at_from = fixed.clone();
     if params.contains(&name) {
         at_from.insert(name.clone(), from);
     }
-    let family = match family {
-        Picked::Energy(value) => energy_family(&d, (&name, from, &at_from), value, &mut start)?,
-        Picked::Family(f) => f,
-    };
+    let family =
+        Family::of(&d, &name, member, &at_from).map_err(|e| family_error(&model, &d, e))?;
+    let state = crate::symbolic::names::state_names(&coordinates);
+    let start = super::start::parse(initial.as_deref(), &state, &params)?;
     let (family, period_guess) = match family {
         Family::Forced(_) => {
             let p = super::chart::period(period.as_deref(), &params)?;
@@ -116,7 +112,7 @@ pub(super) fn run(c: Command) -> Result<()> {
         rtol,
         segments,
     };
-    let analysis = |e| super::chart::analysis_error(&model, e);
+    let analysis = |e| family_error(&model, &d, e);
     let first = continuation::continuation(&problem, &request).map_err(analysis)?;
     let mut branches = vec![first];
     if let Some(at) = switch {
@@ -154,43 +150,10 @@ pub(super) fn run(c: Command) -> Result<()> {
         fixed: sorted(&fixed),
         family: family_name(&family, &coordinates),
         state,
-        model_hash: format!("{:016x}", crate::compile::native::source_hash(&m.source)),
+        model_hash: format!("{:016x}", crate::model::source_hash(&m.source)),
         version: env!("CARGO_PKG_VERSION").to_string(),
     };
     write(&model, &branches, header, &output, max_points)
-}
-
-/// The members of energy `value` as the parameter `name` varies from
-/// `from` (`at_from` the values there), the energy compiled with it free;
-/// without a start of the user's, the first orbit from the turning point
-/// of the first coordinate at that energy.
-fn energy_family(
-    d: &crate::derive::Derivation,
-    (name, from, at_from): (&str, f64, &HashMap<String, f64>),
-    value: f64,
-    start: &mut crate::analysis::Start,
-) -> Result<Family> {
-    let coordinate = 0;
-    let coordinates = &d.scaled.coordinates;
-    let mut e = crate::analysis::energy::Energy::with_free(d, at_from, Some(name))
-        .map_err(|e| option_error("--energy", e.to_string()))?;
-    if *start == crate::analysis::Start::Series {
-        // no series of a free family: the turning point of that energy
-        let mut at = |y: &[f64]| e.at_with(y, from).0;
-        let y = super::stability::turning_point(
-            &mut at,
-            2 * coordinates.len(),
-            coordinate,
-            value,
-            &coordinates[coordinate],
-        )?;
-        *start = crate::analysis::Start::State(y);
-    }
-    Ok(Family::Energy {
-        coordinate,
-        value,
-        energy: continuation::EnergyOf::new(move |y, lambda| e.at_with(y, lambda)),
-    })
 }
 
 /// The period at the start, positive (a forced family's, with a warning
@@ -279,98 +242,70 @@ fn variant_given(m: &Model, variant: &str) -> Option<String> {
     (variant != m.default_variant).then(|| variant.to_string())
 }
 
-/// What the options pick: a family, or the members of an energy (whose
-/// function is compiled once the parameters' values are known).
-enum Picked {
-    Family(Family),
-    Energy(f64),
-}
-
-/// The family the options and the model ask for.
-fn family(
-    model: &Path,
-    (name, params, coordinates): (&str, &[String], &[String]),
-    (autonomous, conservative): (bool, bool),
-    (amplitude, energy): (Option<&str>, Option<f64>),
-) -> Result<Picked> {
+/// A failure to pick the family, worded for the command line.
+fn family_error(model: &Path, d: &crate::derive::Derivation, e: AnalysisError) -> Error {
     let file = model.display();
-    let coordinate = coordinates.iter().position(|q| q == name);
-    if coordinate.is_none() && !params.iter().any(|p| p == name) {
-        return Err(option_error(
-            "--vary",
-            format!(
-                "'{name}' is neither a parameter ({}) nor a coordinate ({}) of the equations",
-                params.join(", "),
-                coordinates.join(", ")
-            ),
-        ));
-    }
-    // the member of a conservative family the options pick (clap refuses both)
-    let member = match (amplitude, energy) {
-        (Some(a), _) => {
-            let (k, value) = super::stability::parse_amplitude(a, coordinates)?;
-            Some(Member::Amplitude(k, value))
-        }
-        (None, Some(e)) => Some(Member::Energy(e)),
-        (None, None) => None,
+    let pick = match e {
+        AnalysisError::Pick(p) => p,
+        AnalysisError::Energy(m) => return option_error("--energy", m),
+        e => return super::chart::analysis_error(model, e),
     };
-    let (flag, by) = match member {
-        Some(Member::Energy(_)) => ("--energy", "an energy"),
-        _ => ("--amplitude", "an amplitude"),
+    let flag = |g: Given| match g {
+        Given::Energy => "--energy",
+        _ => "--amplitude",
     };
-    match (autonomous, conservative, coordinate, member) {
-        (false, _, Some(_), _) | (true, false, Some(_), _) => Err(option_error(
+    match pick {
+        PickError::VaryCoordinate { name, kind } => option_error(
             "--vary",
             format!(
                 "'{name}' is a coordinate: only a conservative autonomous model's family has an amplitude to vary, and {file} is {}",
-                if autonomous {
-                    "not conservative"
-                } else {
-                    "forced"
+                match kind {
+                    OrbitKind::Forced => "forced",
+                    _ => "not conservative",
                 }
             ),
-        )),
-        (false, _, None, Some(_)) => Err(option_error(
-            flag,
+        ),
+        PickError::Forced(g) => option_error(
+            flag(g),
             format!(
-                "{file} is forced: its orbits have the forcing's period and are isolated, not a family picked by {by}"
+                "{file} is forced: its orbits have the forcing's period and are isolated, not a family picked by {g}"
             ),
-        )),
-        (true, false, None, Some(_)) => Err(option_error(
-            flag,
+        ),
+        PickError::NotConservative(g) => option_error(
+            flag(g),
             format!(
                 "{file} is not conservative (it has [dissipation] or [[forces]]): its periodic orbits are isolated, not a family"
             ),
-        )),
-        (false, _, None, None) => Ok(Picked::Family(Family::Forced(
-            crate::analysis::Period::Forcing,
-        ))),
-        (true, false, None, None) => Ok(Picked::Family(Family::Isolated { coordinate: 0 })),
-        (true, true, Some(k), None) => Ok(Picked::Family(Family::Backbone { coordinate: k })),
-        (true, true, Some(_), Some(_)) => Err(option_error(
-            flag,
-            format!("--vary {name} varies the amplitude itself: give no {flag}"),
-        )),
-        (true, true, None, Some(Member::Amplitude(coordinate, value))) => {
-            Ok(Picked::Family(Family::Amplitude { coordinate, value }))
-        }
-        (true, true, None, Some(Member::Energy(value))) => Ok(Picked::Energy(value)),
-        (true, true, None, None) => Err(option_error(
+        ),
+        PickError::AmplitudeVaried { name, by } => option_error(
+            flag(by),
+            format!(
+                "--vary {name} varies the amplitude itself: give no {}",
+                flag(by)
+            ),
+        ),
+        PickError::Unpicked => option_error(
             "--amplitude",
             format!(
                 "the equations of {file} are autonomous and conservative: their orbits come in families; pick the members by --amplitude NAME=A or --energy E, or vary the amplitude itself (--vary {}=FROM:TO)",
-                coordinates[0]
+                d.scaled.coordinates[0]
             ),
-        )),
+        ),
+        p @ PickError::UnknownVary { .. } => option_error("--vary", p.to_string()),
+        PickError::NoStart => option_error(
+            "--initial",
+            format!(
+                "{file}: an isolated orbit (a limit cycle) needs a start near it: give --initial a,b,..."
+            ),
+        ),
+        PickError::NoReturn => option_error(
+            "--period",
+            format!(
+                "{file}: the flow from the start does not come round within 50 times the equations' time scale: give --period T, a guess of the period"
+            ),
+        ),
+        p => super::stability::energy_error(p),
     }
-}
-
-/// A member of a conservative family as the options pick it.
-enum Member {
-    /// The turning point q_k(0) = A.
-    Amplitude(usize, f64),
-    /// The energy.
-    Energy(f64),
 }
 
 fn family_name(f: &Family, coordinates: &[String]) -> String {
@@ -478,8 +413,8 @@ fn write(
     super::emit(&text, o.out.as_deref())?;
     if let Some(b) = branches.iter().find(|b| !b.complete()) {
         let points: usize = doc.branches.iter().map(|b| b.points.len()).sum();
-        let hint = match b.end {
-            End::PointLimit => {
+        let hint = match b.stop {
+            Stop::PointLimit { .. } => {
                 format!("; to go on, raise --max-points (now {max_points}) or lengthen --step")
             }
             _ => String::new(),
@@ -487,7 +422,7 @@ fn write(
         return Err(Error::Unfinished(format!(
             "{}: the continuation stopped before its end ({}){hint}; the {points} points found are written",
             model.display(),
-            b.reason
+            b.reason()
         )));
     }
     Ok(())

@@ -10,7 +10,7 @@ pub mod args;
 mod chart;
 mod commands;
 mod continuation;
-mod free;
+mod lindstedt;
 mod resonance;
 mod response;
 mod shard;
@@ -35,7 +35,7 @@ pub fn main() {
         crate::symbolic::profile::enable(true);
     }
     if std::env::var_os("PENDULA_INTERPRET").is_some() {
-        crate::compile::interpret_only(true);
+        crate::interpret_only(true);
     }
     if let Some(ms) = std::env::var("PENDULA_TEST_PAUSE_IN_WRITE_MS")
         .ok()

@@ -2,7 +2,7 @@
 //! resonance by multiple scales (first order), its response relation and
 //! backbone.
 
-use super::args::{Command, SolveFormat};
+use super::args::SolveFormat;
 use super::commands::solve_error;
 use super::{emit, option_error, variant_of};
 use crate::derive::{Derivation, derive};
@@ -49,19 +49,15 @@ pub(super) fn flow_of(
 }
 
 /// Run `solve` with `--resonance`.
-pub(super) fn run(c: Command) -> Result<()> {
-    let Command::Solve {
+pub(super) fn run(a: super::args::SolveArgs, text: String) -> Result<()> {
+    let super::args::SolveArgs {
         model,
         variant,
         format,
         set,
-        resonance: Some(text),
         out,
         ..
-    } = c
-    else {
-        unreachable!("dispatched on solve --resonance")
-    };
+    } = a;
     let m = super::load_model(&model)?;
     if set.is_some() {
         return Err(option_error(

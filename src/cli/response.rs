@@ -3,7 +3,7 @@
 //! along the amplitude over a range of the detuning, each with its
 //! stability; one document (JSON or CSV) and a figure.
 
-use super::args::{ChartFormat, Command};
+use super::args::ChartFormat;
 use super::option_error;
 use crate::analysis::response::{amplitude_reach, folds, response_curve};
 use crate::error::Result;
@@ -13,8 +13,8 @@ use crate::symbolic::Style;
 use std::collections::HashMap;
 
 /// Run `pendula response`.
-pub(super) fn run(c: Command) -> Result<()> {
-    let Command::Response {
+pub(super) fn run(a: super::args::ResponseArgs) -> Result<()> {
+    let super::args::ResponseArgs {
         model,
         resonance,
         vary,
@@ -23,10 +23,7 @@ pub(super) fn run(c: Command) -> Result<()> {
         amplitude_max,
         points,
         output,
-    } = c
-    else {
-        unreachable!("called for `pendula response` only")
-    };
+    } = a;
     let (name, from, to) = vary.clone();
     if !(from.is_finite() && to.is_finite() && from < to) {
         return Err(option_error(

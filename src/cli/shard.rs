@@ -39,7 +39,7 @@ fn load_plan(path: &Path) -> Result<(PlanJson, String)> {
     // the model file as it is now, where the plan says it was (a shard on
     // another machine without it runs from the plan alone)
     if let Ok(source) = std::fs::read_to_string(&plan.model_file) {
-        let now = format!("{:016x}", crate::compile::native::source_hash(&source));
+        let now = format!("{:016x}", crate::model::source_hash(&source));
         if now != plan.header.model_hash {
             return Err(option_error(
                 "--plan",
@@ -51,7 +51,7 @@ fn load_plan(path: &Path) -> Result<(PlanJson, String)> {
             ));
         }
     }
-    let hash = format!("{:016x}", crate::compile::native::source_hash(&text));
+    let hash = format!("{:016x}", crate::model::source_hash(&text));
     Ok((plan, hash))
 }
 

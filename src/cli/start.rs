@@ -3,10 +3,9 @@
 //! are numbers or expressions of the parameters.
 
 use super::option_error;
-use crate::analysis::{OrbitProblem, Period, Start};
+use crate::analysis::{OrbitProblem, Start};
 use crate::derive::Derivation;
-use crate::error::{Error, Result};
-use crate::numeric::NumericError;
+use crate::error::Result;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -88,44 +87,18 @@ pub(super) fn problem(model: &Path, d: &Derivation) -> Result<OrbitProblem> {
     OrbitProblem::new(d).map_err(|e| super::chart::analysis_error(model, e))
 }
 
-/// The state `start` gives at `params` (`period` the orbit's, for a series
-/// start that is the O(1) orbit; default the forcing's, else 2π), with a
-/// warning for each resonance of the series near these values and an error
-/// at one (a series start only).
-pub(super) fn initial_state(
-    (model, time): (&Path, &str),
+/// A warning on stderr for each resonance of the series near `params`; an
+/// error at one.
+pub(super) fn warn_resonances(
+    model: &Path,
     problem: &OrbitProblem,
     params: &HashMap<String, f64>,
-    start: &Start,
-    period: Option<f64>,
-) -> Result<Vec<f64>> {
-    let analysis = |e| super::chart::analysis_error(model, e);
-    if *start == Start::Series {
-        let warnings = problem
-            .check_resonances(params)
-            .map_err(|e| super::commands::solve_error(model, e))?;
-        for w in warnings {
-            eprintln!("pendula: warning: {w}");
-        }
+) -> Result<()> {
+    let warnings = problem
+        .check_resonances(params)
+        .map_err(|e| super::commands::solve_error(model, e))?;
+    for w in warnings {
+        eprintln!("pendula: warning: {w}");
     }
-    let period = match period {
-        Some(t) => t,
-        None => problem
-            .period(&Period::Forcing, params)
-            .unwrap_or(std::f64::consts::TAU),
-    };
-    let p = problem.param_vector(params).map_err(analysis)?;
-    let y = problem.guess(start, &p, period).map_err(analysis)?;
-    finite((model, time), y)
-}
-
-/// `y` if every component is finite, else the error naming the first that is not.
-pub(super) fn finite((model, time): (&Path, &str), y: Vec<f64>) -> Result<Vec<f64>> {
-    match y.iter().position(|v| !v.is_finite()) {
-        None => Ok(y),
-        Some(i) => Err(Error::Numeric {
-            context: format!("{}: the start at {time} = 0", model.display()),
-            source: NumericError::NotFinite(format!("state component {i} is {}", y[i])),
-        }),
-    }
+    Ok(())
 }

@@ -362,7 +362,7 @@ pub fn free_oscillation_module(
         sol.coordinates[sol.oscillator],
         sol.large_parameter,
         sol.order,
-        crate::report::free::amplitude_line(sol)
+        crate::report::lindstedt::amplitude_line(sol)
     );
     o += &format!(
         "/// Parameters, in the order `params` takes them.\npub const PARAMS: &[&str] = &[{}];\n",

@@ -15,6 +15,14 @@ mod suggest;
 mod validate;
 
 pub use error::ModelError;
+
+/// 64-bit FNV-1a of a model file's text: generated modules record it, so a
+/// module is known to be stale once the file changes.
+pub fn source_hash(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
 pub use parametric::{MAX_PARAMETRIC_ORDER, Parametric, ParametricError};
 
 use crate::expr::{self, Expr};

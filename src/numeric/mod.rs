@@ -8,7 +8,7 @@ pub mod branching;
 pub mod continuation;
 pub mod dop853;
 pub mod floquet;
-pub mod free;
+pub mod free_period;
 pub mod integrate;
 pub mod simulate;
 

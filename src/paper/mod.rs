@@ -7,12 +7,12 @@
 //! eq. (6), its parameters Ω, ν, μ, the cases of the tables — lives here.
 
 pub mod backbone;
+pub mod continued_response;
 pub mod equations;
 mod model1_report;
 pub mod model2;
 pub mod motion;
 pub mod reproduce;
-pub mod response;
 pub mod solutions;
 pub mod study;
 pub mod tables;

@@ -172,7 +172,7 @@ fn response(
 ) -> Result<(), PaperError> {
     use crate::numeric::continuation::Tag;
     let stem = "figures/response_model1";
-    let r = super::response::response(m, mu, 1.0).map_err(|e| figure_error(stem, e))?;
+    let r = super::continued_response::response(m, mu, 1.0).map_err(|e| figure_error(stem, e))?;
     o.figure(stem, &r.figure)?;
     let list = |v: Vec<f64>| {
         let v: Vec<String> = v.iter().map(|x| format!("{x:.5}")).collect();
@@ -193,13 +193,13 @@ fn response(
         &format!(
             "Pseudo-arclength continuation in Ω of the 2π-periodic orbit of the exact equation at μ = {mu}, ν = 1 (`pendula continue`), stable solid, unstable dashed, with the closed-form series through μ⁻³ away from its poles. The branch from Ω = 0.3 has period doublings at Ω = {doublings} (the edges of the tongue the chart shows at ν = 1, {}) and ends: {}. The branch from Ω = 1.9 has period doublings at Ω = {above} (the narrow tongue of the chart's cell Ω = 1.5) and folds at Ω = {folds}, and ends: {}.",
             tongues(chart, 1.0).join(", "),
-            r.branches[0].reason,
-            r.branches[1].reason
+            r.branches[0].reason(),
+            r.branches[1].reason()
         ),
     );
     parts.findings += &format!(
         "- Through the resonance Ω = 1 the exact equation has no pole: at μ = {mu}, ν = 1 the branch continued from Ω = 0.3 bends along the pendulum's softening backbone and passes Ω = 1 ({}); the branch from Ω = 1.9 folds at Ω = {folds}. The period-doubling tongue's edges, located: Ω = {doublings}.\n",
-        r.branches[0].reason
+        r.branches[0].reason()
     );
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! "reason", "branches"}`, CSV one row per point, and the figure of the
 //! amplitude (or, for a backbone, the period) against the parameter.
 
-use crate::analysis::continuation::{BranchPoint, Continuation};
+use crate::analysis::continuation::{BranchOrbit, Continuation};
 use crate::report::chart::Fixed;
 use crate::report::stability::Complex;
 use serde::{Deserialize, Serialize};
@@ -87,7 +87,7 @@ pub struct ContinuationJson {
     pub branches: Vec<BranchJson>,
 }
 
-fn point(p: &BranchPoint) -> PointJson {
+fn point(p: &BranchOrbit) -> PointJson {
     PointJson {
         value: p.value,
         period: p.period,
@@ -110,7 +110,7 @@ pub fn json(header: ContinuationHeader, branches: &[Continuation]) -> Continuati
         .map(|b| BranchJson {
             multiple: b.multiple,
             complete: b.complete(),
-            reason: b.reason.clone(),
+            reason: b.reason(),
             points: b.points.iter().map(point).collect(),
         })
         .collect();

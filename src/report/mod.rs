@@ -9,7 +9,7 @@ pub mod check;
 pub mod continuation;
 #[cfg(feature = "figures")]
 pub mod figures;
-pub mod free;
+pub mod lindstedt;
 pub mod response;
 pub mod schema;
 pub mod slow;

@@ -93,7 +93,7 @@ pub fn documents() -> Vec<Document> {
             "continuation.schema.json",
             "continue --format json",
         ),
-        Document::of::<super::free::FreeOscillationJson>(
+        Document::of::<super::lindstedt::FreeOscillationJson>(
             "free_oscillation.schema.json",
             "solve --lindstedt Q:A --format json",
         ),

@@ -34,21 +34,6 @@ pub struct Trivial {
     pub distance: f64,
 }
 
-/// An orbit to report: its period and where it comes from, its state at
-/// time 0, its multipliers and the trivial ones.
-pub struct Orbit<'a> {
-    /// The period.
-    pub period: f64,
-    /// `forcing`, `given` or `found`.
-    pub source: &'static str,
-    /// The state at time 0.
-    pub initial: &'a [f64],
-    /// The multipliers that decide stability.
-    pub multipliers: &'a [nalgebra::Complex<f64>],
-    /// The trivial multipliers.
-    pub trivial: &'a [nalgebra::Complex<f64>],
-}
-
 /// The stability document (JSON: these fields, in this order).
 #[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Stability {
@@ -93,8 +78,7 @@ impl Stability {
         d: &Derivation,
         params: &HashMap<String, f64>,
         at: &str,
-        orbit: Orbit<'_>,
-        liouville: f64,
+        orbit: &crate::analysis::PeriodicOrbit,
     ) -> Stability {
         let mut parameters: Vec<Value> = params
             .iter()
@@ -104,14 +88,14 @@ impl Stability {
             })
             .collect();
         parameters.sort_by(|a, b| a.name.cmp(&b.name));
-        let stable = orbit.multipliers.iter().all(|z| z.norm() <= 1.0 + 1e-6);
+        let stable = orbit.stable();
         Stability {
             model: d.model.name.clone(),
             variant: d.variant.clone(),
             parameters,
             period: orbit.period,
-            period_source: orbit.source.to_string(),
-            initial_state: orbit.initial.to_vec(),
+            period_source: orbit.source.as_str().to_string(),
+            initial_state: orbit.initial.clone(),
             multipliers: orbit
                 .multipliers
                 .iter()
@@ -130,10 +114,10 @@ impl Stability {
             determinant: orbit
                 .multipliers
                 .iter()
-                .chain(orbit.trivial)
+                .chain(&orbit.trivial)
                 .fold(nalgebra::Complex::new(1.0, 0.0), |a, z| a * z)
                 .re,
-            liouville,
+            liouville: orbit.liouville,
             state: crate::symbolic::names::state_names(&d.scaled.coordinates),
             at: at.to_string(),
         }

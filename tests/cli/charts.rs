@@ -3,6 +3,7 @@
 //! of the series it records and draws.
 
 use super::{assert_follows_schema, json_document, pendula};
+use std::path::Path;
 
 /// Model 1 at μ = 5: the header records the series' resonant denominators,
 /// Ω² − n² for n = 1 … 4 (the order-3 series: harmonics up to 4), and
@@ -189,4 +190,126 @@ fn a_users_chart_by_machine_code_is_the_interpreted_chart_byte_for_byte() {
             "no {class} cell: {native}"
         );
     }
+}
+
+/// `pendula chart` as a user runs it: JSON with its header, the same cells
+/// as CSV, the same bytes on one thread and on two (the result does not
+/// depend on scheduling), a figure, and exit code 3 with nothing written
+/// where no cell has an orbit.
+#[test]
+fn chart_writes_the_same_cells_on_any_number_of_threads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let args = [
+        "chart",
+        "derivations/mathieu.toml",
+        "--x",
+        "a=-0.5:1.5:9",
+        "--y",
+        "q=0.2:1:3",
+        "--initial",
+        "zero",
+    ];
+    let run = |extra: &[&str], out: &Path| {
+        let o = pendula(&[&args[..], extra, &["--out", out.to_str().unwrap()]].concat());
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out).unwrap()
+    };
+    let plot = tmp.path().join("chart.png");
+    let one = run(
+        &["--threads", "1", "--plot", plot.to_str().unwrap()],
+        &tmp.path().join("1.json"),
+    );
+    let two = run(&["--threads", "2"], &tmp.path().join("2.json"));
+    assert_eq!(one, two, "one thread and two give the same document");
+    let png = std::fs::read(&plot).unwrap();
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 5000);
+    let v: serde_json::Value = serde_json::from_str(&one).unwrap();
+    assert_follows_schema("chart.schema.json", &v);
+    let header = &v["header"];
+    assert_eq!(header["model"], "mathieu");
+    assert!(
+        header["command"]
+            .as_str()
+            .unwrap()
+            .starts_with("pendula chart derivations/mathieu.toml --x a=-0.5:1.5:9 --y q=0.2:1:3")
+    );
+    let cells = v["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 27);
+    // the unforced equation's orbit is rest; at a = -0.5 it is unstable, at
+    // a = 0.5, q = 0.2 (between a0 and b1) stable
+    assert_eq!(cells[0]["class"], "unstable");
+    assert_eq!(cells[4]["class"], "stable");
+    assert_eq!(cells[4]["state"], serde_json::json!([0.0, 0.0]));
+    let csv = run(&["--format", "csv"], &tmp.path().join("c.csv"));
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("a,q,max_modulus,class,start,w,w_t"));
+    for (line, cell) in lines.zip(cells) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f[3], cell["class"].as_str().unwrap());
+        let m: f64 = f[2].parse().unwrap();
+        assert_eq!(m, cell["max_modulus"].as_f64().unwrap());
+    }
+    // a one-parameter sweep: no y in the cells, its figure |lambda|max against a
+    let svg = tmp.path().join("sweep.svg");
+    let sweep: serde_json::Value = serde_json::from_str(&run(
+        &["--plot", svg.to_str().unwrap()][..],
+        &tmp.path().join("s.json"),
+    ))
+    .unwrap();
+    assert_eq!(sweep["cells"].as_array().unwrap().len(), 27);
+    let o = pendula(&[
+        "chart",
+        "derivations/mathieu.toml",
+        "--x",
+        "a=-0.5:1.5:5",
+        "--set",
+        "q=0.2",
+        "--plot",
+        svg.to_str().unwrap(),
+        "--out",
+        tmp.path().join("one.json").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let one_d: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("one.json")).unwrap())
+            .unwrap();
+    assert!(
+        one_d["cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c.get("y").is_none())
+    );
+    assert!(one_d["header"]["grid"].get("y").is_none());
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("<svg") && text.contains("largest Floquet modulus"),
+        "sweep figure"
+    );
+    // no orbit anywhere: from a state far out Newton fails at every cell
+    let out = tmp.path().join("none.json");
+    let o = pendula(&[
+        "chart",
+        "derivations/damped_duffing.toml",
+        "--x",
+        "Omega=0.5:1.5:3",
+        "--set",
+        "delta=0.2,beta3=1,f=1,mu=1",
+        "--initial",
+        "1e8,0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(!out.exists());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no cell of the chart has an orbit (3 cells failed)"),
+        "{err}"
+    );
 }

@@ -80,7 +80,7 @@ fn strained_residual_vanishes_and_catches_a_wrong_coefficient() {
 fn printed_frequencies_and_orders_read_back() {
     for (m, order, c) in cases() {
         let (_, sol) = solved(&m, order, c);
-        let doc = pendula::report::free::json(&sol, &m.name, "exact");
+        let doc = pendula::report::lindstedt::json(&sol, &m.name, "exact");
         // A as well where a limit cycle fixes it (its condition holds A)
         let names: Vec<String> = sol
             .parameters
@@ -127,7 +127,7 @@ fn free_oscillations_pinned() {
             let (_, sol) = solved(&m, order, c);
             insta::assert_snapshot!(
                 format!("{}.lindstedt.{}.text", m.name, c.name()),
-                pendula::report::free::text(&sol, &m.name, "exact")
+                pendula::report::lindstedt::text(&sol, &m.name, "exact")
             );
         }
     });

@@ -146,7 +146,7 @@ fn motion_drawing_of_model2_keeps_the_spring_and_arm_lengths() {
 /// Model 2 at μ = 10 has two coexisting 2π-periodic orbits. Newton from
 /// the closed-form series finds the one that continues in μ, without a
 /// bifurcation, from μ = 40, where the orbit is the series' to its first
-/// omitted term (`tests/cli.rs`
+/// omitted term (`tests/cli/stability.rs`
 /// `model2_stability_finds_the_orbit_the_harmonic_balance_series_describes`:
 /// the gap through μ⁻¹ within 1.5 times the μ⁻² term); at μ = 10 itself the
 /// series converges too slowly for that bound (Φ(0)'s terms fall by only
@@ -178,7 +178,7 @@ fn model2_newton_from_rest_and_from_the_series_at_mu_10() {
         &ContinuationRequest::new("mu", (40.0, 10.0), fixed, family),
     )
     .unwrap();
-    assert!(run.complete(), "{}", run.reason);
+    assert!(run.complete(), "{}", run.stop);
     assert!(
         run.points.iter().all(|q| q.tag.is_none()),
         "a bifurcation on the way"

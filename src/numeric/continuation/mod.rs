@@ -155,34 +155,95 @@ struct Tests {
     krein: Option<(f64, f64)>,
 }
 
-/// How a continuation run ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum End {
-    /// It reached λ = `to`, or turned back to the start's λ: complete.
-    Reached,
-    /// It had `max_points` points short of that: the branch goes on.
-    PointLimit,
-    /// The step fell below its minimum: no orbit near the prediction, or a
-    /// bifurcation that could not be located.
-    StepLimit,
+/// Why a continuation run stopped. [`Stop::complete`] where it got where it
+/// was asked; `Display` says it in words (λ the varied parameter).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stop {
+    /// It reached λ = `to` (at `lambda`): complete.
+    Reached {
+        /// λ there.
+        lambda: f64,
+    },
+    /// It turned back to the start's λ: complete.
+    TurnedBack {
+        /// λ there.
+        lambda: f64,
+    },
+    /// It had the most points asked for short of `to`: the branch goes on.
+    PointLimit {
+        /// How many.
+        points: usize,
+        /// λ of the last.
+        at: f64,
+        /// λ asked for.
+        to: f64,
+    },
+    /// The step fell below its minimum: no orbit near the prediction.
+    NoOrbit {
+        /// The minimum step.
+        min_step: f64,
+        /// λ of the last point.
+        at: f64,
+    },
+    /// A bifurcation between two points could not be located before the
+    /// step fell below its minimum.
+    Unlocated {
+        /// λ of the point before.
+        from: f64,
+        /// λ of the point after.
+        to: f64,
+        /// The minimum step.
+        min_step: f64,
+    },
 }
 
-/// A continuation run: its points, and whether it got where it was asked.
+impl Stop {
+    /// Whether the run got where it was asked (λ = to, or the start's λ
+    /// again); a run stopped by its point limit short of them did not.
+    pub fn complete(&self) -> bool {
+        matches!(self, Stop::Reached { .. } | Stop::TurnedBack { .. })
+    }
+
+    /// The words of `Display` with λ called `name`.
+    pub fn describe(&self, name: &str) -> String {
+        match *self {
+            Stop::Reached { lambda } => format!("reached {name} = {lambda}"),
+            Stop::TurnedBack { lambda } => {
+                format!("the branch turned back to the start's {name} = {lambda}")
+            }
+            Stop::PointLimit { points, at, to } => format!(
+                "it reached the most points asked for ({points}) at {name} = {at}, short of {name} = {to} (more points or a longer step go on)"
+            ),
+            Stop::NoOrbit { min_step, at } => format!(
+                "the step fell below its minimum {min_step:e} at {name} = {at} (no orbit near the prediction)"
+            ),
+            Stop::Unlocated { from, to, min_step } => format!(
+                "a bifurcation between {name} = {from} and {name} = {to} could not be located (the step fell below its minimum {min_step:e})"
+            ),
+        }
+    }
+}
+
+impl std::fmt::Display for Stop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.describe("λ"))
+    }
+}
+
+/// A continuation run: its points, and why it stopped.
 #[derive(Clone, Debug)]
 pub struct Run {
     /// The points in order of arclength.
     pub points: Vec<Point>,
-    /// How it ended.
-    pub end: End,
-    /// Why it ended.
-    pub reason: String,
+    /// Why it stopped.
+    pub stop: Stop,
 }
 
 impl Run {
     /// Whether it reached `to` or the start's λ again (not where it stopped
     /// at `max_points`, short of them).
     pub fn complete(&self) -> bool {
-        self.end == End::Reached
+        self.stop.complete()
     }
 }
 
@@ -226,22 +287,18 @@ pub fn continuation_along(
         false => settings,
     };
     let mut h = settings.step;
-    let end = |reason: String, end: End, points: Vec<Point>| Run {
-        points,
-        end,
-        reason,
-    };
+    let end = |stop: Stop, points: Vec<Point>| Run { points, stop };
     loop {
         // the point limit short of `to` is an incomplete run: the branch
         // goes on, and more points or longer steps follow it
         if points.len() >= settings.max_points {
             let at = points.last().map_or(settings.from, |p| p.lambda);
-            let reason = format!(
-                "it reached the most points asked for ({}) at λ = {at}, short of λ = {} (more points or a longer step go on)",
-                points.len(),
-                settings.to
-            );
-            return Ok(end(reason, End::PointLimit, points));
+            let stop = Stop::PointLimit {
+                points: points.len(),
+                at,
+                to: settings.to,
+            };
+            return Ok(end(stop, points));
         }
         let a = points.last().expect("a point").clone();
         let za = z_of(&a);
@@ -257,11 +314,11 @@ pub fn continuation_along(
             _ => {
                 h *= 0.5;
                 if h < settings.min_step {
-                    let reason = format!(
-                        "the step fell below its minimum {:e} at λ = {} (no orbit near the prediction)",
-                        settings.min_step, a.lambda
-                    );
-                    return Ok(end(reason, End::StepLimit, points));
+                    let stop = Stop::NoOrbit {
+                        min_step: settings.min_step,
+                        at: a.lambda,
+                    };
+                    return Ok(end(stop, points));
                 }
                 continue;
             }
@@ -300,11 +357,12 @@ pub fn continuation_along(
             // a bifurcation passed but not located: a shorter step
             h *= 0.5;
             if h < settings.min_step {
-                let reason = format!(
-                    "a bifurcation between λ = {} and λ = {} could not be located (the step fell below its minimum {:e})",
-                    a.lambda, b.lambda, settings.min_step
-                );
-                return Ok(end(reason, End::StepLimit, points));
+                let stop = Stop::Unlocated {
+                    from: a.lambda,
+                    to: b.lambda,
+                    min_step: settings.min_step,
+                };
+                return Ok(end(stop, points));
             }
             continue;
         };
@@ -318,11 +376,11 @@ pub fn continuation_along(
         let lambda = b.lambda;
         points.push(b);
         if let Some(bound) = bound {
-            let reason = match bound == settings.from {
-                true => format!("the branch turned back to the start's λ = {lambda}"),
-                false => format!("reached λ = {lambda}"),
+            let stop = match bound == settings.from {
+                true => Stop::TurnedBack { lambda },
+                false => Stop::Reached { lambda },
             };
-            return Ok(end(reason, End::Reached, points));
+            return Ok(end(stop, points));
         }
     }
 }

@@ -98,16 +98,16 @@ pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+mod branch;
 mod case;
 mod chart;
 mod motion;
-mod response;
 mod state;
 
+pub use branch::ResponseFigure;
 pub use case::{CaseFigure, ConvergenceFigure, ConvergenceLine};
 pub use chart::{StabilityCell, StabilityChart, SweepFigure};
 pub use motion::{MotionFigure, Snapshot};
-pub use response::ResponseFigure;
 pub use state::{Curve, CurveStyle, StateFigure, StatePanel};
 
 /// The series legend of a chart at `position`: a light box, black border.

@@ -70,6 +70,23 @@ impl Strained<'_> {
 }
 
 /// Solve the strained hierarchy through the series' order.
+///
+/// ```
+/// # pendula::symbolic::session::ensure();
+/// use pendula::solve::lindstedt::{Amplitude, LindstedtOptions, lindstedt};
+/// let file = concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/simple_pendulum.toml");
+/// let m = pendula::Model::load(std::path::Path::new(file)).unwrap();
+/// let d = pendula::derive(&m, &m.default_variant, 4).unwrap();
+/// let options = LindstedtOptions::new("q", "A", Amplitude::Initial);
+/// let free = lindstedt(&d.series, &d.quasilinear, &options).unwrap();
+/// // θ₀ = A/μ: from T = 2π (1 + θ₀²/16 + 11 θ₀⁴/3072 + O(θ₀⁶)),
+/// // ω = 2π/T = 1 − θ₀²/16 + (12 − 11) θ₀⁴/3072 + O(θ₀⁶)
+/// let (a, mu) = (1.0, 10.0);
+/// let theta: f64 = a / mu;
+/// let exact = 1.0 - theta.powi(2) / 16.0 + theta.powi(4) / 3072.0;
+/// let w = free.frequency_at(&[("A".to_string(), a), ("mu".to_string(), mu)].into()).unwrap();
+/// assert!((w - exact).abs() < 1e-9, "{w} against {exact}");
+/// ```
 pub fn lindstedt(
     series: &SeriesSystem,
     quasi: &QuasiLinear,

@@ -2,7 +2,7 @@
 //! model by Lindstedt–Poincaré, certified by the residual of the strained
 //! equations.
 
-use super::args::{Command, Convention, SolveFormat};
+use super::args::{Convention, SolveFormat};
 use super::commands::solve_error;
 use super::{check_order, emit, option_error, parameter_values, variant_of};
 use crate::derive::derive;
@@ -11,26 +11,22 @@ use crate::report;
 use crate::solve::lindstedt::{Amplitude, FreeOscillation, LindstedtOptions, lindstedt};
 
 /// Run `solve` with `--lindstedt`.
-pub(super) fn run(c: Command) -> Result<()> {
-    let Command::Solve {
+pub(super) fn run(args: super::args::SolveArgs, (q, a): (String, String)) -> Result<()> {
+    let super::args::SolveArgs {
         model,
         variant,
         order,
         format,
         set,
-        lindstedt: Some((q, a)),
         convention,
         out,
         ..
-    } = c
-    else {
-        unreachable!("dispatched on solve --lindstedt")
-    };
+    } = args;
     let order = check_order(order.unwrap_or(super::commands::DEFAULT_ORDER))?;
     let m = super::load_model(&model)?;
     // the numeric route the model takes: a family by its amplitude where it
     // is conservative, a limit cycle from a start where it is not
-    let numeric = match super::stability::conservative(&m) {
+    let numeric = match crate::analysis::family::conservative(&m) {
         true => {
             "`stability --amplitude NAME=A` and `continue --amplitude NAME=A` find its free oscillations without a series"
         }
@@ -131,20 +127,20 @@ pub(super) fn run(c: Command) -> Result<()> {
     let doc = match format {
         SolveFormat::Rust => crate::export::free_oscillation_module(&sol, &m.name, &variant)?,
         SolveFormat::Text => {
-            let mut t = report::free::text(&sol, &m.name, &variant);
+            let mut t = report::lindstedt::text(&sol, &m.name, &variant);
             if let Some((v, omega)) = &values {
                 t += &format!(
                     "\nAt {}: omega = {omega:.12}, period 2*pi/omega = {:.12}\n",
-                    report::free::values_line(v),
+                    report::lindstedt::values_line(v),
                     std::f64::consts::TAU / omega
                 );
             }
             t
         }
-        SolveFormat::Latex => report::free::latex(&sol, &m.name, &variant),
+        SolveFormat::Latex => report::lindstedt::latex(&sol, &m.name, &variant),
         SolveFormat::Json => {
-            let mut j = report::free::json(&sol, &m.name, &variant);
-            j.values = values.map(|(at, omega)| report::free::FreeValuesJson {
+            let mut j = report::lindstedt::json(&sol, &m.name, &variant);
+            j.values = values.map(|(at, omega)| report::lindstedt::FreeValuesJson {
                 at: {
                     let mut at: Vec<report::chart::Fixed> = at
                         .into_iter()

@@ -6,7 +6,9 @@
 use super::AnalysisError;
 use super::continuation::{ContinuationRequest, Family, orbits};
 use super::orbit::OrbitProblem;
+use super::stability::free_orbit;
 use crate::numeric::floquet::flow_over;
+use crate::numeric::free_period::Condition;
 
 /// The first orbit's unknowns at λ = from: Newton (the forced orbit from the
 /// start, or the autonomous one with its period) before the corrector.
@@ -15,8 +17,7 @@ pub(super) fn first_orbit(
     request: &ContinuationRequest,
 ) -> Result<Vec<f64>, AnalysisError> {
     let mut values = request.fixed.clone();
-    let n = problem.state.len();
-    let (coordinate, amplitude) = match request.family {
+    let cond = match request.family {
         Family::Forced(ref period) => {
             values.insert(request.vary.clone(), request.from);
             let limits = crate::numeric::floquet::Limits {
@@ -26,63 +27,31 @@ pub(super) fn first_orbit(
             let orbit = problem.solve(&values, period, &request.start, limits)?;
             return segment_starts(problem, request, orbit.period, orbit.floquet.initial);
         }
-        Family::Isolated { coordinate } | Family::Energy { coordinate, .. } => (coordinate, None),
-        Family::Amplitude { coordinate, value } => (coordinate, Some(value)),
-        Family::Backbone { coordinate } => (coordinate, Some(request.from)),
+        Family::Isolated { coordinate } => Condition::Isolated { coordinate },
+        Family::Energy {
+            coordinate, value, ..
+        } => Condition::Energy { coordinate, value },
+        Family::Amplitude { coordinate, value } => Condition::Amplitude { coordinate, value },
+        Family::Backbone { coordinate } => Condition::Amplitude {
+            coordinate,
+            value: request.from,
+        },
     };
     if !matches!(request.family, Family::Backbone { .. }) {
         values.insert(request.vary.clone(), request.from);
     }
     let p = problem.param_vector(&values)?;
-    let mut sys = problem.system(&p);
-    let guess = match (request.start.given(&values, &problem.state)?, amplitude) {
-        (Some(y), _) => y,
-        (None, Some(a)) => {
-            let mut y = vec![0.0; n];
-            y[coordinate] = a;
-            y
-        }
-        (None, None) => {
-            return Err(AnalysisError::Start(
-                match request.family {
-                    Family::Energy { .. } => "of an orbit of given energy must be given near it",
-                    _ => "of an isolated orbit (a limit cycle) must be given near it",
-                }
-                .into(),
-            ));
-        }
-    };
-    let period_guess = match request.period_guess {
-        Some(t) => t,
-        None => {
-            let scale = crate::numeric::free::time_scale(sys.as_mut());
-            crate::numeric::free::return_period(sys.as_mut(), &guess, coordinate, scale)
-                .ok_or_else(|| {
-                    AnalysisError::Period(
-                        "the flow from the start does not come round within 50 times the equations' time scale: give a guess of the period".into(),
-                    )
-                })?
-        }
-    };
-    use crate::numeric::free::Condition;
-    let (cond, energy) = match (&request.family, amplitude) {
-        (Family::Energy { value, energy, .. }, _) => (
-            Condition::Energy {
-                coordinate,
-                value: *value,
-            },
-            Some(energy),
-        ),
-        (_, Some(value)) => (Condition::Amplitude { coordinate, value }, None),
-        (_, None) => (Condition::Isolated { coordinate }, None),
+    let given = request.start.given(&values, &problem.state)?;
+    let energy = match &request.family {
+        Family::Energy { energy, .. } => Some(energy),
+        _ => None,
     };
     let mut at_from = |y: &[f64]| energy.expect("an energy").at(y, request.from);
-    let energy_fn: Option<crate::numeric::free::EnergyFn> = match energy {
+    let energy_fn: Option<crate::numeric::free_period::EnergyFn> = match energy {
         Some(_) => Some(&mut at_from),
         None => None,
     };
-    let o = crate::numeric::free::free_orbit(sys.as_mut(), &guess, period_guess, cond, energy_fn)
-        .map_err(crate::numeric::NumericError::from)?;
+    let o = free_orbit(problem, &p, given, (cond, request.period_guess), energy_fn)?;
     let mut x = segment_starts(problem, request, o.period, o.initial)?;
     x.push(o.period);
     Ok(x)
