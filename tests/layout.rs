@@ -248,3 +248,107 @@ fn the_command_line_imports_neither_numeric_nor_compile_nor_destructures_twice()
     assert!(files >= 10, "the command line's files ({files} found)");
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
+
+/// The crate root lists the stages in pipeline order (`1. [`model`]`, …) and
+/// each stage's own page says the same number (`Stage N`).
+#[test]
+fn stage_numbers_agree_between_the_crate_root_and_each_stage() {
+    let src = root().join("src");
+    let lib = std::fs::read_to_string(src.join("lib.rs")).unwrap();
+    let mut stages = Vec::new();
+    for line in lib.lines() {
+        let Some(rest) = line.strip_prefix("//! ") else {
+            continue;
+        };
+        let Some((n, item)) = rest.split_once(". ") else {
+            continue;
+        };
+        let Ok(n) = n.parse::<usize>() else { continue };
+        let name: String = item
+            .trim_start_matches("[`")
+            .trim_start_matches("mod@")
+            .trim_start_matches('`')
+            .chars()
+            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+            .collect();
+        stages.push((n, name));
+    }
+    assert!(stages.len() >= 9, "the crate root's stage list: {stages:?}");
+    for (n, name) in &stages {
+        let page = std::fs::read_to_string(src.join(name).join("mod.rs"))
+            .unwrap_or_else(|e| panic!("stage {n} `{name}`: {e}"));
+        let first = page.lines().next().unwrap_or("");
+        assert!(
+            first.contains(&format!("Stage {n}:")),
+            "src/{name}/mod.rs begins '{first}', the crate root numbers it {n}"
+        );
+    }
+}
+
+/// The command line's files import one another without a circle: the
+/// dispatch (`commands.rs`) reaches each command's file, a command's file
+/// reaches the shared ones (options, output, errors, start, sink, args),
+/// and nothing reaches back (`mod.rs`, the parent, aside).
+#[test]
+fn the_command_lines_files_import_one_another_without_a_circle() {
+    let cli = root().join("src").join("cli");
+    let files: Vec<(String, String)> = rust_files(&cli)
+        .into_iter()
+        .map(|f| {
+            let name = f.file_stem().unwrap().to_string_lossy().to_string();
+            (name, std::fs::read_to_string(&f).unwrap())
+        })
+        .collect();
+    let names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
+    let edges: Vec<Vec<usize>> = files
+        .iter()
+        .map(|(me, text)| {
+            let mut to = Vec::new();
+            for (j, other) in names.iter().enumerate() {
+                let uses = text.contains(&format!("super::{other}::"))
+                    || text.contains(&format!("super::{{{other}::"));
+                if *other != me && *other != "mod" && me != "mod" && uses {
+                    to.push(j);
+                }
+            }
+            to
+        })
+        .collect();
+    assert!(
+        edges.iter().map(Vec::len).sum::<usize>() >= 20,
+        "the files' imports were read ({edges:?})"
+    );
+    // depth-first search; a grey node met again closes a circle
+    fn visit(
+        v: usize,
+        edges: &[Vec<usize>],
+        colour: &mut [u8],
+        path: &mut Vec<usize>,
+    ) -> Option<Vec<usize>> {
+        colour[v] = 1;
+        path.push(v);
+        for &w in &edges[v] {
+            if colour[w] == 1 {
+                let from = path.iter().position(|&p| p == w).unwrap();
+                return Some(path[from..].to_vec());
+            }
+            if colour[w] == 0
+                && let Some(c) = visit(w, edges, colour, path)
+            {
+                return Some(c);
+            }
+        }
+        path.pop();
+        colour[v] = 2;
+        None
+    }
+    let mut colour = vec![0u8; names.len()];
+    for v in 0..names.len() {
+        if colour[v] == 0
+            && let Some(circle) = visit(v, &edges, &mut colour, &mut Vec::new())
+        {
+            let circle: Vec<&str> = circle.iter().map(|&i| names[i]).collect();
+            panic!("src/cli imports in a circle: {}", circle.join(" -> "));
+        }
+    }
+}

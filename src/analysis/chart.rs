@@ -85,6 +85,94 @@ pub struct ChartRequest {
     pub threads: Option<usize>,
 }
 
+impl ChartRequest {
+    /// A chart over `x` (and `y`) of equations with these `parameters`, the
+    /// defaults besides: no fixed values yet, the forcing's period, from the
+    /// series, [`super::orbit::SURVEY`]'s limits, no filters, one thread per
+    /// core. Each axis must be a parameter, the two different, and the
+    /// cells at most [`MAX_CELLS`].
+    ///
+    /// ```
+    /// use pendula::{Axis, ChartRequest};
+    /// let params = ["a".to_string(), "q".to_string()];
+    /// let axis = |name: &str, n| Axis { name: name.into(), from: 0.0, to: 1.0, n };
+    /// assert!(ChartRequest::new(&params, axis("a", 5), Some(axis("q", 4))).is_ok());
+    /// let e = ChartRequest::new(&params, axis("a", 5), Some(axis("a", 4))).unwrap_err();
+    /// assert_eq!(e.to_string(), "'a' is swept by the x axis already");
+    /// ```
+    pub fn new(parameters: &[String], x: Axis, y: Option<Axis>) -> Result<ChartRequest, AxisError> {
+        for (a, which) in std::iter::once(&x)
+            .zip([Which::X])
+            .chain(y.iter().zip([Which::Y]))
+        {
+            if !parameters.contains(&a.name) {
+                return Err(AxisError::NotParameter {
+                    which,
+                    name: a.name.clone(),
+                    parameters: parameters.to_vec(),
+                });
+            }
+        }
+        if let Some(y) = &y
+            && y.name == x.name
+        {
+            return Err(AxisError::Same {
+                name: y.name.clone(),
+            });
+        }
+        let cells = x.n * y.as_ref().map_or(1, |y| y.n);
+        if cells > MAX_CELLS {
+            return Err(AxisError::TooMany { cells });
+        }
+        Ok(ChartRequest {
+            x,
+            y,
+            fixed: HashMap::new(),
+            period: Period::Forcing,
+            start: Start::Series,
+            limits: super::orbit::SURVEY,
+            filters: Vec::new(),
+            threads: None,
+        })
+    }
+}
+
+/// Which axis of a chart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Which {
+    /// The horizontal one.
+    X,
+    /// The vertical one.
+    Y,
+}
+
+/// Why a chart's axes are refused.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum AxisError {
+    /// An axis is not a parameter of the equations.
+    #[error("'{name}' is not a parameter of the equations ({})", .parameters.join(", "))]
+    NotParameter {
+        /// The axis.
+        which: Which,
+        /// Its name.
+        name: String,
+        /// The parameters.
+        parameters: Vec<String>,
+    },
+    /// The two axes sweep the same parameter.
+    #[error("'{name}' is swept by the x axis already")]
+    Same {
+        /// The parameter.
+        name: String,
+    },
+    /// More cells than one run computes.
+    #[error("{cells} cells: at most {} in one run (split the sweep)", MAX_CELLS)]
+    TooMany {
+        /// The cells asked for.
+        cells: usize,
+    },
+}
+
 /// Which orbits a chart leaves out: found, but not the orbit the chart is
 /// about (a coexisting one that the start fell onto).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -245,7 +333,11 @@ fn solve_cell(
 /// ```
 pub fn chart(problem: &OrbitProblem, req: &ChartRequest) -> Result<Chart, AnalysisError> {
     let rows: Vec<usize> = (0..req.y.as_ref().map_or(1, |a| a.n)).collect();
-    let cells = chart_rows(problem, req, &rows);
+    let mut cells = Vec::new();
+    stream(problem, req, &rows, |batch| {
+        cells.extend_from_slice(batch);
+        Ok::<(), AnalysisError>(())
+    })?;
     if cells.iter().all(|c| c.class == CellClass::Failed) {
         return Err(AnalysisError::AllFailed { cells: cells.len() });
     }
@@ -262,6 +354,24 @@ pub fn chart(problem: &OrbitProblem, req: &ChartRequest) -> Result<Chart, Analys
 /// a chart computes some rows, and the rows of all shards are the chart.
 pub fn chart_rows(problem: &OrbitProblem, req: &ChartRequest, rows: &[usize]) -> Vec<Cell> {
     chart_rows_in(&pool(req), problem, req, rows)
+}
+
+/// The cells of the rows `rows`, computed a batch of rows at a time (about
+/// 8192 cells each, so that every core has work and memory stays flat) and
+/// handed to `sink` in order: the path of [`chart`] and of the command
+/// line's streamed documents, whose cells are [`chart_rows`]'s.
+pub fn stream<E>(
+    problem: &OrbitProblem,
+    req: &ChartRequest,
+    rows: &[usize],
+    mut sink: impl FnMut(&[Cell]) -> Result<(), E>,
+) -> Result<(), E> {
+    let per_batch = (8192 / req.x.n).max(1);
+    let pool = pool(req);
+    for batch in rows.chunks(per_batch) {
+        sink(&chart_rows_in(&pool, problem, req, batch))?;
+    }
+    Ok(())
 }
 
 /// The thread pool of a chart: `req.threads` threads (`None`: one per core).

@@ -8,7 +8,7 @@
 //! for the first coordinate's motion (for the pendulum q'' = −μ sin(q/μ):
 //! E = ½ q'² + μ² (1 − cos(q/μ))).
 
-use super::AnalysisError;
+use super::{AnalysisError, EnergyError};
 use crate::compile::evaluate::{Backend, Evaluator, Formulas};
 use crate::derive::Derivation;
 use crate::symbolic::names::velocity;
@@ -39,7 +39,7 @@ impl Energy {
         params: &HashMap<String, f64>,
         free: Option<&str>,
     ) -> Result<Energy, AnalysisError> {
-        let err = |m: String| AnalysisError::Energy(m);
+        let scaling = |m: String| AnalysisError::from(EnergyError::Scaling(m));
         let l = &d.lagrangian;
         let mut h = -l.lagrangian.clone();
         for q in &l.coordinates {
@@ -47,9 +47,9 @@ impl Energy {
             h += var(&v) * diff(&l.lagrangian, &v);
         }
         let (mut hs, _) = crate::derive::scaling::change_variables(&[h], &l.time, &d.model)
-            .map_err(|e| err(e.to_string()))?;
+            .map_err(|e| scaling(e.to_string()))?;
         crate::derive::scaling::substitute_parameters(&mut hs, &d.model)
-            .map_err(|e| err(e.to_string()))?;
+            .map_err(|e| scaling(e.to_string()))?;
         let h = hs.remove(0);
         let s = &d.scaled;
         let state = crate::symbolic::names::state_names(&s.coordinates);
@@ -90,7 +90,7 @@ impl Energy {
             exprs,
         };
         let mut evaluator =
-            Evaluator::new(&f, &fixed, Backend::Interpreted).map_err(|e| err(e.to_string()))?;
+            Evaluator::new(&f, &fixed, Backend::Interpreted).map_err(EnergyError::from)?;
         if !left.is_empty() {
             let y: Vec<f64> = (0..state.len()).map(|i| 0.3 + 0.1 * i as f64).collect();
             let mut other = fixed.clone();
@@ -98,15 +98,15 @@ impl Energy {
                 other.insert(x.clone(), 1.7);
             }
             let mut check =
-                Evaluator::new(&f, &other, Backend::Interpreted).map_err(|e| err(e.to_string()))?;
+                Evaluator::new(&f, &other, Backend::Interpreted).map_err(EnergyError::from)?;
             let (mut a, mut b) = (vec![0.0; state.len() + 1], vec![0.0; state.len() + 1]);
             evaluator.call(0.0, &y, &free_value, &mut a);
             check.call(0.0, &y, &free_value, &mut b);
             if (a[0] - b[0]).abs() > 1e-9 * (1.0 + a[0].abs()) {
-                return Err(err(format!(
-                    "the scaled energy depends on {} (not a parameter of the scaled equations)",
-                    left.join(", ")
-                )));
+                return Err(EnergyError::Unscaled {
+                    names: left.iter().map(|n| n.to_string()).collect(),
+                }
+                .into());
             }
         }
         Ok(Energy {

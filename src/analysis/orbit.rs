@@ -11,8 +11,8 @@
 //! the O(1) equations q'' = a₀(q, q', τ) by shooting from rest (they are
 //! linear block by block, so Newton converges in a step or two).
 
-use super::AnalysisError;
 pub use super::plan::{Denominator, PortableForcing, PortableProblem, PortableSeries};
+use super::{AnalysisError, IncompleteError, PeriodError, StartError};
 use crate::compile::native::Compiled;
 use crate::compile::portable::CompiledModel;
 use crate::compile::system::{Native, System};
@@ -64,8 +64,10 @@ impl Start {
                 let y = es
                     .iter()
                     .map(|e| {
-                        e.eval(&env)
-                            .map_err(|err| AnalysisError::Start(format!("{e}: {err}")))
+                        e.eval(&env).map_err(|why| StartError::Unevaluable {
+                            entry: e.to_string(),
+                            why,
+                        })
                     })
                     .collect::<Result<Vec<f64>, _>>()?;
                 length(es.len(), y)
@@ -166,10 +168,11 @@ impl OrbitProblem {
             (Some(c), _) => Rhs::Native(c),
             (None, Some(m)) => Rhs::Portable(m.compile()?),
             (None, None) => {
-                return Err(AnalysisError::Incomplete(format!(
-                    "the description of {} ({}) holds no right-hand side, and this pendula has no generated module of that model file",
-                    p.model, p.variant
-                )));
+                return Err(IncompleteError::NoRhs {
+                    model: p.model.clone(),
+                    variant: p.variant.clone(),
+                }
+                .into());
             }
         };
         let series = match (native.and_then(|c| c.solution), &p.series) {
@@ -185,12 +188,11 @@ impl OrbitProblem {
         };
         let mut resonances = Vec::new();
         for r in &p.resonances {
-            let e = crate::expr::parse(&r.denominator).map_err(|e| {
-                AnalysisError::Incomplete(format!(
-                    "the resonant denominator '{}' does not parse: {}",
-                    r.denominator, e.message
-                ))
-            })?;
+            let e =
+                crate::expr::parse(&r.denominator).map_err(|e| IncompleteError::Denominator {
+                    denominator: r.denominator.clone(),
+                    why: e.message,
+                })?;
             resonances.push((r.clone(), e));
         }
         Ok(OrbitProblem {
@@ -269,18 +271,24 @@ impl OrbitProblem {
             (Period::Forcing, Ok(p)) => return Ok(*p),
             (Period::Forcing, Err(Some(e))) => e,
             (Period::Forcing, Err(None)) => {
-                return Err(AnalysisError::Period(format!(
-                    "the equations have no forcing period pendula can find (they do not depend on {} periodically): give the period",
-                    self.time
-                )));
+                return Err(PeriodError::NoForcing {
+                    time: self.time.clone(),
+                }
+                .into());
             }
         };
         match expr.eval(&with_pi(values)) {
             Ok(t) if t.is_finite() && t > 0.0 => Ok(t),
-            Ok(t) => Err(AnalysisError::Period(format!(
-                "the period {expr} is {t} here, not a positive number"
-            ))),
-            Err(e) => Err(AnalysisError::Period(format!("the period {expr}: {e}"))),
+            Ok(value) => Err(PeriodError::NotPositive {
+                expr: expr.to_string(),
+                value,
+            }
+            .into()),
+            Err(why) => Err(PeriodError::Unevaluable {
+                expr: expr.to_string(),
+                why,
+            }
+            .into()),
         }
     }
 
@@ -327,14 +335,7 @@ impl OrbitProblem {
         let period = self.period(period, values)?;
         let guess = self.guess(start, &p, period)?;
         if !guess.iter().all(|g| g.is_finite()) {
-            return Err(AnalysisError::Start(format!(
-                "[{}] is not finite",
-                guess
-                    .iter()
-                    .map(|g| g.to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )));
+            return Err(StartError::NotFinite { state: guess }.into());
         }
         let floquet = self.orbit(&p, period, &guess, limits)?;
         Ok(Orbit {

@@ -5,7 +5,7 @@
 //! (stable where its trace is negative, or zero at an undamped flow's
 //! centres, and its determinant positive).
 
-use super::AnalysisError;
+use super::{AnalysisError, ResponseError};
 use crate::solve::fourier::{Kind, Trig};
 use crate::solve::scales::SlowFlow;
 use crate::symbolic::var;
@@ -14,7 +14,7 @@ use symbolica::atom::{Atom, AtomCore};
 
 /// An atom's value at `env`, its failure a [`AnalysisError::Response`].
 fn eval(a: &Atom, env: &HashMap<String, f64>) -> Result<f64, AnalysisError> {
-    crate::symbolic::eval(a, env).map_err(|e| AnalysisError::Response(e.to_string()))
+    crate::symbolic::eval(a, env).map_err(|e| ResponseError::Symbolic(e.to_string()).into())
 }
 
 /// One fixed point of the slow flow.
@@ -42,11 +42,7 @@ struct Relation<'a> {
 
 impl<'a> Relation<'a> {
     fn new(flow: &'a SlowFlow) -> Result<Relation<'a>, AnalysisError> {
-        let fail = |why: String| AnalysisError::Response(why);
-        let r = flow
-            .response
-            .as_ref()
-            .ok_or_else(|| fail("the slow flow has no frequency-response relation".into()))?;
+        let r = flow.response.as_ref().ok_or(ResponseError::NoRelation)?;
         let sigma = &flow.detuning.detuning;
         let s = var(sigma);
         let mut coefficients: Vec<(u32, Atom)> = Vec::new();
@@ -56,14 +52,15 @@ impl<'a> Relation<'a> {
             .iter()
         {
             let e = crate::symbolic::monomial_exponents(key, std::slice::from_ref(sigma))
-                .ok_or_else(|| fail(format!("R is not a polynomial in {sigma}")))?;
+                .ok_or_else(|| ResponseError::NotPolynomial {
+                    sigma: sigma.clone(),
+                })?;
             coefficients.push((e[0], c.clone()));
         }
         let degree = coefficients.iter().map(|c| c.0).max().unwrap_or(0) as usize;
-        let polar = flow
-            .polar_flow
-            .each_ref()
-            .map(|p| Trig::from_atom(p, &flow.polar[1]).map_err(|e| fail(e.to_string())));
+        let polar = flow.polar_flow.each_ref().map(|p| {
+            Trig::from_atom(p, &flow.polar[1]).map_err(|e| ResponseError::Symbolic(e.to_string()))
+        });
         let [radial, angular] = [polar[0].clone()?, polar[1].clone()?];
         let m = radial
             .terms
@@ -71,7 +68,7 @@ impl<'a> Relation<'a> {
             .chain(angular.terms.keys())
             .map(|k| k.0)
             .find(|h| *h > 0)
-            .ok_or_else(|| fail("the phase does not enter the slow flow".into()))?;
+            .ok_or(ResponseError::NoPhase)?;
         Ok(Relation {
             flow,
             coefficients,
@@ -96,9 +93,11 @@ impl<'a> Relation<'a> {
             c[*k as usize] += eval(atom, &env)?;
         }
         if let Some(bad) = c.iter().find(|x| !x.is_finite()) {
-            return Err(AnalysisError::Response(format!(
-                "R's coefficient in the detuning is {bad} at amplitude {a}"
-            )));
+            return Err(ResponseError::NotFinite {
+                value: *bad,
+                amplitude: a,
+            }
+            .into());
         }
         let mut roots = real_roots(&c);
         roots.retain(|x| (sigmas.0..=sigmas.1).contains(x));
@@ -124,6 +123,111 @@ impl<'a> Relation<'a> {
     }
 }
 
+/// The closed-form response asked for: the other parameters' values, the
+/// detuning's range, the amplitudes traced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResponseRequest {
+    /// Every parameter of the slow flow but the detuning.
+    pub values: HashMap<String, f64>,
+    /// The detuning's range, increasing.
+    pub sigmas: (f64, f64),
+    /// The largest amplitude traced (`None`: [`amplitude_reach`]).
+    pub amplitude_max: Option<f64>,
+    /// Amplitudes traced, in equal steps of (0, amplitude_max].
+    pub points: usize,
+}
+
+impl ResponseRequest {
+    /// The command line's defaults: the reach found, 1000 amplitudes.
+    pub fn new(values: HashMap<String, f64>, sigmas: (f64, f64)) -> ResponseRequest {
+        ResponseRequest {
+            values,
+            sigmas,
+            amplitude_max: None,
+            points: 1000,
+        }
+    }
+
+    /// The request's own numbers in range: a finite increasing range, a
+    /// positive amplitude, 10 to 10⁶ points.
+    pub fn check(&self) -> Result<(), AnalysisError> {
+        let invalid = |field: &'static str, why: String| AnalysisError::Invalid { field, why };
+        let (from, to) = self.sigmas;
+        if !(from.is_finite() && to.is_finite() && from < to) {
+            return Err(invalid(
+                "sigmas",
+                format!("the range {from}:{to} must be finite and increasing"),
+            ));
+        }
+        if let Some(a) = self.amplitude_max.filter(|a| !(a.is_finite() && *a > 0.0)) {
+            return Err(invalid(
+                "amplitude_max",
+                format!("must be a positive number, got {a}"),
+            ));
+        }
+        if !(10..=1_000_000).contains(&self.points) {
+            return Err(invalid(
+                "points",
+                format!("must lie in 10..=1000000, got {}", self.points),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The response traced: its pieces, their folds and the backbone.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Response {
+    /// The largest amplitude traced.
+    pub amplitude_max: f64,
+    /// The fixed points, as pieces of curve ([`response_curve`]).
+    pub pieces: Vec<Vec<ResponsePoint>>,
+    /// Where the pieces fold ([`folds`]).
+    pub folds: Vec<ResponsePoint>,
+    /// The backbone σ(a) at the amplitudes traced, as (σ, a) within the
+    /// range (empty where the flow has none).
+    pub backbone: Vec<[f64; 2]>,
+}
+
+/// The response `request` asks of `flow`: the amplitude reach (unless
+/// given), the fixed points, the folds and the backbone.
+pub fn response(flow: &SlowFlow, request: &ResponseRequest) -> Result<Response, AnalysisError> {
+    request.check()?;
+    let (values, sigmas) = (&request.values, request.sigmas);
+    let a_max = match request.amplitude_max {
+        Some(a) => a,
+        None => {
+            amplitude_reach(flow, values, sigmas)?.ok_or(ResponseError::Empty { a_max: None })?
+        }
+    };
+    let pieces = response_curve(flow, values, a_max, request.points, sigmas)?;
+    if pieces.is_empty() {
+        return Err(ResponseError::Empty { a_max: Some(a_max) }.into());
+    }
+    let backbone = match &flow.backbone {
+        Some(b) => (1..=request.points)
+            .map(|i| {
+                let a = a_max * i as f64 / request.points as f64;
+                let mut env = values.clone();
+                env.insert(flow.polar[0].clone(), a);
+                crate::symbolic::eval(b, &env).map(|s| [s, a])
+            })
+            .filter(|p| {
+                p.as_ref()
+                    .map_or(true, |p| (sigmas.0..=sigmas.1).contains(&p[0]))
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| ResponseError::Backbone(e.to_string()))?,
+        None => Vec::new(),
+    };
+    Ok(Response {
+        amplitude_max: a_max,
+        folds: folds(&pieces),
+        pieces,
+        backbone,
+    })
+}
+
 /// The largest amplitude worth tracing: 1.1 times the largest a on a
 /// geometric grid of [1e-6, 1e6] (20 points a decade) at which R(a, σ) = 0
 /// has a root in `sigmas`; `None` where no a has one, an error where the
@@ -142,10 +246,7 @@ pub fn amplitude_reach(
         }
     }
     match reach {
-        Some(a) if a >= 1e6 * (1.0 - 1e-9) => Err(AnalysisError::Response(format!(
-            "fixed points with the detuning in [{}, {}] reach amplitudes beyond 1e6: the response is unbounded there",
-            sigmas.0, sigmas.1
-        ))),
+        Some(a) if a >= 1e6 * (1.0 - 1e-9) => Err(ResponseError::Unbounded { sigmas }.into()),
         a => Ok(a.map(|a| 1.1 * a)),
     }
 }

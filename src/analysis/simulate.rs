@@ -2,8 +2,8 @@
 //! truncated series where it says so) from a start, sampled at equally
 //! spaced times: the question `pendula simulate` asks.
 
-use super::AnalysisError;
 use super::orbit::{OrbitProblem, Period, Start};
+use super::{AnalysisError, StartError};
 use crate::derive::Derivation;
 pub use crate::numeric::simulate::Method;
 use std::collections::HashMap;
@@ -126,10 +126,12 @@ pub fn simulate(d: &Derivation, request: &SimulateRequest) -> Result<Simulation,
         }
     };
     if let Some(i) = y0.iter().position(|v| !v.is_finite()) {
-        return Err(AnalysisError::Start(format!(
-            "at {} = 0 is not finite: state component {i} is {}",
-            f.time, y0[i]
-        )));
+        return Err(StartError::Component {
+            time: f.time.clone(),
+            index: i,
+            value: y0[i],
+        }
+        .into());
     }
     let mut sys = crate::compile::system::system_for(d, truncate, values)
         .map_err(crate::numeric::NumericError::from)?;

@@ -12,9 +12,9 @@
 //! The result carries Liouville's exp ∮ tr ∂f/∂y along the orbit, which
 //! equals the product of all the multipliers: a check of the monodromy.
 
-use super::AnalysisError;
 use super::family::{Given, Member, OrbitKind, PickError, turning_point};
 use super::orbit::{OrbitProblem, Period, Start};
+use super::{AnalysisError, StartError};
 use crate::derive::Derivation;
 use crate::numeric::free_period::Condition;
 use nalgebra::Complex;
@@ -221,10 +221,12 @@ fn forced(
     let p = problem.param_vector(values)?;
     let guess = problem.guess(&request.start, &p, period)?;
     if let Some(i) = guess.iter().position(|v| !v.is_finite()) {
-        return Err(AnalysisError::Start(format!(
-            "at {} = 0 is not finite: state component {i} is {}",
-            problem.time, guess[i]
-        )));
+        return Err(StartError::Component {
+            time: problem.time.clone(),
+            index: i,
+            value: guess[i],
+        }
+        .into());
     }
     let o = problem.orbit(&p, period, &guess, Default::default())?;
     finish(

@@ -128,9 +128,7 @@ fn lift(
     let mut values = request.fixed.clone();
     values.insert(request.vary.clone(), pd.lambda);
     let crate::analysis::continuation::Family::Forced(period) = &request.family else {
-        return Err(AnalysisError::Incomplete(
-            "a period doubling is switched at on a forced branch only".into(),
-        ));
+        return Err(AnalysisError::SwitchNotForced);
     };
     let h = 2.0 * problem.period(period, &values)? / k as f64;
     let mut sys = problem.system(&problem.param_vector(&values)?);

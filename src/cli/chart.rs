@@ -5,13 +5,12 @@
 //! Symbolica; `pendula merge` joins the shards' parts.
 
 use super::args::{Assignments, ChartOutput as Output};
-use super::sink::{Sink, axes, stream_rows};
+use super::sink::stream_rows;
 use super::{option_error, variant_of};
-use crate::analysis::orbit::Period;
+use crate::analysis::chart::{AxisError, Which};
 use crate::analysis::{Axis, ChartRequest, Filter, PortableProblem};
-use crate::error::{Error, Result};
-use crate::report::chart::{ChartHeader, ChartJson, Fixed, PlanJson, cells_json_open, csv_head};
-use std::collections::HashMap;
+use crate::error::Result;
+use crate::report::chart::{Fixed, PlanJson};
 use std::path::{Path, PathBuf};
 
 /// The options of `pendula chart`.
@@ -113,7 +112,11 @@ fn filters(
 ) -> Result<Vec<Filter>> {
     let mut out = Vec::new();
     if let Some(t) = max_state {
-        out.push(Filter::MaxState(of_parameters("--max-state", t, params)?));
+        out.push(Filter::MaxState(super::options::of_parameters(
+            "--max-state",
+            t,
+            params,
+        )?));
     }
     if let Some(d) = max_shift {
         out.push(Filter::MaxShift(super::positive("--max-shift", d)?));
@@ -124,91 +127,9 @@ fn filters(
 /// `--rtol` as Newton's limits: [`crate::analysis::SURVEY`] at that tolerance.
 fn limits(rtol: Option<f64>) -> Result<crate::analysis::Limits> {
     Ok(crate::analysis::Limits {
-        rtol: self::rtol(rtol)?,
+        rtol: super::options::rtol(rtol)?,
         ..crate::analysis::SURVEY
     })
-}
-
-/// `--rtol` checked to lie in [1e-14, 1e-3]; default
-/// [`crate::analysis::RTOL`].
-pub(super) fn rtol(rtol: Option<f64>) -> Result<f64> {
-    match rtol {
-        None => Ok(crate::analysis::RTOL),
-        Some(r) if r.is_finite() && (1e-14..=1e-3).contains(&r) => Ok(r),
-        Some(r) => Err(option_error(
-            "--rtol",
-            format!("must lie in [1e-14, 1e-3], got {r}"),
-        )),
-    }
-}
-
-/// `--period` as an expression of the parameters.
-pub(super) fn period(text: Option<&str>, params: &[String]) -> Result<Period> {
-    match text {
-        None => Ok(Period::Forcing),
-        Some(t) => Ok(Period::Given(of_parameters("--period", t, params)?)),
-    }
-}
-
-/// The value of `option`, an expression of the parameters `params` (`pi`
-/// allowed).
-pub(super) fn of_parameters(
-    option: &'static str,
-    text: &str,
-    params: &[String],
-) -> Result<crate::expr::Expr> {
-    let e = crate::expr::parse(text)
-        .map_err(|e| option_error(option, format!("'{text}': {}", e.message)))?;
-    match e
-        .symbols()
-        .into_iter()
-        .find(|(s, _)| s != "pi" && !params.contains(s))
-    {
-        Some((s, _)) => Err(option_error(
-            option,
-            format!("'{s}' is not a parameter ({})", params.join(", ")),
-        )),
-        None => Ok(e),
-    }
-}
-
-/// `--set` checked against the equations' parameters: none of the
-/// `varied` ones (each refused as "'k' {phrase}: it cannot be set too"),
-/// every other one exactly once.
-pub(super) fn fixed_values(
-    set: Option<&Assignments>,
-    (varied, phrase): (&[&str], &str),
-    params: &[String],
-) -> Result<HashMap<String, f64>> {
-    let mut fixed = HashMap::new();
-    for (k, v) in set.map_or(&[][..], |s| &s.values[..]) {
-        if varied.contains(&k.as_str()) {
-            return Err(option_error(
-                "--set",
-                format!("'{k}' {phrase}: it cannot be set too"),
-            ));
-        }
-        if !params.contains(k) {
-            return Err(option_error(
-                "--set",
-                format!(
-                    "'{k}' is not a parameter of the equations ({})",
-                    params.join(", ")
-                ),
-            ));
-        }
-        fixed.insert(k.clone(), *v);
-    }
-    let unset = params
-        .iter()
-        .find(|p| !fixed.contains_key(*p) && !varied.contains(&p.as_str()));
-    if let Some(p) = unset {
-        return Err(option_error(
-            "--set",
-            format!("no value for the parameter '{p}' ({})", params.join(", ")),
-        ));
-    }
-    Ok(fixed)
 }
 
 /// Run `pendula chart`.
@@ -222,51 +143,32 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
     };
     let d = crate::derive::derive(&m, &variant, order)?;
     let params = d.scaled.parameters.clone();
-    let swept: Vec<&Axis> = std::iter::once(&o.x).chain(o.y.as_ref()).collect();
-    for (a, option) in swept.iter().zip(["--x", "--y"]) {
-        if !params.contains(&a.name) {
-            return Err(option_error(
-                option,
-                format!(
-                    "'{}' is not a parameter of the equations ({})",
-                    a.name,
-                    params.join(", ")
-                ),
-            ));
+    let mut request = ChartRequest::new(&params, o.x.clone(), o.y.clone()).map_err(|e| {
+        let option = match e {
+            AxisError::NotParameter {
+                which: Which::X, ..
+            } => "--x",
+            _ => "--y",
+        };
+        match e {
+            AxisError::Same { name } => {
+                option_error(option, format!("'{name}' is swept by --x already"))
+            }
+            e => option_error(option, e.to_string()),
         }
-    }
-    if let Some(y) = &o.y
-        && y.name == o.x.name
-    {
-        return Err(option_error(
-            "--y",
-            format!("'{}' is swept by --x already", y.name),
-        ));
-    }
-    let cells = o.x.n * o.y.as_ref().map_or(1, |y| y.n);
-    if cells > crate::analysis::chart::MAX_CELLS {
-        return Err(option_error(
-            "--y",
-            format!(
-                "{cells} cells: at most {} in one run (split the sweep)",
-                crate::analysis::chart::MAX_CELLS
-            ),
-        ));
-    }
-    let names: Vec<&str> = swept.iter().map(|a| a.name.as_str()).collect();
-    let fixed = fixed_values(o.set.as_ref(), (&names, "is swept"), &params)?;
+    })?;
+    let names: Vec<&str> = std::iter::once(&o.x)
+        .chain(o.y.as_ref())
+        .map(|a| a.name.as_str())
+        .collect();
+    request.fixed = super::options::fixed_values(o.set.as_ref(), (&names, "is swept"), &params)?;
     let state = crate::symbolic::names::state_names(&d.scaled.coordinates);
-    let request = ChartRequest {
-        x: o.x.clone(),
-        y: o.y.clone(),
-        fixed,
-        period: period(o.period.as_deref(), &params)?,
-        start: super::start::parse(o.initial.as_deref(), &state, &params)?,
-        limits: limits(o.rtol)?,
-        filters: filters(o.max_state.as_deref(), o.max_shift, &params)?,
-        threads: o.threads,
-    };
-    let problem = PortableProblem::of(&d).map_err(|e| analysis_error(model, e))?;
+    request.period = super::options::period(o.period.as_deref(), &params)?;
+    request.start = super::start::parse(o.initial.as_deref(), &state, &params)?;
+    request.limits = limits(o.rtol)?;
+    request.filters = filters(o.max_state.as_deref(), o.max_shift, &params)?;
+    request.threads = o.threads;
+    let problem = PortableProblem::of(&d).map_err(|e| super::errors::analysis_error(model, e))?;
     let mut fixed: Vec<Fixed> = request
         .fixed
         .iter()
@@ -310,28 +212,13 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
         );
         return Ok(());
     }
-    let problem = problem.problem().map_err(|e| analysis_error(model, e))?;
+    let problem = problem
+        .problem()
+        .map_err(|e| super::errors::analysis_error(model, e))?;
     let rows: Vec<usize> = (0..o.y.as_ref().map_or(1, |a| a.n)).collect();
-    let mut sink = open(&header, &state, &o.output)?;
+    let mut sink = super::sink::open(&header, &state, &o.output)?;
     stream_rows(&problem, &request, &rows, &mut sink)?;
     sink.finish(&header, &o.output, Some(&model.display().to_string()))
-}
-
-/// The document of a whole chart, open for its cells.
-pub(super) fn open(header: &ChartHeader, state: &[String], o: &Output) -> Result<Sink> {
-    let json = cells_json_open(&ChartJson {
-        header: header.clone(),
-        cells: &[],
-    });
-    let (x, y) = axes(header);
-    Sink::open(json, csv_head(x, y, state), state.len(), o)
-}
-
-pub(super) fn analysis_error(model: &Path, e: crate::analysis::AnalysisError) -> Error {
-    Error::Analysis {
-        file: model.display().to_string(),
-        source: e,
-    }
 }
 
 /// The command as given, less the options that only say where it goes.

@@ -11,7 +11,6 @@ use crate::analysis::family::Given;
 use crate::analysis::{AnalysisError, Member, OrbitKind, PickError};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::report::chart::Fixed;
 use crate::report::continuation::{ContinuationHeader, ContinuationJson};
 use std::collections::HashMap;
 use std::path::Path;
@@ -35,9 +34,9 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
         output,
     } = a;
     check_steps(step, segments, max_points)?;
-    let rtol = super::chart::rtol(rtol)?;
+    let rtol = super::options::rtol(rtol)?;
     if let Some(p) = &output.plot {
-        figure_kind(p)?;
+        super::output::figure_kind(p)?;
     }
     let m = super::load_model(&model)?;
     let variant = variant_of(&m, variant.as_deref())?;
@@ -52,7 +51,7 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
     let (name, from, to) = vary.clone();
     let member = match (amplitude.as_deref(), energy) {
         (Some(a), _) => {
-            let (coordinate, value) = super::stability::parse_amplitude(a, &coordinates)?;
+            let (coordinate, value) = super::options::parse_amplitude(a, &coordinates)?;
             Some(Member::Amplitude { coordinate, value })
         }
         (None, Some(e)) => Some(Member::Energy(e)),
@@ -65,7 +64,7 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
         ));
     }
     Family::check(&d, &name, member).map_err(|e| family_error(&model, &d, e.into()))?;
-    let fixed = super::chart::fixed_values(
+    let fixed = super::options::fixed_values(
         set.as_ref(),
         (&[name.as_str()], "is varied by --vary"),
         &params,
@@ -82,14 +81,14 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
     let start = super::start::parse(initial.as_deref(), &state, &params)?;
     let (family, period_guess) = match family {
         Family::Forced(_) => {
-            let p = super::chart::period(period.as_deref(), &params)?;
+            let p = super::options::period(period.as_deref(), &params)?;
             (Family::Forced(p), None)
         }
         f => {
             let guess = period
                 .as_deref()
                 .map(|t| {
-                    let e = super::chart::of_parameters("--period", t, &params)?;
+                    let e = super::options::of_parameters("--period", t, &params)?;
                     e.eval(&crate::analysis::orbit::with_pi(&at_from))
                         .map_err(|err| option_error("--period", format!("'{t}': {err}")))
                 })
@@ -147,7 +146,7 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
         vary: name,
         from,
         to,
-        fixed: sorted(&fixed),
+        fixed: super::output::sorted(&fixed),
         family: family_name(&family, &coordinates),
         state,
         model_hash: format!("{:016x}", crate::model::source_hash(&m.source)),
@@ -174,7 +173,7 @@ fn check_periods(
         if *start == crate::analysis::Start::Series {
             for w in problem
                 .check_resonances(at_from)
-                .map_err(|e| super::commands::solve_error(model, e))?
+                .map_err(|e| super::errors::solve_error(model, e))?
             {
                 eprintln!("pendula: warning: {w}");
             }
@@ -247,8 +246,8 @@ fn family_error(model: &Path, d: &crate::derive::Derivation, e: AnalysisError) -
     let file = model.display();
     let pick = match e {
         AnalysisError::Pick(p) => p,
-        AnalysisError::Energy(m) => return option_error("--energy", m),
-        e => return super::chart::analysis_error(model, e),
+        AnalysisError::Energy(m) => return option_error("--energy", m.to_string()),
+        e => return super::errors::analysis_error(model, e),
     };
     let flag = |g: Given| match g {
         Given::Energy => "--energy",
@@ -304,7 +303,7 @@ fn family_error(model: &Path, d: &crate::derive::Derivation, e: AnalysisError) -
                 "{file}: the flow from the start does not come round within 50 times the equations' time scale: give --period T, a guess of the period"
             ),
         ),
-        p => super::stability::energy_error(p),
+        p => super::errors::energy_error(p),
     }
 }
 
@@ -318,19 +317,6 @@ fn family_name(f: &Family, coordinates: &[String]) -> String {
         Family::Backbone { coordinate } => format!("backbone {}", coordinates[*coordinate]),
         Family::Energy { value, .. } => format!("energy E={value}"),
     }
-}
-
-/// The values by name, sorted.
-pub(super) fn sorted(values: &HashMap<String, f64>) -> Vec<Fixed> {
-    let mut v: Vec<Fixed> = values
-        .iter()
-        .map(|(name, value)| Fixed {
-            name: name.clone(),
-            value: *value,
-        })
-        .collect();
-    v.sort_by(|a, b| a.name.cmp(&b.name));
-    v
 }
 
 /// The command as given, less the options that only say where it goes.
@@ -364,33 +350,6 @@ fn command_line<const N: usize>(
     c
 }
 
-/// `svg` or `png`, by the figure file's extension.
-pub(super) fn figure_kind(plot: &Path) -> Result<&'static str> {
-    match plot.extension().and_then(|e| e.to_str()) {
-        Some("svg") => Ok("svg"),
-        Some("png") => Ok("png"),
-        _ => Err(option_error(
-            "--plot",
-            format!("{}: give a .png or .svg file", plot.display()),
-        )),
-    }
-}
-
-/// Draw `fig` to `plot` (SVG or PNG by its extension), atomically.
-pub(super) fn write_figure(
-    plot: &Path,
-    fig: &crate::report::figures::ResponseFigure,
-) -> Result<()> {
-    let (svg, png) =
-        crate::report::figures::render(fig).map_err(|e| option_error("--plot", e.to_string()))?;
-    match figure_kind(plot)? {
-        "svg" => crate::io::write_atomic(plot, &svg)?,
-        _ => crate::io::write_atomic_bytes(plot, &png)?,
-    }
-    eprintln!("pendula: drew {}", plot.display());
-    Ok(())
-}
-
 /// The document and the figure; exit code 4 where a branch stopped early.
 fn write(
     model: &Path,
@@ -408,7 +367,7 @@ fn write(
         eprintln!("pendula: {line}");
     }
     if let Some(plot) = &o.plot {
-        write_figure(plot, &crate::report::continuation::figure(&doc))?;
+        super::output::write_figure(plot, &crate::report::continuation::figure(&doc))?;
     }
     super::emit(&text, o.out.as_deref())?;
     if let Some(b) = branches.iter().find(|b| !b.complete()) {

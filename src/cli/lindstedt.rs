@@ -3,7 +3,7 @@
 //! equations.
 
 use super::args::{Convention, SolveFormat};
-use super::commands::solve_error;
+use super::errors::solve_error;
 use super::{check_order, emit, option_error, parameter_values, variant_of};
 use crate::derive::derive;
 use crate::error::Result;
@@ -22,7 +22,7 @@ pub(super) fn run(args: super::args::SolveArgs, (q, a): (String, String)) -> Res
         out,
         ..
     } = args;
-    let order = check_order(order.unwrap_or(super::commands::DEFAULT_ORDER))?;
+    let order = check_order(order.unwrap_or(super::options::DEFAULT_ORDER))?;
     let m = super::load_model(&model)?;
     // the numeric route the model takes: a family by its amplitude where it
     // is conservative, a limit cycle from a start where it is not

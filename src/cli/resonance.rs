@@ -3,7 +3,7 @@
 //! backbone.
 
 use super::args::SolveFormat;
-use super::commands::solve_error;
+use super::errors::solve_error;
 use super::{emit, option_error, variant_of};
 use crate::derive::{Derivation, derive};
 use crate::error::Result;
@@ -26,7 +26,7 @@ pub(super) fn flow_of(
     )?;
     let d0 = derive(m, variant, 0)?;
     let det = Detuning::parse(text, &d0.scaled.parameters, &d0.scaled.large_parameter)
-        .map_err(|e| option_error("--resonance", e))?;
+        .map_err(|e| option_error("--resonance", e.to_string()))?;
     if d0.truncate.is_some_and(|t| det.order > t) {
         return Err(option_error(
             "--resonance",

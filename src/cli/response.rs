@@ -5,12 +5,52 @@
 
 use super::args::ChartFormat;
 use super::option_error;
-use crate::analysis::response::{amplitude_reach, folds, response_curve};
-use crate::error::Result;
+use crate::analysis::response::ResponseRequest;
+use crate::analysis::{AnalysisError, ResponseError};
+use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::report::response::{ResponseJson, ResponsePointJson, csv, figure};
 use crate::symbolic::Style;
 use std::collections::HashMap;
+use std::path::Path;
+
+/// A failure of the library's response, worded for the command line.
+fn response_error(
+    model: &Path,
+    (sigma, from, to): (&str, f64, f64),
+    given_max: bool,
+    e: AnalysisError,
+) -> Error {
+    match e {
+        AnalysisError::Invalid { field, why } => option_error(
+            match field {
+                "sigmas" => "--vary",
+                "amplitude_max" => "--amplitude-max",
+                _ => "--points",
+            },
+            why,
+        ),
+        AnalysisError::Response(ResponseError::Empty { a_max }) => option_error(
+            "--vary",
+            format!(
+                "no fixed point of the slow flow has {sigma} in [{from}, {to}] at amplitudes {}",
+                match a_max {
+                    Some(a) => format!("up to {a}"),
+                    None => "1e-6 to 1e6".into(),
+                }
+            ),
+        ),
+        AnalysisError::Response(ResponseError::Backbone(why)) => {
+            option_error("--set", format!("the backbone: {why}"))
+        }
+        // the reach is looked for first: its failures are the missing option's
+        AnalysisError::Response(why) if !given_max => option_error(
+            "--amplitude-max",
+            format!("not given, and {why}: give the largest amplitude to trace"),
+        ),
+        e => super::errors::analysis_error(model, e),
+    }
+}
 
 /// Run `pendula response`.
 pub(super) fn run(a: super::args::ResponseArgs) -> Result<()> {
@@ -25,23 +65,16 @@ pub(super) fn run(a: super::args::ResponseArgs) -> Result<()> {
         output,
     } = a;
     let (name, from, to) = vary.clone();
-    if !(from.is_finite() && to.is_finite() && from < to) {
-        return Err(option_error(
-            "--vary",
-            format!("the range {from}:{to} must be finite and increasing"),
-        ));
-    }
-    amplitude_max
-        .map(|a| super::positive("--amplitude-max", a))
-        .transpose()?;
-    if !(10..=1_000_000).contains(&points) {
-        return Err(option_error(
-            "--points",
-            format!("must lie in 10..=1000000, got {points}"),
-        ));
-    }
+    let mut request = ResponseRequest {
+        values: HashMap::new(),
+        sigmas: (from, to),
+        amplitude_max,
+        points,
+    };
+    let sigma_range = |e: AnalysisError| response_error(&model, (&name, from, to), true, e);
+    request.check().map_err(sigma_range)?;
     if let Some(p) = &output.plot {
-        super::continuation::figure_kind(p)?;
+        super::output::figure_kind(p)?;
     }
     let m = super::load_model(&model)?;
     let variant = super::variant_of(&m, variant.as_deref())?;
@@ -54,49 +87,10 @@ pub(super) fn run(a: super::args::ResponseArgs) -> Result<()> {
         ));
     }
     let parameters = flow.parameters();
-    let fixed = slow_values(set.as_ref(), &parameters)?;
-    let analysis = |e| super::chart::analysis_error(&model, e);
-    let a_max = match amplitude_max {
-        Some(a) => a,
-        None => amplitude_reach(&flow, &fixed, (from, to))
-            .map_err(|e| match e {
-                crate::analysis::AnalysisError::Response(why) => option_error(
-                    "--amplitude-max",
-                    format!("not given, and {why}: give the largest amplitude to trace"),
-                ),
-                e => analysis(e),
-            })?
-            .ok_or_else(|| {
-                option_error(
-                    "--vary",
-                    format!(
-                        "no fixed point of the slow flow has {sigma} in [{from}, {to}] at amplitudes 1e-6 to 1e6"
-                    ),
-                )
-            })?,
-    };
-    let pieces = response_curve(&flow, &fixed, a_max, points, (from, to)).map_err(analysis)?;
-    if pieces.is_empty() {
-        return Err(option_error(
-            "--vary",
-            format!(
-                "no fixed point of the slow flow has {sigma} in [{from}, {to}] at amplitudes up to {a_max}"
-            ),
-        ));
-    }
-    let backbone_curve = match &flow.backbone {
-        Some(b) => (1..=points)
-            .map(|i| {
-                let a = a_max * i as f64 / points as f64;
-                let mut env = fixed.clone();
-                env.insert(flow.polar[0].clone(), a);
-                crate::symbolic::eval(b, &env).map(|s| [s, a])
-            })
-            .filter(|p| p.as_ref().map_or(true, |p| (from..=to).contains(&p[0])))
-            .collect::<std::result::Result<Vec<_>, _>>()
-            .map_err(|e| option_error("--set", format!("the backbone: {e}")))?,
-        None => Vec::new(),
-    };
+    request.values = slow_values(set.as_ref(), &parameters)?;
+    let fixed = &request.values;
+    let traced = crate::analysis::response::response(&flow, &request)
+        .map_err(|e| response_error(&model, (&sigma, from, to), amplitude_max.is_some(), e))?;
     let printer = crate::report::slow::printer(&flow);
     let e = |a: &symbolica::atom::Atom| printer.print(a, Style::Plain);
     let decl = crate::report::slow::resonance_decl(&flow);
@@ -116,15 +110,16 @@ pub(super) fn run(a: super::args::ResponseArgs) -> Result<()> {
         coordinate: flow.coordinate.clone(),
         relation: flow.response.as_ref().map(e).unwrap_or_default(),
         backbone: flow.backbone.as_ref().map(e),
-        fixed: super::continuation::sorted(&fixed),
+        fixed: super::output::sorted(fixed),
         detuning_range: [from, to],
-        amplitude_max: a_max,
-        branches: pieces
+        amplitude_max: traced.amplitude_max,
+        branches: traced
+            .pieces
             .iter()
             .map(|p| p.iter().map(ResponsePointJson::from).collect())
             .collect(),
-        folds: folds(&pieces).iter().map(ResponsePointJson::from).collect(),
-        backbone_curve,
+        folds: traced.folds.iter().map(ResponsePointJson::from).collect(),
+        backbone_curve: traced.backbone,
         version: env!("CARGO_PKG_VERSION").to_string(),
     };
     let text = match output.format {
@@ -132,7 +127,7 @@ pub(super) fn run(a: super::args::ResponseArgs) -> Result<()> {
         ChartFormat::Csv => csv(&doc),
     };
     if let Some(plot) = &output.plot {
-        super::continuation::write_figure(plot, &figure(&doc, &d.scaled.large_parameter))?;
+        super::output::write_figure(plot, &figure(&doc, &d.scaled.large_parameter))?;
     }
     super::emit(&text, output.out.as_deref())?;
     let folds: Vec<String> = doc

@@ -4,8 +4,10 @@
 
 use super::args::ChartFormat;
 use super::args::ChartOutput as Output;
-use super::chart::{analysis_error, open, period};
+use super::errors::analysis_error;
 use super::option_error;
+use super::options::period;
+use super::sink::open;
 use super::sink::{Sink, stream_rows};
 use crate::analysis::ChartRequest;
 use crate::error::Result;

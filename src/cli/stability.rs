@@ -12,7 +12,6 @@ use crate::analysis::{AnalysisError, Member, OrbitKind, PickError, StabilityRequ
 use crate::derive::{Derivation, derive};
 use crate::error::{Error, Result};
 use crate::report::stability::Stability;
-use std::collections::HashMap;
 use std::path::Path;
 
 /// Dispatch `Command::Stability`.
@@ -55,13 +54,13 @@ pub(super) fn run(a: super::args::StabilityArgs) -> Result<()> {
     let params = parameter_values(&set, &d.scaled.parameters, &d.scaled.large_parameter, true)?;
     let period = period
         .as_deref()
-        .map(|text| period_value(text, &d.scaled.parameters, &params))
+        .map(|text| super::options::period_value(text, &d.scaled.parameters, &params))
         .transpose()?;
     let state = crate::symbolic::names::state_names(&d.scaled.coordinates);
     let start = super::start::parse(initial.as_deref(), &state, &d.scaled.parameters)?;
     let amplitude = amplitude
         .as_deref()
-        .map(|a| parse_amplitude(a, &d.scaled.coordinates))
+        .map(|a| super::options::parse_amplitude(a, &d.scaled.coordinates))
         .transpose()?;
     let member = match (amplitude, energy, period) {
         (Some((coordinate, value)), _, _) => Some(Member::Amplitude { coordinate, value }),
@@ -101,14 +100,14 @@ fn stability_error((model, at): (&Path, &str), d: &Derivation, e: AnalysisError)
         AnalysisError::Start(_) | AnalysisError::InitialLength { .. } => {
             return option_error("--initial", e.to_string());
         }
-        AnalysisError::Energy(m) => return option_error("--energy", m),
+        AnalysisError::Energy(m) => return option_error("--energy", m.to_string()),
         AnalysisError::Numeric(source) => {
             return Error::Numeric {
                 context: format!("{name} at {at}"),
                 source,
             };
         }
-        e => return super::chart::analysis_error(model, e),
+        e => return super::errors::analysis_error(model, e),
     };
     let flag = |g: Given| match g {
         Given::Amplitude => "--amplitude",
@@ -160,60 +159,6 @@ fn stability_error((model, at): (&Path, &str), d: &Derivation, e: AnalysisError)
                 "{name}: the flow from the start does not come round within 50 times the equations' time scale: give --period-guess T"
             ),
         ),
-        p => energy_error(p),
-    }
-}
-
-/// An energy's failure to pick a member, for `--energy`.
-pub(super) fn energy_error(p: PickError) -> Error {
-    match p {
-        PickError::BelowRest {
-            value,
-            minimum: false,
-        } => option_error(
-            "--energy",
-            format!(
-                "{value} is not above the energy at rest, 0, where the search for a turning point starts: give --initial near the orbit"
-            ),
-        ),
-        PickError::NotFinite(e) => {
-            option_error("--energy", format!("must be a finite number, got {e}"))
-        }
-        p => option_error("--energy", p.to_string()),
-    }
-}
-
-/// `--period`: a number or an expression of the parameters (`pi` allowed),
-/// evaluated at the values given; it must be positive.
-fn period_value(text: &str, names: &[String], params: &HashMap<String, f64>) -> Result<f64> {
-    let e = super::chart::of_parameters("--period", text, names)?;
-    match e.eval(&crate::analysis::orbit::with_pi(params)) {
-        Ok(p) => super::positive("--period", p),
-        Err(err) => Err(option_error("--period", format!("'{text}': {err}"))),
-    }
-}
-
-/// `NAME=A` with NAME a scaled coordinate: its index and A.
-pub(super) fn parse_amplitude(text: &str, coordinates: &[String]) -> Result<(usize, f64)> {
-    let bad = |m: String| option_error("--amplitude", m);
-    let (name, value) = text
-        .split_once('=')
-        .ok_or_else(|| bad(format!("'{text}' is not NAME=A")))?;
-    let k = coordinates
-        .iter()
-        .position(|c| c == name.trim())
-        .ok_or_else(|| {
-            bad(format!(
-                "'{}' is not a coordinate of the scaled equations ({})",
-                name.trim(),
-                coordinates.join(", ")
-            ))
-        })?;
-    match value.trim().parse::<f64>() {
-        Ok(a) if a.is_finite() && a != 0.0 => Ok((k, a)),
-        _ => Err(bad(format!(
-            "'{}' is not a finite nonzero number",
-            value.trim()
-        ))),
+        p => super::errors::energy_error(p),
     }
 }

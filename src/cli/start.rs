@@ -84,7 +84,7 @@ fn split_top_level(text: &str) -> Vec<&str> {
 
 /// The orbit problem of `d` (Symbolica, this thread), errors located at `model`.
 pub(super) fn problem(model: &Path, d: &Derivation) -> Result<OrbitProblem> {
-    OrbitProblem::new(d).map_err(|e| super::chart::analysis_error(model, e))
+    OrbitProblem::new(d).map_err(|e| super::errors::analysis_error(model, e))
 }
 
 /// A warning on stderr for each resonance of the series near `params`; an
@@ -96,7 +96,7 @@ pub(super) fn warn_resonances(
 ) -> Result<()> {
     let warnings = problem
         .check_resonances(params)
-        .map_err(|e| super::commands::solve_error(model, e))?;
+        .map_err(|e| super::errors::solve_error(model, e))?;
     for w in warnings {
         eprintln!("pendula: warning: {w}");
     }

@@ -12,6 +12,53 @@ use crate::model::{Located, Model};
 use crate::symbolic::{Printer, Style, atom, canonical, diff, rational, subs, symbols, var};
 use symbolica::atom::{Atom, AtomCore};
 
+/// Why a coordinate's scaling cannot be made larger.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum RescaleError {
+    /// The name is not a scaled coordinate.
+    #[error("'{name}' is not a scaled coordinate")]
+    NotScaled {
+        /// The name.
+        name: String,
+    },
+    /// The scaling is not a power of μ times the coordinate.
+    #[error("{physical} = {scaling} is not a power of {mu} times {scaled} (plus a constant)")]
+    NotPower {
+        /// The physical coordinate.
+        physical: String,
+        /// Its scaling, as written.
+        scaling: String,
+        /// The large parameter.
+        mu: String,
+        /// The scaled coordinate.
+        scaled: String,
+    },
+    /// The physical coordinate would grow with μ.
+    #[error("with {scaled} {mu}^{by} larger, {physical} = {scaling} would grow like {mu}^{power}")]
+    Grows {
+        /// The scaled coordinate.
+        scaled: String,
+        /// The large parameter.
+        mu: String,
+        /// The power asked.
+        by: i64,
+        /// The physical coordinate.
+        physical: String,
+        /// Its scaling, as written.
+        scaling: String,
+        /// The power it would grow with.
+        power: i64,
+    },
+    /// The rescaled form does not parse back.
+    #[error("{text} does not parse back: {why}")]
+    Unparsed {
+        /// The printed form.
+        text: String,
+        /// The parser's message.
+        why: String,
+    },
+}
+
 /// The model with the scaled coordinate `scaled` made μ^`by` larger
 /// (Q → μ^by Q in its physical coordinate's expression), and that expression
 /// in model-file syntax; or why it cannot be (a sentence).
@@ -22,7 +69,7 @@ use symbolica::atom::{Atom, AtomCore};
 /// assert_eq!(text, "Theta");
 /// assert!(r.scaling.coordinates.iter().any(|(q, _, l)| q == "theta" && l.text == "Theta"));
 /// ```
-pub fn rescaled(model: &Model, scaled: &str, by: i64) -> Result<(Model, String), String> {
+pub fn rescaled(model: &Model, scaled: &str, by: i64) -> Result<(Model, String), RescaleError> {
     let mu = &model.scaling.large_parameter;
     let Some(k) = model
         .scaling
@@ -30,27 +77,37 @@ pub fn rescaled(model: &Model, scaled: &str, by: i64) -> Result<(Model, String),
         .iter()
         .position(|(_, name, _)| name == scaled)
     else {
-        return Err(format!("'{scaled}' is not a scaled coordinate"));
+        return Err(RescaleError::NotScaled {
+            name: scaled.into(),
+        });
     };
     let (physical, _, l) = &model.scaling.coordinates[k];
     let e = atom(&l.expr);
     let slope = diff(&e, scaled);
     let Some(p) = mu_power(&slope, mu) else {
-        return Err(format!(
-            "{physical} = {} is not a power of {mu} times {scaled} (plus a constant)",
-            l.text
-        ));
+        return Err(RescaleError::NotPower {
+            physical: physical.clone(),
+            scaling: l.text.clone(),
+            mu: mu.clone(),
+            scaled: scaled.into(),
+        });
     };
     if p + by > 0 {
-        return Err(format!(
-            "with {scaled} {mu}^{by} larger, {physical} = {} would grow like {mu}^{}",
-            l.text,
-            p + by
-        ));
+        return Err(RescaleError::Grows {
+            scaled: scaled.into(),
+            mu: mu.clone(),
+            by,
+            physical: physical.clone(),
+            scaling: l.text.clone(),
+            power: p + by,
+        });
     }
     let larger = var(scaled) * var(mu).pow(Atom::num(by));
     let text = Printer::default().print(&canonical(&subs(&e, scaled, &larger)), Style::Plain);
-    let parsed = expr::parse(&text).map_err(|e| format!("{text} does not parse back: {e}"))?;
+    let parsed = expr::parse(&text).map_err(|e| RescaleError::Unparsed {
+        text: text.clone(),
+        why: e.to_string(),
+    })?;
     let mut m = model.clone();
     m.scaling.coordinates[k].2 = Located {
         expr: parsed,

@@ -1,4 +1,4 @@
-//! Stage 7: formulas → artefacts a user keeps without pendula or Symbolica:
+//! Stage 8: formulas → artefacts a user keeps without pendula or Symbolica:
 //! self-contained Rust modules ([`rust`]: `rhs`, `jacobian` and `solution` of
 //! y' = f(t, y; p), every common subexpression named once) and standalone LaTeX
 //! documents ([`latex`]); and the generated modules of the bundled models

@@ -1,4 +1,4 @@
-//! Stage 8: the seed paper, and only it: its printed equations and solutions,
+//! Stage 9: the seed paper, and only it: its printed equations and solutions,
 //! transcribed into `derivations/paper/*.toml` and audited against the
 //! derivation ([`equations`], [`solutions`]); its Tables 1–5 recomputed
 //! ([`tables`]); the studies behind its figures ([`study`]); and `pendula

@@ -33,7 +33,7 @@ pub fn weak_response(model: &Model, mu: f64) -> Result<WeakResponse, PaperError>
         &d.scaled.parameters,
         &d.scaled.large_parameter,
     )
-    .map_err(|why| crate::solve::PerturbationError::NotResonant { why })?;
+    .map_err(|e| crate::solve::PerturbationError::NotResonant { why: e.to_string() })?;
     let flow = slow_flow(&d.series, &d.quasilinear, &det)?;
     let values: HashMap<String, f64> = [("delta", 0.5), ("f", 1.0), ("beta3", 1.0)]
         .map(|(k, v)| (k.to_string(), v))

@@ -1,10 +1,11 @@
-//! Stage 6: documents — of a derivation (text, LaTeX, JSON: [`DerivationJson`]),
+//! Stage 7: documents — of a derivation (text, LaTeX, JSON: [`DerivationJson`]),
 //! of a periodic solution ([`solution`]), of the checks, a stability analysis
 //! and a trajectory — and the figures ([`figures`]). Every JSON document is a
 //! `Serialize` struct whose JSON Schema is generated from it ([`schema`],
 //! files in `schemas/`).
 
 pub mod chart;
+pub mod chart_document;
 pub mod check;
 pub mod continuation;
 #[cfg(feature = "figures")]

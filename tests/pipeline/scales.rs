@@ -69,7 +69,10 @@ fn detunings_that_are_not_declarations_are_refused() {
     ] {
         match Detuning::parse(text, &params, "mu") {
             Ok(_) => assert!(why.is_empty(), "{text} accepted"),
-            Err(e) => assert!(!why.is_empty() && e.contains(why), "{text}: {e}"),
+            Err(e) => assert!(
+                !why.is_empty() && e.to_string().contains(why),
+                "{text}: {e}"
+            ),
         }
     }
 }

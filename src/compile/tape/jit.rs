@@ -126,15 +126,29 @@ enum Shape {
     SinCos,
 }
 
+/// Why a tape could not be compiled to machine code (the interpreter runs
+/// it then).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum JitError {
+    /// Cranelift does not support this host, or its settings were refused.
+    #[error("the host: {0}")]
+    Host(String),
+    /// Cranelift refused a function of the module.
+    #[error("the module: {0}")]
+    Module(String),
+}
+
 /// Compile `tape` for the host, or say why it cannot be (an unsupported
 /// host, a Cranelift error).
-pub(super) fn compile(tape: &Tape) -> Result<Jit, String> {
+pub(super) fn compile(tape: &Tape) -> Result<Jit, JitError> {
     let mut flags = settings::builder();
-    flags.set("opt_level", "speed").map_err(|e| e.to_string())?;
+    flags
+        .set("opt_level", "speed")
+        .map_err(|e| JitError::Host(e.to_string()))?;
     let isa = cranelift_native::builder()
-        .map_err(|e| e.to_string())?
+        .map_err(|e| JitError::Host(e.to_string()))?
         .finish(settings::Flags::new(flags))
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| JitError::Host(e.to_string()))?;
     let mut jb = JITBuilder::with_isa(isa, cranelift_module::default_libcall_names());
     for (name, _, address) in calls() {
         jb.symbol(name, address);
@@ -146,7 +160,7 @@ pub(super) fn compile(tape: &Tape) -> Result<Jit, String> {
         let sig = call_signature(&module, shape);
         let id = module
             .declare_function(name, Linkage::Import, &sig)
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| JitError::Module(e.to_string()))?;
         imports.push(id);
     }
     let mut sig = module.make_signature();
@@ -156,7 +170,7 @@ pub(super) fn compile(tape: &Tape) -> Result<Jit, String> {
     sig.params.push(AbiParam::new(ptr));
     let id = module
         .declare_function("tape", Linkage::Local, &sig)
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| JitError::Module(e.to_string()))?;
     let mut ctx = module.make_context();
     ctx.func.signature = sig;
     let mut fbc = FunctionBuilderContext::new();
@@ -171,9 +185,11 @@ pub(super) fn compile(tape: &Tape) -> Result<Jit, String> {
     }
     module
         .define_function(id, &mut ctx)
-        .map_err(|e| format!("{e:?}"))?;
+        .map_err(|e| JitError::Module(format!("{e:?}")))?;
     module.clear_context(&mut ctx);
-    module.finalize_definitions().map_err(|e| e.to_string())?;
+    module
+        .finalize_definitions()
+        .map_err(|e| JitError::Module(e.to_string()))?;
     let code = module.get_finalized_function(id);
     // SAFETY: `code` is the function just defined, with the signature of
     // `Code` in the host's C calling convention.

@@ -2,88 +2,12 @@
 //! solvability conditions (the means over a forcing period), the polar form,
 //! the response relation and the backbone (the maths in [`super`]).
 
-use super::SlowFlow;
+use super::{Detuning, SlowFlow};
 use crate::derive::expansion::{QuasiLinear, SeriesSystem};
 use crate::solve::fourier::{Kind, Trig};
 use crate::solve::{Monomial, PerturbationError, monomials};
 use crate::symbolic::{Printer, Style, diff, rational, subs, symbols, var};
 use symbolica::atom::{Atom, AtomCore, AtomView};
-
-/// The declaration P = P₀ + σ μ⁻ᵏ of `--resonance`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Detuning {
-    /// The parameter P detuned.
-    pub parameter: String,
-    /// P₀, where the O(1) operator resonates.
-    pub value: Atom,
-    /// σ, the detuning's name.
-    pub detuning: String,
-    /// k: σ enters at μ⁻ᵏ.
-    pub order: i64,
-}
-
-impl Detuning {
-    /// `P = P0 + sigma*mu^-k` (or `sigma/mu^k`): P a scaled parameter, P₀ a
-    /// number, σ a new name, k ≥ 1. The error says what is wrong.
-    pub fn parse(text: &str, parameters: &[String], mu: &str) -> Result<Detuning, String> {
-        let (lhs, rhs) = text
-            .split_once('=')
-            .ok_or_else(|| format!("'{text}' is not NAME = VALUE + SIGMA*{mu}^-K"))?;
-        let parameter = lhs.trim().to_string();
-        if !parameters.contains(&parameter) || parameter == mu {
-            return Err(format!(
-                "'{parameter}' is not a parameter of the scaled equations ({})",
-                parameters
-                    .iter()
-                    .filter(|p| *p != mu)
-                    .cloned()
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
-        }
-        let e = crate::expr::parse(rhs.trim()).map_err(|e| format!("'{}': {e}", rhs.trim()))?;
-        let r = crate::symbolic::atom(&e);
-        let names: Vec<String> = symbols(&r).into_iter().filter(|s| s != mu).collect();
-        let [detuning] = names.as_slice() else {
-            return Err(format!(
-                "'{}' must hold one new name, the detuning, besides {mu} (it holds {})",
-                rhs.trim(),
-                if names.is_empty() {
-                    "none".to_string()
-                } else {
-                    names.join(", ")
-                }
-            ));
-        };
-        if parameters.contains(detuning) {
-            return Err(format!(
-                "the detuning '{detuning}' is already a parameter of the scaled equations"
-            ));
-        }
-        let value = subs(&r, detuning, &Atom::num(0)).together();
-        if rational(value.as_view()).is_none() {
-            return Err(format!(
-                "{parameter} at {detuning} = 0 is {value}, not a number"
-            ));
-        }
-        // dR/dσ = μ⁻ᵏ exactly (free of σ): R is linear in σ
-        let slope = diff(&r, detuning).together();
-        let order = (1..=crate::derive::expansion::MAX_ORDER)
-            .find(|k| (&slope * var(mu).pow(Atom::num(*k))).together() == Atom::num(1))
-            .ok_or_else(|| {
-                format!(
-                    "'{}' is not {value} + {detuning}*{mu}^-K with K >= 1",
-                    rhs.trim()
-                )
-            })?;
-        Ok(Detuning {
-            parameter,
-            value,
-            detuning: detuning.clone(),
-            order,
-        })
-    }
-}
 
 /// A name from `candidates` that is not in `taken`.
 fn fresh(candidates: &[&str], taken: &[&String]) -> String {

@@ -30,8 +30,10 @@
 //! removed (the terms of g odd in q' and those with τ).
 
 mod averaging;
+mod detuning;
 
-pub use averaging::{Detuning, slow_flow};
+pub use averaging::slow_flow;
+pub use detuning::{Detuning, DetuningError};
 
 use symbolica::atom::Atom;
 
