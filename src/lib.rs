@@ -68,7 +68,8 @@
 //! | read a model file | [`Model`], [`ModelError`] |
 //! | derive | [`derive()`], [`Derivation`] |
 //! | solve in closed form | [`solve()`], [`solve_with`], [`SolveOptions`], [`PeriodicSolution`] |
-//! | free oscillations (Lindstedt–Poincaré) | [`LindstedtOptions`], [`lindstedt()`], [`FreeOscillation`] |
+//! | free oscillations (Lindstedt–Poincaré) | [`LindstedtRequest`], [`free_oscillation`], [`FreeOscillation`]; [`LindstedtOptions`], [`lindstedt()`] on a derivation |
+//! | the slow flow near a resonance, its response | [`slow_flow_near`], [`SlowFlow`]; [`ResponseRequest`], [`response()`], [`Response`] |
 //! | evaluate | [`Formulas`], [`Evaluator`], [`Backend`], [`System`], [`PortableModel`] (no Symbolica) |
 //! | one periodic orbit and its multipliers | [`StabilityRequest`], [`stability()`], [`PeriodicOrbit`], [`Member`], [`OrbitKind`] |
 //! | follow a branch of orbits | [`ContinuationRequest`], [`Family`], [`continuation()`], [`Continuation`] |
@@ -115,6 +116,7 @@ pub mod symbolic;
 pub struct ReadmeDoctests;
 
 pub use analysis::continuation::{Continuation, ContinuationRequest, Family, continuation};
+pub use analysis::response::{Response, ResponseRequest, response};
 pub use analysis::{Axis, ChartRequest, OrbitProblem, chart};
 pub use analysis::{Member, OrbitKind, PeriodicOrbit, StabilityRequest, stability};
 pub use analysis::{SimulateRequest, Simulation, simulate};
@@ -126,5 +128,8 @@ pub use derive::{Derivation, derive};
 pub use error::{Error, Result};
 pub use export::{latex_document, rust_module};
 pub use model::{Model, ModelError};
-pub use solve::lindstedt::{FreeOscillation, LindstedtOptions, lindstedt};
+pub use solve::lindstedt::{
+    FreeOscillation, LindstedtOptions, LindstedtRequest, free_oscillation, lindstedt,
+};
+pub use solve::scales::{SlowFlow, slow_flow_near};
 pub use solve::{PeriodicSolution, SolveOptions, solve, solve_with};

@@ -349,17 +349,12 @@ pub fn chart(problem: &OrbitProblem, req: &ChartRequest) -> Result<Chart, Analys
 }
 
 /// The cells of the rows `rows` (indices of y values; 0 for a
-/// one-parameter sweep), row after row in the order given: exactly the cells
-/// [`chart`] gives for them, since both passes work within a row. A shard of
-/// a chart computes some rows, and the rows of all shards are the chart.
-pub fn chart_rows(problem: &OrbitProblem, req: &ChartRequest, rows: &[usize]) -> Vec<Cell> {
-    chart_rows_in(&pool(req), problem, req, rows)
-}
-
-/// The cells of the rows `rows`, computed a batch of rows at a time (about
-/// 8192 cells each, so that every core has work and memory stays flat) and
-/// handed to `sink` in order: the path of [`chart`] and of the command
-/// line's streamed documents, whose cells are [`chart_rows`]'s.
+/// one-parameter sweep), row after row in the order given, computed a batch
+/// of rows at a time (about 8192 cells each, so that every core has work and
+/// memory stays flat) and handed to `sink` in order: the path of [`chart`]
+/// and of the command line's streamed documents. A row's cells do not depend
+/// on the other rows (both passes work within a row), so a shard of a chart
+/// computes some rows, and the rows of all shards are the chart.
 pub fn stream<E>(
     problem: &OrbitProblem,
     req: &ChartRequest,
@@ -383,9 +378,9 @@ pub fn pool(req: &ChartRequest) -> rayon::ThreadPool {
         .expect("a thread pool for the chart")
 }
 
-/// [`chart_rows`] on a given pool (a caller computing rows batch after
+/// The cells of `rows` on a given pool (a caller computing rows batch after
 /// batch builds its pool once).
-pub fn chart_rows_in(
+pub(crate) fn chart_rows_in(
     pool: &rayon::ThreadPool,
     problem: &OrbitProblem,
     req: &ChartRequest,

@@ -20,7 +20,7 @@ pub mod stability;
 mod switch;
 
 pub use crate::numeric::floquet::{Limits, RTOL};
-pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, Filter, chart, chart_rows};
+pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, Filter, chart};
 pub use continuation::{Continuation, ContinuationRequest, Family, continuation};
 pub use error::{
     AnalysisError, EnergyError, IncompleteError, PeriodError, ResponseError, StartError,

@@ -5,10 +5,11 @@
 use super::args::{Convention, SolveFormat};
 use super::errors::solve_error;
 use super::{check_order, emit, option_error, parameter_values, variant_of};
-use crate::derive::derive;
 use crate::error::Result;
 use crate::report;
-use crate::solve::lindstedt::{Amplitude, FreeOscillation, LindstedtOptions, lindstedt};
+use crate::solve::lindstedt::{
+    Amplitude, LindstedtError, LindstedtOptions, LindstedtRequest, free_oscillation,
+};
 
 /// Run `solve` with `--lindstedt`.
 pub(super) fn run(args: super::args::SolveArgs, (q, a): (String, String)) -> Result<()> {
@@ -41,67 +42,35 @@ pub(super) fn run(args: super::args::SolveArgs, (q, a): (String, String)) -> Res
         ),
     )?;
     let variant = variant_of(&m, variant.as_deref())?;
-    let d = derive(&m, &variant, order)?;
-    if let Some(t) = d.truncate.filter(|t| order > *t) {
-        return Err(option_error(
-            "--order",
-            format!(
-                "{order} exceeds the truncation of variant '{variant}' (its equations stop at {}^-{t})",
-                d.scaled.large_parameter
-            ),
-        ));
-    }
-    let scaled = &d.scaled.coordinates;
-    if !scaled.contains(&q) {
-        return Err(option_error(
+    let request = LindstedtRequest {
+        variant: variant.clone(),
+        options: LindstedtOptions::new(
+            &q,
+            &a,
+            match convention {
+                Convention::FirstHarmonic => Amplitude::FirstHarmonic,
+                Convention::Initial => Amplitude::Initial,
+            },
+        ),
+        order,
+    };
+    let file = model.display();
+    let sol = free_oscillation(&m, &request).map_err(|e| match e {
+        e @ LindstedtError::Truncated { .. } => option_error("--order", e.to_string()),
+        LindstedtError::NotCoordinate { name, coordinates } => option_error(
             "--lindstedt",
             format!(
-                "'{q}' is not a scaled coordinate of {} (scaled coordinates: {})",
-                model.display(),
-                scaled.join(", ")
+                "'{name}' is not a scaled coordinate of {file} (scaled coordinates: {})",
+                coordinates.join(", ")
             ),
-        ));
-    }
-    let state = crate::symbolic::names::state_names(scaled);
-    let used = state
-        .iter()
-        .chain(&d.scaled.parameters)
-        .chain([&d.scaled.time, &m.time])
-        .chain(&m.coordinates)
-        .chain(&m.parameters)
-        .any(|n| *n == a);
-    if used {
-        return Err(option_error(
+        ),
+        LindstedtError::NameTaken(a) => option_error(
             "--lindstedt",
-            format!(
-                "the amplitude name '{a}' is already a name of {} (choose another, e.g. {}_amp)",
-                model.display(),
-                a
-            ),
-        ));
-    }
-    let options = LindstedtOptions::new(
-        &q,
-        &a,
-        match convention {
-            Convention::FirstHarmonic => Amplitude::FirstHarmonic,
-            Convention::Initial => Amplitude::Initial,
-        },
-    );
-    let mut sol =
-        lindstedt(&d.series, &d.quasilinear, &options).map_err(|e| solve_error(&model, e))?;
-    // a limit cycle's amplitude correction of order j is fixed at order j + m
-    if let Some(c) = &sol.limit_cycle
-        && sol.notes.iter().any(|n| n.open)
-        && d.truncate.is_none()
-    {
-        let more = (order + c.order).min(crate::derive::expansion::MAX_ORDER);
-        let d2 = derive(&m, &variant, more)?;
-        sol = lindstedt(&d2.series, &d2.quasilinear, &options)
-            .map_err(|e| solve_error(&model, e))?
-            .truncated(order);
-    }
-    certify(&sol, &d.series, &model)?;
+            format!("the amplitude name '{a}' is already a name of {file} (choose another, e.g. {a}_amp)"),
+        ),
+        LindstedtError::Derive(e) => e.into(),
+        LindstedtError::Perturbation(e) => solve_error(&model, e),
+    })?;
     let values = match &set {
         Some(s) => {
             let v = parameter_values(s, &sol.parameters, &sol.large_parameter, true)?;
@@ -156,26 +125,4 @@ pub(super) fn run(args: super::args::SolveArgs, (q, a): (String, String)) -> Res
         }
     };
     emit(&doc, out.as_deref())
-}
-
-/// The strained equations' residual must vanish through the order solved.
-fn certify(
-    sol: &FreeOscillation,
-    series: &crate::derive::expansion::SeriesSystem,
-    model: &std::path::Path,
-) -> Result<()> {
-    let r = sol.residual(series).map_err(|e| solve_error(model, e))?;
-    for (i, orders) in r.iter().enumerate() {
-        if let Some((k, t)) = orders.iter().enumerate().find(|(_, t)| !t.is_zero()) {
-            return Err(solve_error(
-                model,
-                crate::solve::PerturbationError::Uncertified {
-                    coordinate: sol.coordinates[i].clone(),
-                    order: k,
-                    residual: t.to_atom(&sol.phase).to_string(),
-                },
-            ));
-        }
-    }
-    Ok(())
 }

@@ -5,11 +5,11 @@
 use super::args::SolveFormat;
 use super::errors::solve_error;
 use super::{emit, option_error, variant_of};
-use crate::derive::{Derivation, derive};
+use crate::derive::Derivation;
 use crate::error::Result;
 use crate::model::Model;
 use crate::report;
-use crate::solve::scales::{Detuning, SlowFlow, slow_flow};
+use crate::solve::scales::{ResonanceError, SlowFlow, slow_flow_near};
 use std::path::Path;
 
 /// The slow flow of `m`'s `variant` near the resonance `text` declares
@@ -24,28 +24,11 @@ pub(super) fn flow_of(
         m,
         "the slow flow is an expansion in 1/mu, and this model has no [scaling] (no large parameter)",
     )?;
-    let d0 = derive(m, variant, 0)?;
-    let det = Detuning::parse(text, &d0.scaled.parameters, &d0.scaled.large_parameter)
-        .map_err(|e| option_error("--resonance", e.to_string()))?;
-    if d0.truncate.is_some_and(|t| det.order > t) {
-        return Err(option_error(
-            "--resonance",
-            format!(
-                "the detuning's order {} is beyond the truncation of variant '{variant}' (its equations stop at {}^-{})",
-                det.order,
-                d0.scaled.large_parameter,
-                d0.truncate.unwrap_or(0)
-            ),
-        ));
-    }
-    // two orders more than the detuning's, to name where the terms are when
-    // they are not at its order
-    let top = (det.order + 2)
-        .min(crate::derive::expansion::MAX_ORDER)
-        .min(d0.truncate.unwrap_or(i64::MAX));
-    let d = derive(m, variant, top)?;
-    let s = slow_flow(&d.series, &d.quasilinear, &det).map_err(|e| solve_error(model, e))?;
-    Ok((d, s))
+    slow_flow_near(m, variant, text).map_err(|e| match e {
+        ResonanceError::Perturbation(e) => solve_error(model, e),
+        ResonanceError::Derive(e) => e.into(),
+        e => option_error("--resonance", e.to_string()),
+    })
 }
 
 /// Run `solve` with `--resonance`.

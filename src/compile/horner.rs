@@ -148,7 +148,7 @@ fn join(terms: &[(bool, String)]) -> String {
 }
 
 /// An atom as an expression of `dialect`, sums in Horner form.
-pub fn horner(a: &Atom, dialect: Dialect) -> String {
+pub(crate) fn horner(a: &Atom, dialect: Dialect) -> String {
     match monomials(a, dialect) {
         Some(terms) => join(&horner_terms(terms, dialect)),
         None => Printer::default().print(a, dialect.style()),

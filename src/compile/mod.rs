@@ -25,6 +25,6 @@ pub fn interpret_only(on: bool) {
 }
 
 /// Whether [`interpret_only`] is set.
-pub fn interpreted_only() -> bool {
+pub(crate) fn interpreted_only() -> bool {
     INTERPRETED_ONLY.load(std::sync::atomic::Ordering::Relaxed)
 }

@@ -143,7 +143,7 @@ pub use crate::expr::sample_point;
 
 /// Whether a determinant is zero (or not finite) at three seeded sample points
 /// of its symbols: the test of a singular matrix of expressions.
-pub fn vanishes_at_samples(det: &Atom, parameters: &[String]) -> bool {
+pub(crate) fn vanishes_at_samples(det: &Atom, parameters: &[String]) -> bool {
     let names = symbols(det);
     (0..3).all(|seed| {
         let env = sample_point(names.iter().cloned(), parameters, seed);

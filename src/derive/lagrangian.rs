@@ -31,7 +31,7 @@ pub struct Lagrangian {
 use crate::symbolic::names::{acceleration, velocity};
 
 /// The total time derivative d/dt a = ∂a/∂t + Σⱼ (∂a/∂qⱼ) q̇ⱼ + (∂a/∂q̇ⱼ) q̈ⱼ.
-pub fn total_time_derivative(a: &Atom, time: &str, coordinates: &[String]) -> Atom {
+pub(crate) fn total_time_derivative(a: &Atom, time: &str, coordinates: &[String]) -> Atom {
     let mut out = diff(a, time);
     for q in coordinates {
         let v = velocity(q);

@@ -175,7 +175,7 @@ impl Derivation {
 }
 
 /// See [`Derivation::forcing`].
-pub fn forcing_period(exprs: &[symbolica::atom::Atom], time: &str) -> Forcing {
+pub(crate) fn forcing_period(exprs: &[symbolica::atom::Atom], time: &str) -> Forcing {
     use crate::symbolic::{calls_of, diff, eval, name_of, rational, symbols};
     use num_integer::Integer;
     use num_rational::BigRational;

@@ -10,8 +10,7 @@ pub mod rust;
 pub use crate::symbolic::break_long_rows;
 pub use latex::latex_document;
 pub use rust::{
-    free_oscillation_module, rhs_description, rust_function, rust_module, slow_flow_module,
-    solution_module,
+    free_oscillation_module, rust_function, rust_module, slow_flow_module, solution_module,
 };
 
 use crate::derive::Derivation;
@@ -75,7 +74,7 @@ fn provenance(file: &std::path::Path) -> String {
 }
 
 /// The file name of a generated module.
-pub fn module_name(model_file: &std::path::Path, variant: &str) -> String {
+pub(crate) fn module_name(model_file: &std::path::Path, variant: &str) -> String {
     let stem = model_file
         .file_stem()
         .map(|s| s.to_string_lossy().to_string())

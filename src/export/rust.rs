@@ -191,7 +191,7 @@ fn rust_mass_matrix_system(
 }
 
 /// What a module's right-hand side is.
-pub fn rhs_description(d: &Derivation, truncate: Option<i64>) -> String {
+pub(crate) fn rhs_description(d: &Derivation, truncate: Option<i64>) -> String {
     match truncate {
         None => "the exact scaled equations of motion".to_string(),
         Some(n) => format!(

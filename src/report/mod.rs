@@ -69,7 +69,7 @@ fn mu_power(mu: &str, k: i64, style: Style) -> String {
 }
 
 /// `Σₖ μ⁻ᵏ cₖ` as text, each coefficient in parentheses when it is a sum.
-pub fn series_text(p: &Printer, mu: &str, terms: &[(i64, Atom)], style: Style) -> String {
+pub(crate) fn series_text(p: &Printer, mu: &str, terms: &[(i64, Atom)], style: Style) -> String {
     if terms.is_empty() {
         return "0".into();
     }

@@ -41,7 +41,7 @@ fn factored(num: &symbolica::atom::Atom) -> symbolica::atom::Atom {
 }
 
 /// A coefficient as numerator / Π Dₙ^eₙ (eq. 8 style) when that form checks out.
-pub fn coefficient_text(
+pub(crate) fn coefficient_text(
     c: &symbolica::atom::Atom,
     sol: &PeriodicSolution,
     p: &Printer,
@@ -97,7 +97,7 @@ pub fn coefficient_text(
 }
 
 /// One order qᵢₖ as text.
-pub fn trig_text(t: &Trig, sol: &PeriodicSolution, p: &Printer, style: Style) -> String {
+pub(crate) fn trig_text(t: &Trig, sol: &PeriodicSolution, p: &Printer, style: Style) -> String {
     let time = &sol.time;
     if t.terms.is_empty() {
         return "0".into();
@@ -307,7 +307,7 @@ pub fn json(sol: &PeriodicSolution, model: &str, variant: &str) -> SolutionJson 
 
 /// Per coordinate, per order: the expression and its harmonics, with the
 /// method of order k of coordinate i from `method(i, k)`.
-pub fn coordinates_json(
+pub(crate) fn coordinates_json(
     sol: &PeriodicSolution,
     p: &Printer,
     method: impl Fn(usize, usize) -> String,
@@ -340,7 +340,7 @@ pub fn coordinates_json(
 }
 
 /// The resonant denominators, expanded (highest degree first) and factored.
-pub fn resonances_json(sol: &PeriodicSolution, p: &Printer) -> Vec<ResonanceJson> {
+pub(crate) fn resonances_json(sol: &PeriodicSolution, p: &Printer) -> Vec<ResonanceJson> {
     let descending = Printer {
         descending: true,
         ..p.clone()

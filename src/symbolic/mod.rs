@@ -44,7 +44,7 @@ pub fn atom(e: &Expr) -> Atom {
 }
 
 /// Strip the namespace Symbolica prefixes to a symbol name.
-pub fn plain_name(full: &str) -> &str {
+pub(crate) fn plain_name(full: &str) -> &str {
     full.rsplit("::").next().unwrap_or(full)
 }
 

@@ -29,9 +29,11 @@
 //! assert_eq!(sol.frequency[2], pendula::symbolic::parse("-1/16*A^2"));
 //! ```
 
+mod request;
 mod slaved;
 mod strain;
 
+pub use request::{LindstedtError, LindstedtRequest, free_oscillation};
 pub use strain::lindstedt;
 pub(crate) use strain::linear_root;
 

@@ -31,9 +31,11 @@
 
 mod averaging;
 mod detuning;
+mod request;
 
 pub use averaging::slow_flow;
 pub use detuning::{Detuning, DetuningError};
+pub use request::{ResonanceError, slow_flow_near};
 
 use symbolica::atom::Atom;
 

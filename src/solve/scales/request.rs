@@ -1,0 +1,87 @@
+//! The slow flow of a model near a resonance as a user declares it: the
+//! declaration parsed against the scaled equations, the derivation two orders
+//! past the detuning's (to name where terms are when they are not at its
+//! order), and the slow flow.
+
+use super::{Detuning, DetuningError, SlowFlow, slow_flow};
+use crate::derive::{Derivation, DeriveError};
+use crate::model::Model;
+use crate::solve::PerturbationError;
+
+/// Why no slow flow was found.
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum ResonanceError {
+    /// The model has no `[scaling]`: no large parameter to expand in.
+    #[error(
+        "the slow flow is an expansion in 1/mu, and this model has no [scaling] (no large parameter)"
+    )]
+    NoScaling,
+    /// The declaration is not a detuning of the scaled equations.
+    #[error(transparent)]
+    Detuning(#[from] DetuningError),
+    /// The detuning's order is beyond the variant's truncation.
+    #[error(
+        "the detuning's order {order} is beyond the truncation of variant '{variant}' (its equations stop at {mu}^-{truncation})"
+    )]
+    Truncated {
+        /// The detuning's order.
+        order: i64,
+        /// The variant.
+        variant: String,
+        /// The large parameter.
+        mu: String,
+        /// The truncation.
+        truncation: i64,
+    },
+    /// The derivation failed.
+    #[error(transparent)]
+    Derive(#[from] DeriveError),
+    /// The slow flow failed (the ordering, the solvability conditions).
+    #[error(transparent)]
+    Perturbation(#[from] PerturbationError),
+}
+
+/// The slow flow of `m`'s `variant` near the resonance `declaration`
+/// (`P = P0 + SIGMA*mu^-K`, [`Detuning::parse`]), with the derivation it
+/// comes from.
+///
+/// ```
+/// # pendula::symbolic::session::ensure();
+/// let file = concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/damped_duffing.toml");
+/// let m = pendula::Model::load(std::path::Path::new(file)).unwrap();
+/// let (_, flow) = pendula::solve::scales::slow_flow_near(&m, "weak", "Omega = 1 + sigma*mu^-2").unwrap();
+/// // Ω is the natural frequency over the forcing's; the hardening spring's
+/// // frequency at amplitude a is Ω + 3 β₃ a²/(8 μ²), in tune with the forcing
+/// // where σ = −3 β₃ a²/8: the backbone
+/// let at = [("a".to_string(), 2.0), ("beta3".to_string(), 1.0)].into();
+/// let sigma = pendula::symbolic::eval(flow.backbone.as_ref().unwrap(), &at).unwrap();
+/// assert!((sigma + 3.0 * 4.0 / 8.0).abs() < 1e-12, "{sigma}");
+/// ```
+pub fn slow_flow_near(
+    m: &Model,
+    variant: &str,
+    declaration: &str,
+) -> Result<(Derivation, SlowFlow), ResonanceError> {
+    if m.scaling.large_parameter == crate::model::NO_LARGE_PARAMETER {
+        return Err(ResonanceError::NoScaling);
+    }
+    let d0 = crate::derive::derive(m, variant, 0)?;
+    let mu = &d0.scaled.large_parameter;
+    let det = Detuning::parse(declaration, &d0.scaled.parameters, mu)?;
+    if let Some(t) = d0.truncate.filter(|t| det.order > *t) {
+        return Err(ResonanceError::Truncated {
+            order: det.order,
+            variant: variant.into(),
+            mu: mu.clone(),
+            truncation: t,
+        });
+    }
+    // two orders more than the detuning's, to name where the terms are when
+    // they are not at its order
+    let top = (det.order + 2)
+        .min(crate::derive::expansion::MAX_ORDER)
+        .min(d0.truncate.unwrap_or(i64::MAX));
+    let d = crate::derive::derive(m, variant, top)?;
+    let s = slow_flow(&d.series, &d.quasilinear, &det)?;
+    Ok((d, s))
+}
