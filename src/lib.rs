@@ -67,7 +67,7 @@
 //! |---|---|
 //! | read a model file | [`Model`], [`ModelError`] |
 //! | derive | [`derive()`], [`Derivation`] |
-//! | solve in closed form | [`solve()`], [`solve_with`], [`SolveOptions`], [`PeriodicSolution`] |
+//! | solve in closed form | [`SolveRequest`], [`periodic_solution`] (the command line's policy); [`solve()`], [`solve_with`], [`SolveOptions`], [`PeriodicSolution`] |
 //! | free oscillations (Lindstedt–Poincaré) | [`LindstedtRequest`], [`free_oscillation`], [`FreeOscillation`]; [`LindstedtOptions`], [`lindstedt()`] on a derivation |
 //! | the slow flow near a resonance, its response | [`slow_flow_near`], [`SlowFlow`]; [`ResponseRequest`], [`response()`], [`Response`] |
 //! | evaluate | [`Formulas`], [`Evaluator`], [`Backend`], [`System`], [`PortableModel`] (no Symbolica) |
@@ -132,4 +132,6 @@ pub use solve::lindstedt::{
     FreeOscillation, LindstedtOptions, LindstedtRequest, free_oscillation, lindstedt,
 };
 pub use solve::scales::{SlowFlow, slow_flow_near};
-pub use solve::{PeriodicSolution, SolveOptions, solve, solve_with};
+pub use solve::{
+    PeriodicSolution, SolveOptions, SolveRequest, periodic_solution, solve, solve_with,
+};

@@ -191,6 +191,21 @@ pub struct Response {
 
 /// The response `request` asks of `flow`: the amplitude reach (unless
 /// given), the fixed points, the folds and the backbone.
+///
+/// ```
+/// # pendula::symbolic::session::ensure();
+/// use pendula::analysis::response::{ResponseRequest, response};
+/// let file = concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/damped_duffing.toml");
+/// let m = pendula::Model::load(std::path::Path::new(file)).unwrap();
+/// let (_, flow) = pendula::slow_flow_near(&m, "weak", "Omega = 1 + sigma*mu^-2").unwrap();
+/// let values = [("delta", 0.1), ("beta3", 1.0), ("f", 0.1)].map(|(k, v)| (k.to_string(), v));
+/// let traced = response(&flow, &ResponseRequest::new(values.into(), (-1.0, 1.0))).unwrap();
+/// // the weak Duffing X'' + Ω² X = μ⁻²(f cos τ − δ X' − β₃ X³) near Ω = 1: at the
+/// // top of the response the drive balances the damping, δ a = f, so a = f/δ = 1
+/// let top = traced.pieces.iter().flatten().map(|p| p.amplitude).fold(0.0, f64::max);
+/// assert!((top - 1.0).abs() < 2e-3, "{top}");
+/// assert_eq!(traced.folds.len(), 2); // the hysteresis loop's two folds
+/// ```
 pub fn response(flow: &SlowFlow, request: &ResponseRequest) -> Result<Response, AnalysisError> {
     request.check()?;
     let (values, sigmas) = (&request.values, request.sigmas);

@@ -56,7 +56,7 @@ pub(super) fn run(args: super::args::SolveArgs, (q, a): (String, String)) -> Res
     };
     let file = model.display();
     let sol = free_oscillation(&m, &request).map_err(|e| match e {
-        e @ LindstedtError::Truncated { .. } => option_error("--order", e.to_string()),
+        LindstedtError::Truncated(e) => option_error("--order", e.to_string()),
         LindstedtError::NotCoordinate { name, coordinates } => option_error(
             "--lindstedt",
             format!(

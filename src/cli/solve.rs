@@ -7,8 +7,28 @@ use super::{errors::solve_error, options::DEFAULT_ORDER};
 use crate::derive::derive;
 use crate::error::{Error, Result};
 use crate::paper;
-use crate::report::{self};
+use crate::report;
+use crate::solve::{SolveError, SolveRequest, periodic_solution};
 use std::path::Path;
+
+/// A failure of the library's periodic solution, for the command line.
+fn solve_request_error(model: &Path, e: SolveError) -> Error {
+    match e {
+        SolveError::Truncated(e) => option_error(
+            "--order",
+            format!("{e}; solve to --order {} at most", e.truncation),
+        ),
+        e @ SolveError::NotParameter { .. } => option_error("--parametric", e.to_string()),
+        SolveError::Derive(e) => e.into(),
+        SolveError::Perturbation { error, rescaled } => {
+            let mut err = solve_error(model, *error);
+            if let (Some(r), Error::Solve { hint, .. }) = (rescaled, &mut err) {
+                *hint += &format!("; rescaled: {r}");
+            }
+            err
+        }
+    }
+}
 
 /// `pendula solve`: the periodic solution of the hierarchy, or
 /// (`--compare-paper`) the audit of every variant's solution.
@@ -45,58 +65,20 @@ pub(super) fn solve(
     }
     let variant = variant_of(&m, variant)?;
     let d = derive(&m, &variant, order)?;
-    // the option overrides the model file's [solve] parametric; with --set
-    // and no option a Hill operator is solved at the values by harmonic
-    // balance (exact in the parameter the key would cut)
-    let parametric = match (parametric, set) {
-        (Some(p), _) => Some(p),
-        (None, Some(_)) => None,
-        (None, None) => crate::solve::SolveOptions::of_model(&m).parametric,
-    };
-    if let Some(t) = d.truncate.filter(|t| order > *t) {
-        return Err(option_error(
-            "--order",
-            format!(
-                "{order} exceeds the truncation of variant '{variant}' (its equations stop at {}^-{t}); solve to --order {t} at most",
-                d.scaled.large_parameter
-            ),
-        ));
-    }
-    if let Some((p, _)) = &parametric
-        && !d.scaled.parameters.contains(p)
-    {
-        return Err(option_error(
-            "--parametric",
-            format!(
-                "'{p}' is not a parameter of the scaled equations ({})",
-                d.scaled.parameters.join(", ")
-            ),
-        ));
-    }
-    let options = crate::solve::SolveOptions {
+    let mut request = SolveRequest {
         parametric,
-        harmonic_balance: None,
+        values: None,
     };
-    let next = || derive(&m, &variant, order + 1);
     // a Hill operator at given values: harmonic balance on the equations
     // with the values substituted (exactly, as the decimals given)
-    let values = match set {
-        Some(s) => {
-            parameter_values(s, &d.scaled.parameters, &d.scaled.large_parameter, false)?;
-            Some(s.exact_values(&d.scaled.large_parameter))
-        }
-        None => None,
-    };
-    let sol = crate::solve::solve_at(&d, &options, values.as_deref(), next)?;
-    let sol = sol.map_err(|e| {
-        // a series that starts below O(1): what the coordinate's forced size gives
-        let resized = crate::solve::resize::larger_scaling(&m, &variant, &e, order, &options);
-        let mut err = solve_error(model, e);
-        if let (Some(r), Error::Solve { hint, .. }) = (resized, &mut err) {
-            *hint += &format!("; rescaled: {}", r.outcome);
-        }
-        err
-    })?;
+    request.values = set.map(|s| s.exact_values(&d.scaled.large_parameter));
+    request
+        .check(&d)
+        .map_err(|e| solve_request_error(model, e))?;
+    if let Some(s) = set {
+        parameter_values(s, &d.scaled.parameters, &d.scaled.large_parameter, false)?;
+    }
+    let sol = periodic_solution(&d, &request).map_err(|e| solve_request_error(model, e))?;
     let values = match set {
         Some(s) => {
             let v = parameter_values(s, &sol.parameters, &sol.large_parameter, false)?;

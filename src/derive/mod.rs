@@ -80,7 +80,36 @@ pub enum Forcing {
     NotPeriodic,
 }
 
+/// An order asked for beyond a variant's truncation.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "{order} exceeds the truncation of variant '{variant}' (its equations stop at {mu}^-{truncation})"
+)]
+pub struct TruncationError {
+    /// The order asked for.
+    pub order: i64,
+    /// The variant.
+    pub variant: String,
+    /// The large parameter.
+    pub mu: String,
+    /// The order the variant's equations stop at.
+    pub truncation: i64,
+}
+
 impl Derivation {
+    /// `order` within the variant's truncation (every order is, without one).
+    pub fn within_truncation(&self, order: i64) -> Result<(), TruncationError> {
+        match self.truncate.filter(|t| order > *t) {
+            Some(truncation) => Err(TruncationError {
+                order,
+                variant: self.variant.clone(),
+                mu: self.scaled.large_parameter.clone(),
+                truncation,
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// The order of the series actually derived: the requested order, capped
     /// by the variant's truncation.
     pub fn series_order(&self) -> i64 {

@@ -19,11 +19,13 @@ pub mod hill;
 pub mod lindstedt;
 mod order;
 pub(crate) mod powers;
+mod request;
 pub mod resize;
 pub mod scales;
 
 pub use error::PerturbationError;
 pub use hierarchy::{Method, Note, SolveOptions};
+pub use request::{SolveError, SolveRequest, periodic_solution};
 
 use crate::derive::expansion::{QuasiLinear, SeriesSystem};
 use crate::solve::fourier::Trig;

@@ -4,7 +4,7 @@
 //! residual of the strained equations, zero through the order solved.
 
 use super::{Amplitude, FreeOscillation, LindstedtOptions, lindstedt};
-use crate::derive::DeriveError;
+use crate::derive::{DeriveError, TruncationError};
 use crate::model::Model;
 use crate::solve::PerturbationError;
 
@@ -36,19 +36,8 @@ impl LindstedtRequest {
 #[derive(Clone, Debug, thiserror::Error)]
 pub enum LindstedtError {
     /// The order asked for is beyond the variant's truncation.
-    #[error(
-        "{order} exceeds the truncation of variant '{variant}' (its equations stop at {mu}^-{truncation})"
-    )]
-    Truncated {
-        /// The order asked for.
-        order: i64,
-        /// The variant.
-        variant: String,
-        /// The large parameter.
-        mu: String,
-        /// The truncation.
-        truncation: i64,
-    },
+    #[error(transparent)]
+    Truncated(#[from] TruncationError),
     /// The coordinate is not a scaled coordinate.
     #[error("'{name}' is not a scaled coordinate (scaled coordinates: {})", .coordinates.join(", "))]
     NotCoordinate {
@@ -92,14 +81,7 @@ pub fn free_oscillation(
 ) -> Result<FreeOscillation, LindstedtError> {
     let (variant, order, options) = (&request.variant, request.order, &request.options);
     let d = crate::derive::derive(m, variant, order)?;
-    if let Some(t) = d.truncate.filter(|t| order > *t) {
-        return Err(LindstedtError::Truncated {
-            order,
-            variant: variant.clone(),
-            mu: d.scaled.large_parameter.clone(),
-            truncation: t,
-        });
-    }
+    d.within_truncation(order)?;
     let scaled = &d.scaled.coordinates;
     if !scaled.contains(&options.coordinate) {
         return Err(LindstedtError::NotCoordinate {
