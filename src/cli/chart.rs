@@ -112,7 +112,7 @@ fn filters(
 ) -> Result<Vec<Filter>> {
     let mut out = Vec::new();
     if let Some(t) = max_state {
-        out.push(Filter::MaxState(super::options::of_parameters(
+        out.push(Filter::MaxState(super::values::of_parameters(
             "--max-state",
             t,
             params,
@@ -127,7 +127,7 @@ fn filters(
 /// `--rtol` as Newton's limits: [`crate::analysis::SURVEY`] at that tolerance.
 fn limits(rtol: Option<f64>) -> Result<crate::analysis::Limits> {
     Ok(crate::analysis::Limits {
-        rtol: super::options::rtol(rtol)?,
+        rtol: super::values::rtol(rtol)?,
         ..crate::analysis::SURVEY
     })
 }
@@ -161,9 +161,9 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
         .chain(o.y.as_ref())
         .map(|a| a.name.as_str())
         .collect();
-    request.fixed = super::options::fixed_values(o.set.as_ref(), (&names, "is swept"), &params)?;
+    request.fixed = super::values::fixed_values(o.set.as_ref(), (&names, "is swept"), &params)?;
     let state = crate::symbolic::names::state_names(&d.scaled.coordinates);
-    request.period = super::options::period(o.period.as_deref(), &params)?;
+    request.period = super::values::period(o.period.as_deref(), &params)?;
     request.start = super::start::parse(o.initial.as_deref(), &state, &params)?;
     request.limits = limits(o.rtol)?;
     request.filters = filters(o.max_state.as_deref(), o.max_shift, &params)?;

@@ -34,7 +34,7 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
         output,
     } = a;
     check_steps(step, segments, max_points)?;
-    let rtol = super::options::rtol(rtol)?;
+    let rtol = super::values::rtol(rtol)?;
     if let Some(p) = &output.plot {
         super::output::figure_kind(p)?;
     }
@@ -51,7 +51,7 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
     let (name, from, to) = vary.clone();
     let member = match (amplitude.as_deref(), energy) {
         (Some(a), _) => {
-            let (coordinate, value) = super::options::parse_amplitude(a, &coordinates)?;
+            let (coordinate, value) = super::values::parse_amplitude(a, &coordinates)?;
             Some(Member::Amplitude { coordinate, value })
         }
         (None, Some(e)) => Some(Member::Energy(e)),
@@ -64,7 +64,7 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
         ));
     }
     Family::check(&d, &name, member).map_err(|e| family_error(&model, &d, e.into()))?;
-    let fixed = super::options::fixed_values(
+    let fixed = super::values::fixed_values(
         set.as_ref(),
         (&[name.as_str()], "is varied by --vary"),
         &params,
@@ -81,14 +81,14 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
     let start = super::start::parse(initial.as_deref(), &state, &params)?;
     let (family, period_guess) = match family {
         Family::Forced(_) => {
-            let p = super::options::period(period.as_deref(), &params)?;
+            let p = super::values::period(period.as_deref(), &params)?;
             (Family::Forced(p), None)
         }
         f => {
             let guess = period
                 .as_deref()
                 .map(|t| {
-                    let e = super::options::of_parameters("--period", t, &params)?;
+                    let e = super::values::of_parameters("--period", t, &params)?;
                     e.eval(&crate::analysis::orbit::with_pi(&at_from))
                         .map_err(|err| option_error("--period", format!("'{t}': {err}")))
                 })

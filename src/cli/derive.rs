@@ -1,7 +1,7 @@
 //! `pendula derive` and `pendula check`: the equations of a model, their
 //! series, and the checks of the model file against them.
 
-use super::options::DEFAULT_ORDER;
+use super::values::DEFAULT_ORDER;
 use super::{check_order, emit, option_error, variant_of};
 use crate::derive::derive;
 use crate::error::{Error, Result};

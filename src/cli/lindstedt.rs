@@ -23,7 +23,7 @@ pub(super) fn run(args: super::args::SolveArgs, (q, a): (String, String)) -> Res
         out,
         ..
     } = args;
-    let order = check_order(order.unwrap_or(super::options::DEFAULT_ORDER))?;
+    let order = check_order(order.unwrap_or(super::values::DEFAULT_ORDER))?;
     let m = super::load_model(&model)?;
     // the numeric route the model takes: a family by its amplitude where it
     // is conservative, a limit cycle from a start where it is not

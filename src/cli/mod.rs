@@ -14,7 +14,6 @@ mod derive;
 mod errors;
 mod export;
 mod lindstedt;
-mod options;
 mod output;
 mod resonance;
 mod response;

@@ -3,7 +3,7 @@
 
 use super::args::{Assignments, SolveFormat};
 use super::{check_order, emit, option_error, parameter_values, variant_of};
-use super::{errors::solve_error, options::DEFAULT_ORDER};
+use super::{errors::solve_error, values::DEFAULT_ORDER};
 use crate::derive::derive;
 use crate::error::{Error, Result};
 use crate::paper;

@@ -54,13 +54,13 @@ pub(super) fn run(a: super::args::StabilityArgs) -> Result<()> {
     let params = parameter_values(&set, &d.scaled.parameters, &d.scaled.large_parameter, true)?;
     let period = period
         .as_deref()
-        .map(|text| super::options::period_value(text, &d.scaled.parameters, &params))
+        .map(|text| super::values::period_value(text, &d.scaled.parameters, &params))
         .transpose()?;
     let state = crate::symbolic::names::state_names(&d.scaled.coordinates);
     let start = super::start::parse(initial.as_deref(), &state, &d.scaled.parameters)?;
     let amplitude = amplitude
         .as_deref()
-        .map(|a| super::options::parse_amplitude(a, &d.scaled.coordinates))
+        .map(|a| super::values::parse_amplitude(a, &d.scaled.coordinates))
         .transpose()?;
     let member = match (amplitude, energy, period) {
         (Some((coordinate, value)), _, _) => Some(Member::Amplitude { coordinate, value }),
