@@ -187,6 +187,20 @@ pub enum ResponseError {
     Symbolic(String),
 }
 
+impl StartError {
+    /// `y`, the state at time 0, finite; else the first component that is not.
+    pub fn finite(time: &str, y: &[f64]) -> Result<(), StartError> {
+        match y.iter().position(|v| !v.is_finite()) {
+            Some(index) => Err(StartError::Component {
+                time: time.into(),
+                index,
+                value: y[index],
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
 /// What a portable description lacks.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum IncompleteError {

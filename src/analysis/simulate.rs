@@ -125,14 +125,7 @@ pub fn simulate(d: &Derivation, request: &SimulateRequest) -> Result<Simulation,
             problem.guess(&request.start, &p, period)?
         }
     };
-    if let Some(i) = y0.iter().position(|v| !v.is_finite()) {
-        return Err(StartError::Component {
-            time: f.time.clone(),
-            index: i,
-            value: y0[i],
-        }
-        .into());
-    }
+    StartError::finite(&f.time, &y0)?;
     let mut sys = crate::compile::system::system_for(d, truncate, values)
         .map_err(crate::numeric::NumericError::from)?;
     let samples = crate::numeric::simulate::simulate(

@@ -220,14 +220,7 @@ fn forced(
     };
     let p = problem.param_vector(values)?;
     let guess = problem.guess(&request.start, &p, period)?;
-    if let Some(i) = guess.iter().position(|v| !v.is_finite()) {
-        return Err(StartError::Component {
-            time: problem.time.clone(),
-            index: i,
-            value: guess[i],
-        }
-        .into());
-    }
+    StartError::finite(&problem.time, &guess)?;
     let o = problem.orbit(&p, period, &guess, Default::default())?;
     finish(
         problem,
