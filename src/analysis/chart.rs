@@ -12,10 +12,12 @@
 
 use super::AnalysisError;
 use super::orbit::{OrbitProblem, Period, Start};
+use super::watch::{Unwatched, Watch};
 use crate::expr::Expr;
 use crate::numeric::floquet::Limits;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// The most cells a chart may have (10⁶: split larger sweeps).
 pub const MAX_CELLS: usize = 1_000_000;
@@ -262,6 +264,18 @@ fn start_name(s: &Start) -> &'static str {
     }
 }
 
+/// A cell left out of an interrupted batch (the batch is dropped).
+fn skipped((x, y): (f64, Option<f64>), label: &str) -> Cell {
+    Cell {
+        x,
+        y,
+        max_modulus: None,
+        class: CellClass::Failed,
+        start: label.to_string(),
+        state: Vec::new(),
+    }
+}
+
 /// One cell from `start`.
 fn solve_cell(
     problem: &OrbitProblem,
@@ -332,9 +346,20 @@ fn solve_cell(
 /// assert_eq!(classes, [CellClass::Stable, CellClass::Stable, CellClass::Stable, CellClass::Unstable]);
 /// ```
 pub fn chart(problem: &OrbitProblem, req: &ChartRequest) -> Result<Chart, AnalysisError> {
+    chart_watched(problem, req, &Unwatched)
+}
+
+/// [`chart`] telling `watch` of every cell done, and stopping with
+/// [`AnalysisError::Interrupted`] soon after `watch` asks (the cells under
+/// way finish; no other starts).
+pub fn chart_watched(
+    problem: &OrbitProblem,
+    req: &ChartRequest,
+    watch: &dyn Watch,
+) -> Result<Chart, AnalysisError> {
     let rows: Vec<usize> = (0..req.y.as_ref().map_or(1, |a| a.n)).collect();
     let mut cells = Vec::new();
-    stream(problem, req, &rows, |batch| {
+    stream_watched(problem, req, &rows, watch, |batch| {
         cells.extend_from_slice(batch);
         Ok::<(), AnalysisError>(())
     })?;
@@ -359,14 +384,68 @@ pub fn stream<E>(
     problem: &OrbitProblem,
     req: &ChartRequest,
     rows: &[usize],
-    mut sink: impl FnMut(&[Cell]) -> Result<(), E>,
+    sink: impl FnMut(&[Cell]) -> Result<(), E>,
 ) -> Result<(), E> {
+    // never interrupted: no error to report
+    batches(problem, req, rows, &Unwatched, sink).map(|_| ())
+}
+
+/// [`stream`] under a [`Watch`]: progress in cells of all `rows`, and
+/// [`AnalysisError::Interrupted`] (the batch under way not handed to `sink`)
+/// once `watch` asks.
+pub fn stream_watched<E: From<AnalysisError>>(
+    problem: &OrbitProblem,
+    req: &ChartRequest,
+    rows: &[usize],
+    watch: &dyn Watch,
+    sink: impl FnMut(&[Cell]) -> Result<(), E>,
+) -> Result<(), E> {
+    match batches(problem, req, rows, watch, sink)? {
+        Some(interrupted) => Err(interrupted.into()),
+        None => Ok(()),
+    }
+}
+
+/// The batches of [`stream`]; `Some` when `watch` interrupted them.
+fn batches<E>(
+    problem: &OrbitProblem,
+    req: &ChartRequest,
+    rows: &[usize],
+    watch: &dyn Watch,
+    mut sink: impl FnMut(&[Cell]) -> Result<(), E>,
+) -> Result<Option<AnalysisError>, E> {
     let per_batch = (8192 / req.x.n).max(1);
     let pool = pool(req);
+    let count = Count {
+        done: AtomicUsize::new(0),
+        total: rows.len() * req.x.n,
+        watch,
+    };
     for batch in rows.chunks(per_batch) {
-        sink(&chart_rows_in(&pool, problem, req, batch))?;
+        let cells = chart_rows_in(&pool, problem, req, batch, &count);
+        if watch.interrupted() {
+            return Ok(Some(AnalysisError::Interrupted {
+                done: count.done.load(Ordering::Relaxed),
+                total: count.total,
+            }));
+        }
+        sink(&cells)?;
     }
-    Ok(())
+    Ok(None)
+}
+
+/// Cells done of a chart's total, told to a watch.
+pub(crate) struct Count<'a> {
+    done: AtomicUsize,
+    total: usize,
+    watch: &'a dyn Watch,
+}
+
+impl Count<'_> {
+    fn one_done(&self) {
+        let done = self.done.fetch_add(1, Ordering::Relaxed) + 1;
+        self.watch.progress(done, self.total);
+    }
 }
 
 /// The thread pool of a chart: `req.threads` threads (`None`: one per core).
@@ -385,6 +464,7 @@ pub(crate) fn chart_rows_in(
     problem: &OrbitProblem,
     req: &ChartRequest,
     rows: &[usize],
+    count: &Count<'_>,
 ) -> Vec<Cell> {
     let xs = req.x.values();
     let ys: Vec<Option<f64>> = match &req.y {
@@ -403,7 +483,15 @@ pub(crate) fn chart_rows_in(
     let first: Vec<Cell> = pool.install(|| {
         points
             .par_iter()
-            .map(|pt| solve_cell(problem, req, *pt, &req.start, label))
+            .map(|pt| {
+                // once interrupted, the cells left are skipped (and the batch dropped)
+                if count.watch.interrupted() {
+                    return skipped(*pt, label);
+                }
+                let cell = solve_cell(problem, req, *pt, &req.start, label);
+                count.one_done();
+                cell
+            })
             .collect()
     });
     // pass 2: failed cells from their left neighbour's orbit, row by row
@@ -416,6 +504,7 @@ pub(crate) fn chart_rows_in(
                 for i in 1..row.len() {
                     if row[i].class == CellClass::Failed
                         && matches!(row[i - 1].class, CellClass::Stable | CellClass::Unstable)
+                        && !count.watch.interrupted()
                     {
                         let from = Start::State(row[i - 1].state.clone());
                         row[i] = solve_cell(problem, req, (row[i].x, row[i].y), &from, "neighbour");

@@ -24,6 +24,7 @@
 use super::AnalysisError;
 use super::orbit::{OrbitProblem, Period, Start};
 pub use super::switch::{switch, switch_at_branch_point};
+use super::watch::{Unwatched, Watch};
 use crate::compile::system::System;
 use crate::numeric::continuation::{self as numeric, Branch, Evaluation, Run, Settings};
 pub use crate::numeric::continuation::{Stop, Tag};
@@ -249,6 +250,8 @@ pub(super) struct Orbits<'a> {
     multiple: usize,
     segments: usize,
     pub(super) opts: Options,
+    watch: &'a dyn Watch,
+    max_points: usize,
 }
 
 impl Orbits<'_> {
@@ -406,6 +409,14 @@ impl Branch for Orbits<'_> {
     fn value(&mut self, x: &[f64], lambda: f64) -> Result<Vec<f64>, ShootingError> {
         Ok(self.segments(x, lambda, false)?.f)
     }
+
+    fn interrupted(&self) -> bool {
+        self.watch.interrupted()
+    }
+
+    fn found(&self, points: usize) {
+        self.watch.progress(points, self.max_points);
+    }
 }
 
 /// Follow the branch of `request` from its start.
@@ -434,7 +445,18 @@ pub fn continuation(
     problem: &OrbitProblem,
     request: &ContinuationRequest,
 ) -> Result<Continuation, AnalysisError> {
+    continuation_watched(problem, request, &Unwatched)
+}
+
+/// [`continuation`] telling `watch` of each point found; when `watch` asks,
+/// the run stops at its last point with [`Stop::Interrupted`].
+pub fn continuation_watched(
+    problem: &OrbitProblem,
+    request: &ContinuationRequest,
+    watch: &dyn Watch,
+) -> Result<Continuation, AnalysisError> {
     let mut orbits = orbits(problem, request, 1);
+    orbits.watch = watch;
     let x0 = super::branch_start::first_orbit(problem, request)?;
     let settings = settings(request, request.from, request.to);
     let run = numeric::continuation(&mut orbits, &x0, &settings)
@@ -459,6 +481,8 @@ pub(super) fn orbits<'a>(
             atol: request.rtol * 1e-2,
             ..shooting_options()
         },
+        watch: &Unwatched,
+        max_points: request.max_points,
     }
 }
 

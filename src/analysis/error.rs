@@ -64,6 +64,14 @@ pub enum AnalysisError {
         /// The number of cells.
         cells: usize,
     },
+    /// The caller's [`Watch`](super::Watch) asked the work to stop.
+    #[error("interrupted after {done} of {total} cells")]
+    Interrupted {
+        /// Cells computed.
+        done: usize,
+        /// Cells asked for.
+        total: usize,
+    },
 }
 
 /// Why the period of an orbit could not be had.

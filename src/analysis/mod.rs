@@ -18,10 +18,13 @@ pub mod response;
 pub mod simulate;
 pub mod stability;
 mod switch;
+pub mod watch;
 
-pub use crate::numeric::floquet::{Limits, RTOL};
-pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, Filter, chart};
-pub use continuation::{Continuation, ContinuationRequest, Family, continuation};
+pub use crate::numeric::floquet::{Limits, RTOL, checked_rtol};
+pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, Filter, chart, chart_watched};
+pub use continuation::{
+    Continuation, ContinuationRequest, Family, continuation, continuation_watched,
+};
 pub use error::{
     AnalysisError, EnergyError, IncompleteError, PeriodError, ResponseError, StartError,
 };
@@ -30,3 +33,4 @@ pub use orbit::{Orbit, OrbitProblem, Period, SURVEY, Start};
 pub use plan::PortableProblem;
 pub use simulate::{Method, SimulateRequest, Simulation, simulate};
 pub use stability::{PeriodSource, PeriodicOrbit, StabilityRequest, stability};
+pub use watch::{Unwatched, Watch};

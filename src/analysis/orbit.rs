@@ -77,7 +77,7 @@ impl Start {
 }
 
 /// `values` with `pi`: the environment of an expression of the parameters.
-pub(crate) fn with_pi(values: &HashMap<String, f64>) -> HashMap<String, f64> {
+pub fn with_pi(values: &HashMap<String, f64>) -> HashMap<String, f64> {
     let mut env = values.clone();
     env.insert("pi".into(), std::f64::consts::PI);
     env

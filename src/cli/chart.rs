@@ -10,7 +10,7 @@ use super::{option_error, variant_of};
 use crate::analysis::chart::{AxisError, Which};
 use crate::analysis::{Axis, ChartRequest, Filter, PortableProblem};
 use crate::error::Result;
-use crate::report::chart::{Fixed, PlanJson};
+use crate::report::chart::PlanJson;
 use std::path::{Path, PathBuf};
 
 /// The options of `pendula chart`.
@@ -169,29 +169,8 @@ fn chart(model: &Path, o: ChartOptions) -> Result<()> {
     request.filters = filters(o.max_state.as_deref(), o.max_shift, &params)?;
     request.threads = o.threads;
     let problem = PortableProblem::of(&d).map_err(|e| super::errors::analysis_error(model, e))?;
-    let mut fixed: Vec<Fixed> = request
-        .fixed
-        .iter()
-        .map(|(name, value)| Fixed {
-            name: name.clone(),
-            value: *value,
-        })
-        .collect();
-    fixed.sort_by(|a, b| a.name.cmp(&b.name));
-    let header = crate::report::chart::ChartHeader {
-        command: command_line(model, &o),
-        model: m.name.clone(),
-        variant: variant.clone(),
-        grid: crate::report::chart::Grid {
-            x: o.x.clone(),
-            y: o.y.clone(),
-        },
-        fixed,
-        filters: request.filters.clone(),
-        resonances: problem.resonances.clone(),
-        model_hash: format!("{:016x}", crate::model::source_hash(&m.source)),
-        version: env!("CARGO_PKG_VERSION").to_string(),
-    };
+    let header =
+        crate::report::chart::header(&m, &variant, &request, &problem, command_line(model, &o));
     if let Some(plan) = &o.prepare {
         let doc = PlanJson {
             header,

@@ -123,35 +123,24 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
             ),
         })?);
     }
-    let header = ContinuationHeader {
-        command: command_line(
-            &model,
-            &vary,
-            set.as_ref(),
-            [
-                ("--variant", variant_given(&m, &variant)),
-                ("--initial", initial.clone()),
-                ("--amplitude", amplitude.clone()),
-                ("--energy", energy.map(|e| e.to_string())),
-                ("--period", period.clone()),
-                ("--max-points", Some(max_points.to_string())),
-                ("--step", step.map(|h| h.to_string())),
-                ("--segments", (segments > 1).then(|| segments.to_string())),
-                ("--rtol", Some(rtol.to_string())),
-            ],
-            switch,
-        ),
-        model: m.name.clone(),
-        variant,
-        vary: name,
-        from,
-        to,
-        fixed: super::output::sorted(&fixed),
-        family: family_name(&family, &coordinates),
-        state,
-        model_hash: format!("{:016x}", crate::model::source_hash(&m.source)),
-        version: env!("CARGO_PKG_VERSION").to_string(),
-    };
+    let command = command_line(
+        &model,
+        &vary,
+        set.as_ref(),
+        [
+            ("--variant", variant_given(&m, &variant)),
+            ("--initial", initial.clone()),
+            ("--amplitude", amplitude.clone()),
+            ("--energy", energy.map(|e| e.to_string())),
+            ("--period", period.clone()),
+            ("--max-points", Some(max_points.to_string())),
+            ("--step", step.map(|h| h.to_string())),
+            ("--segments", (segments > 1).then(|| segments.to_string())),
+            ("--rtol", Some(rtol.to_string())),
+        ],
+        switch,
+    );
+    let header = crate::report::continuation::header(&m, &variant, &request, &state, command);
     write(&model, &branches, header, &output, max_points)
 }
 
@@ -304,18 +293,6 @@ fn family_error(model: &Path, d: &crate::derive::Derivation, e: AnalysisError) -
             ),
         ),
         p => super::errors::energy_error(p),
-    }
-}
-
-fn family_name(f: &Family, coordinates: &[String]) -> String {
-    match f {
-        Family::Forced(_) => "forced".into(),
-        Family::Isolated { .. } => "isolated".into(),
-        Family::Amplitude { coordinate, value } => {
-            format!("amplitude {}={value}", coordinates[*coordinate])
-        }
-        Family::Backbone { coordinate } => format!("backbone {}", coordinates[*coordinate]),
-        Family::Energy { value, .. } => format!("energy E={value}"),
     }
 }
 

@@ -232,30 +232,8 @@ pub fn parameter_values(
     large_parameter: &str,
     large_required: bool,
 ) -> Result<HashMap<String, f64>> {
-    let given = &set.values;
-    let list = parameters.join(", ");
-    if let Some((k, _)) = given.iter().find(|(k, _)| !parameters.contains(k)) {
-        return Err(option_error(
-            "--set",
-            format!("'{k}' is not a parameter of the scaled equations (parameters: {list})"),
-        ));
-    }
-    if let Some(p) = parameters
-        .iter()
-        .find(|p| (large_required || *p != large_parameter) && !given.iter().any(|(k, _)| k == *p))
-    {
-        return Err(option_error(
-            "--set",
-            format!("no value for the parameter '{p}' (parameters: {list})"),
-        ));
-    }
-    if given.iter().any(|(k, v)| k == large_parameter && *v == 0.0) {
-        return Err(option_error(
-            "--set",
-            format!("{large_parameter} = 0: the large parameter must be nonzero"),
-        ));
-    }
-    Ok(given.iter().cloned().collect())
+    crate::model::values::assigned(&set.values, parameters, large_parameter, large_required)
+        .map_err(|e| option_error("--set", e.to_string()))
 }
 
 /// A path given by `option`, which must exist, or by default `relative` in the

@@ -3,8 +3,6 @@
 
 use super::option_error;
 use crate::error::Result;
-use crate::report::chart::Fixed;
-use std::collections::HashMap;
 use std::path::Path;
 
 /// `svg` or `png`, by the figure file's extension.
@@ -38,17 +36,4 @@ pub(super) fn write_figure_file(plot: &Path, (svg, png): (&str, &[u8])) -> Resul
         _ => crate::io::write_atomic_bytes(plot, png)?,
     }
     Ok(())
-}
-
-/// The values by name, sorted.
-pub(super) fn sorted(values: &HashMap<String, f64>) -> Vec<Fixed> {
-    let mut v: Vec<Fixed> = values
-        .iter()
-        .map(|(name, value)| Fixed {
-            name: name.clone(),
-            value: *value,
-        })
-        .collect();
-    v.sort_by(|a, b| a.name.cmp(&b.name));
-    v
 }

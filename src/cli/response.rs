@@ -9,8 +9,7 @@ use crate::analysis::response::ResponseRequest;
 use crate::analysis::{AnalysisError, ResponseError};
 use crate::error::{Error, Result};
 use crate::model::Model;
-use crate::report::response::{ResponseJson, ResponsePointJson, csv, figure};
-use crate::symbolic::Style;
+use crate::report::response::{csv, figure};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -88,40 +87,18 @@ pub(super) fn run(a: super::args::ResponseArgs) -> Result<()> {
     }
     let parameters = flow.parameters();
     request.values = slow_values(set.as_ref(), &parameters)?;
-    let fixed = &request.values;
     let traced = crate::analysis::response::response(&flow, &request)
         .map_err(|e| response_error(&model, (&sigma, from, to), amplitude_max.is_some(), e))?;
-    let printer = crate::report::slow::printer(&flow);
-    let e = |a: &symbolica::atom::Atom| printer.print(a, Style::Plain);
-    let decl = crate::report::slow::resonance_decl(&flow);
-    let doc = ResponseJson {
-        command: command_line(
-            &model,
-            &resonance,
-            &vary,
-            set.as_ref(),
-            (&m, &variant),
-            amplitude_max,
-            points,
-        ),
-        model: m.name.clone(),
-        variant,
-        resonance: decl,
-        coordinate: flow.coordinate.clone(),
-        relation: flow.response.as_ref().map(e).unwrap_or_default(),
-        backbone: flow.backbone.as_ref().map(e),
-        fixed: super::output::sorted(fixed),
-        detuning_range: [from, to],
-        amplitude_max: traced.amplitude_max,
-        branches: traced
-            .pieces
-            .iter()
-            .map(|p| p.iter().map(ResponsePointJson::from).collect())
-            .collect(),
-        folds: traced.folds.iter().map(ResponsePointJson::from).collect(),
-        backbone_curve: traced.backbone,
-        version: env!("CARGO_PKG_VERSION").to_string(),
-    };
+    let command = command_line(
+        &model,
+        &resonance,
+        &vary,
+        set.as_ref(),
+        (&m, &variant),
+        amplitude_max,
+        points,
+    );
+    let doc = crate::report::response::json(command, (&m.name, &variant), &flow, &request, &traced);
     let text = match output.format {
         ChartFormat::Json => crate::report::json_text(&doc),
         ChartFormat::Csv => csv(&doc),

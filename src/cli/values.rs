@@ -158,14 +158,7 @@ impl std::fmt::Display for Assignments {
 /// `--rtol` checked to lie in [1e-14, 1e-3]; default
 /// [`crate::analysis::RTOL`].
 pub(super) fn rtol(rtol: Option<f64>) -> Result<f64> {
-    match rtol {
-        None => Ok(crate::analysis::RTOL),
-        Some(r) if r.is_finite() && (1e-14..=1e-3).contains(&r) => Ok(r),
-        Some(r) => Err(option_error(
-            "--rtol",
-            format!("must lie in [1e-14, 1e-3], got {r}"),
-        )),
-    }
+    crate::analysis::checked_rtol(rtol).map_err(|why| option_error("--rtol", why))
 }
 
 /// `--period` as an expression of the parameters.
@@ -183,19 +176,7 @@ pub(super) fn of_parameters(
     text: &str,
     params: &[String],
 ) -> Result<crate::expr::Expr> {
-    let e = crate::expr::parse(text)
-        .map_err(|e| option_error(option, format!("'{text}': {}", e.message)))?;
-    match e
-        .symbols()
-        .into_iter()
-        .find(|(s, _)| s != "pi" && !params.contains(s))
-    {
-        Some((s, _)) => Err(option_error(
-            option,
-            format!("'{s}' is not a parameter ({})", params.join(", ")),
-        )),
-        None => Ok(e),
-    }
+    crate::model::values::expression(text, params).map_err(|e| option_error(option, e.to_string()))
 }
 
 /// `--set` checked against the equations' parameters: none of the
@@ -206,35 +187,9 @@ pub(super) fn fixed_values(
     (varied, phrase): (&[&str], &str),
     params: &[String],
 ) -> Result<HashMap<String, f64>> {
-    let mut fixed = HashMap::new();
-    for (k, v) in set.map_or(&[][..], |s| &s.values[..]) {
-        if varied.contains(&k.as_str()) {
-            return Err(option_error(
-                "--set",
-                format!("'{k}' {phrase}: it cannot be set too"),
-            ));
-        }
-        if !params.contains(k) {
-            return Err(option_error(
-                "--set",
-                format!(
-                    "'{k}' is not a parameter of the equations ({})",
-                    params.join(", ")
-                ),
-            ));
-        }
-        fixed.insert(k.clone(), *v);
-    }
-    let unset = params
-        .iter()
-        .find(|p| !fixed.contains_key(*p) && !varied.contains(&p.as_str()));
-    if let Some(p) = unset {
-        return Err(option_error(
-            "--set",
-            format!("no value for the parameter '{p}' ({})", params.join(", ")),
-        ));
-    }
-    Ok(fixed)
+    let given = set.map_or(&[][..], |s| &s.values[..]);
+    crate::model::values::fixed(given, (varied, phrase), params)
+        .map_err(|e| option_error("--set", e.to_string()))
 }
 
 /// `NAME=A` with NAME a scaled coordinate: its index and A.

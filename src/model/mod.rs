@@ -13,6 +13,7 @@ mod scaling;
 mod schema;
 mod suggest;
 mod validate;
+pub mod values;
 
 pub use error::ModelError;
 

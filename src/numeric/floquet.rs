@@ -132,6 +132,16 @@ pub struct Limits {
 /// The shooting tolerance: rtol 1e-12 (atol 1e-14).
 pub const RTOL: f64 = 1e-12;
 
+/// A shooting tolerance a caller gives, checked to lie in [1e-14, 1e-3]
+/// (`None`: [`RTOL`]); the error says why in words.
+pub fn checked_rtol(rtol: Option<f64>) -> Result<f64, String> {
+    match rtol {
+        None => Ok(RTOL),
+        Some(r) if r.is_finite() && (1e-14..=1e-3).contains(&r) => Ok(r),
+        Some(r) => Err(format!("must lie in [1e-14, 1e-3], got {r}")),
+    }
+}
+
 impl Default for Limits {
     fn default() -> Limits {
         Limits {

@@ -60,6 +60,47 @@ pub struct Fixed {
     pub value: f64,
 }
 
+impl Fixed {
+    /// Values sorted by name, as documents list them.
+    pub fn sorted(values: &std::collections::HashMap<String, f64>) -> Vec<Fixed> {
+        let mut v: Vec<Fixed> = values
+            .iter()
+            .map(|(name, value)| Fixed {
+                name: name.clone(),
+                value: *value,
+            })
+            .collect();
+        v.sort_by(|a, b| a.name.cmp(&b.name));
+        v
+    }
+}
+
+/// The header of a chart's document: `command` the command line that asks
+/// it (documents quote it), the grid, the fixed values, the filters and the
+/// resonances of the series the cells start from.
+pub fn header(
+    m: &crate::model::Model,
+    variant: &str,
+    request: &crate::analysis::ChartRequest,
+    problem: &crate::analysis::PortableProblem,
+    command: String,
+) -> ChartHeader {
+    ChartHeader {
+        command,
+        model: m.name.clone(),
+        variant: variant.to_string(),
+        grid: Grid {
+            x: request.x.clone(),
+            y: request.y.clone(),
+        },
+        fixed: Fixed::sorted(&request.fixed),
+        filters: request.filters.clone(),
+        resonances: problem.resonances.clone(),
+        model_hash: format!("{:016x}", crate::model::source_hash(&m.source)),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+    }
+}
+
 /// The plan of a chart (`pendula chart … --prepare PLAN`): everything a
 /// shard needs to compute its rows without Symbolica, on any machine.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]

@@ -34,6 +34,46 @@ pub struct ContinuationHeader {
     pub version: String,
 }
 
+/// The header of a branch's document: `command` the command line that asks
+/// it (documents quote it), the parameter varied, the fixed values, the
+/// family's name and the state's.
+pub fn header(
+    m: &crate::model::Model,
+    variant: &str,
+    request: &crate::analysis::ContinuationRequest,
+    state: &[String],
+    command: String,
+) -> ContinuationHeader {
+    ContinuationHeader {
+        command,
+        model: m.name.clone(),
+        variant: variant.to_string(),
+        vary: request.vary.clone(),
+        from: request.from,
+        to: request.to,
+        fixed: Fixed::sorted(&request.fixed),
+        family: family_name(&request.family, state),
+        state: state.to_vec(),
+        model_hash: format!("{:016x}", crate::model::source_hash(&m.source)),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+    }
+}
+
+/// A family's name in documents: `forced`, `isolated`, `amplitude q=0.5`,
+/// `backbone q`, `energy E=0.1` (`state` the state's names, coordinates first).
+pub fn family_name(f: &crate::analysis::Family, state: &[String]) -> String {
+    use crate::analysis::Family;
+    match f {
+        Family::Forced(_) => "forced".into(),
+        Family::Isolated { .. } => "isolated".into(),
+        Family::Amplitude { coordinate, value } => {
+            format!("amplitude {}={value}", state[*coordinate])
+        }
+        Family::Backbone { coordinate } => format!("backbone {}", state[*coordinate]),
+        Family::Energy { value, .. } => format!("energy E={value}"),
+    }
+}
+
 /// A point of a branch.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct PointJson {

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 /// The orders as a periodic solution in the strained time θ, for the
 /// printers of periodic solutions (coefficients over their resonances).
-fn as_periodic(sol: &FreeOscillation) -> PeriodicSolution {
+pub(crate) fn as_periodic(sol: &FreeOscillation) -> PeriodicSolution {
     PeriodicSolution {
         time: sol.phase.clone(),
         large_parameter: sol.large_parameter.clone(),

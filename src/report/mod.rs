@@ -10,6 +10,7 @@ pub mod check;
 pub mod continuation;
 #[cfg(feature = "figures")]
 pub mod figures;
+pub mod formulas;
 pub mod lindstedt;
 pub mod response;
 pub mod schema;

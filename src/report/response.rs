@@ -63,6 +63,39 @@ pub struct ResponseJson {
     pub version: String,
 }
 
+/// The document of a traced response: `command` the command line that asks
+/// it (documents quote it), `model` and `variant` names.
+pub fn json(
+    command: String,
+    (model, variant): (&str, &str),
+    flow: &crate::solve::scales::SlowFlow,
+    request: &crate::analysis::response::ResponseRequest,
+    traced: &crate::analysis::response::Response,
+) -> ResponseJson {
+    let printer = super::slow::printer(flow);
+    let e = |a: &symbolica::atom::Atom| printer.print(a, crate::symbolic::Style::Plain);
+    ResponseJson {
+        command,
+        model: model.to_string(),
+        variant: variant.to_string(),
+        resonance: super::slow::resonance_decl(flow),
+        coordinate: flow.coordinate.clone(),
+        relation: flow.response.as_ref().map(e).unwrap_or_default(),
+        backbone: flow.backbone.as_ref().map(e),
+        fixed: Fixed::sorted(&request.values),
+        detuning_range: [request.sigmas.0, request.sigmas.1],
+        amplitude_max: traced.amplitude_max,
+        branches: traced
+            .pieces
+            .iter()
+            .map(|p| p.iter().map(ResponsePointJson::from).collect())
+            .collect(),
+        folds: traced.folds.iter().map(ResponsePointJson::from).collect(),
+        backbone_curve: traced.backbone.clone(),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+    }
+}
+
 /// The response as CSV: `piece,sigma,amplitude,stable`, one fixed point a
 /// line, pieces numbered from 1.
 pub fn csv(doc: &ResponseJson) -> String {

@@ -6,7 +6,7 @@ use crate::symbolic::{Printer, Style, latex_name};
 use serde::Serialize;
 
 /// Polynomials in the parameters print highest degree first: `Omega^2 - 4`.
-fn printer(sol: &PeriodicSolution) -> Printer {
+pub(crate) fn printer(sol: &PeriodicSolution) -> Printer {
     let params = sol
         .parameters
         .iter()

@@ -204,9 +204,20 @@ fn the_front_page_runs_as_written() {
         .lines()
         .map(|l| l.split('#').next().unwrap().trim())
         .collect();
-    assert_eq!(commands, ["cargo run --release -- reproduce", "cargo test"]);
+    assert_eq!(
+        commands,
+        ["cargo run --release -- reproduce", "scripts/test.sh"]
+    );
     let ci = std::fs::read_to_string(root().join(".ci/run")).unwrap();
-    assert!(ci.lines().any(|l| l.trim() == "INSTA_UPDATE=no cargo test"));
+    assert!(ci.lines().any(|l| l.trim() == "scripts/test.sh"));
+    // which runs the Rust tests in check mode, then the Python package's
+    let script = std::fs::read_to_string(root().join("scripts/test.sh")).unwrap();
+    assert!(
+        script
+            .lines()
+            .any(|l| l.trim() == "INSTA_UPDATE=no cargo test")
+    );
+    assert!(script.contains("-m pytest"));
     // the model file, and what derive and solve print for it, from its folder
     let tmp = tempfile::tempdir().unwrap();
     let model = blocks.iter().find(|b| b.0 == "toml").unwrap();

@@ -33,6 +33,8 @@
 
 mod circle;
 mod locate;
+mod stop;
+pub use stop::Stop;
 
 use super::floquet::{ShootingError, multipliers};
 use locate::{crosses_unseen, dips_through_zero, locate_all};
@@ -57,6 +59,13 @@ pub trait Branch {
     fn evaluate(&mut self, x: &[f64], lambda: f64) -> Result<Evaluation, ShootingError>;
     /// F alone at (x, λ) (for ∂F/∂λ).
     fn value(&mut self, x: &[f64], lambda: f64) -> Result<Vec<f64>, ShootingError>;
+    /// Whether the caller asks the run to stop (asked before each step;
+    /// the run then ends with [`Stop::Interrupted`] and keeps its points).
+    fn interrupted(&self) -> bool {
+        false
+    }
+    /// Told each point found (the first is 1).
+    fn found(&self, _points: usize) {}
 }
 
 /// How a continuation runs.
@@ -155,81 +164,6 @@ struct Tests {
     krein: Option<(f64, f64)>,
 }
 
-/// Why a continuation run stopped. [`Stop::complete`] where it got where it
-/// was asked; `Display` says it in words (λ the varied parameter).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Stop {
-    /// It reached λ = `to` (at `lambda`): complete.
-    Reached {
-        /// λ there.
-        lambda: f64,
-    },
-    /// It turned back to the start's λ: complete.
-    TurnedBack {
-        /// λ there.
-        lambda: f64,
-    },
-    /// It had the most points asked for short of `to`: the branch goes on.
-    PointLimit {
-        /// How many.
-        points: usize,
-        /// λ of the last.
-        at: f64,
-        /// λ asked for.
-        to: f64,
-    },
-    /// The step fell below its minimum: no orbit near the prediction.
-    NoOrbit {
-        /// The minimum step.
-        min_step: f64,
-        /// λ of the last point.
-        at: f64,
-    },
-    /// A bifurcation between two points could not be located before the
-    /// step fell below its minimum.
-    Unlocated {
-        /// λ of the point before.
-        from: f64,
-        /// λ of the point after.
-        to: f64,
-        /// The minimum step.
-        min_step: f64,
-    },
-}
-
-impl Stop {
-    /// Whether the run got where it was asked (λ = to, or the start's λ
-    /// again); a run stopped by its point limit short of them did not.
-    pub fn complete(&self) -> bool {
-        matches!(self, Stop::Reached { .. } | Stop::TurnedBack { .. })
-    }
-
-    /// The words of `Display` with λ called `name`.
-    pub fn describe(&self, name: &str) -> String {
-        match *self {
-            Stop::Reached { lambda } => format!("reached {name} = {lambda}"),
-            Stop::TurnedBack { lambda } => {
-                format!("the branch turned back to the start's {name} = {lambda}")
-            }
-            Stop::PointLimit { points, at, to } => format!(
-                "it reached the most points asked for ({points}) at {name} = {at}, short of {name} = {to} (more points or a longer step go on)"
-            ),
-            Stop::NoOrbit { min_step, at } => format!(
-                "the step fell below its minimum {min_step:e} at {name} = {at} (no orbit near the prediction)"
-            ),
-            Stop::Unlocated { from, to, min_step } => format!(
-                "a bifurcation between {name} = {from} and {name} = {to} could not be located (the step fell below its minimum {min_step:e})"
-            ),
-        }
-    }
-}
-
-impl std::fmt::Display for Stop {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.describe("λ"))
-    }
-}
-
 /// A continuation run: its points, and why it stopped.
 #[derive(Clone, Debug)]
 pub struct Run {
@@ -288,7 +222,12 @@ pub fn continuation_along(
     };
     let mut h = settings.step;
     let end = |stop: Stop, points: Vec<Point>| Run { points, stop };
+    branch.found(points.len());
     loop {
+        if branch.interrupted() {
+            let at = points.last().map_or(settings.from, |p| p.lambda);
+            return Ok(end(Stop::Interrupted { at }, points));
+        }
         // the point limit short of `to` is an incomplete run: the branch
         // goes on, and more points or longer steps follow it
         if points.len() >= settings.max_points {
@@ -375,6 +314,7 @@ pub fn continuation_along(
         };
         let lambda = b.lambda;
         points.push(b);
+        branch.found(points.len());
         if let Some(bound) = bound {
             let stop = match bound == settings.from {
                 true => Stop::TurnedBack { lambda },

@@ -1,0 +1,255 @@
+"""A model file and the questions asked of it, one call each."""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from typing import Any, Callable, Sequence, Union
+
+import numpy as np
+
+from . import _native
+from ._results import (
+    Branch,
+    Chart,
+    CheckReport,
+    Derivation,
+    Orbit,
+    Response,
+    Simulation,
+    SlowFlow,
+    Solution,
+)
+
+#: a start: "series", "zero", or a state (numbers, or expressions of the parameters)
+Initial = Union[str, Sequence[Union[float, str]], None]
+#: progress: None (off), True (tqdm when installed, else a line on stderr), or f(done, total)
+Progress = Union[bool, Callable[[int, int], Any], None]
+
+
+def load(path: str | os.PathLike[str]) -> "Model":
+    """Read and validate the model file at ``path`` (format: derivations/README.md).
+    A wrong file raises ``ModelError`` naming the file, the field and line:column."""
+    return Model(_native.load(os.fspath(path)))
+
+
+def _progress(progress: Progress) -> Callable[[int, int], Any] | None:
+    """The callback for ``progress``: off by default."""
+    if progress is None or progress is False:
+        return None
+    if callable(progress):
+        return progress
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        tqdm = None
+    if tqdm is not None:
+        bar = tqdm(total=0)
+
+        def update(done: int, total: int) -> None:
+            if bar.total != total:
+                bar.total = total
+            bar.n = done
+            bar.refresh()
+
+        return update
+
+    def line(done: int, total: int) -> None:
+        print(f"\rpendula: {done}/{total}", end="", file=sys.stderr, flush=True)
+
+    return line
+
+
+def _branch(vary: str, points: list[dict[str, Any]], complete: bool, reason: str, second: Branch | None, doc: str) -> Branch:
+    return Branch(
+        vary=vary,
+        values=np.array([p["value"] for p in points]),
+        periods=np.array([p["period"] for p in points]),
+        max=np.array([p["max"] for p in points]),
+        stable=np.array([p["stable"] for p in points], dtype=bool),
+        tags=[p["tag"] for p in points],
+        multipliers=[np.array([complex(z["re"], z["im"]) for z in p["multipliers"]]) for p in points],
+        states=np.array([p["state"] for p in points]),
+        complete=complete,
+        reason=reason,
+        switched=second,
+        _json=doc,
+    )
+
+
+class Model:
+    """A model file read and validated: its coordinates, parameters and variants."""
+
+    def __init__(self, native: Any) -> None:
+        self._m = native
+
+    name = property(lambda self: self._m.name, doc="The model's name.")
+    path = property(lambda self: self._m.path, doc="The file it was read from.")
+    coordinates = property(lambda self: self._m.coordinates, doc="The generalized coordinates.")
+    parameters = property(lambda self: self._m.parameters, doc="The parameters.")
+    variants = property(lambda self: self._m.variants, doc="The variants' names.")
+    default_variant = property(lambda self: self._m.default_variant, doc="The default variant.")
+    has_scaling = property(lambda self: self._m.has_scaling, doc="Whether it has a [scaling] (a large parameter).")
+
+    def __repr__(self) -> str:
+        return f"pendula.Model({self.name!r}, coordinates={self.coordinates}, parameters={self.parameters})"
+
+    def check(self, variant: str | None = None) -> CheckReport:
+        """``pendula check``: the model's [[checks]] and its Euler–Lagrange
+        equations against exact derivatives."""
+        text, failure = self._m.check(variant)
+        return CheckReport(text, failure)
+
+    def derive(self, order: int | None = None, variant: str | None = None) -> Derivation:
+        """``pendula derive``: the equations of motion and their series to
+        ``order`` in 1/μ (default 3; the exact equations alone without a scaling)."""
+        return Derivation._of(self._m.derive(order, variant))
+
+    def solve(
+        self,
+        order: int | None = None,
+        variant: str | None = None,
+        parametric: str | None = None,
+        set: dict[str, float] | None = None,  # noqa: A002 (the CLI's option)
+    ) -> Solution:
+        """``pendula solve``: the periodic solution of the hierarchy to ``order``,
+        every coefficient an exact rational function of the parameters
+        (``parametric="NAME:ORDER"``: a Hill operator as a series in NAME;
+        ``set``: harmonic balance at values)."""
+        return Solution._of(self._m.solve(order, variant, parametric, set))
+
+    def lindstedt(
+        self,
+        coordinate: str,
+        amplitude: str,
+        order: int | None = None,
+        variant: str | None = None,
+        convention: str = "first-harmonic",
+    ) -> Solution:
+        """``pendula solve --lindstedt Q:A``: the free oscillation of ``coordinate``
+        with amplitude named ``amplitude``, by Lindstedt–Poincaré."""
+        return Solution._of(self._m.lindstedt(coordinate, amplitude, order, variant, convention))
+
+    def resonance(self, resonance: str, variant: str | None = None) -> SlowFlow:
+        """``pendula solve --resonance "P = P0 + SIGMA*mu^-K"``: the slow flow near
+        the resonance, its response relation and backbone."""
+        doc, latex = self._m.resonance(resonance, variant)
+        return SlowFlow(json.loads(doc), doc, latex)
+
+    def simulate(
+        self,
+        set: dict[str, float],  # noqa: A002
+        variant: str | None = None,
+        t_end: float | None = None,
+        samples: int = 1000,
+        method: str = "dop853",
+        rtol: float = 1e-10,
+        steps: int = 100,
+        initial: Initial = None,
+    ) -> Simulation:
+        """``pendula simulate``: a trajectory of the scaled equations from
+        ``initial`` (default: the closed-form series at τ = 0) to ``t_end``
+        (default 20π), DOP853 or RK4 (``steps`` per 2π)."""
+        doc, t, y, state = _native.simulate(self._m, set, variant, t_end, samples, method, rtol, steps, initial)
+        return Simulation(t, y, state, doc)
+
+    def stability(
+        self,
+        set: dict[str, float],  # noqa: A002
+        variant: str | None = None,
+        period: float | str | None = None,
+        amplitude: tuple[str, float] | None = None,
+        energy: float | None = None,
+        period_guess: float | None = None,
+        initial: Initial = None,
+    ) -> Orbit:
+        """``pendula stability``: one periodic orbit by shooting and its Floquet
+        multipliers. A forced orbit has the forcing's period (or ``period``); a
+        member of a conservative family is picked by ``amplitude=("q", A)``,
+        ``energy`` or ``period``; a limit cycle starts from ``initial``."""
+        doc, state, multipliers = _native.stability(
+            self._m, set, variant, period, amplitude, energy, period_guess, initial
+        )
+        d = json.loads(doc)
+        return Orbit(d["period"], state, multipliers, d["stable"], d["period_source"], d, doc)
+
+    def chart(
+        self,
+        x: tuple[str, float, float, int],
+        y: tuple[str, float, float, int] | None = None,
+        set: dict[str, float] | None = None,  # noqa: A002
+        variant: str | None = None,
+        period: str | None = None,
+        initial: Initial = None,
+        rtol: float | None = None,
+        threads: int | None = None,
+        progress: Progress = None,
+    ) -> Chart:
+        """``pendula chart``: the stability of the periodic orbit over a grid of
+        one or two parameters (``x=("a", -1, 6, 200)``), on every core (or
+        ``threads``), the GIL released; Ctrl-C stops it within a second."""
+        doc, modulus, cls = _native.chart(
+            self._m, x, y, set, variant, period, initial, rtol, threads, _progress(progress)
+        )
+        cells = json.loads(doc)["cells"]
+        nx = modulus.shape[1]
+        xs = np.array([c["x"] for c in cells[:nx]], dtype=float)
+        ys = None if y is None else np.array([c["y"] for c in cells[::nx]], dtype=float)
+        return Chart(x[0], xs, None if y is None else y[0], ys, modulus, cls, doc)
+
+    def continuation(
+        self,
+        vary: tuple[str, float, float],
+        set: dict[str, float] | None = None,  # noqa: A002
+        variant: str | None = None,
+        initial: Initial = None,
+        amplitude: tuple[str, float] | None = None,
+        energy: float | None = None,
+        period: str | None = None,
+        max_points: int = 200,
+        step: float | None = None,
+        segments: int = 1,
+        rtol: float | None = None,
+        switch: str | None = None,
+        progress: Progress = None,
+    ) -> Branch:
+        """``pendula continue``: the branch of periodic orbits through the one at
+        ``vary[1]``, followed by pseudo-arclength toward ``vary[2]``, with its
+        bifurcations located and tagged; ``switch="PD"`` (or ``"BP"``) also
+        follows the branch that leaves it at its first period doubling (branch
+        point): ``Branch.switched``."""
+        doc, complete = _native.continuation(
+            self._m, vary, set, variant, initial, amplitude, energy, period,
+            max_points, step, segments, rtol, switch, _progress(progress),
+        )
+        d = json.loads(doc)
+        second = None
+        if len(d["branches"]) > 1:
+            b = d["branches"][1]
+            second = _branch(vary[0], b["points"], b["complete"], b["reason"], None, doc)
+        b = d["branches"][0]
+        return _branch(vary[0], b["points"], complete, d["reason"], second, doc)
+
+    def response(
+        self,
+        resonance: str,
+        vary: tuple[str, float, float],
+        set: dict[str, float] | None = None,  # noqa: A002
+        variant: str | None = None,
+        amplitude_max: float | None = None,
+        points: int = 1000,
+    ) -> Response:
+        """``pendula response``: the fixed points of the slow flow along the
+        amplitude over a range of the detuning, with their stability, folds
+        and the backbone."""
+        doc = _native.response(self._m, resonance, vary, set, variant, amplitude_max, points)
+        d = json.loads(doc)
+        return Response(
+            pieces=[np.array([[p["sigma"], p["amplitude"]] for p in b]) for b in d["branches"]],
+            stable=[np.array([p["stable"] for p in b], dtype=bool) for b in d["branches"]],
+            folds=[(f["sigma"], f["amplitude"]) for f in d["folds"]],
+            backbone=np.array(d["backbone_curve"], dtype=float).reshape(-1, 2),
+            relation=d["relation"],
+            _json=doc,
+        )

@@ -1,0 +1,282 @@
+"""The results of pendula's calls: plain Python values and NumPy arrays, each
+with the command line's document (``to_json()``)."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ._expr import Expression
+
+
+def _expr(p: dict[str, str]) -> Expression:
+    return Expression(p["text"], p["latex"])
+
+
+def _math(latex: str) -> str:
+    """A LaTeX fragment of pendula for MathJax: the comment lines dropped."""
+    body = "\n".join(line for line in latex.splitlines() if not line.lstrip().startswith("%"))
+    return f"$${body}$$"
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """The checks of a model file: ``passed``, the report, the first failure."""
+
+    text: str
+    failure: str | None
+
+    @property
+    def passed(self) -> bool:
+        return self.failure is None
+
+    def __str__(self) -> str:
+        return self.text
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """The Lagrangian, the Euler–Lagrange equations E_i = 0 (physical
+    variables: q, q_t, q_tt), the scaled accelerations and their series in 1/μ."""
+
+    time: str
+    coordinates: list[str]
+    kinetic: Expression
+    potential: Expression
+    lagrangian: Expression
+    equations: list[Expression]
+    scaled_time: str
+    scaled_coordinates: list[str]
+    accelerations: dict[str, Expression]
+    series: dict[str, list[tuple[int, Expression]]]
+    _native: Any = field(repr=False, compare=False)
+
+    @classmethod
+    def _of(cls, native: Any) -> "Derivation":
+        f = json.loads(native.formulas())
+        return cls(
+            time=f["time"],
+            coordinates=f["coordinates"],
+            kinetic=_expr(f["kinetic"]),
+            potential=_expr(f["potential"]),
+            lagrangian=_expr(f["lagrangian"]),
+            equations=[_expr(e) for e in f["equations"]],
+            scaled_time=f["scaled_time"],
+            scaled_coordinates=f["scaled_coordinates"],
+            accelerations={q: _expr(a) for q, a in zip(f["scaled_coordinates"], f["accelerations"])},
+            series={q: [(k, _expr(e)) for k, e in s] for q, s in zip(f["scaled_coordinates"], f["series"])},
+            _native=native,
+        )
+
+    def to_json(self) -> str:
+        """The document of ``pendula derive --format json``."""
+        return self._native.document()
+
+    def text(self) -> str:
+        """The document of ``pendula derive``."""
+        return self._native.text()
+
+    def latex(self) -> str:
+        """The document of ``pendula derive --format latex``."""
+        return self._native.latex()
+
+    def _repr_latex_(self) -> str:
+        return _math(self.latex())
+
+
+@dataclass(frozen=True)
+class Resonance:
+    """A resonant denominator D_n: the solution does not exist where it vanishes."""
+
+    harmonic: int
+    order: int
+    denominator: Expression
+
+
+@dataclass(frozen=True)
+class Solution:
+    """A closed-form periodic solution q_i = Σ_k μ^-k q_ik: forced (the
+    hierarchy's, in τ) or free (Lindstedt's, in the strained time θ = ω τ,
+    with ω = Σ_k μ^-k ω_k). Call it to evaluate: ``s(tau, **values)``."""
+
+    time: str
+    large_parameter: str
+    coordinates: list[str]
+    orders: dict[str, list[Expression]]
+    frequency: list[Expression]
+    resonances: list[Resonance]
+    free: bool
+    _native: Any = field(repr=False, compare=False)
+
+    @classmethod
+    def _of(cls, native: Any) -> "Solution":
+        f = json.loads(native.formulas())
+        return cls(
+            time=f["time"],
+            large_parameter=f["large_parameter"],
+            coordinates=f["coordinates"],
+            orders={q: [_expr(e) for e in o] for q, o in zip(f["coordinates"], f["orders"])},
+            frequency=[_expr(e) for e in f["frequency"]],
+            resonances=[Resonance(n, k, _expr(d)) for n, k, d in f["resonances"]],
+            free=native.free,
+            _native=native,
+        )
+
+    def __call__(self, tau: Any, **values: float) -> np.ndarray:
+        """The state (coordinates, then their τ-derivatives) at the times
+        ``tau`` (a number or an array) and the parameter values (every one,
+        μ included): shape (2n, len(tau)), or (2n,) for a number."""
+        import warnings
+
+        t = np.asarray(tau, dtype=float)
+        y, near = self._native.evaluate(np.ascontiguousarray(t.ravel()), values)
+        for w in near:
+            warnings.warn(f"pendula: {w}", stacklevel=2)
+        return y[:, 0] if t.ndim == 0 else y.reshape((y.shape[0],) + t.shape)
+
+    def to_json(self, set: dict[str, float] | None = None) -> str:  # noqa: A002 (the CLI's option)
+        """The document of ``pendula solve --format json`` (with ``set``: the
+        coefficients at those values)."""
+        return self._native.document(set)
+
+    def latex(self) -> str:
+        """The document of ``pendula solve --format latex``."""
+        return self._native.latex()
+
+    def _repr_latex_(self) -> str:
+        return _math(self.latex())
+
+
+@dataclass(frozen=True)
+class SlowFlow:
+    """The slow flow near a resonance (first-order multiple scales): the
+    document of ``pendula solve --resonance``."""
+
+    document: dict[str, Any]
+    _json: str = field(repr=False)
+    _latex: str = field(repr=False)
+
+    def to_json(self) -> str:
+        return self._json
+
+    def latex(self) -> str:
+        return self._latex
+
+    def _repr_latex_(self) -> str:
+        return _math(self._latex)
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """A trajectory: ``t`` (N,), ``y`` (N, 2n), the state's names."""
+
+    t: np.ndarray
+    y: np.ndarray
+    state: list[str]
+    _json: str = field(repr=False)
+
+    def to_json(self) -> str:
+        """The document of ``pendula simulate --format json``."""
+        return self._json
+
+
+@dataclass(frozen=True)
+class Orbit:
+    """A periodic orbit: its period, its start state, its Floquet multipliers
+    (the trivial ones left out) and the verdict."""
+
+    period: float
+    state: np.ndarray
+    multipliers: np.ndarray
+    stable: bool
+    period_source: str
+    document: dict[str, Any] = field(repr=False)
+    _json: str = field(repr=False, default="")
+
+    @property
+    def verdict(self) -> str:
+        return "stable" if self.stable else "unstable"
+
+    def to_json(self) -> str:
+        """The document of ``pendula stability --format json``."""
+        return self._json
+
+
+#: the classes of a chart's cells, by their code in ``Chart.cls``
+CELL_CLASSES = ("stable", "unstable", "filtered", "failed")
+
+
+@dataclass(frozen=True)
+class Chart:
+    """A stability chart: the axes' values, the largest multiplier modulus
+    per cell (NaN where no orbit was found) and the class code per cell
+    (``CELL_CLASSES``), both of shape (len(y), len(x))."""
+
+    x_name: str
+    x: np.ndarray
+    y_name: str | None
+    y: np.ndarray | None
+    max_modulus: np.ndarray
+    cls: np.ndarray
+    _json: str = field(repr=False)
+
+    @property
+    def failed(self) -> list[tuple[float, float | None]]:
+        """The cells with no orbit, as (x, y)."""
+        js, is_ = np.nonzero(self.cls == 3)
+        return [(float(self.x[i]), None if self.y is None else float(self.y[j])) for j, i in zip(js, is_)]
+
+    def to_json(self) -> str:
+        """The document of ``pendula chart --format json``."""
+        return self._json
+
+
+@dataclass(frozen=True)
+class Branch:
+    """A branch of periodic orbits: per point the parameter's value, the
+    period, the largest excursion of each coordinate, the stability and the
+    bifurcation tag ("" or fold, PD, NS, BP, Krein), and its start state
+    (``states``, one row per point); ``switched`` the branch switched to
+    (``switch=``), or None. ``to_json()`` is the whole document."""
+
+    vary: str
+    values: np.ndarray
+    periods: np.ndarray
+    max: np.ndarray
+    stable: np.ndarray
+    tags: list[str]
+    multipliers: list[np.ndarray]
+    states: np.ndarray
+    complete: bool
+    reason: str
+    switched: "Branch | None"
+    _json: str = field(repr=False)
+
+    @property
+    def tagged(self) -> list[tuple[str, float]]:
+        """The tagged points: (tag, value)."""
+        return [(t, float(v)) for t, v in zip(self.tags, self.values) if t]
+
+    def to_json(self) -> str:
+        """The document of ``pendula continue --format json``."""
+        return self._json
+
+
+@dataclass(frozen=True)
+class Response:
+    """The response near a resonance: its pieces (σ, a, stable), its folds and
+    the backbone."""
+
+    pieces: list[np.ndarray]
+    stable: list[np.ndarray]
+    folds: list[tuple[float, float]]
+    backbone: np.ndarray
+    relation: str
+    _json: str = field(repr=False)
+
+    def to_json(self) -> str:
+        """The document of ``pendula response --format json``."""
+        return self._json

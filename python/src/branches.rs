@@ -1,0 +1,281 @@
+//! Branches of periodic orbits and responses near a resonance, each
+//! returning the command line's document.
+
+use crate::errors::{self, option};
+use crate::model::Model;
+use crate::orbits::{amplitude_of, pick_error, positive, rtol_in_range, start};
+use crate::symbolic;
+use crate::values;
+use crate::watch::watched;
+use pendula::analysis::Watch;
+use pendula::analysis::{AnalysisError, Member};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::collections::HashMap;
+
+/// A branch of periodic orbits followed in one parameter: the document of
+/// `pendula continue --format json` (its branches, points and tags), and
+/// whether it got where it was asked.
+#[pyfunction]
+#[pyo3(signature = (model, vary, set=None, variant=None, initial=None, amplitude=None, energy=None, period=None, max_points=200, step=None, segments=1, rtol=None, switch=None, progress=None))]
+#[allow(clippy::too_many_arguments)] // one argument per keyword
+pub fn continuation<'py>(
+    py: Python<'py>,
+    model: &Model,
+    vary: (String, f64, f64),
+    set: Option<&Bound<'py, PyDict>>,
+    variant: Option<String>,
+    initial: Option<&Bound<'py, PyAny>>,
+    amplitude: Option<(String, f64)>,
+    energy: Option<f64>,
+    period: Option<String>,
+    max_points: usize,
+    step: Option<f64>,
+    segments: usize,
+    rtol: Option<f64>,
+    switch: Option<String>,
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(String, bool)> {
+    let switch = match switch.as_deref() {
+        None => None,
+        Some("PD") => Some(("period doubling", " --switch")),
+        Some("BP") => Some(("branch point", " --switch BP")),
+        Some(s) => return Err(option("switch", format!("'{s}' is neither 'PD' nor 'BP'"))),
+    };
+    use pendula::analysis::continuation::{ContinuationRequest, Family};
+    step.map(|h| positive("step", h)).transpose()?;
+    if !(1..=64).contains(&segments) {
+        return Err(option(
+            "segments",
+            format!("must lie in 1..=64, got {segments}"),
+        ));
+    }
+    if max_points < 2 {
+        return Err(option("max_points", "must be at least 2"));
+    }
+    let rtol = rtol_in_range(rtol)?;
+    let (name, from, to) = vary.clone();
+    if !(from.is_finite() && to.is_finite()) || from == to {
+        return Err(option(
+            "vary",
+            format!("({name}, {from}, {to}): two different finite bounds"),
+        ));
+    }
+    let variant = model.variant(variant.as_deref())?;
+    let d = model.numeric_derivation(py, &variant)?;
+    let params = d.scaled.parameters.clone();
+    let member = match (amplitude_of(amplitude.clone(), &d)?, energy) {
+        (Some((coordinate, value)), _) => Some(Member::Amplitude { coordinate, value }),
+        (None, Some(e)) if e.is_finite() => Some(Member::Energy(e)),
+        (None, Some(e)) => {
+            return Err(option(
+                "energy",
+                format!("must be a finite number, got {e}"),
+            ));
+        }
+        (None, None) => None,
+    };
+    let path = model.path.clone();
+    Family::check(&d, &name, member).map_err(|e| pick_error(&path, e.into()))?;
+    let pairs = values::pairs(set)?;
+    let fixed = values::fixed(&pairs, (&[name.as_str()], "is varied by vary"), &params)?;
+    let mut at_from = fixed.clone();
+    if params.contains(&name) {
+        at_from.insert(name.clone(), from);
+    }
+    let family = Family::of(&d, &name, member, &at_from).map_err(|e| pick_error(&path, e))?;
+    let state = pendula::symbolic::names::state_names(&d.scaled.coordinates);
+    let start = start(initial, &state, &params)?;
+    let initial_text = crate::orbits::initial_text(initial)?;
+    let (family, period_guess) = match family {
+        Family::Forced(_) => (
+            Family::Forced(match &period {
+                None => pendula::analysis::Period::Forcing,
+                Some(t) => {
+                    pendula::analysis::Period::Given(values::expression("period", t, &params)?)
+                }
+            }),
+            None,
+        ),
+        f => {
+            let guess = period
+                .as_deref()
+                .map(|t| {
+                    values::expression("period", t, &params)?
+                        .eval(&pendula::analysis::orbit::with_pi(&at_from))
+                        .map_err(|e| option("period", format!("'{t}': {e}")))
+                        .and_then(|g| positive("period", g))
+                })
+                .transpose()?;
+            (f, guess)
+        }
+    };
+    let problem =
+        symbolic(py, || pendula::OrbitProblem::new(&d)).map_err(|e| errors::analysis(&path, e))?;
+    let request = ContinuationRequest {
+        period_guess,
+        step,
+        max_points,
+        rtol,
+        segments,
+        start,
+        ..ContinuationRequest::new(&name, (from, to), fixed.clone(), family.clone())
+    };
+    let branches = watched(py, progress, |w| -> Result<_, AnalysisError> {
+        use pendula::analysis::continuation::{switch as period_two, switch_at_branch_point};
+        let first = pendula::analysis::continuation_watched(&problem, &request, w)?;
+        let second = match switch {
+            Some(("period doubling", _)) if !w.interrupted() => {
+                Some(period_two(&problem, &request, &first)?)
+            }
+            Some(_) if !w.interrupted() => {
+                Some(switch_at_branch_point(&problem, &request, &first)?)
+            }
+            _ => None,
+        };
+        Ok((first, second))
+    })?
+    .map_err(|e| pick_error(&path, e))?;
+    let (first, second) = branches;
+    if matches!(
+        first.stop,
+        pendula::analysis::continuation::Stop::Interrupted { .. }
+    ) {
+        return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
+            "pendula: the continuation was interrupted",
+        ));
+    }
+    let mut branches = vec![first];
+    if let (Some((what, _)), Some(found)) = (switch, second) {
+        branches.push(found.ok_or_else(|| {
+            option(
+                "switch",
+                format!(
+                    "no {what} was found on the branch from {name} = {from}: nothing to switch to"
+                ),
+            )
+        })?);
+    }
+    let complete = branches.iter().all(|b| b.complete());
+    let header = pendula::report::continuation::header(
+        &model.inner,
+        &variant,
+        &request,
+        &state,
+        continue_command(
+            &model.path,
+            &vary,
+            &pairs,
+            &[
+                (
+                    "--variant",
+                    (variant != model.inner.default_variant).then(|| variant.clone()),
+                ),
+                ("--initial", initial_text),
+                (
+                    "--amplitude",
+                    amplitude.as_ref().map(|(q, a)| format!("{q}={a}")),
+                ),
+                ("--energy", energy.map(|e| e.to_string())),
+                ("--period", period.clone()),
+                ("--max-points", Some(max_points.to_string())),
+                ("--step", step.map(|h| h.to_string())),
+                ("--segments", (segments > 1).then(|| segments.to_string())),
+                ("--rtol", Some(rtol.to_string())),
+            ],
+        ) + switch.map_or("", |s| s.1),
+    );
+    let doc = pendula::report::continuation::json(header, &branches);
+    Ok((pendula::report::json_text(&doc), complete))
+}
+
+/// The command line that asks the same branch: `options` the flags given
+/// (name, value), in the command line's order.
+fn continue_command(
+    path: &str,
+    vary: &(String, f64, f64),
+    pairs: &[(String, f64)],
+    options: &[(&str, Option<String>)],
+) -> String {
+    let mut c = format!(
+        "pendula continue {path} --vary {}={}:{}",
+        vary.0, vary.1, vary.2
+    );
+    if !pairs.is_empty() {
+        c += &format!(" --set {}", values::text(pairs));
+    }
+    for (flag, v) in options {
+        if let Some(v) = v {
+            c += &format!(" {flag} {v}");
+        }
+    }
+    c
+}
+
+/// The response near a resonance at numbers: the document of `pendula
+/// response --format json`.
+#[pyfunction]
+#[pyo3(signature = (model, resonance, vary, set=None, variant=None, amplitude_max=None, points=1000))]
+#[allow(clippy::too_many_arguments)] // one argument per keyword
+pub fn response(
+    py: Python<'_>,
+    model: &Model,
+    resonance: String,
+    vary: (String, f64, f64),
+    set: Option<&Bound<'_, PyDict>>,
+    variant: Option<String>,
+    amplitude_max: Option<f64>,
+    points: usize,
+) -> PyResult<String> {
+    use pendula::analysis::response::ResponseRequest;
+    let (name, from, to) = vary;
+    let mut request = ResponseRequest {
+        amplitude_max,
+        points,
+        ..ResponseRequest::new(HashMap::new(), (from, to))
+    };
+    let invalid = |e: AnalysisError, path: &str| match e {
+        AnalysisError::Invalid { field, why } => option(
+            match field {
+                "sigmas" => "vary",
+                f => f,
+            },
+            why,
+        ),
+        e => errors::analysis(path, e),
+    };
+    request.check().map_err(|e| invalid(e, &model.path))?;
+    let variant = model.variant(variant.as_deref())?;
+    let pairs = values::pairs(set)?;
+    let m = model.inner.clone();
+    let path = model.path.clone();
+    symbolic(py, move || {
+        let (_, flow) = crate::model::slow_flow(&path, &m, &variant, &resonance)?;
+        let sigma = flow.detuning.detuning.clone();
+        if name != sigma {
+            return Err(option(
+                "vary",
+                format!("'{name}' is not the detuning: the resonance declares '{sigma}', vary it"),
+            ));
+        }
+        let parameters = flow.parameters();
+        request.values = values::fixed(&pairs, (&[], ""), &parameters)?;
+        let traced = pendula::response(&flow, &request).map_err(|e| invalid(e, &path))?;
+        let mut command = format!(
+            "pendula response {path} --resonance \"{resonance}\" --vary {name}={from}:{to}"
+        );
+        if !pairs.is_empty() {
+            command += &format!(" --set {}", values::text(&pairs));
+        }
+        if variant != m.default_variant {
+            command += &format!(" --variant {variant}");
+        }
+        if let Some(a) = amplitude_max {
+            command += &format!(" --amplitude-max {a}");
+        }
+        command += &format!(" --points {points}");
+        let doc =
+            pendula::report::response::json(command, (&m.name, &variant), &flow, &request, &traced);
+        Ok(pendula::report::json_text(&doc))
+    })
+}

@@ -1,0 +1,101 @@
+"""Orbits, trajectories, charts and branches against SciPy: solve_ivp
+trajectories and monodromy matrices, the pendulum's exact period (elliptic
+integrals), Mathieu's characteristic values."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.special import ellipk, mathieu_a, mathieu_b
+
+import pendula
+from conftest import model_path
+
+
+def pendulum_period(theta0: float) -> float:
+    return 4 * ellipk(np.sin(theta0 / 2) ** 2)
+
+
+def test_simulate_is_scipys_trajectory():
+    mu = 5.0
+    r = pendula.load(model_path("simple_pendulum")).simulate(set={"mu": mu}, initial=[2.0, 0.0], t_end=10.0, samples=50)
+    assert r.state == ["q", "q_t"] and r.y.shape == (51, 2)
+    ref = solve_ivp(lambda t, y: [y[1], -mu * np.sin(y[0] / mu)], (0, 10), [2.0, 0.0], t_eval=r.t, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(r.y.T, ref.y, atol=1e-8)
+
+
+def test_stability_period_is_the_exact_pendulums():
+    mu = 10.0
+    o = pendula.load(model_path("simple_pendulum")).stability(set={"mu": mu}, amplitude=("q", 8.0))
+    assert abs(o.period - pendulum_period(0.8)) < 1e-8 * o.period
+    assert abs(o.state[0] - 8.0) < 1e-9
+
+
+def test_mathieu_multipliers_are_scipys_monodromy_eigenvalues():
+    a, q = 0.4, 0.2
+    o = pendula.load(model_path("mathieu")).stability(set={"a": a, "q": q})
+    f = lambda t, y: [y[1], -(a - 2 * q * np.cos(2 * t)) * y[0]]  # noqa: E731
+    cols = [solve_ivp(f, (0, np.pi), e, rtol=1e-12, atol=1e-12).y[:, -1] for e in ([1, 0], [0, 1])]
+    want = np.sort_complex(np.linalg.eigvals(np.array(cols).T))
+    np.testing.assert_allclose(np.sort_complex(o.multipliers), want, atol=1e-8)
+    assert o.stable and o.verdict == "stable"
+
+
+def test_mathieu_chart_classes_follow_the_characteristic_values():
+    q = 0.5
+    lo, hi = mathieu_b(1, q), mathieu_a(1, q)  # the first tongue: b1 < a < a1 unstable
+    calls = []
+    c = pendula.load(model_path("mathieu")).chart(x=("a", 0.2, 1.8, 33), set={"q": q}, threads=2, progress=lambda d, t: calls.append((d, t)))
+    assert c.cls.shape == (1, 33) and c.max_modulus.shape == (1, 33)
+    checked = 0
+    for a, k, rho in zip(c.x, c.cls[0], c.max_modulus[0]):
+        if min(abs(a - lo), abs(a - hi)) < 0.02:
+            continue
+        want = 1 if lo < a < hi else 0
+        assert k == want, (a, k, rho, lo, hi)
+        checked += 1
+    assert checked >= 25
+    assert calls and calls[-1] == (33, 33)
+
+
+def test_backbone_continuation_periods_are_the_exact_pendulums():
+    mu = 10.0
+    b = pendula.load(model_path("simple_pendulum")).continuation(vary=("q", 2.0, 15.0), set={"mu": mu})
+    assert b.complete and len(b.values) > 5
+    for v, t in zip(b.values, b.periods):
+        assert abs(t - pendulum_period(v / mu)) < 1e-7 * t, (v, t)
+    assert abs(b.values[-1] - 15.0) < 1e-9
+
+
+def test_weak_duffing_response_top_and_folds():
+    r = pendula.load(model_path("damped_duffing")).response(
+        "Omega = 1 + sigma*mu^-2", vary=("sigma", -1.0, 1.0), set={"delta": 0.1, "beta3": 1.0, "f": 0.1}, variant="weak"
+    )
+    # delta a = f at the top: a = f/delta = 1
+    top = max(p[:, 1].max() for p in r.pieces)
+    assert abs(top - 1.0) < 2e-3
+    assert len(r.folds) == 2
+
+
+def test_the_branch_switched_to_at_the_driven_pendulums_branch_point_breaks_its_symmetry():
+    # theta'' + delta theta' + Omega^2 sin theta = f cos tau is symmetric under
+    # S: (theta, tau) -> (-theta, tau + pi); the branch from rest is of S-symmetric
+    # orbits (y(pi) = -y(0)), the one crossing it at its first branch point is not
+    om, de = 2.0, 0.2
+    b = pendula.load(model_path("damped_driven_pendulum")).continuation(
+        vary=("f", 0.5, 8), set={"Omega": om, "delta": de, "mu": 1}, initial="zero", max_points=60, switch="BP"
+    )
+    bp = [v for t, v in b.tagged if t == "BP"]
+    assert bp and b.switched is not None
+
+    def flow(f, y0, t):
+        rhs = lambda s, y: [y[1], -de * y[1] - om**2 * np.sin(y[0]) + f * np.cos(s)]  # noqa: E731
+        return solve_ivp(rhs, (0, t), y0, rtol=1e-11, atol=1e-12).y[:, -1]
+
+    for f, y0 in [(b.values[3], b.states[3]), (b.values[-1], b.states[-1])]:
+        np.testing.assert_allclose(flow(f, y0, np.pi), -y0, atol=1e-6)
+    s = b.switched
+    k = len(s.values) // 2
+    f, y0 = s.values[k], s.states[k]
+    np.testing.assert_allclose(flow(f, y0, 2 * np.pi), y0, atol=1e-6)  # periodic
+    assert np.abs(flow(f, y0, np.pi) + y0).max() > 1e-2  # not S-symmetric

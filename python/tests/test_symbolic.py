@@ -1,0 +1,118 @@
+"""Derivations and closed forms against independent computations: SymPy's
+own Euler–Lagrange equations, the first orders of the elliptic pendulum's
+series by hand, the pendulum's exact period."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.special import ellipk
+
+import pendula
+from conftest import model_path
+
+
+def sympy_euler_lagrange(q_names, positions, masses, gravity_axis, g):
+    """d/dt ∂L/∂q̇ − ∂L/∂q for point masses under gravity along +axis, in
+    the names pendula prints (q, q_t, q_tt)."""
+    t = sp.Symbol("t")
+    qf = [sp.Function(n)(t) for n in q_names]
+    subs_f = dict(zip([sp.Symbol(n) for n in q_names], qf))
+    T = V = 0
+    for m, r in zip(masses, positions):
+        r = [sp.sympify(c).subs(subs_f) for c in r]
+        v = [sp.diff(c, t) for c in r]
+        T += sp.Rational(1, 2) * m * sum(c**2 for c in v)
+        V += -m * g * r[gravity_axis]
+    L = T - V
+    out = []
+    for n, q in zip(q_names, qf):
+        e = sp.diff(sp.diff(L, sp.diff(q, t)), t) - sp.diff(L, q)
+        back = {}
+        for k, qq in zip(q_names, qf):
+            back[sp.diff(qq, t, 2)] = sp.Symbol(k + "_tt")
+            back[sp.diff(qq, t)] = sp.Symbol(k + "_t")
+        e = e.subs(back)
+        e = e.subs({qq: sp.Symbol(k) for k, qq in zip(q_names, qf)})
+        out.append(sp.expand(e))
+    return out
+
+
+def test_simple_pendulum_equation_is_sympys_euler_lagrange():
+    m, l, g = sp.symbols("m l g")
+    d = pendula.load(model_path("simple_pendulum")).derive(order=2)
+    want = sympy_euler_lagrange(["theta"], [("l*cos(theta)", "l*sin(theta)")], [m], 0, g)
+    assert sp.simplify(sp.sympify(d.equations[0]) - want[0]) == 0
+    # and the printed series: q'' = -q + q^3/(6 mu^2)
+    assert [(k, str(e)) for k, e in d.series["q"]] == [(0, "-q"), (2, "1/6*q^3")]
+
+
+def test_double_pendulum_equations_are_sympys_euler_lagrange():
+    m1, m2, l1, l2, g = sp.symbols("m1 m2 l1 l2 g")
+    d = pendula.load(model_path("double_pendulum")).derive(order=1)
+    pos = [
+        ("l1*cos(theta1)", "l1*sin(theta1)"),
+        ("l1*cos(theta1) + l2*cos(theta2)", "l1*sin(theta1) + l2*sin(theta2)"),
+    ]
+    want = sympy_euler_lagrange(["theta1", "theta2"], pos, [m1, m2], 0, g)
+    for got, w in zip(d.equations, want):
+        assert sp.simplify(sp.expand_trig(sp.sympify(got) - w)) == 0
+
+
+def test_sympify_of_an_expression_is_sympys_parse_of_its_text():
+    d = pendula.load(model_path("double_pendulum")).derive(order=1)
+    for e in d.equations + list(d.accelerations.values()):
+        assert sp.sympify(e) == sp.parse_expr(str(e).replace("^", "**"))
+        assert e._repr_latex_().startswith("$") and "\\" in e.latex
+
+
+def test_elliptic_pendulum_first_orders_and_resonances():
+    # eq. (6)-(8): phi_0 = sin(tau)/(Omega^2 - 1), phi_1 = -nu sin(2 tau)/(2 (Omega^2-1)(Omega^2-4))
+    s = pendula.load(model_path("elliptic_pendulum")).solve(order=2)
+    Om, nu, tau = sp.symbols("Omega nu tau")
+    phi0 = sp.sin(tau) / (Om**2 - 1)
+    phi1 = -nu * sp.sin(2 * tau) / (2 * (Om**2 - 1) * (Om**2 - 4))
+    assert sp.simplify(sp.sympify(s.orders["phi"][0]) - phi0) == 0
+    assert sp.simplify(sp.sympify(s.orders["phi"][1]) - phi1) == 0
+    named = {(r.harmonic, sp.factor(sp.sympify(r.denominator))) for r in s.resonances}
+    assert (1, sp.factor(Om**2 - 1)) in named and (2, sp.factor(Om**2 - 4)) in named
+    # evaluated on an array: the sum of the orders, derivative by SymPy
+    at = {"Omega": 2.5, "nu": 0.8, "mu": 50.0}
+    taus = np.linspace(0, 2 * np.pi, 7)
+    y = s(taus, **at)
+    total = sum(sp.sympify(o) * sp.Symbol("mu") ** -k for k, o in enumerate(s.orders["phi"]))
+    f = sp.lambdify(tau, total.subs(at), "numpy")
+    df = sp.lambdify(tau, sp.diff(total, tau).subs(at), "numpy")
+    assert y.shape == (2, 7)
+    np.testing.assert_allclose(y[0], f(taus), rtol=0, atol=1e-13)
+    np.testing.assert_allclose(y[1], df(taus), rtol=0, atol=1e-13)
+    assert s(0.5, **at).shape == (2,)
+
+
+def test_resonant_values_raise_solve_error_naming_the_denominator():
+    s = pendula.load(model_path("elliptic_pendulum")).solve(order=1)
+    with pytest.raises(pendula.SolveError, match="Omega"):
+        s(np.zeros(1), Omega=1.0, nu=0.5, mu=10.0)
+
+
+def test_lindstedt_frequency_is_the_exact_pendulums():
+    # q = mu theta; A the turning point: omega = pi / (2 K(sin^2(theta0/2)))
+    s = pendula.load(model_path("simple_pendulum")).lindstedt("q", "A", order=4, convention="initial")
+    mu, a = 10.0, 3.0
+    doc = json.loads(s.to_json(set={"A": a, "mu": mu}))
+    theta0 = a / mu
+    exact = np.pi / (2 * ellipk(np.sin(theta0 / 2) ** 2))
+    assert abs(doc["values"]["frequency"] - exact) < 2e-7, (doc["values"]["frequency"], exact)
+    # the published series 1 - theta0^2/16 + theta0^4/3072 (Nayfeh, Perturbation Methods, 4.1)
+    w = [sp.sympify(e) for e in s.frequency]
+    A, MU = sp.symbols("A mu")
+    series = sum(c * MU**-k for k, c in enumerate(w))
+    th = sp.Symbol("th")
+    got = sp.series(series.subs(A, th * MU), MU, sp.oo, 5).removeO()
+    assert sp.simplify(got - (1 - th**2 / 16 + th**4 / 3072)) == 0
+    # the state at theta: q(0) = A
+    y = s(0.0, A=a, mu=mu)
+    assert abs(y[0] - a) < 1e-12 and abs(y[1]) < 1e-12
