@@ -7,8 +7,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 INSTA_UPDATE=no cargo test
-# the command line the Python tests compare documents with
-cargo build --bin pendula
+# the command line the Python tests compare documents with: the binary `cargo test` built
+# (a `cargo build` here would rebuild much of the tree: without the dev-dependencies some
+# crates' features differ)
+test -x target/debug/pendula || cargo build --bin pendula
 venv=target/py-venv
 rm -rf "$venv"
 python3 -m venv "$venv"

@@ -7,7 +7,7 @@ uses Symbolica.
 
 1. A 10^4-cell chart (Mathieu, 100 x 100) through Python (pendula.chart) and
    through the command line (the same library call, in Rust), threads=1.
-2. A branch of at most 200 points (the pendulum's backbone) both ways.
+2. A branch of 200 points (the pendulum's backbone, step 0.02) both ways.
 3. The chart a SciPy user would write: per cell, the monodromy matrix by
    solve_ivp (DOP853, rtol 1e-10) and its eigenvalues, timed on a sample
    of cells and scaled to the grid, one core.
@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import json
 import os
 import platform
 import subprocess
@@ -63,18 +64,23 @@ def main() -> None:
         cli = [exe, "chart", str(MATHIEU), "--x", "a=-1:6:100", "--y", "q=0:5:100", "--threads", "1", "--out", out]
         rs_chart = best(lambda: subprocess.run(cli, check=True, capture_output=True))
         out2 = os.path.join(tmp, "b.json")
-        cli2 = [exe, "continue", str(PENDULUM), "--vary", "q=0.2:30", "--set", "mu=10", "--max-points", "200", "--out", out2]
-        rs_branch = best(lambda: subprocess.run(cli2, check=True, capture_output=True))
+        cli2 = [exe, "continue", str(PENDULUM), "--vary", "q=0.2:30", "--set", "mu=10", "--max-points", "200", "--step", "0.02", "--out", out2]
+        # 200 points short of q = 30: exit code 4, the branch written
+        rs_branch = best(lambda: subprocess.run(cli2, check=False, capture_output=True))
+        with open(out2) as f:
+            rs_points = sum(len(b["points"]) for b in json.load(f)["branches"])
     m = pendula.load(MATHIEU)
     p = pendula.load(PENDULUM)
     rows = []
     py_chart = best(lambda: m.chart(x=("a", -1, 6, 100), y=("q", 0, 5, 100), threads=1))
-    py_branch = best(lambda: p.continuation(vary=("q", 0.2, 30.0), set={"mu": 10.0}, max_points=200))
+    py_branch = best(lambda: p.continuation(vary=("q", 0.2, 30.0), set={"mu": 10.0}, max_points=200, step=0.02))
+    py_points = len(p.continuation(vary=("q", 0.2, 30.0), set={"mu": 10.0}, max_points=200, step=0.02).values)
+    assert py_points == rs_points == 200, (py_points, rs_points)
     rng = np.random.default_rng(1)
     sample = list(zip(rng.uniform(-1, 6, 100), rng.uniform(0, 5, 100)))
     sp = best(lambda: scipy_chart(sample), n=1) * 100  # per 10^4 cells
     rows.append(("10^4-cell chart, 1 thread", py_chart, rs_chart, sp))
-    rows.append(("backbone branch, <= 200 points", py_branch, rs_branch, None))
+    rows.append(("backbone branch, 200 points", py_branch, rs_branch, None))
     print(f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores; {datetime.date.today()}")
     print("| work | Python (s) | command line (s) | Python / Rust | SciPy (s) | SciPy / Python |")
     print("|---|---|---|---|---|---|")

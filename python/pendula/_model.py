@@ -34,31 +34,46 @@ def load(path: str | os.PathLike[str]) -> "Model":
     return Model(_native.load(os.fspath(path)))
 
 
+class _Bar:
+    """A tqdm bar (a line on stderr without tqdm) fed (done, total), closed at the end."""
+
+    def __init__(self) -> None:
+        try:
+            from tqdm.auto import tqdm
+        except ImportError:
+            self.bar = None
+        else:
+            self.bar = tqdm(total=0)
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.bar is None:
+            print(f"\rpendula: {done}/{total}", end="", file=sys.stderr, flush=True)
+            return
+        self.bar.total = total
+        self.bar.n = done
+        self.bar.refresh()
+
+    def close(self) -> None:
+        if self.bar is None:
+            print(file=sys.stderr)
+        else:
+            self.bar.close()
+
+
 def _progress(progress: Progress) -> Callable[[int, int], Any] | None:
     """The callback for ``progress``: off by default."""
     if progress is None or progress is False:
         return None
+    if progress is True:
+        return _Bar()
     if callable(progress):
         return progress
-    try:
-        from tqdm.auto import tqdm
-    except ImportError:
-        tqdm = None
-    if tqdm is not None:
-        bar = tqdm(total=0)
+    raise TypeError(f"progress: {progress!r} is neither None, a bool nor a callable (done, total)")
 
-        def update(done: int, total: int) -> None:
-            if bar.total != total:
-                bar.total = total
-            bar.n = done
-            bar.refresh()
 
-        return update
-
-    def line(done: int, total: int) -> None:
-        print(f"\rpendula: {done}/{total}", end="", file=sys.stderr, flush=True)
-
-    return line
+def _close(callback: Any) -> None:
+    if isinstance(callback, _Bar):
+        callback.close()
 
 
 def _branch(vary: str, points: list[dict[str, Any]], complete: bool, reason: str, second: Branch | None, doc: str) -> Branch:
@@ -189,9 +204,11 @@ class Model:
         """``pendula chart``: the stability of the periodic orbit over a grid of
         one or two parameters (``x=("a", -1, 6, 200)``), on every core (or
         ``threads``), the GIL released; Ctrl-C stops it within a second."""
-        doc, modulus, cls = _native.chart(
-            self._m, x, y, set, variant, period, initial, rtol, threads, _progress(progress)
-        )
+        callback = _progress(progress)
+        try:
+            doc, modulus, cls = _native.chart(self._m, x, y, set, variant, period, initial, rtol, threads, callback)
+        finally:
+            _close(callback)
         cells = json.loads(doc)["cells"]
         nx = modulus.shape[1]
         xs = np.array([c["x"] for c in cells[:nx]], dtype=float)
@@ -219,10 +236,14 @@ class Model:
         bifurcations located and tagged; ``switch="PD"`` (or ``"BP"``) also
         follows the branch that leaves it at its first period doubling (branch
         point): ``Branch.switched``."""
-        doc, complete = _native.continuation(
-            self._m, vary, set, variant, initial, amplitude, energy, period,
-            max_points, step, segments, rtol, switch, _progress(progress),
-        )
+        callback = _progress(progress)
+        try:
+            doc, complete = _native.continuation(
+                self._m, vary, set, variant, initial, amplitude, energy, period,
+                max_points, step, segments, rtol, switch, callback,
+            )
+        finally:
+            _close(callback)
         d = json.loads(doc)
         second = None
         if len(d["branches"]) > 1:

@@ -33,6 +33,7 @@ CLI_DOCUMENTS = {
     "solve": ["solve", "derivations/elliptic_pendulum.toml", "--order", "2", "--format", "json"],
     "stability": ["stability", "derivations/mathieu.toml", "--set", "a=0.4,q=0.2", "--format", "json"],
     "lindstedt": ["solve", "derivations/simple_pendulum.toml", "--lindstedt", "q:A", "--order", "2", "--format", "json"],
+    "simulate": ["simulate", "derivations/simple_pendulum.toml", "--set", "mu=5", "--initial", "2,0", "--t-end", "10", "--samples", "50", "--format", "json"],
     "chart": ["chart", "derivations/mathieu.toml", "--x", "a=0.1:1:4", "--y", "q=0:0.4:3"],
     "continue": ["continue", "derivations/damped_driven_pendulum.toml", "--vary", "f=0.5:8", "--set", "Omega=2,delta=0.2,mu=1", "--initial", "zero", "--max-points", "150", "--switch", "BP"],
     "response": ["response", "derivations/damped_duffing.toml", "--variant", "weak", "--resonance", "Omega = 1 + sigma*mu^-2", "--vary", "sigma=-1:1", "--set", "delta=0.1,beta3=1,f=0.1"],

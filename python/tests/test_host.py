@@ -85,6 +85,7 @@ def test_documents_equal_the_command_lines(seen, monkeypatch):
         "solve": m["elliptic_pendulum"].solve(order=2).to_json(),
         "stability": m["mathieu"].stability(set={"a": 0.4, "q": 0.2}).to_json(),
         "lindstedt": m["simple_pendulum"].lindstedt("q", "A", order=2).to_json(),
+        "simulate": m["simple_pendulum"].simulate(set={"mu": 5}, initial=[2, 0], t_end=10, samples=50).to_json(),
         "chart": m["mathieu"].chart(x=("a", 0.1, 1, 4), y=("q", 0, 0.4, 3)).to_json(),
         "continue": driven.to_json(),
         "response": m["damped_duffing"]
@@ -128,3 +129,11 @@ def test_the_quick_start_notebook_runs_with_latex_output(seen):
     assert any("\\sin" in t for t in latex)
     texts = [o["data"]["text/plain"] for o in outputs if "text/plain" in o.get("data", {})]
     assert any("'stable'" in t for t in texts)
+
+
+def test_progress_true_shows_the_cells_done_and_a_bad_progress_is_a_type_error(capfd):
+    m = pendula.load(model_path("mathieu"))
+    m.chart(x=("a", 0.2, 1.8, 33), set={"q": 0.5}, progress=True)
+    assert "33/33" in capfd.readouterr().err
+    with pytest.raises(TypeError, match="progress"):
+        m.chart(x=("a", 0.2, 1.8, 3), set={"q": 0.5}, progress="yes")  # type: ignore[arg-type]
