@@ -51,6 +51,17 @@ except KeyboardInterrupt:
     print("interrupted", flush=True)
 """
 
+BRANCH = """
+import sys, pendula
+m = pendula.load(sys.argv[1])
+print("ready", flush=True)
+try:
+    m.continuation(vary=("q", 0.2, 31.0), set={"mu": 10.0}, max_points=10**6, step=1e-5)
+    print("finished", flush=True)
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+"""
+
 TWO = """
 import sys, pendula
 d = pendula.load(sys.argv[1]).derive(order=2)
@@ -83,17 +94,18 @@ def pytest_sessionstart(session: pytest.Session) -> None:
         SEEN["notebook"] = nb
     except Exception as e:  # the test reports it
         SEEN["notebook"] = e
-    # Ctrl-C during a long chart: KeyboardInterrupt, and how long it took
-    p = subprocess.Popen([sys.executable, "-c", INTERRUPTED, str(MODELS / "mathieu.toml")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert p.stdout is not None
-    while "ready" not in p.stdout.readline():
-        pass
-    time.sleep(3.0)
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    rest = p.stdout.read()
-    p.wait(timeout=600)
-    SEEN["interrupt"] = (time.monotonic() - sent, rest, p.returncode, p.stderr.read())
+    # Ctrl-C during a long chart and a long continuation: KeyboardInterrupt, and how long it took
+    for key, script, model in [("interrupt", INTERRUPTED, "mathieu"), ("interrupt-branch", BRANCH, "simple_pendulum")]:
+        p = subprocess.Popen([sys.executable, "-c", script, str(MODELS / f"{model}.toml")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        assert p.stdout is not None
+        while "ready" not in p.stdout.readline():
+            pass
+        time.sleep(3.0)
+        sent = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        rest = p.stdout.read()
+        p.wait(timeout=600)
+        SEEN[key] = (time.monotonic() - sent, rest, p.returncode, p.stderr.read())
 
 
 @pytest.fixture

@@ -100,8 +100,9 @@ def test_documents_equal_the_command_lines(seen, monkeypatch):
     assert driven.switched is not None and not driven.switched.complete and not driven.complete
 
 
-def test_ctrl_c_interrupts_a_chart_within_a_second(seen):
-    took, out, rc, err = seen["interrupt"]
+@pytest.mark.parametrize("work", ["interrupt", "interrupt-branch"])
+def test_ctrl_c_interrupts_a_chart_and_a_continuation_within_a_second(seen, work):
+    took, out, rc, err = seen[work]
     assert "interrupted" in out and "finished" not in out, (out, err)
     assert rc == 0, err
     assert took < 1.0, took
@@ -137,3 +138,26 @@ def test_progress_true_shows_the_cells_done_and_a_bad_progress_is_a_type_error(c
     assert "33/33" in capfd.readouterr().err
     with pytest.raises(TypeError, match="progress"):
         m.chart(x=("a", 0.2, 1.8, 3), set={"q": 0.5}, progress="yes")  # type: ignore[arg-type]
+
+
+def test_bad_values_of_the_closed_forms_and_branches_name_their_keyword():
+    p = pendula.load(model_path("simple_pendulum"))
+    with pytest.raises(ValueError, match=r"^coordinate: 'x' is not a scaled coordinate"):
+        p.lindstedt("x", "A")
+    with pytest.raises(ValueError, match=r"^amplitude: the amplitude name 'mu' is already a name"):
+        p.lindstedt("q", "mu")
+    with pytest.raises(ValueError, match=r"^convention: "):
+        p.lindstedt("q", "A", convention="last")
+    with pytest.raises(ValueError, match=r"^vary: "):
+        p.continuation(vary=("q", 1.0, 1.0), set={"mu": 10})
+    with pytest.raises(ValueError, match=r"^max_points: must be at least 2"):
+        p.continuation(vary=("q", 1.0, 2.0), set={"mu": 10}, max_points=1)
+    with pytest.raises(ValueError, match=r"^switch: 'XY' is neither"):
+        p.continuation(vary=("q", 1.0, 2.0), set={"mu": 10}, switch="XY")
+    d = pendula.load(model_path("damped_duffing"))
+    with pytest.raises(ValueError, match=r"^resonance: "):
+        d.resonance("Omega = ", variant="weak")
+    with pytest.raises(ValueError, match=r"^vary: 'Omega' is not the detuning"):
+        d.response("Omega = 1 + sigma*mu^-2", vary=("Omega", -1, 1), set={"delta": 0.1, "beta3": 1, "f": 0.1}, variant="weak")
+    with pytest.raises(ValueError, match=r"^set: no value for the parameter"):
+        d.response("Omega = 1 + sigma*mu^-2", vary=("sigma", -1, 1), set={"delta": 0.1}, variant="weak")

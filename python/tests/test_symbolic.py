@@ -12,7 +12,7 @@ import sympy as sp
 from scipy.special import ellipk
 
 import pendula
-from conftest import model_path
+from conftest import ROOT, model_path
 
 
 def sympy_euler_lagrange(q_names, positions, masses, gravity_axis, g):
@@ -116,3 +116,23 @@ def test_lindstedt_frequency_is_the_exact_pendulums():
     # the state at theta: q(0) = A
     y = s(0.0, A=a, mu=mu)
     assert abs(y[0] - a) < 1e-12 and abs(y[1]) < 1e-12
+
+
+def test_check_passes_on_the_pendulum_and_names_a_wrong_check():
+    ok = pendula.load(model_path("simple_pendulum")).check()
+    assert ok.passed and ok.failure is None and ok.text
+    bad = pendula.load(str(ROOT / "tests" / "bad_input" / "38_wrong_check.toml")).check()
+    assert not bad.passed
+    assert "38_wrong_check.toml:27:17: checks[0].acceleration" in bad.failure
+
+
+def test_the_weak_duffing_slow_flows_backbone_is_the_published_one():
+    # X'' + Omega^2 X = mu^-2 (f cos tau - delta X' - beta3 X^3), Omega = 1 + sigma mu^-2:
+    # the free frequency Omega + 3 beta3 a^2/8 mu^-2 (Nayfeh & Mook, 4.1) meets the
+    # forcing's, 1, where sigma = -3 beta3 a^2 / 8
+    flow = pendula.load(model_path("damped_duffing")).resonance("Omega = 1 + sigma*mu^-2", variant="weak")
+    backbone = sp.sympify(flow.document["backbone"].replace("^", "**"))
+    beta3 = sp.Symbol("beta3")
+    (a,) = backbone.free_symbols - {beta3}
+    assert sp.simplify(backbone + 3 * beta3 * a**2 / 8) == 0
+    assert "\\" in flow.latex() and flow.to_json().startswith("{")

@@ -449,7 +449,7 @@ pub fn continuation(
 }
 
 /// [`continuation`] telling `watch` of each point found; when `watch` asks,
-/// the run stops at its last point with [`Stop::Interrupted`].
+/// the run stops with [`Stop::Interrupted`] and the points finished by then.
 pub fn continuation_watched(
     problem: &OrbitProblem,
     request: &ContinuationRequest,
@@ -509,6 +509,9 @@ pub(super) fn finish(orbits: &mut Orbits<'_>, run: Run) -> Result<Continuation, 
     let n = orbits.problem.state.len();
     let mut points = Vec::with_capacity(run.points.len());
     for p in &run.points {
+        if orbits.watch.interrupted() {
+            break;
+        }
         let (mut sys, forced_t) = orbits
             .system(p.lambda)
             .map_err(crate::numeric::NumericError::from)?;
