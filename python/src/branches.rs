@@ -3,7 +3,7 @@
 
 use crate::errors::{self, option};
 use crate::model::Model;
-use crate::orbits::{amplitude_of, pick_error, positive, rtol_in_range, start};
+use crate::orbits::{coordinate_amplitude, pick_error, positive, rtol_in_range, start};
 use crate::symbolic;
 use crate::values;
 use crate::watch::watched;
@@ -43,16 +43,10 @@ pub fn continuation<'py>(
         Some(s) => return Err(option("switch", format!("'{s}' is neither 'PD' nor 'BP'"))),
     };
     use pendula::analysis::continuation::{ContinuationRequest, Family};
-    step.map(|h| positive("step", h)).transpose()?;
-    if !(1..=64).contains(&segments) {
-        return Err(option(
-            "segments",
-            format!("must lie in 1..=64, got {segments}"),
-        ));
-    }
-    if max_points < 2 {
-        return Err(option("max_points", "must be at least 2"));
-    }
+    pendula::analysis::check_steps(step, segments, max_points).map_err(|e| match e {
+        AnalysisError::Invalid { field, why } => option(field, why),
+        e => errors::analysis(&model.path, e),
+    })?;
     let rtol = rtol_in_range(rtol)?;
     let (name, from, to) = vary.clone();
     if !(from.is_finite() && to.is_finite()) || from == to {
@@ -64,7 +58,10 @@ pub fn continuation<'py>(
     let variant = model.variant(variant.as_deref())?;
     let d = model.numeric_derivation(py, &variant)?;
     let params = d.scaled.parameters.clone();
-    let member = match (amplitude_of(amplitude.clone(), &d)?, energy) {
+    let member = match (
+        coordinate_amplitude(amplitude.clone(), &d.scaled.coordinates)?,
+        energy,
+    ) {
         (Some((coordinate, value)), _) => Some(Member::Amplitude { coordinate, value }),
         (None, Some(e)) if e.is_finite() => Some(Member::Energy(e)),
         (None, Some(e)) => {

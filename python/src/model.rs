@@ -448,17 +448,8 @@ impl Solution {
                 symbolic(py, move || {
                     let mut j = pendula::report::lindstedt::json(&sol, &model, &variant);
                     if let Some(v) = v {
-                        let omega = sol.frequency_at(&v).map_err(|e| errors::solve(&path, e))?;
-                        let mut at: Vec<pendula::report::chart::Fixed> = v
-                            .into_iter()
-                            .map(|(name, value)| pendula::report::chart::Fixed { name, value })
-                            .collect();
-                        at.sort_by(|a, b| a.name.cmp(&b.name));
-                        j.values = Some(pendula::report::lindstedt::FreeValuesJson {
-                            at,
-                            frequency: omega,
-                            period: std::f64::consts::TAU / omega,
-                        });
+                        let omega = frequency(&sol, &v, &path)?;
+                        j.values = Some(pendula::report::lindstedt::FreeValuesJson::new(&v, omega));
                     }
                     Ok(pendula::report::json_text(&j))
                 })
@@ -534,15 +525,7 @@ impl Solution {
                     let warnings = sol
                         .check_parameters(&v)
                         .map_err(|e| errors::solve(&path, e))?;
-                    let omega = sol.frequency_at(&v).map_err(|e| errors::solve(&path, e))?;
-                    if !omega.is_finite() || omega <= 0.0 {
-                        return Err(option(
-                            "set",
-                            format!(
-                                "the series gives the frequency {omega} at these values: not a frequency (the amplitude is too large for the series)"
-                            ),
-                        ));
-                    }
+                    let omega = frequency(&sol, &v, &path)?;
                     let (_, f) =
                         pendula::compile::evaluate::free_oscillation(&sol, &sol.parameters);
                     Ok((sample(&f, &v, &tau, omega)?, warnings))
@@ -550,6 +533,25 @@ impl Solution {
             }
         };
         Ok((PyArray2::from_vec2(py, &rows)?, warnings))
+    }
+}
+
+/// ω of a free oscillation at all its parameters' values, a positive number
+/// (or the amplitude is too large for the series).
+fn frequency(
+    sol: &pendula::FreeOscillation,
+    v: &std::collections::HashMap<String, f64>,
+    path: &str,
+) -> PyResult<f64> {
+    let omega = sol.frequency_at(v).map_err(|e| errors::solve(path, e))?;
+    match omega.is_finite() && omega > 0.0 {
+        true => Ok(omega),
+        false => Err(option(
+            "set",
+            format!(
+                "the series gives the frequency {omega} at these values: not a frequency (the amplitude is too large for the series)"
+            ),
+        )),
     }
 }
 

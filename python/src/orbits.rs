@@ -72,7 +72,7 @@ pub(crate) fn start(
     let exprs = entries
         .iter()
         .map(|e| match e.extract::<f64>() {
-            Ok(v) => values::expression("initial", &format!("{v:?}"), params),
+            Ok(v) => values::expression("initial", &v.to_string(), params),
             Err(_) => values::expression("initial", &e.str()?.to_string(), params),
         })
         .collect::<PyResult<Vec<_>>>()?;
@@ -99,10 +99,7 @@ pub(crate) fn initial_text(initial: Option<&Bound<'_, PyAny>>) -> PyResult<Optio
 pub(crate) fn positive(name: &str, v: f64) -> PyResult<f64> {
     match v.is_finite() && v > 0.0 {
         true => Ok(v),
-        false => Err(option(
-            name,
-            format!("must be a positive finite number, got {v}"),
-        )),
+        false => Err(option(name, format!("must be a positive number, got {v}"))),
     }
 }
 
@@ -199,7 +196,10 @@ fn keyword(g: Given) -> &'static str {
 }
 
 /// `amplitude=("q", 0.5)`: the coordinate's index and the value.
-fn amplitude(a: Option<(String, f64)>, coordinates: &[String]) -> PyResult<Option<(usize, f64)>> {
+pub(crate) fn coordinate_amplitude(
+    a: Option<(String, f64)>,
+    coordinates: &[String],
+) -> PyResult<Option<(usize, f64)>> {
     let Some((name, value)) = a else {
         return Ok(None);
     };
@@ -299,7 +299,11 @@ pub fn stability<'py>(
         .transpose()?;
     let state = pendula::symbolic::names::state_names(&d.scaled.coordinates);
     let start = start(initial, &state, params)?;
-    let member = match (amplitude_of(amplitude, &d)?, energy, period) {
+    let member = match (
+        coordinate_amplitude(amplitude, &d.scaled.coordinates)?,
+        energy,
+        period,
+    ) {
         (Some((coordinate, value)), _, _) => Some(Member::Amplitude { coordinate, value }),
         (_, Some(e), _) => Some(Member::Energy(e)),
         (_, _, Some(t)) => Some(Member::Period(t)),
@@ -341,13 +345,6 @@ pub fn stability<'py>(
                 .collect(),
         ),
     ))
-}
-
-pub(crate) fn amplitude_of(
-    a: Option<(String, f64)>,
-    d: &pendula::Derivation,
-) -> PyResult<Option<(usize, f64)>> {
-    amplitude(a, &d.scaled.coordinates)
 }
 
 /// An axis `(name, from, to, n)`.

@@ -106,7 +106,7 @@ def test_lindstedt_frequency_is_the_exact_pendulums():
     theta0 = a / mu
     exact = np.pi / (2 * ellipk(np.sin(theta0 / 2) ** 2))
     assert abs(doc["values"]["frequency"] - exact) < 2e-7, (doc["values"]["frequency"], exact)
-    # the published series 1 - theta0^2/16 + theta0^4/3072 (Nayfeh, Perturbation Methods, 4.1)
+    # the series of the exact period's 2 pi (1 + theta0^2/16 + 11 theta0^4/3072): 1 - theta0^2/16 + theta0^4/3072
     w = [sp.sympify(e) for e in s.frequency]
     A, MU = sp.symbols("A mu")
     series = sum(c * MU**-k for k, c in enumerate(w))
@@ -128,8 +128,9 @@ def test_check_passes_on_the_pendulum_and_names_a_wrong_check():
 
 def test_the_weak_duffing_slow_flows_backbone_is_the_published_one():
     # X'' + Omega^2 X = mu^-2 (f cos tau - delta X' - beta3 X^3), Omega = 1 + sigma mu^-2:
-    # the free frequency Omega + 3 beta3 a^2/8 mu^-2 (Nayfeh & Mook, 4.1) meets the
-    # forcing's, 1, where sigma = -3 beta3 a^2 / 8
+    # the free frequency Omega + 3 beta3 a^2/8 mu^-2 (Duffing's backbone to first order in
+    # the amplitude squared, the textbook result) meets the forcing's, 1, where
+    # sigma = -3 beta3 a^2 / 8
     flow = pendula.load(model_path("damped_duffing")).resonance("Omega = 1 + sigma*mu^-2", variant="weak")
     backbone = sp.sympify(flow.document["backbone"].replace("^", "**"))
     beta3 = sp.Symbol("beta3")

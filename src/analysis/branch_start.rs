@@ -81,3 +81,24 @@ fn segment_starts(
     }
     Ok(x)
 }
+
+/// A branch's steps in range before any work: the first step positive,
+/// 1 to 64 shooting segments, at least 2 points; an
+/// [`AnalysisError::Invalid`] naming the request's field otherwise.
+pub fn check_steps(
+    step: Option<f64>,
+    segments: usize,
+    max_points: usize,
+) -> Result<(), AnalysisError> {
+    let invalid = |field, why: String| Err(AnalysisError::Invalid { field, why });
+    match step {
+        Some(h) if !(h.is_finite() && h > 0.0) => {
+            invalid("step", format!("must be a positive number, got {h}"))
+        }
+        _ if !(1..=64).contains(&segments) => {
+            invalid("segments", format!("must lie in 1..=64, got {segments}"))
+        }
+        _ if max_points < 2 => invalid("max_points", "must be at least 2".into()),
+        _ => Ok(()),
+    }
+}

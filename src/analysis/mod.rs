@@ -21,6 +21,7 @@ mod switch;
 pub mod watch;
 
 pub use crate::numeric::floquet::{Limits, RTOL, checked_rtol};
+pub use branch_start::check_steps;
 pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, Filter, chart, chart_watched};
 pub use continuation::{
     Continuation, ContinuationRequest, Family, continuation, continuation_watched,

@@ -33,7 +33,7 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
         rtol,
         output,
     } = a;
-    check_steps(step, segments, max_points)?;
+    check_steps(&model, step, segments, max_points)?;
     let rtol = super::values::rtol(rtol)?;
     if let Some(p) = &output.plot {
         super::output::figure_kind(p)?;
@@ -180,18 +180,18 @@ fn check_periods(
 }
 
 /// `--step`, `--segments` and `--max-points` in range, before any work.
-fn check_steps(step: Option<f64>, segments: usize, max_points: usize) -> Result<()> {
-    step.map(|h| super::positive("--step", h)).transpose()?;
-    if !(1..=64).contains(&segments) {
-        return Err(option_error(
-            "--segments",
-            format!("must lie in 1..=64, got {segments}"),
-        ));
-    }
-    if max_points < 2 {
-        return Err(option_error("--max-points", "must be at least 2"));
-    }
-    Ok(())
+fn check_steps(model: &Path, step: Option<f64>, segments: usize, max_points: usize) -> Result<()> {
+    crate::analysis::check_steps(step, segments, max_points).map_err(|e| match e {
+        AnalysisError::Invalid { field, why } => option_error(
+            match field {
+                "step" => "--step",
+                "segments" => "--segments",
+                _ => "--max-points",
+            },
+            why,
+        ),
+        e => super::errors::analysis_error(model, e),
+    })
 }
 
 /// Why no branch was switched to.

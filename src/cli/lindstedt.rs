@@ -109,18 +109,7 @@ pub(super) fn run(args: super::args::SolveArgs, (q, a): (String, String)) -> Res
         SolveFormat::Latex => report::lindstedt::latex(&sol, &m.name, &variant),
         SolveFormat::Json => {
             let mut j = report::lindstedt::json(&sol, &m.name, &variant);
-            j.values = values.map(|(at, omega)| report::lindstedt::FreeValuesJson {
-                at: {
-                    let mut at: Vec<report::chart::Fixed> = at
-                        .into_iter()
-                        .map(|(name, value)| report::chart::Fixed { name, value })
-                        .collect();
-                    at.sort_by(|a, b| a.name.cmp(&b.name));
-                    at
-                },
-                frequency: omega,
-                period: std::f64::consts::TAU / omega,
-            });
+            j.values = values.map(|(at, omega)| report::lindstedt::FreeValuesJson::new(&at, omega));
             report::json_text(&j)
         }
     };

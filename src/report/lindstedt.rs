@@ -230,6 +230,17 @@ pub struct FreeValuesJson {
     pub period: f64,
 }
 
+impl FreeValuesJson {
+    /// The frequency ω at the values `v`, and its period.
+    pub fn new(v: &std::collections::HashMap<String, f64>, omega: f64) -> FreeValuesJson {
+        FreeValuesJson {
+            at: super::chart::Fixed::sorted(v),
+            frequency: omega,
+            period: std::f64::consts::TAU / omega,
+        }
+    }
+}
+
 /// `A=0.5, mu=1` (names sorted).
 pub fn values_line(v: &std::collections::HashMap<String, f64>) -> String {
     let mut at: Vec<String> = v.iter().map(|(k, x)| format!("{k}={x}")).collect();
