@@ -14,6 +14,7 @@ from ._results import (
     Branch,
     Chart,
     CheckReport,
+    CoupledSlowFlow,
     Derivation,
     Orbit,
     Response,
@@ -146,10 +147,18 @@ class Model:
         with amplitude named ``amplitude``, by Lindstedt–Poincaré."""
         return Solution._of(self._m.lindstedt(coordinate, amplitude, order, variant, convention))
 
-    def resonance(self, resonance: str, variant: str | None = None) -> SlowFlow:
-        """``pendula solve --resonance "P = P0 + SIGMA*mu^-K"``: the slow flow near
-        the resonance, its response relation and backbone."""
-        doc, latex = self._m.resonance(resonance, variant)
+    def resonance(self, resonance: str | list[str], variant: str | None = None) -> SlowFlow | CoupledSlowFlow:
+        """``pendula solve --resonance "P = P0 + SIGMA*mu^-K" [--resonance ...]``:
+        the slow flow near the resonance (one coordinate: with its response
+        relation and backbone), or, for several coordinates or declarations,
+        the coupled slow flow: the O(1) modes, the resonances found among them,
+        the flow in modal amplitudes and phases, its quadratic integrals."""
+        texts = [resonance] if isinstance(resonance, str) else list(resonance)
+        if not all(isinstance(t, str) for t in texts):
+            raise TypeError("resonance: a declaration or a list of declarations (str)")
+        doc, latex, formulas = self._m.resonance(texts, variant)
+        if formulas is not None:
+            return CoupledSlowFlow(json.loads(doc), json.loads(formulas), doc, latex)
         return SlowFlow(json.loads(doc), doc, latex)
 
     def simulate(

@@ -170,6 +170,65 @@ class SlowFlow:
 
 
 @dataclass(frozen=True)
+class CoupledSlowFlow:
+    """The coupled slow flow (first-order multiple scales over the O(1)
+    modes): the document of ``pendula solve --resonance`` for a model with
+    several coordinates or declarations, and its formulas."""
+
+    document: dict[str, Any]
+    _formulas: dict[str, Any] = field(repr=False)
+    _json: str = field(repr=False)
+    _latex: str = field(repr=False)
+
+    @property
+    def frequencies(self) -> list[str]:
+        """The O(1) frequencies, exact (``"1/2"``)."""
+        return [m["frequency"] for m in self.document["modes"]]
+
+    @property
+    def resonances(self) -> list[str]:
+        """The resonances found among them (``"w2 = 2*w1"``)."""
+        return [r["relation"] for r in self.document["resonances"]]
+
+    def _flow(self, key: str, radial: str) -> dict[str, Expression]:
+        t = self._formulas["slow_time"]
+        out: dict[str, Expression] = {}
+        for (u, v), (fu, fv) in self._formulas[key]:
+            out[f"d{u}/d{t}"] = _expr(fu)
+            out[(radial + f"d{v}/d{t}").format(u=u)] = _expr(fv)
+        return out
+
+    @property
+    def cartesian(self) -> dict[str, Expression]:
+        """``{"dX1/dT": …, "dY1/dT": …, …}``."""
+        return self._flow("cartesian", "")
+
+    @property
+    def polar(self) -> dict[str, Expression]:
+        """``{"da1/dT": …, "a1*dbeta1/dT": …, …}``."""
+        return self._flow("polar", "{u}*")
+
+    @property
+    def reconstitution(self) -> dict[str, Expression]:
+        """Each coordinate from the modal amplitudes and phases."""
+        return {q: _expr(e) for q, e in self._formulas["reconstitution"]}
+
+    @property
+    def invariants(self) -> list[Expression]:
+        """The quadratic integrals of the flow."""
+        return [_expr(e) for e in self._formulas["invariants"]]
+
+    def to_json(self) -> str:
+        return self._json
+
+    def latex(self) -> str:
+        return self._latex
+
+    def _repr_latex_(self) -> str:
+        return _math(self._latex)
+
+
+@dataclass(frozen=True)
 class Simulation:
     """A trajectory: ``t`` (N,), ``y`` (N, 2n), the state's names."""
 

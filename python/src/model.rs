@@ -283,42 +283,70 @@ impl Model {
         })
     }
 
-    /// The slow flow near the resonance `resonance` declares (`P = P0 +
-    /// SIGMA*mu^-K`) by first-order multiple scales: its document (JSON) and
-    /// LaTeX.
-    #[pyo3(signature = (resonance, variant=None))]
+    /// The slow flow near the resonances `resonances` declare (each `P = P0 +
+    /// SIGMA*mu^-K`) by first-order multiple scales: its document (JSON), its
+    /// LaTeX, and, for a coupled flow (several coordinates or detunings), its
+    /// formulas one by one (JSON; `None` for one coordinate).
+    #[pyo3(signature = (resonances, variant=None))]
     fn resonance(
         &self,
         py: Python<'_>,
-        resonance: String,
+        resonances: Vec<String>,
         variant: Option<String>,
-    ) -> PyResult<(String, String)> {
+    ) -> PyResult<(String, String, Option<String>)> {
+        use pendula::solve::scales::Flow;
         let variant = self.variant(variant.as_deref())?;
         let m = self.inner.clone();
         let path = self.path.clone();
         symbolic(py, move || {
-            let (d, s) = slow_flow(&path, &m, &variant, &resonance)?;
-            let json =
-                pendula::report::json_text(&pendula::report::slow::json(&s, &m.name, &variant));
-            let latex = pendula::report::slow::latex(
-                &s,
-                &m.name,
-                &variant,
-                &d.scaled.time,
-                &d.scaled.large_parameter,
-            );
-            Ok((json, latex))
+            let (d, flow) = flows(&path, &m, &variant, &resonances)?;
+            let (time, mu) = (&d.scaled.time, &d.scaled.large_parameter);
+            Ok(match flow {
+                Flow::Single(s) => (
+                    pendula::report::json_text(&pendula::report::slow::json(&s, &m.name, &variant)),
+                    pendula::report::slow::latex(&s, &m.name, &variant, time, mu),
+                    None,
+                ),
+                Flow::Coupled(c) => (
+                    pendula::report::json_text(&pendula::report::coupled::json(
+                        &c, &m.name, &variant,
+                    )),
+                    pendula::report::coupled::latex(&c, &m.name, &variant, time, mu),
+                    Some(
+                        serde_json::to_string(&pendula::report::formulas::coupled(&c))
+                            .expect("formulas serialise"),
+                    ),
+                ),
+            })
         })
     }
 }
 
-/// The slow flow of a variant near a resonance, errors worded for Python.
+/// The slow flow of a variant near a resonance, errors worded for Python: one
+/// coordinate (the response's).
 pub(crate) fn slow_flow(
     path: &str,
     m: &pendula::Model,
     variant: &str,
     text: &str,
 ) -> PyResult<(pendula::Derivation, pendula::SlowFlow)> {
+    match flows(path, m, variant, &[text.to_string()])? {
+        (d, pendula::solve::scales::Flow::Single(s)) => Ok((d, *s)),
+        (_, pendula::solve::scales::Flow::Coupled(_)) => Err(option(
+            "resonance",
+            "the response of a coupled slow flow is not built: Model.resonance gives its flow",
+        )),
+    }
+}
+
+/// The slow flow of a variant near the declared resonances, errors worded
+/// for Python.
+fn flows(
+    path: &str,
+    m: &pendula::Model,
+    variant: &str,
+    texts: &[String],
+) -> PyResult<(pendula::Derivation, pendula::solve::scales::Flow)> {
     use pendula::solve::scales::ResonanceError;
     if m.scaling.physical {
         return Err(option(
@@ -328,7 +356,8 @@ pub(crate) fn slow_flow(
             ),
         ));
     }
-    pendula::slow_flow_near(m, variant, text).map_err(|e| match e {
+    let texts: Vec<&str> = texts.iter().map(String::as_str).collect();
+    pendula::solve::scales::flow_near(m, variant, &texts).map_err(|e| match e {
         ResonanceError::Perturbation(e) => errors::solve(path, e),
         ResonanceError::Derive(e) => lib(e),
         e => option("resonance", e),

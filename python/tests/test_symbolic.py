@@ -137,3 +137,41 @@ def test_the_weak_duffing_slow_flows_backbone_is_the_published_one():
     (a,) = backbone.free_symbols - {beta3}
     assert sp.simplify(backbone + 3 * beta3 * a**2 / 8) == 0
     assert "\\" in flow.latex() and flow.to_json().startswith("{")
+
+
+def test_the_swinging_springs_coupled_flow_is_the_hand_derived_2_to_1_flow():
+    # x'' + x = mu^-1 (q'^2 - q^2/8), q'' + q/4 = mu^-1 (x q/4 - 2 x' q' - 9 sigma q/16) at
+    # lam = 1/3 + sigma/mu; averaged by hand (tests/pipeline/coupled_scales.rs):
+    # a1' = -3/8 a1 a2 sin g, a1 beta1' = -3/8 a1 a2 cos g - 9/16 sigma a1,
+    # a2' = 3/32 a1^2 sin g, a2 beta2' = -3/32 a1^2 cos g, g = 2 beta1 - beta2
+    flow = pendula.load(model_path("elastic_pendulum")).resonance(
+        ["lam = 1/3 + sigma*mu^-1"], variant="swinging"
+    )
+    assert isinstance(flow, pendula.CoupledSlowFlow)
+    assert flow.frequencies == ["1/2", "1"]
+    assert flow.resonances == ["w2 = 2*w1"]
+    a1, a2, b1, b2, sigma = sp.symbols("a1 a2 beta1 beta2 sigma")
+    g = 2 * b1 - b2
+    want = {
+        "da1/dT": -sp.Rational(3, 8) * a1 * a2 * sp.sin(g),
+        "a1*dbeta1/dT": -sp.Rational(3, 8) * a1 * a2 * sp.cos(g) - sp.Rational(9, 16) * sigma * a1,
+        "da2/dT": sp.Rational(3, 32) * a1**2 * sp.sin(g),
+        "a2*dbeta2/dT": -sp.Rational(3, 32) * a1**2 * sp.cos(g),
+    }
+    got = flow.polar
+    assert set(got) == set(want)
+    for name, w in want.items():
+        assert sp.simplify(sp.sympify(got[name]) - w) == 0, name
+    (invariant,) = flow.invariants
+    assert sp.expand(sp.sympify(invariant) - (a1**2 + 4 * a2**2)) == 0
+    assert flow.latex().count("\\frac") >= 4 and flow.document["method"] == "multiple_scales_coupled"
+
+
+def test_coupled_declarations_are_checked():
+    m = pendula.load(model_path("quadratic_pair"))
+    with pytest.raises(ValueError, match="^resonance: 'w2' is detuned twice"):
+        m.resonance(["w2 = 1 + s2*mu^-1", "w2 = 1 + s3*mu^-1"])
+    with pytest.raises(pendula.SolveError, match="K\\[1\\]\\[1\\] = -w1\\^2 is not a number"):
+        m.resonance("w2 = 1 + s2*mu^-1")
+    with pytest.raises(TypeError, match="^resonance:"):
+        m.resonance([1])  # type: ignore[list-item]

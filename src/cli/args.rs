@@ -343,8 +343,12 @@ pub struct SolveArgs {
     /// The slow flow near a resonance by multiple scales: "P = P0 + SIGMA*mu^-K"
     /// detunes the scaled parameter P from its resonant value P0 by SIGMA (a new
     /// name) at order K, where damping, forcing and nonlinearity must enter too.
+    /// Repeat it to detune several parameters at one order K (a coupled model's
+    /// internal and external resonances); a model with several coordinates
+    /// gets its O(1) modes, the resonances among them found, and the coupled
+    /// slow flow in modal amplitudes and phases.
     #[arg(long, value_name = "P = P0 + SIGMA*mu^-K", conflicts_with_all = ["parametric", "compare_paper", "lindstedt"])]
-    pub resonance: Option<String>,
+    pub resonance: Vec<String>,
     /// Which amplitude A of --lindstedt is: the first harmonic's, or the turning point q(0).
     #[arg(long, value_enum, default_value_t = Convention::FirstHarmonic, requires = "lindstedt")]
     pub convention: Convention,

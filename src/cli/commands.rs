@@ -40,8 +40,8 @@ pub fn run(command: Command) -> Result<()> {
         } => super::derive::check(&model, variant.as_deref(), out.as_deref()),
         Command::Solve(a) => match (a.lindstedt.clone(), a.resonance.clone()) {
             (Some(free), _) => super::lindstedt::run(a, free),
-            (None, Some(resonance)) => super::resonance::run(a, resonance),
-            (None, None) => super::solve::solve(
+            (None, resonances) if !resonances.is_empty() => super::resonance::run(a, resonances),
+            (None, _) => super::solve::solve(
                 &a.model,
                 a.variant.as_deref(),
                 a.order,

@@ -9,22 +9,39 @@ use crate::derive::Derivation;
 use crate::error::Result;
 use crate::model::Model;
 use crate::report;
-use crate::solve::scales::{ResonanceError, SlowFlow, slow_flow_near};
+use crate::solve::scales::{Flow, ResonanceError, SlowFlow, flow_near};
 use std::path::Path;
 
 /// The slow flow of `m`'s `variant` near the resonance `text` declares
-/// (`--resonance`), with the derivation it comes from.
+/// (`--resonance`), with the derivation it comes from: one coordinate.
 pub(super) fn flow_of(
     model: &Path,
     m: &Model,
     variant: &str,
     text: &str,
 ) -> Result<(Derivation, SlowFlow)> {
+    match flows_of(model, m, variant, &[text.to_string()])? {
+        (d, Flow::Single(s)) => Ok((d, *s)),
+        (_, Flow::Coupled(_)) => Err(option_error(
+            "--resonance",
+            "the response of a coupled slow flow is not built: `pendula solve --resonance` gives its flow",
+        )),
+    }
+}
+
+/// The slow flow of `m`'s `variant` near the resonances `texts` declare.
+pub(super) fn flows_of(
+    model: &Path,
+    m: &Model,
+    variant: &str,
+    texts: &[String],
+) -> Result<(Derivation, Flow)> {
     super::require_scaling(
         m,
         "the slow flow is an expansion in 1/mu, and this model has no [scaling] (no large parameter)",
     )?;
-    slow_flow_near(m, variant, text).map_err(|e| match e {
+    let texts: Vec<&str> = texts.iter().map(String::as_str).collect();
+    flow_near(m, variant, &texts).map_err(|e| match e {
         ResonanceError::Perturbation(e) => solve_error(model, e),
         ResonanceError::Derive(e) => e.into(),
         e => option_error("--resonance", e.to_string()),
@@ -32,7 +49,7 @@ pub(super) fn flow_of(
 }
 
 /// Run `solve` with `--resonance`.
-pub(super) fn run(a: super::args::SolveArgs, text: String) -> Result<()> {
+pub(super) fn run(a: super::args::SolveArgs, texts: Vec<String>) -> Result<()> {
     let super::args::SolveArgs {
         model,
         variant,
@@ -49,7 +66,27 @@ pub(super) fn run(a: super::args::SolveArgs, text: String) -> Result<()> {
         ));
     }
     let variant = variant_of(&m, variant.as_deref())?;
-    let (d, s) = flow_of(&model, &m, &variant, &text)?;
+    let (d, flow) = flows_of(&model, &m, &variant, &texts)?;
+    let (time, mu) = (&d.scaled.time, &d.scaled.large_parameter);
+    let s = match flow {
+        Flow::Single(s) => s,
+        Flow::Coupled(c) => {
+            let doc = match format {
+                SolveFormat::Text => report::coupled::text(&c, &m.name, &variant, time, mu),
+                SolveFormat::Json => {
+                    report::json_text(&report::coupled::json(&c, &m.name, &variant))
+                }
+                SolveFormat::Latex => report::coupled::latex(&c, &m.name, &variant, time, mu),
+                SolveFormat::Rust => {
+                    return Err(option_error(
+                        "--format",
+                        "rust: the coupled slow flow is exported as text, json or latex",
+                    ));
+                }
+            };
+            return emit(&doc, out.as_deref());
+        }
+    };
     let doc = match format {
         SolveFormat::Text => report::slow::text(
             &s,

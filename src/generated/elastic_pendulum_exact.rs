@@ -4,7 +4,7 @@
 #![allow(clippy::all, non_snake_case, unused)]
 
 /// 64-bit FNV-1a hash of the model file this module was generated from.
-pub const SOURCE_HASH: u64 = 0xcf4376b6cea4f70c;
+pub const SOURCE_HASH: u64 = 0x88aad5926bc74020;
 /// State variables, in the order `state` holds them: coordinates, then their derivatives.
 pub const STATE: &[&str] = &["x", "q", "x_t", "q_t"];
 /// Parameters, in the order `params` takes them.

@@ -18,7 +18,11 @@ pub mod double_pendulum_exact;
 #[rustfmt::skip]
 pub mod duffing_free_exact;
 #[rustfmt::skip]
+pub mod duffing_pair_exact;
+#[rustfmt::skip]
 pub mod elastic_pendulum_exact;
+#[rustfmt::skip]
+pub mod elastic_pendulum_swinging;
 #[rustfmt::skip]
 pub mod elliptic_pendulum_exact;
 #[rustfmt::skip]
@@ -33,6 +37,8 @@ pub mod kapitza_inverted_exact;
 pub mod kapitza_pendulum_exact;
 #[rustfmt::skip]
 pub mod mathieu_exact;
+#[rustfmt::skip]
+pub mod quadratic_pair_exact;
 #[rustfmt::skip]
 pub mod simple_pendulum_exact;
 #[rustfmt::skip]
@@ -165,6 +171,17 @@ pub const ALL: &[Compiled] = &[
         solution: None,
     },
     Compiled {
+        model: "duffing_pair",
+        variant: "exact",
+        source_hash: duffing_pair_exact::SOURCE_HASH,
+        state: duffing_pair_exact::STATE,
+        params: duffing_pair_exact::PARAMS,
+        rhs_order: duffing_pair_exact::RHS_ORDER,
+        rhs: duffing_pair_exact::rhs,
+        jacobian: duffing_pair_exact::jacobian,
+        solution: Some((duffing_pair_exact::SOLUTION_ORDER, duffing_pair_exact::solution)),
+    },
+    Compiled {
         model: "elastic_pendulum",
         variant: "exact",
         source_hash: elastic_pendulum_exact::SOURCE_HASH,
@@ -174,6 +191,17 @@ pub const ALL: &[Compiled] = &[
         rhs: elastic_pendulum_exact::rhs,
         jacobian: elastic_pendulum_exact::jacobian,
         solution: None,
+    },
+    Compiled {
+        model: "elastic_pendulum",
+        variant: "swinging",
+        source_hash: elastic_pendulum_swinging::SOURCE_HASH,
+        state: elastic_pendulum_swinging::STATE,
+        params: elastic_pendulum_swinging::PARAMS,
+        rhs_order: elastic_pendulum_swinging::RHS_ORDER,
+        rhs: elastic_pendulum_swinging::rhs,
+        jacobian: elastic_pendulum_swinging::jacobian,
+        solution: Some((elastic_pendulum_swinging::SOLUTION_ORDER, elastic_pendulum_swinging::solution)),
     },
     Compiled {
         model: "elliptic_pendulum",
@@ -251,6 +279,17 @@ pub const ALL: &[Compiled] = &[
         rhs: mathieu_exact::rhs,
         jacobian: mathieu_exact::jacobian,
         solution: None,
+    },
+    Compiled {
+        model: "quadratic_pair",
+        variant: "exact",
+        source_hash: quadratic_pair_exact::SOURCE_HASH,
+        state: quadratic_pair_exact::STATE,
+        params: quadratic_pair_exact::PARAMS,
+        rhs_order: quadratic_pair_exact::RHS_ORDER,
+        rhs: quadratic_pair_exact::rhs,
+        jacobian: quadratic_pair_exact::jacobian,
+        solution: Some((quadratic_pair_exact::SOLUTION_ORDER, quadratic_pair_exact::solution)),
     },
     Compiled {
         model: "simple_pendulum",

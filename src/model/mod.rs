@@ -154,6 +154,9 @@ pub struct Variant {
     pub substitute: BTreeMap<String, Located>,
     /// Keep only the orders `≤ truncate` of the series.
     pub truncate: Option<i64>,
+    /// Overriding scalings of coordinates (physical name → expression in the
+    /// base variant's scaled name): another expansion point or size.
+    pub coordinates: BTreeMap<String, Located>,
     /// The variant's own `[[variants.NAME.checks]]`; `None`: the base
     /// variant's checks do not apply to it.
     pub checks: Option<Vec<Check>>,
@@ -288,6 +291,7 @@ impl Model {
         exprs.extend(self.scaling.substitute.values());
         exprs.extend(self.scaling.coordinates.iter().map(|(_, _, e)| e));
         exprs.extend(self.variants.values().flat_map(|v| v.substitute.values()));
+        exprs.extend(self.variants.values().flat_map(|v| v.coordinates.values()));
         let used: std::collections::BTreeSet<String> = exprs
             .iter()
             .flat_map(|l| l.expr.symbols())
@@ -367,6 +371,11 @@ impl Model {
         m.checks = v.checks.clone().unwrap_or_default();
         for (k, e) in &v.substitute {
             m.scaling.substitute.insert(k.clone(), e.clone());
+        }
+        for (physical, _, e) in &mut m.scaling.coordinates {
+            if let Some(own) = v.coordinates.get(physical) {
+                *e = own.clone();
+            }
         }
         Ok((m, v.truncate))
     }

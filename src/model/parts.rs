@@ -4,7 +4,7 @@
 
 use super::schema::{RawBody, RawModel, RawVariant};
 use super::validate::{Ctx, PHYSICAL_SYMBOLS};
-use super::{Body, ModelError, Potential, Variant, potential_exprs};
+use super::{Body, Located, ModelError, Potential, Variant, potential_exprs};
 use std::collections::{BTreeMap, BTreeSet};
 
 impl Ctx<'_> {
@@ -152,6 +152,7 @@ impl Ctx<'_> {
         v: &RawVariant,
         dim: usize,
         (parameters, scaled, physical): (&[String], &BTreeSet<String>, &BTreeSet<String>),
+        base: &[(String, String, Located)],
     ) -> Result<Variant, ModelError> {
         let f = format!("variants.{name}");
         let potentials = match &v.potentials {
@@ -177,11 +178,38 @@ impl Ctx<'_> {
             Some(t) => Some(*t.get_ref()),
             None => None,
         };
+        let mut coordinates = BTreeMap::new();
+        for (k, text) in &v.coordinates {
+            let field = format!("{f}.coordinates.{k}");
+            let at = Some(text.span().start);
+            let Some((_, name, _)) = base.iter().find(|(c, _, _)| c == k) else {
+                return Err(self.err(at, &field, format!("'{k}' is not a coordinate")));
+            };
+            let l = self.expr(text, &field)?;
+            let fresh: Vec<String> = l
+                .expr
+                .symbols()
+                .into_iter()
+                .map(|(n, _)| n)
+                .filter(|n| !scaled.contains(n) && !parameters.contains(n))
+                .collect();
+            if fresh != [name.clone()] {
+                return Err(self.err(
+                    at,
+                    &field,
+                    format!(
+                        "the scaling must hold the base variant's scaled name '{name}' and the scaled parameters only"
+                    ),
+                ));
+            }
+            coordinates.insert(k.clone(), l);
+        }
         Ok(Variant {
             description: v.description.clone(),
             potentials,
             substitute,
             truncate,
+            coordinates,
             checks: None,
         })
     }

@@ -103,6 +103,8 @@ pub(super) struct RawVariant {
     pub(super) substitute: BTreeMap<String, Spanned<String>>,
     pub(super) truncate: Option<Spanned<i64>>,
     #[serde(default)]
+    pub(super) coordinates: BTreeMap<String, Spanned<String>>,
+    #[serde(default)]
     pub(super) checks: Vec<RawCheck>,
 }
 

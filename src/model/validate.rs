@@ -391,7 +391,7 @@ impl Model {
             let names = (parameters.as_slice(), &scaled_names, &physical);
             variants.insert(
                 vname.clone(),
-                cx.variant(vname, spanned.get_ref(), dim, names)?,
+                cx.variant(vname, spanned.get_ref(), dim, names, &scaling.coordinates)?,
             );
         }
 

@@ -145,3 +145,42 @@ pub fn free_oscillation(sol: &FreeOscillation) -> SolutionFormulas {
         ..solution(&periodic)
     }
 }
+
+/// The formulas of a coupled slow flow ([`crate::solve::scales::CoupledFlow`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct CoupledFormulas {
+    /// The slow time.
+    pub slow_time: String,
+    /// Per mode, (Xᵢ, Yᵢ) and (dXᵢ/dT, dYᵢ/dT).
+    pub cartesian: Vec<([String; 2], [Printed; 2])>,
+    /// Per mode, (aᵢ, βᵢ) and (daᵢ/dT, aᵢ dβᵢ/dT).
+    pub polar: Vec<([String; 2], [Printed; 2])>,
+    /// Each coordinate from the modal amplitudes and phases.
+    pub reconstitution: Vec<(String, Printed)>,
+    /// The quadratic integrals.
+    pub invariants: Vec<Printed>,
+}
+
+/// The formulas of a coupled slow flow, one by one.
+pub fn coupled(s: &crate::solve::scales::CoupledFlow) -> CoupledFormulas {
+    let p = super::coupled::printer(s);
+    let pair = |names: &[[String; 2]], f: &[[Atom; 2]]| {
+        names
+            .iter()
+            .zip(f)
+            .map(|(n, f)| (n.clone(), f.each_ref().map(|a| Printed::of(&p, a))))
+            .collect()
+    };
+    CoupledFormulas {
+        slow_time: s.slow_time.clone(),
+        cartesian: pair(&s.cartesian, &s.cartesian_flow),
+        polar: pair(&s.polar, &s.polar_flow),
+        reconstitution: s
+            .coordinates
+            .iter()
+            .zip(&s.reconstitution)
+            .map(|(q, r)| (q.clone(), Printed::of(&p, r)))
+            .collect(),
+        invariants: s.invariants.iter().map(|a| Printed::of(&p, a)).collect(),
+    }
+}

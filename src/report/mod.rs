@@ -8,6 +8,7 @@ pub mod chart;
 pub mod chart_document;
 pub mod check;
 pub mod continuation;
+pub mod coupled;
 #[cfg(feature = "figures")]
 pub mod figures;
 pub mod formulas;

@@ -358,3 +358,53 @@ pub fn canonical(a: &Atom) -> Atom {
         Err(_) => a.clone(),
     }
 }
+
+/// A basis of the null space {c : Σⱼ rowsᵢⱼ cⱼ = 0 for every i} over the
+/// rational functions of the symbols (`n` unknowns), each vector scaled so
+/// that its first nonzero entry is 1; exact (zero tested after `together`).
+pub fn null_space(rows: &[Vec<Atom>], n: usize) -> Vec<Vec<Atom>> {
+    let mut m: Vec<Vec<Atom>> = rows
+        .iter()
+        .map(|r| r.iter().map(|x| x.together()).collect())
+        .collect();
+    let mut pivots = Vec::new();
+    let mut r = 0;
+    for c in 0..n {
+        let Some(p) = (r..m.len()).find(|&i| !m[i][c].is_zero()) else {
+            continue;
+        };
+        m.swap(r, p);
+        let lead = m[r][c].clone();
+        let pivot: Vec<Atom> = m[r].iter().map(|x| (x / &lead).together()).collect();
+        for (i, row) in m.iter_mut().enumerate() {
+            let f = row[c].clone();
+            if i != r && !f.is_zero() {
+                for (x, y) in row.iter_mut().zip(&pivot) {
+                    *x = (&*x - &f * y).together();
+                }
+            }
+        }
+        m[r] = pivot;
+        pivots.push(c);
+        r += 1;
+        if r == m.len() {
+            break;
+        }
+    }
+    (0..n)
+        .filter(|c| !pivots.contains(c))
+        .map(|free| {
+            let mut v = vec![Atom::num(0); n];
+            v[free] = Atom::num(1);
+            for (row, &p) in pivots.iter().enumerate() {
+                v[p] = (-&m[row][free]).together();
+            }
+            let lead = v
+                .iter()
+                .find(|x| !x.is_zero())
+                .cloned()
+                .unwrap_or_else(|| Atom::num(1));
+            v.iter().map(|x| (x / &lead).together()).collect()
+        })
+        .collect()
+}

@@ -75,7 +75,7 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
             "--out",
             "OUT",
         ],
-        "tests/models/forced_internal_resonance.toml: the slow flow is built for one coordinate, and this model has 2 (q, r): at Omega = 1 the O(1) frequencies are w1 = 1, w2 = 2, in internal resonance w2 = 2*w1; coupled resonances are not built",
+        "tests/models/forced_internal_resonance.toml: the ordering is not a distinguished limit: the forcing F*cos(tau) at order 0 in the equation of q: at the distinguished limit damping, forcing and nonlinearity enter with the detunings at order 1 (scale them to mu^-1)",
     ),
     (
         &[
@@ -86,7 +86,75 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
             "--out",
             "OUT",
         ],
-        "derivations/coupled_oscillators.toml: the slow flow is built for one coordinate, and this model has 2 (x1, x2): at Omega = 1 the O(1) frequencies are w1 = 1, w2 = 1.732051; coupled resonances are not built",
+        "derivations/coupled_oscillators.toml: not a resonance of the O(1) operator: the O(1) frequencies are w1 = 1, w2 = 1.732051: 1 of 2 are rational multiples p/r of the unit frequency (of the forcing, or of the scaled time) (tried: the eigenvalues of -K rounded to (p/r)^2, r <= 24, each checked exactly)",
+    ),
+    // two detunings of one parameter
+    (
+        &[
+            "solve",
+            "derivations/quadratic_pair.toml",
+            "--resonance",
+            "w2 = 1 + s2*mu^-1",
+            "--resonance",
+            "w2 = 1 + s3*mu^-1",
+            "--out",
+            "OUT",
+        ],
+        "--resonance: 'w2' is detuned twice: one declaration per parameter",
+    ),
+    // detunings at two orders: no one distinguished limit
+    (
+        &[
+            "solve",
+            "derivations/quadratic_pair.toml",
+            "--resonance",
+            "w2 = 1 + s2*mu^-1",
+            "--resonance",
+            "w1 = 1/2 + s1*mu^-2",
+            "--out",
+            "OUT",
+        ],
+        "--resonance: 'w2' is at mu^-1 and 'w1' at mu^-2: the detunings of one distinguished limit share its order",
+    ),
+    // the internal resonance not detuned: w1 stays a symbol in the O(1) stiffness
+    (
+        &[
+            "solve",
+            "derivations/quadratic_pair.toml",
+            "--resonance",
+            "w2 = 1 + s2*mu^-1",
+            "--out",
+            "OUT",
+        ],
+        "derivations/quadratic_pair.toml: not a resonance of the O(1) operator: the O(1) stiffness K[1][1] = -w1^2 is not a number at P0: the modes are found at numbers (declare w1 = VALUE + SIGMA*mu^-K too)",
+    ),
+    // the ordering: the swing's quadratic terms enter before the detuning
+    (
+        &[
+            "solve",
+            "derivations/elastic_pendulum.toml",
+            "--variant",
+            "swinging",
+            "--resonance",
+            "lam = 1/3 + sigma*mu^-2",
+            "--out",
+            "OUT",
+        ],
+        "derivations/elastic_pendulum.toml: the ordering is not a distinguished limit: the term -1/2*lam*q^2/(1 + lam) + q_t^2 at order 1 in the equation of x; the term -2*q_t*x_t + lam*q*x/(1 + lam) at order 1 in the equation of q: at the distinguished limit damping, forcing and nonlinearity enter with the detunings at order 2 (scale them to mu^-2)",
+    ),
+    // a coupled flow has no Rust export
+    (
+        &[
+            "solve",
+            "derivations/duffing_pair.toml",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-2",
+            "--format",
+            "rust",
+            "--out",
+            "OUT",
+        ],
+        "--format: rust: the coupled slow flow is exported as text, json or latex",
     ),
     (
         &[

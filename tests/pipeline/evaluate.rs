@@ -94,7 +94,7 @@ fn evaluators_match_direct_substitution_for_every_model() {
             checked += 1;
         }
     }
-    assert_eq!(solutions, 15, "every solution pendula solve gives");
+    assert_eq!(solutions, 18, "every solution pendula solve gives");
     assert!(checked > 100, "{checked}");
 }
 

@@ -3,6 +3,7 @@
 mod charts;
 #[path = "../common/compiled.rs"]
 mod compiled;
+mod coupled_scales;
 mod damping;
 mod euler_lagrange;
 mod evaluate;

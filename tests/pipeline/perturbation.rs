@@ -34,6 +34,8 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
     ("double_pendulum", "exact", Expect::Solves),
     // no [scaling]: no series, no hierarchy
     ("duffing_free", "exact", Expect::Refused("no [scaling]")),
+    // the coupled pairs away from their resonances: non-resonant hierarchies
+    ("duffing_pair", "exact", Expect::Solves),
     // its O(1) term q(lam - lam/(1 + x)^2) is not polynomial in x
     (
         "elastic_pendulum",
@@ -45,6 +47,9 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
         "b_over_ell",
         Expect::Refused("starts at order -2"),
     ),
+    // autonomous: a forcing-free hierarchy (the coupled slow flow near its
+    // 2:1 resonance is tests/pipeline/coupled_scales.rs)
+    ("elastic_pendulum", "swinging", Expect::Solves),
     ("elliptic_pendulum", "exact", Expect::Solves),
     ("elliptic_pendulum", "paper", Expect::Solves),
     ("elliptic_pendulum", "weak", Expect::Solves),
@@ -53,6 +58,7 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
     ("kapitza_pendulum", "exact", Expect::Parametric),
     // no [scaling]: no series, no hierarchy
     ("mathieu", "exact", Expect::Refused("no [scaling]")),
+    ("quadratic_pair", "exact", Expect::Solves),
     ("simple_pendulum", "exact", Expect::Solves),
     ("spring_body_ellipse", "exact", Expect::Parametric),
     (
@@ -126,7 +132,7 @@ fn the_solution_satisfies_the_expanded_equations_exactly_through_its_order() {
         .iter()
         .filter(|e| matches!(e.2, Expect::Solves))
         .count();
-    assert_eq!((certified, solving), (13, 13));
+    assert_eq!((certified, solving), (16, 16));
 }
 
 /// The damped harmonic solve (cos and sin of a harmonic together) leaves a

@@ -195,7 +195,7 @@ fn every_printed_expression_reads_back_to_its_value() {
             "{name}: {with_solution:?}"
         );
     }
-    assert_eq!(with_solution.len(), 15, "{with_solution:?}");
+    assert_eq!(with_solution.len(), 18, "{with_solution:?}");
 }
 
 #[test]

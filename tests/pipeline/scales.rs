@@ -114,3 +114,36 @@ fn weak_duffing_fixed_points_satisfy_the_relation_and_the_textbook_stability() {
         "{stable} stable, {unstable} unstable"
     );
 }
+
+/// The coupled slow flows of the bundled coupled models pinned (the
+/// independent checks, against the hand-derived 2:1 flow, the means of the
+/// textbook equations by quadrature, the saturation amplitude and the exact
+/// equations, are in tests/pipeline/coupled_scales.rs).
+#[test]
+fn coupled_slow_flows_pinned() {
+    for (model, variant, declarations) in [
+        (
+            "elastic_pendulum",
+            "swinging",
+            &["lam = 1/3 + sigma*mu^-1"][..],
+        ),
+        (
+            "quadratic_pair",
+            "exact",
+            &["w2 = 1 + s2*mu^-1", "w1 = 1/2 + s1*mu^-1"][..],
+        ),
+        ("duffing_pair", "exact", &["Omega = 1 + sigma*mu^-2"][..]),
+    ] {
+        let m = crate::model(model);
+        let (_, s) = pendula::solve::scales::coupled_flow_near(&m, variant, declarations).unwrap();
+        let mut settings = insta::Settings::clone_current();
+        settings.set_snapshot_path("../../snapshots");
+        settings.set_prepend_module_to_snapshot(false);
+        settings.bind(|| {
+            insta::assert_snapshot!(
+                format!("{model}.{variant}.coupled_flow.text"),
+                pendula::report::coupled::text(&s, &m.name, variant, "tau", "mu")
+            );
+        });
+    }
+}

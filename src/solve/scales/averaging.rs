@@ -10,7 +10,7 @@ use crate::symbolic::{Printer, Style, diff, rational, subs, symbols, var};
 use symbolica::atom::{Atom, AtomCore, AtomView};
 
 /// A name from `candidates` that is not in `taken`.
-fn fresh(candidates: &[&str], taken: &[&String]) -> String {
+pub(super) fn fresh(candidates: &[&str], taken: &[&String]) -> String {
     candidates
         .iter()
         .find(|c| !taken.iter().any(|t| t == *c))

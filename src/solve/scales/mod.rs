@@ -29,13 +29,37 @@
 //! The backbone is σ(a) where a dβ/dT vanishes with damping and forcing
 //! removed (the terms of g odd in q' and those with τ).
 
+pub mod angles;
 mod averaging;
+mod coupled;
 mod detuning;
+pub mod modes;
 mod request;
 
 pub use averaging::slow_flow;
+pub use coupled::{CoupledFlow, coupled_flow};
 pub use detuning::{Detuning, DetuningError};
-pub use request::{ResonanceError, slow_flow_near};
+pub use request::{Flow, ResonanceError, coupled_flow_near, flow_near, slow_flow_near};
+
+/// Per mode i = 1 … n, the first pair of `candidates` (suffixed i) of which
+/// no name is in `taken`.
+pub(crate) fn fresh_indexed(
+    candidates: &[[&str; 2]],
+    n: usize,
+    taken: &[&String],
+) -> Vec<[String; 2]> {
+    let named = |p: &[&str; 2]| -> Vec<[String; 2]> {
+        (1..=n)
+            .map(|i| [format!("{}{i}", p[0]), format!("{}{i}", p[1])])
+            .collect()
+    };
+    let free = |v: &Vec<[String; 2]>| v.iter().flatten().all(|x| !taken.contains(&x));
+    candidates
+        .iter()
+        .map(named)
+        .find(free)
+        .unwrap_or_else(|| named(&candidates[candidates.len() - 1]))
+}
 
 use symbolica::atom::Atom;
 

@@ -3,7 +3,7 @@
 //! past the detuning's (to name where terms are when they are not at its
 //! order), and the slow flow.
 
-use super::{Detuning, DetuningError, SlowFlow, slow_flow};
+use super::{CoupledFlow, Detuning, DetuningError, SlowFlow, coupled_flow, slow_flow};
 use crate::derive::{Derivation, DeriveError};
 use crate::model::Model;
 use crate::solve::PerturbationError;
@@ -33,6 +33,31 @@ pub enum ResonanceError {
         /// The truncation.
         truncation: i64,
     },
+    /// Two declarations detune one parameter.
+    #[error("'{parameter}' is detuned twice: one declaration per parameter")]
+    Twice {
+        /// The parameter.
+        parameter: String,
+    },
+    /// Declarations at different orders: no single distinguished limit.
+    #[error(
+        "'{first}' is at {mu}^-{k1} and '{second}' at {mu}^-{k2}: the detunings of one distinguished limit share its order"
+    )]
+    Orders {
+        /// The first declaration's parameter.
+        first: String,
+        /// Its order.
+        k1: i64,
+        /// The other's parameter.
+        second: String,
+        /// Its order.
+        k2: i64,
+        /// The large parameter.
+        mu: String,
+    },
+    /// No declaration.
+    #[error("no resonance declared (P = P0 + SIGMA*mu^-K)")]
+    None,
     /// The derivation failed.
     #[error(transparent)]
     Derive(#[from] DeriveError),
@@ -83,5 +108,92 @@ pub fn slow_flow_near(
         .min(d0.truncate.unwrap_or(i64::MAX));
     let d = crate::derive::derive(m, variant, top)?;
     let s = slow_flow(&d.series, &d.quasilinear, &det)?;
+    Ok((d, s))
+}
+
+/// A slow flow: of one coordinate near one resonance, or coupled.
+#[derive(Clone, Debug)]
+pub enum Flow {
+    /// One coordinate, one detuning ([`slow_flow`]): with its response
+    /// relation and backbone.
+    Single(Box<SlowFlow>),
+    /// Several coordinates, or several detunings ([`coupled_flow`]).
+    Coupled(Box<CoupledFlow>),
+}
+
+/// The slow flow of `m`'s `variant` near the declared resonances: a
+/// one-coordinate model with one declaration gives [`Flow::Single`], any other
+/// [`Flow::Coupled`].
+pub fn flow_near(
+    m: &Model,
+    variant: &str,
+    declarations: &[&str],
+) -> Result<(Derivation, Flow), ResonanceError> {
+    match declarations {
+        [one] if m.coordinates.len() == 1 => {
+            slow_flow_near(m, variant, one).map(|(d, s)| (d, Flow::Single(Box::new(s))))
+        }
+        _ => coupled_flow_near(m, variant, declarations)
+            .map(|(d, s)| (d, Flow::Coupled(Box::new(s)))),
+    }
+}
+
+/// The coupled slow flow of `m`'s `variant` near the declared detunings
+/// (each `P = P0 + SIGMA*mu^-K`, one order K for all), with the derivation.
+///
+/// ```
+/// # pendula::symbolic::session::ensure();
+/// let file = concat!(env!("CARGO_MANIFEST_DIR"), "/derivations/elastic_pendulum.toml");
+/// let m = pendula::Model::load(std::path::Path::new(file)).unwrap();
+/// let (_, flow) =
+///     pendula::solve::scales::coupled_flow_near(&m, "swinging", &["lam = 1/3 + sigma*mu^-1"]).unwrap();
+/// // the swing at half the spring's frequency: the 1:2 internal resonance found
+/// assert_eq!(flow.resonances[0].relation, "w2 = 2*w1");
+/// ```
+pub fn coupled_flow_near(
+    m: &Model,
+    variant: &str,
+    declarations: &[&str],
+) -> Result<(Derivation, CoupledFlow), ResonanceError> {
+    if m.scaling.large_parameter == crate::model::NO_LARGE_PARAMETER {
+        return Err(ResonanceError::NoScaling);
+    }
+    let d0 = crate::derive::derive(m, variant, 0)?;
+    let mu = &d0.scaled.large_parameter;
+    let mut dets: Vec<Detuning> = Vec::new();
+    for text in declarations {
+        let det = Detuning::parse(text, &d0.scaled.parameters, mu)?;
+        if dets.iter().any(|d| d.parameter == det.parameter) {
+            return Err(ResonanceError::Twice {
+                parameter: det.parameter,
+            });
+        }
+        if let Some(first) = dets.first().filter(|f| f.order != det.order) {
+            return Err(ResonanceError::Orders {
+                first: first.parameter.clone(),
+                k1: first.order,
+                second: det.parameter,
+                k2: det.order,
+                mu: mu.clone(),
+            });
+        }
+        dets.push(det);
+    }
+    let Some(k) = dets.first().map(|d| d.order) else {
+        return Err(ResonanceError::None);
+    };
+    if let Some(t) = d0.truncate.filter(|t| k > *t) {
+        return Err(ResonanceError::Truncated {
+            order: k,
+            variant: variant.into(),
+            mu: mu.clone(),
+            truncation: t,
+        });
+    }
+    let top = (k + 2)
+        .min(crate::derive::expansion::MAX_ORDER)
+        .min(d0.truncate.unwrap_or(i64::MAX));
+    let d = crate::derive::derive(m, variant, top)?;
+    let s = coupled_flow(&d.series, &d.quasilinear, &dets)?;
     Ok((d, s))
 }

@@ -1,0 +1,381 @@
+//! Coupled slow flows (multiple scales over the O(1) modes) checked against
+//! independent computations: the textbook's 2:1 flow of the swinging spring
+//! derived by hand (below), the means of the textbook equations computed by
+//! quadrature, Nayfeh & Mook's saturation amplitude, and long integrations of
+//! the exact equations written in the test.
+
+use pendula::solve::scales::{CoupledFlow, coupled_flow_near};
+use pendula::symbolic::eval;
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+fn flow(model: &str, variant: &str, declarations: &[&str]) -> CoupledFlow {
+    let m = crate::model(model);
+    coupled_flow_near(&m, variant, declarations).unwrap().1
+}
+
+fn env(pairs: &[(&str, f64)]) -> HashMap<String, f64> {
+    pairs.iter().map(|(k, v)| (k.to_string(), *v)).collect()
+}
+
+/// (dX₁, dY₁, dX₂, dY₂)/dT of the library's flow at `at`.
+fn cartesian(f: &CoupledFlow, at: &HashMap<String, f64>) -> Vec<f64> {
+    f.cartesian_flow
+        .iter()
+        .flatten()
+        .map(|a| eval(a, at).unwrap())
+        .collect()
+}
+
+/// The swinging spring, by hand. With x the stretch, q the swing (both
+/// μ times the physical ones), τ = √(k/m) t, at λ = 1/3 + σ/μ:
+/// x'' + x = μ⁻¹ (q'² − q²/8), q'' + q/4 = μ⁻¹ (x q/4 − 2 x' q' − 9σ q/16)
+/// (ω² = λ/(1 + λ) = 1/4 + 9σ/(16μ)). With q = a₁ cos φ₁, φ₁ = τ/2 − β₁,
+/// x = a₂ cos φ₂, φ₂ = τ − β₂, γ = 2β₁ − β₂, the resonant parts are
+/// −(9/16)σ a₁ cos φ₁ − (3/8) a₁a₂ cos(φ₁ + γ) and −(3/16) a₁² cos(φ₂ − γ),
+/// and a' = −⟨g sin φ⟩/ω, a β' = ⟨g cos φ⟩/ω give
+/// a₁' = −(3/8) a₁a₂ sin γ,  a₁β₁' = −(3/8) a₁a₂ cos γ − (9/16) σ a₁,
+/// a₂' = (3/32) a₁² sin γ,   a₂β₂' = −(3/32) a₁² cos γ,
+/// and d(a₁² + 4a₂²)/dT = 0 (Nayfeh & Mook ch. 6's 2:1 form, their
+/// coefficients for this scaling).
+#[test]
+fn swinging_spring_slow_flow_is_the_hand_derived_2_to_1_flow() {
+    let f = flow("elastic_pendulum", "swinging", &["lam = 1/3 + sigma*mu^-1"]);
+    assert_eq!(f.resonances.len(), 1, "{:?}", f.resonances);
+    assert_eq!(f.resonances[0].relation, "w2 = 2*w1");
+    assert_eq!(f.modes.frequencies.len(), 2);
+    // mode 1 is the swing (q, the second coordinate), mode 2 the stretch
+    assert_eq!(f.coordinates, ["x", "q"]);
+    let one = num_rational::BigRational::from_integer(1.into());
+    assert_eq!(f.modes.shapes[1][0], one);
+    assert_eq!(f.modes.shapes[0][1], one);
+    for (a1, a2, b1, b2, s) in [(0.7, 1.3, 0.4, -1.1, 0.25), (1.9, 0.2, 2.5, 0.3, -0.6)] {
+        let at = env(&[
+            ("a1", a1),
+            ("a2", a2),
+            ("beta1", b1),
+            ("beta2", b2),
+            ("sigma", s),
+        ]);
+        let g = 2.0 * b1 - b2;
+        let want = [
+            -3.0 / 8.0 * a1 * a2 * g.sin(),
+            -3.0 / 8.0 * a1 * a2 * g.cos() - 9.0 / 16.0 * s * a1,
+            3.0 / 32.0 * a1 * a1 * g.sin(),
+            -3.0 / 32.0 * a1 * a1 * g.cos(),
+        ];
+        let got: Vec<f64> = f
+            .polar_flow
+            .iter()
+            .flatten()
+            .map(|e| eval(e, &at).unwrap())
+            .collect();
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-13, "{got:?} vs {want:?}");
+        }
+        let [inv] = f.invariants.as_slice() else {
+            panic!("{:?}", f.invariants)
+        };
+        let i = eval(inv, &at).unwrap();
+        assert!((i - (a1 * a1 + 4.0 * a2 * a2)).abs() < 1e-12, "{i}");
+    }
+}
+
+/// The means over a common period by quadrature (256 points: exact for the
+/// trigonometric polynomials of degree < 256 met here): dXᵢ/dT =
+/// −⟨gᵢ sin ωᵢτ⟩/ωᵢ, dYᵢ/dT = ⟨gᵢ cos ωᵢτ⟩/ωᵢ on uᵢ = Xᵢ cos ωᵢτ +
+/// Yᵢ sin ωᵢτ (diagonal O(1) operators: the modes are the coordinates).
+fn quadrature(
+    w: [f64; 2],
+    periods: f64,
+    xy: [f64; 4],
+    g: &dyn Fn([f64; 2], [f64; 2], f64) -> [f64; 2],
+) -> [f64; 4] {
+    let n = 256;
+    let mut out = [0.0; 4];
+    for k in 0..n {
+        let t = 2.0 * PI * periods * k as f64 / n as f64;
+        let (u, v): (Vec<f64>, Vec<f64>) = (0..2)
+            .map(|i| {
+                let (c, s) = ((w[i] * t).cos(), (w[i] * t).sin());
+                let (x, y) = (xy[2 * i], xy[2 * i + 1]);
+                (x * c + y * s, w[i] * (-x * s + y * c))
+            })
+            .unzip();
+        let gi = g([u[0], u[1]], [v[0], v[1]], t);
+        for i in 0..2 {
+            out[2 * i] -= gi[i] * (w[i] * t).sin() / w[i] / n as f64;
+            out[2 * i + 1] += gi[i] * (w[i] * t).cos() / w[i] / n as f64;
+        }
+    }
+    out
+}
+
+#[test]
+fn coupled_flows_equal_the_means_of_the_textbook_equations() {
+    let xy = [0.31, -0.72, 1.13, 0.58];
+    let named = |f: &CoupledFlow, extra: &[(&str, f64)]| {
+        let mut at = env(extra);
+        for (c, v) in f.cartesian.iter().flatten().zip(xy) {
+            at.insert(c.clone(), v);
+        }
+        at
+    };
+    let close = |got: &[f64], want: [f64; 4], what: &str| {
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-12, "{what}: {got:?} vs {want:?}");
+        }
+    };
+    // the forced quadratic pair near w2 = 1, w1 = 1/2: u1'' + u1/4 =
+    // μ⁻¹(−2 d1 u1' − 2c u1 u2 − s1 u1), u2'' + u2 = μ⁻¹(−2 d2 u2' − c u1² −
+    // 2 s2 u2 + f cos τ)
+    let (c, d1, d2, s1, s2, fo) = (0.8, 0.3, 0.45, -0.2, 0.35, 1.7);
+    let f = flow(
+        "quadratic_pair",
+        "exact",
+        &["w2 = 1 + s2*mu^-1", "w1 = 1/2 + s1*mu^-1"],
+    );
+    let at = named(
+        &f,
+        &[
+            ("c", c),
+            ("d1", d1),
+            ("d2", d2),
+            ("s1", s1),
+            ("s2", s2),
+            ("f", fo),
+        ],
+    );
+    let want = quadrature([0.5, 1.0], 2.0, xy, &|u, v, t| {
+        [
+            -2.0 * d1 * v[0] - 2.0 * c * u[0] * u[1] - s1 * u[0],
+            -2.0 * d2 * v[1] - c * u[0] * u[0] - 2.0 * s2 * u[1] + fo * t.cos(),
+        ]
+    });
+    close(&cartesian(&f, &at), want, "quadratic pair");
+    // the Duffing pair near Omega = 1 (Omega² = 1 + 2σ/μ²)
+    let (b, kappa, delta, sigma) = (0.9, 0.4, 0.15, -0.3);
+    let f = flow("duffing_pair", "exact", &["Omega = 1 + sigma*mu^-2"]);
+    let at = named(
+        &f,
+        &[
+            ("b", b),
+            ("kappa", kappa),
+            ("delta", delta),
+            ("sigma", sigma),
+            ("f", fo),
+        ],
+    );
+    let want = quadrature([1.0, 1.0], 1.0, xy, &|u, v, t| {
+        [
+            fo * t.cos()
+                - delta * v[0]
+                - b * u[0].powi(3)
+                - kappa * (u[0] - u[1])
+                - 2.0 * sigma * u[0],
+            -delta * v[1] - b * u[1].powi(3) - kappa * (u[1] - u[0]) - 2.0 * sigma * u[1],
+        ]
+    });
+    close(&cartesian(&f, &at), want, "Duffing pair");
+    // the swinging spring, modes (q, x) (mode 1 the swing)
+    let f = flow("elastic_pendulum", "swinging", &["lam = 1/3 + sigma*mu^-1"]);
+    let at = named(&f, &[("sigma", sigma)]);
+    let want = quadrature([0.5, 1.0], 2.0, xy, &|u, v, _| {
+        let (q, x, qv, xv) = (u[0], u[1], v[0], v[1]);
+        [
+            x * q / 4.0 - 2.0 * xv * qv - 9.0 / 16.0 * sigma * q,
+            qv * qv - q * q / 8.0,
+        ]
+    });
+    close(&cartesian(&f, &at), want, "swinging spring");
+}
+
+/// RK4 on y' = f(y) with `h`, for `steps`, calling `each` after each step.
+fn march(
+    f: &dyn Fn(&[f64]) -> Vec<f64>,
+    y: &mut [f64],
+    h: f64,
+    steps: usize,
+    each: &mut dyn FnMut(usize, &[f64]),
+) {
+    for s in 0..steps {
+        let k1 = f(y);
+        let y2: Vec<f64> = y.iter().zip(&k1).map(|(a, k)| a + 0.5 * h * k).collect();
+        let k2 = f(&y2);
+        let y3: Vec<f64> = y.iter().zip(&k2).map(|(a, k)| a + 0.5 * h * k).collect();
+        let k3 = f(&y3);
+        let y4: Vec<f64> = y.iter().zip(&k3).map(|(a, k)| a + h * k).collect();
+        let k4 = f(&y4);
+        for i in 0..y.len() {
+            y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+        each(s, y);
+    }
+}
+
+/// The library's Cartesian flow as a function of (X₁, Y₁, X₂, Y₂).
+fn slow_field<'a>(
+    f: &'a CoupledFlow,
+    params: &'a HashMap<String, f64>,
+) -> impl Fn(&[f64]) -> Vec<f64> + 'a {
+    move |y: &[f64]| {
+        let mut at = params.clone();
+        for (c, v) in f.cartesian.iter().flatten().zip(y) {
+            at.insert(c.clone(), *v);
+        }
+        cartesian(f, &at)
+    }
+}
+
+/// The exact swinging spring in the variant's scaling (r = L(1 + x/μ),
+/// θ = q/μ, L = L0(1 + λ), τ = √(k/m) t, g = λ L0 k/m):
+/// x'' = (1 + x/μ) q'²/μ + μ λ (cos(q/μ) − 1)/(1 + λ) − x,
+/// q'' = −(μ λ sin(q/μ)/(1 + λ) + 2 x' q'/μ)/(1 + x/μ); state (x, x', q, q').
+fn exact_spring(lam: f64, mu: f64) -> impl Fn(&[f64]) -> Vec<f64> {
+    move |y: &[f64]| {
+        let (x, xv, q, qv) = (y[0], y[1], y[2], y[3]);
+        let r = 1.0 + x / mu;
+        vec![
+            xv,
+            r * qv * qv / mu + mu * lam * ((q / mu).cos() - 1.0) / (1.0 + lam) - x,
+            qv,
+            -(mu * lam * (q / mu).sin() / (1.0 + lam) + 2.0 * xv * qv / mu) / r,
+        ]
+    }
+}
+
+/// Energy flows from the spring to the swing and back: the slow flow's time
+/// of the spring's first minimum (and a₁² + 4a₂² held along it), against
+/// the exact equations' at μ = 10 and 20: the gap falls with the amplitude.
+#[test]
+fn swinging_spring_exchange_time_matches_the_exact_equations_better_at_smaller_amplitude() {
+    let f = flow("elastic_pendulum", "swinging", &["lam = 1/3 + sigma*mu^-1"]);
+    let params = env(&[("sigma", 0.0)]);
+    // a₂ = 1 (spring), a₁ = 0.1 (swing), γ = 2β₁ − β₂ = −π/2 (fastest growth)
+    let (a1, a2, b1) = (0.1, 1.0, -PI / 4.0);
+    let mut y = vec![a1 * b1.cos(), a1 * b1.sin(), a2, 0.0];
+    let field = slow_field(&f, &params);
+    let inv0 = a1 * a1 + 4.0 * a2 * a2;
+    let h = 0.01;
+    let (mut t_min, mut e_min, mut drift, mut least_a1) =
+        (0.0, f64::INFINITY, 0.0f64, f64::INFINITY);
+    march(&field, &mut y, h, 3000, &mut |s, y| {
+        let (p1, p2) = (y[0] * y[0] + y[1] * y[1], y[2] * y[2] + y[3] * y[3]);
+        drift = drift.max((p1 + 4.0 * p2 - inv0).abs());
+        if p2 < e_min {
+            (e_min, t_min) = (p2, (s + 1) as f64 * h);
+        }
+        least_a1 = least_a1.min(p1);
+    });
+    assert!(drift < 1e-9, "a1^2 + 4 a2^2 drifts by {drift}");
+    // the exchange is real: the spring gives up most of its energy
+    assert!(
+        e_min < 0.3 && t_min > 1.0 && t_min < 29.0,
+        "{e_min} at T = {t_min}"
+    );
+    let gaps: Vec<f64> = [10.0, 20.0]
+        .iter()
+        .map(|&mu| {
+            // x = a₂ cos(τ − β₂), q = a₁ cos(τ/2 − β₁) at τ = 0, λ = 1/3
+            let mut y = vec![a2, 0.0, a1 * b1.cos(), a1 / 2.0 * b1.sin()];
+            let exact = exact_spring(1.0 / 3.0, mu);
+            let h = 0.02;
+            let steps = (2.0 * t_min * mu / h) as usize;
+            let (mut best, mut at) = (f64::INFINITY, 0.0);
+            march(&exact, &mut y, h, steps, &mut |s, y| {
+                // the spring's energy x'² + x² ≈ a₂² (its frequency is 1)
+                let e = y[0] * y[0] + y[1] * y[1];
+                if e < best {
+                    (best, at) = (e, (s + 1) as f64 * h / mu);
+                }
+            });
+            (at - t_min).abs() / t_min
+        })
+        .collect();
+    eprintln!("exchange time T = {t_min}, relative gaps at mu = 10, 20: {gaps:?}");
+    assert!(gaps[0] < 0.05, "gap at mu = 10: {}", gaps[0]);
+    assert!(
+        gaps[1] < 0.6 * gaps[0],
+        "gaps {gaps:?}: not falling with the amplitude"
+    );
+}
+
+/// Nayfeh & Mook's saturation (sec. 6.5): above the threshold the driven
+/// mode's amplitude is a₂ = √(d1² + s1²)/c whatever the drive, the
+/// undriven mode taking the rest. The library's flow settles there for two
+/// drives, and the exact equations' driven coordinate oscillates with that
+/// amplitude at μ = 40 (to 5 %).
+#[test]
+fn quadratic_pair_saturates_at_the_textbook_amplitude() {
+    let f = flow(
+        "quadratic_pair",
+        "exact",
+        &["w2 = 1 + s2*mu^-1", "w1 = 1/2 + s1*mu^-1"],
+    );
+    let (c, d1, d2, s1, s2): (f64, f64, f64, f64, f64) = (1.0, 0.1, 0.1, 0.2, 0.2);
+    let saturated = (d1 * d1 + s1 * s1).sqrt() / c;
+    let mut a1s = Vec::new();
+    for fo in [2.0, 4.0] {
+        let params = env(&[
+            ("c", c),
+            ("d1", d1),
+            ("d2", d2),
+            ("s1", s1),
+            ("s2", s2),
+            ("f", fo),
+        ]);
+        let field = slow_field(&f, &params);
+        let mut y = vec![0.1, 0.0, 0.0, 0.0];
+        march(&field, &mut y, 0.02, 40000, &mut |_, _| {});
+        let a2 = (y[2] * y[2] + y[3] * y[3]).sqrt();
+        assert!(
+            (a2 - saturated).abs() < 1e-6,
+            "f = {fo}: a2 = {a2}, saturation {saturated}"
+        );
+        a1s.push((y[0] * y[0] + y[1] * y[1]).sqrt());
+    }
+    assert!(
+        a1s[1] > a1s[0] + 0.1,
+        "the undriven mode takes the rest: {a1s:?}"
+    );
+    // the exact equations, u1'' = −2 d1 u1'/μ − w1² u1 − 2c u1 u2/μ,
+    // u2'' = −2 d2 u2'/μ − w2² u2 − c u1²/μ + f cos τ/μ, settled (12 μ forcing
+    // periods), then u2's first harmonic over two periods: the gap to the
+    // saturation falls like 1/μ
+    let gaps: Vec<f64> = [100.0, 200.0]
+        .iter()
+        .map(|&mu: &f64| {
+            let (w1, w2, fo) = (0.5 + s1 / mu, 1.0 + s2 / mu, 2.0);
+            // the state carries τ as a fifth entry (the drive)
+            let driven = move |y: &[f64]| {
+                vec![
+                    y[1],
+                    -2.0 * d1 * y[1] / mu - w1 * w1 * y[0] - 2.0 * c * y[0] * y[2] / mu,
+                    y[3],
+                    -2.0 * d2 * y[3] / mu - w2 * w2 * y[2] - c * y[0] * y[0] / mu
+                        + fo * y[4].cos() / mu,
+                    1.0,
+                ]
+            };
+            let mut y = vec![0.1, 0.0, 0.0, 0.0, 0.0];
+            let h = 2.0 * PI / 200.0;
+            march(&driven, &mut y, h, 200 * 12 * mu as usize, &mut |_, _| {});
+            let (mut cs, mut sn) = (0.0, 0.0);
+            march(&driven, &mut y, h, 400, &mut |_, y| {
+                cs += y[2] * y[4].cos() / 200.0;
+                sn += y[2] * y[4].sin() / 200.0;
+            });
+            ((cs * cs + sn * sn).sqrt() - saturated).abs() / saturated
+        })
+        .collect();
+    eprintln!("saturation {saturated}: relative gaps at mu = 100, 200: {gaps:?}");
+    assert!(
+        gaps[1] < 0.1,
+        "exact at mu = 200: {} off the saturation",
+        gaps[1]
+    );
+    assert!(
+        gaps[1] < 0.6 * gaps[0],
+        "gaps {gaps:?}: not falling like 1/mu"
+    );
+}
