@@ -101,6 +101,10 @@ pub fn documents() -> Vec<Document> {
             "slow_flow.schema.json",
             "solve --resonance \"P = P0 + SIGMA*mu^-K\" --format json",
         ),
+        Document::of::<super::coupled::CoupledFlowJson>(
+            "coupled_flow.schema.json",
+            "solve --resonance \"P = P0 + SIGMA*mu^-K\" [--resonance ...] --format json (several coordinates or declarations)",
+        ),
         Document::of::<super::response::ResponseJson>(
             "response.schema.json",
             "response MODEL --resonance \"P = P0 + SIGMA*mu^-K\" --vary SIGMA=FROM:TO --format json",
