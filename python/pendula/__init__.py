@@ -48,6 +48,7 @@ from ._results import (
     Simulation,
     SlowFlow,
     Solution,
+    SteadyStates,
 )
 
 __all__ = [
@@ -73,6 +74,7 @@ __all__ = [
     "SlowFlow",
     "SolveError",
     "Solution",
+    "SteadyStates",
     "__version__",
     "load",
 ]

@@ -21,6 +21,7 @@ from ._results import (
     Simulation,
     SlowFlow,
     Solution,
+    SteadyStates,
 )
 
 #: a start: "series", "zero", or a state (numbers, or expressions of the parameters)
@@ -263,18 +264,35 @@ class Model:
 
     def response(
         self,
-        resonance: str,
+        resonance: str | list[str],
         vary: tuple[str, float, float],
         set: dict[str, float] | None = None,  # noqa: A002
         variant: str | None = None,
         amplitude_max: float | None = None,
         points: int = 1000,
-    ) -> Response:
+    ) -> Response | SteadyStates:
         """``pendula response``: the fixed points of the slow flow along the
         amplitude over a range of the detuning, with their stability, folds
-        and the backbone."""
-        doc = _native.response(self._m, resonance, vary, set, variant, amplitude_max, points)
+        and the backbone; for a coupled flow (several coordinates or
+        declarations), every fixed point at each of ``points`` detunings
+        (homotopy continuation), with its stability, kind and the bifurcations
+        between samples."""
+        texts = [resonance] if isinstance(resonance, str) else list(resonance)
+        if not all(isinstance(t, str) for t in texts):
+            raise TypeError("resonance: a declaration or a list of declarations (str)")
+        doc, coupled = _native.response(self._m, texts, vary, set, variant, amplitude_max, points)
         d = json.loads(doc)
+        if coupled:
+            states = d["states"]
+            return SteadyStates(
+                detuning=np.array([s["detuning"] for s in states], dtype=float),
+                amplitudes=np.array([s["amplitudes"] for s in states], dtype=float).reshape(len(states), -1),
+                cartesian=np.array([s["cartesian"] for s in states], dtype=float).reshape(len(states), -1),
+                stable=np.array([s["stable"] for s in states], dtype=bool),
+                kind=[s["kind"] for s in states],
+                events=[(e["detuning"], e["kind"], e["on"]) for e in d["events"]],
+                _json=doc,
+            )
         return Response(
             pieces=[np.array([[p["sigma"], p["amplitude"]] for p in b]) for b in d["branches"]],
             stable=[np.array([p["stable"] for p in b], dtype=bool) for b in d["branches"]],

@@ -128,10 +128,10 @@ def continuation(
 ) -> tuple[str, bool]: ...
 def response(
     model: Model,
-    resonance: str,
+    resonances: list[str],
     vary: tuple[str, float, float],
     set: dict[str, float] | None = None,
     variant: str | None = None,
     amplitude_max: float | None = None,
     points: int = 1000,
-) -> str: ...
+) -> tuple[str, bool]: ...

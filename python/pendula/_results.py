@@ -229,6 +229,27 @@ class CoupledSlowFlow:
 
 
 @dataclass(frozen=True)
+class SteadyStates:
+    """Every fixed point of a coupled slow flow at each sample of the detuning:
+    the document of ``pendula response`` for a coupled flow. Row k of
+    ``amplitudes`` (aᵢ) and ``cartesian`` (X₁, Y₁, …) is the fixed point at
+    ``detuning[k]``; ``kind`` is ``rest``, ``mode I`` or ``coupled``; each event
+    is (detuning, ``fold``/``pitchfork``/``hopf``, the kind concerned)."""
+
+    detuning: np.ndarray
+    amplitudes: np.ndarray
+    cartesian: np.ndarray
+    stable: np.ndarray
+    kind: list[str]
+    events: list[tuple[float, str, str]]
+    _json: str = field(repr=False)
+
+    def to_json(self) -> str:
+        """The document of ``pendula response --format json``."""
+        return self._json
+
+
+@dataclass(frozen=True)
 class Simulation:
     """A trajectory: ``t`` (N,), ``y`` (N, 2n), the state's names."""
 

@@ -209,21 +209,22 @@ fn continue_command(
     c
 }
 
-/// The response near a resonance at numbers: the document of `pendula
-/// response --format json`.
+/// The response near the resonances at numbers: the document of `pendula
+/// response --format json`, and whether it is a coupled flow's (every fixed
+/// point at each sample of the detuning).
 #[pyfunction]
-#[pyo3(signature = (model, resonance, vary, set=None, variant=None, amplitude_max=None, points=1000))]
+#[pyo3(signature = (model, resonances, vary, set=None, variant=None, amplitude_max=None, points=1000))]
 #[allow(clippy::too_many_arguments)] // one argument per keyword
 pub fn response(
     py: Python<'_>,
     model: &Model,
-    resonance: String,
+    resonances: Vec<String>,
     vary: (String, f64, f64),
     set: Option<&Bound<'_, PyDict>>,
     variant: Option<String>,
     amplitude_max: Option<f64>,
     points: usize,
-) -> PyResult<String> {
+) -> PyResult<(String, bool)> {
     use pendula::analysis::response::ResponseRequest;
     let (name, from, to) = vary;
     let mut request = ResponseRequest {
@@ -247,7 +248,64 @@ pub fn response(
     let m = model.inner.clone();
     let path = model.path.clone();
     symbolic(py, move || {
-        let (_, flow) = crate::model::slow_flow(&path, &m, &variant, &resonance)?;
+        let flow = match crate::model::flows(&path, &m, &variant, &resonances)? {
+            (_, pendula::solve::scales::Flow::Single(s)) => *s,
+            (_, pendula::solve::scales::Flow::Coupled(c)) => {
+                if amplitude_max.is_some() {
+                    return Err(option(
+                        "amplitude_max",
+                        "a coupled flow's fixed points are all found at each detuning: no amplitude range",
+                    ));
+                }
+                let request = pendula::analysis::steady::SteadyRequest {
+                    values: pairs.iter().cloned().collect(),
+                    vary: name.clone(),
+                    range: (from, to),
+                    points,
+                };
+                let traced = pendula::analysis::steady::steady_states(&c, &request).map_err(
+                    |e| match e {
+                        AnalysisError::Invalid { field, why } => option(
+                            match field {
+                                "range" => "vary",
+                                "values" => "set",
+                                "flow" => "resonance",
+                                f => f,
+                            },
+                            why,
+                        ),
+                        e => errors::analysis(&path, e),
+                    },
+                )?;
+                if traced.failed > 0 {
+                    return Err(errors::NumericError::new_err(format!(
+                        "{} of the homotopy's paths failed: fixed points may be missing",
+                        traced.failed
+                    )));
+                }
+                let mut command = format!("pendula response {path}");
+                for r in &resonances {
+                    command += &format!(" --resonance \"{r}\"");
+                }
+                command += &format!(" --vary {name}={from}:{to}");
+                if !pairs.is_empty() {
+                    command += &format!(" --set {}", values::text(&pairs));
+                }
+                if variant != m.default_variant {
+                    command += &format!(" --variant {variant}");
+                }
+                command += &format!(" --points {points}");
+                let doc = pendula::report::steady::json(
+                    command,
+                    (&m.name, &variant),
+                    &c,
+                    &request,
+                    &traced,
+                );
+                return Ok((pendula::report::json_text(&doc), true));
+            }
+        };
+        let resonance = resonances[0].clone();
         let sigma = flow.detuning.detuning.clone();
         if name != sigma {
             return Err(option(
@@ -273,6 +331,6 @@ pub fn response(
         command += &format!(" --points {points}");
         let doc =
             pendula::report::response::json(command, (&m.name, &variant), &flow, &request, &traced);
-        Ok(pendula::report::json_text(&doc))
+        Ok((pendula::report::json_text(&doc), false))
     })
 }

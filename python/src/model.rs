@@ -322,26 +322,9 @@ impl Model {
     }
 }
 
-/// The slow flow of a variant near a resonance, errors worded for Python: one
-/// coordinate (the response's).
-pub(crate) fn slow_flow(
-    path: &str,
-    m: &pendula::Model,
-    variant: &str,
-    text: &str,
-) -> PyResult<(pendula::Derivation, pendula::SlowFlow)> {
-    match flows(path, m, variant, &[text.to_string()])? {
-        (d, pendula::solve::scales::Flow::Single(s)) => Ok((d, *s)),
-        (_, pendula::solve::scales::Flow::Coupled(_)) => Err(option(
-            "resonance",
-            "the response of a coupled slow flow is not built: Model.resonance gives its flow",
-        )),
-    }
-}
-
 /// The slow flow of a variant near the declared resonances, errors worded
 /// for Python.
-fn flows(
+pub(crate) fn flows(
     path: &str,
     m: &pendula::Model,
     variant: &str,

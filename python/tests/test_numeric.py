@@ -4,7 +4,10 @@ integrals), Mathieu's characteristic values."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
+import pytest
 from scipy.integrate import solve_ivp
 from scipy.special import ellipk, mathieu_a, mathieu_b
 
@@ -99,3 +102,35 @@ def test_the_branch_switched_to_at_the_driven_pendulums_branch_point_breaks_its_
     f, y0 = s.values[k], s.states[k]
     np.testing.assert_allclose(flow(f, y0, 2 * np.pi), y0, atol=1e-6)  # periodic
     assert np.abs(flow(f, y0, np.pi) + y0).max() > 1e-2  # not S-symmetric
+
+
+def test_coupled_response_finds_every_textbook_fixed_point_of_the_quadratic_pair():
+    # Nayfeh & Mook 6.5: single-mode a2 = (f/2)/sqrt(d2^2 + s2^2); coupled a2 = G = sqrt(d1^2 + s1^2)/c
+    # with a1^2 = 4 G p for each positive root p of
+    # (d1^2 + s1^2) p^2 + 2 G (d1 d2 - s1 s2) p + G^2 (d2^2 + s2^2) - f^2/4 = 0 (a pair +-(X1, Y1) each)
+    c, d1, d2, s1, f = 1.0, 0.1, 0.1, 0.2, 0.3
+    m = pendula.load(model_path("quadratic_pair"))
+    r = m.response(
+        ["w2 = 1 + s2*mu^-1", "w1 = 1/2 + s1*mu^-1"],
+        ("s2", -1.0, 1.0),
+        set={"c": c, "d1": d1, "d2": d2, "s1": s1, "f": f},
+        points=21,
+    )
+    assert isinstance(r, pendula.SteadyStates)
+    g = np.hypot(d1, s1) / c
+    for s2 in np.unique(r.detuning):
+        roots = [p for p in np.roots([d1**2 + s1**2, 2 * g * (d1 * d2 - s1 * s2), g**2 * (d2**2 + s2**2) - f**2 / 4])
+                 if abs(p.imag) < 1e-12 and p.real > 0]
+        here = r.detuning == s2
+        assert here.sum() == 1 + 2 * len(roots), s2
+        for a, kind in zip(r.amplitudes[here], np.array(r.kind)[here]):
+            if kind == "mode 2":
+                assert a[0] == 0 or a[0] < 1e-12
+                assert abs(a[1] - f / 2 / np.hypot(d2, s2)) < 1e-9
+            else:
+                assert kind == "coupled" and abs(a[1] - g) < 1e-9
+                assert min(abs(a[0] ** 2 - 4 * g * p.real) for p in roots) < 1e-8
+    assert any(kind == "pitchfork" for _, kind, _ in r.events)
+    assert json.loads(r.to_json())["method"] == "homotopy"
+    with pytest.raises(ValueError, match="^vary: 'c' is not a detuning"):
+        m.response(["w2 = 1 + s2*mu^-1", "w1 = 1/2 + s1*mu^-1"], ("c", 0.0, 1.0), set={"s2": 0.0})

@@ -17,6 +17,7 @@ pub mod plan;
 pub mod response;
 pub mod simulate;
 pub mod stability;
+pub mod steady;
 mod switch;
 pub mod watch;
 

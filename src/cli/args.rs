@@ -500,9 +500,16 @@ pub struct ContinueArgs {
 pub struct ResponseArgs {
     /// The model file (TOML, at any path).
     pub model: PathBuf,
-    /// The resonance, "P = P0 + SIGMA*mu^-K" as for `solve --resonance`.
-    #[arg(long, value_name = "P = P0 + SIGMA*mu^-K", allow_hyphen_values = true)]
-    pub resonance: String,
+    /// The resonance, "P = P0 + SIGMA*mu^-K" as for `solve --resonance`; repeat it
+    /// for a coupled flow (several coordinates or detunings), whose fixed points
+    /// are all found at each sample of the detuning (homotopy continuation).
+    #[arg(
+        long,
+        value_name = "P = P0 + SIGMA*mu^-K",
+        allow_hyphen_values = true,
+        required = true
+    )]
+    pub resonance: Vec<String>,
     /// The detuning's range, SIGMA=FROM:TO (SIGMA the name --resonance declares).
     #[arg(long, value_parser = parse_range, allow_hyphen_values = true)]
     pub vary: (String, f64, f64),
@@ -515,7 +522,8 @@ pub struct ResponseArgs {
     /// The largest amplitude traced (default: 1.1 times the largest with a fixed point in the range).
     #[arg(long, allow_negative_numbers = true)]
     pub amplitude_max: Option<f64>,
-    /// Amplitudes traced, equal steps of (0, amplitude-max].
+    /// Amplitudes traced, equal steps of (0, amplitude-max]; for a coupled flow, the
+    /// samples of the detuning (both ends included).
     #[arg(long, default_value_t = 1000)]
     pub points: usize,
     /// Where the response goes.

@@ -23,6 +23,7 @@ mod sink;
 mod solve;
 mod stability;
 mod start;
+mod steady;
 mod tables;
 pub mod values;
 

@@ -9,25 +9,8 @@ use crate::derive::Derivation;
 use crate::error::Result;
 use crate::model::Model;
 use crate::report;
-use crate::solve::scales::{Flow, ResonanceError, SlowFlow, flow_near};
+use crate::solve::scales::{Flow, ResonanceError, flow_near};
 use std::path::Path;
-
-/// The slow flow of `m`'s `variant` near the resonance `text` declares
-/// (`--resonance`), with the derivation it comes from: one coordinate.
-pub(super) fn flow_of(
-    model: &Path,
-    m: &Model,
-    variant: &str,
-    text: &str,
-) -> Result<(Derivation, SlowFlow)> {
-    match flows_of(model, m, variant, &[text.to_string()])? {
-        (d, Flow::Single(s)) => Ok((d, *s)),
-        (_, Flow::Coupled(_)) => Err(option_error(
-            "--resonance",
-            "the response of a coupled slow flow is not built: `pendula solve --resonance` gives its flow",
-        )),
-    }
-}
 
 /// The slow flow of `m`'s `variant` near the resonances `texts` declare.
 pub(super) fn flows_of(

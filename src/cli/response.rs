@@ -10,6 +10,7 @@ use crate::analysis::{AnalysisError, ResponseError};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::report::response::{csv, figure};
+use crate::solve::scales::Flow;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -77,7 +78,21 @@ pub(super) fn run(a: super::args::ResponseArgs) -> Result<()> {
     }
     let m = super::load_model(&model)?;
     let variant = super::variant_of(&m, variant.as_deref())?;
-    let (d, flow) = super::resonance::flow_of(&model, &m, &variant, &resonance)?;
+    let (d, flow) = match super::resonance::flows_of(&model, &m, &variant, &resonance)? {
+        (d, Flow::Single(s)) => (d, *s),
+        (_, Flow::Coupled(c)) => {
+            let given = super::steady::Given {
+                model: &model,
+                resonance: &resonance,
+                vary: &vary,
+                set: set.as_ref(),
+                variant: &variant,
+                points,
+            };
+            return super::steady::run(&m, &c, given, amplitude_max, &output);
+        }
+    };
+    let resonance = resonance[0].clone();
     let sigma = flow.detuning.detuning.clone();
     if name != sigma {
         return Err(option_error(

@@ -9,6 +9,7 @@ pub mod continuation;
 pub mod dop853;
 pub mod floquet;
 pub mod free_period;
+pub mod homotopy;
 pub mod integrate;
 pub mod simulate;
 

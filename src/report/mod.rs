@@ -18,6 +18,7 @@ pub mod schema;
 pub mod slow;
 pub mod solution;
 pub mod stability;
+pub mod steady;
 pub mod trajectory;
 
 use crate::derive::Derivation;

@@ -105,6 +105,10 @@ pub fn documents() -> Vec<Document> {
             "coupled_flow.schema.json",
             "solve --resonance \"P = P0 + SIGMA*mu^-K\" [--resonance ...] --format json (several coordinates or declarations)",
         ),
+        Document::of::<super::steady::SteadyJson>(
+            "steady.schema.json",
+            "response MODEL --resonance ... [--resonance ...] --vary SIGMA=FROM:TO --format json (a coupled flow)",
+        ),
         Document::of::<super::response::ResponseJson>(
             "response.schema.json",
             "response MODEL --resonance \"P = P0 + SIGMA*mu^-K\" --vary SIGMA=FROM:TO --format json",

@@ -142,6 +142,75 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
         ],
         "derivations/elastic_pendulum.toml: the ordering is not a distinguished limit: the term -1/2*lam*q^2/(1 + lam) + q_t^2 at order 1 in the equation of x; the term -2*q_t*x_t + lam*q*x/(1 + lam) at order 1 in the equation of q: at the distinguished limit damping, forcing and nonlinearity enter with the detunings at order 2 (scale them to mu^-2)",
     ),
+    // the coupled response: the varied name must be a detuning
+    (
+        &[
+            "response",
+            "derivations/quadratic_pair.toml",
+            "--resonance",
+            "w2 = 1 + s2*mu^-1",
+            "--resonance",
+            "w1 = 1/2 + s1*mu^-1",
+            "--vary",
+            "c=-1:1",
+            "--set",
+            "d1=0.1,d2=0.1,s1=0.2,f=0.3,s2=0",
+            "--out",
+            "OUT",
+        ],
+        "--vary: 'c' is not a detuning (declared: s2, s1)",
+    ),
+    // every other parameter needs a value
+    (
+        &[
+            "response",
+            "derivations/quadratic_pair.toml",
+            "--resonance",
+            "w2 = 1 + s2*mu^-1",
+            "--resonance",
+            "w1 = 1/2 + s1*mu^-1",
+            "--vary",
+            "s2=-1:1",
+            "--set",
+            "c=1,d1=0.1,d2=0.1,f=0.3",
+            "--out",
+            "OUT",
+        ],
+        "--set: 's1' needs a finite value (the flow's parameters: c, d1, d2, f, s1)",
+    ),
+    // a free flow's fixed points are not isolated
+    (
+        &[
+            "response",
+            "derivations/elastic_pendulum.toml",
+            "--variant",
+            "swinging",
+            "--resonance",
+            "lam = 1/3 + sigma*mu^-1",
+            "--vary",
+            "sigma=-1:1",
+            "--out",
+            "OUT",
+        ],
+        "--resonance: the flow has no forcing: its fixed points are not isolated (the phase is free), and its free oscillations are the flow itself",
+    ),
+    (
+        &[
+            "response",
+            "derivations/duffing_pair.toml",
+            "--resonance",
+            "Omega = 1 + sigma*mu^-2",
+            "--vary",
+            "sigma=-1:1",
+            "--set",
+            "b=1,kappa=0.3,delta=0.1,f=1",
+            "--plot",
+            "OUT.svg",
+            "--out",
+            "OUT",
+        ],
+        "--plot: the figure of a coupled response is not drawn yet: the document has every fixed point",
+    ),
     // a coupled flow has no Rust export
     (
         &[

@@ -771,3 +771,53 @@ fn damped_mathieu_tongue_matches_the_floquet_chart() {
         "{inside} inside, {outside} outside"
     );
 }
+
+/// `pendula response` on the forced quadratic pair (a coupled flow): the
+/// coupled states are born at the saturation threshold
+/// f = 2Γ√(d₂² + s₂²), Γ = √(d₁² + s₁²)/c (Nayfeh & Mook §6.5), i.e. at
+/// s₂ = ±√((f/2Γ)² − d₂²): the document tags a pitchfork within one sample
+/// of each, the single-mode state is unstable between them and stable
+/// outside, and below −√(…) (where the quadratic in a₁² has no positive
+/// root) it is the only state.
+#[test]
+fn coupled_response_tags_the_saturation_threshold() {
+    let v = json_document(&[
+        "response",
+        "derivations/quadratic_pair.toml",
+        "--resonance",
+        "w2 = 1 + s2*mu^-1",
+        "--resonance",
+        "w1 = 1/2 + s1*mu^-1",
+        "--vary",
+        "s2=-1:1",
+        "--set",
+        "c=1,d1=0.1,d2=0.1,s1=0.2,f=0.3",
+        "--points",
+        "101",
+    ]);
+    let (c, d1, d2, s1, f): (f64, f64, f64, f64, f64) = (1.0, 0.1, 0.1, 0.2, 0.3);
+    let gamma = (d1 * d1 + s1 * s1).sqrt() / c;
+    let edge = ((f / (2.0 * gamma)).powi(2) - d2 * d2).sqrt();
+    let events = v["events"].as_array().unwrap();
+    for side in [-edge, edge] {
+        assert!(
+            events.iter().any(|e| e["kind"] == "pitchfork"
+                && e["on"] == "coupled"
+                && (e["detuning"].as_f64().unwrap() - side).abs() <= 0.02),
+            "no pitchfork near {side}: {events:?}"
+        );
+    }
+    let mut checked = 0;
+    for s in v["states"].as_array().unwrap() {
+        let s2 = s["detuning"].as_f64().unwrap();
+        if s2 < -edge - 0.02 {
+            assert_eq!(s["kind"], "mode 2", "{s}");
+        }
+        if s["kind"] == "mode 2" && (s2.abs() - edge).abs() > 0.02 {
+            assert_eq!(s["stable"], s2.abs() > edge, "{s}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 90, "{checked}");
+    assert_eq!(v["paths"], 16);
+}

@@ -293,7 +293,7 @@ fn the_schemas_in_the_repository_are_what_pendula_schemas_writes() {
         names(&root().join("schemas")),
         "run `pendula schemas`"
     );
-    assert_eq!(written.len(), 14);
+    assert_eq!(written.len(), 15);
     for n in &written {
         assert_eq!(
             std::fs::read_to_string(tmp.path().join(n)).unwrap(),
@@ -337,7 +337,7 @@ fn the_schema_check_rejects_an_extra_key_a_missing_key_and_a_swapped_order() {
 
 #[test]
 fn every_json_document_follows_its_schema() {
-    let cases: [(&[&str], &str); 11] = [
+    let cases: [(&[&str], &str); 12] = [
         (
             &["derive", "derivations/mathieu.toml", "--format", "json"],
             "derivation.schema.json",
@@ -455,6 +455,23 @@ fn every_json_document_follows_its_schema() {
                 "json",
             ],
             "coupled_flow.schema.json",
+        ),
+        (
+            &[
+                "response",
+                "derivations/quadratic_pair.toml",
+                "--resonance",
+                "w2 = 1 + s2*mu^-1",
+                "--resonance",
+                "w1 = 1/2 + s1*mu^-1",
+                "--vary",
+                "s2=-1:1",
+                "--set",
+                "c=1,d1=0.1,d2=0.1,s1=0.2,f=0.3",
+                "--points",
+                "10",
+            ],
+            "steady.schema.json",
         ),
         (
             &[

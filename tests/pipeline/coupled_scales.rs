@@ -379,3 +379,206 @@ fn quadratic_pair_saturates_at_the_textbook_amplitude() {
         "gaps {gaps:?}: not falling like 1/mu"
     );
 }
+
+/// Every fixed point of the forced quadratic pair, against Nayfeh & Mook's
+/// closed forms: the single-mode a₁ = 0, a₂ = (f/2)/√(d₂² + s₂²), and the
+/// coupled a₂ = Γ = √(d₁² + s₁²)/c, a₁² = 4Γp for each root p > 0 of
+/// (d₁² + s₁²)p² + 2Γ(d₁d₂ − s₁s₂)p + Γ²(d₂² + s₂²) − f²/4 = 0 (eliminating
+/// the phases from the four equations; each p a pair ±(X₁, Y₁)). Below the
+/// threshold and above it, over s₂; and the state the flow settles in (by
+/// integration) is one the homotopy found and called stable.
+#[test]
+fn quadratic_pair_fixed_points_are_all_the_textbook_ones() {
+    use pendula::analysis::steady::{SteadyRequest, steady_states};
+    let f = flow(
+        "quadratic_pair",
+        "exact",
+        &["w2 = 1 + s2*mu^-1", "w1 = 1/2 + s1*mu^-1"],
+    );
+    let (c, d1, d2, s1): (f64, f64, f64, f64) = (1.0, 0.1, 0.1, 0.2);
+    let gamma = (d1 * d1 + s1 * s1).sqrt() / c;
+    let mut coupled_seen = 0;
+    for fo in [0.3, 2.0] {
+        let request = SteadyRequest {
+            values: env(&[("c", c), ("d1", d1), ("d2", d2), ("s1", s1), ("f", fo)]),
+            vary: "s2".into(),
+            range: (-0.95, 0.95),
+            points: 20,
+        };
+        let traced = steady_states(&f, &request).unwrap();
+        assert_eq!((traced.paths, traced.failed), (16, 0));
+        for k in 0..request.points {
+            let s2 = -0.95 + 1.9 * k as f64 / 19.0;
+            let here: Vec<_> = traced
+                .states
+                .iter()
+                .filter(|s| (s.detuning - s2).abs() < 1e-12)
+                .collect();
+            let (qa, qb, qc) = (
+                d1 * d1 + s1 * s1,
+                2.0 * gamma * (d1 * d2 - s1 * s2),
+                gamma * gamma * (d2 * d2 + s2 * s2) - fo * fo / 4.0,
+            );
+            let disc = qb * qb - 4.0 * qa * qc;
+            let roots: Vec<f64> = if disc < 0.0 {
+                vec![]
+            } else {
+                [
+                    (-qb - disc.sqrt()) / (2.0 * qa),
+                    (-qb + disc.sqrt()) / (2.0 * qa),
+                ]
+                .into_iter()
+                .filter(|p| *p > 0.0)
+                .collect()
+            };
+            assert_eq!(
+                here.len(),
+                1 + 2 * roots.len(),
+                "f = {fo}, s2 = {s2}: {here:?}"
+            );
+            let single = here.iter().filter(|s| s.kind == "mode 2").count();
+            assert_eq!(single, 1, "f = {fo}, s2 = {s2}");
+            for s in &here {
+                if s.kind == "mode 2" {
+                    let a2 = fo / 2.0 / (d2 * d2 + s2 * s2).sqrt();
+                    assert!((s.amplitudes[1] - a2).abs() < 1e-9 * a2, "{s:?}");
+                } else {
+                    assert_eq!(s.kind, "coupled");
+                    assert!((s.amplitudes[1] - gamma).abs() < 1e-9, "{s:?}");
+                    let a1 = s.amplitudes[0];
+                    assert!(
+                        roots
+                            .iter()
+                            .any(|p| (a1 * a1 - 4.0 * gamma * p).abs() < 1e-8),
+                        "{s:?} vs {roots:?}"
+                    );
+                    coupled_seen += 1;
+                }
+            }
+        }
+        // the flow settles at s2 = 0.2 (f = 2: above the threshold) in a stable coupled state
+        if fo == 2.0 {
+            let mut params = request.values.clone();
+            params.insert("s2".into(), 0.2);
+            let field = slow_field(&f, &params);
+            let mut y = vec![0.1, 0.0, 0.0, 0.0];
+            march(&field, &mut y, 0.02, 40000, &mut |_, _| {});
+            let at = SteadyRequest {
+                points: 2,
+                range: (0.2, 0.3),
+                ..request.clone()
+            };
+            let states = steady_states(&f, &at).unwrap().states;
+            let settled = states
+                .iter()
+                .filter(|s| s.detuning == 0.2)
+                .find(|s| {
+                    s.cartesian
+                        .iter()
+                        .zip(&y)
+                        .all(|(a, b)| (a - b).abs() < 1e-6)
+                })
+                .unwrap_or_else(|| panic!("{y:?} not among {states:?}"));
+            assert!(settled.stable && settled.kind == "coupled", "{settled:?}");
+            let single = states
+                .iter()
+                .find(|s| s.detuning == 0.2 && s.kind == "mode 2")
+                .unwrap();
+            assert!(
+                !single.stable,
+                "above the threshold the single-mode state is unstable"
+            );
+        }
+    }
+    assert!(coupled_seen > 20, "{coupled_seen}");
+}
+
+/// The Duffing pair uncoupled (κ = 0): 81 homotopy paths, and the fixed
+/// points are the driven oscillator's, on the textbook relation
+/// (δa/2)² + a²(σ + 3ba²/8)² = (f/2)² (one for each positive root a² of
+/// the cubic), the other oscillator at rest; with κ ≠ 0 every state found
+/// is a zero of the flow.
+#[test]
+fn duffing_pair_fixed_points_uncoupled_are_the_single_duffings() {
+    use pendula::analysis::steady::{SteadyRequest, steady_states};
+    let f = flow("duffing_pair", "exact", &["Omega = 1 + sigma*mu^-2"]);
+    let (b, delta, fo): (f64, f64, f64) = (1.0, 0.1, 1.0);
+    let request = SteadyRequest {
+        values: env(&[("b", b), ("delta", delta), ("f", fo), ("kappa", 0.0)]),
+        vary: "sigma".into(),
+        range: (-3.0, 1.0),
+        points: 9,
+    };
+    let traced = steady_states(&f, &request).unwrap();
+    assert_eq!((traced.paths, traced.failed), (81, 0));
+    let mut multiple = 0;
+    for k in 0..request.points {
+        let sigma = -3.0 + 4.0 * k as f64 / 8.0;
+        // p = a²: (9b²/64) p³ + (3bσ/4) p² + (σ² + δ²/4) p − f²/4 = 0, by bisection
+        // between the turning points of the cubic
+        let cubic = |p: f64| {
+            9.0 * b * b / 64.0 * p.powi(3)
+                + 0.75 * b * sigma * p * p
+                + (sigma * sigma + delta * delta / 4.0) * p
+                - fo * fo / 4.0
+        };
+        let grid: Vec<f64> = (0..=4000).map(|i| 100.0 * i as f64 / 4000.0).collect();
+        let mut roots = Vec::new();
+        for w in grid.windows(2) {
+            let (mut lo, mut hi) = (w[0], w[1]);
+            if cubic(lo) * cubic(hi) > 0.0 {
+                continue;
+            }
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if cubic(lo) * cubic(mid) <= 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            roots.push(0.5 * (lo + hi));
+        }
+        let here: Vec<_> = traced
+            .states
+            .iter()
+            .filter(|s| (s.detuning - sigma).abs() < 1e-12)
+            .collect();
+        assert_eq!(
+            here.len(),
+            roots.len(),
+            "sigma = {sigma}: {here:?} vs a^2 = {roots:?}"
+        );
+        for s in &here {
+            assert_eq!(s.kind, "mode 1", "{s:?}");
+            let a2 = s.amplitudes[0] * s.amplitudes[0];
+            assert!(
+                roots.iter().any(|p| (a2 - p).abs() < 1e-8 * p.max(1.0)),
+                "{s:?} vs {roots:?}"
+            );
+        }
+        if roots.len() == 3 {
+            multiple += 1;
+        }
+    }
+    assert!(multiple >= 2, "the range must cross the folds: {multiple}");
+    // coupled: every state found is a zero of the library's flow
+    let mut values = request.values.clone();
+    values.insert("kappa".into(), 0.3);
+    let coupled = SteadyRequest {
+        values,
+        ..request.clone()
+    };
+    let traced = steady_states(&f, &coupled).unwrap();
+    assert_eq!(traced.failed, 0);
+    assert!(traced.states.iter().any(|s| s.kind == "coupled"));
+    for s in &traced.states {
+        let mut at = coupled.values.clone();
+        at.insert("sigma".into(), s.detuning);
+        for (c, v) in f.cartesian.iter().flatten().zip(&s.cartesian) {
+            at.insert(c.clone(), *v);
+        }
+        let r = cartesian(&f, &at);
+        assert!(r.iter().all(|x| x.abs() < 1e-9), "{s:?}: {r:?}");
+    }
+}
