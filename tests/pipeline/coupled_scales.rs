@@ -582,3 +582,88 @@ fn duffing_pair_fixed_points_uncoupled_are_the_single_duffings() {
         assert!(r.iter().all(|x| x.abs() < 1e-9), "{s:?}: {r:?}");
     }
 }
+
+/// The pure spring mode (a₁ = 0, a₂ = A) loses its stability to the swing
+/// where the flow's Jacobian block in (X₁, Y₁) has a positive eigenvalue
+/// (the library's flow: |σ| < 2A/3 by hand). Against the exact equations:
+/// their spring orbit is x = A cos τ, q = 0 (exactly: the radial equation is
+/// linear at q = 0), and the swing's variational equation
+/// δq'' = −(λ/(1+λ) δq + 2x'δq'/μ)/(1 + x/μ) has Floquet multipliers off the
+/// unit circle (|trace M| > 2 over τ ∈ [0, 2π]) on an interval of σ whose
+/// edges approach the flow's as μ grows (the stretch A/μ smaller).
+#[test]
+fn spring_mode_instability_interval_meets_the_exact_orbits_floquet_multipliers() {
+    let f = flow("elastic_pendulum", "swinging", &["lam = 1/3 + sigma*mu^-1"]);
+    let amplitude = 1.0;
+    // det of the (X1, Y1) block of the library's Jacobian at X1 = Y1 = 0, X2 = A, Y2 = 0
+    let det = |sigma: f64| {
+        let mut at = env(&[("sigma", sigma)]);
+        for (c, v) in f.cartesian.iter().flatten().zip([0.0, 0.0, amplitude, 0.0]) {
+            at.insert(c.clone(), v);
+        }
+        let j = |r: usize, c: usize| eval(&f.jacobian[r][c], &at).unwrap();
+        assert!(
+            (j(0, 0) + j(1, 1)).abs() < 1e-14,
+            "the block's trace vanishes"
+        );
+        j(0, 0) * j(1, 1) - j(0, 1) * j(1, 0)
+    };
+    // the edge σ > 0 where a sign change of g brackets, by bisection
+    let edge = |g: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64| {
+        assert!(g(lo) * g(hi) < 0.0, "no sign change in [{lo}, {hi}]");
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            if g(lo) * g(mid) <= 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let flow_edge = edge(&det, 0.0, 2.0 * amplitude);
+    assert!(
+        (flow_edge - 2.0 * amplitude / 3.0).abs() < 1e-9,
+        "{flow_edge}"
+    );
+    let flow_low = edge(&det, -2.0 * amplitude, 0.0);
+    assert!((flow_low + flow_edge).abs() < 1e-9, "{flow_low}");
+    let gaps: Vec<f64> = [10.0, 20.0, 40.0]
+        .iter()
+        .map(|&mu: &f64| {
+            let trace = |sigma: f64| {
+                let lam = 1.0 / 3.0 + sigma / mu;
+                let w2 = lam / (1.0 + lam);
+                // (δq, δq', τ)
+                let field = move |y: &[f64]| {
+                    let (x, xv) = (amplitude * y[2].cos(), -amplitude * y[2].sin());
+                    vec![
+                        y[1],
+                        -(w2 * y[0] + 2.0 * xv * y[1] / mu) / (1.0 + x / mu),
+                        1.0,
+                    ]
+                };
+                let mut t = 0.0;
+                for start in [[1.0, 0.0], [0.0, 1.0]] {
+                    let mut y = vec![start[0], start[1], 0.0];
+                    march(&field, &mut y, 2.0 * PI / 4000.0, 4000, &mut |_, _| {});
+                    t += if start[0] == 1.0 { y[0] } else { y[1] };
+                }
+                t.abs() - 2.0
+            };
+            assert!(
+                trace(0.0) > 0.0,
+                "mu = {mu}: the spring mode at sigma = 0 is unstable"
+            );
+            let hi = edge(&trace, 0.0, 2.0 * amplitude);
+            let lo = edge(&trace, -2.0 * amplitude, 0.0);
+            (hi - flow_edge).abs().max((lo - flow_low).abs())
+        })
+        .collect();
+    eprintln!("instability edges +-{flow_edge}: gaps at mu = 10, 20, 40: {gaps:?}");
+    assert!(gaps[2] < 0.1, "{gaps:?}");
+    assert!(
+        gaps[1] < 0.7 * gaps[0] && gaps[2] < 0.7 * gaps[1],
+        "{gaps:?}"
+    );
+}

@@ -207,3 +207,46 @@ fn the_old_square_root_print_would_not_read_back() {
     assert_eq!(old, 4.5);
     assert_eq!(new, 3.0);
 }
+
+/// The coupled slow flows' JSON documents read back: every flow, Jacobian
+/// entry, reconstitution and integral, for the three bundled coupled models.
+#[test]
+fn coupled_flow_documents_read_back_to_their_values() {
+    let mut checked = 0;
+    for (model, variant, declarations) in [
+        (
+            "elastic_pendulum",
+            "swinging",
+            &["lam = 1/3 + sigma*mu^-1"][..],
+        ),
+        (
+            "quadratic_pair",
+            "exact",
+            &["w2 = 1 + s2*mu^-1", "w1 = 1/2 + s1*mu^-1"][..],
+        ),
+        ("duffing_pair", "exact", &["Omega = 1 + sigma*mu^-2"][..]),
+    ] {
+        let m = crate::model(model);
+        let (_, s) = pendula::solve::scales::coupled_flow_near(&m, variant, declarations).unwrap();
+        let doc = pendula::report::coupled::json(&s, &m.name, variant);
+        let pairs = doc
+            .cartesian
+            .iter()
+            .zip(&s.cartesian_flow)
+            .chain(doc.polar.iter().zip(&s.polar_flow))
+            .flat_map(|(j, a)| j.flow.iter().zip(a.iter()));
+        let rest = doc
+            .jacobian
+            .iter()
+            .flatten()
+            .zip(s.jacobian.iter().flatten())
+            .chain(doc.reconstitution.iter().zip(&s.reconstitution))
+            .chain(doc.invariants.iter().zip(&s.invariants))
+            .chain(doc.forcing.iter().zip(&s.forcing));
+        for (text, atom) in pairs.chain(rest) {
+            reads_back(&format!("{model}.{variant} coupled flow"), text, atom);
+            checked += 1;
+        }
+    }
+    assert!(checked > 80, "{checked}");
+}
