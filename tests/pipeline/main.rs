@@ -36,6 +36,17 @@ pub fn models() -> Vec<Model> {
     all
 }
 
+/// The bundled coupled models, each with the declarations of its resonances.
+pub const COUPLED: &[(&str, &str, &[&str])] = &[
+    ("elastic_pendulum", "swinging", &["lam = 1/3 + sigma*mu^-1"]),
+    (
+        "quadratic_pair",
+        "exact",
+        &["w2 = 1 + s2*mu^-1", "w1 = 1/2 + s1*mu^-1"],
+    ),
+    ("duffing_pair", "exact", &["Omega = 1 + sigma*mu^-2"]),
+];
+
 /// A model by name.
 pub fn model(name: &str) -> Model {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))

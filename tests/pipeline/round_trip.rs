@@ -213,19 +213,7 @@ fn the_old_square_root_print_would_not_read_back() {
 #[test]
 fn coupled_flow_documents_read_back_to_their_values() {
     let mut checked = 0;
-    for (model, variant, declarations) in [
-        (
-            "elastic_pendulum",
-            "swinging",
-            &["lam = 1/3 + sigma*mu^-1"][..],
-        ),
-        (
-            "quadratic_pair",
-            "exact",
-            &["w2 = 1 + s2*mu^-1", "w1 = 1/2 + s1*mu^-1"][..],
-        ),
-        ("duffing_pair", "exact", &["Omega = 1 + sigma*mu^-2"][..]),
-    ] {
+    for &(model, variant, declarations) in crate::COUPLED {
         let m = crate::model(model);
         let (_, s) = pendula::solve::scales::coupled_flow_near(&m, variant, declarations).unwrap();
         let doc = pendula::report::coupled::json(&s, &m.name, variant);

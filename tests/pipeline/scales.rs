@@ -121,19 +121,8 @@ fn weak_duffing_fixed_points_satisfy_the_relation_and_the_textbook_stability() {
 /// equations, are in tests/pipeline/coupled_scales.rs).
 #[test]
 fn coupled_slow_flows_pinned() {
-    for (model, variant, declarations) in [
-        (
-            "elastic_pendulum",
-            "swinging",
-            &["lam = 1/3 + sigma*mu^-1"][..],
-        ),
-        (
-            "quadratic_pair",
-            "exact",
-            &["w2 = 1 + s2*mu^-1", "w1 = 1/2 + s1*mu^-1"][..],
-        ),
-        ("duffing_pair", "exact", &["Omega = 1 + sigma*mu^-2"][..]),
-    ] {
+    assert_eq!(crate::COUPLED.len(), 3, "the three bundled coupled models");
+    for &(model, variant, declarations) in crate::COUPLED {
         let m = crate::model(model);
         let (_, s) = pendula::solve::scales::coupled_flow_near(&m, variant, declarations).unwrap();
         let mut settings = insta::Settings::clone_current();
