@@ -283,18 +283,15 @@ pub fn response(
                         traced.failed
                     )));
                 }
-                let mut command = format!("pendula response {path}");
-                for r in &resonances {
-                    command += &format!(" --resonance \"{r}\"");
-                }
-                command += &format!(" --vary {name}={from}:{to}");
-                if !pairs.is_empty() {
-                    command += &format!(" --set {}", values::text(&pairs));
-                }
-                if variant != m.default_variant {
-                    command += &format!(" --variant {variant}");
-                }
-                command += &format!(" --points {points}");
+                let set_text = (!pairs.is_empty()).then(|| values::text(&pairs));
+                let command = pendula::report::steady::command(
+                    &path,
+                    &resonances,
+                    (&name, from, to),
+                    set_text.as_deref(),
+                    (variant != m.default_variant).then_some(variant.as_str()),
+                    points,
+                );
                 let doc = pendula::report::steady::json(
                     command,
                     (&m.name, &variant),

@@ -67,18 +67,14 @@ pub(super) fn run(
         points: g.points,
     };
     let traced = steady_states(flow, &request).map_err(|e| steady_error(g.model, e))?;
-    let mut command = format!("pendula response {}", g.model.display());
-    for r in g.resonance {
-        command += &format!(" --resonance \"{r}\"");
-    }
-    command += &format!(" --vary {}={}:{}", g.vary.0, g.vary.1, g.vary.2);
-    if let Some(s) = g.set {
-        command += &format!(" --set {}", s.text);
-    }
-    if g.variant != m.default_variant {
-        command += &format!(" --variant {}", g.variant);
-    }
-    command += &format!(" --points {}", g.points);
+    let command = crate::report::steady::command(
+        &g.model.display().to_string(),
+        g.resonance,
+        (&g.vary.0, g.vary.1, g.vary.2),
+        g.set.map(|s| s.text.as_str()),
+        (g.variant != m.default_variant).then_some(g.variant),
+        g.points,
+    );
     if traced.failed > 0 {
         return Err(Error::Unfinished(format!(
             "{} of the homotopy's paths failed: fixed points may be missing (nothing written)",

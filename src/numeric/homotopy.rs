@@ -75,7 +75,8 @@ pub struct Solutions {
     /// Paths that ended at infinity (z₀ → 0: solutions of the homogenised
     /// system that are not the system's).
     pub diverged: usize,
-    /// Paths that failed (the step fell below its floor at a finite point).
+    /// Paths that failed (the step fell below its floor at a finite point),
+    /// and those past [`MAX_PATHS`], not tracked.
     pub failed: usize,
 }
 
@@ -184,7 +185,8 @@ pub fn solve(f: &[Polynomial]) -> Solutions {
     let degrees: Vec<u32> = f.iter().map(|p| p.degree().max(1)).collect();
     let paths: usize = degrees.iter().map(|d| *d as usize).product();
     let system = Projective::new(f, &degrees);
-    let (mut ends, mut diverged, mut failed) = (Vec::new(), 0, 0);
+    let (mut ends, mut diverged) = (Vec::new(), 0);
+    let mut failed = paths.saturating_sub(MAX_PATHS);
     for k in 0..paths.min(MAX_PATHS) {
         match track(&system, system.start(&degrees, k)) {
             End::At(z) => {

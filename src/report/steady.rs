@@ -67,6 +67,31 @@ pub struct SteadyJson {
     pub events: Vec<SteadyEventJson>,
 }
 
+/// The command line that asks for this document: `pendula response MODEL
+/// --resonance … --vary NAME=FROM:TO [--set …] [--variant V] --points N`
+/// (`set` the values' text, `variant` only when not the base one).
+pub fn command(
+    model: &str,
+    resonances: &[String],
+    (name, from, to): (&str, f64, f64),
+    set: Option<&str>,
+    variant: Option<&str>,
+    points: usize,
+) -> String {
+    let mut c = format!("pendula response {model}");
+    for r in resonances {
+        c += &format!(" --resonance \"{r}\"");
+    }
+    c += &format!(" --vary {name}={from}:{to}");
+    if let Some(s) = set {
+        c += &format!(" --set {s}");
+    }
+    if let Some(v) = variant {
+        c += &format!(" --variant {v}");
+    }
+    c + format!(" --points {points}").as_str()
+}
+
 /// The document of traced steady states.
 pub fn json(
     command: String,

@@ -170,23 +170,15 @@ pub enum PerturbationError {
         /// The order where it appears.
         order: i64,
     },
-    /// A slow flow asked of a model with several coordinates.
+    /// The one-coordinate slow flow asked of a model with several.
     #[error(
-        "the slow flow is built for one coordinate, and this model has {count} ({coordinates}): at {at} the O(1) frequencies are {frequencies}{internal}; coupled resonances are not built"
+        "the one-coordinate slow flow is asked of a model with {count} coordinates ({coordinates}): its slow flow is the coupled one (solve::scales::coupled_flow; flow_near chooses)"
     )]
     Coupled {
         /// How many coordinates.
         count: usize,
         /// Their names.
         coordinates: String,
-        /// P = P₀.
-        at: String,
-        /// The O(1) frequencies (in forcing frequencies), or why they are not
-        /// numbers.
-        frequencies: String,
-        /// The internal resonances among them (ωⱼ = m ωᵢ, m = 1, 2, 3), said,
-        /// or empty.
-        internal: String,
     },
     /// A declared resonance the O(1) operator does not have.
     #[error("not a resonance of the O(1) operator: {why}")]

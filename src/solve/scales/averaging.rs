@@ -39,7 +39,10 @@ pub fn slow_flow(
         return Err(PerturbationError::NoLargeParameter);
     }
     if sys.coordinates.len() != 1 {
-        return Err(coupled(quasi, det, &sys.coordinates));
+        return Err(PerturbationError::Coupled {
+            count: sys.coordinates.len(),
+            coordinates: sys.coordinates.join(", "),
+        });
     }
     let q = &sys.coordinates[0];
     let state = crate::symbolic::names::interleaved_state(&sys.coordinates);
@@ -423,83 +426,5 @@ fn positive_lead(r: Atom, sigma: &str, a: &str) -> Atom {
     match lead {
         Some((_, c)) if num_traits::Signed::is_negative(&c) => (-r).expand(),
         _ => r,
-    }
-}
-
-/// The error for a model with several coordinates: its O(1) frequencies at
-/// P₀ (the square roots of the eigenvalues of −K(P₀), where K's entries are
-/// numbers there) and the internal resonances among them named.
-fn coupled(quasi: &QuasiLinear, det: &Detuning, coordinates: &[String]) -> PerturbationError {
-    let n = coordinates.len();
-    let at0 = |a: &Atom| subs(a, &det.parameter, &det.value).together();
-    let entries: Option<Vec<f64>> = quasi
-        .stiffness
-        .iter()
-        .flatten()
-        .map(|k| rational((-at0(k)).as_view()).and_then(|r| num_traits::ToPrimitive::to_f64(&r)))
-        .collect();
-    let at = format!(
-        "{} = {}",
-        det.parameter,
-        Printer::default().print(&det.value, Style::Plain)
-    );
-    let (frequencies, internal) = match entries {
-        None => (
-            "not numbers (the O(1) stiffness holds other parameters)".to_string(),
-            String::new(),
-        ),
-        Some(e) => {
-            let m = nalgebra::DMatrix::from_row_slice(n, n, &e);
-            let mut w: Vec<f64> = m
-                .complex_eigenvalues()
-                .iter()
-                .map(|z| {
-                    if z.re > 0.0 && z.im.abs() < 1e-12 {
-                        z.re.sqrt()
-                    } else {
-                        f64::NAN
-                    }
-                })
-                .collect();
-            w.sort_by(f64::total_cmp);
-            let mut said = Vec::new();
-            for i in 0..w.len() {
-                for j in i + 1..w.len() {
-                    for k in 1..=3u32 {
-                        if w[i] > 0.0 && (w[j] - k as f64 * w[i]).abs() < 1e-9 * w[j] {
-                            said.push(match k {
-                                1 => format!("w{} = w{}", j + 1, i + 1),
-                                k => format!("w{} = {k}*w{}", j + 1, i + 1),
-                            });
-                        }
-                    }
-                }
-            }
-            let list: Vec<String> = w
-                .iter()
-                .enumerate()
-                .map(|(i, x)| {
-                    let t = format!("{x:.6}");
-                    format!(
-                        "w{} = {}",
-                        i + 1,
-                        t.trim_end_matches('0').trim_end_matches('.')
-                    )
-                })
-                .collect();
-            let internal = if said.is_empty() {
-                String::new()
-            } else {
-                format!(", in internal resonance {}", said.join(", "))
-            };
-            (list.join(", "), internal)
-        }
-    };
-    PerturbationError::Coupled {
-        count: n,
-        coordinates: coordinates.join(", "),
-        at,
-        frequencies,
-        internal,
     }
 }
