@@ -70,6 +70,14 @@ pub enum Error {
         /// What went wrong, as the analysis says it.
         source: crate::analysis::AnalysisError,
     },
+    /// The equilibria or modes could not be found.
+    #[error("{file}: {source}")]
+    Linear {
+        /// The model file.
+        file: String,
+        /// What went wrong, as the stage says it.
+        source: crate::linear::LinearError,
+    },
     /// A derived equation fails a check against exact derivatives.
     #[error(
         "{context}: the derived residual is {derived:e}, exact derivatives give {expected:e} at {point}"

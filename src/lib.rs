@@ -24,6 +24,8 @@
 //!    denominator Dₙ = det(−n²I − K′) named; a block with periodic
 //!    coefficients (a Hill operator) as a series in a parameter
 //!    ([`SolveOptions`]). The result is a [`PeriodicSolution`].
+//!    Beside it, [`linear`]: the equilibria of the exact equations, their
+//!    linearization, characteristic polynomial, modes and stability.
 //! 4. [`compile`]: formulas as fast evaluators of y' = F(τ, y; p),
 //!    y = (q, q'): Symbolica's evaluator and JIT, or the generated modules.
 //! 5. [`numeric`]: RK4 and DOP853, sampled trajectories, periodic orbits by
@@ -102,6 +104,7 @@ pub mod expr;
 #[doc(hidden)]
 pub mod generated;
 pub mod io;
+pub mod linear;
 pub mod model;
 pub mod numeric;
 #[cfg(feature = "paper")]

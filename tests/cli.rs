@@ -35,6 +35,8 @@ mod documents;
 mod lindstedt;
 #[path = "cli/locking.rs"]
 mod locking;
+#[path = "cli/modes.rs"]
+mod modes;
 #[path = "cli/orbits.rs"]
 mod orbits;
 #[path = "cli/reproduce.rs"]

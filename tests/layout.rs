@@ -40,6 +40,7 @@ fn stages_import_only_stages_below_them() {
         "model",
         "derive",
         "solve",
+        "linear",
         "compile",
         "numeric",
         "analysis",

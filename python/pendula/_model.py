@@ -15,6 +15,7 @@ from ._results import (
     Chart,
     CheckReport,
     CoupledSlowFlow,
+    Modes,
     Derivation,
     Orbit,
     Response,
@@ -147,6 +148,23 @@ class Model:
         """``pendula solve --lindstedt Q:A``: the free oscillation of ``coordinate``
         with amplitude named ``amplitude``, by Lindstedt–Poincaré."""
         return Solution._of(self._m.lindstedt(coordinate, amplitude, order, variant, convention))
+
+    def modes(
+        self,
+        at: dict[str, str | float] | None = None,
+        set: dict[str, float] | None = None,  # noqa: A002
+        variant: str | None = None,
+    ) -> Modes:
+        """``pendula modes``: every equilibrium of the exact equations (or the
+        point ``at``, every coordinate given; an angle as a multiple of
+        ``pi/2`` or an expression without pi), each with M, C, G, K, N, the
+        characteristic polynomial, the natural frequencies and mode shapes in
+        closed form, and, with every parameter in ``set``, the eigenvalues and
+        the stability verdict."""
+        at_pairs = None if at is None else [(str(k), str(v)) for k, v in at.items()]
+        set_pairs = None if set is None else [(str(k), float(v)) for k, v in set.items()]
+        doc, text, latex = self._m.modes(at_pairs, set_pairs, variant)
+        return Modes(json.loads(doc), doc, text, latex)
 
     def resonance(
         self,

@@ -56,6 +56,12 @@ class Model:
         variant: str | None = None,
         convention: str = "first-harmonic",
     ) -> Solution: ...
+    def modes(
+        self,
+        at: list[tuple[str, str]] | None = None,
+        set: list[tuple[str, float]] | None = None,
+        variant: str | None = None,
+    ) -> tuple[str, str, str]: ...
     def resonance(
         self, resonances: list[str], variant: str | None = None, order: int = 1, convention: str = "first-harmonic"
     ) -> tuple[str, str, str | None]: ...

@@ -175,6 +175,35 @@ class SlowFlow:
 
 
 @dataclass(frozen=True)
+class Modes:
+    """The equilibria of a model and their modes: the document of
+    ``pendula modes``."""
+
+    document: dict[str, Any]
+    _json: str = field(repr=False)
+    _text: str = field(repr=False)
+    _latex: str = field(repr=False)
+
+    @property
+    def equilibria(self) -> list[dict[str, Any]]:
+        """One entry per equilibrium: position, matrices, characteristic
+        polynomial, modes, and at numbers eigenvalues and stability."""
+        return list(self.document["equilibria"])
+
+    def to_json(self) -> str:
+        return self._json
+
+    def text(self) -> str:
+        return self._text
+
+    def latex(self) -> str:
+        return self._latex
+
+    def _repr_latex_(self) -> str:
+        return self._latex.split("\\begin{document}")[-1].split("\\end{document}")[0]
+
+
+@dataclass(frozen=True)
 class CoupledSlowFlow:
     """The coupled slow flow (first-order multiple scales over the O(1)
     modes): the document of ``pendula solve --resonance`` for a model with

@@ -272,6 +272,60 @@ impl Model {
         })
     }
 
+    /// `pendula modes`: every equilibrium of the exact equations (or the
+    /// point `at`, one expression per coordinate), with its linearization,
+    /// characteristic polynomial, closed-form modes and, with every parameter
+    /// in `set`, eigenvalues and stability: (JSON, text, LaTeX).
+    #[pyo3(signature = (at=None, set=None, variant=None))]
+    fn modes(
+        &self,
+        py: Python<'_>,
+        at: Option<Vec<(String, String)>>,
+        set: Option<Vec<(String, f64)>>,
+        variant: Option<String>,
+    ) -> PyResult<(String, String, String)> {
+        use pendula::linear::LinearError;
+        let variant = self.variant(variant.as_deref())?;
+        let request = pendula::linear::ModesRequest {
+            variant,
+            at: at.clone().unwrap_or_default(),
+            values: set.clone().unwrap_or_default(),
+        };
+        let m = self.inner.clone();
+        let path = self.path.clone();
+        symbolic(py, move || {
+            let found = pendula::linear::modes(&m, &request).map_err(|e| match e {
+                LinearError::Model(e) => lib(e),
+                LinearError::Invalid { field, why } => {
+                    option(if field == "at" { "at" } else { "set" }, why)
+                }
+                source => errors::raise(pendula::Error::Linear {
+                    file: path.clone(),
+                    source,
+                }),
+            })?;
+            let mut command = format!("pendula modes {path}");
+            let pairs = |v: Vec<String>| v.join(",");
+            if let Some(at) = &at {
+                command += &format!(
+                    " --at {}",
+                    pairs(at.iter().map(|(k, v)| format!("{k}={v}")).collect())
+                );
+            }
+            if let Some(set) = &set {
+                command += &format!(
+                    " --set {}",
+                    pairs(set.iter().map(|(k, v)| format!("{k}={v}")).collect())
+                );
+            }
+            Ok((
+                pendula::report::json_text(&pendula::report::modes::json(command.clone(), &found)),
+                pendula::report::modes::text(&command, &found),
+                pendula::report::modes::latex(&command, &found),
+            ))
+        })
+    }
+
     /// The slow flow near the resonances `resonances` declare (each `P = P0 +
     /// SIGMA*mu^-K`) by first-order multiple scales: its document (JSON), its
     /// LaTeX, and, for a coupled flow (several coordinates or detunings), its

@@ -194,3 +194,35 @@ def test_coupled_declarations_are_checked():
         m.resonance("w2 = 1 + s2*mu^-1")
     with pytest.raises(TypeError, match="^resonance:"):
         m.resonance([1])  # type: ignore[list-item]
+
+
+def test_double_pendulum_modes_are_sympys_generalized_eigenvalues():
+    """pendula's closed-form ω² at the hanging rest against SymPy's own
+    linearization (the Hessians of T and V at rest) and numpy's eigenvalues of
+    M⁻¹K, at numbers; the mode shapes solve (K − λM) A = 0."""
+    m = pendula.load(model_path("double_pendulum")).modes()
+    hanging = m.equilibria[0]
+    assert [p["label"] for p in hanging["position"]] == ["0", "0"]
+    names = sp.symbols("m1 m2 l1 l2 g", positive=True)
+    m1, m2, l1, l2, g = names
+    a, b, da, db = sp.symbols("a b da db")
+    T = sp.Rational(1, 2) * (m1 + m2) * l1**2 * da**2 + m2 * l1 * l2 * sp.cos(a - b) * da * db + sp.Rational(1, 2) * m2 * l2**2 * db**2
+    V = -(m1 + m2) * g * l1 * sp.cos(a) - m2 * g * l2 * sp.cos(b)
+    rest = {a: 0, b: 0, da: 0, db: 0}
+    M = sp.hessian(T, (da, db)).subs(rest)
+    K = sp.hessian(V, (a, b)).subs(rest)
+    values = {m1: 1.3, m2: 0.7, l1: 0.9, l2: 1.6, g: 9.81}
+    Mn = np.array(M.subs(values), dtype=float)
+    Kn = np.array(K.subs(values), dtype=float)
+    want = np.sort(np.linalg.eigvals(np.linalg.solve(Mn, Kn)).real)
+    lam = sp.Symbol(hanging["variable"])
+    got = []
+    for mode in hanging["modes"]:
+        root = float(sp.sympify(mode["root"].replace("^", "**"), locals={str(s): s for s in names}).subs(values))
+        shape = [float(sp.sympify(x.replace("^", "**"), locals={str(s): s for s in names}).subs(values)) for x in mode["shape"]]
+        residual = (Kn - root * Mn) @ np.array(shape)
+        assert np.max(np.abs(residual)) < 1e-10 * np.max(np.abs(Kn))
+        got.append(root)
+    assert np.allclose(np.sort(got), want, rtol=1e-12, atol=0)
+    assert lam.name == "lambda"
+    assert "det(K - lambda M)" in m.text()

@@ -58,6 +58,39 @@ pub enum SolveFormat {
     Rust,
 }
 
+/// Formats of `modes`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModesFormat {
+    /// Plain text.
+    Text,
+    /// LaTeX (amsmath).
+    Latex,
+    /// JSON (schema: schemas/modes.schema.json).
+    Json,
+}
+
+/// Options of `pendula modes`.
+#[derive(clap::Args, Debug)]
+pub struct ModesArgs {
+    /// The model file (TOML, at any path).
+    pub model: PathBuf,
+    /// Variant of the model (default: the base variant).
+    #[arg(long)]
+    pub variant: Option<String>,
+    /// Linearize at this point only, every coordinate given: Q=VALUE,... (an angle as a multiple of pi/2, e.g. theta=pi, or an expression without pi); it must be an equilibrium.
+    #[arg(long, value_name = "Q=VALUE,...")]
+    pub at: Option<String>,
+    /// Parameter values, put in exactly (as their shortest decimals): NAME=VALUE,... With every parameter given, the eigenvalues and the stability verdict.
+    #[arg(long, value_parser = parse_set)]
+    pub set: Option<Assignments>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ModesFormat::Text)]
+    pub format: ModesFormat,
+    /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
 /// Formats of `stability`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum StabilityFormat {
@@ -198,6 +231,8 @@ pub enum Command {
     },
     /// Solve the perturbation hierarchy for the periodic, non-resonant solution.
     Solve(SolveArgs),
+    /// The equilibria of the exact equations, their linearization M q'' + (C + G) q' + (K + N) q = 0, characteristic polynomial, natural frequencies, mode shapes and stability
+    Modes(ModesArgs),
     /// The periodic orbit of the exact scaled equations and its Floquet multipliers.
     Stability(StabilityArgs),
     /// A stability chart over one or two parameters: the periodic orbit and its largest Floquet modulus at every cell, on every core.

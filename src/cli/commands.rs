@@ -53,6 +53,7 @@ pub fn run(command: Command) -> Result<()> {
             ),
         },
         Command::Stability(a) => super::stability::run(a),
+        Command::Modes(a) => super::modes::run(a),
         Command::Tables {
             format,
             derivations,

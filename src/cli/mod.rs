@@ -14,6 +14,7 @@ mod derive;
 mod errors;
 mod export;
 mod lindstedt;
+mod modes;
 mod output;
 mod resonance;
 mod response;

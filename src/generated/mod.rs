@@ -2,6 +2,8 @@
 //! A test fails when a module is stale.
 
 #[rustfmt::skip]
+pub mod bead_on_hoop_exact;
+#[rustfmt::skip]
 pub mod coupled_oscillators_exact;
 #[rustfmt::skip]
 pub mod damped_driven_pendulum_exact;
@@ -82,6 +84,17 @@ pub struct Compiled {
 
 /// Every generated module.
 pub const ALL: &[Compiled] = &[
+    Compiled {
+        model: "bead_on_hoop",
+        variant: "exact",
+        source_hash: bead_on_hoop_exact::SOURCE_HASH,
+        state: bead_on_hoop_exact::STATE,
+        params: bead_on_hoop_exact::PARAMS,
+        rhs_order: bead_on_hoop_exact::RHS_ORDER,
+        rhs: bead_on_hoop_exact::rhs,
+        jacobian: bead_on_hoop_exact::jacobian,
+        solution: None,
+    },
     Compiled {
         model: "coupled_oscillators",
         variant: "exact",

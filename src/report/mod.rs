@@ -13,6 +13,7 @@ pub mod coupled;
 pub mod figures;
 pub mod formulas;
 pub mod lindstedt;
+pub mod modes;
 pub mod response;
 pub mod schema;
 pub mod slow;

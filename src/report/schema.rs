@@ -109,6 +109,10 @@ pub fn documents() -> Vec<Document> {
             "steady.schema.json",
             "response MODEL --resonance ... [--resonance ...] --vary SIGMA=FROM:TO --format json (a coupled flow)",
         ),
+        Document::of::<super::modes::ModesJson>(
+            "modes.schema.json",
+            "modes MODEL [--at Q=VALUE,...] [--set NAME=VALUE,...] --format json",
+        ),
         Document::of::<super::response::ResponseJson>(
             "response.schema.json",
             "response MODEL --resonance \"P = P0 + SIGMA*mu^-K\" --vary SIGMA=FROM:TO --format json",

@@ -293,7 +293,7 @@ fn the_schemas_in_the_repository_are_what_pendula_schemas_writes() {
         names(&root().join("schemas")),
         "run `pendula schemas`"
     );
-    assert_eq!(written.len(), 15);
+    assert_eq!(written.len(), 16);
     for n in &written {
         assert_eq!(
             std::fs::read_to_string(tmp.path().join(n)).unwrap(),
@@ -337,7 +337,7 @@ fn the_schema_check_rejects_an_extra_key_a_missing_key_and_a_swapped_order() {
 
 #[test]
 fn every_json_document_follows_its_schema() {
-    let cases: [(&[&str], &str); 13] = [
+    let cases: [(&[&str], &str); 14] = [
         (
             &["derive", "derivations/mathieu.toml", "--format", "json"],
             "derivation.schema.json",
@@ -504,6 +504,17 @@ fn every_json_document_follows_its_schema() {
                 "50",
             ],
             "response.schema.json",
+        ),
+        (
+            &[
+                "modes",
+                "derivations/bead_on_hoop.toml",
+                "--set",
+                "m=1,g=1,r=1,omega=2",
+                "--format",
+                "json",
+            ],
+            "modes.schema.json",
         ),
     ];
     for (args, file) in cases {

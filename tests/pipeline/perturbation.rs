@@ -24,6 +24,7 @@ enum Expect {
 
 /// Every bundled model and variant, and what its hierarchy gives.
 const HIERARCHIES: &[(&str, &str, Expect)] = &[
+    ("bead_on_hoop", "exact", Expect::Refused("no [scaling]")),
     ("coupled_oscillators", "exact", Expect::Solves),
     ("damped_driven_pendulum", "exact", Expect::Solves),
     ("damped_driven_pendulum", "weak", Expect::Solves),
