@@ -4,6 +4,7 @@ with the command line's document (``to_json()``)."""
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -200,7 +201,9 @@ class Modes:
         return self._latex
 
     def _repr_latex_(self) -> str:
-        return self._latex.split("\\begin{document}")[-1].split("\\end{document}")[0]
+        # the document's display equations (M, K, P, the roots) for MathJax
+        blocks = [b.strip() for b in re.findall(r"\\\[(.*?)\\\]", self._latex, flags=re.S)]
+        return "$$\\begin{gathered}" + " \\\\ ".join(blocks) + "\\end{gathered}$$"
 
 
 @dataclass(frozen=True)

@@ -226,3 +226,5 @@ def test_double_pendulum_modes_are_sympys_generalized_eigenvalues():
     assert np.allclose(np.sort(got), want, rtol=1e-12, atol=0)
     assert lam.name == "lambda"
     assert "det(K - lambda M)" in m.text()
+    shown = m._repr_latex_()
+    assert shown.startswith("$$\\begin{gathered}") and "\\lambda" in shown and "\\section" not in shown

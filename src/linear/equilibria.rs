@@ -8,9 +8,9 @@
 //! the coordinates is taken as nonzero (true for generic parameters). An
 //! equation left with factors in several coordinates is named as unsolved.
 
-use super::trig::{among, circle_names, coefficients, is_zero, reduce};
+use super::trig::{among, circle_names, coefficients, factors, is_zero, reduce};
 use crate::symbolic::{parse, subs};
-use symbolica::atom::{Atom, AtomCore, AtomView};
+use symbolica::atom::{Atom, AtomCore};
 
 /// The value of one coordinate at an equilibrium.
 #[derive(Clone, Debug, PartialEq)]
@@ -122,7 +122,7 @@ impl Unknowns {
 /// the closed form.
 pub fn equilibria(statics: &[Atom], u: &Unknowns) -> Result<Vec<Point>, Unsolved> {
     let start = vec![None; u.coordinates.len()];
-    let mut found = branch(statics, u, start, Vec::new(), 0)?;
+    let mut found = branch(statics, u, start, Vec::new())?;
     let mut unique: Vec<Point> = Vec::new();
     for p in found.drain(..) {
         if !unique.iter().any(|q| same(q, &p)) {
@@ -152,7 +152,6 @@ fn branch(
     u: &Unknowns,
     known: Vec<Option<Position>>,
     conditions: Vec<Atom>,
-    depth: usize,
 ) -> Result<Vec<Point>, Unsolved> {
     let vars = u.variables();
     let mut left: Vec<Atom> = Vec::new();
@@ -166,7 +165,8 @@ fn branch(
         }
         left.push(e);
     }
-    if left.is_empty() || depth > 2 * u.coordinates.len() + 2 {
+    // each branch fixes one more coordinate (the known ones are gone from `left`)
+    if left.is_empty() {
         let positions = known
             .into_iter()
             .map(|p| p.unwrap_or(Position::Free))
@@ -187,7 +187,7 @@ fn branch(
             next[k] = Some(position);
             let mut cond = conditions.clone();
             cond.extend(condition);
-            out.extend(branch(statics, u, next, cond, depth + 1)?);
+            out.extend(branch(statics, u, next, cond)?);
         }
         return Ok(out);
     }
@@ -196,34 +196,13 @@ fn branch(
     })
 }
 
-/// The factors of `a` that hold a variable.
-fn factors(a: &Atom) -> Vec<Atom> {
-    let f = a.factor();
-    let parts: Vec<Atom> = match f.as_view() {
-        AtomView::Mul(m) => m.iter().map(|x| x.to_owned()).collect(),
-        _ => vec![f.clone()],
-    };
-    parts
-        .into_iter()
-        .filter_map(|x| match x.as_view() {
-            AtomView::Num(_) => None,
-            AtomView::Pow(p) => {
-                let (b, e) = p.get_base_exp();
-                let positive = crate::symbolic::rational(e)
-                    .is_some_and(|r| num_traits::Signed::is_positive(&r));
-                Some(if positive { b.to_owned() } else { x.clone() })
-            }
-            _ => Some(x),
-        })
-        .collect()
-}
-
 /// The roots of every factor of `a`, each a coordinate, its position and
 /// its condition; `None` if a factor is beyond the closed form.
 fn factor_roots(a: &Atom, u: &Unknowns) -> Option<Vec<(usize, Position, Vec<Atom>)>> {
     let vars = u.variables();
     let mut out = Vec::new();
-    for f in factors(a) {
+    // the numerators' factors: a denominator never vanishes at an equilibrium
+    for (f, _) in factors(a).into_iter().filter(|(_, k)| *k > 0) {
         let held = among(&f, &vars);
         if held.is_empty() {
             continue;

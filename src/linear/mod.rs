@@ -174,7 +174,7 @@ pub fn modes(model: &Model, request: &ModesRequest) -> Result<Equilibria, Linear
         .map(|f| at_rest(f, &eom.coordinates))
         .collect();
     let angles = trig::angles(
-        &statics
+        &eom.forcing
             .iter()
             .chain(eom.mass_matrix.iter().flatten())
             .cloned()

@@ -11,10 +11,10 @@
 
 use super::equilibria::{is_number, number};
 use super::linearize::{Linearization, Matrix, simplify};
-use super::trig::{coefficients, is_zero};
+use super::trig::{coefficients, factors, is_zero};
 use crate::derive::euler_lagrange::determinant;
 use crate::symbolic::{parse, var};
-use num_traits::{Signed, ToPrimitive};
+use num_traits::Signed;
 use symbolica::atom::{Atom, AtomCore, AtomView};
 
 /// The internal name of the spectral variable (λ or s).
@@ -127,30 +127,11 @@ pub fn spectrum(l: &Linearization) -> Spectrum {
 
 /// The factors of a polynomial that hold [`VARIABLE`] (with their multiplicity).
 fn factor_list(a: &Atom) -> Vec<Atom> {
-    let num = match a.as_view() {
-        AtomView::Mul(_) | AtomView::Add(_) | AtomView::Pow(_) | AtomView::Var(_) => a.clone(),
-        _ => return Vec::new(),
-    };
-    let f = num.factor();
-    let parts: Vec<Atom> = match f.as_view() {
-        AtomView::Mul(m) => m.iter().map(|x| x.to_owned()).collect(),
-        _ => vec![f.clone()],
-    };
-    let mut out = Vec::new();
-    for p in parts {
-        if !crate::symbolic::symbols(&p).contains(VARIABLE) {
-            continue;
-        }
-        if let AtomView::Pow(pw) = p.as_view() {
-            let (b, e) = pw.get_base_exp();
-            if let Some(k) = crate::symbolic::rational(e).and_then(|r| r.to_integer().to_usize()) {
-                out.extend(std::iter::repeat_n(b.to_owned(), k));
-                continue;
-            }
-        }
-        out.push(p);
-    }
-    out
+    factors(a)
+        .into_iter()
+        .filter(|(f, k)| *k > 0 && crate::symbolic::symbols(f).contains(VARIABLE))
+        .flat_map(|(f, k)| std::iter::repeat_n(f, k as usize))
+        .collect()
 }
 
 /// The roots of c₀ + c₁x (+ c₂x²), ascending where they are numbers.
@@ -180,37 +161,20 @@ pub fn square_root(a: &Atom) -> Atom {
     if t.is_zero() {
         return Atom::num(0);
     }
-    let f = t.factor();
-    let parts: Vec<Atom> = match f.as_view() {
-        AtomView::Mul(m) => m.iter().map(|x| x.to_owned()).collect(),
-        _ => vec![f.clone()],
-    };
     let (mut outside, mut inside) = (Atom::num(1), Atom::num(1));
-    for p in parts {
-        match p.as_view() {
-            AtomView::Num(_) => {
-                let r = crate::symbolic::rational(p.as_view());
-                match r.and_then(|r| square_of(&r)) {
-                    Some((o, i)) => {
-                        outside *= o;
-                        inside *= i;
-                    }
-                    None => inside *= p.clone(),
+    for (b, k) in factors(&t) {
+        match crate::symbolic::rational(b.as_view()).filter(|_| k == 1) {
+            Some(r) => match square_of(&r) {
+                Some((o, i)) => {
+                    outside *= o;
+                    inside *= i;
                 }
+                None => inside *= b,
+            },
+            None => {
+                outside *= pow(&b, k.div_euclid(2));
+                inside *= pow(&b, k.rem_euclid(2));
             }
-            AtomView::Pow(pw) => {
-                let (b, e) = pw.get_base_exp();
-                match crate::symbolic::rational(e).filter(|r| r.is_integer()) {
-                    Some(k) => {
-                        let k = k.to_integer().to_i64().unwrap_or(1);
-                        let b = b.to_owned();
-                        outside *= pow(&b, k.div_euclid(2));
-                        inside *= pow(&b, k.rem_euclid(2));
-                    }
-                    None => inside *= p.clone(),
-                }
-            }
-            _ => inside *= p.clone(),
         }
     }
     if inside == Atom::num(1) {
@@ -382,11 +346,6 @@ fn normalized(v: Vec<Atom>) -> Vec<Atom> {
         return v;
     };
     v.iter().map(|x| simplify(&(x / &lead))).collect()
-}
-
-/// Whether every root of the spectrum is a number (no parameter left).
-pub fn numeric(s: &Spectrum) -> bool {
-    s.modes.iter().all(|m| is_number(&m.root))
 }
 
 /// The numeric value of a root, if it is one.

@@ -161,6 +161,33 @@ pub fn coefficients(a: &Atom, x: &str, max: usize) -> Option<Vec<Atom>> {
     None
 }
 
+/// The factors of `a` over the rationals (Symbolica's `factor`), each with
+/// its integer exponent (f^k as (f, k), a denominator's k < 0); numbers and
+/// other powers as (x, 1).
+pub fn factors(a: &Atom) -> Vec<(Atom, i64)> {
+    let f = a.factor();
+    let parts: Vec<Atom> = match f.as_view() {
+        AtomView::Mul(m) => m.iter().map(|x| x.to_owned()).collect(),
+        _ => vec![f.clone()],
+    };
+    parts
+        .into_iter()
+        .map(|x| match x.as_view() {
+            AtomView::Pow(p) => {
+                let (b, e) = p.get_base_exp();
+                match rational(e)
+                    .filter(|r| r.is_integer())
+                    .and_then(|r| r.to_integer().to_i64())
+                {
+                    Some(k) => (b.to_owned(), k),
+                    None => (x.clone(), 1),
+                }
+            }
+            _ => (x, 1),
+        })
+        .collect()
+}
+
 /// Whether `a` is exactly zero: expanded, then put over one denominator.
 pub fn is_zero(a: &Atom) -> bool {
     let e = a.expand();

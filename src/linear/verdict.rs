@@ -172,24 +172,16 @@ pub fn fails(p: &Point) -> Option<String> {
     })
 }
 
-/// Whether `a` does not depend on `t` (checked at seeded points).
+/// Whether `a` does not depend on `t` (∂a/∂t zero exactly, or at seeded
+/// sample points).
 pub fn independent_of(a: &Atom, t: &str) -> bool {
-    let names: Vec<String> = symbols(a).into_iter().collect();
     let d = diff(a, t);
     if is_zero(&d) {
         return true;
     }
-    let mut seed = 0x2545f4914f6cdd1du64;
-    (0..6).all(|_| {
-        let env: HashMap<String, f64> = names
-            .iter()
-            .map(|n| {
-                seed ^= seed << 13;
-                seed ^= seed >> 7;
-                seed ^= seed << 17;
-                (n.clone(), 0.6 + 1.3 * (seed % 10_000) as f64 / 10_000.0)
-            })
-            .collect();
+    let names: Vec<String> = symbols(a).into_iter().collect();
+    (0..6).all(|seed| {
+        let env = crate::expr::sample_point(names.iter().cloned(), &names, seed + 301);
         let scale = crate::symbolic::magnitude(a, &env).unwrap_or(1.0).max(1.0);
         eval(&d, &env).is_ok_and(|v| v.abs() <= 1e-9 * scale)
     })

@@ -286,7 +286,7 @@ pub fn text(command: &str, e: &Equilibria) -> String {
         };
         t += &format!("  {what} = {}\n", q.characteristic);
         t += &format!("  factors: {}\n", q.factors.join("; "));
-        if !q.shape_of_root.is_empty() && q.shape_of_root.len() > 1 {
+        if q.shape_of_root.len() > 1 {
             t += &format!(
                 "  shape({}) = ({})\n",
                 q.variable,
