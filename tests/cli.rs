@@ -31,6 +31,8 @@ mod continuation;
 mod coupled_orbits;
 #[path = "cli/documents.rs"]
 mod documents;
+#[path = "cli/equilibria.rs"]
+mod equilibria;
 #[path = "cli/lindstedt.rs"]
 mod lindstedt;
 #[path = "cli/locking.rs"]

@@ -17,6 +17,7 @@ from ._results import (
     CoupledSlowFlow,
     Modes,
     Derivation,
+    Equilibria,
     Orbit,
     Response,
     Simulation,
@@ -92,6 +93,30 @@ def _branch(vary: str, points: list[dict[str, Any]], complete: bool, reason: str
         complete=complete,
         reason=reason,
         switched=second,
+        _json=doc,
+    )
+
+
+def _equilibria(
+    vary: str, b: dict[str, Any], complete: bool, second: Equilibria | None, cycles: Branch | None, doc: str
+) -> Equilibria:
+    points = b["points"]
+    return Equilibria(
+        vary=vary,
+        values=np.array([p["value"] for p in points], dtype=float),
+        coordinates=np.array([p["coordinates"] for p in points], dtype=float),
+        eigenvalues=[np.array([complex(z["re"], z["im"]) for z in p["eigenvalues"]]) for p in points],
+        stable=np.array([p["stable"] for p in points], dtype=bool),
+        tags=[p["tag"] for p in points],
+        hopf=[
+            (p["value"], p["hopf"]["frequency"], p["hopf"]["lyapunov"], p["hopf"]["criticality"])
+            for p in points
+            if p["hopf"] is not None
+        ],
+        complete=complete,
+        reason=b["reason"],
+        switched=second,
+        cycles=cycles,
         _json=doc,
     )
 
@@ -288,6 +313,44 @@ class Model:
             second = _branch(vary[0], b["points"], b["complete"], b["reason"], None, doc)
         b = d["branches"][0]
         return _branch(vary[0], b["points"], complete, d["reason"], second, doc)
+
+    def equilibria(
+        self,
+        vary: tuple[str, float, float],
+        set: dict[str, float] | None = None,  # noqa: A002
+        variant: str | None = None,
+        initial: Initial = None,
+        max_points: int = 400,
+        step: float | None = None,
+        switch: str | None = None,
+        progress: Progress = None,
+    ) -> Equilibria:
+        """``pendula continue --equilibria``: the branch of equilibria through
+        the one near ``initial`` (rest at the origin by default) at
+        ``vary[1]``, followed toward ``vary[2]``, with the eigenvalues at each
+        point and its folds, branch points and Hopf points (with the first
+        Lyapunov coefficient) located; ``switch="BP"`` also follows the branch
+        crossing at the first branch point (``Equilibria.switched``),
+        ``switch="Hopf"`` the limit cycles born at the first Hopf point
+        (``Equilibria.cycles``)."""
+        callback = _progress(progress)
+        try:
+            doc, complete = _native.equilibria(
+                self._m, vary, set, variant, initial, max_points, step, switch, callback,
+            )
+        finally:
+            _close(callback)
+        d = json.loads(doc)
+        second = None
+        if len(d["branches"]) > 1:
+            b = d["branches"][1]
+            second = _equilibria(vary[0], b, b["complete"], None, None, doc)
+        cycles = None
+        if d["cycles"] is not None:
+            c = d["cycles"]
+            b = c["branches"][0]
+            cycles = _branch(vary[0], b["points"], c["complete"], c["reason"], None, json.dumps(c))
+        return _equilibria(vary[0], d["branches"][0], complete, second, cycles, doc)
 
     def response(
         self,

@@ -9,7 +9,7 @@ __version__: str
 __all__ = [
     "AnalysisError", "CheckError", "Derivation", "DeriveError", "EvaluateError", "Model",
     "ModelError", "NumericError", "PendulaError", "Solution", "SolveError", "chart",
-    "continuation", "load", "response", "simulate", "stability", "__version__",
+    "continuation", "equilibria", "load", "response", "simulate", "stability", "__version__",
 ]
 
 class PendulaError(Exception): ...
@@ -131,6 +131,17 @@ def continuation(
     step: float | None = None,
     segments: int = 1,
     rtol: float | None = None,
+    switch: str | None = None,
+    progress: Callable[[int, int], Any] | None = None,
+) -> tuple[str, bool]: ...
+def equilibria(
+    model: Model,
+    vary: tuple[str, float, float],
+    set: dict[str, float] | None = None,
+    variant: str | None = None,
+    initial: str | Sequence[float | str] | None = None,
+    max_points: int = 400,
+    step: float | None = None,
     switch: str | None = None,
     progress: Callable[[int, int], Any] | None = None,
 ) -> tuple[str, bool]: ...

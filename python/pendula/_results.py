@@ -383,6 +383,41 @@ class Branch:
 
 
 @dataclass(frozen=True)
+class Equilibria:
+    """A branch of equilibria: per point the parameter's value, the
+    coordinates (one row per point; the velocities are zero), the eigenvalues
+    of the first-order system's Jacobian, the stability and the bifurcation
+    tag ("" or fold, BP, Hopf, Krein); ``hopf`` the Hopf points as (value,
+    frequency, first Lyapunov coefficient, criticality); ``switched`` the
+    branch crossing at the first branch point (``switch="BP"``), or None;
+    ``cycles`` the limit cycles born at the first Hopf point
+    (``switch="Hopf"``), a ``Branch``, or None. ``to_json()`` is the whole
+    document."""
+
+    vary: str
+    values: np.ndarray
+    coordinates: np.ndarray
+    eigenvalues: list[np.ndarray]
+    stable: np.ndarray
+    tags: list[str]
+    hopf: list[tuple[float, float, float, str]]
+    complete: bool
+    reason: str
+    switched: "Equilibria | None"
+    cycles: "Branch | None"
+    _json: str = field(repr=False)
+
+    @property
+    def tagged(self) -> list[tuple[str, float]]:
+        """The tagged points: (tag, value)."""
+        return [(t, float(v)) for t, v in zip(self.tags, self.values) if t]
+
+    def to_json(self) -> str:
+        """The document of ``pendula continue --equilibria --format json``."""
+        return self._json
+
+
+@dataclass(frozen=True)
 class Response:
     """The response near a resonance: its pieces (σ, a, stable), its folds and
     the backbone."""

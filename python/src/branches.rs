@@ -337,3 +337,153 @@ pub fn response(
         Ok((pendula::report::json_text(&doc), false))
     })
 }
+
+/// A branch of equilibria followed in one parameter: the document of
+/// `pendula continue --equilibria --format json` (its points' coordinates,
+/// eigenvalues, stability, tags and, at a Hopf point, the first Lyapunov
+/// coefficient), and whether it got where it was asked.
+#[pyfunction]
+#[pyo3(signature = (model, vary, set=None, variant=None, initial=None, max_points=400, step=None, switch=None, progress=None))]
+#[allow(clippy::too_many_arguments)] // one argument per keyword
+pub fn equilibria<'py>(
+    py: Python<'py>,
+    model: &Model,
+    vary: (String, f64, f64),
+    set: Option<&Bound<'py, PyDict>>,
+    variant: Option<String>,
+    initial: Option<&Bound<'py, PyAny>>,
+    max_points: usize,
+    step: Option<f64>,
+    switch: Option<String>,
+    progress: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(String, bool)> {
+    use pendula::analysis::equilibria::{self as eq, EquilibriumRequest};
+    let switch = match switch.as_deref() {
+        None => None,
+        Some(s @ ("BP" | "Hopf")) => Some(s.to_string()),
+        Some("PD") => {
+            return Err(option(
+                "switch",
+                "equilibria have no period doubling: switch='BP' follows the branch crossing at a branch point, switch='Hopf' the cycles born at a Hopf point",
+            ));
+        }
+        Some(s) => {
+            return Err(option(
+                "switch",
+                format!("'{s}' is neither 'BP' nor 'Hopf'"),
+            ));
+        }
+    };
+    let variant = model.variant(variant.as_deref())?;
+    let d = model.numeric_derivation(py, &variant)?;
+    let path = model.path.clone();
+    let failure = |e: AnalysisError| match e {
+        AnalysisError::TimeDependent(located) => errors::lib(located),
+        e @ AnalysisError::NoEquilibrium { .. } => option("initial", format!("{path}: {e}")),
+        e @ AnalysisError::DegenerateHopf { .. } => option("switch", format!("{path}: {e}")),
+        AnalysisError::Invalid { field, why } => option(field, why),
+        e => errors::analysis(&path, e),
+    };
+    let problem = symbolic(py, || eq::equilibrium_problem(&d)).map_err(failure)?;
+    let params = d.scaled.parameters.clone();
+    let (name, from, to) = vary.clone();
+    if !params.contains(&name) {
+        return Err(option(
+            "vary",
+            format!(
+                "'{name}' is not a parameter of {path} (parameters: {})",
+                params.join(", ")
+            ),
+        ));
+    }
+    let pairs = values::pairs(set)?;
+    let fixed = values::fixed(&pairs, (&[name.as_str()], "is varied by vary"), &params)?;
+    let state = pendula::symbolic::names::state_names(&d.scaled.coordinates);
+    let initial_text = crate::orbits::initial_text(initial)?;
+    let request = EquilibriumRequest {
+        start: start(initial, &state, &params)?,
+        step,
+        max_points,
+        ..EquilibriumRequest::new(&name, (from, to), fixed.clone())
+    };
+    let (first, second, cycles) = watched(py, progress, |w| -> Result<_, AnalysisError> {
+        let first = eq::equilibrium_continuation_watched(&problem, &request, w)?;
+        let go = !w.interrupted();
+        let second = match switch.as_deref() {
+            Some("BP") if go => Some(eq::equilibria_crossing(&problem, &request, &first)?),
+            _ => None,
+        };
+        let cycles = match switch.as_deref() {
+            Some("Hopf") if go => Some(pendula::analysis::hopf_cycles::cycles_from_hopf(
+                &problem, &request, &first,
+            )?),
+            _ => None,
+        };
+        Ok((first, second, cycles))
+    })?
+    .map_err(failure)?;
+    if matches!(first.stop, eq::Stop::Interrupted { .. }) {
+        return Err(pyo3::exceptions::PyKeyboardInterrupt::new_err(
+            "pendula: the continuation was interrupted",
+        ));
+    }
+    let mut branches = vec![first];
+    if let Some(found) = second {
+        branches.push(found.ok_or_else(|| {
+            option(
+                "switch",
+                format!("no branch point was found on the branch from {name} = {from}: nothing to switch to"),
+            )
+        })?);
+    }
+    let cycles = match cycles {
+        Some(found) => Some(found.ok_or_else(|| {
+            option(
+                "switch",
+                format!("no Hopf point was found on the branch from {name} = {from}: no cycles to follow"),
+            )
+        })?),
+        None => None,
+    };
+    let complete =
+        branches.iter().all(|b| b.complete()) && cycles.as_ref().is_none_or(|(_, c)| c.complete());
+    let command = continue_command(
+        &model.path,
+        &vary,
+        &pairs,
+        &[
+            (
+                "--variant",
+                (variant != model.inner.default_variant).then(|| variant.clone()),
+            ),
+            ("--initial", initial_text),
+            ("--max-points", Some(max_points.to_string())),
+            ("--step", step.map(|h| h.to_string())),
+        ],
+    ) + switch
+        .as_ref()
+        .map_or(String::new(), |s| format!(" --switch {s}"))
+        .as_str();
+    let cycles = cycles.map(|(request, branch)| {
+        let h = pendula::report::continuation::header(
+            &model.inner,
+            &variant,
+            &request,
+            &state,
+            command.clone(),
+        );
+        pendula::report::continuation::json(h, std::slice::from_ref(&branch))
+    });
+    let command = command + " --equilibria";
+    let header = pendula::report::continuation::header_of(
+        &model.inner,
+        &variant,
+        (&name, from, to),
+        &fixed,
+        "equilibria".into(),
+        &state,
+        command,
+    );
+    let doc = pendula::report::equilibria::json(header, &branches, cycles);
+    Ok((pendula::report::json_text(&doc), complete))
+}

@@ -44,6 +44,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(orbits::stability, m)?)?;
     m.add_function(wrap_pyfunction!(orbits::chart, m)?)?;
     m.add_function(wrap_pyfunction!(branches::continuation, m)?)?;
+    m.add_function(wrap_pyfunction!(branches::equilibria, m)?)?;
     m.add_function(wrap_pyfunction!(branches::response, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

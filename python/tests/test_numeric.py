@@ -134,3 +134,58 @@ def test_coupled_response_finds_every_textbook_fixed_point_of_the_quadratic_pair
     assert json.loads(r.to_json())["method"] == "homotopy"
     with pytest.raises(ValueError, match="^vary: 'c' is not a detuning"):
         m.response(["w2 = 1 + s2*mu^-1", "w1 = 1/2 + s1*mu^-1"], ("c", 0.0, 1.0), set={"s2": 0.0})
+
+
+def test_the_cycle_born_at_the_supercritical_hopf_point_has_the_amplitude_its_lyapunov_coefficient_predicts():
+    # x'' - (mu + a x - x^2) x' + x - b x^2 = 0 at a = b = 0: rest loses stability at mu = 0;
+    # the normal form |z|^2 = -alpha(mu) / (l1 omega), x = 2 Re(z q1) with |q| = 1, predicts
+    # the amplitude of the cycle, here compared with scipy's integration onto it
+    m = pendula.load(model_path("self_excited"))
+    e = m.equilibria(vary=("mu", -0.2, 0.2), set={"a": 0, "b": 0})
+    assert e.complete
+    [(at, omega, l1, kind)] = e.hopf
+    assert abs(at) < 1e-9 and kind == "supercritical"
+    # alpha'(0) from the eigenvalues of the branch (Re of the pair against mu)
+    re = np.array([ev[0].real for ev in e.eigenvalues])
+    slope = np.polyfit(e.values, re, 1)[0]
+    mu = 0.01
+    z2 = -slope * mu / (l1 * omega)
+    # q = (1, i omega)/|.|: x = 2 Re(z q1), amplitude 2|z|/sqrt(1 + omega^2)
+    predicted = 2 * np.sqrt(z2) / np.sqrt(1 + omega**2)
+    rhs = lambda t, y: [y[1], (mu - y[0] ** 2) * y[1] - y[0]]  # noqa: E731
+    s = solve_ivp(rhs, (0, 3000), [0.05, 0], rtol=1e-10, atol=1e-12, dense_output=True)
+    t = np.linspace(2900, 3000, 20001)
+    amplitude = np.abs(s.sol(t)[0]).max()
+    assert abs(amplitude - predicted) < 0.01 * predicted, (amplitude, predicted)
+
+
+def test_the_bead_on_a_hoop_eigenvalues_are_numpys_of_the_jacobian():
+    g, r = 9.81, 0.4
+    m = pendula.load(model_path("bead_on_hoop"))
+    e = m.equilibria(vary=("omega", 2.0, 8.0), set={"m": 1, "g": g, "r": r}, switch="BP")
+    [bp] = [v for t, v in e.tagged if t == "BP"]
+    assert abs(bp - np.sqrt(g / r)) < 1e-8
+    assert e.switched is not None and len(e.switched.values) > 5
+    for w, (theta,), ev in zip(e.switched.values, e.switched.coordinates, e.switched.eigenvalues):
+        # theta'' = sin(theta) (omega^2 cos(theta) - g/r): the Jacobian by central differences
+        f = lambda th: np.sin(th) * (w**2 * np.cos(th) - g / r)  # noqa: E731
+        h = 1e-6
+        jac = np.array([[0, 1], [(f(theta + h) - f(theta - h)) / (2 * h), 0]])
+        expected = sorted(np.linalg.eigvals(jac).astype(complex), key=lambda z: (-z.real, -z.imag))
+        np.testing.assert_allclose(ev, expected, atol=1e-6)
+        assert abs(np.cos(theta) - g / (r * w * w)) < 1e-9
+
+
+def test_the_cycles_from_the_hopf_point_are_scipys_limit_cycles():
+    # switch="Hopf": the branch of cycles set out from the Hopf point; at each
+    # of three of its points, SciPy integrates one period from the cycle's start
+    m = pendula.load(model_path("self_excited"))
+    e = m.equilibria(vary=("mu", -0.1, 0.1), set={"a": 0.5, "b": -1}, switch="Hopf")
+    c = e.cycles
+    assert c is not None and c.complete and len(c.values) > 5
+    for k in (0, len(c.values) // 2, -1):
+        mu, y0, t = c.values[k], c.states[k], c.periods[k]
+        rhs = lambda s, y: [y[1], (mu + 0.5 * y[0] - y[0] ** 2) * y[1] - y[0] - y[0] ** 2]  # noqa: E731
+        end = solve_ivp(rhs, (0, t), y0, rtol=1e-11, atol=1e-12).y[:, -1]
+        np.testing.assert_allclose(end, y0, atol=1e-6)
+        assert np.abs(y0).max() > 1e-3  # a cycle, not the rest

@@ -18,8 +18,7 @@
 //! step shrinks until the run stops, saying where; the orbit can then be
 //! shot on K segments (`segments`, multiple shooting: the unknowns are the
 //! K segment starts, each integrated over T/K, and T where it is free; the
-//! family's conditions on the first), which divides the exponent of the
-//! growth by K.
+//! family's conditions on the first), which divides the exponent of the growth by K.
 
 use super::AnalysisError;
 use super::orbit::{OrbitProblem, Period, Start};
@@ -106,7 +105,7 @@ impl PartialEq for EnergyOf {
 
 /// A row of the conditions besides periodicity: its gradient in the state.
 enum Row {
-    /// A unit vector: the condition reads one component.
+    /// A unit vector (the condition reads one component).
     Unit(usize),
     /// A whole gradient.
     Gradient(Vec<f64>),
@@ -501,6 +500,7 @@ pub(super) fn settings(request: &ContinuationRequest, from: f64, to: f64) -> Set
         per_lambda: request.step.is_none(),
         tolerance: 10.0 * request.rtol,
         trivial: request.family.trivial(),
+        spectrum: numeric::Spectrum::Multipliers,
     }
 }
 

@@ -58,6 +58,31 @@ pub enum AnalysisError {
     /// forced.
     #[error("a period doubling is switched at on a forced branch only")]
     SwitchNotForced,
+    /// Equilibria asked of a model whose equations depend on time (located
+    /// at the forcing).
+    #[error(transparent)]
+    TimeDependent(crate::model::ModelError),
+    /// Newton found no equilibrium near the start.
+    #[error("no equilibrium found near the start at {vary} = {value}: {why}")]
+    NoEquilibrium {
+        /// The parameter varied.
+        vary: String,
+        /// Its value at the start.
+        value: f64,
+        /// Newton's failure.
+        why: String,
+    },
+    /// A Hopf point whose first Lyapunov coefficient (or the pair's speed
+    /// across the axis) is zero: no cycle amplitude to first order.
+    #[error(
+        "the Hopf point at {value} is degenerate (l1 = {lyapunov:e}, or the pair does not cross the axis at a rate): its cycles' amplitude is not predicted to first order; continue them from a cycle given by --initial"
+    )]
+    DegenerateHopf {
+        /// The parameter's value there.
+        value: f64,
+        /// l₁.
+        lyapunov: f64,
+    },
     /// Every cell of a chart failed.
     #[error("no cell of the chart has an orbit ({cells} cells failed)")]
     AllFailed {

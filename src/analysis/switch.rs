@@ -182,14 +182,10 @@ fn at_fixed_parameter(
     None
 }
 
-/// The branch crossing `branch` at its first branch point: its tangent
-/// there from the algebraic bifurcation equation
-/// ([`crate::numeric::branching::crossing_direction`]), a zero of F off the
-/// branch point along it (at 0.1, 0.3 or 0.03 of the first step, on the
-/// hyperplane normal to it) that lies along it rather than along the branch
-/// followed, then followed from there: toward the end of `request` where
-/// the crossing branch moves the parameter, else in the orientation of the
-/// tangent's largest component.
+/// The branch crossing `branch` at its first branch point
+/// ([`crate::numeric::branching::crossing_branch`]: its tangent from the
+/// algebraic bifurcation equation, a zero off the branch point along it,
+/// then followed toward the end of `request` where it moves the parameter).
 pub fn switch_at_branch_point(
     problem: &OrbitProblem,
     request: &ContinuationRequest,
@@ -201,50 +197,10 @@ pub fn switch_at_branch_point(
     };
     let (bp, incoming) = (&points[i], &points[i.saturating_sub(1)].tangent);
     let mut single = orbits(problem, request, 1);
-    let numeric_error =
-        |e: ShootingError| AnalysisError::from(crate::numeric::NumericError::from(e));
-    let mut d = crate::numeric::branching::crossing_direction(&mut single, bp, incoming)
-        .map_err(numeric_error)?;
-    let m = bp.x.len();
-    let toward = (request.to - request.from).signum();
-    let largest = (0..=m)
-        .max_by(|&a, &b| d[a].abs().total_cmp(&d[b].abs()))
-        .expect("a component");
-    let sign = match d[m].abs() > 1e-6 {
-        true => (d[m] * toward).signum(),
-        false => d[largest].signum(),
-    };
-    d.iter_mut().for_each(|v| *v *= sign);
-    let mut z = bp.x.clone();
-    z.push(bp.lambda);
     let settings = settings(request, request.from, request.to);
-    let along = |v: &[f64], w: &[f64]| v.iter().zip(w).map(|(a, b)| a * b).sum::<f64>().abs();
-    let mut found = None;
-    for k in [0.1, 0.3, 0.03] {
-        let pred: Vec<f64> = z
-            .iter()
-            .zip(&d)
-            .map(|(a, b)| a + k * settings.step * b)
-            .collect();
-        if let Ok(zs) = numeric::zero_near(&mut single, &pred, &d, &settings) {
-            let off: Vec<f64> = zs.iter().zip(&z).map(|(a, b)| a - b).collect();
-            if along(&off, &d) > along(&off, incoming) {
-                found = Some(zs);
-                break;
-            }
-        }
-    }
-    let zs = found.ok_or_else(|| {
-        numeric_error(ShootingError::Outside(format!(
-            "no orbit found on the branch crossing at the branch point {} = {}",
-            request.vary, bp.lambda
-        )))
-    })?;
-    let settings = Settings {
-        from: zs[m],
-        ..settings
-    };
-    let run = numeric::continuation_along(&mut single, &zs[..m], &d, &settings)
-        .map_err(crate::numeric::NumericError::from)?;
+    let toward = (request.to - request.from).signum();
+    let run =
+        crate::numeric::branching::crossing_branch(&mut single, bp, incoming, &settings, toward)
+            .map_err(crate::numeric::NumericError::from)?;
     finish(&mut single, run).map(Some)
 }

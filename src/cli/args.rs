@@ -32,6 +32,10 @@ pub enum SwitchAt {
     /// At the first branch point: the branch crossing there.
     #[value(name = "BP")]
     BranchPoint,
+    /// At the first Hopf point of a branch of equilibria: the limit cycles
+    /// born there.
+    #[value(name = "Hopf")]
+    Hopf,
 }
 
 /// Formats of the derivation document.
@@ -511,9 +515,12 @@ pub struct ContinueArgs {
     /// Variant of the model (default: the base variant).
     #[arg(long)]
     pub variant: Option<String>,
-    /// Where Newton starts at FROM: `series` (default), `zero`, or a state a,b,... of numbers or expressions of the parameters.
+    /// Where Newton starts at FROM: `series` (default), `zero`, or a state a,b,... of numbers or expressions of the parameters (with --equilibria: rest at the origin by default, the velocities ignored).
     #[arg(long, allow_hyphen_values = true)]
     pub initial: Option<String>,
+    /// Follow equilibria instead of periodic orbits: the eigenvalues at each, folds, branch points and Hopf points located (at a Hopf point the first Lyapunov coefficient), `--switch BP` onto the branch crossing at the first branch point.
+    #[arg(long, conflicts_with_all = ["amplitude", "energy", "period", "segments", "rtol"])]
+    pub equilibria: bool,
     /// A conservative autonomous model: follow the members at the turning point NAME=A (NAME a coordinate) as the parameter varies.
     #[arg(long, allow_hyphen_values = true, conflicts_with = "energy")]
     pub amplitude: Option<String>,
@@ -529,7 +536,7 @@ pub struct ContinueArgs {
     /// The first step in arclength, in the units of (state at time 0, period, parameter); steps stay within H/1e4 and 4 H (default H = |TO - FROM|/50, with steps up to 4 H over the first tangent's parameter component, at most 40 H, on a branch steep in the state).
     #[arg(long, allow_negative_numbers = true)]
     pub step: Option<f64>,
-    /// Switch branches and follow the new one too: `PD` (the default) at the first period doubling found, to the period-2 branch; `BP` at the first branch point, to the branch crossing there.
+    /// Switch branches and follow the new one too: `PD` (the default) at the first period doubling found, to the period-2 branch; `BP` at the first branch point, to the branch crossing there; with --equilibria, `Hopf` at the first Hopf point, to the limit cycles born there.
     #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "PD")]
     pub switch: Option<SwitchAt>,
     /// Shoot each orbit on K equal segments of its period (multiple shooting, for strongly unstable orbits; the period an unknown of autonomous ones; default 1, single shooting).

@@ -32,8 +32,15 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
         segments,
         rtol,
         output,
+        equilibria: _,
     } = a;
     check_steps(&model, step, segments, max_points)?;
+    if switch == Some(SwitchAt::Hopf) {
+        return Err(option_error(
+            "--switch",
+            "periodic orbits have no Hopf point: --switch Hopf goes with --equilibria",
+        ));
+    }
     let rtol = super::values::rtol(rtol)?;
     if let Some(p) = &output.plot {
         super::output::figure_kind(p)?;
@@ -180,7 +187,12 @@ fn check_periods(
 }
 
 /// `--step`, `--segments` and `--max-points` in range, before any work.
-fn check_steps(model: &Path, step: Option<f64>, segments: usize, max_points: usize) -> Result<()> {
+pub(super) fn check_steps(
+    model: &Path,
+    step: Option<f64>,
+    segments: usize,
+    max_points: usize,
+) -> Result<()> {
     crate::analysis::check_steps(step, segments, max_points).map_err(|e| match e {
         AnalysisError::Invalid { field, why } => option_error(
             match field {
@@ -215,7 +227,7 @@ fn switched(
             continuation::switch(problem, request, first),
             "period doubling",
         ),
-        SwitchAt::BranchPoint => (
+        SwitchAt::BranchPoint | SwitchAt::Hopf => (
             continuation::switch_at_branch_point(problem, request, first),
             "branch point",
         ),
@@ -226,7 +238,7 @@ fn switched(
 }
 
 /// The variant for the command line: given only when it is not the base one.
-fn variant_given(m: &Model, variant: &str) -> Option<String> {
+pub(super) fn variant_given(m: &Model, variant: &str) -> Option<String> {
     (variant != m.default_variant).then(|| variant.to_string())
 }
 
@@ -297,7 +309,7 @@ fn family_error(model: &Path, d: &crate::derive::Derivation, e: AnalysisError) -
 }
 
 /// The command as given, less the options that only say where it goes.
-fn command_line<const N: usize>(
+pub(super) fn command_line<const N: usize>(
     model: &Path,
     vary: &(String, f64, f64),
     set: Option<&Assignments>,
@@ -322,6 +334,7 @@ fn command_line<const N: usize>(
     match switch {
         Some(SwitchAt::PeriodDoubling) => c += " --switch",
         Some(SwitchAt::BranchPoint) => c += " --switch BP",
+        Some(SwitchAt::Hopf) => c += " --switch Hopf",
         None => {}
     }
     c
@@ -349,17 +362,35 @@ fn write(
     super::emit(&text, o.out.as_deref())?;
     if let Some(b) = branches.iter().find(|b| !b.complete()) {
         let points: usize = doc.branches.iter().map(|b| b.points.len()).sum();
-        let hint = match b.stop {
-            Stop::PointLimit { .. } => {
-                format!("; to go on, raise --max-points (now {max_points}) or lengthen --step")
-            }
-            _ => String::new(),
-        };
-        return Err(Error::Unfinished(format!(
-            "{}: the continuation stopped before its end ({}){hint}; the {points} points found are written",
-            model.display(),
-            b.reason()
-        )));
+        return Err(unfinished(
+            model,
+            &b.stop,
+            b.reason(),
+            max_points,
+            (points, "points"),
+        ));
     }
     Ok(())
+}
+
+/// The error of a run that stopped before its end, its points written: why
+/// (`reason`), with a hint where the point limit stopped it, and how many
+/// `things` were found.
+pub(super) fn unfinished(
+    model: &Path,
+    stop: &Stop,
+    reason: String,
+    max_points: usize,
+    (found, things): (usize, &str),
+) -> Error {
+    let hint = match stop {
+        Stop::PointLimit { .. } => {
+            format!("; to go on, raise --max-points (now {max_points}) or lengthen --step")
+        }
+        _ => String::new(),
+    };
+    Error::Unfinished(format!(
+        "{}: the continuation stopped before its end ({reason}){hint}; the {found} {things} found are written",
+        model.display(),
+    ))
 }

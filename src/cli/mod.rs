@@ -11,6 +11,7 @@ mod chart;
 mod commands;
 mod continuation;
 mod derive;
+mod equilibria;
 mod errors;
 mod export;
 mod lindstedt;

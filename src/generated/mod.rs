@@ -42,6 +42,8 @@ pub mod mathieu_exact;
 #[rustfmt::skip]
 pub mod quadratic_pair_exact;
 #[rustfmt::skip]
+pub mod self_excited_exact;
+#[rustfmt::skip]
 pub mod simple_pendulum_exact;
 #[rustfmt::skip]
 pub mod spring_body_ellipse_exact;
@@ -303,6 +305,17 @@ pub const ALL: &[Compiled] = &[
         rhs: quadratic_pair_exact::rhs,
         jacobian: quadratic_pair_exact::jacobian,
         solution: Some((quadratic_pair_exact::SOLUTION_ORDER, quadratic_pair_exact::solution)),
+    },
+    Compiled {
+        model: "self_excited",
+        variant: "exact",
+        source_hash: self_excited_exact::SOURCE_HASH,
+        state: self_excited_exact::STATE,
+        params: self_excited_exact::PARAMS,
+        rhs_order: self_excited_exact::RHS_ORDER,
+        rhs: self_excited_exact::rhs,
+        jacobian: self_excited_exact::jacobian,
+        solution: None,
     },
     Compiled {
         model: "simple_pendulum",

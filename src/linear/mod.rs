@@ -328,6 +328,18 @@ fn time_independent(
         eom.mass_matrix.iter_mut().flatten().for_each(put);
         return Ok(eom);
     }
+    Err(time_dependence(
+        m,
+        &t,
+        "equilibria and modes need a model that does not (its periodic orbits: `pendula stability`)",
+    )
+    .into())
+}
+
+/// The error of a model whose equations depend on the time `t`, located at
+/// what brings it in (a force, else a body's position, else the potential),
+/// ending with `consequence`.
+pub fn time_dependence(m: &Model, t: &str, consequence: &str) -> ModelError {
     let mentions = |l: &crate::model::Located| l.expr.symbols().iter().any(|(n, _)| *n == t);
     let (located, what) = match m.forces.iter().find(|f| mentions(&f.force)) {
         Some(f) => (Some(&f.force), format!("the force on {}", f.coordinate)),
@@ -339,13 +351,9 @@ fn time_independent(
             None => (None, "the potential".to_string()),
         },
     };
-    Err(m
-        .error_at(
-            located,
-            "",
-            format!(
-                "the equations depend on the time {t} through {what}: equilibria and modes need a model that does not (its periodic orbits: `pendula stability`)"
-            ),
-        )
-        .into())
+    m.error_at(
+        located,
+        "",
+        format!("the equations depend on the time {t} through {what}: {consequence}"),
+    )
 }

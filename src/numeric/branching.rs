@@ -13,9 +13,64 @@
 //! directions only, by second differences of F: ε² F''[u, u] ≈ F(z* + εu) +
 //! F(z* − εu) − 2F(z*).
 
-use super::continuation::{Branch, Point, jacobian};
+use super::continuation::{self as numeric, Branch, Point, Run, Settings, jacobian};
 use super::floquet::ShootingError;
 use nalgebra::DVector;
+
+/// The branch crossing the one followed at the branch point `bp`
+/// (`incoming` the followed branch's tangent at the point before): its
+/// tangent d by [`crossing_direction`], oriented toward `toward` (the sign
+/// of the run's direction in λ) where it moves λ, else along its largest
+/// component; a zero of F at 0.1, 0.3 or 0.03 of the first step along d (on
+/// the hyperplane normal to d) that lies along d rather than along
+/// `incoming`; then followed from there.
+pub fn crossing_branch(
+    branch: &mut dyn Branch,
+    bp: &Point,
+    incoming: &[f64],
+    settings: &Settings,
+    toward: f64,
+) -> Result<Run, ShootingError> {
+    let mut d = crossing_direction(branch, bp, incoming)?;
+    let m = bp.x.len();
+    let largest = (0..=m)
+        .max_by(|&a, &b| d[a].abs().total_cmp(&d[b].abs()))
+        .expect("a component");
+    let sign = match d[m].abs() > 1e-6 {
+        true => (d[m] * toward).signum(),
+        false => d[largest].signum(),
+    };
+    d.iter_mut().for_each(|v| *v *= sign);
+    let mut z = bp.x.clone();
+    z.push(bp.lambda);
+    let along = |v: &[f64], w: &[f64]| v.iter().zip(w).map(|(a, b)| a * b).sum::<f64>().abs();
+    let mut found = None;
+    for k in [0.1, 0.3, 0.03] {
+        let pred: Vec<f64> = z
+            .iter()
+            .zip(&d)
+            .map(|(a, b)| a + k * settings.step * b)
+            .collect();
+        if let Ok(zs) = numeric::zero_near(branch, &pred, &d, settings) {
+            let off: Vec<f64> = zs.iter().zip(&z).map(|(a, b)| a - b).collect();
+            if along(&off, &d) > along(&off, incoming) {
+                found = Some(zs);
+                break;
+            }
+        }
+    }
+    let zs = found.ok_or_else(|| {
+        ShootingError::Outside(format!(
+            "no zero found on the branch crossing at the branch point λ = {}",
+            bp.lambda
+        ))
+    })?;
+    let settings = Settings {
+        from: zs[m],
+        ..*settings
+    };
+    numeric::continuation_along(branch, &zs[..m], &d, &settings)
+}
 
 /// The unit tangent of the branch crossing the one followed at the branch
 /// point `p`, `incoming` the tangent of the branch followed at a regular
@@ -70,13 +125,17 @@ pub fn crossing_direction(
             p.lambda
         )));
     }
-    // roots (α, β) of a11 α² + 2 a12 α β + a22 β²: the one with the larger
-    // |β| is the crossing branch
+    // roots (α, β) of a11 α² + 2 a12 α β + a22 β²: each as (−a12 ∓ √D,
+    // a11) or, the same root since (a12² − D) = a11 a22, (a22, −a12 ± √D),
+    // whichever is longer (a pitchfork of a symmetric problem has a11 = a22
+    // = 0, where one of the two forms vanishes); the one with the larger |β|
+    // is the crossing branch
     let root = |sign: f64| -> (f64, f64) {
-        if a11.abs() >= a22.abs() {
-            (-(a12 + sign * disc.sqrt()), a11)
-        } else {
-            (a22, -(a12 - sign * disc.sqrt()))
+        let r = sign * disc.sqrt();
+        let (first, second) = ((-(a12 + r), a11), (a22, -(a12 - r)));
+        match first.0.hypot(first.1) >= second.0.hypot(second.1) {
+            true => first,
+            false => second,
         }
     };
     let unit = |(a, b): (f64, f64)| {
@@ -87,6 +146,9 @@ pub fn crossing_direction(
     let (alpha, beta) = if r1.1.abs() >= r2.1.abs() { r1 } else { r2 };
     let d = alpha * &t + beta * &phi2;
     let n = d.norm();
+    if !(n.is_finite() && n > 0.0) {
+        return Err(ShootingError::Singular);
+    }
     Ok(d.iter().map(|v| v / n).collect())
 }
 

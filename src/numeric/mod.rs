@@ -10,6 +10,7 @@ pub mod dop853;
 pub mod floquet;
 pub mod free_period;
 pub mod homotopy;
+pub mod hopf;
 pub mod integrate;
 pub mod simulate;
 

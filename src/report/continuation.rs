@@ -24,7 +24,7 @@ pub struct ContinuationHeader {
     pub to: f64,
     /// Every other parameter, by name.
     pub fixed: Vec<Fixed>,
-    /// The orbits followed: `forced`, `isolated`, `amplitude q=A`, `energy E=value` or `backbone q`.
+    /// The orbits followed: `forced`, `isolated`, `amplitude q=A`, `energy E=value` or `backbone q`; or `equilibria`.
     pub family: String,
     /// The state's names: coordinates, then velocities.
     pub state: Vec<String>,
@@ -44,15 +44,31 @@ pub fn header(
     state: &[String],
     command: String,
 ) -> ContinuationHeader {
+    let range = (request.vary.as_str(), request.from, request.to);
+    let family = family_name(&request.family, state);
+    header_of(m, variant, range, &request.fixed, family, state, command)
+}
+
+/// The header of a run in `vary` from `from` to `to` of what `family`
+/// names (`equilibria` for a branch of equilibria).
+pub fn header_of(
+    m: &crate::model::Model,
+    variant: &str,
+    (vary, from, to): (&str, f64, f64),
+    fixed: &std::collections::HashMap<String, f64>,
+    family: String,
+    state: &[String],
+    command: String,
+) -> ContinuationHeader {
     ContinuationHeader {
         command,
         model: m.name.clone(),
         variant: variant.to_string(),
-        vary: request.vary.clone(),
-        from: request.from,
-        to: request.to,
-        fixed: Fixed::sorted(&request.fixed),
-        family: family_name(&request.family, state),
+        vary: vary.to_string(),
+        from,
+        to,
+        fixed: Fixed::sorted(fixed),
+        family,
         state: state.to_vec(),
         model_hash: format!("{:016x}", crate::model::source_hash(&m.source)),
         version: env!("CARGO_PKG_VERSION").to_string(),
@@ -246,22 +262,8 @@ pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure 
         "isolated" => "limit cycles".to_string(),
         f => format!("the {f} family"),
     };
-    let fixed: Vec<String> = h
-        .fixed
-        .iter()
-        .map(|f| format!("{} = {}", f.name, f.value))
-        .collect();
-    let title = match fixed.is_empty() {
-        true => format!("{} ({}): {family}", h.model, h.variant),
-        false => format!(
-            "{} ({}): {family}, {}",
-            h.model,
-            h.variant,
-            fixed.join(", ")
-        ),
-    };
     crate::report::figures::ResponseFigure {
-        title,
+        title: title(h, &family),
         x_axis: match backbone {
             true => format!("amplitude {q}(0)"),
             false => h.vary.clone(),
@@ -276,6 +278,20 @@ pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure 
         stability: true,
         // the values as they are: a cascade within 3.10..3.25 is not flat
         from_zero: false,
+    }
+}
+
+/// A figure's title: the model, its variant, what is drawn and the fixed
+/// values.
+pub fn title(h: &ContinuationHeader, what: &str) -> String {
+    let fixed: Vec<String> = h
+        .fixed
+        .iter()
+        .map(|f| format!("{} = {}", f.name, f.value))
+        .collect();
+    match fixed.is_empty() {
+        true => format!("{} ({}): {what}", h.model, h.variant),
+        false => format!("{} ({}): {what}, {}", h.model, h.variant, fixed.join(", ")),
     }
 }
 

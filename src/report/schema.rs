@@ -113,6 +113,10 @@ pub fn documents() -> Vec<Document> {
             "modes.schema.json",
             "modes MODEL [--at Q=VALUE,...] [--set NAME=VALUE,...] --format json",
         ),
+        Document::of::<super::equilibria::EquilibriaJson>(
+            "equilibria.schema.json",
+            "continue MODEL --equilibria --vary NAME=FROM:TO [--switch BP] --format json",
+        ),
         Document::of::<super::response::ResponseJson>(
             "response.schema.json",
             "response MODEL --resonance \"P = P0 + SIGMA*mu^-K\" --vary SIGMA=FROM:TO --format json",

@@ -730,7 +730,7 @@ const BAD_OPTIONS: &[(&[&str], &str)] = &[
             "--out",
             "OUT",
         ],
-        "invalid value 'NS' for '--switch [<SWITCH>]' (possible values: PD, BP)",
+        "invalid value 'NS' for '--switch [<SWITCH>]' (possible values: PD, BP, Hopf)",
     ),
     (
         &[

@@ -293,7 +293,7 @@ fn the_schemas_in_the_repository_are_what_pendula_schemas_writes() {
         names(&root().join("schemas")),
         "run `pendula schemas`"
     );
-    assert_eq!(written.len(), 16);
+    assert_eq!(written.len(), 17);
     for n in &written {
         assert_eq!(
             std::fs::read_to_string(tmp.path().join(n)).unwrap(),
@@ -337,7 +337,7 @@ fn the_schema_check_rejects_an_extra_key_a_missing_key_and_a_swapped_order() {
 
 #[test]
 fn every_json_document_follows_its_schema() {
-    let cases: [(&[&str], &str); 14] = [
+    let cases: [(&[&str], &str); 15] = [
         (
             &["derive", "derivations/mathieu.toml", "--format", "json"],
             "derivation.schema.json",
@@ -515,6 +515,18 @@ fn every_json_document_follows_its_schema() {
                 "json",
             ],
             "modes.schema.json",
+        ),
+        (
+            &[
+                "continue",
+                "derivations/self_excited.toml",
+                "--equilibria",
+                "--vary",
+                "mu=-0.5:0.5",
+                "--set",
+                "a=1,b=2",
+            ],
+            "equilibria.schema.json",
         ),
     ];
     for (args, file) in cases {

@@ -45,22 +45,58 @@ pub(super) fn torus(kept: &[Complex<f64>]) -> (f64, usize) {
 
 /// Krein's test of a volume-preserving orbit's multipliers `kept` (2k of
 /// them, closed under λ → 1/λ): the discriminant of q (1 for k ≤ 1), and
-/// the mean of the two closest roots ρ, where a collision takes place (a
-/// collision on the unit circle has it in (−2, 2)).
-pub(super) fn krein(kept: &[Complex<f64>]) -> (f64, f64) {
-    let roots = reduced_roots(kept);
-    let mut discriminant = Complex::new(1.0, 0.0);
-    let mut closest = (f64::INFINITY, f64::NAN);
+/// whether the two closest roots ρ meet in (−2, 2) (a collision of two pairs
+/// on the unit circle, not of two real pairs off it).
+pub(super) fn krein(kept: &[Complex<f64>]) -> (f64, bool) {
+    let (discriminant, meet) = discriminant(&reduced_roots(kept));
+    (discriminant, meet.re.abs() < 2.0)
+}
+
+/// Π_{i<j} (rᵢ − rⱼ)² of `roots` (its real part: the roots of a real
+/// polynomial) and the mean of the two closest (1 and NaN for fewer than
+/// two roots).
+pub(super) fn discriminant(roots: &[Complex<f64>]) -> (f64, Complex<f64>) {
+    let mut product = Complex::new(1.0, 0.0);
+    let mut closest = (f64::INFINITY, Complex::new(f64::NAN, 0.0));
     for i in 0..roots.len() {
         for j in i + 1..roots.len() {
             let d = roots[i] - roots[j];
-            discriminant *= d * d;
+            product *= d * d;
             if d.norm() < closest.0 {
-                closest = (d.norm(), 0.5 * (roots[i] + roots[j]).re);
+                closest = (d.norm(), 0.5 * (roots[i] + roots[j]));
             }
         }
     }
-    (discriminant.re, closest.1)
+    (product.re, closest.1)
+}
+
+/// The coefficients of Π (x − zᵢ) over `roots`, lowest degree first.
+pub(super) fn coefficients(roots: &[Complex<f64>]) -> Vec<Complex<f64>> {
+    let mut c = vec![Complex::new(0.0, 0.0); roots.len() + 1];
+    c[0] = Complex::new(1.0, 0.0);
+    for (deg, z) in roots.iter().enumerate() {
+        for i in (0..=deg + 1).rev() {
+            let lower = match i > 0 {
+                true => c[i - 1],
+                false => Complex::new(0.0, 0.0),
+            };
+            c[i] = lower - z * c[i];
+        }
+    }
+    c
+}
+
+/// The roots of the real polynomial Σ qᵢ xⁱ (lowest degree first, degree ≥
+/// 1): the eigenvalues of its companion matrix.
+pub(super) fn roots_of(q: &[f64]) -> Vec<Complex<f64>> {
+    let k = q.len() - 1;
+    let lead = q[k];
+    let companion = DMatrix::from_fn(k, k, |i, j| match (i, j) {
+        (_, j) if j == k - 1 => -q[i] / lead,
+        (i, j) if i == j + 1 => 1.0,
+        _ => 0.0,
+    });
+    companion.complex_eigenvalues().iter().copied().collect()
 }
 
 /// The roots of q(ρ), λᵏ q(λ + 1/λ) = Π (λ − λᵢ): p's coefficients made
@@ -73,19 +109,7 @@ fn reduced_roots(kept: &[Complex<f64>]) -> Vec<Complex<f64>> {
     if k == 0 {
         return Vec::new();
     }
-    // p(λ) = Σ c_i λ^i, lowest degree first, c_n = 1: times (λ − z) each
-    let mut c = vec![Complex::new(0.0, 0.0); n + 1];
-    c[0] = Complex::new(1.0, 0.0);
-    for (deg, z) in kept.iter().enumerate() {
-        for i in (0..=deg + 1).rev() {
-            let lower = if i > 0 {
-                c[i - 1]
-            } else {
-                Complex::new(0.0, 0.0)
-            };
-            c[i] = lower - z * c[i];
-        }
-    }
+    let c = coefficients(kept);
     // real and palindromic, up to rounding
     let p: Vec<f64> = (0..=n).map(|i| 0.5 * (c[i].re + c[n - i].re)).collect();
     // q(ρ) = p[k] + Σ_{j=1..k} p[k+j] s_j(ρ), polynomials lowest degree first
@@ -105,13 +129,7 @@ fn reduced_roots(kept: &[Complex<f64>]) -> Vec<Complex<f64>> {
         }
         (s_prev, s) = (s, next);
     }
-    let lead = q[k];
-    let companion = DMatrix::from_fn(k, k, |i, j| match (i, j) {
-        (_, j) if j == k - 1 => -q[i] / lead,
-        (i, j) if i == j + 1 => 1.0,
-        _ => 0.0,
-    });
-    companion.complex_eigenvalues().iter().copied().collect()
+    roots_of(&q)
 }
 
 #[cfg(test)]
@@ -143,11 +161,17 @@ mod tests {
         let (r, theta) = (1.01f64, 1.2f64);
         let l = Complex::from_polar(r, theta);
         let kept = [l, l.conj(), 1.0 / l, 1.0 / l.conj()];
-        let (d, at) = krein(&kept);
+        let (d, on_circle) = krein(&kept);
         let rho = l + 1.0 / l;
         assert!((d + (2.0 * rho.im).powi(2)).abs() < 1e-12, "{d}");
-        assert!((at - rho.re).abs() < 1e-12, "{at} against {}", rho.re);
-        assert!(at.abs() < 2.0);
+        assert!(
+            rho.re.abs() < 2.0 && on_circle,
+            "the pairs met at ρ = {rho}"
+        );
+        // two real pairs off the circle meeting: ρ beyond 2
+        let (a, b) = (1.5f64, 1.6f64);
+        let real = [a, 1.0 / a, b, 1.0 / b].map(|x| Complex::new(x, 0.0));
+        assert!(!krein(&real).1);
     }
 
     #[test]

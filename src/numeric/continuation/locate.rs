@@ -3,14 +3,14 @@
 //! tongue crossed whole, a branch point passed unseen.
 
 use super::circle::TORUS_TOLERANCE;
-use super::{Branch, Point, Settings, Tag, Tests, correct, dist, point, z_of};
+use super::{Branch, Point, Settings, Spectrum, Tag, Tests, correct, dist, point, z_of};
 
 /// Whether det(M + I) or Krein's discriminant dips through zero and back
 /// within the step from `a` to `b` ([`dips`]): a real multiplier through
 /// −1 and back, or two pairs off the unit circle and back on it.
 pub(super) fn dips_through_zero(p: &Point, a: &Point, b: &Point) -> bool {
     let krein = |q: &Point| q.tests.krein.map(|(d, _)| d);
-    let doubling = |q: &Point| Some(q.tests.doubling);
+    let doubling = |q: &Point| q.tests.doubling;
     [dips(p, a, b, doubling), dips(p, a, b, krein)].contains(&true)
 }
 
@@ -61,8 +61,9 @@ pub(super) fn crosses_unseen(p: &Point, a: &Point, b: &Point) -> bool {
     branch_point_ahead(p, a).is_some_and(|d| d < dist(&z_of(a), &z_of(b))) && x * y > 0.0
 }
 
-/// The test functions that change sign from `a` to `b`.
-fn changes(a: &Tests, b: &Tests) -> Vec<Tag> {
+/// The test functions that change sign from `a` to `b` (a pair through
+/// the circle an NS, through the axis a Hopf point, as `spectrum` says).
+fn changes(a: &Tests, b: &Tests, spectrum: Spectrum) -> Vec<Tag> {
     let flips = |x: f64, y: f64| x * y < 0.0;
     let mut out = Vec::new();
     if flips(a.fold, b.fold) {
@@ -73,7 +74,9 @@ fn changes(a: &Tests, b: &Tests) -> Vec<Tag> {
     {
         out.push(Tag::BranchPoint);
     }
-    if flips(a.doubling, b.doubling) {
+    if let (Some(x), Some(y)) = (a.doubling, b.doubling)
+        && flips(x, y)
+    {
         out.push(Tag::PeriodDoubling);
     }
     // beyond rounding at one end at least: pairs that sit on the circle
@@ -84,7 +87,10 @@ fn changes(a: &Tests, b: &Tests) -> Vec<Tag> {
         && flips(x, y)
         && x.abs().max(y.abs()) > TORUS_TOLERANCE
     {
-        out.push(Tag::NeimarkSacker);
+        out.push(match spectrum {
+            Spectrum::Multipliers => Tag::NeimarkSacker,
+            Spectrum::Eigenvalues => Tag::Hopf,
+        });
     }
     if let (Some((x, _)), Some((y, _))) = (a.krein, b.krein)
         && flips(x, y)
@@ -98,8 +104,8 @@ fn test_of(t: &Tests, tag: Tag) -> f64 {
     match tag {
         Tag::Fold => t.fold,
         Tag::BranchPoint => t.branch.unwrap_or(f64::NAN),
-        Tag::PeriodDoubling => t.doubling,
-        Tag::NeimarkSacker => t.torus.map_or(f64::NAN, |(v, _)| v),
+        Tag::PeriodDoubling => t.doubling.unwrap_or(f64::NAN),
+        Tag::NeimarkSacker | Tag::Hopf => t.torus.map_or(f64::NAN, |(v, _)| v),
         Tag::Krein => t.krein.map_or(f64::NAN, |(v, _)| v),
     }
 }
@@ -114,7 +120,7 @@ pub(super) fn locate_all(
     s: &Settings,
 ) -> Option<Vec<Point>> {
     let mut found = Vec::new();
-    for tag in changes(&a.tests, &b.tests) {
+    for tag in changes(&a.tests, &b.tests, s.spectrum) {
         found.push(locate(branch, a, b, h, tag, s)?);
     }
     found.sort_by(|x, y| x.0.total_cmp(&y.0));
@@ -128,10 +134,8 @@ pub(super) fn locate_all(
     found.retain(|(at, p)| {
         p.tag != Some(Tag::Fold) || bp.iter().all(|b| (b - at).abs() > 1e-3 * (1.0 + h))
     });
-    // two real pairs off the circle meeting (|ρ| ≥ 2) change no stability
-    found.retain(|(_, p)| {
-        p.tag != Some(Tag::Krein) || p.tests.krein.is_some_and(|(_, rho)| rho.abs() < 2.0)
-    });
+    // two real pairs off the circle (axis) meeting change no stability
+    found.retain(|(_, p)| p.tag != Some(Tag::Krein) || p.tests.krein.is_some_and(|(_, on)| on));
     Some(found.into_iter().map(|(_, p)| p).collect())
 }
 

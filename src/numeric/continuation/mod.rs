@@ -25,14 +25,22 @@
 //!   of the multipliers' polynomial in ρ = λ + 1/λ, where two pairs on the
 //!   unit circle collide and leave it (`circle.rs` has the maths).
 //!
+//! An equilibrium branch ([`Spectrum::Eigenvalues`]: the evaluation's
+//! matrix is the flow's Jacobian ∂f/∂y, its eigenvalues watched instead of
+//! multipliers) has the fold and branch-point tests, the Hopf test Π Re μ
+//! over the complex pairs of a flow that does not preserve volume, and
+//! Krein's test on the squared eigenvalues of one that does (`axis.rs`).
+//!
 //! A narrow period-doubling tongue or Krein instability interval can lie
 //! within one step, both edges at once, so that its test has the same sign
 //! at both ends: where the parabola through it at the last three points
 //! dips through zero between the last two, the step is halved until the
 //! edges are bracketed one by one (or the step is 8 times its minimum).
 
+mod axis;
 mod circle;
 mod locate;
+pub use axis::eigenvalues;
 mod stop;
 pub use stop::Stop;
 
@@ -47,8 +55,20 @@ pub struct Evaluation {
     pub f: Vec<f64>,
     /// ∂F/∂x, r × m.
     pub fx: DMatrix<f64>,
-    /// The monodromy matrix of the orbit from x.
+    /// The monodromy matrix of the orbit from x (for
+    /// [`Spectrum::Eigenvalues`], the Jacobian ∂f/∂y of the flow at the
+    /// equilibrium x).
     pub monodromy: DMatrix<f64>,
+}
+
+/// What the matrix of an [`Evaluation`] is, and so which spectrum the tests
+/// watch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Spectrum {
+    /// A periodic orbit's monodromy matrix: multipliers and the unit circle.
+    Multipliers,
+    /// An equilibrium's Jacobian: eigenvalues and the imaginary axis.
+    Eigenvalues,
 }
 
 /// The problem continued: F and its Jacobian in x.
@@ -97,6 +117,8 @@ pub struct Settings {
     /// How many multipliers equal 1 whatever the orbit (left out of the
     /// multipliers reported).
     pub trivial: usize,
+    /// Multipliers of orbits or eigenvalues of equilibria.
+    pub spectrum: Spectrum,
 }
 
 /// A bifurcation found between two points and located.
@@ -111,14 +133,19 @@ pub enum Tag {
     /// A branch point (another branch crosses).
     BranchPoint,
     /// Two pairs of multipliers colliding on the unit circle of a
-    /// volume-preserving orbit, leaving it (or coming back to it).
+    /// volume-preserving orbit, leaving it (or coming back to it); of an
+    /// equilibrium, two pairs of eigenvalues on the imaginary axis.
     Krein,
+    /// A complex pair of an equilibrium's eigenvalues through the imaginary
+    /// axis.
+    Hopf,
 }
 
 impl Tag {
-    /// The short name: `fold`, `PD`, `NS`, `BP`, `Krein`.
+    /// The short name: `fold`, `PD`, `NS`, `BP`, `Krein`, `Hopf`.
     pub fn name(self) -> &'static str {
         match self {
+            Tag::Hopf => "Hopf",
             Tag::Fold => "fold",
             Tag::PeriodDoubling => "PD",
             Tag::NeimarkSacker => "NS",
@@ -137,9 +164,11 @@ pub struct Point {
     pub x: Vec<f64>,
     /// The unit tangent (x, λ).
     pub tangent: Vec<f64>,
-    /// The multipliers, the trivial ones left out, largest modulus first.
+    /// The multipliers, the trivial ones left out, largest modulus first
+    /// (for [`Spectrum::Eigenvalues`], the eigenvalues, largest real part
+    /// first).
     pub multipliers: Vec<Complex<f64>>,
-    /// The monodromy matrix.
+    /// The monodromy matrix (the Jacobian, of an equilibrium).
     pub monodromy: DMatrix<f64>,
     /// The bifurcation located here, if any.
     pub tag: Option<Tag>,
@@ -155,13 +184,15 @@ struct Tests {
     /// branch point): to first order proportional to the distance to a
     /// branch point, whichever branch the point is on.
     nearness: Option<f64>,
-    doubling: f64,
+    /// det(M + I), of an orbit.
+    doubling: Option<f64>,
     /// Π (|μ|² − 1) over the complex pairs and their count, on an orbit
-    /// that does not preserve volume.
+    /// that does not preserve volume (of an equilibrium: Π Re μ).
     torus: Option<(f64, usize)>,
-    /// Krein's discriminant and where its closest roots ρ meet, on a
-    /// volume-preserving orbit.
-    krein: Option<(f64, f64)>,
+    /// Krein's discriminant and whether its closest roots meet where pairs
+    /// on the circle (the axis) collide, on a volume-preserving orbit
+    /// (equilibrium).
+    krein: Option<(f64, bool)>,
 }
 
 /// A continuation run: its points, and why it stopped.
@@ -446,10 +477,15 @@ fn tangent(j: &DMatrix<f64>, previous: &[f64]) -> Result<Vec<f64>, ShootingError
 fn point(c: Corrected, previous: &[f64], s: &Settings) -> Result<Point, ShootingError> {
     let m = c.z.len() - 1;
     let t = tangent(&c.jacobian, previous)?;
-    let all = multipliers(&c.monodromy);
-    let kept = without_trivial(all.clone(), s.trivial);
     let n = c.monodromy.nrows();
-    let doubling = (c.monodromy.clone() + DMatrix::<f64>::identity(n, n)).determinant();
+    let (all, doubling) = match s.spectrum {
+        Spectrum::Multipliers => (
+            multipliers(&c.monodromy),
+            Some((c.monodromy.clone() + DMatrix::<f64>::identity(n, n)).determinant()),
+        ),
+        Spectrum::Eigenvalues => (eigenvalues(&c.monodromy), None),
+    };
+    let kept = without_trivial(all.clone(), s.trivial);
     let augmented = (c.jacobian.nrows() == m).then(|| {
         let mut a = c.jacobian.clone().insert_row(m, 0.0);
         for k in 0..=m {
@@ -461,9 +497,22 @@ fn point(c: Corrected, previous: &[f64], s: &Settings) -> Result<Point, Shooting
     let nearness = augmented
         .is_some()
         .then(|| c.jacobian.singular_values().min());
-    let preserving = circle::volume_preserving(&c.monodromy, &all);
-    let torus = (!preserving).then(|| circle::torus(&kept));
-    let krein = preserving.then(|| circle::krein(&kept));
+    let (torus, krein) = match s.spectrum {
+        Spectrum::Multipliers => {
+            let preserving = circle::volume_preserving(&c.monodromy, &all);
+            (
+                (!preserving).then(|| circle::torus(&kept)),
+                preserving.then(|| circle::krein(&kept)),
+            )
+        }
+        Spectrum::Eigenvalues => {
+            let preserving = axis::volume_preserving(&c.monodromy, &all);
+            (
+                (!preserving).then(|| axis::hopf(&kept)),
+                preserving.then(|| axis::krein(&kept)),
+            )
+        }
+    };
     Ok(Point {
         lambda: c.z[m],
         x: c.z[..m].to_vec(),
