@@ -518,7 +518,7 @@ pub struct ContinueArgs {
     /// Where Newton starts at FROM: `series` (default), `zero`, or a state a,b,... of numbers or expressions of the parameters (with --equilibria: rest at the origin by default, the velocities ignored).
     #[arg(long, allow_hyphen_values = true)]
     pub initial: Option<String>,
-    /// Follow equilibria instead of periodic orbits: the eigenvalues at each, folds, branch points and Hopf points located (at a Hopf point the first Lyapunov coefficient), `--switch BP` onto the branch crossing at the first branch point.
+    /// Follow equilibria instead of periodic orbits: the eigenvalues at each, folds, branch points and Hopf points located (at a Hopf point the first Lyapunov coefficient), `--switch BP` onto the branch crossing at the first branch point, `--switch Hopf` onto the limit cycles born at the first Hopf point.
     #[arg(long, conflicts_with_all = ["amplitude", "energy", "period", "segments", "rtol"])]
     pub equilibria: bool,
     /// A conservative autonomous model: follow the members at the turning point NAME=A (NAME a coordinate) as the parameter varies.
