@@ -393,3 +393,96 @@ fn the_cycles_born_at_a_subcritical_hopf_point_are_unstable_and_surround_the_sta
         );
     }
 }
+
+#[test]
+fn a_coupled_models_hopf_point_is_where_the_routh_hurwitz_determinant_vanishes() {
+    // x'' - (mu - x^2) x' + (1 + k) x - k y = 0, y'' + c y' + (w + k) y - k x = 0,
+    // a model no generated module knows (the portable form): at rest the
+    // characteristic polynomial (s^2 - mu s + K1)(s^2 + c s + K2) - k^2 =
+    // s^4 + a3 s^3 + a2 s^2 + a1 s + a0 has a pair on the axis where
+    // a3 a2 a1 - a1^2 - a3^2 a0 = 0, at omega^2 = a1/a3
+    let tmp = tempfile::tempdir().unwrap();
+    let model = tmp.path().join("pair.toml");
+    std::fs::write(
+        &model,
+        r#"name = "excited_pair"
+description = "A self-excited oscillator coupled to a damped one"
+time = "t"
+coordinates = ["x", "y"]
+parameters = ["mu", "c", "k", "w"]
+
+[[bodies]]
+name = "first"
+mass = "1"
+position = ["x"]
+
+[[bodies]]
+name = "second"
+mass = "1"
+position = ["y"]
+
+[[potentials]]
+kind = "expression"
+V = "x^2/2 + w*y^2/2 + k*(x - y)^2/2"
+
+[dissipation]
+R = "c*y_t^2/2"
+
+[[forces]]
+coordinate = "x"
+Q = "(mu - x^2)*x_t"
+"#,
+    )
+    .unwrap();
+    let (c, k, w) = (0.3, 0.5, 2.0);
+    let (k1, k2) = (1.0 + k, w + k);
+    let coefficients = |mu: f64| {
+        let a3 = c - mu;
+        let a2 = k1 + k2 - mu * c;
+        let a1 = c * k1 - mu * k2;
+        let a0 = k1 * k2 - k * k;
+        (a3, a2, a1, a0)
+    };
+    let hurwitz = |mu: f64| {
+        let (a3, a2, a1, a0) = coefficients(mu);
+        a3 * a2 * a1 - a1 * a1 - a3 * a3 * a0
+    };
+    // its one root in (-0.5, 1) by bisection
+    let (mut lo, mut hi) = (-0.5, 1.0);
+    assert!(hurwitz(lo) * hurwitz(hi) < 0.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        match hurwitz(lo) * hurwitz(mid) <= 0.0 {
+            true => hi = mid,
+            false => lo = mid,
+        }
+    }
+    let (a3, _, a1, _) = coefficients(lo);
+    let omega = (a1 / a3).sqrt();
+    let doc = json_document(&[
+        "continue",
+        model.to_str().unwrap(),
+        "--equilibria",
+        "--vary",
+        "mu=-0.5:1",
+        "--set",
+        "c=0.3,k=0.5,w=2",
+    ]);
+    let branch = &doc["branches"][0];
+    let hopf = tagged(branch, "Hopf");
+    assert_eq!(hopf.len(), 1);
+    let at = hopf[0]["value"].as_f64().unwrap();
+    assert!((at - lo).abs() < 1e-8, "Hopf at {at}, Routh-Hurwitz {lo}");
+    let frequency = hopf[0]["hopf"]["frequency"].as_f64().unwrap();
+    assert!(
+        (frequency - omega).abs() < 1e-8,
+        "{frequency} against {omega}"
+    );
+    for p in branch["points"].as_array().unwrap() {
+        let mu = p["value"].as_f64().unwrap();
+        assert_eq!(eigenvalues(p).len(), 4);
+        if (mu - lo).abs() > 1e-6 {
+            assert_eq!(p["stable"], mu < lo, "mu = {mu}");
+        }
+    }
+}
