@@ -463,7 +463,9 @@ pub fn equilibria<'py>(
     ) + switch
         .as_ref()
         .map_or(String::new(), |s| format!(" --switch {s}"))
-        .as_str();
+        .as_str()
+        + " --equilibria";
+    // the cycles' document quotes the command that asks them: this one
     let cycles = cycles.map(|(request, branch)| {
         let h = pendula::report::continuation::header(
             &model.inner,
@@ -474,7 +476,6 @@ pub fn equilibria<'py>(
         );
         pendula::report::continuation::json(h, std::slice::from_ref(&branch))
     });
-    let command = command + " --equilibria";
     let header = pendula::report::continuation::header_of(
         &model.inner,
         &variant,

@@ -109,11 +109,10 @@ pub(super) fn run(a: ContinueArgs) -> Result<()> {
         &state,
         command,
     );
-    let state_names = state.clone();
+    // the cycles' document quotes the command that asks them: this one
     let cycles = cycles.map(|(request, branch)| {
-        let mut command = header.command.clone();
-        command = command.replace(" --equilibria", "");
-        let h = crate::report::continuation::header(&m, &variant, &request, &state_names, command);
+        let command = header.command.clone();
+        let h = crate::report::continuation::header(&m, &variant, &request, &state, command);
         (branch, h)
     });
     write(model, (&branches, cycles), header, &a.output, a.max_points)

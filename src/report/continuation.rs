@@ -309,17 +309,27 @@ pub fn summary(doc: &ContinuationJson) -> Vec<String> {
                 .filter(|p| !p.tag.is_empty())
                 .map(|p| format!("{} {vary} = {:.6}", p.tag, p.value))
                 .collect();
-            let located = match tags.is_empty() {
-                true => "no bifurcation located".to_string(),
-                false => tags.join(", "),
-            };
             let stable = b.points.iter().filter(|p| p.stable).count();
-            format!(
-                "branch {}: {} points ({stable} stable), {located}; {}",
-                i + 1,
-                b.points.len(),
-                b.reason
-            )
+            let counts = (b.points.len(), "points", stable);
+            branch_line(i, counts, &tags, &b.reason)
         })
         .collect()
+}
+
+/// A summary's line for branch `i` (from 0): its `(count, noun, stable)`
+/// points, the bifurcations located, why it ended.
+pub fn branch_line(
+    i: usize,
+    (count, noun, stable): (usize, &str, usize),
+    tags: &[String],
+    reason: &str,
+) -> String {
+    let located = match tags.is_empty() {
+        true => "no bifurcation located".to_string(),
+        false => tags.join(", "),
+    };
+    format!(
+        "branch {}: {count} {noun} ({stable} stable), {located}; {reason}",
+        i + 1
+    )
 }

@@ -254,17 +254,9 @@ pub fn summary(doc: &EquilibriaJson) -> Vec<String> {
                     None => format!("{} {vary} = {:.6}", p.tag, located(p.value)),
                 })
                 .collect();
-            let found = match tags.is_empty() {
-                true => "no bifurcation located".to_string(),
-                false => tags.join(", "),
-            };
             let stable = b.points.iter().filter(|p| p.stable).count();
-            format!(
-                "branch {}: {} equilibria ({stable} stable), {found}; {}",
-                i + 1,
-                b.points.len(),
-                b.reason
-            )
+            let counts = (b.points.len(), "equilibria", stable);
+            crate::report::continuation::branch_line(i, counts, &tags, &b.reason)
         })
         .collect()
 }

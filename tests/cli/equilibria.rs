@@ -321,6 +321,13 @@ fn the_cycles_born_at_the_supercritical_hopf_point_are_van_der_pols_scaled_by_th
     let cycles = &doc["cycles"];
     assert_eq!(cycles["complete"], true, "{}", cycles["reason"]);
     assert_eq!(cycles["header"]["family"], "isolated");
+    // the cycles' document quotes the command that asks them
+    assert_eq!(cycles["header"]["command"], doc["header"]["command"]);
+    let command = doc["header"]["command"].as_str().unwrap();
+    assert!(
+        command.ends_with(" --switch Hopf --equilibria"),
+        "{command}"
+    );
     let points = cycles["branches"][0]["points"].as_array().unwrap();
     assert!(points.len() > 5);
     let first = points[0]["value"].as_f64().unwrap();
