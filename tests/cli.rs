@@ -33,6 +33,10 @@ mod coupled_orbits;
 mod documents;
 #[path = "cli/equilibria.rs"]
 mod equilibria;
+#[path = "cli/flutter.rs"]
+mod flutter;
+#[path = "cli/hopf.rs"]
+mod hopf;
 #[path = "cli/lindstedt.rs"]
 mod lindstedt;
 #[path = "cli/locking.rs"]

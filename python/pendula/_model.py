@@ -15,6 +15,7 @@ from ._results import (
     Chart,
     CheckReport,
     CoupledSlowFlow,
+    ModeDrawing,
     Modes,
     Derivation,
     Equilibria,
@@ -185,11 +186,16 @@ class Model:
         ``pi/2`` or an expression without pi), each with M, C, G, K, N, the
         characteristic polynomial, the natural frequencies and mode shapes in
         closed form, and, with every parameter in ``set``, the eigenvalues and
-        the stability verdict."""
+        the stability verdict; with every parameter given, the undamped modes
+        drawn (``Modes.drawings``)."""
         at_pairs = None if at is None else [(str(k), str(v)) for k, v in at.items()]
         set_pairs = None if set is None else [(str(k), float(v)) for k, v in set.items()]
-        doc, text, latex = self._m.modes(at_pairs, set_pairs, variant)
-        return Modes(json.loads(doc), doc, text, latex)
+        doc, text, latex, drawn = self._m.modes(at_pairs, set_pairs, variant)
+        drawings = [
+            ModeDrawing(equilibrium=e, mode=k, frequency_squared=w2, rest=np.array(r), plus=np.array(p), minus=np.array(m))
+            for e, k, w2, r, p, m in drawn
+        ]
+        return Modes(json.loads(doc), doc, text, latex, drawings)
 
     def resonance(
         self,

@@ -61,7 +61,12 @@ class Model:
         at: list[tuple[str, str]] | None = None,
         set: list[tuple[str, float]] | None = None,
         variant: str | None = None,
-    ) -> tuple[str, str, str]: ...
+    ) -> tuple[
+        str,
+        str,
+        str,
+        list[tuple[int, int, float, list[tuple[float, float]], list[tuple[float, float]], list[tuple[float, float]]]],
+    ]: ...
     def resonance(
         self, resonances: list[str], variant: str | None = None, order: int = 1, convention: str = "first-harmonic"
     ) -> tuple[str, str, str | None]: ...

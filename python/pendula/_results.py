@@ -176,14 +176,31 @@ class SlowFlow:
 
 
 @dataclass(frozen=True)
+class ModeDrawing:
+    """One undamped mode of one equilibrium drawn (``pendula modes --plot``):
+    the chain from the origin through the bodies in the model file's order,
+    in picture coordinates (gravity down), at rest and displaced by plus and
+    minus the mode's shape (its largest body displacement 15 % of the
+    system's size). Arrays of shape (1 + bodies, 2)."""
+
+    equilibrium: int
+    mode: int
+    frequency_squared: float
+    rest: np.ndarray
+    plus: np.ndarray
+    minus: np.ndarray
+
+
+@dataclass(frozen=True)
 class Modes:
     """The equilibria of a model and their modes: the document of
-    ``pendula modes``."""
+    ``pendula modes``; with every parameter given, the undamped modes drawn."""
 
     document: dict[str, Any]
     _json: str = field(repr=False)
     _text: str = field(repr=False)
     _latex: str = field(repr=False)
+    drawings: list[ModeDrawing] = field(default_factory=list, repr=False)
 
     @property
     def equilibria(self) -> list[dict[str, Any]]:

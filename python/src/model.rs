@@ -9,6 +9,16 @@ use pyo3::types::PyDict;
 use std::sync::Arc;
 
 /// A model file read and validated (`pendula.load`).
+/// A mode drawn: equilibrium, mode, ω², the chain at rest, displaced + and −.
+type Drawn = (
+    usize,
+    usize,
+    f64,
+    Vec<(f64, f64)>,
+    Vec<(f64, f64)>,
+    Vec<(f64, f64)>,
+);
+
 #[pyclass(frozen, module = "pendula._native")]
 pub struct Model {
     pub(crate) inner: Arc<pendula::Model>,
@@ -283,7 +293,7 @@ impl Model {
         at: Option<Vec<(String, String)>>,
         set: Option<Vec<(String, f64)>>,
         variant: Option<String>,
-    ) -> PyResult<(String, String, String)> {
+    ) -> PyResult<(String, String, String, Vec<Drawn>)> {
         use pendula::linear::LinearError;
         let variant = self.variant(variant.as_deref())?;
         let request = pendula::linear::ModesRequest {
@@ -318,10 +328,20 @@ impl Model {
                     pairs(set.iter().map(|(k, v)| format!("{k}={v}")).collect())
                 );
             }
+            // the mode shapes drawn, where every parameter has its value
+            let drawings = match found.parameters.is_empty() {
+                true => pendula::linear::drawing::mode_drawings(&m, &found)
+                    .map_err(|e| option("set", e.to_string()))?,
+                false => Vec::new(),
+            };
             Ok((
                 pendula::report::json_text(&pendula::report::modes::json(command.clone(), &found)),
                 pendula::report::modes::text(&command, &found),
                 pendula::report::modes::latex(&command, &found),
+                drawings
+                    .into_iter()
+                    .map(|d| (d.equilibrium, d.mode, d.squared, d.rest, d.plus, d.minus))
+                    .collect(),
             ))
         })
     }

@@ -189,3 +189,60 @@ def test_the_cycles_from_the_hopf_point_are_scipys_limit_cycles():
         end = solve_ivp(rhs, (0, t), y0, rtol=1e-11, atol=1e-12).y[:, -1]
         np.testing.assert_allclose(end, y0, atol=1e-6)
         assert np.abs(y0).max() > 1e-3  # a cycle, not the rest
+
+
+def test_the_closed_form_lyapunov_coefficient_of_modes_is_the_continuations():
+    # x'' - eps (mu + x^2 - x^4) x' + x = 0: modes solves D = -eps mu = 0 for mu and
+    # gives l1 = eps/4 exactly; the continuation computes it numerically at its Hopf point
+    m = pendula.load(model_path("subcritical_oscillator"))
+    closed = m.modes(set={"eps": 0.2}).equilibria[0]["hopf"]
+    assert closed["solved_for"] == "mu" and closed["solved_value"] == "0"
+    e = m.equilibria(vary=("mu", -0.3, 0.3), set={"eps": 0.2})
+    [(at, omega, l1, kind)] = e.hopf
+    # located where the pair's real part -eps mu / 2 changes sign, to the locator's 1e-7
+    assert abs(at) < 1e-7 and abs(omega - 1) < 1e-9
+    assert abs(closed["lyapunov_value"] - 0.2 / 4) < 1e-15
+    assert abs(l1 - closed["lyapunov_value"]) < 1e-7
+    assert kind == closed["criticality"] == "subcritical"
+
+
+def test_zieglers_damped_column_loses_stability_where_numpys_eigenvalues_cross_the_axis():
+    # the upright column's linearization written out (M, C, K of the model file's
+    # comment), its eigenvalues by numpy on either side of the Hopf point the
+    # continuation locates
+    m = pendula.load(model_path("ziegler"))
+    c = 0.05
+    e = m.equilibria(vary=("P", 0.0, 3.0), set={"m": 1, "l": 1, "k": 1, "c": c})
+    [(at, omega, _, _)] = e.hopf
+    mass = np.array([[3.0, 1.0], [1.0, 1.0]])
+    damping = c * np.array([[2.0, -1.0], [-1.0, 1.0]])
+
+    def largest(p: float) -> complex:
+        stiffness = np.array([[2.0 - p, -1.0 + p], [-1.0, 1.0]])
+        a = np.block([[np.zeros((2, 2)), np.eye(2)], [-np.linalg.solve(mass, stiffness), -np.linalg.solve(mass, damping)]])
+        return max(np.linalg.eigvals(a), key=lambda z: z.real)
+
+    assert largest(at - 1e-6).real < 0 < largest(at + 1e-6).real
+    assert abs(abs(largest(at).imag) - omega) < 1e-7
+    assert 1.4 < at < 1.5  # below the undamped column's 3.5 - sqrt(2) = 2.086
+
+
+def test_the_double_pendulums_modes_are_drawn_along_landaus_shapes():
+    # the hanging equilibrium's two modes drawn: the rods' angles read back from the
+    # displaced chain are a multiple of the shape, whose ratio is Landau's
+    # (m1 + m2)(g - lambda l1)/(lambda m2 l2); the largest displacement is 15 % of the size
+    m1, m2, l1, l2, g = 1.3, 0.7, 0.9, 1.6, 9.81
+    modes = pendula.load(model_path("double_pendulum")).modes(set={"m1": m1, "m2": m2, "l1": l1, "l2": l2, "g": g})
+    hanging = [d for d in modes.drawings if d.equilibrium == 0]
+    assert len(hanging) == 2
+    for d in hanging:
+        lam = d.frequency_squared
+        _, bob1, bob2 = d.plus
+        # gravity along +x of the model is down the picture: a rod's angle from the downward vertical
+        t1 = np.arctan2(bob1[0], -bob1[1])
+        t2 = np.arctan2(bob2[0] - bob1[0], -(bob2[1] - bob1[1]))
+        assert abs(t2 / t1 - (m1 + m2) * (g - lam * l1) / (lam * m2 * l2)) < 1e-9
+        np.testing.assert_allclose(d.rest, [[0, 0], [0, -l1], [0, -l1 - l2]], atol=1e-12)
+        moved = np.linalg.norm(d.plus - d.rest, axis=1).max()
+        assert abs(moved - 0.15 * (l1 + l2)) < 1e-9
+        np.testing.assert_allclose(d.minus[1:, 0], -d.plus[1:, 0], atol=1e-12)

@@ -21,6 +21,7 @@
 //! family's conditions on the first), which divides the exponent of the growth by K.
 
 use super::AnalysisError;
+pub use super::family::EnergyOf;
 use super::orbit::{OrbitProblem, Period, Start};
 pub use super::switch::{switch, switch_at_branch_point};
 use super::watch::{Unwatched, Watch};
@@ -31,7 +32,6 @@ use crate::numeric::floquet::{ShootingError, flow_over, monodromy_over, shooting
 use crate::numeric::integrate::{Options, dop853};
 use nalgebra::{Complex, DMatrix};
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
 
 /// Which orbits are followed.
 #[derive(Clone, Debug, PartialEq)]
@@ -68,39 +68,6 @@ pub enum Family {
         /// E and ∂E/∂y.
         energy: EnergyOf,
     },
-}
-
-/// E(y; λ) and ∂E/∂y of a conservative model, λ the parameter varied: the
-/// condition of [`Family::Energy`] (e.g. [`crate::analysis::energy::Energy`]
-/// with λ left free). Equal when it is the same function.
-#[derive(Clone)]
-pub struct EnergyOf(Arc<Mutex<EnergyFn>>);
-
-type EnergyFn = dyn FnMut(&[f64], f64) -> (f64, Vec<f64>) + Send;
-
-impl EnergyOf {
-    /// Wrap E(y; λ) → (E, ∂E/∂y).
-    pub fn new(f: impl FnMut(&[f64], f64) -> (f64, Vec<f64>) + Send + 'static) -> EnergyOf {
-        EnergyOf(Arc::new(Mutex::new(f)))
-    }
-
-    /// E(y; λ) and ∂E/∂y.
-    pub fn at(&self, y: &[f64], lambda: f64) -> (f64, Vec<f64>) {
-        let mut f = self.0.lock().unwrap_or_else(|e| e.into_inner());
-        f(y, lambda)
-    }
-}
-
-impl std::fmt::Debug for EnergyOf {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("EnergyOf(..)")
-    }
-}
-
-impl PartialEq for EnergyOf {
-    fn eq(&self, other: &EnergyOf) -> bool {
-        Arc::ptr_eq(&self.0, &other.0)
-    }
 }
 
 /// A row of the conditions besides periodicity: its gradient in the state.
@@ -152,6 +119,9 @@ pub struct ContinuationRequest {
     /// equal segments of the period (the unknowns the K segment starts, and
     /// the period where it is one).
     pub segments: usize,
+    /// The interval of λ the run stays in (default: from `from` to `to`);
+    /// wider for a branch that sets out inside the range asked.
+    pub bounds: Option<(f64, f64)>,
 }
 
 impl ContinuationRequest {
@@ -177,6 +147,7 @@ impl ContinuationRequest {
             max_points: 400,
             rtol: crate::numeric::floquet::RTOL,
             segments: 1,
+            bounds: None,
         }
     }
 }
@@ -457,7 +428,7 @@ pub fn continuation_watched(
     let mut orbits = orbits(problem, request, 1);
     orbits.watch = watch;
     let x0 = super::branch_start::first_orbit(problem, request)?;
-    let settings = settings(request, request.from, request.to);
+    let settings = settings(request);
     let run = numeric::continuation(&mut orbits, &x0, &settings)
         .map_err(crate::numeric::NumericError::from)?;
     finish(&mut orbits, run)
@@ -485,14 +456,15 @@ pub(super) fn orbits<'a>(
     }
 }
 
-pub(super) fn settings(request: &ContinuationRequest, from: f64, to: f64) -> Settings {
+pub(super) fn settings(request: &ContinuationRequest) -> Settings {
+    let (from, to) = (request.from, request.to);
     let step = request
         .step
         .unwrap_or((request.to - request.from).abs() / 50.0);
     Settings {
         from,
         to,
-        bounds: (from.min(to), from.max(to)),
+        bounds: request.bounds.unwrap_or((from.min(to), from.max(to))),
         step,
         min_step: step * 1e-4,
         max_step: step * 4.0,

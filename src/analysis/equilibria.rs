@@ -207,6 +207,15 @@ pub fn equilibrium_continuation_watched(
             vary: request.vary.clone(),
             value: request.from,
             why: match e {
+                ShootingError::NoConvergence { .. } if !finite_at(problem, &values, &x0) => {
+                    let at: Vec<String> = (problem.state[..n / 2].iter().zip(&x0))
+                        .map(|(q, v)| format!("{q} = {v}"))
+                        .collect();
+                    format!(
+                        "the equations are not finite at {} (a singular mass matrix there, det M = 0, or a division by zero)",
+                        at.join(", ")
+                    )
+                }
                 ShootingError::NoConvergence {
                     iterations,
                     residual,
@@ -218,6 +227,16 @@ pub fn equilibrium_continuation_watched(
         }
     })?;
     finish(&mut statics, run)
+}
+
+/// Whether f(y) is finite at `y` (not where the mass matrix is singular).
+fn finite_at(problem: &OrbitProblem, values: &HashMap<String, f64>, y: &[f64]) -> bool {
+    let Ok(p) = problem.param_vector(values) else {
+        return true;
+    };
+    let mut dy = vec![0.0; y.len()];
+    problem.system(&p).rhs(0.0, y, &mut dy);
+    dy.iter().all(|v| v.is_finite())
 }
 
 /// The branch crossing `branch` at its first branch point

@@ -12,11 +12,12 @@
 //! coordinate where E(q e₀, 0) = E ([`turning_point`]).
 
 use super::AnalysisError;
-use super::continuation::{EnergyOf, Family};
+use super::continuation::Family;
 use super::orbit::Period;
 use crate::derive::{Derivation, Forcing};
 use crate::model::Model;
 use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 /// The kind of periodic orbits of a model's equations.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -380,5 +381,38 @@ mod tests {
                 minimum: true
             })
         );
+    }
+}
+
+/// E(y; λ) and ∂E/∂y of a conservative model, λ the parameter varied: the
+/// condition of [`Family::Energy`] (e.g. [`crate::analysis::energy::Energy`]
+/// with λ left free). Equal when it is the same function.
+#[derive(Clone)]
+pub struct EnergyOf(Arc<Mutex<EnergyFn>>);
+
+type EnergyFn = dyn FnMut(&[f64], f64) -> (f64, Vec<f64>) + Send;
+
+impl EnergyOf {
+    /// Wrap E(y; λ) → (E, ∂E/∂y).
+    pub fn new(f: impl FnMut(&[f64], f64) -> (f64, Vec<f64>) + Send + 'static) -> EnergyOf {
+        EnergyOf(Arc::new(Mutex::new(f)))
+    }
+
+    /// E(y; λ) and ∂E/∂y.
+    pub fn at(&self, y: &[f64], lambda: f64) -> (f64, Vec<f64>) {
+        let mut f = self.0.lock().unwrap_or_else(|e| e.into_inner());
+        f(y, lambda)
+    }
+}
+
+impl std::fmt::Debug for EnergyOf {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("EnergyOf(..)")
+    }
+}
+
+impl PartialEq for EnergyOf {
+    fn eq(&self, other: &EnergyOf) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
     }
 }

@@ -8,7 +8,9 @@
 //! 2π/ω. That orbit, at λ* + δ (|z| = 0.05 (1 + |y*|), at most a fiftieth
 //! of the range), starts the continuation of isolated orbits
 //! ([`crate::analysis::continuation()`]) toward the end of the range on that
-//! side; a degenerate point (l₁ ≈ 0) predicts no amplitude and is refused.
+//! side, within the whole range (a family that turns back at a fold of
+//! cycles goes on to the other end); a degenerate point (l₁ ≈ 0) predicts no
+//! amplitude and is refused.
 
 use super::AnalysisError;
 use super::continuation::{Continuation, ContinuationRequest, Family, continuation};
@@ -84,6 +86,7 @@ pub fn cycles_from_hopf(
         period_guess: Some(std::f64::consts::TAU / omega),
         step: request.step,
         max_points: request.max_points,
+        bounds: Some((lo, hi)),
         ..ContinuationRequest::new(
             &request.vary,
             (at.value + delta, if delta > 0.0 { hi } else { lo }),

@@ -55,7 +55,7 @@ pub fn switch(
     let mut z = x2.clone();
     z.push(pd.lambda);
     let scale = 1.0 + x2.iter().map(|x| x.abs()).fold(0.0, f64::max);
-    let settings = settings(request, request.from, request.to);
+    let settings = settings(request);
     // a genuine period-2 orbit: one period from its start does not close it
     let single = ContinuationRequest {
         segments: 1,
@@ -197,7 +197,7 @@ pub fn switch_at_branch_point(
     };
     let (bp, incoming) = (&points[i], &points[i.saturating_sub(1)].tangent);
     let mut single = orbits(problem, request, 1);
-    let settings = settings(request, request.from, request.to);
+    let settings = settings(request);
     let toward = (request.to - request.from).signum();
     let run =
         crate::numeric::branching::crossing_branch(&mut single, bp, incoming, &settings, toward)

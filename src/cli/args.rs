@@ -90,6 +90,9 @@ pub struct ModesArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = ModesFormat::Text)]
     pub format: ModesFormat,
+    /// Draw the mode shapes of every equilibrium (every parameter given with --set; undamped modes) to FILE (.png or .svg).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
     /// Write the document to FILE (atomically) instead of standard output (missing folders are created).
     #[arg(long)]
     pub out: Option<PathBuf>,

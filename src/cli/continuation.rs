@@ -117,6 +117,7 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
         max_points,
         rtol,
         segments,
+        bounds: None,
     };
     let analysis = |e| family_error(&model, &d, e);
     let first = continuation::continuation(&problem, &request).map_err(analysis)?;

@@ -52,9 +52,13 @@ pub mod spring_body_ellipse_h_over_d;
 #[rustfmt::skip]
 pub mod spring_pendulum_xy_exact;
 #[rustfmt::skip]
+pub mod subcritical_oscillator_exact;
+#[rustfmt::skip]
 pub mod van_der_pol_exact;
 #[rustfmt::skip]
 pub mod van_der_pol_weak_exact;
+#[rustfmt::skip]
+pub mod ziegler_exact;
 
 /// `f(t, state, params, out)`.
 pub type StateFn = fn(f64, &[f64], &[f64], &mut [f64]);
@@ -362,6 +366,17 @@ pub const ALL: &[Compiled] = &[
         solution: Some((spring_pendulum_xy_exact::SOLUTION_ORDER, spring_pendulum_xy_exact::solution)),
     },
     Compiled {
+        model: "subcritical_oscillator",
+        variant: "exact",
+        source_hash: subcritical_oscillator_exact::SOURCE_HASH,
+        state: subcritical_oscillator_exact::STATE,
+        params: subcritical_oscillator_exact::PARAMS,
+        rhs_order: subcritical_oscillator_exact::RHS_ORDER,
+        rhs: subcritical_oscillator_exact::rhs,
+        jacobian: subcritical_oscillator_exact::jacobian,
+        solution: None,
+    },
+    Compiled {
         model: "van_der_pol",
         variant: "exact",
         source_hash: van_der_pol_exact::SOURCE_HASH,
@@ -382,5 +397,16 @@ pub const ALL: &[Compiled] = &[
         rhs: van_der_pol_weak_exact::rhs,
         jacobian: van_der_pol_weak_exact::jacobian,
         solution: Some((van_der_pol_weak_exact::SOLUTION_ORDER, van_der_pol_weak_exact::solution)),
+    },
+    Compiled {
+        model: "ziegler",
+        variant: "exact",
+        source_hash: ziegler_exact::SOURCE_HASH,
+        state: ziegler_exact::STATE,
+        params: ziegler_exact::PARAMS,
+        rhs_order: ziegler_exact::RHS_ORDER,
+        rhs: ziegler_exact::rhs,
+        jacobian: ziegler_exact::jacobian,
+        solution: None,
     },
 ];

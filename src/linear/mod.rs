@@ -17,7 +17,9 @@
 //! assert_eq!(e.points.len(), 2);
 //! ```
 
+pub mod drawing;
 pub mod equilibria;
+pub mod hopf;
 pub mod linearize;
 pub mod spectrum;
 pub mod trig;
@@ -73,6 +75,17 @@ pub enum LinearError {
         /// The call.
         call: String,
     },
+    /// A coordinate both inside a sin or cos and outside them: the static
+    /// equations are transcendental in it.
+    #[error(
+        "the equations hold {coordinate} both inside {call} and outside sin and cos: their equilibria are not found in closed form here; linearize at a point with --at, or follow them numerically with `pendula continue --equilibria`"
+    )]
+    Mixed {
+        /// The coordinate.
+        coordinate: String,
+        /// A sin or cos of it.
+        call: String,
+    },
     /// The closed form stops at an equation.
     #[error(
         "the equilibria are not found in closed form: {equation} does not factor into factors of one coordinate each of degree <= 2 (tried: factoring over the rationals, each coordinate's roots substituted into the other equations); linearize at a point with --at"
@@ -118,6 +131,9 @@ pub struct Equilibrium {
     pub spectrum: Spectrum,
     /// At numbers (every parameter given): eigenvalues, frequencies, shapes, verdict.
     pub numbers: Option<Numbers>,
+    /// One coordinate: the Hopf point where the linear damping vanishes,
+    /// with its first Lyapunov coefficient in closed form.
+    pub hopf: Option<hopf::HopfForm>,
 }
 
 /// The equilibria of a model and their modes.
@@ -185,6 +201,20 @@ pub fn modes(model: &Model, request: &ModesRequest) -> Result<Equilibria, Linear
         coordinates: eom.coordinates.clone(),
         angles,
     };
+    if request.at.is_empty() {
+        let all: Vec<Atom> = statics.to_vec();
+        if let Some((q, call)) = u
+            .coordinates
+            .iter()
+            .find_map(|q| trig::mixed(&all, q).map(|c| (q.clone(), c)))
+        {
+            let printer = crate::symbolic::Printer::new(u.coordinates.iter().cloned());
+            return Err(LinearError::Mixed {
+                coordinate: q,
+                call: printer.print(&call, crate::symbolic::Style::Plain),
+            });
+        }
+    }
     let circle: Vec<Atom> = statics
         .iter()
         .map(|f| trig::to_circle(f, &u.angles))
@@ -202,6 +232,12 @@ pub fn modes(model: &Model, request: &ModesRequest) -> Result<Equilibria, Linear
         )?],
     };
     let set: std::collections::HashMap<String, f64> = request.values.iter().cloned().collect();
+    let symbolic: Vec<String> = m
+        .parameters
+        .iter()
+        .filter(|p| !set.contains_key(*p))
+        .cloned()
+        .collect();
     let mut points = Vec::new();
     let mut absent = Vec::new();
     for p in found {
@@ -225,12 +261,15 @@ pub fn modes(model: &Model, request: &ModesRequest) -> Result<Equilibria, Linear
             verdict::numbers(&linear, &spectrum).map_err(|_| LinearError::SingularMass {
                 point: pairs(&u.coordinates, &labels),
             })?;
+        let hopf = hopf::hopf_form(&eom, &u, &p, &linear, &symbolic)
+            .map_err(|e| LinearError::NotTrigonometric { call: e.call })?;
         points.push(Equilibrium {
             point: p,
             labels,
             linear,
             spectrum,
             numbers,
+            hopf,
         });
     }
     if points.is_empty() {
@@ -249,12 +288,7 @@ pub fn modes(model: &Model, request: &ModesRequest) -> Result<Equilibria, Linear
         coordinates: u.coordinates.clone(),
         angles: u.angles.clone(),
         values: request.values.clone(),
-        parameters: m
-            .parameters
-            .iter()
-            .filter(|p| !set.contains_key(*p))
-            .cloned()
-            .collect(),
+        parameters: symbolic,
         statics: statics
             .iter()
             .map(|f| printer.print(f, crate::symbolic::Style::Plain))

@@ -5,7 +5,9 @@
 //! s the eigenvalues of δq ∝ e^{st}. P is factored over the rationals (its
 //! coefficients rational functions of the parameters); each factor of
 //! degree ≤ 2 gives its roots in closed form (square roots with their
-//! square factors taken out), a factor of higher degree is kept as the
+//! square factors taken out), so does an even quartic (a quadratic in s²:
+//! an undamped system with gyroscopic or circulatory terms, as a column
+//! under a follower force), a factor of higher degree is kept as the
 //! polynomial whose roots they are (exact algebraic numbers, located at
 //! numbers). A mode shape is a nonzero column of adj(K − λM) at its root.
 
@@ -134,9 +136,23 @@ fn factor_list(a: &Atom) -> Vec<Atom> {
         .collect()
 }
 
-/// The roots of c₀ + c₁x (+ c₂x²), ascending where they are numbers.
+/// The roots of c₀ + c₁x (+ c₂x²), ascending where they are numbers, and
+/// of an even quartic c₀ + c₂x² + c₄x⁴ (an undamped system with
+/// gyroscopic or circulatory terms): ±√ of the roots of c₀ + c₂y + c₄y².
 fn roots(c: &[Atom]) -> Option<Vec<Atom>> {
     match c.len() {
+        5 if is_zero(&c[1]) && is_zero(&c[3]) => {
+            let squares = roots(&[c[0].clone(), c[2].clone(), c[4].clone()])?;
+            Some(
+                squares
+                    .iter()
+                    .flat_map(|y| {
+                        let r = square_root(y);
+                        [-r.clone(), r]
+                    })
+                    .collect(),
+            )
+        }
         2 => Some(vec![simplify(&(-&c[0] / &c[1]))]),
         3 => {
             let disc = (&c[1] * &c[1] - Atom::num(4) * &c[2] * &c[0]).together();
@@ -348,7 +364,7 @@ fn normalized(v: Vec<Atom>) -> Vec<Atom> {
     v.iter().map(|x| simplify(&(x / &lead))).collect()
 }
 
-/// The numeric value of a root, if it is one.
+/// The numeric value of a root, if it is a real number.
 pub fn value(a: &Atom) -> Option<f64> {
-    is_number(a).then(|| number(a))
+    is_number(a).then(|| number(a)).filter(|v| v.is_finite())
 }

@@ -25,19 +25,40 @@ pub struct NotTrigonometric {
     pub call: String,
 }
 
-/// The coordinates that appear inside a sin or cos of `exprs`: the angles.
+/// The coordinates that appear inside a sin or cos of `exprs` and nowhere
+/// outside one: the angles.
 pub fn angles(exprs: &[Atom], coordinates: &[String]) -> Vec<String> {
     coordinates
         .iter()
-        .filter(|q| {
-            exprs.iter().any(|e| {
-                calls_of(e, q).iter().any(|c| match c.as_view() {
-                    AtomView::Fun(f) => matches!(name_of(f.get_symbol()).as_str(), "sin" | "cos"),
-                    _ => false,
-                })
-            })
-        })
+        .filter(|q| exprs.iter().any(|e| !trig_calls(e, q).is_empty()))
+        .filter(|q| mixed(exprs, q).is_none())
         .cloned()
+        .collect()
+}
+
+/// A sin or cos of `q` in `exprs` where `q` also appears outside every sin
+/// and cos (θ and sin θ together, as a torsion spring's θ² beside a
+/// follower force's sin θ): such a coordinate is no angle of the circle.
+pub fn mixed(exprs: &[Atom], q: &str) -> Option<Atom> {
+    let call = exprs.iter().flat_map(|e| trig_calls(e, q)).next()?;
+    let outside = exprs.iter().any(|e| {
+        let mut a = e.clone();
+        for c in trig_calls(e, q) {
+            a = a.replace(c).with(var("pendula_trig_call"));
+        }
+        symbols(&a).contains(q)
+    });
+    outside.then_some(call)
+}
+
+/// The sin and cos calls of `a` that hold `q`.
+fn trig_calls(a: &Atom, q: &str) -> Vec<Atom> {
+    calls_of(a, q)
+        .into_iter()
+        .filter(|c| match c.as_view() {
+            AtomView::Fun(f) => matches!(name_of(f.get_symbol()).as_str(), "sin" | "cos"),
+            _ => false,
+        })
         .collect()
 }
 

@@ -62,6 +62,27 @@ pub struct ModeJson {
     pub shape_values: Option<Vec<f64>>,
 }
 
+/// A one-coordinate equilibrium's Hopf point, in closed form.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct HopfJson {
+    /// D/M, the linear damping rate at the equilibrium: the Hopf point is where it is 0.
+    pub damping: String,
+    /// The parameter D = 0 is solved for (D linear in it), absent where D is 0 already or is linear in none.
+    pub solved_for: Option<String>,
+    /// Its value at the Hopf point, model-file syntax.
+    pub solved_value: Option<String>,
+    /// omega^2 at the Hopf point.
+    pub frequency_squared: String,
+    /// Guckenheimer and Holmes' a (dr/dt = a r^3), at the Hopf point.
+    pub coefficient: String,
+    /// The first Lyapunov coefficient l1 = 4a/(omega (1 + omega^2)) in the state (q, q_t), Kuznetsov's normalization.
+    pub lyapunov: String,
+    /// l1 where it is a number.
+    pub lyapunov_value: Option<f64>,
+    /// `subcritical` (l1 > 0) or `supercritical` (l1 < 0) where l1 is a number.
+    pub criticality: Option<String>,
+}
+
 /// One equilibrium.
 #[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct EquilibriumJson {
@@ -97,6 +118,8 @@ pub struct EquilibriumJson {
     pub stability: Option<String>,
     /// Why.
     pub stability_reason: Option<String>,
+    /// One coordinate, its linear damping able to vanish: the Hopf point and its l1.
+    pub hopf: Option<HopfJson>,
 }
 
 /// A parameter and its value.
@@ -203,6 +226,28 @@ fn equilibrium(e: &Equilibria, p: &Equilibrium) -> EquilibriumJson {
         eigenvalues: numbers.map(|x| x.eigenvalues.iter().map(|(a, b)| [*a, *b]).collect()),
         stability: numbers.map(|x| x.verdict.word().to_string()),
         stability_reason: numbers.map(|x| x.verdict.reason()),
+        hopf: p.hopf.as_ref().map(hopf),
+    }
+}
+
+fn hopf(h: &crate::linear::hopf::HopfForm) -> HopfJson {
+    let plain = |a: &Atom| show(a, "", Style::Plain);
+    let value = crate::linear::spectrum::value(&h.lyapunov);
+    HopfJson {
+        damping: plain(&h.damping),
+        solved_for: h.solved.as_ref().map(|(p, _)| p.clone()),
+        solved_value: h.solved.as_ref().map(|(_, v)| plain(v)),
+        frequency_squared: plain(&h.frequency_squared),
+        coefficient: plain(&h.coefficient),
+        lyapunov: plain(&h.lyapunov),
+        lyapunov_value: value,
+        criticality: value.map(|l| {
+            match l > 0.0 {
+                true => "subcritical",
+                false => "supercritical",
+            }
+            .to_string()
+        }),
     }
 }
 
@@ -309,6 +354,20 @@ pub fn text(command: &str, e: &Equilibria) -> String {
                 t += "\n";
             }
         }
+        if let Some(h) = &q.hopf {
+            let at = match (&h.solved_for, &h.solved_value) {
+                (Some(p), Some(v)) => format!(" ({p} = {v})"),
+                _ => String::new(),
+            };
+            let value = match (h.lyapunov_value, &h.criticality) {
+                (Some(l), Some(c)) => format!(" = {l:.12}, {c}"),
+                _ => String::new(),
+            };
+            t += &format!(
+                "  Hopf point where D/M = {} = 0{at}: omega^2 = {}, dr/dt = ({}) r^3, l1 = {}{value}\n",
+                h.damping, h.frequency_squared, h.coefficient, h.lyapunov
+            );
+        }
         if let (Some(s), Some(r)) = (&q.stability, &q.stability_reason) {
             t += &format!("  {s}: {r}\n");
         } else if q.kind == "frequency_squared" {
@@ -371,11 +430,71 @@ pub fn latex(command: &str, e: &Equilibria) -> String {
             row(&p.linear.mass),
             row(&p.linear.stiffness)
         );
+        // damping, gyroscopic and circulatory matrices where they are not zero
+        let others: Vec<String> = [
+            ("C", &p.linear.damping),
+            ("G", &p.linear.gyroscopic),
+            ("N", &p.linear.circulatory),
+        ]
+        .iter()
+        .filter(|(_, m)| m.iter().flatten().any(|x| !x.is_zero()))
+        .map(|(name, m)| format!("{name} = {}", row(m)))
+        .collect();
+        if !others.is_empty() {
+            t += &format!("\\[ {} \\]\n", others.join(",\\quad "));
+        }
         let lat = |a: &Atom| show(a, &name, Style::Latex);
         t += &format!("\\[ P({v}) = {} \\]\n", lat(&p.spectrum.polynomial));
         for (i, m) in p.spectrum.modes.iter().enumerate() {
             t += &format!("\\[ {v}_{{{}}} = {} \\]\n", i + 1, lat(&m.root));
         }
+        if let Some(h) = &p.hopf {
+            let plain = |a: &Atom| show(a, "", Style::Latex);
+            let at = match &h.solved {
+                Some((q, x)) => format!(" (${} = {}$)", crate::symbolic::latex_name(q), plain(x)),
+                None => String::new(),
+            };
+            t += &format!(
+                "Hopf point where $D/M = {} = 0${at}:\n\\[ \\omega^2 = {},\\quad \\dot r = \\left({}\\right) r^3,\\quad \\ell_1 = {} \\]\n",
+                plain(&h.damping),
+                plain(&h.frequency_squared),
+                plain(&h.coefficient),
+                plain(&h.lyapunov)
+            );
+        }
     }
     t + "\\end{document}\n"
+}
+
+/// The figure of `--plot`: one panel per drawn mode, a row per equilibrium.
+#[cfg(feature = "figures")]
+pub fn figure(
+    e: &Equilibria,
+    drawings: &[crate::linear::drawing::ModeDrawing],
+) -> crate::report::figures::ModeFigure {
+    use crate::report::figures::{ModeFigure, ModePanel};
+    let panels = drawings
+        .iter()
+        .map(|d| {
+            let at = crate::linear::pairs(&e.coordinates, &e.points[d.equilibrium].labels);
+            let what = match d.squared > 0.0 {
+                true => format!("ω = {:.4}", d.squared.sqrt()),
+                false => format!("ω² = {:.4}, divergent", d.squared),
+            };
+            ModePanel {
+                caption: format!("{at} · mode {}: {what}", d.mode + 1),
+                rest: d.rest.clone(),
+                displaced: [d.plus.clone(), d.minus.clone()],
+            }
+        })
+        .collect();
+    let columns = drawings.iter().map(|d| d.mode + 1).max().unwrap_or(1);
+    ModeFigure {
+        title: format!(
+            "{}: mode shapes (black at rest; blue, red displaced along the mode)",
+            e.model
+        ),
+        panels,
+        columns,
+    }
 }

@@ -493,3 +493,39 @@ Q = "(mu - x^2)*x_t"
         }
     }
 }
+
+#[test]
+fn an_equilibrium_where_the_mass_matrix_is_singular_is_named() {
+    // a bead at height x^2/2: T = x^2 x_t^2/2, M = x^2 vanishes at the rest x = 0
+    let tmp = tempfile::tempdir().unwrap();
+    let model = tmp.path().join("singular.toml");
+    std::fs::write(
+        &model,
+        "name = \"singular\"\ndescription = \"a mass that vanishes at rest\"\ntime = \"t\"\ncoordinates = [\"x\"]\nparameters = [\"c\"]\n\n[[bodies]]\nname = \"bead\"\nmass = \"1\"\nposition = [\"x^2/2\"]\n\n[[potentials]]\nkind = \"expression\"\nV = \"c*x^2/2\"\n",
+    )
+    .unwrap();
+    let m = model.to_str().unwrap();
+    let out = tmp.path().join("eq.json");
+    expect_error(
+        &[
+            "continue",
+            m,
+            "--equilibria",
+            "--vary",
+            "c=1:2",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &format!(
+            "--initial: {m}: no equilibrium found near the start at c = 1: the equations are not finite at x = 0 (a singular mass matrix there, det M = 0, or a division by zero)"
+        ),
+        &out,
+    );
+    expect_error(
+        &["modes", m, "--out", out.to_str().unwrap()],
+        &format!(
+            "{m}: the mass matrix is singular at the equilibrium x = 0 (det M = 0): no linearization there"
+        ),
+        &out,
+    );
+}

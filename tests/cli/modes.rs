@@ -9,7 +9,8 @@
 use super::{expect_error, json_document};
 use std::collections::HashMap;
 
-fn value(text: &serde_json::Value, at: &HashMap<String, f64>) -> f64 {
+/// An expression of a document read back by pendula's parser and evaluated.
+pub(super) fn value(text: &serde_json::Value, at: &HashMap<String, f64>) -> f64 {
     let s = text.as_str().expect("an expression");
     pendula::expr::parse(s)
         .unwrap_or_else(|e| panic!("{s} does not parse back: {e}"))
@@ -247,6 +248,50 @@ fn modes_refuse_a_forced_model_a_point_that_is_no_equilibrium_and_an_unknown_par
             o,
         ],
         "--set: 'k' is not a parameter of simple_pendulum (parameters: m, l, g)",
+        &out,
+    );
+}
+
+#[test]
+fn modes_draws_the_shapes_as_a_figure_and_refuses_to_without_every_value() {
+    let tmp = tempfile::tempdir().unwrap();
+    let png = tmp.path().join("modes.png");
+    let o = super::pendula(&[
+        "modes",
+        "derivations/double_pendulum.toml",
+        "--set",
+        "m1=1,m2=1,l1=1,l2=1,g=9.81",
+        "--plot",
+        png.to_str().unwrap(),
+        "--out",
+        tmp.path().join("modes.txt").to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+    let out = tmp.path().join("none.png");
+    expect_error(
+        &[
+            "modes",
+            "derivations/double_pendulum.toml",
+            "--set",
+            "m1=1,m2=1",
+            "--plot",
+            out.to_str().unwrap(),
+        ],
+        "--plot: drawing the modes needs every parameter's value: give l1, l2, g with --set",
+        &out,
+    );
+    expect_error(
+        &[
+            "modes",
+            "derivations/self_excited.toml",
+            "--set",
+            "mu=0.1,a=1,b=2",
+            "--plot",
+            out.to_str().unwrap(),
+        ],
+        "--plot: no mode has a shape to draw (modes with damping, gyroscopic or circulatory terms have none here)",
         &out,
     );
 }

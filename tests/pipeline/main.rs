@@ -10,6 +10,7 @@ mod evaluate;
 #[path = "../common/hand_written.rs"]
 mod hand_written;
 mod lindstedt;
+mod modes;
 mod parametric;
 mod perturbation;
 mod properties;

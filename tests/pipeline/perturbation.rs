@@ -70,6 +70,12 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
     ("spring_pendulum_xy", "exact", Expect::Solves),
     ("van_der_pol", "exact", Expect::Refused("no [scaling]")),
     ("self_excited", "exact", Expect::Refused("no [scaling]")),
+    (
+        "subcritical_oscillator",
+        "exact",
+        Expect::Refused("no [scaling]"),
+    ),
+    ("ziegler", "exact", Expect::Refused("no [scaling]")),
     // autonomous: a forcing-free hierarchy (its free oscillation is
     // Lindstedt's, tests/pipeline/lindstedt.rs)
     ("van_der_pol_weak", "exact", Expect::Solves),

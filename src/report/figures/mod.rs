@@ -9,6 +9,7 @@
 //! - [`StabilityChart`]: the largest Floquet modulus over a grid of two parameters;
 //! - [`StateFigure`]: several coordinates against time and their phase portraits;
 //! - [`MotionFigure`]: a drawing of the motion at several instants;
+//! - [`ModeFigure`]: the mode shapes of a model's equilibria;
 //! - [`ResponseFigure`]: a branch of periodic orbits against a parameter;
 //! - [`SteadyFigure`]: every fixed point of a coupled slow flow, one panel per mode.
 
@@ -102,6 +103,7 @@ pub(crate) fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 mod branch;
 mod case;
 mod chart;
+mod modes;
 mod motion;
 mod state;
 mod steady;
@@ -109,6 +111,7 @@ mod steady;
 pub use branch::ResponseFigure;
 pub use case::{CaseFigure, ConvergenceFigure, ConvergenceLine};
 pub use chart::{StabilityCell, StabilityChart, SweepFigure};
+pub use modes::{ModeFigure, ModePanel};
 pub use motion::{MotionFigure, Snapshot};
 pub use state::{Curve, CurveStyle, StateFigure, StatePanel};
 pub use steady::{SteadyFigure, SteadyPoint};

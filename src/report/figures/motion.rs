@@ -96,7 +96,7 @@ type Chart<'a, DB> = ChartContext<
 >;
 
 /// A panel with equal scales on both axes around `pts`.
-fn panel<'a, DB: DrawingBackend>(
+pub(super) fn panel<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     caption: &str,
     unit: &str,
