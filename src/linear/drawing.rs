@@ -137,20 +137,22 @@ impl Picture {
             .map(|c| c.expr.eval(env).map_err(|e| format!("{}: {e}", c.field)))
             .collect::<Result<Vec<f64>, String>>()?;
         let y: Vec<f64> = d.iter().map(|v| -v).collect();
-        // x: the first axis least along gravity, made orthogonal to it
+        // in the plane, right-handed: d = (0, -1) draws x as x
+        if dim == 2 {
+            return Ok(Picture {
+                x: vec![-d[1], d[0]],
+                y,
+            });
+        }
+        // in space, the axis least along gravity, made orthogonal to it
         let k = (0..dim)
             .min_by(|&a, &b| d[a].abs().total_cmp(&d[b].abs()))
             .unwrap_or(0);
-        let along = d[k];
         let mut x: Vec<f64> = (0..dim)
-            .map(|j| f64::from(u8::from(j == k)) - along * d[j])
+            .map(|j| f64::from(u8::from(j == k)) - d[k] * d[j])
             .collect();
         let norm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
         x.iter_mut().for_each(|v| *v /= norm);
-        // right-handed in the plane for two axes: d = (0, -1) draws x as x
-        if dim == 2 {
-            x = vec![-d[1], d[0]];
-        }
         Ok(Picture { x, y })
     }
 

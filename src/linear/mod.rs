@@ -189,31 +189,28 @@ pub fn modes(model: &Model, request: &ModesRequest) -> Result<Equilibria, Linear
         .iter()
         .map(|f| at_rest(f, &eom.coordinates))
         .collect();
-    let angles = trig::angles(
-        &eom.forcing
-            .iter()
-            .chain(eom.mass_matrix.iter().flatten())
-            .cloned()
-            .collect::<Vec<_>>(),
-        &eom.coordinates,
-    );
+    // the equations the angles are read from and a mixed coordinate is
+    // refused from, the static ones first (their calls name it)
+    let equations: Vec<Atom> = statics
+        .iter()
+        .chain(&eom.forcing)
+        .chain(eom.mass_matrix.iter().flatten())
+        .cloned()
+        .collect();
     let u = Unknowns {
         coordinates: eom.coordinates.clone(),
-        angles,
+        angles: trig::angles(&equations, &eom.coordinates),
     };
-    if request.at.is_empty() {
-        let all: Vec<Atom> = statics.to_vec();
-        if let Some((q, call)) = u
-            .coordinates
-            .iter()
-            .find_map(|q| trig::mixed(&all, q).map(|c| (q.clone(), c)))
-        {
-            let printer = crate::symbolic::Printer::new(u.coordinates.iter().cloned());
-            return Err(LinearError::Mixed {
-                coordinate: q,
-                call: printer.print(&call, crate::symbolic::Style::Plain),
-            });
-        }
+    let mixed = u
+        .coordinates
+        .iter()
+        .find_map(|q| trig::mixed(&equations, q).map(|c| (q.clone(), c)));
+    if let (true, Some((q, call))) = (request.at.is_empty(), mixed) {
+        let printer = crate::symbolic::Printer::new(u.coordinates.iter().cloned());
+        return Err(LinearError::Mixed {
+            coordinate: q,
+            call: printer.print(&call, crate::symbolic::Style::Plain),
+        });
     }
     let circle: Vec<Atom> = statics
         .iter()
