@@ -29,6 +29,8 @@ mod conservative;
 mod continuation;
 #[path = "cli/coupled_orbits.rs"]
 mod coupled_orbits;
+#[path = "cli/curves.rs"]
+mod curves;
 #[path = "cli/documents.rs"]
 mod documents;
 #[path = "cli/equilibria.rs"]

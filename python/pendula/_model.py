@@ -15,6 +15,8 @@ from ._results import (
     Chart,
     CheckReport,
     CoupledSlowFlow,
+    Curve,
+    Curves,
     ModeDrawing,
     Modes,
     Derivation,
@@ -357,6 +359,59 @@ class Model:
             b = c["branches"][0]
             cycles = _branch(vary[0], b["points"], c["complete"], c["reason"], None, json.dumps(c))
         return _equilibria(vary[0], d["branches"][0], complete, second, cycles, doc)
+
+    def curve(
+        self,
+        kind: str,
+        first: tuple[str, float, float],
+        second: tuple[str, float, float],
+        set: dict[str, float] | None = None,  # noqa: A002
+        variant: str | None = None,
+        initial: Initial = None,
+        period: str | None = None,
+        starts: int | Sequence[int] = 1,
+        max_points: int = 400,
+        step: float | None = None,
+        segments: int = 1,
+        rtol: float | None = None,
+        progress: Progress = None,
+    ) -> Curves:
+        """``pendula continue --curve``: the curve of folds (``kind="fold"``),
+        period doublings (``"PD"``) or Neimark–Sacker points (``"NS"``) in
+        (``first``, ``second``), each given as (name, FROM, TO), from the
+        ``starts``-th point(s) of that kind on the branch in ``first`` at
+        ``second``'s FROM (of rest, the zeros of the condition along
+        ``first``); ``second`` runs from FROM toward TO, ``first`` is free
+        within its interval; codimension-two points located on it."""
+        ks = [starts] if isinstance(starts, int) else list(starts)
+        callback = _progress(progress)
+        try:
+            doc, complete = _native.curve(
+                self._m, kind, first, second, set, variant, initial, period, ks,
+                max_points, step, segments, rtol, callback,
+            )
+        finally:
+            _close(callback)
+        d = json.loads(doc)
+        curves = [
+            Curve(
+                start=c["start"],
+                rest=c["rest"],
+                tests=list(c["tests"]),
+                first=np.array([p["first"] for p in c["points"]], dtype=float),
+                second=np.array([p["second"] for p in c["points"]], dtype=float),
+                periods=np.array([p["period"] for p in c["points"]], dtype=float),
+                states=np.array([p["state"] for p in c["points"]], dtype=float),
+                values=np.array([p["tests"] for p in c["points"]], dtype=float),
+                torus=[p["torus"] for p in c["points"]],
+                tags=[p["tag"] for p in c["points"]],
+                complete=c["complete"],
+                reason=c["reason"],
+            )
+            for c in d["curves"]
+        ]
+        h = d["header"]
+        return Curves(h["condition"], h["first"]["name"], h["second"]["name"], curves, complete, doc)
 
     def response(
         self,

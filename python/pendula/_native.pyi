@@ -9,7 +9,7 @@ __version__: str
 __all__ = [
     "AnalysisError", "CheckError", "Derivation", "DeriveError", "EvaluateError", "Model",
     "ModelError", "NumericError", "PendulaError", "Solution", "SolveError", "chart",
-    "continuation", "equilibria", "load", "response", "simulate", "stability", "__version__",
+    "continuation", "curve", "equilibria", "load", "response", "simulate", "stability", "__version__",
 ]
 
 class PendulaError(Exception): ...
@@ -148,6 +148,22 @@ def equilibria(
     max_points: int = 400,
     step: float | None = None,
     switch: str | None = None,
+    progress: Callable[[int, int], Any] | None = None,
+) -> tuple[str, bool]: ...
+def curve(
+    model: Model,
+    kind: str,
+    first: tuple[str, float, float],
+    second: tuple[str, float, float],
+    set: dict[str, float] | None = None,
+    variant: str | None = None,
+    initial: str | Sequence[float | str] | None = None,
+    period: str | None = None,
+    starts: list[int] | None = None,
+    max_points: int = 400,
+    step: float | None = None,
+    segments: int = 1,
+    rtol: float | None = None,
     progress: Callable[[int, int], Any] | None = None,
 ) -> tuple[str, bool]: ...
 def response(

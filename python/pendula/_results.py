@@ -435,6 +435,55 @@ class Equilibria:
 
 
 @dataclass(frozen=True)
+class Curve:
+    """A curve of bifurcations in two parameters (A, B): per point A
+    (``first``), B (``second``), the orbit's period, its start state (one
+    row per point), the test functions' values (one column per ``tests``
+    name), whether an NS curve's pair is on the unit circle (``torus``:
+    True, False for a neutral saddle, None on other curves) and the tag of
+    a codimension-two point ("" or CP, LPPD, GPD, R1..R4, turn); ``start``
+    the point of its kind it started from, ``rest`` whether it is a curve
+    of a parametric model's trivial orbit."""
+
+    start: int
+    rest: bool
+    tests: list[str]
+    first: np.ndarray
+    second: np.ndarray
+    periods: np.ndarray
+    states: np.ndarray
+    values: np.ndarray
+    torus: list[bool | None]
+    tags: list[str]
+    complete: bool
+    reason: str
+
+    @property
+    def tagged(self) -> list[tuple[str, float, float]]:
+        """The tagged points: (tag, A, B)."""
+        return [(t, float(a), float(b)) for t, a, b in zip(self.tags, self.first, self.second) if t]
+
+
+@dataclass(frozen=True)
+class Curves:
+    """Curves of folds, period doublings or Neimark–Sacker points
+    (``condition``: fold, PD, NS) in the plane of ``first`` and ``second``:
+    the document of ``pendula continue --curve``; ``complete`` whether
+    every curve got where it was asked. ``to_json()`` is the document."""
+
+    condition: str
+    first: str
+    second: str
+    curves: list[Curve]
+    complete: bool
+    _json: str = field(repr=False)
+
+    def to_json(self) -> str:
+        """The document of ``pendula continue --curve --format json``."""
+        return self._json
+
+
+@dataclass(frozen=True)
 class Response:
     """The response near a resonance: its pieces (σ, a, stable), its folds and
     the backbone."""

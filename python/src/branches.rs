@@ -80,33 +80,11 @@ pub fn continuation<'py>(
     if params.contains(&name) {
         at_from.insert(name.clone(), from);
     }
-    let family = Family::of(&d, &name, member, &at_from).map_err(|e| pick_error(&path, e))?;
+    let (family, period_guess) =
+        family_and_period(&d, (&name, member), &at_from, period.as_deref(), &path)?;
     let state = pendula::symbolic::names::state_names(&d.scaled.coordinates);
     let start = start(initial, &state, &params)?;
     let initial_text = crate::orbits::initial_text(initial)?;
-    let (family, period_guess) = match family {
-        Family::Forced(_) => (
-            Family::Forced(match &period {
-                None => pendula::analysis::Period::Forcing,
-                Some(t) => {
-                    pendula::analysis::Period::Given(values::expression("period", t, &params)?)
-                }
-            }),
-            None,
-        ),
-        f => {
-            let guess = period
-                .as_deref()
-                .map(|t| {
-                    values::expression("period", t, &params)?
-                        .eval(&pendula::analysis::orbit::with_pi(&at_from))
-                        .map_err(|e| option("period", format!("'{t}': {e}")))
-                        .and_then(|g| positive("period", g))
-                })
-                .transpose()?;
-            (f, guess)
-        }
-    };
     let problem =
         symbolic(py, || pendula::OrbitProblem::new(&d)).map_err(|e| errors::analysis(&path, e))?;
     let request = ContinuationRequest {
@@ -184,6 +162,43 @@ pub fn continuation<'py>(
     );
     let doc = pendula::report::continuation::json(header, &branches);
     Ok((pendula::report::json_text(&doc), complete))
+}
+
+/// The family `name` (and `member`) pick at the start's values, with its
+/// period: a forced one's from `period` (an expression, default the
+/// forcing's), an autonomous one's guess, positive.
+pub(crate) fn family_and_period(
+    d: &pendula::derive::Derivation,
+    (name, member): (&str, Option<Member>),
+    at_from: &HashMap<String, f64>,
+    period: Option<&str>,
+    path: &str,
+) -> PyResult<(pendula::analysis::Family, Option<f64>)> {
+    use pendula::analysis::Family;
+    let params = &d.scaled.parameters;
+    let family = Family::of(d, name, member, at_from).map_err(|e| pick_error(path, e))?;
+    Ok(match family {
+        Family::Forced(_) => (
+            Family::Forced(match period {
+                None => pendula::analysis::Period::Forcing,
+                Some(t) => {
+                    pendula::analysis::Period::Given(values::expression("period", t, params)?)
+                }
+            }),
+            None,
+        ),
+        f => {
+            let guess = period
+                .map(|t| {
+                    values::expression("period", t, params)?
+                        .eval(&pendula::analysis::orbit::with_pi(at_from))
+                        .map_err(|e| option("period", format!("'{t}': {e}")))
+                        .and_then(|g| positive("period", g))
+                })
+                .transpose()?;
+            (f, guess)
+        }
+    })
 }
 
 /// The command line that asks the same branch: `options` the flags given

@@ -11,6 +11,7 @@
 use pyo3::prelude::*;
 
 mod branches;
+mod curves;
 mod errors;
 mod model;
 mod orbits;
@@ -45,6 +46,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(orbits::chart, m)?)?;
     m.add_function(wrap_pyfunction!(branches::continuation, m)?)?;
     m.add_function(wrap_pyfunction!(branches::equilibria, m)?)?;
+    m.add_function(wrap_pyfunction!(curves::curve, m)?)?;
     m.add_function(wrap_pyfunction!(branches::response, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

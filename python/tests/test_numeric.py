@@ -246,3 +246,17 @@ def test_the_double_pendulums_modes_are_drawn_along_landaus_shapes():
         moved = np.linalg.norm(d.plus - d.rest, axis=1).max()
         assert abs(moved - 0.15 * (l1 + l2)) < 1e-9
         np.testing.assert_allclose(d.minus[1:, 0], -d.plus[1:, 0], atol=1e-12)
+
+
+def test_mathieus_doubling_curves_are_scipys_characteristic_values():
+    """The period-doubling curves of Mathieu's rest in (a, q), q from 0.5 to
+    3, from the first and second doublings along a: b₁(q) and a₁(q), SciPy's
+    characteristic values, at every point."""
+    c = pendula.load(model_path("mathieu")).curve("PD", ("a", -4.0, 6.0), ("q", 0.5, 3.0), starts=[1, 2])
+    assert c.condition == "PD" and (c.first, c.second) == ("a", "q") and c.complete
+    b1, a1 = c.curves
+    assert [b1.start, a1.start] == [1, 2] and b1.rest and a1.rest
+    assert len(b1.first) > 5 and abs(b1.second[-1] - 3.0) < 1e-12
+    np.testing.assert_allclose(b1.first, mathieu_b(1, b1.second), atol=1e-8)
+    np.testing.assert_allclose(a1.first, mathieu_a(1, a1.second), atol=1e-8)
+    assert json.loads(c.to_json())["header"]["condition"] == "PD"

@@ -213,19 +213,22 @@ impl Continuation {
 
 /// The shooting residual of a family at parameter values.
 pub(super) struct Orbits<'a> {
-    problem: &'a OrbitProblem,
-    values: HashMap<String, f64>,
+    pub(super) problem: &'a OrbitProblem,
+    pub(super) values: HashMap<String, f64>,
     vary: String,
-    family: Family,
+    pub(super) family: Family,
     multiple: usize,
-    segments: usize,
+    pub(super) segments: usize,
     pub(super) opts: Options,
-    watch: &'a dyn Watch,
+    pub(super) watch: &'a dyn Watch,
     max_points: usize,
 }
 
 impl Orbits<'_> {
-    fn system(&self, lambda: f64) -> Result<(Box<dyn System + Send>, Option<f64>), ShootingError> {
+    pub(super) fn system(
+        &self,
+        lambda: f64,
+    ) -> Result<(Box<dyn System + Send>, Option<f64>), ShootingError> {
         let mut values = self.values.clone();
         if !matches!(self.family, Family::Backbone { .. }) {
             values.insert(self.vary.clone(), lambda);
@@ -346,7 +349,10 @@ impl Orbits<'_> {
         })
     }
 
-    fn split<'x>(&self, x: &'x [f64]) -> Result<(&'x [f64], Option<f64>), ShootingError> {
+    pub(super) fn split<'x>(
+        &self,
+        x: &'x [f64],
+    ) -> Result<(&'x [f64], Option<f64>), ShootingError> {
         match self.family {
             Family::Forced(_) => Ok((x, None)),
             _ => {
@@ -473,6 +479,7 @@ pub(super) fn settings(request: &ContinuationRequest) -> Settings {
         tolerance: 10.0 * request.rtol,
         trivial: request.family.trivial(),
         spectrum: numeric::Spectrum::Multipliers,
+        located: true,
     }
 }
 

@@ -311,6 +311,7 @@ fn settings(request: &EquilibriumRequest) -> Settings {
         tolerance: 1e-11,
         trivial: 0,
         spectrum: Spectrum::Eigenvalues,
+        located: true,
     }
 }
 

@@ -83,6 +83,16 @@ pub enum AnalysisError {
         /// l₁.
         lyapunov: f64,
     },
+    /// A curve's start is not where the request puts it: no point of its
+    /// kind there, too few, or a condition the model cannot meet.
+    #[error("{why}")]
+    CurveStart {
+        /// The request's field at fault: `from` (no such point) or
+        /// `condition` (one the model cannot meet).
+        field: &'static str,
+        /// Why.
+        why: String,
+    },
     /// Every cell of a chart failed.
     #[error("no cell of the chart has an orbit ({cells} cells failed)")]
     AllFailed {

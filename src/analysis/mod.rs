@@ -9,6 +9,7 @@
 mod branch_start;
 pub mod chart;
 pub mod continuation;
+pub mod curve;
 pub mod energy;
 pub mod equilibria;
 mod error;
@@ -29,6 +30,7 @@ pub use chart::{Axis, Cell, CellClass, Chart, ChartRequest, Filter, chart, chart
 pub use continuation::{
     Continuation, ContinuationRequest, Family, continuation, continuation_watched,
 };
+pub use curve::{Condition, Curve, CurvePoint, CurveRequest, Span, Special, curve, curve_watched};
 pub use error::{
     AnalysisError, EnergyError, IncompleteError, PeriodError, ResponseError, StartError,
 };

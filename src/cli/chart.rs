@@ -5,8 +5,8 @@
 //! Symbolica; `pendula merge` joins the shards' parts.
 
 use super::args::{Assignments, ChartOutput as Output};
+use super::option_error;
 use super::sink::stream_rows;
-use super::{option_error, variant_of};
 use crate::analysis::chart::{AxisError, Which};
 use crate::analysis::{Axis, ChartRequest, Filter, PortableProblem};
 use crate::error::Result;
@@ -134,14 +134,7 @@ fn limits(rtol: Option<f64>) -> Result<crate::analysis::Limits> {
 
 /// Run `pendula chart`.
 fn chart(model: &Path, o: ChartOptions) -> Result<()> {
-    let m = super::load_model(model)?;
-    let variant = variant_of(&m, o.variant.as_deref())?;
-    let order = if m.scaling.physical {
-        0
-    } else {
-        crate::export::BUNDLED_ORDER
-    };
-    let d = crate::derive::derive(&m, &variant, order)?;
+    let (m, variant, d) = super::numeric_model(model, o.variant.as_deref())?;
     let params = d.scaled.parameters.clone();
     let mut request = ChartRequest::new(&params, o.x.clone(), o.y.clone()).map_err(|e| {
         let option = match e {

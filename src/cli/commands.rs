@@ -110,6 +110,7 @@ pub fn run(command: Command) -> Result<()> {
             )
         }
         Command::Chart(a) => super::chart::run(a),
+        Command::Continue(a) if a.curve.is_some() => super::curve::run(a),
         Command::Continue(a) if a.equilibria => super::equilibria::run(a),
         Command::Continue(a) => super::continuation::run(a),
         Command::Response(a) => super::response::run(a),

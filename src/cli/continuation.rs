@@ -5,7 +5,7 @@
 //! code is 4.
 
 use super::args::{Assignments, ChartFormat, ChartOutput, SwitchAt};
-use super::{option_error, variant_of};
+use super::option_error;
 use crate::analysis::continuation::{self, Continuation, ContinuationRequest, Family, Stop};
 use crate::analysis::family::Given;
 use crate::analysis::{AnalysisError, Member, OrbitKind, PickError};
@@ -33,7 +33,11 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
         rtol,
         output,
         equilibria: _,
+        curve: _,
+        from: _,
+        over: _,
     } = a;
+    let vary = one_vary(&vary)?;
     check_steps(&model, step, segments, max_points)?;
     if switch == Some(SwitchAt::Hopf) {
         return Err(option_error(
@@ -45,14 +49,7 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
     if let Some(p) = &output.plot {
         super::output::figure_kind(p)?;
     }
-    let m = super::load_model(&model)?;
-    let variant = variant_of(&m, variant.as_deref())?;
-    let order = if m.scaling.physical {
-        0
-    } else {
-        crate::export::BUNDLED_ORDER
-    };
-    let d = crate::derive::derive(&m, &variant, order)?;
+    let (m, variant, d) = super::numeric_model(&model, variant.as_deref())?;
     let params = d.scaled.parameters.clone();
     let coordinates = d.scaled.coordinates.clone();
     let (name, from, to) = vary.clone();
@@ -82,27 +79,10 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
     if params.contains(&name) {
         at_from.insert(name.clone(), from);
     }
-    let family =
-        Family::of(&d, &name, member, &at_from).map_err(|e| family_error(&model, &d, e))?;
+    let (family, period_guess) =
+        family_and_period(&model, &d, (&name, member), &at_from, period.as_deref())?;
     let state = crate::symbolic::names::state_names(&coordinates);
     let start = super::start::parse(initial.as_deref(), &state, &params)?;
-    let (family, period_guess) = match family {
-        Family::Forced(_) => {
-            let p = super::values::period(period.as_deref(), &params)?;
-            (Family::Forced(p), None)
-        }
-        f => {
-            let guess = period
-                .as_deref()
-                .map(|t| {
-                    let e = super::values::of_parameters("--period", t, &params)?;
-                    e.eval(&crate::analysis::orbit::with_pi(&at_from))
-                        .map_err(|err| option_error("--period", format!("'{t}': {err}")))
-                })
-                .transpose()?;
-            (f, guess)
-        }
-    };
     let problem = super::start::problem(&model, &d)?;
     check_periods(&model, &problem, (&family, period_guess), &at_from, &start)?;
     let request = ContinuationRequest {
@@ -152,10 +132,54 @@ pub(super) fn run(a: super::args::ContinueArgs) -> Result<()> {
     write(&model, &branches, header, &output, max_points)
 }
 
+/// The one parameter `--vary` gives (without --curve).
+pub(super) fn one_vary(vary: &[(String, f64, f64)]) -> Result<(String, f64, f64)> {
+    match vary {
+        [one] => Ok(one.clone()),
+        _ => Err(option_error(
+            "--vary",
+            format!(
+                "given {} times: a branch varies one parameter (two go with --curve)",
+                vary.len()
+            ),
+        )),
+    }
+}
+
+/// The family the varied parameter (and `member`) pick at the start's
+/// values, with its period: a forced one's from `--period` (an expression,
+/// default the forcing's), an autonomous one's guess.
+pub(super) fn family_and_period(
+    model: &Path,
+    d: &crate::derive::Derivation,
+    (name, member): (&str, Option<Member>),
+    at_from: &HashMap<String, f64>,
+    period: Option<&str>,
+) -> Result<(Family, Option<f64>)> {
+    let params = &d.scaled.parameters;
+    let family = Family::of(d, name, member, at_from).map_err(|e| family_error(model, d, e))?;
+    Ok(match family {
+        Family::Forced(_) => {
+            let p = super::values::period(period, params)?;
+            (Family::Forced(p), None)
+        }
+        f => {
+            let guess = period
+                .map(|t| {
+                    let e = super::values::of_parameters("--period", t, params)?;
+                    e.eval(&crate::analysis::orbit::with_pi(at_from))
+                        .map_err(|err| option_error("--period", format!("'{t}': {err}")))
+                })
+                .transpose()?;
+            (f, guess)
+        }
+    })
+}
+
 /// The period at the start, positive (a forced family's, with a warning
 /// near a resonance of the series it starts from), or an autonomous one's
 /// guess, positive: refused before any work.
-fn check_periods(
+pub(super) fn check_periods(
     model: &Path,
     problem: &crate::analysis::OrbitProblem,
     (family, period_guess): (&Family, Option<f64>),
@@ -244,7 +268,7 @@ pub(super) fn variant_given(m: &Model, variant: &str) -> Option<String> {
 }
 
 /// A failure to pick the family, worded for the command line.
-fn family_error(model: &Path, d: &crate::derive::Derivation, e: AnalysisError) -> Error {
+pub(super) fn family_error(model: &Path, d: &crate::derive::Derivation, e: AnalysisError) -> Error {
     let file = model.display();
     let pick = match e {
         AnalysisError::Pick(p) => p,

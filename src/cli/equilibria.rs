@@ -6,7 +6,7 @@
 
 use super::args::{ChartFormat, ContinueArgs, SwitchAt};
 use super::continuation::{check_steps, command_line, unfinished, variant_given};
-use super::{option_error, variant_of};
+use super::option_error;
 use crate::analysis::AnalysisError;
 use crate::analysis::continuation::Continuation;
 use crate::analysis::equilibria::{self, EquilibriumBranch, EquilibriumRequest};
@@ -27,16 +27,11 @@ pub(super) fn run(a: ContinueArgs) -> Result<()> {
         ));
     }
     let model = &a.model;
-    let m = super::load_model(model)?;
-    let variant = variant_of(&m, a.variant.as_deref())?;
-    let order = match m.scaling.physical {
-        true => 0,
-        false => crate::export::BUNDLED_ORDER,
-    };
-    let d = crate::derive::derive(&m, &variant, order)?;
+    let (m, variant, d) = super::numeric_model(model, a.variant.as_deref())?;
     let problem = equilibria::equilibrium_problem(&d).map_err(|e| failure(model, e))?;
     let params = d.scaled.parameters.clone();
-    let (name, from, to) = a.vary.clone();
+    let vary = super::continuation::one_vary(&a.vary)?;
+    let (name, from, to) = vary.clone();
     if !params.contains(&name) {
         return Err(option_error(
             "--vary",
@@ -89,7 +84,7 @@ pub(super) fn run(a: ContinueArgs) -> Result<()> {
     }
     let mut command = command_line(
         model,
-        &a.vary,
+        &vary,
         a.set.as_ref(),
         [
             ("--variant", variant_given(&m, &variant)),

@@ -10,6 +10,8 @@ pub mod args;
 mod chart;
 mod commands;
 mod continuation;
+mod continue_args;
+mod curve;
 mod derive;
 mod equilibria;
 mod errors;
@@ -284,4 +286,21 @@ pub(super) fn emit(doc: &str, out: Option<&Path>) -> Result<()> {
             Ok(())
         }
     }
+}
+
+/// The model at `path`, its variant (`--variant`, default the base one)
+/// and the derivation the numbers run on: the exact equations (a physical
+/// model's in its own variables, a scaled one's through the bundled order).
+fn numeric_model(
+    path: &std::path::Path,
+    variant: Option<&str>,
+) -> Result<(Model, String, crate::derive::Derivation)> {
+    let m = load_model(path)?;
+    let variant = variant_of(&m, variant)?;
+    let order = match m.scaling.physical {
+        true => 0,
+        false => crate::export::BUNDLED_ORDER,
+    };
+    let d = crate::derive::derive(&m, &variant, order)?;
+    Ok((m, variant, d))
 }

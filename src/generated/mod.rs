@@ -16,6 +16,8 @@ pub mod damped_duffing_hard;
 #[rustfmt::skip]
 pub mod damped_duffing_weak;
 #[rustfmt::skip]
+pub mod damped_mathieu_exact;
+#[rustfmt::skip]
 pub mod double_pendulum_exact;
 #[rustfmt::skip]
 pub mod duffing_free_exact;
@@ -33,6 +35,10 @@ pub mod elliptic_pendulum_b_over_ell;
 pub mod elliptic_pendulum_paper;
 #[rustfmt::skip]
 pub mod elliptic_pendulum_weak;
+#[rustfmt::skip]
+pub mod forced_duffing_exact;
+#[rustfmt::skip]
+pub mod forced_van_der_pol_exact;
 #[rustfmt::skip]
 pub mod kapitza_inverted_exact;
 #[rustfmt::skip]
@@ -168,6 +174,17 @@ pub const ALL: &[Compiled] = &[
         solution: Some((damped_duffing_weak::SOLUTION_ORDER, damped_duffing_weak::solution)),
     },
     Compiled {
+        model: "damped_mathieu",
+        variant: "exact",
+        source_hash: damped_mathieu_exact::SOURCE_HASH,
+        state: damped_mathieu_exact::STATE,
+        params: damped_mathieu_exact::PARAMS,
+        rhs_order: damped_mathieu_exact::RHS_ORDER,
+        rhs: damped_mathieu_exact::rhs,
+        jacobian: damped_mathieu_exact::jacobian,
+        solution: None,
+    },
+    Compiled {
         model: "double_pendulum",
         variant: "exact",
         source_hash: double_pendulum_exact::SOURCE_HASH,
@@ -265,6 +282,28 @@ pub const ALL: &[Compiled] = &[
         rhs: elliptic_pendulum_weak::rhs,
         jacobian: elliptic_pendulum_weak::jacobian,
         solution: Some((elliptic_pendulum_weak::SOLUTION_ORDER, elliptic_pendulum_weak::solution)),
+    },
+    Compiled {
+        model: "forced_duffing",
+        variant: "exact",
+        source_hash: forced_duffing_exact::SOURCE_HASH,
+        state: forced_duffing_exact::STATE,
+        params: forced_duffing_exact::PARAMS,
+        rhs_order: forced_duffing_exact::RHS_ORDER,
+        rhs: forced_duffing_exact::rhs,
+        jacobian: forced_duffing_exact::jacobian,
+        solution: None,
+    },
+    Compiled {
+        model: "forced_van_der_pol",
+        variant: "exact",
+        source_hash: forced_van_der_pol_exact::SOURCE_HASH,
+        state: forced_van_der_pol_exact::STATE,
+        params: forced_van_der_pol_exact::PARAMS,
+        rhs_order: forced_van_der_pol_exact::RHS_ORDER,
+        rhs: forced_van_der_pol_exact::rhs,
+        jacobian: forced_van_der_pol_exact::jacobian,
+        solution: None,
     },
     Compiled {
         model: "kapitza_inverted",

@@ -6,6 +6,7 @@
 
 pub mod branching;
 pub mod continuation;
+pub mod curve;
 pub mod dop853;
 pub mod floquet;
 pub mod free_period;

@@ -80,7 +80,7 @@ pub fn backbone(model: &Model) -> Result<Backbone, PaperError> {
         )],
         marks: Vec::new(),
         curves,
-        stability: false,
+        stability: None,
         from_zero: false,
     };
     Ok(Backbone {

@@ -75,7 +75,7 @@ pub fn response(model: &Model, mu: f64, nu: f64) -> Result<Response, PaperError>
                 .into(),
             series_curve(model, mu, nu)?,
         )],
-        stability: true,
+        stability: Some(crate::report::figures::STABILITY),
         from_zero: true,
     };
     Ok(Response { figure, branches })

@@ -96,7 +96,7 @@ pub fn weak_response(model: &Model, mu: f64) -> Result<WeakResponse, PaperError>
         branches,
         marks,
         curves: Vec::new(),
-        stability: true,
+        stability: Some(crate::report::figures::STABILITY),
         from_zero: true,
     };
     Ok(WeakResponse {

@@ -275,7 +275,7 @@ pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure 
         branches,
         marks,
         curves: vec![],
-        stability: true,
+        stability: Some(crate::report::figures::STABILITY),
         // the values as they are: a cascade within 3.10..3.25 is not flat
         from_zero: false,
     }
@@ -284,14 +284,18 @@ pub fn figure(doc: &ContinuationJson) -> crate::report::figures::ResponseFigure 
 /// A figure's title: the model, its variant, what is drawn and the fixed
 /// values.
 pub fn title(h: &ContinuationHeader, what: &str) -> String {
-    let fixed: Vec<String> = h
-        .fixed
+    title_of((&h.model, &h.variant), &h.fixed, what)
+}
+
+/// [`title`] of a model and variant with `fixed` values.
+pub fn title_of((model, variant): (&str, &str), fixed: &[Fixed], what: &str) -> String {
+    let fixed: Vec<String> = fixed
         .iter()
         .map(|f| format!("{} = {}", f.name, f.value))
         .collect();
     match fixed.is_empty() {
-        true => format!("{} ({}): {what}", h.model, h.variant),
-        false => format!("{} ({}): {what}, {}", h.model, h.variant, fixed.join(", ")),
+        true => format!("{model} ({variant}): {what}"),
+        false => format!("{model} ({variant}): {what}, {}", fixed.join(", ")),
     }
 }
 

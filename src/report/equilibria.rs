@@ -218,7 +218,7 @@ pub fn figure(doc: &EquilibriaJson) -> crate::report::figures::ResponseFigure {
         branches,
         marks,
         curves: vec![],
-        stability: true,
+        stability: Some(crate::report::figures::STABILITY),
         from_zero: false,
     }
 }

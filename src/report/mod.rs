@@ -9,6 +9,7 @@ pub mod chart_document;
 pub mod check;
 pub mod continuation;
 pub mod coupled;
+pub mod curve;
 pub mod equilibria;
 #[cfg(feature = "figures")]
 pub mod figures;

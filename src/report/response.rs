@@ -181,7 +181,7 @@ pub fn figure(doc: &ResponseJson, mu: &str) -> super::figures::ResponseFigure {
         branches,
         marks,
         curves,
-        stability: true,
+        stability: Some(crate::report::figures::STABILITY),
         from_zero: true,
     }
 }

@@ -93,6 +93,10 @@ pub fn documents() -> Vec<Document> {
             "continuation.schema.json",
             "continue --format json",
         ),
+        Document::of::<super::curve::CurvesJson>(
+            "curves.schema.json",
+            "continue --curve KIND --vary A=FROM:TO --vary B=FROM:TO --format json",
+        ),
         Document::of::<super::lindstedt::FreeOscillationJson>(
             "free_oscillation.schema.json",
             "solve --lindstedt Q:A --format json",

@@ -293,7 +293,7 @@ fn the_schemas_in_the_repository_are_what_pendula_schemas_writes() {
         names(&root().join("schemas")),
         "run `pendula schemas`"
     );
-    assert_eq!(written.len(), 17);
+    assert_eq!(written.len(), 18);
     for n in &written {
         assert_eq!(
             std::fs::read_to_string(tmp.path().join(n)).unwrap(),
@@ -337,7 +337,7 @@ fn the_schema_check_rejects_an_extra_key_a_missing_key_and_a_swapped_order() {
 
 #[test]
 fn every_json_document_follows_its_schema() {
-    let cases: [(&[&str], &str); 15] = [
+    let cases: [(&[&str], &str); 16] = [
         (
             &["derive", "derivations/mathieu.toml", "--format", "json"],
             "derivation.schema.json",
@@ -414,6 +414,21 @@ fn every_json_document_follows_its_schema() {
                 "zero",
             ],
             "continuation.schema.json",
+        ),
+        (
+            &[
+                "continue",
+                "derivations/damped_mathieu.toml",
+                "--curve",
+                "PD",
+                "--vary",
+                "delta=0:0.6",
+                "--vary",
+                "eps=0.3:0.1",
+                "--set",
+                "c=0.05",
+            ],
+            "curves.schema.json",
         ),
         (
             &[

@@ -228,7 +228,7 @@ fn model2_chart_tongues_have_the_edges_the_report_names() {
 /// here: the eigenvalues of the tridiagonal recurrences of the Fourier
 /// coefficients (DLMF 28.4), truncated at 40 terms. `even` (cos) or odd
 /// (sin), `period_pi` (harmonics 2r) or 2π (harmonics 2r + 1); ascending.
-fn characteristic(q: f64, cos: bool, period_pi: bool) -> Vec<f64> {
+pub(super) fn characteristic(q: f64, cos: bool, period_pi: bool) -> Vec<f64> {
     let n = 40;
     let mut m = nalgebra::DMatrix::<f64>::zeros(n, n);
     for r in 0..n {

@@ -4,6 +4,7 @@ mod charts;
 #[path = "../common/compiled.rs"]
 mod compiled;
 mod coupled_scales;
+mod curves;
 mod damping;
 mod euler_lagrange;
 mod evaluate;

@@ -76,6 +76,13 @@ const HIERARCHIES: &[(&str, &str, Expect)] = &[
         Expect::Refused("no [scaling]"),
     ),
     ("ziegler", "exact", Expect::Refused("no [scaling]")),
+    ("damped_mathieu", "exact", Expect::Refused("no [scaling]")),
+    ("forced_duffing", "exact", Expect::Refused("no [scaling]")),
+    (
+        "forced_van_der_pol",
+        "exact",
+        Expect::Refused("no [scaling]"),
+    ),
     // autonomous: a forcing-free hierarchy (its free oscillation is
     // Lindstedt's, tests/pipeline/lindstedt.rs)
     ("van_der_pol_weak", "exact", Expect::Solves),

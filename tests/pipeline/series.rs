@@ -360,10 +360,12 @@ fn the_forcing_period_is_read_from_the_equations() {
                     .forcing_rate()
                     .unwrap_or_else(|| panic!("{}: not periodic", m.name));
                 let names: Vec<String> = pendula::symbolic::symbols(&rate).into_iter().collect();
-                assert_eq!(names, ["omega"], "{}", m.name);
+                // one parameter, the drive's frequency (omega, or w)
+                assert_eq!(names.len(), 1, "{}: {names:?}", m.name);
+                assert!(m.parameters.contains(&names[0]), "{}: {names:?}", m.name);
                 repeats(&|env| {
                     let mut env = env.clone();
-                    env.entry("omega".into()).or_insert(1.3);
+                    env.entry(names[0].clone()).or_insert(1.3);
                     std::f64::consts::TAU / eval(&rate, &env).unwrap()
                 });
                 seen.2 += 1;

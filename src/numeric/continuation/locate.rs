@@ -120,7 +120,11 @@ pub(super) fn locate_all(
     s: &Settings,
 ) -> Option<Vec<Point>> {
     let mut found = Vec::new();
-    for tag in changes(&a.tests, &b.tests, s.spectrum) {
+    let tags = match s.located {
+        true => changes(&a.tests, &b.tests, s.spectrum),
+        false => vec![],
+    };
+    for tag in tags {
         found.push(locate(branch, a, b, h, tag, s)?);
     }
     found.sort_by(|x, y| x.0.total_cmp(&y.0));

@@ -40,7 +40,10 @@
 mod axis;
 mod circle;
 mod locate;
+mod near;
 pub use axis::eigenvalues;
+use near::at_lambda;
+pub use near::{point_near, zero_near};
 mod stop;
 pub use stop::Stop;
 
@@ -86,6 +89,12 @@ pub trait Branch {
     }
     /// Told each point found (the first is 1).
     fn found(&self, _points: usize) {}
+    /// Whether x has left the region the caller follows the branch in
+    /// (besides λ's bounds): the run ends at the first point outside it,
+    /// with [`Stop::Left`].
+    fn outside(&self, _x: &[f64]) -> bool {
+        false
+    }
 }
 
 /// How a continuation runs.
@@ -119,6 +128,10 @@ pub struct Settings {
     pub trivial: usize,
     /// Multipliers of orbits or eigenvalues of equilibria.
     pub spectrum: Spectrum,
+    /// Whether the test functions are watched and their zeros located (off
+    /// for a curve of bifurcations, whose own special points its caller
+    /// finds: there the tests of one-parameter families mean nothing).
+    pub located: bool,
 }
 
 /// A bifurcation found between two points and located.
@@ -294,17 +307,27 @@ pub fn continuation_along(
             }
         };
         let (lo, hi) = settings.bounds;
-        let (b, bound) = if b.lambda > hi {
-            (at_lambda(branch, &a, &b, hi, settings)?, Some(hi))
-        } else if b.lambda < lo {
-            (at_lambda(branch, &a, &b, lo, settings)?, Some(lo))
-        } else {
-            (b, None)
+        let bound = [(b.lambda > hi, hi), (b.lambda < lo, lo)]
+            .into_iter()
+            .find_map(|(out, at)| out.then_some(at));
+        let (b, bound) = match bound {
+            // the point at the bound itself; where the corrector fails
+            // there, a shorter step comes closer first
+            Some(at) => match at_lambda(branch, &a, &b, at, settings) {
+                Ok(b) => (b, Some(at)),
+                Err(_) if h * 0.5 >= settings.min_step => {
+                    h *= 0.5;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            },
+            None => (b, None),
         };
         // a narrow doubling tongue or Krein interval crossed whole: its
         // test dips through zero and back within the step; a shorter step
         // resolves it
         if bound.is_none()
+            && settings.located
             && h > 8.0 * settings.min_step
             && points.len() >= 2
             && dips_through_zero(&points[points.len() - 2], &a, &b)
@@ -316,6 +339,7 @@ pub fn continuation_along(
         // nearness, yet no change of sign: the corrector may have landed on
         // the crossing branch; a shorter step stays on this one
         if bound.is_none()
+            && settings.located
             && h > 8.0 * settings.min_step
             && points.len() >= 2
             && crosses_unseen(&points[points.len() - 2], &a, &b)
@@ -344,8 +368,12 @@ pub fn continuation_along(
             _ => (h * 0.7).max(settings.min_step),
         };
         let lambda = b.lambda;
+        let left = branch.outside(&b.x);
         points.push(b);
         branch.found(points.len());
+        if left {
+            return Ok(end(Stop::Left { at: lambda }, points));
+        }
         if let Some(bound) = bound {
             let stop = match bound == settings.from {
                 true => Stop::TurnedBack { lambda },
@@ -541,38 +569,4 @@ fn without_trivial(mut all: Vec<Complex<f64>>, k: usize) -> Vec<Complex<f64>> {
         all.remove(i);
     }
     all
-}
-
-/// The point where the branch from `a` to `b` crosses λ = `bound`: the
-/// corrector with λ fixed there, from the chord's interpolation.
-fn at_lambda(
-    branch: &mut dyn Branch,
-    a: &Point,
-    b: &Point,
-    bound: f64,
-    s: &Settings,
-) -> Result<Point, ShootingError> {
-    let w = (bound - a.lambda) / (b.lambda - a.lambda);
-    let pred: Vec<f64> = z_of(a)
-        .iter()
-        .zip(z_of(b))
-        .map(|(x, y)| x + w * (y - x))
-        .collect();
-    let m = pred.len() - 1;
-    let mut natural = vec![0.0; m + 1];
-    natural[m] = 1.0;
-    let c = correct(branch, &pred, &natural, s)?;
-    point(c, &a.tangent, s)
-}
-
-/// A zero z = (x, λ) of F near `pred` on the hyperplane nᵀ(z − pred) = 0
-/// (Gauss–Newton as in a step): a branch switched to, by a predictor off
-/// the branch and a hyperplane the branch does not meet.
-pub fn zero_near(
-    branch: &mut dyn Branch,
-    pred: &[f64],
-    normal: &[f64],
-    settings: &Settings,
-) -> Result<Vec<f64>, ShootingError> {
-    Ok(correct(branch, pred, normal, settings)?.z)
 }

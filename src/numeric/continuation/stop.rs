@@ -40,6 +40,13 @@ pub enum Stop {
         /// The minimum step.
         min_step: f64,
     },
+    /// The point at λ = `at` left the region the caller follows the branch
+    /// in ([`Branch::outside`](super::Branch::outside)): complete, as a
+    /// bound reached.
+    Left {
+        /// λ there.
+        at: f64,
+    },
     /// The caller asked it to stop ([`Branch::interrupted`](super::Branch::interrupted)).
     Interrupted {
         /// λ of the last point.
@@ -51,7 +58,10 @@ impl Stop {
     /// Whether the run got where it was asked (λ = to, or the start's λ
     /// again); a run stopped by its point limit short of them did not.
     pub fn complete(&self) -> bool {
-        matches!(self, Stop::Reached { .. } | Stop::TurnedBack { .. })
+        matches!(
+            self,
+            Stop::Reached { .. } | Stop::TurnedBack { .. } | Stop::Left { .. }
+        )
     }
 
     /// The words of `Display` with λ called `name`.
@@ -71,6 +81,7 @@ impl Stop {
                 "a bifurcation between {name} = {from} and {name} = {to} could not be located (the step fell below its minimum {min_step:e})"
             ),
             Stop::Interrupted { at } => format!("interrupted at {name} = {at}"),
+            Stop::Left { at } => format!("left the range asked at {name} = {at}"),
         }
     }
 }

@@ -29,12 +29,16 @@ pub struct ResponseFigure {
     /// Further curves: a name and its pieces of points (drawn thin, one
     /// colour each).
     pub curves: Vec<(String, Pieces)>,
-    /// Whether the branches' stability is drawn (stable solid, unstable
-    /// dashed, said in the legend); without it every branch is solid.
-    pub stability: bool,
+    /// The names of the solid and the dashed parts of the branches, where
+    /// the points' flag is drawn ([`STABILITY`]: stable solid, unstable
+    /// dashed, said in the legend); without them every branch is solid.
+    pub stability: Option<[&'static str; 2]>,
     /// Whether the vertical axis starts at 0.
     pub from_zero: bool,
 }
+
+/// The parts of a branch by stability: stable solid, unstable dashed.
+pub const STABILITY: [&str; 2] = ["stable", "unstable"];
 
 const BRANCH: [RGBColor; 3] = [
     RGBColor(30, 70, 170),
@@ -104,7 +108,7 @@ impl Figure for ResponseFigure {
             let mut start = 0;
             let mut labelled = [false, false];
             while start + 1 < points.len() {
-                let shown = |i: usize| !self.stability || points[i].2;
+                let shown = |i: usize| self.stability.is_none() || points[i].2;
                 let stable = shown(start + 1) && shown(start);
                 let mut end = start + 1;
                 while end + 1 < points.len() && (shown(end + 1) && shown(end)) == stable {
@@ -122,8 +126,8 @@ impl Figure for ResponseFigure {
                 if !labelled[slot] {
                     labelled[slot] = true;
                     let label = match self.stability {
-                        true => format!("{name}, {}", ["stable", "unstable"][slot]),
-                        false => name.clone(),
+                        Some(kinds) => format!("{name}, {}", kinds[slot]),
+                        None => name.clone(),
                     };
                     series.label(label).legend(move |(x, y)| {
                         let s = color.stroke_width(2);

@@ -108,7 +108,7 @@ mod motion;
 mod state;
 mod steady;
 
-pub use branch::ResponseFigure;
+pub use branch::{ResponseFigure, STABILITY};
 pub use case::{CaseFigure, ConvergenceFigure, ConvergenceLine};
 pub use chart::{StabilityCell, StabilityChart, SweepFigure};
 pub use modes::{ModeFigure, ModePanel};
