@@ -51,16 +51,7 @@ pub(super) fn run(a: ContinueArgs) -> Result<()> {
     let (m, variant, d) = super::numeric_model(model, a.variant.as_deref())?;
     let params = d.scaled.parameters.clone();
     for (name, ..) in [&first, &second] {
-        if !params.contains(name) {
-            return Err(option_error(
-                "--vary",
-                format!(
-                    "'{name}' is not a parameter of {} (parameters: {})",
-                    model.display(),
-                    params.join(", ")
-                ),
-            ));
-        }
+        super::values::varied_parameter(model, name, &params)?;
     }
     if first.0 == second.0 {
         return Err(option_error(

@@ -32,16 +32,7 @@ pub(super) fn run(a: ContinueArgs) -> Result<()> {
     let params = d.scaled.parameters.clone();
     let vary = super::continuation::one_vary(&a.vary)?;
     let (name, from, to) = vary.clone();
-    if !params.contains(&name) {
-        return Err(option_error(
-            "--vary",
-            format!(
-                "'{name}' is not a parameter of {} (parameters: {})",
-                model.display(),
-                params.join(", ")
-            ),
-        ));
-    }
+    super::values::varied_parameter(model, &name, &params)?;
     let fixed = super::values::fixed_values(
         a.set.as_ref(),
         (&[name.as_str()], "is varied by --vary"),

@@ -179,6 +179,26 @@ pub(super) fn of_parameters(
     crate::model::values::expression(text, params).map_err(|e| option_error(option, e.to_string()))
 }
 
+/// `--vary`'s `name` checked to be one of the equations' `params` of the
+/// model at `model`.
+pub(super) fn varied_parameter(
+    model: &std::path::Path,
+    name: &str,
+    params: &[String],
+) -> Result<()> {
+    match params.iter().any(|p| p == name) {
+        true => Ok(()),
+        false => Err(super::option_error(
+            "--vary",
+            format!(
+                "'{name}' is not a parameter of {} (parameters: {})",
+                model.display(),
+                params.join(", ")
+            ),
+        )),
+    }
+}
+
 /// `--set` checked against the equations' parameters: none of the
 /// `varied` ones (each refused as "'k' {phrase}: it cannot be set too"),
 /// every other one exactly once.

@@ -57,6 +57,17 @@ impl<'a> Extended<'a> {
         }
     }
 
+    /// α into the family's parameter values (there since the start: the
+    /// request holds it at its FROM; no key allocated per evaluation).
+    fn set_alpha(&mut self, alpha: f64) {
+        match self.orbits.values.get_mut(&self.first) {
+            Some(v) => *v = alpha,
+            None => {
+                self.orbits.values.insert(self.first.clone(), alpha);
+            }
+        }
+    }
+
     /// The family's evaluation (F, ∂F/∂x, M) at (x; α, β).
     pub(super) fn inner(
         &mut self,
@@ -64,7 +75,7 @@ impl<'a> Extended<'a> {
         alpha: f64,
         beta: f64,
     ) -> Result<Evaluation, ShootingError> {
-        self.orbits.values.insert(self.first.clone(), alpha);
+        self.set_alpha(alpha);
         self.orbits.evaluate(x, beta)
     }
 
@@ -75,7 +86,7 @@ impl<'a> Extended<'a> {
         alpha: f64,
         beta: f64,
     ) -> Result<Vec<f64>, ShootingError> {
-        self.orbits.values.insert(self.first.clone(), alpha);
+        self.set_alpha(alpha);
         self.orbits.value(x, beta)
     }
 

@@ -63,17 +63,6 @@ impl Special {
         }
     }
 
-    /// In words.
-    pub fn describe(self) -> String {
-        match self {
-            Special::Cusp => "cusp".into(),
-            Special::FoldFlip => "fold-flip".into(),
-            Special::GeneralizedDoubling => "generalized period doubling".into(),
-            Special::Resonance(k) => format!("1:{k} resonance"),
-            Special::Turn => "turn in the second parameter".into(),
-        }
-    }
-
     /// The tests watched along a curve of `condition` (of rest or not).
     pub(super) fn watched(
         condition: Condition,
